@@ -1,0 +1,605 @@
+//! The symbolic interpreter (paper §III-D2): runs one state instruction by instruction until
+//! its path ends or it forks at a branch whose condition is feasible both ways.
+
+use super::state::{Env, Frame, State};
+use super::value::Value;
+use super::{Options, StackEntry, Stats, Violation, ViolationKind};
+use crate::cancel::CancelToken;
+use crate::ipvl::{
+    BinOp, Call, Expr, FuncId, InstrKind, Loc, Name, Operand, Program, SymType, UnOp,
+};
+use crate::solver::{SatResult, Solver};
+use crate::term::{eval_bool, Const, Model, Sort, Term};
+use rustc_hash::FxHashSet;
+
+pub enum Exit {
+    /// The path ended (or the run must stop); nothing to schedule.
+    End,
+    /// The state forked; both halves go back to the searcher.
+    Fork(State),
+}
+
+/// Control flow after one instruction.
+enum Flow {
+    Next,
+    Jump(usize),
+    Stay,
+    End,
+    Fork(State),
+}
+
+pub struct Finished {
+    pub paths: u64,
+    pub reason: Option<String>,
+    pub violations: Vec<Violation>,
+    pub stats: Stats,
+}
+
+pub struct Executor<'a> {
+    prog: &'a Program,
+    max_steps: u64,
+    first: bool,
+    cancel: &'a CancelToken,
+    solver: &'a mut dyn Solver,
+    syms: Vec<(Name, SymType)>,
+    reported: FxHashSet<(ViolationKind, Loc)>,
+    pub violations: Vec<Violation>,
+    pub paths: u64,
+    pub reason: Option<String>,
+    stop: bool,
+    stats: Stats,
+}
+
+impl<'a> Executor<'a> {
+    pub fn new(
+        prog: &'a Program,
+        opts: &Options,
+        cancel: &'a CancelToken,
+        solver: &'a mut dyn Solver,
+    ) -> Self {
+        Executor {
+            prog,
+            max_steps: opts.max_steps,
+            first: opts.first,
+            cancel,
+            solver,
+            syms: prog.syms(),
+            reported: FxHashSet::default(),
+            violations: Vec::new(),
+            paths: 0,
+            reason: None,
+            stop: false,
+            stats: Stats::default(),
+        }
+    }
+
+    pub fn stopped(&self) -> bool {
+        self.stop || self.cancel.is_cancelled()
+    }
+
+    /// Records that exploration is incomplete; the first reason wins.
+    pub fn incomplete(&mut self, why: String) {
+        if self.reason.is_none() {
+            self.reason = Some(why);
+        }
+    }
+
+    pub fn finish(self) -> Finished {
+        let mut stats = self.stats;
+        stats.solver = self.solver.stats();
+        Finished {
+            paths: self.paths,
+            reason: self.reason,
+            violations: self.violations,
+            stats,
+        }
+    }
+
+    pub fn run_path(&mut self, st: &mut State) -> Exit {
+        loop {
+            if self.stop {
+                return Exit::End;
+            }
+            if self.cancel.is_cancelled() {
+                self.stop = true;
+                return Exit::End;
+            }
+            st.steps += 1;
+            self.stats.instructions += 1;
+            if st.steps > self.max_steps {
+                self.incomplete(format!(
+                    "max-steps: a path ran longer than {} instructions",
+                    self.max_steps
+                ));
+                return Exit::End;
+            }
+            let body = self.prog.body(st.func);
+            if st.ip >= body.len() {
+                if st.func.is_some() {
+                    // Falling off `end defun` returns false.
+                    match self.do_return(st, Value::Scalar(Term::bool(false))) {
+                        Flow::Stay => continue,
+                        _ => return Exit::End,
+                    }
+                }
+                self.paths += 1;
+                return Exit::End;
+            }
+            match self.step(st) {
+                Flow::Next => st.ip += 1,
+                Flow::Jump(t) => st.ip = t,
+                Flow::Stay => {}
+                Flow::End => return Exit::End,
+                Flow::Fork(other) => {
+                    self.stats.forks += 1;
+                    return Exit::Fork(other);
+                }
+            }
+        }
+    }
+
+    fn step(&mut self, st: &mut State) -> Flow {
+        let prog = self.prog;
+        let instr = &prog.body(st.func)[st.ip];
+        match &instr.kind {
+            InstrKind::Label(_) => Flow::Next,
+            InstrKind::Assign { dst, expr, is_let } => {
+                if let Expr::Call(c) = expr {
+                    return self.call(st, c);
+                }
+                let Some(v) = self.expr(st, expr) else {
+                    return Flow::End;
+                };
+                if *is_let {
+                    st.bind(*dst, v)
+                } else {
+                    st.assign(*dst, v)
+                }
+                Flow::Next
+            }
+            InstrKind::Unlet(n) => {
+                if st.unbind(*n) {
+                    Flow::Next
+                } else {
+                    self.error(
+                        st,
+                        ViolationKind::UndefinedVariable,
+                        format!("`unlet` of undefined variable `{}`", prog.name(*n)),
+                    );
+                    Flow::End
+                }
+            }
+            InstrKind::Sym(n, t) => {
+                let count = st.sym_counts.get(n).copied().unwrap_or(0) + 1;
+                st.sym_counts.insert(*n, count);
+                let base = prog.name(*n);
+                let name = if count == 1 {
+                    base.to_string()
+                } else {
+                    format!("{base}#{count}")
+                };
+                let sort = match t {
+                    SymType::Int => Sort::Int,
+                    SymType::Real => Sort::Real,
+                    SymType::Bool => Sort::Bool,
+                    SymType::Str => Sort::Str,
+                };
+                st.assign(*n, Value::Scalar(Term::var(&name, sort)));
+                Flow::Next
+            }
+            InstrKind::Goto { target, .. } => Flow::Jump(*target),
+            InstrKind::If { cond, target, .. } => {
+                let Some(c) = self.condition(st, cond, "if") else {
+                    return Flow::End;
+                };
+                self.branch(st, c, *target)
+            }
+            InstrKind::Assume(o) => {
+                let Some(c) = self.condition(st, o, "assume") else {
+                    return Flow::End;
+                };
+                if self.assume(st, c) {
+                    Flow::Next
+                } else {
+                    self.paths += 1;
+                    Flow::End
+                }
+            }
+            InstrKind::Assert(o, msg) => {
+                let Some(c) = self.condition(st, o, "assert") else {
+                    return Flow::End;
+                };
+                let message = match msg {
+                    Some(m) => m.to_string(),
+                    None => format!(
+                        "assertion `{}` may fail",
+                        crate::ipvl::print_operand(prog, o)
+                    ),
+                };
+                if self.require(st, c, ViolationKind::Assert, &message) {
+                    Flow::Next
+                } else {
+                    Flow::End
+                }
+            }
+            InstrKind::Return(o) => {
+                let Some(v) = self.operand(st, o) else {
+                    return Flow::End;
+                };
+                if st.func.is_none() {
+                    self.paths += 1;
+                    return Flow::End;
+                }
+                self.do_return(st, v)
+            }
+            InstrKind::Call(c) => self.call(st, c),
+        }
+    }
+
+    // ----- calls -----
+
+    fn call(&mut self, st: &mut State, c: &Call) -> Flow {
+        let prog = self.prog;
+        let mut args = Vec::with_capacity(c.args.len());
+        for a in &c.args {
+            let Some(v) = self.operand(st, a) else {
+                return Flow::End;
+            };
+            args.push(v);
+        }
+        let Some(f) = c.target else {
+            self.error(
+                st,
+                ViolationKind::UnknownFunction,
+                format!("call of unknown function `{}`", prog.name(c.func)),
+            );
+            return Flow::End;
+        };
+        let func = &prog.functions[f];
+        if func.params.len() != args.len() {
+            self.error(
+                st,
+                ViolationKind::Arity,
+                format!(
+                    "`{}` takes {} argument{} but was called with {}",
+                    prog.name(func.name),
+                    func.params.len(),
+                    if func.params.len() == 1 { "" } else { "s" },
+                    args.len()
+                ),
+            );
+            return Flow::End;
+        }
+        let mut env = Env::default();
+        for (p, v) in func.params.iter().zip(args) {
+            env.push(*p, v);
+        }
+        let caller = Frame {
+            func: st.func,
+            call_ip: st.ip,
+            env: std::mem::replace(&mut st.env, env),
+        };
+        st.frames = st.frames.push(caller);
+        st.func = Some(f);
+        st.ip = 0;
+        st.depth += 1;
+        Flow::Stay
+    }
+
+    fn do_return(&mut self, st: &mut State, v: Value) -> Flow {
+        let Some((frame, rest)) = st.frames.pop() else {
+            self.paths += 1;
+            return Flow::End;
+        };
+        st.frames = rest;
+        st.func = frame.func;
+        st.env = frame.env;
+        st.ip = frame.call_ip;
+        st.depth -= 1;
+        if let InstrKind::Assign { dst, is_let, .. } = &self.prog.body(st.func)[st.ip].kind {
+            if *is_let {
+                st.bind(*dst, v)
+            } else {
+                st.assign(*dst, v)
+            }
+        }
+        st.ip += 1;
+        Flow::Stay
+    }
+
+    // ----- verification primitives -----
+
+    /// Adds `c` to the path condition if feasible; false if the path is infeasible under it.
+    fn assume(&mut self, st: &mut State, c: Term) -> bool {
+        match c.as_bool() {
+            Some(true) => return true,
+            Some(false) => return false,
+            None => {}
+        }
+        match self.solver.check(&st.pc, &c, Some(&st.model)) {
+            SatResult::Sat(m) => {
+                st.pc = st.pc.and(c);
+                st.model = m;
+                true
+            }
+            SatResult::Unsat => false,
+            SatResult::Unknown(r) => {
+                self.solver_unknown(r);
+                false
+            }
+        }
+    }
+
+    /// Checks that `ok` holds on this path; reports a violation if it can fail, then continues
+    /// under `ok`. False if the path cannot continue.
+    fn require(&mut self, st: &mut State, ok: Term, kind: ViolationKind, message: &str) -> bool {
+        if ok.as_bool() == Some(true) {
+            return true;
+        }
+        let loc = self.prog.body(st.func)[st.ip].loc;
+        if !self.reported.contains(&(kind, loc)) {
+            match self.solver.check(&st.pc, &Term::not(&ok), Some(&st.model)) {
+                SatResult::Sat(m) => {
+                    self.report(st, kind, message.to_string(), &m);
+                    self.paths += 1;
+                    if self.stop {
+                        return false;
+                    }
+                }
+                SatResult::Unsat => return true,
+                SatResult::Unknown(r) => self.solver_unknown(r),
+            }
+        }
+        self.assume(st, ok)
+    }
+
+    fn branch(&mut self, st: &mut State, c: Term, target: usize) -> Flow {
+        if let Some(b) = c.as_bool() {
+            return if b { Flow::Jump(target) } else { Flow::Next };
+        }
+        let not_c = Term::not(&c);
+        // The state's model decides one side; only the other needs the solver.
+        let (first, second) = match eval_bool(&c, &st.model) {
+            Some(false) => (not_c.clone(), c.clone()),
+            _ => (c.clone(), not_c.clone()),
+        };
+        let r1 = self.solver.check(&st.pc, &first, Some(&st.model));
+        let r2 = self.solver.check(&st.pc, &second, Some(&st.model));
+        let taken = |r: &SatResult| matches!(r, SatResult::Sat(_));
+        for r in [&r1, &r2] {
+            if let SatResult::Unknown(why) = r {
+                self.solver_unknown(why.clone());
+            }
+        }
+        let first_is_true = first == c;
+        let (rt, rf) = if first_is_true { (r1, r2) } else { (r2, r1) };
+        match (taken(&rt), taken(&rf)) {
+            (true, true) => {
+                let mut other = st.clone();
+                if let SatResult::Sat(m) = rf {
+                    other.pc = other.pc.and(not_c);
+                    other.model = m;
+                    other.ip += 1;
+                }
+                if let SatResult::Sat(m) = rt {
+                    st.pc = st.pc.and(c);
+                    st.model = m;
+                    st.ip = target;
+                }
+                Flow::Fork(other)
+            }
+            // One side infeasible: the other is implied by the path condition.
+            (true, false) => Flow::Jump(target),
+            (false, true) => Flow::Next,
+            (false, false) => Flow::End,
+        }
+    }
+
+    fn solver_unknown(&mut self, why: String) {
+        if self.cancel.is_cancelled() {
+            return;
+        }
+        self.incomplete(format!("solver: Z3 answered unknown ({why})"));
+    }
+
+    /// A violation that ends the path unconditionally (type errors and the like).
+    fn error(&mut self, st: &State, kind: ViolationKind, message: String) {
+        let model = st.model.clone();
+        let loc = self.prog.body(st.func)[st.ip].loc;
+        if !self.reported.contains(&(kind, loc)) {
+            self.report(st, kind, message, &model);
+        }
+        self.paths += 1;
+    }
+
+    fn report(&mut self, st: &State, kind: ViolationKind, message: String, model: &Model) {
+        let prog = self.prog;
+        let loc = prog.body(st.func)[st.ip].loc;
+        self.reported.insert((kind, loc));
+        let fname = |f: Option<FuncId>| match f {
+            None => "<top>".to_string(),
+            Some(i) => prog.name(prog.functions[i].name).to_string(),
+        };
+        let mut stack = vec![StackEntry {
+            function: fname(st.func),
+            loc,
+        }];
+        for fr in st.frames.iter() {
+            stack.push(StackEntry {
+                function: fname(fr.func),
+                loc: prog.body(fr.func)[fr.call_ip].loc,
+            });
+        }
+        let mut cex = Vec::new();
+        for (n, t) in &self.syms {
+            let base = prog.name(*n);
+            let count = st.sym_counts.get(n).copied().unwrap_or(0).max(1);
+            for k in 1..=count {
+                let key = if k == 1 {
+                    base.to_string()
+                } else {
+                    format!("{base}#{k}")
+                };
+                let sort = match t {
+                    SymType::Int => Sort::Int,
+                    SymType::Real => Sort::Real,
+                    SymType::Bool => Sort::Bool,
+                    SymType::Str => Sort::Str,
+                };
+                let v = model
+                    .get(&key)
+                    .cloned()
+                    .unwrap_or_else(|| Const::default_of(sort));
+                cex.push((key, v));
+            }
+        }
+        self.violations.push(Violation {
+            kind,
+            loc,
+            message,
+            counterexample: cex,
+            stack,
+        });
+        if self.first {
+            self.stop = true;
+        }
+    }
+
+    // ----- expressions -----
+
+    fn operand(&mut self, st: &State, o: &Operand) -> Option<Value> {
+        Some(Value::Scalar(match o {
+            Operand::Var(n) => match st.lookup(*n) {
+                Some(v) => return Some(v.clone()),
+                None => {
+                    self.error(
+                        st,
+                        ViolationKind::UndefinedVariable,
+                        format!("undefined variable `{}`", self.prog.name(*n)),
+                    );
+                    return None;
+                }
+            },
+            Operand::Int(i) => Term::int(i.clone()),
+            Operand::Real(r) => Term::real(r.clone()),
+            Operand::Bool(b) => Term::bool(*b),
+            Operand::Str(s) => Term::string(s),
+        }))
+    }
+
+    /// A condition operand, which must be a Boolean.
+    fn condition(&mut self, st: &State, o: &Operand, what: &str) -> Option<Term> {
+        let v = self.operand(st, o)?;
+        if v.sort() != Sort::Bool {
+            self.error(
+                st,
+                ViolationKind::TypeError,
+                format!("`{what}` needs a bool, got {}", v.type_name()),
+            );
+            return None;
+        }
+        Some(v.term().clone())
+    }
+
+    fn expr(&mut self, st: &mut State, e: &Expr) -> Option<Value> {
+        match e {
+            Expr::Operand(o) => self.operand(st, o),
+            Expr::Unary(op, o) => {
+                let v = self.operand(st, o)?;
+                let t = v.term();
+                match op {
+                    UnOp::Not if v.sort() == Sort::Bool => Some(Value::Scalar(Term::not(t))),
+                    UnOp::Neg if v.is_number() => Some(Value::Scalar(Term::neg(t))),
+                    _ => {
+                        let sym = if *op == UnOp::Not { "not" } else { "-" };
+                        let want = if *op == UnOp::Not {
+                            "a bool"
+                        } else {
+                            "a number"
+                        };
+                        self.error(
+                            st,
+                            ViolationKind::TypeError,
+                            format!("`{sym}` needs {want}, got {}", v.type_name()),
+                        );
+                        None
+                    }
+                }
+            }
+            Expr::Binary(op, a, b) => {
+                let a = self.operand(st, a)?;
+                let b = self.operand(st, b)?;
+                self.binary(st, *op, &a, &b)
+            }
+            // Calls are executed by `call`, never evaluated in place.
+            Expr::Call(_) => None,
+        }
+    }
+
+    fn binary(&mut self, st: &mut State, op: BinOp, a: &Value, b: &Value) -> Option<Value> {
+        let (x, y) = (a.term(), b.term());
+        let numeric = a.is_number() && b.is_number();
+        let t = match op {
+            BinOp::Eq | BinOp::Ne => {
+                let same = if numeric || a.sort() == b.sort() {
+                    Term::eq(x, y)
+                } else {
+                    Term::bool(false)
+                };
+                if op == BinOp::Eq {
+                    same
+                } else {
+                    Term::not(&same)
+                }
+            }
+            BinOp::And | BinOp::Or if a.sort() == Sort::Bool && b.sort() == Sort::Bool => {
+                if op == BinOp::And {
+                    Term::and(x, y)
+                } else {
+                    Term::or(x, y)
+                }
+            }
+            BinOp::Add if numeric => Term::add(x, y),
+            BinOp::Sub if numeric => Term::sub(x, y),
+            BinOp::Mul if numeric => Term::mul(x, y),
+            BinOp::Lt if numeric => Term::lt(x, y),
+            BinOp::Le if numeric => Term::le(x, y),
+            BinOp::Gt if numeric => Term::lt(y, x),
+            BinOp::Ge if numeric => Term::le(y, x),
+            BinOp::Div | BinOp::IntDiv | BinOp::Mod if numeric => {
+                let nonzero = Term::not(&Term::eq(y, &Term::int(0)));
+                if !self.require(
+                    st,
+                    nonzero,
+                    ViolationKind::DivisionByZero,
+                    "division by zero",
+                ) {
+                    return None;
+                }
+                match op {
+                    BinOp::Div => Term::div(x, y),
+                    BinOp::IntDiv => Term::floor_div(x, y),
+                    _ => Term::floor_mod(x, y),
+                }
+            }
+            _ => {
+                let want = match op {
+                    BinOp::And | BinOp::Or => "bools",
+                    _ => "numbers",
+                };
+                self.error(
+                    st,
+                    ViolationKind::TypeError,
+                    format!(
+                        "`{}` needs {want}, got {} and {}",
+                        op.text(),
+                        a.type_name(),
+                        b.type_name()
+                    ),
+                );
+                return None;
+            }
+        };
+        Some(Value::Scalar(t))
+    }
+}

@@ -1,0 +1,175 @@
+//! Symbolic execution states (paper §III-D1): path condition, instruction pointer, variable
+//! map and call stack. Everything is persistent (structure-shared), so forking a state is a
+//! handful of reference-count increments.
+
+use super::value::Value;
+use crate::ipvl::{FuncId, Name};
+use crate::solver::PathCond;
+use crate::term::Model;
+use std::sync::Arc;
+
+/// One binding stack: the innermost binding first; `let` pushes, `unlet` pops.
+#[derive(Clone)]
+pub struct Binding(Arc<BindNode>);
+
+struct BindNode {
+    value: Value,
+    next: Option<Binding>,
+}
+
+impl Binding {
+    fn new(value: Value, next: Option<Binding>) -> Binding {
+        Binding(Arc::new(BindNode { value, next }))
+    }
+    pub fn value(&self) -> &Value {
+        &self.0.value
+    }
+}
+
+/// A variable map of one frame.
+#[derive(Clone, Default)]
+pub struct Env(imbl::HashMap<Name, Binding>);
+
+impl Env {
+    pub fn get(&self, n: Name) -> Option<&Value> {
+        self.0.get(&n).map(|b| b.value())
+    }
+    pub fn has(&self, n: Name) -> bool {
+        self.0.contains_key(&n)
+    }
+    /// Replaces the innermost binding of `n` (or binds `n` if it is unbound).
+    pub fn set(&mut self, n: Name, v: Value) {
+        let next = self.0.get(&n).and_then(|b| b.0.next.clone());
+        self.0.insert(n, Binding::new(v, next));
+    }
+    /// Pushes a new binding that shadows any existing one.
+    pub fn push(&mut self, n: Name, v: Value) {
+        let next = self.0.get(&n).cloned();
+        self.0.insert(n, Binding::new(v, next));
+    }
+    /// Drops the innermost binding; false if `n` was unbound.
+    pub fn pop(&mut self, n: Name) -> bool {
+        match self.0.get(&n).cloned() {
+            None => false,
+            Some(b) => {
+                match &b.0.next {
+                    Some(next) => {
+                        self.0.insert(n, next.clone());
+                    }
+                    None => {
+                        self.0.remove(&n);
+                    }
+                }
+                true
+            }
+        }
+    }
+}
+
+/// A suspended caller: where to resume and its local variables.
+#[derive(Clone)]
+pub struct Frame {
+    pub func: Option<FuncId>,
+    /// Index of the call instruction in the caller's body.
+    pub call_ip: usize,
+    pub env: Env,
+}
+
+/// A persistent call stack (innermost caller first).
+#[derive(Clone, Default)]
+pub struct Frames(Option<Arc<(Frame, Frames)>>);
+
+impl Frames {
+    pub fn push(&self, f: Frame) -> Frames {
+        Frames(Some(Arc::new((f, self.clone()))))
+    }
+    pub fn pop(&self) -> Option<(Frame, Frames)> {
+        self.0.as_ref().map(|n| (n.0.clone(), n.1.clone()))
+    }
+    pub fn iter(&self) -> impl Iterator<Item = &Frame> {
+        let mut cur = &self.0;
+        std::iter::from_fn(move || {
+            let n = cur.as_ref()?;
+            cur = &n.1 .0;
+            Some(&n.0)
+        })
+    }
+}
+
+#[derive(Clone)]
+pub struct State {
+    pub pc: PathCond,
+    /// A model of `pc` (invariant): lets most queries be answered without the solver.
+    pub model: Arc<Model>,
+    /// The function executing (`None`: top level) and the next instruction in its body.
+    pub func: Option<FuncId>,
+    pub ip: usize,
+    /// The current function's frame (unused at top level, where `globals` is the frame).
+    pub env: Env,
+    pub globals: Env,
+    pub frames: Frames,
+    pub depth: usize,
+    /// Instructions executed on this path (for `--max-steps`).
+    pub steps: u64,
+    /// How often each `sym` name has been executed on this path (for unique variable names).
+    pub sym_counts: imbl::HashMap<Name, u32>,
+}
+
+impl State {
+    pub fn initial() -> State {
+        State {
+            pc: PathCond::new(),
+            model: Arc::new(Model::default()),
+            func: None,
+            ip: 0,
+            env: Env::default(),
+            globals: Env::default(),
+            frames: Frames::default(),
+            depth: 0,
+            steps: 0,
+            sym_counts: imbl::HashMap::new(),
+        }
+    }
+
+    fn frame_has(&self, n: Name) -> bool {
+        self.func.is_some() && self.env.has(n)
+    }
+
+    pub fn lookup(&self, n: Name) -> Option<&Value> {
+        if self.frame_has(n) {
+            self.env.get(n)
+        } else {
+            self.globals.get(n)
+        }
+    }
+
+    /// `n := v`: the innermost binding in this frame, else the top-level one, else a new
+    /// binding in this frame.
+    pub fn assign(&mut self, n: Name, v: Value) {
+        if self.frame_has(n) {
+            self.env.set(n, v)
+        } else if self.func.is_none() || self.globals.has(n) {
+            self.globals.set(n, v)
+        } else {
+            self.env.set(n, v)
+        }
+    }
+
+    /// `let n := v`: a new binding in the current frame.
+    pub fn bind(&mut self, n: Name, v: Value) {
+        if self.func.is_some() {
+            self.env.push(n, v)
+        } else {
+            self.globals.push(n, v)
+        }
+    }
+
+    /// `unlet n`; false if `n` is unbound.
+    pub fn unbind(&mut self, n: Name) -> bool {
+        if self.frame_has(n) {
+            self.env.pop(n)
+        } else {
+            self.globals.pop(n)
+        }
+    }
+}

@@ -1,0 +1,214 @@
+//! IPVL, the Intermediate Plan Verification Language (paper §III-C): an assembly-like,
+//! dynamically typed language of assignments, labels, gotos, calls and the verification
+//! instructions `sym`, `assume` and `assert`. This module holds its syntax tree, the parser
+//! (text → [`Program`]) and the printer ([`Program`] → text). It knows nothing of execution.
+
+mod lexer;
+mod parser;
+mod print;
+
+pub use parser::parse;
+
+use num::{BigInt, BigRational};
+use std::sync::Arc;
+
+/// Index into [`Program::names`].
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub struct Name(pub u32);
+
+/// Index into [`Program::functions`].
+pub type FuncId = usize;
+
+/// Where an instruction came from: a file of [`Program::files`] and a 1-based line and column.
+/// For parsed IPVL this is the IPVL text; for compiled plans it is the Lisp form.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Default)]
+pub struct Loc {
+    pub file: u32,
+    pub line: u32,
+    pub col: u32,
+}
+
+/// A whole IPVL program: top-level statements plus function definitions.
+#[derive(Clone, Debug, Default)]
+pub struct Program {
+    pub files: Vec<String>,
+    pub names: Vec<Arc<str>>,
+    /// Top-level code; execution starts at its first instruction.
+    pub top: Vec<Instr>,
+    pub functions: Vec<Function>,
+}
+
+#[derive(Clone, Debug)]
+pub struct Function {
+    pub name: Name,
+    pub params: Vec<Name>,
+    pub body: Vec<Instr>,
+    pub loc: Loc,
+}
+
+#[derive(Clone, Debug)]
+pub struct Instr {
+    pub kind: InstrKind,
+    pub loc: Loc,
+}
+
+/// The type of a `sym` instruction.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum SymType {
+    Int,
+    Real,
+    Bool,
+    Str,
+}
+
+#[derive(Clone, Debug)]
+pub enum InstrKind {
+    /// A jump target; executes as a no-op.
+    Label(Name),
+    /// `x := e;` (`is_let == false`) or `let x := e;`.
+    Assign {
+        dst: Name,
+        expr: Expr,
+        is_let: bool,
+    },
+    Unlet(Name),
+    Sym(Name, SymType),
+    /// `if c goto l;` with `target` the index of the label instruction in the same body.
+    If {
+        cond: Operand,
+        label: Name,
+        target: usize,
+    },
+    Goto {
+        label: Name,
+        target: usize,
+    },
+    Assume(Operand),
+    /// `assert c;` or, as an extension, `assert c "message";`.
+    Assert(Operand, Option<Arc<str>>),
+    Return(Operand),
+    /// A call whose result is dropped.
+    Call(Call),
+}
+
+#[derive(Clone, Debug)]
+pub enum Expr {
+    Operand(Operand),
+    Binary(BinOp, Operand, Operand),
+    Unary(UnOp, Operand),
+    Call(Call),
+}
+
+#[derive(Clone, Debug)]
+pub struct Call {
+    pub func: Name,
+    /// Resolved at parse time; `None` means an unknown function (a violation when executed).
+    pub target: Option<FuncId>,
+    pub args: Vec<Operand>,
+}
+
+#[derive(Clone, Debug, PartialEq)]
+pub enum Operand {
+    Var(Name),
+    Int(BigInt),
+    Real(BigRational),
+    Bool(bool),
+    Str(Arc<str>),
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum BinOp {
+    Add,
+    Sub,
+    Mul,
+    Div,
+    IntDiv,
+    Mod,
+    Lt,
+    Le,
+    Gt,
+    Ge,
+    Eq,
+    Ne,
+    And,
+    Or,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum UnOp {
+    Not,
+    Neg,
+}
+
+impl BinOp {
+    pub fn text(self) -> &'static str {
+        match self {
+            BinOp::Add => "+",
+            BinOp::Sub => "-",
+            BinOp::Mul => "*",
+            BinOp::Div => "/",
+            BinOp::IntDiv => "div",
+            BinOp::Mod => "mod",
+            BinOp::Lt => "<",
+            BinOp::Le => "<=",
+            BinOp::Gt => ">",
+            BinOp::Ge => ">=",
+            BinOp::Eq => "=",
+            BinOp::Ne => "!=",
+            BinOp::And => "and",
+            BinOp::Or => "or",
+        }
+    }
+}
+
+impl SymType {
+    pub fn text(self) -> &'static str {
+        match self {
+            SymType::Int => "int",
+            SymType::Real => "real",
+            SymType::Bool => "bool",
+            SymType::Str => "string",
+        }
+    }
+}
+
+impl Program {
+    pub fn name(&self, n: Name) -> &str {
+        self.names.get(n.0 as usize).map(|s| &**s).unwrap_or("?")
+    }
+
+    pub fn file(&self, loc: Loc) -> &str {
+        self.files
+            .get(loc.file as usize)
+            .map(|s| &**s)
+            .unwrap_or("?")
+    }
+
+    /// The body of `f`, or the top-level code for `None`.
+    pub fn body(&self, f: Option<FuncId>) -> &[Instr] {
+        match f {
+            None => &self.top,
+            Some(i) => &self.functions[i].body,
+        }
+    }
+
+    /// Every `sym` instruction's name and type, in program order, each name once.
+    pub fn syms(&self) -> Vec<(Name, SymType)> {
+        let mut out: Vec<(Name, SymType)> = Vec::new();
+        let all = self
+            .top
+            .iter()
+            .chain(self.functions.iter().flat_map(|f| f.body.iter()));
+        for i in all {
+            if let InstrKind::Sym(n, t) = i.kind {
+                if !out.iter().any(|(m, _)| *m == n) {
+                    out.push((n, t));
+                }
+            }
+        }
+        out
+    }
+}
+
+pub(crate) use print::operand as print_operand;
+pub use print::print;

@@ -1,0 +1,492 @@
+//! IPVL text → [`Program`]. Resolves labels (per function; the top level is one scope) and
+//! function names; an unknown function is left for the engine to report when it is called.
+
+use super::lexer::{lex, Tok, Token};
+use super::*;
+use crate::diag::{Diagnostic, LineIndex};
+use rustc_hash::FxHashMap;
+
+const RESERVED: &[&str] = &[
+    "defun", "end", "let", "unlet", "sym", "if", "goto", "assume", "assert", "return", "div",
+    "mod", "and", "or", "not", "true", "false",
+];
+
+/// Parses IPVL `text` read from `file`. The first error is returned as a diagnostic.
+pub fn parse(file: &str, text: &str) -> Result<Program, Diagnostic> {
+    let index = LineIndex::new(text);
+    let err = |at: usize, message: String| {
+        let (line, col) = index.line_col(text, at);
+        Diagnostic {
+            file: file.to_string(),
+            line,
+            col,
+            message,
+        }
+    };
+    let toks = lex(text).map_err(|(at, m)| err(at, m))?;
+    let mut p = Parser {
+        toks,
+        pos: 0,
+        prog: Program {
+            files: vec![file.to_string()],
+            ..Program::default()
+        },
+        names: FxHashMap::default(),
+        index: &index,
+        text,
+    };
+    let mut calls: Vec<(bool, usize, usize, usize)> = Vec::new(); // (in fn, fn index, instr, at)
+    let mut fn_names: FxHashMap<Name, (FuncId, usize)> = FxHashMap::default();
+    let mut top_labels = Labels::default();
+    loop {
+        match p.peek() {
+            Tok::Eof => break,
+            Tok::Ident(s) if s == "defun" => {
+                let at = p.at();
+                p.bump();
+                let (name, name_at) = p.ident("a function name")?;
+                p.expect(Tok::LParen)?;
+                let mut params: Vec<Name> = Vec::new();
+                if *p.peek() != Tok::RParen {
+                    loop {
+                        let (param, pat) = p.ident("a parameter name")?;
+                        if params.contains(&param) {
+                            return Err(p.err(
+                                pat,
+                                format!("duplicate parameter `{}`", p.prog.name(param)),
+                            ));
+                        }
+                        params.push(param);
+                        if *p.peek() == Tok::Comma {
+                            p.bump();
+                        } else {
+                            break;
+                        }
+                    }
+                }
+                p.expect(Tok::RParen)?;
+                let fid = p.prog.functions.len();
+                if let Some(&(_, prev)) = fn_names.get(&name) {
+                    let (l, _) = index.line_col(text, prev);
+                    return Err(p.err(
+                        name_at,
+                        format!(
+                            "function `{}` is already defined on line {l}",
+                            p.prog.name(name)
+                        ),
+                    ));
+                }
+                fn_names.insert(name, (fid, name_at));
+                let loc = p.loc(at);
+                let mut body = Vec::new();
+                let mut labels = Labels::default();
+                loop {
+                    match p.peek() {
+                        Tok::Ident(s) if s == "end" => {
+                            p.bump();
+                            match p.peek() {
+                                Tok::Ident(s) if s == "defun" => p.bump(),
+                                _ => return Err(p.unexpected("`defun` after `end`")),
+                            }
+                            p.expect(Tok::Semi)?;
+                            break;
+                        }
+                        Tok::Eof => {
+                            return Err(p.err(
+                                at,
+                                format!("`defun {}` has no `end defun;`", p.prog.name(name)),
+                            ));
+                        }
+                        Tok::Ident(s) if s == "defun" => {
+                            return Err(p.err(
+                                p.at(),
+                                "functions cannot be nested: missing `end defun;`".into(),
+                            ));
+                        }
+                        _ => {
+                            let (instr, call_at) = p.stmt(&mut labels, body.len())?;
+                            if let Some(c) = call_at {
+                                calls.push((true, fid, body.len(), c));
+                            }
+                            body.push(instr);
+                        }
+                    }
+                }
+                labels.resolve(&mut body).map_err(|(at, m)| p.err(at, m))?;
+                p.prog.functions.push(Function {
+                    name,
+                    params,
+                    body,
+                    loc,
+                });
+            }
+            Tok::Ident(s) if s == "end" => {
+                return Err(p.err(p.at(), "`end defun` without a matching `defun`".into()));
+            }
+            _ => {
+                let idx = p.prog.top.len();
+                let (instr, call_at) = p.stmt(&mut top_labels, idx)?;
+                if let Some(c) = call_at {
+                    calls.push((false, 0, idx, c));
+                }
+                p.prog.top.push(instr);
+            }
+        }
+    }
+    let mut top = std::mem::take(&mut p.prog.top);
+    top_labels
+        .resolve(&mut top)
+        .map_err(|(at, m)| p.err(at, m))?;
+    p.prog.top = top;
+    // Resolve call targets now that every function is known.
+    for (in_fn, fid, i, _at) in calls {
+        let instr = if in_fn {
+            &mut p.prog.functions[fid].body[i]
+        } else {
+            &mut p.prog.top[i]
+        };
+        let call = match &mut instr.kind {
+            InstrKind::Call(c) => c,
+            InstrKind::Assign {
+                expr: Expr::Call(c),
+                ..
+            } => c,
+            _ => continue,
+        };
+        call.target = fn_names.get(&call.func).map(|&(f, _)| f);
+    }
+    Ok(p.prog)
+}
+
+#[derive(Default)]
+struct Labels {
+    defs: FxHashMap<Name, (usize, usize)>,
+    uses: Vec<(usize, Name, usize)>,
+    names: FxHashMap<Name, String>,
+}
+
+impl Labels {
+    fn resolve(self, body: &mut [Instr]) -> Result<(), (usize, String)> {
+        for (i, label, at) in self.uses {
+            let Some(&(target, _)) = self.defs.get(&label) else {
+                let n = self.names.get(&label).cloned().unwrap_or_default();
+                return Err((at, format!("undefined label `{n}`")));
+            };
+            match &mut body[i].kind {
+                InstrKind::If { target: t, .. } | InstrKind::Goto { target: t, .. } => *t = target,
+                _ => {}
+            }
+        }
+        Ok(())
+    }
+}
+
+struct Parser<'a> {
+    toks: Vec<Token>,
+    pos: usize,
+    prog: Program,
+    names: FxHashMap<String, Name>,
+    index: &'a LineIndex,
+    text: &'a str,
+}
+
+impl Parser<'_> {
+    fn peek(&self) -> &Tok {
+        &self.toks[self.pos.min(self.toks.len() - 1)].tok
+    }
+    fn peek2(&self) -> &Tok {
+        &self.toks[(self.pos + 1).min(self.toks.len() - 1)].tok
+    }
+    fn at(&self) -> usize {
+        self.toks[self.pos.min(self.toks.len() - 1)].at
+    }
+    fn bump(&mut self) {
+        if self.pos < self.toks.len() - 1 {
+            self.pos += 1;
+        }
+    }
+    fn loc(&self, at: usize) -> Loc {
+        let (line, col) = self.index.line_col(self.text, at);
+        Loc { file: 0, line, col }
+    }
+    fn err(&self, at: usize, message: String) -> Diagnostic {
+        let (line, col) = self.index.line_col(self.text, at);
+        Diagnostic {
+            file: self.prog.files[0].clone(),
+            line,
+            col,
+            message,
+        }
+    }
+    fn unexpected(&self, wanted: &str) -> Diagnostic {
+        self.err(
+            self.at(),
+            format!("expected {wanted}, found {}", self.peek().describe()),
+        )
+    }
+    fn expect(&mut self, t: Tok) -> Result<(), Diagnostic> {
+        if *self.peek() == t {
+            self.bump();
+            Ok(())
+        } else {
+            Err(self.unexpected(&t.describe()))
+        }
+    }
+    fn intern(&mut self, s: &str) -> Name {
+        if let Some(&n) = self.names.get(s) {
+            return n;
+        }
+        let n = Name(self.prog.names.len() as u32);
+        self.prog.names.push(Arc::from(s));
+        self.names.insert(s.to_string(), n);
+        n
+    }
+    /// A non-reserved identifier.
+    fn ident(&mut self, what: &str) -> Result<(Name, usize), Diagnostic> {
+        let at = self.at();
+        match self.peek().clone() {
+            Tok::Ident(s) if !RESERVED.contains(&s.as_str()) => {
+                self.bump();
+                Ok((self.intern(&s), at))
+            }
+            Tok::Ident(s) => Err(self.err(
+                at,
+                format!("expected {what}, found the reserved word `{s}`"),
+            )),
+            _ => Err(self.unexpected(what)),
+        }
+    }
+
+    /// One statement. Returns the instruction and, if it contains a call, the call's offset.
+    fn stmt(
+        &mut self,
+        labels: &mut Labels,
+        idx: usize,
+    ) -> Result<(Instr, Option<usize>), Diagnostic> {
+        let at = self.at();
+        let loc = self.loc(at);
+        let word = match self.peek() {
+            Tok::Ident(s) => s.clone(),
+            _ => return Err(self.unexpected("a statement")),
+        };
+        let mut call_at = None;
+        let kind = match word.as_str() {
+            "let" => {
+                self.bump();
+                let (dst, _) = self.ident("a variable name")?;
+                self.expect(Tok::Assign)?;
+                let (expr, c) = self.expr()?;
+                call_at = c;
+                InstrKind::Assign {
+                    dst,
+                    expr,
+                    is_let: true,
+                }
+            }
+            "unlet" => {
+                self.bump();
+                let (n, _) = self.ident("a variable name")?;
+                InstrKind::Unlet(n)
+            }
+            "sym" => {
+                self.bump();
+                let (n, _) = self.ident("a variable name")?;
+                let t = match self.peek() {
+                    Tok::Ident(s) if s == "int" => SymType::Int,
+                    Tok::Ident(s) if s == "real" => SymType::Real,
+                    Tok::Ident(s) if s == "bool" => SymType::Bool,
+                    Tok::Ident(s) if s == "string" => SymType::Str,
+                    _ => return Err(self.unexpected("a type (`int`, `real`, `bool` or `string`)")),
+                };
+                self.bump();
+                InstrKind::Sym(n, t)
+            }
+            "if" => {
+                self.bump();
+                let cond = self.operand()?;
+                match self.peek() {
+                    Tok::Ident(s) if s == "goto" => self.bump(),
+                    _ => return Err(self.unexpected("`goto`")),
+                }
+                let lat = self.at();
+                let (label, _) = self.ident("a label")?;
+                labels.uses.push((idx, label, lat));
+                labels
+                    .names
+                    .insert(label, self.prog.name(label).to_string());
+                InstrKind::If {
+                    cond,
+                    label,
+                    target: 0,
+                }
+            }
+            "goto" => {
+                self.bump();
+                let lat = self.at();
+                let (label, _) = self.ident("a label")?;
+                labels.uses.push((idx, label, lat));
+                labels
+                    .names
+                    .insert(label, self.prog.name(label).to_string());
+                InstrKind::Goto { label, target: 0 }
+            }
+            "assume" => {
+                self.bump();
+                InstrKind::Assume(self.operand()?)
+            }
+            "assert" => {
+                self.bump();
+                let c = self.operand()?;
+                let msg = if let Tok::Str(s) = self.peek().clone() {
+                    self.bump();
+                    Some(Arc::from(s.as_str()))
+                } else {
+                    None
+                };
+                InstrKind::Assert(c, msg)
+            }
+            "return" => {
+                self.bump();
+                InstrKind::Return(self.operand()?)
+            }
+            w if RESERVED.contains(&w) => {
+                return Err(self.err(at, format!("`{w}` cannot start a statement")));
+            }
+            _ => match self.peek2() {
+                Tok::Colon => {
+                    let (n, _) = self.ident("a label")?;
+                    self.bump();
+                    if let Some(&(_, prev)) = labels.defs.get(&n) {
+                        let (l, _) = self.index.line_col(self.text, prev);
+                        return Err(self.err(
+                            at,
+                            format!(
+                                "label `{}` is already defined on line {l}",
+                                self.prog.name(n)
+                            ),
+                        ));
+                    }
+                    labels.defs.insert(n, (idx, at));
+                    return Ok((
+                        Instr {
+                            kind: InstrKind::Label(n),
+                            loc,
+                        },
+                        None,
+                    ));
+                }
+                Tok::Assign => {
+                    let (dst, _) = self.ident("a variable name")?;
+                    self.bump();
+                    let (expr, c) = self.expr()?;
+                    call_at = c;
+                    InstrKind::Assign {
+                        dst,
+                        expr,
+                        is_let: false,
+                    }
+                }
+                Tok::LParen => {
+                    call_at = Some(at);
+                    InstrKind::Call(self.call()?)
+                }
+                _ => {
+                    self.bump();
+                    return Err(self.unexpected("`:=`, `:` or `(` after a name"));
+                }
+            },
+        };
+        self.expect(Tok::Semi)?;
+        Ok((Instr { kind, loc }, call_at))
+    }
+
+    fn call(&mut self) -> Result<Call, Diagnostic> {
+        let (func, _) = self.ident("a function name")?;
+        self.expect(Tok::LParen)?;
+        let mut args = Vec::new();
+        if *self.peek() != Tok::RParen {
+            loop {
+                args.push(self.operand()?);
+                if *self.peek() == Tok::Comma {
+                    self.bump();
+                } else {
+                    break;
+                }
+            }
+        }
+        self.expect(Tok::RParen)?;
+        Ok(Call {
+            func,
+            target: None,
+            args,
+        })
+    }
+
+    fn expr(&mut self) -> Result<(Expr, Option<usize>), Diagnostic> {
+        let at = self.at();
+        match self.peek().clone() {
+            Tok::Ident(s) if s == "not" => {
+                self.bump();
+                return Ok((Expr::Unary(UnOp::Not, self.operand()?), None));
+            }
+            Tok::Minus if !matches!(self.peek2(), Tok::Int(_) | Tok::Real(_)) => {
+                self.bump();
+                return Ok((Expr::Unary(UnOp::Neg, self.operand()?), None));
+            }
+            Tok::Ident(s) if !RESERVED.contains(&s.as_str()) && *self.peek2() == Tok::LParen => {
+                return Ok((Expr::Call(self.call()?), Some(at)));
+            }
+            _ => {}
+        }
+        let a = self.operand()?;
+        let op = match self.peek() {
+            Tok::Plus => BinOp::Add,
+            Tok::Minus => BinOp::Sub,
+            Tok::Star => BinOp::Mul,
+            Tok::Slash => BinOp::Div,
+            Tok::Lt => BinOp::Lt,
+            Tok::Le => BinOp::Le,
+            Tok::Gt => BinOp::Gt,
+            Tok::Ge => BinOp::Ge,
+            Tok::Eq => BinOp::Eq,
+            Tok::Ne => BinOp::Ne,
+            Tok::Ident(s) if s == "div" => BinOp::IntDiv,
+            Tok::Ident(s) if s == "mod" => BinOp::Mod,
+            Tok::Ident(s) if s == "and" => BinOp::And,
+            Tok::Ident(s) if s == "or" => BinOp::Or,
+            _ => return Ok((Expr::Operand(a), None)),
+        };
+        self.bump();
+        let b = self.operand()?;
+        Ok((Expr::Binary(op, a, b), None))
+    }
+
+    fn operand(&mut self) -> Result<Operand, Diagnostic> {
+        let t = self.peek().clone();
+        let o = match t {
+            Tok::Int(i) => Operand::Int(i),
+            Tok::Real(r) => Operand::Real(r),
+            Tok::Str(s) => Operand::Str(Arc::from(s.as_str())),
+            Tok::Minus => match self.peek2().clone() {
+                Tok::Int(i) => {
+                    self.bump();
+                    Operand::Int(-i)
+                }
+                Tok::Real(r) => {
+                    self.bump();
+                    Operand::Real(-r)
+                }
+                _ => return Err(self.unexpected("an operand")),
+            },
+            Tok::Ident(s) if s == "true" => Operand::Bool(true),
+            Tok::Ident(s) if s == "false" => Operand::Bool(false),
+            Tok::Ident(_) => {
+                let (n, _) = self.ident("an operand")?;
+                return Ok(Operand::Var(n));
+            }
+            _ => return Err(self.unexpected("an operand")),
+        };
+        self.bump();
+        Ok(o)
+    }
+}

@@ -1,0 +1,136 @@
+//! [`Program`] → IPVL text that [`super::parse`] reads back to the same program.
+
+use super::*;
+use num::{BigInt, Integer, Signed, ToPrimitive, Zero};
+use std::fmt::Write;
+
+/// Prints `prog` as IPVL. With `locs`, every instruction gets a `# file:line:col` comment
+/// naming the source it came from.
+pub fn print(prog: &Program, locs: bool) -> String {
+    let mut out = String::new();
+    for f in &prog.functions {
+        let params: Vec<&str> = f.params.iter().map(|p| prog.name(*p)).collect();
+        line(
+            &mut out,
+            prog,
+            locs,
+            f.loc,
+            &format!("defun {}({})", prog.name(f.name), params.join(", ")),
+        );
+        for i in &f.body {
+            instr(&mut out, prog, locs, i, "  ");
+        }
+        out.push_str("end defun;\n");
+    }
+    for i in &prog.top {
+        instr(&mut out, prog, locs, i, "");
+    }
+    out
+}
+
+fn line(out: &mut String, prog: &Program, locs: bool, loc: Loc, text: &str) {
+    out.push_str(text);
+    if locs {
+        let _ = write!(out, "    # {}:{}:{}", prog.file(loc), loc.line, loc.col);
+    }
+    out.push('\n');
+}
+
+fn instr(out: &mut String, prog: &Program, locs: bool, i: &Instr, indent: &str) {
+    let n = |x: Name| prog.name(x).to_string();
+    let text = match &i.kind {
+        InstrKind::Label(l) => format!("{}:", n(*l)),
+        InstrKind::Assign {
+            dst,
+            expr: e,
+            is_let,
+        } => {
+            format!(
+                "{indent}{}{} := {};",
+                if *is_let { "let " } else { "" },
+                n(*dst),
+                expr(prog, e)
+            )
+        }
+        InstrKind::Unlet(x) => format!("{indent}unlet {};", n(*x)),
+        InstrKind::Sym(x, t) => format!("{indent}sym {} {};", n(*x), t.text()),
+        InstrKind::If { cond, label, .. } => {
+            format!("{indent}if {} goto {};", operand(prog, cond), n(*label))
+        }
+        InstrKind::Goto { label, .. } => format!("{indent}goto {};", n(*label)),
+        InstrKind::Assume(c) => format!("{indent}assume {};", operand(prog, c)),
+        InstrKind::Assert(c, None) => format!("{indent}assert {};", operand(prog, c)),
+        InstrKind::Assert(c, Some(m)) => {
+            format!("{indent}assert {} {};", operand(prog, c), string(m))
+        }
+        InstrKind::Return(c) => format!("{indent}return {};", operand(prog, c)),
+        InstrKind::Call(c) => format!("{indent}{};", call(prog, c)),
+    };
+    line(out, prog, locs, i.loc, &text);
+}
+
+fn expr(prog: &Program, e: &Expr) -> String {
+    match e {
+        Expr::Operand(o) => operand(prog, o),
+        Expr::Binary(op, a, b) => {
+            format!("{} {} {}", operand(prog, a), op.text(), operand(prog, b))
+        }
+        Expr::Unary(UnOp::Not, a) => format!("not {}", operand(prog, a)),
+        Expr::Unary(UnOp::Neg, a) => format!("- {}", operand(prog, a)),
+        Expr::Call(c) => call(prog, c),
+    }
+}
+
+fn call(prog: &Program, c: &Call) -> String {
+    let args: Vec<String> = c.args.iter().map(|a| operand(prog, a)).collect();
+    format!("{}({})", prog.name(c.func), args.join(", "))
+}
+
+pub(crate) fn operand(prog: &Program, o: &Operand) -> String {
+    match o {
+        Operand::Var(v) => prog.name(*v).to_string(),
+        Operand::Int(i) => i.to_string(),
+        Operand::Real(r) => decimal(r),
+        Operand::Bool(b) => b.to_string(),
+        Operand::Str(s) => string(s),
+    }
+}
+
+fn string(s: &str) -> String {
+    let mut out = String::from("\"");
+    for c in s.chars() {
+        match c {
+            '"' => out.push_str("\\\""),
+            '\\' => out.push_str("\\\\"),
+            '\n' => out.push_str("\\n"),
+            '\t' => out.push_str("\\t"),
+            c => out.push(c),
+        }
+    }
+    out.push('"');
+    out
+}
+
+/// Exact decimal text of a rational whose denominator has only the factors 2 and 5; other
+/// rationals are printed to 40 places (the compiler never emits them as literals).
+fn decimal(r: &num::BigRational) -> String {
+    let neg = r.is_negative();
+    let r = r.abs();
+    let (int, mut rem) = r.numer().div_rem(r.denom());
+    let mut s = format!("{}{}.", if neg { "-" } else { "" }, int);
+    if rem.is_zero() {
+        s.push('0');
+        return s;
+    }
+    let ten = BigInt::from(10);
+    for _ in 0..40 {
+        if rem.is_zero() {
+            break;
+        }
+        rem *= &ten;
+        let (d, r2) = rem.div_rem(r.denom());
+        s.push_str(&d.to_u8().unwrap_or(0).to_string());
+        rem = r2;
+    }
+    s
+}

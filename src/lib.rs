@@ -1,0 +1,14 @@
+//! seecer: verification of CRAM Plan Language robot plans by symbolic execution.
+//!
+//! The pipeline flows one way: [`ipvl`] (the intermediate language: syntax tree, parser,
+//! printer) → [`engine`] (symbolic execution over [`term`]s, with [`solver`] at the edge) →
+//! [`engine::RunResult`] (verdict, paths, violations with counterexamples). No module here does
+//! I/O; the binaries in `src/bin` and `src/main.rs` read files and print.
+
+pub mod cancel;
+pub mod diag;
+pub mod engine;
+pub mod ipvl;
+pub mod report;
+pub mod solver;
+pub mod term;

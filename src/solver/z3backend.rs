@@ -1,0 +1,267 @@
+//! The Z3 backend. Z3's types are bound to the thread that made them, so this is the only
+//! module that touches them: terms are translated here on demand (with a cache), and models
+//! come back as plain [`Model`]s.
+//!
+//! Incrementality: the solver keeps the constraints of the last query's path condition
+//! asserted, one push level each. A new query pops back to the longest common prefix and
+//! pushes the rest, so along a depth-first search each constraint is asserted once.
+
+use super::{PathCond, SatResult, Solver, SolverStats};
+use crate::cancel::CancelToken;
+use crate::term::{Const, Kind, Model, Op, Sort, Term};
+use num::{BigInt, BigRational};
+use rustc_hash::FxHashMap;
+use std::ffi::CStr;
+use std::ptr::NonNull;
+use std::sync::Arc;
+use std::time::Instant;
+use z3::ast::{Ast, Bool, Int, Real, String as ZStr};
+
+#[derive(Clone)]
+enum Z {
+    B(Bool),
+    I(Int),
+    R(Real),
+    S(ZStr),
+}
+
+struct SendCtx(NonNull<z3_sys::_Z3_context>);
+// SAFETY: Z3_interrupt is documented as callable from any thread; the hook is unregistered
+// (under the token's lock) before the context can be dropped.
+unsafe impl Send for SendCtx {}
+
+impl SendCtx {
+    fn interrupt(&self) {
+        unsafe { z3_sys::Z3_interrupt(self.0) }
+    }
+}
+
+pub struct Z3Solver {
+    ctx: z3::Context,
+    solver: z3::Solver,
+    cache: FxHashMap<u64, Z>,
+    vars: Vec<(Arc<str>, Z)>,
+    /// Term ids of the constraints asserted, one per push level.
+    stack: Vec<u64>,
+    cancel: CancelToken,
+    slot: usize,
+    stats: SolverStats,
+}
+
+impl Z3Solver {
+    pub fn new(cancel: &CancelToken) -> Z3Solver {
+        let ctx = z3::Context::thread_local();
+        let raw = SendCtx(ctx.get_z3_context());
+        let slot = cancel.register(Box::new(move || raw.interrupt()));
+        Z3Solver {
+            solver: z3::Solver::new(),
+            ctx,
+            cache: FxHashMap::default(),
+            vars: Vec::new(),
+            stack: Vec::new(),
+            cancel: cancel.clone(),
+            slot,
+            stats: SolverStats::default(),
+        }
+    }
+
+    fn tr(&mut self, t: &Term) -> Z {
+        if let Some(z) = self.cache.get(&t.id()) {
+            return z.clone();
+        }
+        let z = match t.kind() {
+            Kind::Const(c) => match c {
+                Const::Bool(b) => Z::B(Bool::from_bool(*b)),
+                Const::Int(i) => Z::I(Int::from_big_int(i)),
+                Const::Real(r) => Z::R(Real::from_big_rational(r)),
+                Const::Str(s) => Z::S(ZStr::from(&**s)),
+            },
+            Kind::Var(name) => {
+                let z = match t.sort() {
+                    Sort::Bool => Z::B(Bool::new_const(&**name)),
+                    Sort::Int => Z::I(Int::new_const(&**name)),
+                    Sort::Real => Z::R(Real::new_const(&**name)),
+                    Sort::Str => Z::S(ZStr::new_const(&**name)),
+                };
+                self.vars.push((name.clone(), z.clone()));
+                z
+            }
+            Kind::App(op, args) => {
+                let a: Vec<Z> = args.iter().map(|x| self.tr(x)).collect();
+                app(*op, &a)
+            }
+        };
+        self.cache.insert(t.id(), z.clone());
+        z
+    }
+
+    fn tr_bool(&mut self, t: &Term) -> Bool {
+        match self.tr(t) {
+            Z::B(b) => b,
+            _ => Bool::from_bool(false),
+        }
+    }
+
+    fn model(&self, m: &z3::Model) -> Option<Model> {
+        let mut out = Model::default();
+        let raw = self.ctx.get_z3_context();
+        for (name, z) in &self.vars {
+            let c = match z {
+                Z::B(b) => Const::Bool(m.eval(b, true)?.as_bool()?),
+                Z::I(i) => {
+                    let v = m.eval(i, true)?;
+                    Const::Int(numeral(raw, v.get_z3_ast())?.parse::<BigInt>().ok()?)
+                }
+                Z::R(r) => {
+                    let v = m.eval(r, true)?;
+                    Const::Real(parse_rational(&numeral(raw, v.get_z3_ast())?)?)
+                }
+                Z::S(s) => Const::Str(Arc::from(m.eval(s, true)?.as_string()?.as_str())),
+            };
+            out.values.insert(name.clone(), c);
+        }
+        Some(out)
+    }
+}
+
+fn numeral(ctx: NonNull<z3_sys::_Z3_context>, a: z3_sys::Z3_ast) -> Option<String> {
+    unsafe {
+        if !z3_sys::Z3_is_numeral_ast(ctx, a) {
+            return None;
+        }
+        let p = z3_sys::Z3_get_numeral_string(ctx, a);
+        if p.is_null() {
+            return None;
+        }
+        Some(CStr::from_ptr(p).to_string_lossy().into_owned())
+    }
+}
+
+fn parse_rational(s: &str) -> Option<BigRational> {
+    match s.split_once('/') {
+        Some((n, d)) => {
+            let d: BigInt = d.trim().parse().ok()?;
+            if d == BigInt::from(0) {
+                return None;
+            }
+            Some(BigRational::new(n.trim().parse().ok()?, d))
+        }
+        None => {
+            if let Some((i, f)) = s.split_once('.') {
+                let digits: BigInt = format!("{i}{f}").parse().ok()?;
+                let den = num::pow(BigInt::from(10), f.len());
+                Some(BigRational::new(digits, den))
+            } else {
+                Some(BigRational::from_integer(s.parse().ok()?))
+            }
+        }
+    }
+}
+
+fn app(op: Op, a: &[Z]) -> Z {
+    use Z::*;
+    let fallback = || B(Bool::from_bool(false));
+    match (op, a) {
+        (Op::Not, [B(x)]) => B(x.not()),
+        (Op::And, [B(x), B(y)]) => B(Bool::and(&[x.clone(), y.clone()])),
+        (Op::Or, [B(x), B(y)]) => B(Bool::or(&[x.clone(), y.clone()])),
+        (Op::Ite, [B(c), t, e]) => match (t, e) {
+            (B(t), B(e)) => B(c.ite(t, e)),
+            (I(t), I(e)) => I(c.ite(t, e)),
+            (R(t), R(e)) => R(c.ite(t, e)),
+            (S(t), S(e)) => S(c.ite(t, e)),
+            _ => fallback(),
+        },
+        (Op::Eq, [x, y]) => B(match (x, y) {
+            (B(x), B(y)) => x.eq(y),
+            (I(x), I(y)) => x.eq(y),
+            (R(x), R(y)) => x.eq(y),
+            (S(x), S(y)) => x.eq(y),
+            _ => Bool::from_bool(false),
+        }),
+        (Op::Lt, [I(x), I(y)]) => B(x.lt(y)),
+        (Op::Lt, [R(x), R(y)]) => B(x.lt(y)),
+        (Op::Le, [I(x), I(y)]) => B(x.le(y)),
+        (Op::Le, [R(x), R(y)]) => B(x.le(y)),
+        (Op::Add, [I(x), I(y)]) => I(Int::add(&[x.clone(), y.clone()])),
+        (Op::Add, [R(x), R(y)]) => R(Real::add(&[x.clone(), y.clone()])),
+        (Op::Sub, [I(x), I(y)]) => I(Int::sub(&[x.clone(), y.clone()])),
+        (Op::Sub, [R(x), R(y)]) => R(Real::sub(&[x.clone(), y.clone()])),
+        (Op::Mul, [I(x), I(y)]) => I(Int::mul(&[x.clone(), y.clone()])),
+        (Op::Mul, [R(x), R(y)]) => R(Real::mul(&[x.clone(), y.clone()])),
+        (Op::Neg, [I(x)]) => I(x.unary_minus()),
+        (Op::Neg, [R(x)]) => R(x.unary_minus()),
+        (Op::Div, [R(x), R(y)]) => R(x.div(y)),
+        (Op::FloorDiv, [I(x), I(y)]) => I(floor_div(x, y)),
+        (Op::FloorMod, [I(x), I(y)]) => {
+            // a - b * floor(a / b): the remainder takes the divisor's sign, as in Lisp's `mod`.
+            let q = floor_div(x, y);
+            I(Int::sub(&[x.clone(), Int::mul(&[y.clone(), q])]))
+        }
+        (Op::ToReal, [I(x)]) => R(x.to_real()),
+        (Op::Floor, [R(x)]) => I(x.to_int()),
+        _ => fallback(),
+    }
+}
+
+/// Floor division from SMT-LIB's Euclidean `div`: for b > 0 they agree; for b < 0,
+/// floor(a/b) = floor(-a/-b) = div(-a, -b).
+fn floor_div(a: &Int, b: &Int) -> Int {
+    let zero = Int::from_i64(0);
+    b.gt(&zero)
+        .ite(&a.div(b), &a.unary_minus().div(b.unary_minus()))
+}
+
+impl Solver for Z3Solver {
+    fn check(&mut self, pc: &PathCond, q: &Term, _hint: Option<&Arc<Model>>) -> SatResult {
+        if self.cancel.is_cancelled() {
+            return SatResult::Unknown("cancelled".into());
+        }
+        let cs = pc.to_vec();
+        let common = self
+            .stack
+            .iter()
+            .zip(cs.iter())
+            .take_while(|(a, b)| **a == b.id())
+            .count();
+        if self.stack.len() > common {
+            self.solver.pop((self.stack.len() - common) as u32);
+            self.stack.truncate(common);
+        }
+        for c in &cs[common..] {
+            self.solver.push();
+            let z = self.tr_bool(c);
+            self.solver.assert(&z);
+            self.stack.push(c.id());
+        }
+        self.solver.push();
+        let zq = self.tr_bool(q);
+        self.solver.assert(&zq);
+        let start = Instant::now();
+        let r = self.solver.check();
+        self.stats.z3_checks += 1;
+        self.stats.z3_time += start.elapsed();
+        let out = match r {
+            z3::SatResult::Sat => match self.solver.get_model().and_then(|m| self.model(&m)) {
+                Some(m) => SatResult::Sat(Arc::new(m)),
+                None => SatResult::Unknown("the solver's model has a value seecer cannot represent (an irrational number?)".into()),
+            },
+            z3::SatResult::Unsat => SatResult::Unsat,
+            z3::SatResult::Unknown => {
+                SatResult::Unknown(self.solver.get_reason_unknown().unwrap_or_else(|| "unknown".into()))
+            }
+        };
+        self.solver.pop(1);
+        out
+    }
+
+    fn stats(&self) -> SolverStats {
+        self.stats.clone()
+    }
+}
+
+impl Drop for Z3Solver {
+    fn drop(&mut self) {
+        self.cancel.unregister(self.slot);
+    }
+}

@@ -1,0 +1,600 @@
+//! Symbolic terms: the engine's own expression language.
+//!
+//! Terms are hash-consed (structurally equal terms are the same allocation, so equality and
+//! hashing are by id) and simplified on construction (constant folding and a few algebraic
+//! identities), so concrete computation never reaches the solver. Terms are `Send + Sync`:
+//! the solver backend (Z3) sits at the edge and translates terms on demand, which keeps the
+//! engine free of Z3's thread-bound types.
+
+mod eval;
+mod intern;
+
+pub use eval::{eval, eval_bool, Model};
+
+use num::{BigInt, BigRational, Integer, One, Signed, ToPrimitive, Zero};
+use std::fmt;
+use std::hash::{Hash, Hasher};
+use std::sync::Arc;
+
+/// The sort (SMT type) of a term.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub enum Sort {
+    Bool,
+    Int,
+    Real,
+    Str,
+}
+
+impl fmt::Display for Sort {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(match self {
+            Sort::Bool => "bool",
+            Sort::Int => "int",
+            Sort::Real => "real",
+            Sort::Str => "string",
+        })
+    }
+}
+
+/// Operators of compound terms. `>`/`>=` are normalised to `<`/`<=` with swapped arguments and
+/// `!=` to `not (=)`, so the solver layer sees a small operator set.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum Op {
+    Not,
+    And,
+    Or,
+    Ite,
+    Eq,
+    Lt,
+    Le,
+    Add,
+    Sub,
+    Mul,
+    Neg,
+    /// Real division (arguments are Real; divisor known non-zero on every feasible path).
+    Div,
+    /// Integer floor division (Common Lisp `floor`), Int × Int → Int.
+    FloorDiv,
+    /// Integer floor modulus (Common Lisp `mod`), Int × Int → Int.
+    FloorMod,
+    /// Int → Real.
+    ToReal,
+    /// Real → Int, rounding toward −∞.
+    Floor,
+}
+
+/// A concrete constant.
+#[derive(Clone, Debug, PartialEq, Eq, Hash)]
+pub enum Const {
+    Bool(bool),
+    Int(BigInt),
+    Real(BigRational),
+    Str(Arc<str>),
+}
+
+impl Const {
+    pub fn sort(&self) -> Sort {
+        match self {
+            Const::Bool(_) => Sort::Bool,
+            Const::Int(_) => Sort::Int,
+            Const::Real(_) => Sort::Real,
+            Const::Str(_) => Sort::Str,
+        }
+    }
+
+    /// The value an unconstrained variable of `sort` takes when a model does not mention it.
+    pub fn default_of(sort: Sort) -> Const {
+        match sort {
+            Sort::Bool => Const::Bool(false),
+            Sort::Int => Const::Int(BigInt::zero()),
+            Sort::Real => Const::Real(BigRational::zero()),
+            Sort::Str => Const::Str(Arc::from("")),
+        }
+    }
+
+    /// JSON form used in counterexamples: numbers, booleans or strings. Non-integral reals are
+    /// printed as the nearest `f64`; `exact` keeps the precise fraction for display.
+    pub fn to_json(&self) -> serde_json::Value {
+        match self {
+            Const::Bool(b) => serde_json::Value::Bool(*b),
+            Const::Int(i) => match i.to_i64() {
+                Some(v) => serde_json::Value::from(v),
+                None => serde_json::Value::String(i.to_string()),
+            },
+            Const::Real(r) => {
+                if r.is_integer() {
+                    if let Some(v) = r.to_integer().to_i64() {
+                        return serde_json::Value::from(v as f64);
+                    }
+                }
+                let f = r.numer().to_f64().unwrap_or(f64::NAN) / r.denom().to_f64().unwrap_or(1.0);
+                serde_json::Number::from_f64(f)
+                    .map(serde_json::Value::Number)
+                    .unwrap_or_else(|| serde_json::Value::String(r.to_string()))
+            }
+            Const::Str(s) => serde_json::Value::String(s.to_string()),
+        }
+    }
+}
+
+impl fmt::Display for Const {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            Const::Bool(b) => write!(f, "{b}"),
+            Const::Int(i) => write!(f, "{i}"),
+            Const::Real(r) => {
+                if r.is_integer() {
+                    write!(f, "{}.0", r.to_integer())
+                } else {
+                    write!(f, "{}", r)
+                }
+            }
+            Const::Str(s) => write!(f, "{:?}", s),
+        }
+    }
+}
+
+/// The shape of a term node.
+#[derive(Debug, PartialEq, Eq, Hash)]
+pub enum Kind {
+    Const(Const),
+    /// A symbolic variable (from a `sym` instruction), identified by its unique name.
+    Var(Arc<str>),
+    App(Op, Box<[Term]>),
+}
+
+#[derive(Debug)]
+pub struct Node {
+    id: u64,
+    sort: Sort,
+    kind: Kind,
+}
+
+/// A hash-consed, immutable term. Cloning is a reference-count increment.
+#[derive(Clone)]
+pub struct Term(Arc<Node>);
+
+impl PartialEq for Term {
+    fn eq(&self, other: &Self) -> bool {
+        self.0.id == other.0.id
+    }
+}
+impl Eq for Term {}
+impl Hash for Term {
+    fn hash<H: Hasher>(&self, state: &mut H) {
+        self.0.id.hash(state)
+    }
+}
+impl fmt::Debug for Term {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        fmt::Display::fmt(self, f)
+    }
+}
+
+impl Term {
+    /// Unique id of this term; never reused within a process.
+    pub fn id(&self) -> u64 {
+        self.0.id
+    }
+    pub fn sort(&self) -> Sort {
+        self.0.sort
+    }
+    pub fn kind(&self) -> &Kind {
+        &self.0.kind
+    }
+    pub fn as_const(&self) -> Option<&Const> {
+        match &self.0.kind {
+            Kind::Const(c) => Some(c),
+            _ => None,
+        }
+    }
+    pub fn as_bool(&self) -> Option<bool> {
+        match self.as_const() {
+            Some(Const::Bool(b)) => Some(*b),
+            _ => None,
+        }
+    }
+    pub fn as_int(&self) -> Option<&BigInt> {
+        match self.as_const() {
+            Some(Const::Int(i)) => Some(i),
+            _ => None,
+        }
+    }
+    pub fn as_real(&self) -> Option<&BigRational> {
+        match self.as_const() {
+            Some(Const::Real(r)) => Some(r),
+            _ => None,
+        }
+    }
+    pub fn is_const(&self) -> bool {
+        matches!(self.0.kind, Kind::Const(_))
+    }
+    fn args(&self) -> &[Term] {
+        match &self.0.kind {
+            Kind::App(_, a) => a,
+            _ => &[],
+        }
+    }
+
+    // ----- leaves -----
+
+    pub fn constant(c: Const) -> Term {
+        let sort = c.sort();
+        intern::mk(sort, Kind::Const(c))
+    }
+    pub fn bool(b: bool) -> Term {
+        Term::constant(Const::Bool(b))
+    }
+    pub fn int(i: impl Into<BigInt>) -> Term {
+        Term::constant(Const::Int(i.into()))
+    }
+    pub fn real(r: BigRational) -> Term {
+        Term::constant(Const::Real(r))
+    }
+    pub fn string(s: &str) -> Term {
+        Term::constant(Const::Str(Arc::from(s)))
+    }
+    /// A symbolic variable. Two calls with the same name and sort give the same term.
+    pub fn var(name: &str, sort: Sort) -> Term {
+        intern::mk(sort, Kind::Var(Arc::from(name)))
+    }
+
+    fn app(op: Op, sort: Sort, args: Vec<Term>) -> Term {
+        intern::mk(sort, Kind::App(op, args.into_boxed_slice()))
+    }
+
+    // ----- Boolean structure -----
+
+    pub fn not(a: &Term) -> Term {
+        if let Some(b) = a.as_bool() {
+            return Term::bool(!b);
+        }
+        if let Kind::App(Op::Not, args) = a.kind() {
+            return args[0].clone();
+        }
+        Term::app(Op::Not, Sort::Bool, vec![a.clone()])
+    }
+
+    pub fn and(a: &Term, b: &Term) -> Term {
+        match (a.as_bool(), b.as_bool()) {
+            (Some(false), _) | (_, Some(false)) => Term::bool(false),
+            (Some(true), _) => b.clone(),
+            (_, Some(true)) => a.clone(),
+            _ if a == b => a.clone(),
+            _ if is_negation(a, b) => Term::bool(false),
+            _ => Term::app(Op::And, Sort::Bool, ordered(a, b)),
+        }
+    }
+
+    pub fn or(a: &Term, b: &Term) -> Term {
+        match (a.as_bool(), b.as_bool()) {
+            (Some(true), _) | (_, Some(true)) => Term::bool(true),
+            (Some(false), _) => b.clone(),
+            (_, Some(false)) => a.clone(),
+            _ if a == b => a.clone(),
+            _ if is_negation(a, b) => Term::bool(true),
+            _ => Term::app(Op::Or, Sort::Bool, ordered(a, b)),
+        }
+    }
+
+    /// `if c then t else e`; `t` and `e` must have the same sort.
+    pub fn ite(c: &Term, t: &Term, e: &Term) -> Term {
+        debug_assert_eq!(t.sort(), e.sort());
+        if let Some(b) = c.as_bool() {
+            return if b { t.clone() } else { e.clone() };
+        }
+        if t == e {
+            return t.clone();
+        }
+        if t.sort() == Sort::Bool {
+            match (t.as_bool(), e.as_bool()) {
+                (Some(true), Some(false)) => return c.clone(),
+                (Some(false), Some(true)) => return Term::not(c),
+                _ => {}
+            }
+        }
+        Term::app(Op::Ite, t.sort(), vec![c.clone(), t.clone(), e.clone()])
+    }
+
+    // ----- comparison -----
+
+    /// Equality of two terms of the same sort (Int and Real are promoted to Real).
+    pub fn eq(a: &Term, b: &Term) -> Term {
+        let (a, b) = promote(a, b);
+        if a == b {
+            return Term::bool(true);
+        }
+        if let (Some(x), Some(y)) = (a.as_const(), b.as_const()) {
+            return Term::bool(x == y);
+        }
+        if a.sort() == Sort::Bool {
+            if let Some(x) = a.as_bool() {
+                return if x { b } else { Term::not(&b) };
+            }
+            if let Some(y) = b.as_bool() {
+                return if y { a } else { Term::not(&a) };
+            }
+        }
+        Term::app(Op::Eq, Sort::Bool, ordered(&a, &b))
+    }
+
+    pub fn lt(a: &Term, b: &Term) -> Term {
+        let (a, b) = promote(a, b);
+        if a == b {
+            return Term::bool(false);
+        }
+        if let Some(o) = cmp_consts(&a, &b) {
+            return Term::bool(o == std::cmp::Ordering::Less);
+        }
+        Term::app(Op::Lt, Sort::Bool, vec![a, b])
+    }
+
+    pub fn le(a: &Term, b: &Term) -> Term {
+        let (a, b) = promote(a, b);
+        if a == b {
+            return Term::bool(true);
+        }
+        if let Some(o) = cmp_consts(&a, &b) {
+            return Term::bool(o != std::cmp::Ordering::Greater);
+        }
+        Term::app(Op::Le, Sort::Bool, vec![a, b])
+    }
+
+    // ----- arithmetic (Int/Real; mixed operands are promoted to Real) -----
+
+    pub fn add(a: &Term, b: &Term) -> Term {
+        let (a, b) = promote(a, b);
+        if is_zero(&a) {
+            return b;
+        }
+        if is_zero(&b) {
+            return a;
+        }
+        match (a.as_const(), b.as_const()) {
+            (Some(Const::Int(x)), Some(Const::Int(y))) => Term::int(x + y),
+            (Some(Const::Real(x)), Some(Const::Real(y))) => Term::real(x + y),
+            _ => {
+                let s = a.sort();
+                // Fold `(x + c1) + c2` so counters stay small.
+                if let (Some(c2), Kind::App(Op::Add, args)) = (b.as_const(), a.kind()) {
+                    if let Some(c1) = args[1].as_const() {
+                        let c = Term::add(&Term::constant(c1.clone()), &Term::constant(c2.clone()));
+                        return Term::add(&args[0], &c);
+                    }
+                }
+                // Constants go to the right.
+                if a.is_const() {
+                    return Term::app(Op::Add, s, vec![b, a]);
+                }
+                Term::app(Op::Add, s, vec![a, b])
+            }
+        }
+    }
+
+    pub fn sub(a: &Term, b: &Term) -> Term {
+        let (a, b) = promote(a, b);
+        if is_zero(&b) {
+            return a;
+        }
+        if a == b {
+            return zero_of(a.sort());
+        }
+        match (a.as_const(), b.as_const()) {
+            (Some(Const::Int(x)), Some(Const::Int(y))) => Term::int(x - y),
+            (Some(Const::Real(x)), Some(Const::Real(y))) => Term::real(x - y),
+            (_, Some(_)) => Term::add(&a, &Term::neg(&b)),
+            _ => Term::app(Op::Sub, a.sort(), vec![a, b]),
+        }
+    }
+
+    pub fn mul(a: &Term, b: &Term) -> Term {
+        let (a, b) = promote(a, b);
+        if is_zero(&a) || is_one(&b) {
+            return a;
+        }
+        if is_zero(&b) || is_one(&a) {
+            return b;
+        }
+        match (a.as_const(), b.as_const()) {
+            (Some(Const::Int(x)), Some(Const::Int(y))) => Term::int(x * y),
+            (Some(Const::Real(x)), Some(Const::Real(y))) => Term::real(x * y),
+            _ => {
+                let s = a.sort();
+                if a.is_const() {
+                    return Term::app(Op::Mul, s, vec![b, a]);
+                }
+                Term::app(Op::Mul, s, vec![a, b])
+            }
+        }
+    }
+
+    pub fn neg(a: &Term) -> Term {
+        match a.as_const() {
+            Some(Const::Int(x)) => Term::int(-x),
+            Some(Const::Real(x)) => Term::real(-x),
+            _ => {
+                if let Kind::App(Op::Neg, args) = a.kind() {
+                    return args[0].clone();
+                }
+                Term::app(Op::Neg, a.sort(), vec![a.clone()])
+            }
+        }
+    }
+
+    /// Real division. The caller guarantees (via the path condition) that `b ≠ 0`.
+    pub fn div(a: &Term, b: &Term) -> Term {
+        let a = to_real(a);
+        let b = to_real(b);
+        if is_one(&b) {
+            return a;
+        }
+        match (a.as_real(), b.as_real()) {
+            (Some(x), Some(y)) if !y.is_zero() => Term::real(x / y),
+            _ => Term::app(Op::Div, Sort::Real, vec![a, b]),
+        }
+    }
+
+    /// Common Lisp `floor` quotient. Int × Int → Int; with a Real operand, `floor(a / b)`.
+    pub fn floor_div(a: &Term, b: &Term) -> Term {
+        if a.sort() == Sort::Int && b.sort() == Sort::Int {
+            if is_one(b) {
+                return a.clone();
+            }
+            match (a.as_int(), b.as_int()) {
+                (Some(x), Some(y)) if !y.is_zero() => Term::int(x.div_floor(y)),
+                _ => Term::app(Op::FloorDiv, Sort::Int, vec![a.clone(), b.clone()]),
+            }
+        } else {
+            Term::floor(&Term::div(a, b))
+        }
+    }
+
+    /// Common Lisp `mod` (result has the divisor's sign). Int × Int → Int; else Real.
+    pub fn floor_mod(a: &Term, b: &Term) -> Term {
+        if a.sort() == Sort::Int && b.sort() == Sort::Int {
+            match (a.as_int(), b.as_int()) {
+                (Some(x), Some(y)) if !y.is_zero() => Term::int(x.mod_floor(y)),
+                (_, Some(y)) if y.is_one() => Term::int(0),
+                _ => Term::app(Op::FloorMod, Sort::Int, vec![a.clone(), b.clone()]),
+            }
+        } else {
+            // a - b * floor(a / b)
+            let q = to_real(&Term::floor_div(a, b));
+            Term::sub(&to_real(a), &Term::mul(&to_real(b), &q))
+        }
+    }
+
+    /// Real → Int rounding toward −∞.
+    pub fn floor(a: &Term) -> Term {
+        if a.sort() == Sort::Int {
+            return a.clone();
+        }
+        match a.as_real() {
+            Some(r) => Term::int(r.floor().to_integer()),
+            None => {
+                if let Kind::App(Op::ToReal, args) = a.kind() {
+                    return args[0].clone();
+                }
+                Term::app(Op::Floor, Sort::Int, vec![a.clone()])
+            }
+        }
+    }
+}
+
+/// Int → Real promotion (identity on Real).
+pub fn to_real(a: &Term) -> Term {
+    match a.sort() {
+        Sort::Int => match a.as_int() {
+            Some(i) => Term::real(BigRational::from_integer(i.clone())),
+            None => Term::app(Op::ToReal, Sort::Real, vec![a.clone()]),
+        },
+        _ => a.clone(),
+    }
+}
+
+fn promote(a: &Term, b: &Term) -> (Term, Term) {
+    match (a.sort(), b.sort()) {
+        (Sort::Int, Sort::Real) => (to_real(a), b.clone()),
+        (Sort::Real, Sort::Int) => (a.clone(), to_real(b)),
+        _ => (a.clone(), b.clone()),
+    }
+}
+
+fn ordered(a: &Term, b: &Term) -> Vec<Term> {
+    if a.id() <= b.id() {
+        vec![a.clone(), b.clone()]
+    } else {
+        vec![b.clone(), a.clone()]
+    }
+}
+
+fn is_negation(a: &Term, b: &Term) -> bool {
+    matches!(a.kind(), Kind::App(Op::Not, x) if x[0] == *b)
+        || matches!(b.kind(), Kind::App(Op::Not, x) if x[0] == *a)
+}
+
+fn is_zero(t: &Term) -> bool {
+    match t.as_const() {
+        Some(Const::Int(i)) => i.is_zero(),
+        Some(Const::Real(r)) => r.is_zero(),
+        _ => false,
+    }
+}
+
+fn is_one(t: &Term) -> bool {
+    match t.as_const() {
+        Some(Const::Int(i)) => i.is_one(),
+        Some(Const::Real(r)) => r.is_one(),
+        _ => false,
+    }
+}
+
+fn zero_of(s: Sort) -> Term {
+    Term::constant(Const::default_of(s))
+}
+
+fn cmp_consts(a: &Term, b: &Term) -> Option<std::cmp::Ordering> {
+    match (a.as_const()?, b.as_const()?) {
+        (Const::Int(x), Const::Int(y)) => Some(x.cmp(y)),
+        (Const::Real(x), Const::Real(y)) => Some(x.cmp(y)),
+        _ => None,
+    }
+}
+
+impl fmt::Display for Term {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self.kind() {
+            Kind::Const(c) => write!(f, "{c}"),
+            Kind::Var(n) => write!(f, "{n}"),
+            Kind::App(op, args) => {
+                let name = match op {
+                    Op::Not => "not",
+                    Op::And => "and",
+                    Op::Or => "or",
+                    Op::Ite => "ite",
+                    Op::Eq => "=",
+                    Op::Lt => "<",
+                    Op::Le => "<=",
+                    Op::Add => "+",
+                    Op::Sub => "-",
+                    Op::Mul => "*",
+                    Op::Neg => "-",
+                    Op::Div => "/",
+                    Op::FloorDiv => "floor",
+                    Op::FloorMod => "mod",
+                    Op::ToReal => "to_real",
+                    Op::Floor => "to_int",
+                };
+                write!(f, "({name}")?;
+                for a in args.iter() {
+                    write!(f, " {a}")?;
+                }
+                write!(f, ")")
+            }
+        }
+    }
+}
+
+/// The number of distinct nodes in a term DAG (for statistics).
+pub fn dag_size(t: &Term) -> usize {
+    let mut seen = rustc_hash::FxHashSet::default();
+    let mut stack = vec![t.clone()];
+    while let Some(x) = stack.pop() {
+        if seen.insert(x.id()) {
+            stack.extend(x.args().iter().cloned());
+        }
+    }
+    seen.len()
+}
+
+/// Sign helper used by printing negative literals.
+pub fn is_negative(c: &Const) -> bool {
+    match c {
+        Const::Int(i) => i.is_negative(),
+        Const::Real(r) => r.is_negative(),
+        _ => false,
+    }
+}
+
+#[cfg(test)]
+mod tests;
