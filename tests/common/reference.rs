@@ -1,0 +1,357 @@
+//! A concrete reference interpreter for IPVL, written independently of the symbolic engine:
+//! it runs a program on one assignment of its `sym`s with exact integers and rationals. Tests
+//! enumerate every assignment and compare with what the engine reports.
+#![allow(dead_code)]
+
+use num::{BigInt, BigRational, Integer, Zero};
+use seecer::ipvl::{BinOp, Expr, FuncId, InstrKind, Name, Operand, Program, SymType, UnOp};
+use std::collections::HashMap;
+
+#[derive(Clone, Debug, PartialEq)]
+pub enum CVal {
+    Int(BigInt),
+    Real(BigRational),
+    Bool(bool),
+    Str(String),
+}
+
+impl CVal {
+    fn type_ok_num(&self) -> bool {
+        matches!(self, CVal::Int(_) | CVal::Real(_))
+    }
+    fn real(&self) -> BigRational {
+        match self {
+            CVal::Int(i) => BigRational::from_integer(i.clone()),
+            CVal::Real(r) => r.clone(),
+            _ => BigRational::zero(),
+        }
+    }
+}
+
+/// How a concrete run ended.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Outcome {
+    Finished,
+    /// An `assume` was false.
+    Pruned,
+    /// A violation: kind (as in the JSON schema) and 1-based line.
+    Violation(String, u32),
+    /// Ran past the step limit.
+    OutOfSteps,
+}
+
+type Env = HashMap<Name, Vec<CVal>>;
+
+struct Frame {
+    func: Option<FuncId>,
+    call_ip: usize,
+    env: Env,
+}
+
+pub fn run(prog: &Program, inputs: &HashMap<String, CVal>, max_steps: u64) -> Outcome {
+    let mut globals: Env = HashMap::new();
+    let mut env: Env = HashMap::new();
+    let mut func: Option<FuncId> = None;
+    let mut ip = 0usize;
+    let mut frames: Vec<Frame> = Vec::new();
+    let mut sym_counts: HashMap<Name, u32> = HashMap::new();
+    let mut steps = 0u64;
+
+    macro_rules! viol {
+        ($kind:expr) => {
+            return Outcome::Violation($kind.to_string(), prog.body(func)[ip].loc.line)
+        };
+    }
+
+    loop {
+        steps += 1;
+        if steps > max_steps {
+            return Outcome::OutOfSteps;
+        }
+        let body = prog.body(func);
+        // Value to return to the caller, if this step returns.
+        let mut ret: Option<CVal> = None;
+        if ip >= body.len() {
+            if func.is_none() {
+                return Outcome::Finished;
+            }
+            ret = Some(CVal::Bool(false));
+        } else {
+            let instr = &body[ip];
+            let lookup =
+                |n: Name, env: &Env, globals: &Env, func: Option<FuncId>| -> Option<CVal> {
+                    if func.is_some() {
+                        if let Some(v) = env.get(&n).and_then(|s| s.last()) {
+                            return Some(v.clone());
+                        }
+                    }
+                    globals.get(&n).and_then(|s| s.last()).cloned()
+                };
+            macro_rules! operand {
+                ($o:expr) => {
+                    match $o {
+                        Operand::Var(n) => match lookup(*n, &env, &globals, func) {
+                            Some(v) => v,
+                            None => viol!("undefined-variable"),
+                        },
+                        Operand::Int(i) => CVal::Int(i.clone()),
+                        Operand::Real(r) => CVal::Real(r.clone()),
+                        Operand::Bool(b) => CVal::Bool(*b),
+                        Operand::Str(s) => CVal::Str(s.to_string()),
+                    }
+                };
+            }
+            macro_rules! cond {
+                ($o:expr) => {
+                    match operand!($o) {
+                        CVal::Bool(b) => b,
+                        _ => viol!("type-error"),
+                    }
+                };
+            }
+            let assign = |n: Name,
+                          v: CVal,
+                          is_let: bool,
+                          env: &mut Env,
+                          globals: &mut Env,
+                          func: Option<FuncId>| {
+                let in_frame = func.is_some() && env.get(&n).is_some_and(|s| !s.is_empty());
+                let target: &mut Env = if func.is_none() {
+                    globals
+                } else if is_let || in_frame {
+                    env
+                } else if globals.get(&n).is_some_and(|s| !s.is_empty()) {
+                    globals
+                } else {
+                    env
+                };
+                let stack = target.entry(n).or_default();
+                if is_let || stack.is_empty() {
+                    stack.push(v);
+                } else {
+                    *stack.last_mut().unwrap() = v;
+                }
+            };
+            match &instr.kind {
+                InstrKind::Label(_) => {}
+                InstrKind::Assign { dst, expr, is_let } => {
+                    let v = match expr {
+                        Expr::Operand(o) => operand!(o),
+                        Expr::Unary(UnOp::Not, o) => match operand!(o) {
+                            CVal::Bool(b) => CVal::Bool(!b),
+                            _ => viol!("type-error"),
+                        },
+                        Expr::Unary(UnOp::Neg, o) => match operand!(o) {
+                            CVal::Int(i) => CVal::Int(-i),
+                            CVal::Real(r) => CVal::Real(-r),
+                            _ => viol!("type-error"),
+                        },
+                        Expr::Binary(op, a, b) => {
+                            let a = operand!(a);
+                            let b = operand!(b);
+                            match binary(*op, &a, &b) {
+                                Ok(v) => v,
+                                Err(k) => viol!(k),
+                            }
+                        }
+                        Expr::Call(c) => {
+                            let mut args = Vec::new();
+                            for a in &c.args {
+                                args.push(operand!(a));
+                            }
+                            let Some(f) = c.target else {
+                                viol!("unknown-function")
+                            };
+                            let fd = &prog.functions[f];
+                            if fd.params.len() != args.len() {
+                                viol!("arity");
+                            }
+                            let mut new_env: Env = HashMap::new();
+                            for (p, a) in fd.params.iter().zip(args) {
+                                new_env.entry(*p).or_default().push(a);
+                            }
+                            frames.push(Frame {
+                                func,
+                                call_ip: ip,
+                                env: std::mem::replace(&mut env, new_env),
+                            });
+                            func = Some(f);
+                            ip = 0;
+                            continue;
+                        }
+                    };
+                    assign(*dst, v, *is_let, &mut env, &mut globals, func);
+                }
+                InstrKind::Call(c) => {
+                    let mut args = Vec::new();
+                    for a in &c.args {
+                        args.push(operand!(a));
+                    }
+                    let Some(f) = c.target else {
+                        viol!("unknown-function")
+                    };
+                    let fd = &prog.functions[f];
+                    if fd.params.len() != args.len() {
+                        viol!("arity");
+                    }
+                    let mut new_env: Env = HashMap::new();
+                    for (p, a) in fd.params.iter().zip(args) {
+                        new_env.entry(*p).or_default().push(a);
+                    }
+                    frames.push(Frame {
+                        func,
+                        call_ip: ip,
+                        env: std::mem::replace(&mut env, new_env),
+                    });
+                    func = Some(f);
+                    ip = 0;
+                    continue;
+                }
+                InstrKind::Unlet(n) => {
+                    let in_frame = func.is_some() && env.get(n).is_some_and(|s| !s.is_empty());
+                    let target = if in_frame { &mut env } else { &mut globals };
+                    match target.get_mut(n) {
+                        Some(s) if !s.is_empty() => {
+                            s.pop();
+                        }
+                        _ => viol!("undefined-variable"),
+                    }
+                }
+                InstrKind::Sym(n, t) => {
+                    let c = sym_counts.entry(*n).or_insert(0);
+                    *c += 1;
+                    let key = if *c == 1 {
+                        prog.name(*n).to_string()
+                    } else {
+                        format!("{}#{}", prog.name(*n), c)
+                    };
+                    let v = inputs.get(&key).cloned().unwrap_or(match t {
+                        SymType::Int => CVal::Int(BigInt::zero()),
+                        SymType::Real => CVal::Real(BigRational::zero()),
+                        SymType::Bool => CVal::Bool(false),
+                        SymType::Str => CVal::Str(String::new()),
+                    });
+                    assign(*n, v, false, &mut env, &mut globals, func);
+                }
+                InstrKind::If { cond, target, .. } => {
+                    if cond!(cond) {
+                        ip = *target;
+                        continue;
+                    }
+                }
+                InstrKind::Goto { target, .. } => {
+                    ip = *target;
+                    continue;
+                }
+                InstrKind::Assume(o) => {
+                    if !cond!(o) {
+                        return Outcome::Pruned;
+                    }
+                }
+                InstrKind::Assert(o, _) => {
+                    if !cond!(o) {
+                        viol!("assert");
+                    }
+                }
+                InstrKind::Return(o) => {
+                    let v = operand!(o);
+                    if func.is_none() {
+                        return Outcome::Finished;
+                    }
+                    ret = Some(v);
+                }
+            }
+        }
+        if let Some(v) = ret {
+            let fr = frames.pop().expect("return inside a function has a caller");
+            func = fr.func;
+            env = fr.env;
+            ip = fr.call_ip;
+            if let InstrKind::Assign { dst, is_let, .. } = &prog.body(func)[ip].kind {
+                let (d, l) = (*dst, *is_let);
+                let in_frame = func.is_some() && env.get(&d).is_some_and(|s| !s.is_empty());
+                let target: &mut Env = if func.is_none() {
+                    &mut globals
+                } else if l || in_frame {
+                    &mut env
+                } else if globals.get(&d).is_some_and(|s| !s.is_empty()) {
+                    &mut globals
+                } else {
+                    &mut env
+                };
+                let stack = target.entry(d).or_default();
+                if l || stack.is_empty() {
+                    stack.push(v);
+                } else {
+                    *stack.last_mut().unwrap() = v;
+                }
+            }
+        }
+        ip += 1;
+    }
+}
+
+fn binary(op: BinOp, a: &CVal, b: &CVal) -> Result<CVal, &'static str> {
+    use CVal::*;
+    let num = a.type_ok_num() && b.type_ok_num();
+    let both_int = matches!((a, b), (Int(_), Int(_)));
+    Ok(match op {
+        BinOp::Eq | BinOp::Ne => {
+            let same = if num { a.real() == b.real() } else { a == b };
+            Bool(if op == BinOp::Eq { same } else { !same })
+        }
+        BinOp::And | BinOp::Or => match (a, b) {
+            (Bool(x), Bool(y)) => Bool(if op == BinOp::And { *x && *y } else { *x || *y }),
+            _ => return Err("type-error"),
+        },
+        _ if !num => return Err("type-error"),
+        BinOp::Add | BinOp::Sub | BinOp::Mul => {
+            if both_int {
+                let (Int(x), Int(y)) = (a, b) else {
+                    unreachable!()
+                };
+                Int(match op {
+                    BinOp::Add => x + y,
+                    BinOp::Sub => x - y,
+                    _ => x * y,
+                })
+            } else {
+                let (x, y) = (a.real(), b.real());
+                Real(match op {
+                    BinOp::Add => x + y,
+                    BinOp::Sub => x - y,
+                    _ => x * y,
+                })
+            }
+        }
+        BinOp::Lt => Bool(a.real() < b.real()),
+        BinOp::Le => Bool(a.real() <= b.real()),
+        BinOp::Gt => Bool(a.real() > b.real()),
+        BinOp::Ge => Bool(a.real() >= b.real()),
+        BinOp::Div | BinOp::IntDiv | BinOp::Mod => {
+            if b.real().is_zero() {
+                return Err("division-by-zero");
+            }
+            match op {
+                BinOp::Div => Real(a.real() / b.real()),
+                BinOp::IntDiv if both_int => {
+                    let (Int(x), Int(y)) = (a, b) else {
+                        unreachable!()
+                    };
+                    Int(x.div_floor(y))
+                }
+                BinOp::IntDiv => Int((a.real() / b.real()).floor().to_integer()),
+                _ if both_int => {
+                    let (Int(x), Int(y)) = (a, b) else {
+                        unreachable!()
+                    };
+                    Int(x.mod_floor(y))
+                }
+                _ => {
+                    let q = BigRational::from_integer((a.real() / b.real()).floor().to_integer());
+                    Real(a.real() - b.real() * q)
+                }
+            }
+        }
+    })
+}
