@@ -39,8 +39,11 @@ impl SendCtx {
 pub struct Z3Solver {
     ctx: z3::Context,
     solver: z3::Solver,
-    cache: FxHashMap<u64, Z>,
-    vars: Vec<(Arc<str>, Z)>,
+    /// Translated terms. The term is kept alive with its translation so that hash-consing
+    /// hands out the same id (and so hits this cache) when the term is built again.
+    cache: FxHashMap<u64, (Term, Z)>,
+    /// Every variable Z3 has seen, by name: the model reports a value for each.
+    vars: FxHashMap<Arc<str>, Z>,
     /// Term ids of the constraints asserted, one per push level.
     stack: Vec<u64>,
     cancel: CancelToken,
@@ -57,7 +60,7 @@ impl Z3Solver {
             solver: z3::Solver::new(),
             ctx,
             cache: FxHashMap::default(),
-            vars: Vec::new(),
+            vars: FxHashMap::default(),
             stack: Vec::new(),
             cancel: cancel.clone(),
             slot,
@@ -66,7 +69,7 @@ impl Z3Solver {
     }
 
     fn tr(&mut self, t: &Term) -> Z {
-        if let Some(z) = self.cache.get(&t.id()) {
+        if let Some((_, z)) = self.cache.get(&t.id()) {
             return z.clone();
         }
         let z = match t.kind() {
@@ -83,7 +86,7 @@ impl Z3Solver {
                     Sort::Real => Z::R(Real::new_const(&**name)),
                     Sort::Str => Z::S(ZStr::new_const(&**name)),
                 };
-                self.vars.push((name.clone(), z.clone()));
+                self.vars.insert(name.clone(), z.clone());
                 z
             }
             Kind::App(op, args) => {
@@ -91,7 +94,7 @@ impl Z3Solver {
                 app(*op, &a)
             }
         };
-        self.cache.insert(t.id(), z.clone());
+        self.cache.insert(t.id(), (t.clone(), z.clone()));
         z
     }
 

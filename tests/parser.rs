@@ -1,0 +1,79 @@
+//! The IPVL parser: accepted syntax, round trip through the printer, and no panic on any input.
+
+use proptest::prelude::*;
+use seecer::ipvl::{self, parse, InstrKind, Operand};
+
+#[test]
+fn whitespace_is_free_and_comments_are_ignored() {
+    let a = parse("a.ipvl", "defun sq ( x ) # square\n r := x * x ;\n return r ;\nend defun ;\ny := sq ( 10 ) ;").unwrap();
+    let b = parse("b.ipvl", "defun sq(x) r:=x*x; return r; end defun; y:=sq(10);").unwrap();
+    assert_eq!(ipvl::print(&a, false), ipvl::print(&b, false));
+}
+
+#[test]
+fn negative_literals_and_reals_are_exact() {
+    let p = parse("t.ipvl", "x := -5;\ny := x - -3;\nz := 0.1 + 1.5e-3;\nw := - x;\n").unwrap();
+    match &p.top[0].kind {
+        InstrKind::Assign { expr: ipvl::Expr::Operand(Operand::Int(i)), .. } => assert_eq!(i.to_string(), "-5"),
+        k => panic!("{k:?}"),
+    }
+    match &p.top[2].kind {
+        InstrKind::Assign { expr: ipvl::Expr::Binary(_, Operand::Real(a), Operand::Real(b)), .. } => {
+            assert_eq!(a.to_string(), "1/10");
+            assert_eq!(b.to_string(), "3/2000");
+        }
+        k => panic!("{k:?}"),
+    }
+    assert!(matches!(p.top[3].kind, InstrKind::Assign { expr: ipvl::Expr::Unary(ipvl::UnOp::Neg, _), .. }));
+}
+
+#[test]
+fn printer_round_trips_every_example() {
+    for n in 3..=7 {
+        let f = format!("examples/ipvl/listing{n}.ipvl");
+        let text = std::fs::read_to_string(&f).unwrap();
+        let p = parse(&f, &text).unwrap();
+        let printed = ipvl::print(&p, false);
+        let q = parse(&f, &printed).unwrap_or_else(|d| panic!("{d}\n{printed}"));
+        assert_eq!(printed, ipvl::print(&q, false));
+    }
+}
+
+#[test]
+fn assert_may_carry_a_message_and_labels_are_per_function() {
+    let p = parse("t.ipvl", "defun f()\nl:\nreturn 1;\nend defun;\nl:\nassert true \"it \\\"holds\\\"\";\ngoto l;\n").unwrap();
+    match &p.top[1].kind {
+        InstrKind::Assert(_, Some(m)) => assert_eq!(&**m, "it \"holds\""),
+        k => panic!("{k:?}"),
+    }
+    assert!(parse("t.ipvl", "defun f()\ngoto l;\nend defun;\nl:\n").is_err(), "a function cannot jump to a top-level label");
+    assert!(parse("t.ipvl", "defun f()\nend defun;\ndefun f()\nend defun;\n").is_err());
+    assert!(parse("t.ipvl", "x := let;\n").is_err());
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 2000, .. ProptestConfig::default() })]
+
+    #[test]
+    fn random_bytes_never_panic(bytes in proptest::collection::vec(any::<u8>(), 0..200)) {
+        let text = String::from_utf8_lossy(&bytes);
+        let _ = parse("fuzz.ipvl", &text);
+    }
+
+    #[test]
+    fn random_token_soup_never_panics_and_errors_point_inside(
+        toks in proptest::collection::vec(prop_oneof![
+            Just("x"), Just(":="), Just(":"), Just(";"), Just("("), Just(")"), Just(","), Just("-"),
+            Just("1"), Just("2.5"), Just("\"s\""), Just("if"), Just("goto"), Just("defun"), Just("end"),
+            Just("let"), Just("unlet"), Just("sym"), Just("int"), Just("assert"), Just("return"),
+            Just("div"), Just("not"), Just("\n"), Just("#c\n"), Just("f"),
+        ], 0..40)
+    ) {
+        let text = toks.join(" ");
+        if let Err(d) = parse("soup.ipvl", &text) {
+            let lines = text.split('\n').count() as u32;
+            prop_assert!(d.line >= 1 && d.line <= lines.max(1));
+            prop_assert!(d.col >= 1);
+        }
+    }
+}
