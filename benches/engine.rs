@@ -10,7 +10,9 @@ use seecer::engine::{self, Options, Verdict};
 fn diamonds(n: usize) -> String {
     let mut s = String::new();
     for i in 0..n {
-        s.push_str(&format!("sym a{i} int;\nc := a{i} > {i};\nif c goto t{i};\nx{i} := 0;\ngoto e{i};\nt{i}:\nx{i} := 1;\ne{i}:\n"));
+        s.push_str(&format!(
+            "sym a{i} int;\nc := a{i} > {i};\nif c goto t{i};\nx{i} := 0;\ngoto e{i};\nt{i}:\nx{i} := 1;\ne{i}:\n"
+        ));
     }
     s.push_str("total := 0;\n");
     for i in 0..n {

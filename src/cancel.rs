@@ -39,10 +39,7 @@ impl CancelToken {
             StopReason::Cancelled => 1,
             StopReason::Timeout => 2,
         };
-        let _ = self
-            .0
-            .reason
-            .compare_exchange(0, code, Ordering::SeqCst, Ordering::SeqCst);
+        let _ = self.0.reason.compare_exchange(0, code, Ordering::SeqCst, Ordering::SeqCst);
         self.0.flag.store(true, Ordering::SeqCst);
         for f in self.0.interrupts.lock().iter() {
             f();
@@ -94,9 +91,7 @@ impl CancelToken {
                     return;
                 }
                 drop(me);
-                std::thread::sleep(
-                    (dur - start.elapsed()).min(std::time::Duration::from_millis(20)),
-                );
+                std::thread::sleep((dur - start.elapsed()).min(std::time::Duration::from_millis(20)));
             }
         });
     }

@@ -15,11 +15,7 @@ pub struct Diagnostic {
 
 impl fmt::Display for Diagnostic {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        write!(
-            f,
-            "{}:{}:{}: error: {}",
-            self.file, self.line, self.col, self.message
-        )
+        write!(f, "{}:{}:{}: error: {}", self.file, self.line, self.col, self.message)
     }
 }
 
@@ -50,10 +46,7 @@ impl LineIndex {
             Err(l) => l - 1,
         };
         let start = self.starts[line];
-        let col = text
-            .get(start..offset)
-            .map(|s| s.chars().count())
-            .unwrap_or(offset - start);
+        let col = text.get(start..offset).map(|s| s.chars().count()).unwrap_or(offset - start);
         (line as u32 + 1, col as u32 + 1)
     }
 }

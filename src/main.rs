@@ -8,11 +8,7 @@ use std::io::{IsTerminal, Write};
 use std::process::ExitCode;
 
 #[derive(Parser)]
-#[command(
-    name = "seecer",
-    version,
-    about = "Symbolic verification of CRAM plans (IPVL + SEECER)"
-)]
+#[command(name = "seecer", version, about = "Symbolic verification of CRAM plans (IPVL + SEECER)")]
 struct Cli {
     #[command(subcommand)]
     cmd: Cmd,
@@ -60,11 +56,9 @@ fn main() -> ExitCode {
         }
     };
     // Deep term DAGs (long loops) are walked recursively: give the work a large stack.
-    let worker = std::thread::Builder::new()
-        .stack_size(1 << 30)
-        .spawn(move || match cli.cmd {
-            Cmd::Run { file, args } => cmd_run(&file, &args),
-        });
+    let worker = std::thread::Builder::new().stack_size(1 << 30).spawn(move || match cli.cmd {
+        Cmd::Run { file, args } => cmd_run(&file, &args),
+    });
     match worker.map(|h| h.join()) {
         Ok(Ok(code)) => ExitCode::from(code),
         _ => {
@@ -84,9 +78,7 @@ fn read(file: &str) -> Result<String, u8> {
 fn options(args: &RunArgs) -> Result<Options, String> {
     if let Some(t) = args.timeout {
         if !(t.is_finite() && t > 0.0) {
-            return Err(format!(
-                "--timeout must be a positive number of seconds, got {t}"
-            ));
+            return Err(format!("--timeout must be a positive number of seconds, got {t}"));
         }
     }
     let show = !args.json && std::io::stderr().is_terminal();
@@ -111,11 +103,7 @@ fn options(args: &RunArgs) -> Result<Options, String> {
         max_steps: args.max_steps,
         timeout: args.timeout,
         first: args.first,
-        strategy: if args.strategy == "bfs" {
-            Strategy::Bfs
-        } else {
-            Strategy::Dfs
-        },
+        strategy: if args.strategy == "bfs" { Strategy::Bfs } else { Strategy::Dfs },
         progress,
     })
 }

@@ -35,15 +35,7 @@ pub fn to_json(prog: &Program, r: &RunResult) -> Value {
     if let Some(reason) = &r.reason {
         o.insert("reason".into(), json!(reason));
     }
-    o.insert(
-        "violations".into(),
-        Value::Array(
-            r.violations
-                .iter()
-                .map(|v| violation_json(prog, v))
-                .collect(),
-        ),
-    );
+    o.insert("violations".into(), Value::Array(r.violations.iter().map(|v| violation_json(prog, v)).collect()));
     o.insert(
         "stats".into(),
         json!({
@@ -63,36 +55,19 @@ pub fn cex_text(v: &Violation) -> String {
     if v.counterexample.is_empty() {
         return "(no symbolic inputs)".into();
     }
-    v.counterexample
-        .iter()
-        .map(|(k, c)| format!("{k} = {c}"))
-        .collect::<Vec<_>>()
-        .join(", ")
+    v.counterexample.iter().map(|(k, c)| format!("{k} = {c}")).collect::<Vec<_>>().join(", ")
 }
 
 /// Human-readable report.
 pub fn to_text(prog: &Program, r: &RunResult) -> String {
     let mut s = String::new();
     for v in &r.violations {
-        s.push_str(&format!(
-            "{}:{}:{}: {}: {}\n",
-            prog.file(v.loc),
-            v.loc.line,
-            v.loc.col,
-            v.kind.as_str(),
-            v.message
-        ));
+        s.push_str(&format!("{}:{}:{}: {}: {}\n", prog.file(v.loc), v.loc.line, v.loc.col, v.kind.as_str(), v.message));
         s.push_str(&format!("  counterexample: {}\n", cex_text(v)));
         if v.stack.len() > 1 {
             s.push_str("  stack:\n");
             for e in &v.stack {
-                s.push_str(&format!(
-                    "    in {} at {}:{}:{}\n",
-                    e.function,
-                    prog.file(e.loc),
-                    e.loc.line,
-                    e.loc.col
-                ));
+                s.push_str(&format!("    in {} at {}:{}:{}\n", e.function, prog.file(e.loc), e.loc.line, e.loc.col));
             }
         }
     }

@@ -24,13 +24,9 @@ fn write_temp(name: &str, text: &str) -> String {
 
 #[test]
 fn listings_have_their_expected_verdicts() {
-    for (n, verdict, code) in [
-        (3, "verified", 0),
-        (4, "verified", 0),
-        (5, "verified", 0),
-        (6, "violated", 1),
-        (7, "verified", 0),
-    ] {
+    for (n, verdict, code) in
+        [(3, "verified", 0), (4, "verified", 0), (5, "verified", 0), (6, "violated", 1), (7, "verified", 0)]
+    {
         let f = format!("examples/ipvl/listing{n}.ipvl");
         let out = seecer(&["run", &f, "--json"]);
         assert_eq!(out.status.code(), Some(code), "{f}");
@@ -103,7 +99,8 @@ fn generic_violations_have_their_kinds_and_stacks() {
 
     let f = write_temp("kinds.ipvl", "sym k int;\nc := k = 1;\nif c goto a;\nc := k = 2;\nif c goto b;\nx := nope(1);\na:\ny := z + 1;\nb:\ndefun g(p)\nreturn p;\nend defun;\nq := g(1, 2);\n");
     let j = json_of(&seecer(&["run", &f, "--json"]));
-    let mut kinds: Vec<String> = j["violations"].as_array().unwrap().iter().map(|v| v["kind"].as_str().unwrap().to_string()).collect();
+    let mut kinds: Vec<String> =
+        j["violations"].as_array().unwrap().iter().map(|v| v["kind"].as_str().unwrap().to_string()).collect();
     kinds.sort();
     assert_eq!(kinds, vec!["arity", "undefined-variable", "unknown-function"]);
 }

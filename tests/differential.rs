@@ -64,12 +64,8 @@ struct Coverage {
 fn check_one(seed: u64, strategy: Strategy, cov: &mut Coverage) {
     let mut rng = Rng::new(seed);
     let g = program(&mut rng);
-    let prog = seecer::ipvl::parse("gen.ipvl", &g.text).unwrap_or_else(|d| {
-        panic!(
-            "seed {seed}: generated program does not parse: {d}\n{}",
-            g.text
-        )
-    });
+    let prog = seecer::ipvl::parse("gen.ipvl", &g.text)
+        .unwrap_or_else(|d| panic!("seed {seed}: generated program does not parse: {d}\n{}", g.text));
 
     let mut expected: BTreeSet<(String, u32)> = BTreeSet::new();
     for input in inputs_of(&g.syms, &g.bool_syms) {
@@ -82,54 +78,22 @@ fn check_one(seed: u64, strategy: Strategy, cov: &mut Coverage) {
         }
     }
 
-    let opts = Options {
-        max_steps: STEPS,
-        strategy,
-        ..Options::default()
-    };
+    let opts = Options { max_steps: STEPS, strategy, ..Options::default() };
     let r = engine::run(&prog, opts, &CancelToken::new());
-    assert!(
-        r.reason.is_none(),
-        "seed {seed}: incomplete run: {:?}\n{}",
-        r.reason,
-        g.text
-    );
-    let got: BTreeSet<(String, u32)> = r
-        .violations
-        .iter()
-        .map(|v| (v.kind.as_str().to_string(), v.loc.line))
-        .collect();
-    assert_eq!(
-        got, expected,
-        "seed {seed}: violated locations differ\n{}",
-        g.text
-    );
-    assert_eq!(
-        r.verdict == Verdict::Violated,
-        !expected.is_empty(),
-        "seed {seed}"
-    );
-    assert_eq!(
-        got.len(),
-        r.violations.len(),
-        "seed {seed}: a location was reported twice"
-    );
+    assert!(r.reason.is_none(), "seed {seed}: incomplete run: {:?}\n{}", r.reason, g.text);
+    let got: BTreeSet<(String, u32)> = r.violations.iter().map(|v| (v.kind.as_str().to_string(), v.loc.line)).collect();
+    assert_eq!(got, expected, "seed {seed}: violated locations differ\n{}", g.text);
+    assert_eq!(r.verdict == Verdict::Violated, !expected.is_empty(), "seed {seed}");
+    assert_eq!(got.len(), r.violations.len(), "seed {seed}: a location was reported twice");
 
     cov.violated += u64::from(!r.violations.is_empty());
     cov.forked += u64::from(r.stats.forks > 0);
     cov.checks += r.stats.solver.z3_checks;
     cov.kinds.extend(got.iter().map(|(k, _)| k.clone()));
     for v in &r.violations {
-        let input: HashMap<String, CVal> = v
-            .counterexample
-            .iter()
-            .map(|(k, c)| (k.clone(), to_cval(c)))
-            .collect();
+        let input: HashMap<String, CVal> = v.counterexample.iter().map(|(k, c)| (k.clone(), to_cval(c))).collect();
         for (s, _, _) in &g.syms {
-            assert!(
-                input.contains_key(s),
-                "seed {seed}: counterexample does not name sym {s}"
-            );
+            assert!(input.contains_key(s), "seed {seed}: counterexample does not name sym {s}");
         }
         let out = concrete(&prog, &input, STEPS);
         assert_eq!(
@@ -159,14 +123,8 @@ fn run_range(from: u64, to: u64, strategy: Strategy) {
             assert!(cov.violated * 5 >= n, "too few programs with violations");
             assert!(cov.forked * 3 >= n, "too few programs that fork");
             if n >= 200 {
-                for k in [
-                    "assert",
-                    "division-by-zero",
-                    "type-error",
-                    "undefined-variable",
-                    "unknown-function",
-                    "arity",
-                ] {
+                for k in ["assert", "division-by-zero", "type-error", "undefined-variable", "unknown-function", "arity"]
+                {
                     assert!(cov.kinds.contains(k), "no program exercised {k}");
                 }
             }

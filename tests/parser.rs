@@ -5,7 +5,8 @@ use seecer::ipvl::{self, parse, InstrKind, Operand};
 
 #[test]
 fn whitespace_is_free_and_comments_are_ignored() {
-    let a = parse("a.ipvl", "defun sq ( x ) # square\n r := x * x ;\n return r ;\nend defun ;\ny := sq ( 10 ) ;").unwrap();
+    let a =
+        parse("a.ipvl", "defun sq ( x ) # square\n r := x * x ;\n return r ;\nend defun ;\ny := sq ( 10 ) ;").unwrap();
     let b = parse("b.ipvl", "defun sq(x) r:=x*x; return r; end defun; y:=sq(10);").unwrap();
     assert_eq!(ipvl::print(&a, false), ipvl::print(&b, false));
 }
@@ -41,12 +42,16 @@ fn printer_round_trips_every_example() {
 
 #[test]
 fn assert_may_carry_a_message_and_labels_are_per_function() {
-    let p = parse("t.ipvl", "defun f()\nl:\nreturn 1;\nend defun;\nl:\nassert true \"it \\\"holds\\\"\";\ngoto l;\n").unwrap();
+    let p = parse("t.ipvl", "defun f()\nl:\nreturn 1;\nend defun;\nl:\nassert true \"it \\\"holds\\\"\";\ngoto l;\n")
+        .unwrap();
     match &p.top[1].kind {
         InstrKind::Assert(_, Some(m)) => assert_eq!(&**m, "it \"holds\""),
         k => panic!("{k:?}"),
     }
-    assert!(parse("t.ipvl", "defun f()\ngoto l;\nend defun;\nl:\n").is_err(), "a function cannot jump to a top-level label");
+    assert!(
+        parse("t.ipvl", "defun f()\ngoto l;\nend defun;\nl:\n").is_err(),
+        "a function cannot jump to a top-level label"
+    );
     assert!(parse("t.ipvl", "defun f()\nend defun;\ndefun f()\nend defun;\n").is_err());
     assert!(parse("t.ipvl", "x := let;\n").is_err());
 }

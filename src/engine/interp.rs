@@ -2,15 +2,14 @@
 //! its path ends or it forks at a branch whose condition is feasible both ways.
 
 use super::state::{Env, Frame, State};
-use super::value::Value;
+use super::value::{equal, Value};
 use super::{Options, StackEntry, Stats, Violation, ViolationKind};
 use crate::cancel::CancelToken;
-use crate::ipvl::{
-    BinOp, Call, Expr, FuncId, InstrKind, Loc, Name, Operand, Program, SymType, UnOp,
-};
+use crate::ipvl::{BinOp, Call, Expr, FuncId, InstrKind, Loc, Operand, Program, SymType, UnOp};
 use crate::solver::{SatResult, Solver};
 use crate::term::{eval_bool, Const, Model, Sort, Term};
 use rustc_hash::FxHashSet;
+use std::sync::Arc;
 
 pub enum Exit {
     /// The path ended (or the run must stop); nothing to schedule.
@@ -36,12 +35,12 @@ pub struct Finished {
 }
 
 pub struct Executor<'a> {
-    prog: &'a Program,
+    pub(super) prog: &'a Program,
     max_steps: u64,
     first: bool,
     cancel: &'a CancelToken,
     solver: &'a mut dyn Solver,
-    syms: Vec<(Name, SymType)>,
+    syms: Vec<(Arc<str>, SymType)>,
     reported: FxHashSet<(ViolationKind, Loc)>,
     pub violations: Vec<Violation>,
     pub paths: u64,
@@ -51,12 +50,7 @@ pub struct Executor<'a> {
 }
 
 impl<'a> Executor<'a> {
-    pub fn new(
-        prog: &'a Program,
-        opts: &Options,
-        cancel: &'a CancelToken,
-        solver: &'a mut dyn Solver,
-    ) -> Self {
+    pub fn new(prog: &'a Program, opts: &Options, cancel: &'a CancelToken, solver: &'a mut dyn Solver) -> Self {
         Executor {
             prog,
             max_steps: opts.max_steps,
@@ -87,12 +81,7 @@ impl<'a> Executor<'a> {
     pub fn finish(self) -> Finished {
         let mut stats = self.stats;
         stats.solver = self.solver.stats();
-        Finished {
-            paths: self.paths,
-            reason: self.reason,
-            violations: self.violations,
-            stats,
-        }
+        Finished { paths: self.paths, reason: self.reason, violations: self.violations, stats }
     }
 
     pub fn run_path(&mut self, st: &mut State) -> Exit {
@@ -107,10 +96,7 @@ impl<'a> Executor<'a> {
             st.steps += 1;
             self.stats.instructions += 1;
             if st.steps > self.max_steps {
-                self.incomplete(format!(
-                    "max-steps: a path ran longer than {} instructions",
-                    self.max_steps
-                ));
+                self.incomplete(format!("max-steps: a path ran longer than {} instructions", self.max_steps));
                 return Exit::End;
             }
             let body = self.prog.body(st.func);
@@ -169,22 +155,39 @@ impl<'a> Executor<'a> {
                     Flow::End
                 }
             }
-            InstrKind::Sym(n, t) => {
-                let count = st.sym_counts.get(n).copied().unwrap_or(0) + 1;
-                st.sym_counts.insert(*n, count);
-                let base = prog.name(*n);
-                let name = if count == 1 {
-                    base.to_string()
-                } else {
-                    format!("{base}#{count}")
+            InstrKind::Sym(n, t, display) => {
+                let base: Arc<str> = match display {
+                    None => prog.names[n.0 as usize].clone(),
+                    Some(o) => {
+                        let Some(v) = self.operand(st, o) else { return Flow::End };
+                        match &v {
+                            Value::Scalar(t) => match t.as_const() {
+                                Some(Const::Str(s)) => s.clone(),
+                                _ => {
+                                    self.error(
+                                        st,
+                                        ViolationKind::TypeError,
+                                        format!("a `sym` name must be a concrete string, got {}", v.type_name()),
+                                    );
+                                    return Flow::End;
+                                }
+                            },
+                            Value::Symbol(s) => Arc::from(s.to_lowercase()),
+                            _ => {
+                                self.error(
+                                    st,
+                                    ViolationKind::TypeError,
+                                    format!("a `sym` name must be a string, got {}", v.type_name()),
+                                );
+                                return Flow::End;
+                            }
+                        }
+                    }
                 };
-                let sort = match t {
-                    SymType::Int => Sort::Int,
-                    SymType::Real => Sort::Real,
-                    SymType::Bool => Sort::Bool,
-                    SymType::Str => Sort::Str,
-                };
-                st.assign(*n, Value::Scalar(Term::var(&name, sort)));
+                let count = st.sym_counts.get(&base).map_or(0, |c| c.0) + 1;
+                st.sym_counts.insert(base.clone(), (count, *t));
+                let name = if count == 1 { base.to_string() } else { format!("{base}#{count}") };
+                st.assign(*n, Value::Scalar(Term::var(&name, sort_of(*t))));
                 Flow::Next
             }
             InstrKind::Goto { target, .. } => Flow::Jump(*target),
@@ -211,10 +214,7 @@ impl<'a> Executor<'a> {
                 };
                 let message = match msg {
                     Some(m) => m.to_string(),
-                    None => format!(
-                        "assertion `{}` may fail",
-                        crate::ipvl::print_operand(prog, o)
-                    ),
+                    None => format!("assertion `{}` may fail", crate::ipvl::print_operand(prog, o)),
                 };
                 if self.require(st, c, ViolationKind::Assert, &message) {
                     Flow::Next
@@ -248,12 +248,24 @@ impl<'a> Executor<'a> {
             args.push(v);
         }
         let Some(f) = c.target else {
-            self.error(
-                st,
-                ViolationKind::UnknownFunction,
-                format!("call of unknown function `{}`", prog.name(c.func)),
-            );
-            return Flow::End;
+            let name = prog.name(c.func);
+            return match self.builtin(st, name, &args) {
+                None => {
+                    self.error(st, ViolationKind::UnknownFunction, format!("call of unknown function `{name}`"));
+                    Flow::End
+                }
+                Some(None) => Flow::End,
+                Some(Some(v)) => {
+                    if let InstrKind::Assign { dst, is_let, .. } = &prog.body(st.func)[st.ip].kind {
+                        if *is_let {
+                            st.bind(*dst, v)
+                        } else {
+                            st.assign(*dst, v)
+                        }
+                    }
+                    Flow::Next
+                }
+            };
         };
         let func = &prog.functions[f];
         if func.params.len() != args.len() {
@@ -274,11 +286,7 @@ impl<'a> Executor<'a> {
         for (p, v) in func.params.iter().zip(args) {
             env.push(*p, v);
         }
-        let caller = Frame {
-            func: st.func,
-            call_ip: st.ip,
-            env: std::mem::replace(&mut st.env, env),
-        };
+        let caller = Frame { func: st.func, call_ip: st.ip, env: std::mem::replace(&mut st.env, env) };
         st.frames = st.frames.push(caller);
         st.func = Some(f);
         st.ip = 0;
@@ -332,7 +340,7 @@ impl<'a> Executor<'a> {
 
     /// Checks that `ok` holds on this path; reports a violation if it can fail, then continues
     /// under `ok`. False if the path cannot continue.
-    fn require(&mut self, st: &mut State, ok: Term, kind: ViolationKind, message: &str) -> bool {
+    pub(super) fn require(&mut self, st: &mut State, ok: Term, kind: ViolationKind, message: &str) -> bool {
         if ok.as_bool() == Some(true) {
             return true;
         }
@@ -403,7 +411,7 @@ impl<'a> Executor<'a> {
     }
 
     /// A violation that ends the path unconditionally (type errors and the like).
-    fn error(&mut self, st: &State, kind: ViolationKind, message: String) {
+    pub(super) fn error(&mut self, st: &State, kind: ViolationKind, message: String) {
         let model = st.model.clone();
         let loc = self.prog.body(st.func)[st.ip].loc;
         if !self.reported.contains(&(kind, loc)) {
@@ -420,46 +428,29 @@ impl<'a> Executor<'a> {
             None => "<top>".to_string(),
             Some(i) => prog.name(prog.functions[i].name).to_string(),
         };
-        let mut stack = vec![StackEntry {
-            function: fname(st.func),
-            loc,
-        }];
+        let mut stack = vec![StackEntry { function: fname(st.func), loc }];
         for fr in st.frames.iter() {
-            stack.push(StackEntry {
-                function: fname(fr.func),
-                loc: prog.body(fr.func)[fr.call_ip].loc,
-            });
+            stack.push(StackEntry { function: fname(fr.func), loc: prog.body(fr.func)[fr.call_ip].loc });
         }
         let mut cex = Vec::new();
-        for (n, t) in &self.syms {
-            let base = prog.name(*n);
-            let count = st.sym_counts.get(n).copied().unwrap_or(0).max(1);
+        let mut names: Vec<(Arc<str>, SymType)> = self.syms.clone();
+        let mut dynamic: Vec<(Arc<str>, SymType)> = st
+            .sym_counts
+            .iter()
+            .filter(|(k, _)| !names.iter().any(|(n, _)| n == *k))
+            .map(|(k, v)| (k.clone(), v.1))
+            .collect();
+        dynamic.sort();
+        names.extend(dynamic);
+        for (base, t) in &names {
+            let count = st.sym_counts.get(base).map_or(0, |c| c.0).max(1);
             for k in 1..=count {
-                let key = if k == 1 {
-                    base.to_string()
-                } else {
-                    format!("{base}#{k}")
-                };
-                let sort = match t {
-                    SymType::Int => Sort::Int,
-                    SymType::Real => Sort::Real,
-                    SymType::Bool => Sort::Bool,
-                    SymType::Str => Sort::Str,
-                };
-                let v = model
-                    .get(&key)
-                    .cloned()
-                    .unwrap_or_else(|| Const::default_of(sort));
+                let key = if k == 1 { base.to_string() } else { format!("{base}#{k}") };
+                let v = model.get(&key).cloned().unwrap_or_else(|| Const::default_of(sort_of(*t)));
                 cex.push((key, v));
             }
         }
-        self.violations.push(Violation {
-            kind,
-            loc,
-            message,
-            counterexample: cex,
-            stack,
-        });
+        self.violations.push(Violation { kind, loc, message, counterexample: cex, stack });
         if self.first {
             self.stop = true;
         }
@@ -467,7 +458,7 @@ impl<'a> Executor<'a> {
 
     // ----- expressions -----
 
-    fn operand(&mut self, st: &State, o: &Operand) -> Option<Value> {
+    pub(super) fn operand(&mut self, st: &State, o: &Operand) -> Option<Value> {
         Some(Value::Scalar(match o {
             Operand::Var(n) => match st.lookup(*n) {
                 Some(v) => return Some(v.clone()),
@@ -490,15 +481,13 @@ impl<'a> Executor<'a> {
     /// A condition operand, which must be a Boolean.
     fn condition(&mut self, st: &State, o: &Operand, what: &str) -> Option<Term> {
         let v = self.operand(st, o)?;
-        if v.sort() != Sort::Bool {
-            self.error(
-                st,
-                ViolationKind::TypeError,
-                format!("`{what}` needs a bool, got {}", v.type_name()),
-            );
-            return None;
+        match v.scalar() {
+            Some(t) if t.sort() == Sort::Bool => Some(t.clone()),
+            _ => {
+                self.error(st, ViolationKind::TypeError, format!("`{what}` needs a bool, got {}", v.type_name()));
+                None
+            }
         }
-        Some(v.term().clone())
     }
 
     fn expr(&mut self, st: &mut State, e: &Expr) -> Option<Value> {
@@ -506,17 +495,12 @@ impl<'a> Executor<'a> {
             Expr::Operand(o) => self.operand(st, o),
             Expr::Unary(op, o) => {
                 let v = self.operand(st, o)?;
-                let t = v.term();
-                match op {
-                    UnOp::Not if v.sort() == Sort::Bool => Some(Value::Scalar(Term::not(t))),
-                    UnOp::Neg if v.is_number() => Some(Value::Scalar(Term::neg(t))),
+                match (op, v.scalar()) {
+                    (UnOp::Not, Some(t)) if v.is_bool() => Some(Value::Scalar(Term::not(t))),
+                    (UnOp::Neg, Some(t)) if v.is_number() => Some(Value::Scalar(Term::neg(t))),
                     _ => {
                         let sym = if *op == UnOp::Not { "not" } else { "-" };
-                        let want = if *op == UnOp::Not {
-                            "a bool"
-                        } else {
-                            "a number"
-                        };
+                        let want = if *op == UnOp::Not { "a bool" } else { "a number" };
                         self.error(
                             st,
                             ViolationKind::TypeError,
@@ -536,23 +520,20 @@ impl<'a> Executor<'a> {
         }
     }
 
-    fn binary(&mut self, st: &mut State, op: BinOp, a: &Value, b: &Value) -> Option<Value> {
-        let (x, y) = (a.term(), b.term());
+    pub(super) fn binary(&mut self, st: &mut State, op: BinOp, a: &Value, b: &Value) -> Option<Value> {
+        let dummy = Term::bool(false);
+        let (x, y) = (a.scalar().unwrap_or(&dummy), b.scalar().unwrap_or(&dummy));
         let numeric = a.is_number() && b.is_number();
         let t = match op {
             BinOp::Eq | BinOp::Ne => {
-                let same = if numeric || a.sort() == b.sort() {
-                    Term::eq(x, y)
-                } else {
-                    Term::bool(false)
-                };
+                let same = equal(a, b);
                 if op == BinOp::Eq {
                     same
                 } else {
                     Term::not(&same)
                 }
             }
-            BinOp::And | BinOp::Or if a.sort() == Sort::Bool && b.sort() == Sort::Bool => {
+            BinOp::And | BinOp::Or if a.is_bool() && b.is_bool() => {
                 if op == BinOp::And {
                     Term::and(x, y)
                 } else {
@@ -568,12 +549,7 @@ impl<'a> Executor<'a> {
             BinOp::Ge if numeric => Term::le(y, x),
             BinOp::Div | BinOp::IntDiv | BinOp::Mod if numeric => {
                 let nonzero = Term::not(&Term::eq(y, &Term::int(0)));
-                if !self.require(
-                    st,
-                    nonzero,
-                    ViolationKind::DivisionByZero,
-                    "division by zero",
-                ) {
+                if !self.require(st, nonzero, ViolationKind::DivisionByZero, "division by zero") {
                     return None;
                 }
                 match op {
@@ -590,16 +566,20 @@ impl<'a> Executor<'a> {
                 self.error(
                     st,
                     ViolationKind::TypeError,
-                    format!(
-                        "`{}` needs {want}, got {} and {}",
-                        op.text(),
-                        a.type_name(),
-                        b.type_name()
-                    ),
+                    format!("`{}` needs {want}, got {} and {}", op.text(), a.type_name(), b.type_name()),
                 );
                 return None;
             }
         };
         Some(Value::Scalar(t))
+    }
+}
+
+pub(super) fn sort_of(t: SymType) -> Sort {
+    match t {
+        SymType::Int => Sort::Int,
+        SymType::Real => Sort::Real,
+        SymType::Bool => Sort::Bool,
+        SymType::Str => Sort::Str,
     }
 }

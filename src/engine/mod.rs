@@ -5,6 +5,8 @@
 //! answers feasibility queries. [`run`] wires them together and returns a [`RunResult`]; it
 //! does no I/O (progress goes to a callback).
 
+mod builtins;
+pub use builtins::{format_string, BUILTINS};
 mod interp;
 pub mod searcher;
 pub mod state;
@@ -27,6 +29,10 @@ pub enum ViolationKind {
     UndefinedVariable,
     UnknownFunction,
     Arity,
+    /// `(error …)` in a plan, or `error(…)` in IPVL.
+    Error,
+    /// An operation seecer cannot model on this path (e.g. a symbolic list index).
+    Unsupported,
 }
 
 impl ViolationKind {
@@ -38,6 +44,8 @@ impl ViolationKind {
             ViolationKind::UndefinedVariable => "undefined-variable",
             ViolationKind::UnknownFunction => "unknown-function",
             ViolationKind::Arity => "arity",
+            ViolationKind::Error => "error",
+            ViolationKind::Unsupported => "unsupported",
         }
     }
 }
@@ -138,12 +146,7 @@ pub fn run(prog: &Program, opts: Options, cancel: &CancelToken) -> RunResult {
 }
 
 /// Explores every path of `prog`, asking `solver` the feasibility questions.
-pub fn run_with(
-    prog: &Program,
-    mut opts: Options,
-    cancel: &CancelToken,
-    solver: &mut dyn Solver,
-) -> RunResult {
+pub fn run_with(prog: &Program, mut opts: Options, cancel: &CancelToken, solver: &mut dyn Solver) -> RunResult {
     let start = Instant::now();
     if let Some(t) = opts.timeout {
         cancel.stop_after(t);
@@ -181,10 +184,7 @@ pub fn run_with(
     }
     if cancel.is_cancelled() && ex.reason.is_none() {
         ex.incomplete(match cancel.reason() {
-            Some(StopReason::Timeout) => format!(
-                "timeout: the run took longer than {} s",
-                opts.timeout.unwrap_or(0.0)
-            ),
+            Some(StopReason::Timeout) => format!("timeout: the run took longer than {} s", opts.timeout.unwrap_or(0.0)),
             _ => "cancelled".to_string(),
         });
     }

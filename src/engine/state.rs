@@ -111,8 +111,9 @@ pub struct State {
     pub depth: usize,
     /// Instructions executed on this path (for `--max-steps`).
     pub steps: u64,
-    /// How often each `sym` name has been executed on this path (for unique variable names).
-    pub sym_counts: imbl::HashMap<Name, u32>,
+    /// How often each `sym` name has been executed on this path (for unique variable names),
+    /// and its type.
+    pub sym_counts: imbl::HashMap<Arc<str>, (u32, crate::ipvl::SymType)>,
 }
 
 impl State {

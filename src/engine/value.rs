@@ -1,15 +1,41 @@
 //! Cells of the variable map (paper §III-D1). Values are dynamically typed; the type of a
-//! value is always concrete (a `sym` declares it), only its contents may be symbolic.
+//! value is always concrete, only the contents of scalars (and of list elements) may be
+//! symbolic. Symbols, designators and list structure are concrete, as in the paper.
+//!
+//! Lisp's `nil` is the Boolean `false`, and it is also the empty list: a `List` is never
+//! empty, list operations take `false` for the empty list and return it.
 
 use crate::term::{Sort, Term};
+use std::fmt;
+use std::sync::Arc;
 
 #[derive(Clone, Debug)]
 pub enum Value {
     /// A Boolean, integer, real or string; its sort is the term's.
     Scalar(Term),
+    /// A Lisp symbol, by its (upper-case) name; keywords keep their colon (`:TYPE`).
+    Symbol(Arc<str>),
+    /// A non-empty proper list.
+    List(Arc<[Value]>),
+    Desig(Arc<Designator>),
+}
+
+/// A CRAM designator: a kind (`action`, `location`, …) and properties in order.
+#[derive(Clone, Debug)]
+pub struct Designator {
+    pub kind: Arc<str>,
+    pub props: Vec<(Arc<str>, Value)>,
 }
 
 impl Value {
+    pub fn bool(b: bool) -> Value {
+        Value::Scalar(Term::bool(b))
+    }
+
+    pub fn nil() -> Value {
+        Value::bool(false)
+    }
+
     pub fn type_name(&self) -> &'static str {
         match self {
             Value::Scalar(t) => match t.sort() {
@@ -18,20 +44,123 @@ impl Value {
                 Sort::Real => "real",
                 Sort::Str => "string",
             },
+            Value::Symbol(_) => "symbol",
+            Value::List(_) => "list",
+            Value::Desig(_) => "designator",
         }
     }
 
-    pub fn term(&self) -> &Term {
+    pub fn scalar(&self) -> Option<&Term> {
         match self {
-            Value::Scalar(t) => t,
+            Value::Scalar(t) => Some(t),
+            _ => None,
         }
     }
 
-    pub fn sort(&self) -> Sort {
-        self.term().sort()
+    pub fn sort(&self) -> Option<Sort> {
+        self.scalar().map(Term::sort)
     }
 
     pub fn is_number(&self) -> bool {
-        matches!(self.sort(), Sort::Int | Sort::Real)
+        matches!(self.sort(), Some(Sort::Int | Sort::Real))
+    }
+
+    pub fn is_bool(&self) -> bool {
+        self.sort() == Some(Sort::Bool)
+    }
+
+    /// Lisp truth: everything but `false` (nil) is true.
+    pub fn truthy(&self) -> Term {
+        match self {
+            Value::Scalar(t) if t.sort() == Sort::Bool => t.clone(),
+            _ => Term::bool(true),
+        }
+    }
+
+    /// The elements of a list (`false` is the empty list); `None` if not a list.
+    pub fn list_items(&self) -> Option<&[Value]> {
+        match self {
+            Value::List(l) => Some(l),
+            Value::Scalar(t) if t.as_bool() == Some(false) => Some(&[]),
+            _ => None,
+        }
+    }
+
+    /// A list value from elements (`false` when empty).
+    pub fn list(items: Vec<Value>) -> Value {
+        if items.is_empty() {
+            Value::nil()
+        } else {
+            Value::List(items.into())
+        }
+    }
+}
+
+/// Structural equality as a Boolean term: numbers by value (int and real alike), other
+/// scalars of one sort by value, symbols by name, lists element-wise, designators by identity
+/// of their contents. Values of different types are unequal.
+pub fn equal(a: &Value, b: &Value) -> Term {
+    match (a, b) {
+        (Value::Scalar(x), Value::Scalar(y)) => {
+            let num = |s: Sort| matches!(s, Sort::Int | Sort::Real);
+            if x.sort() == y.sort() || (num(x.sort()) && num(y.sort())) {
+                Term::eq(x, y)
+            } else {
+                Term::bool(false)
+            }
+        }
+        (Value::Symbol(x), Value::Symbol(y)) => Term::bool(x == y),
+        (Value::List(x), Value::List(y)) => {
+            if x.len() != y.len() {
+                return Term::bool(false);
+            }
+            x.iter().zip(y.iter()).fold(Term::bool(true), |acc, (p, q)| Term::and(&acc, &equal(p, q)))
+        }
+        (Value::Desig(x), Value::Desig(y)) => {
+            if Arc::ptr_eq(x, y) {
+                return Term::bool(true);
+            }
+            if x.kind != y.kind || x.props.len() != y.props.len() {
+                return Term::bool(false);
+            }
+            x.props.iter().zip(y.props.iter()).fold(Term::bool(true), |acc, ((k1, v1), (k2, v2))| {
+                if k1 != k2 {
+                    Term::bool(false)
+                } else {
+                    Term::and(&acc, &equal(v1, v2))
+                }
+            })
+        }
+        _ => Term::bool(false),
+    }
+}
+
+impl fmt::Display for Value {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            Value::Scalar(t) => match t.as_bool() {
+                Some(true) => write!(f, "t"),
+                Some(false) => write!(f, "nil"),
+                None => write!(f, "{t}"),
+            },
+            Value::Symbol(s) => write!(f, "{}", s.to_lowercase()),
+            Value::List(l) => {
+                write!(f, "(")?;
+                for (i, v) in l.iter().enumerate() {
+                    if i > 0 {
+                        write!(f, " ")?;
+                    }
+                    write!(f, "{v}")?;
+                }
+                write!(f, ")")
+            }
+            Value::Desig(d) => {
+                write!(f, "(a {}", d.kind.to_lowercase())?;
+                for (k, v) in &d.props {
+                    write!(f, " ({} {v})", k.trim_start_matches(':').to_lowercase())?;
+                }
+                write!(f, ")")
+            }
+        }
     }
 }

@@ -60,10 +60,20 @@ impl Tok {
 pub struct Token {
     pub tok: Tok,
     pub at: usize,
+    pub len: usize,
 }
 
-/// Splits `text` into tokens; on error returns the byte offset and a message.
-pub fn lex(text: &str) -> Result<Vec<Token>, (usize, String)> {
+/// Tokens and comments (offset, text) of a text.
+pub type Lexed = (Vec<Token>, Vec<(usize, String)>);
+
+/// Splits `text` into tokens and comments; on error returns the byte offset and a message.
+pub fn lex(text: &str) -> Result<Lexed, (usize, String)> {
+    let mut comments = Vec::new();
+    let toks = lex_inner(text, &mut comments)?;
+    Ok((toks, comments))
+}
+
+fn lex_inner(text: &str, comments: &mut Vec<(usize, String)>) -> Result<Vec<Token>, (usize, String)> {
     let b = text.as_bytes();
     let mut i = 0;
     let mut out = Vec::new();
@@ -79,21 +89,19 @@ pub fn lex(text: &str) -> Result<Vec<Token>, (usize, String)> {
                 while i < b.len() && b[i] != b'\n' {
                     i += 1;
                 }
+                comments.push((start, text[start..i].to_string()));
                 continue;
             }
             b'a'..=b'z' | b'A'..=b'Z' | b'_' => {
                 while i < b.len() && (b[i].is_ascii_alphanumeric() || b[i] == b'_') {
                     i += 1;
                 }
-                out.push(Token {
-                    tok: Tok::Ident(text[start..i].to_string()),
-                    at: start,
-                });
+                out.push(Token { tok: Tok::Ident(text[start..i].to_string()), at: start, len: i - start });
                 continue;
             }
             b'0'..=b'9' => {
                 let (tok, end) = number(text, i)?;
-                out.push(Token { tok, at: start });
+                out.push(Token { tok, at: start, len: end - start });
                 i = end;
                 continue;
             }
@@ -128,10 +136,7 @@ pub fn lex(text: &str) -> Result<Vec<Token>, (usize, String)> {
                         other => s.push(other),
                     }
                 }
-                out.push(Token {
-                    tok: Tok::Str(s),
-                    at: start,
-                });
+                out.push(Token { tok: Tok::Str(s), at: start, len: i - start });
                 continue;
             }
             _ => {}
@@ -159,13 +164,10 @@ pub fn lex(text: &str) -> Result<Vec<Token>, (usize, String)> {
                 return Err((i, format!("unexpected character `{}`", ch.escape_default())));
             }
         };
-        out.push(Token { tok, at: start });
+        out.push(Token { tok, at: start, len });
         i += len;
     }
-    out.push(Token {
-        tok: Tok::Eof,
-        at: text.len(),
-    });
+    out.push(Token { tok: Tok::Eof, at: text.len(), len: 0 });
     Ok(out)
 }
 
@@ -200,9 +202,7 @@ fn number(text: &str, start: usize) -> Result<(Tok, usize), (usize, String)> {
             j += 1;
         }
         if j > es {
-            let e: i64 = text[es..j]
-                .parse()
-                .map_err(|_| (i, "exponent out of range".to_string()))?;
+            let e: i64 = text[es..j].parse().map_err(|_| (i, "exponent out of range".to_string()))?;
             if e > 10_000 {
                 return Err((i, "exponent out of range".into()));
             }
@@ -215,9 +215,7 @@ fn number(text: &str, start: usize) -> Result<(Tok, usize), (usize, String)> {
         return Err((i, "a number must not run into a name".into()));
     }
     let digits = format!("{int_part}{frac}");
-    let mantissa: BigInt = digits
-        .parse()
-        .map_err(|_| (start, "malformed number".to_string()))?;
+    let mantissa: BigInt = digits.parse().map_err(|_| (start, "malformed number".to_string()))?;
     if !is_real {
         return Ok((Tok::Int(mantissa), i));
     }

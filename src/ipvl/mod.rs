@@ -19,13 +19,17 @@ pub struct Name(pub u32);
 /// Index into [`Program::functions`].
 pub type FuncId = usize;
 
-/// Where an instruction came from: a file of [`Program::files`] and a 1-based line and column.
-/// For parsed IPVL this is the IPVL text; for compiled plans it is the Lisp form.
+/// Where an instruction came from: a file of [`Program::files`], a 1-based line and column,
+/// and the byte range `start..end` in that file. For parsed IPVL this is the IPVL statement;
+/// for compiled plans it is the Lisp form (or the location a `# file:line:col` comment names,
+/// with an empty byte range).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Default)]
 pub struct Loc {
     pub file: u32,
     pub line: u32,
     pub col: u32,
+    pub start: u32,
+    pub end: u32,
 }
 
 /// A whole IPVL program: top-level statements plus function definitions.
@@ -53,7 +57,7 @@ pub struct Instr {
 }
 
 /// The type of a `sym` instruction.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
 pub enum SymType {
     Int,
     Real,
@@ -72,7 +76,9 @@ pub enum InstrKind {
         is_let: bool,
     },
     Unlet(Name),
-    Sym(Name, SymType),
+    /// `sym x T;` or, as an extension, `sym x T name;` where the operand (a string) is the
+    /// name the value gets in counterexamples (default: the variable's name).
+    Sym(Name, SymType, Option<Operand>),
     /// `if c goto l;` with `target` the index of the label instruction in the same body.
     If {
         cond: Operand,
@@ -178,10 +184,7 @@ impl Program {
     }
 
     pub fn file(&self, loc: Loc) -> &str {
-        self.files
-            .get(loc.file as usize)
-            .map(|s| &**s)
-            .unwrap_or("?")
+        self.files.get(loc.file as usize).map(|s| &**s).unwrap_or("?")
     }
 
     /// The body of `f`, or the top-level code for `None`.
@@ -192,18 +195,19 @@ impl Program {
         }
     }
 
-    /// Every `sym` instruction's name and type, in program order, each name once.
-    pub fn syms(&self) -> Vec<(Name, SymType)> {
-        let mut out: Vec<(Name, SymType)> = Vec::new();
-        let all = self
-            .top
-            .iter()
-            .chain(self.functions.iter().flat_map(|f| f.body.iter()));
+    /// The counterexample name and type of every `sym` whose name is known statically, in
+    /// program order, each name once. (A `sym` named by a variable is named at run time.)
+    pub fn syms(&self) -> Vec<(Arc<str>, SymType)> {
+        let mut out: Vec<(Arc<str>, SymType)> = Vec::new();
+        let all = self.top.iter().chain(self.functions.iter().flat_map(|f| f.body.iter()));
         for i in all {
-            if let InstrKind::Sym(n, t) = i.kind {
-                if !out.iter().any(|(m, _)| *m == n) {
-                    out.push((n, t));
-                }
+            let (name, t) = match &i.kind {
+                InstrKind::Sym(n, t, None) => (self.names[n.0 as usize].clone(), *t),
+                InstrKind::Sym(_, t, Some(Operand::Str(s))) => (s.clone(), *t),
+                _ => continue,
+            };
+            if !out.iter().any(|(m, _)| *m == name) {
+                out.push((name, t));
             }
         }
         out

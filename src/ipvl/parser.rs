@@ -7,8 +7,8 @@ use crate::diag::{Diagnostic, LineIndex};
 use rustc_hash::FxHashMap;
 
 const RESERVED: &[&str] = &[
-    "defun", "end", "let", "unlet", "sym", "if", "goto", "assume", "assert", "return", "div",
-    "mod", "and", "or", "not", "true", "false",
+    "defun", "end", "let", "unlet", "sym", "if", "goto", "assume", "assert", "return", "div", "mod", "and", "or",
+    "not", "true", "false",
 ];
 
 /// Parses IPVL `text` read from `file`. The first error is returned as a diagnostic.
@@ -16,21 +16,20 @@ pub fn parse(file: &str, text: &str) -> Result<Program, Diagnostic> {
     let index = LineIndex::new(text);
     let err = |at: usize, message: String| {
         let (line, col) = index.line_col(text, at);
-        Diagnostic {
-            file: file.to_string(),
-            line,
-            col,
-            message,
-        }
+        Diagnostic { file: file.to_string(), line, col, message }
     };
-    let toks = lex(text).map_err(|(at, m)| err(at, m))?;
+    let (toks, comments) = lex(text).map_err(|(at, m)| err(at, m))?;
+    let mut loc_comments = FxHashMap::default();
+    for (at, c) in comments {
+        if let Some(l) = parse_loc_comment(&c) {
+            loc_comments.insert(index.line_col(text, at).0, l);
+        }
+    }
     let mut p = Parser {
+        loc_comments,
         toks,
         pos: 0,
-        prog: Program {
-            files: vec![file.to_string()],
-            ..Program::default()
-        },
+        prog: Program { files: vec![file.to_string()], ..Program::default() },
         names: FxHashMap::default(),
         index: &index,
         text,
@@ -51,10 +50,7 @@ pub fn parse(file: &str, text: &str) -> Result<Program, Diagnostic> {
                     loop {
                         let (param, pat) = p.ident("a parameter name")?;
                         if params.contains(&param) {
-                            return Err(p.err(
-                                pat,
-                                format!("duplicate parameter `{}`", p.prog.name(param)),
-                            ));
+                            return Err(p.err(pat, format!("duplicate parameter `{}`", p.prog.name(param))));
                         }
                         params.push(param);
                         if *p.peek() == Tok::Comma {
@@ -68,13 +64,9 @@ pub fn parse(file: &str, text: &str) -> Result<Program, Diagnostic> {
                 let fid = p.prog.functions.len();
                 if let Some(&(_, prev)) = fn_names.get(&name) {
                     let (l, _) = index.line_col(text, prev);
-                    return Err(p.err(
-                        name_at,
-                        format!(
-                            "function `{}` is already defined on line {l}",
-                            p.prog.name(name)
-                        ),
-                    ));
+                    return Err(
+                        p.err(name_at, format!("function `{}` is already defined on line {l}", p.prog.name(name)))
+                    );
                 }
                 fn_names.insert(name, (fid, name_at));
                 let loc = p.loc(at);
@@ -92,16 +84,10 @@ pub fn parse(file: &str, text: &str) -> Result<Program, Diagnostic> {
                             break;
                         }
                         Tok::Eof => {
-                            return Err(p.err(
-                                at,
-                                format!("`defun {}` has no `end defun;`", p.prog.name(name)),
-                            ));
+                            return Err(p.err(at, format!("`defun {}` has no `end defun;`", p.prog.name(name))));
                         }
                         Tok::Ident(s) if s == "defun" => {
-                            return Err(p.err(
-                                p.at(),
-                                "functions cannot be nested: missing `end defun;`".into(),
-                            ));
+                            return Err(p.err(p.at(), "functions cannot be nested: missing `end defun;`".into()));
                         }
                         _ => {
                             let (instr, call_at) = p.stmt(&mut labels, body.len())?;
@@ -113,12 +99,7 @@ pub fn parse(file: &str, text: &str) -> Result<Program, Diagnostic> {
                     }
                 }
                 labels.resolve(&mut body).map_err(|(at, m)| p.err(at, m))?;
-                p.prog.functions.push(Function {
-                    name,
-                    params,
-                    body,
-                    loc,
-                });
+                p.prog.functions.push(Function { name, params, body, loc });
             }
             Tok::Ident(s) if s == "end" => {
                 return Err(p.err(p.at(), "`end defun` without a matching `defun`".into()));
@@ -134,23 +115,14 @@ pub fn parse(file: &str, text: &str) -> Result<Program, Diagnostic> {
         }
     }
     let mut top = std::mem::take(&mut p.prog.top);
-    top_labels
-        .resolve(&mut top)
-        .map_err(|(at, m)| p.err(at, m))?;
+    top_labels.resolve(&mut top).map_err(|(at, m)| p.err(at, m))?;
     p.prog.top = top;
     // Resolve call targets now that every function is known.
     for (in_fn, fid, i, _at) in calls {
-        let instr = if in_fn {
-            &mut p.prog.functions[fid].body[i]
-        } else {
-            &mut p.prog.top[i]
-        };
+        let instr = if in_fn { &mut p.prog.functions[fid].body[i] } else { &mut p.prog.top[i] };
         let call = match &mut instr.kind {
             InstrKind::Call(c) => c,
-            InstrKind::Assign {
-                expr: Expr::Call(c),
-                ..
-            } => c,
+            InstrKind::Assign { expr: Expr::Call(c), .. } => c,
             _ => continue,
         };
         call.target = fn_names.get(&call.func).map(|&(f, _)| f);
@@ -181,7 +153,22 @@ impl Labels {
     }
 }
 
+/// `# file:line:col` (as `seecer compile` writes) → (file, line, col).
+fn parse_loc_comment(c: &str) -> Option<(String, u32, u32)> {
+    let body = c.strip_prefix('#')?.trim();
+    let mut parts = body.rsplitn(3, ':');
+    let col: u32 = parts.next()?.parse().ok()?;
+    let line: u32 = parts.next()?.parse().ok()?;
+    let file = parts.next()?;
+    if file.is_empty() || file.contains(char::is_whitespace) || line == 0 || col == 0 {
+        return None;
+    }
+    Some((file.to_string(), line, col))
+}
+
 struct Parser<'a> {
+    /// Instruction lines that carry a `# file:line:col` comment, by line.
+    loc_comments: FxHashMap<u32, (String, u32, u32)>,
     toks: Vec<Token>,
     pos: usize,
     prog: Program,
@@ -205,24 +192,33 @@ impl Parser<'_> {
             self.pos += 1;
         }
     }
-    fn loc(&self, at: usize) -> Loc {
+    fn loc(&mut self, at: usize) -> Loc {
         let (line, col) = self.index.line_col(self.text, at);
-        Loc { file: 0, line, col }
+        if let Some((file, l, c)) = self.loc_comments.get(&line).cloned() {
+            let idx = match self.prog.files.iter().position(|f| *f == file) {
+                Some(i) => i,
+                None => {
+                    self.prog.files.push(file);
+                    self.prog.files.len() - 1
+                }
+            };
+            return Loc { file: idx as u32, line: l, col: c, start: 0, end: 0 };
+        }
+        Loc { file: 0, line, col, start: at as u32, end: at as u32 }
+    }
+    /// The end of the previous token (to close a statement's byte range).
+    fn prev_end(&self) -> u32 {
+        match self.pos.checked_sub(1).and_then(|i| self.toks.get(i)) {
+            Some(t) => (t.at + t.len) as u32,
+            None => 0,
+        }
     }
     fn err(&self, at: usize, message: String) -> Diagnostic {
         let (line, col) = self.index.line_col(self.text, at);
-        Diagnostic {
-            file: self.prog.files[0].clone(),
-            line,
-            col,
-            message,
-        }
+        Diagnostic { file: self.prog.files[0].clone(), line, col, message }
     }
     fn unexpected(&self, wanted: &str) -> Diagnostic {
-        self.err(
-            self.at(),
-            format!("expected {wanted}, found {}", self.peek().describe()),
-        )
+        self.err(self.at(), format!("expected {wanted}, found {}", self.peek().describe()))
     }
     fn expect(&mut self, t: Tok) -> Result<(), Diagnostic> {
         if *self.peek() == t {
@@ -249,20 +245,13 @@ impl Parser<'_> {
                 self.bump();
                 Ok((self.intern(&s), at))
             }
-            Tok::Ident(s) => Err(self.err(
-                at,
-                format!("expected {what}, found the reserved word `{s}`"),
-            )),
+            Tok::Ident(s) => Err(self.err(at, format!("expected {what}, found the reserved word `{s}`"))),
             _ => Err(self.unexpected(what)),
         }
     }
 
     /// One statement. Returns the instruction and, if it contains a call, the call's offset.
-    fn stmt(
-        &mut self,
-        labels: &mut Labels,
-        idx: usize,
-    ) -> Result<(Instr, Option<usize>), Diagnostic> {
+    fn stmt(&mut self, labels: &mut Labels, idx: usize) -> Result<(Instr, Option<usize>), Diagnostic> {
         let at = self.at();
         let loc = self.loc(at);
         let word = match self.peek() {
@@ -270,6 +259,7 @@ impl Parser<'_> {
             _ => return Err(self.unexpected("a statement")),
         };
         let mut call_at = None;
+        let mut loc = loc;
         let kind = match word.as_str() {
             "let" => {
                 self.bump();
@@ -277,11 +267,7 @@ impl Parser<'_> {
                 self.expect(Tok::Assign)?;
                 let (expr, c) = self.expr()?;
                 call_at = c;
-                InstrKind::Assign {
-                    dst,
-                    expr,
-                    is_let: true,
-                }
+                InstrKind::Assign { dst, expr, is_let: true }
             }
             "unlet" => {
                 self.bump();
@@ -299,7 +285,8 @@ impl Parser<'_> {
                     _ => return Err(self.unexpected("a type (`int`, `real`, `bool` or `string`)")),
                 };
                 self.bump();
-                InstrKind::Sym(n, t)
+                let display = if *self.peek() == Tok::Semi { None } else { Some(self.operand()?) };
+                InstrKind::Sym(n, t, display)
             }
             "if" => {
                 self.bump();
@@ -311,23 +298,15 @@ impl Parser<'_> {
                 let lat = self.at();
                 let (label, _) = self.ident("a label")?;
                 labels.uses.push((idx, label, lat));
-                labels
-                    .names
-                    .insert(label, self.prog.name(label).to_string());
-                InstrKind::If {
-                    cond,
-                    label,
-                    target: 0,
-                }
+                labels.names.insert(label, self.prog.name(label).to_string());
+                InstrKind::If { cond, label, target: 0 }
             }
             "goto" => {
                 self.bump();
                 let lat = self.at();
                 let (label, _) = self.ident("a label")?;
                 labels.uses.push((idx, label, lat));
-                labels
-                    .names
-                    .insert(label, self.prog.name(label).to_string());
+                labels.names.insert(label, self.prog.name(label).to_string());
                 InstrKind::Goto { label, target: 0 }
             }
             "assume" => {
@@ -358,33 +337,19 @@ impl Parser<'_> {
                     self.bump();
                     if let Some(&(_, prev)) = labels.defs.get(&n) {
                         let (l, _) = self.index.line_col(self.text, prev);
-                        return Err(self.err(
-                            at,
-                            format!(
-                                "label `{}` is already defined on line {l}",
-                                self.prog.name(n)
-                            ),
-                        ));
+                        return Err(
+                            self.err(at, format!("label `{}` is already defined on line {l}", self.prog.name(n)))
+                        );
                     }
                     labels.defs.insert(n, (idx, at));
-                    return Ok((
-                        Instr {
-                            kind: InstrKind::Label(n),
-                            loc,
-                        },
-                        None,
-                    ));
+                    return Ok((Instr { kind: InstrKind::Label(n), loc }, None));
                 }
                 Tok::Assign => {
                     let (dst, _) = self.ident("a variable name")?;
                     self.bump();
                     let (expr, c) = self.expr()?;
                     call_at = c;
-                    InstrKind::Assign {
-                        dst,
-                        expr,
-                        is_let: false,
-                    }
+                    InstrKind::Assign { dst, expr, is_let: false }
                 }
                 Tok::LParen => {
                     call_at = Some(at);
@@ -397,6 +362,9 @@ impl Parser<'_> {
             },
         };
         self.expect(Tok::Semi)?;
+        if loc.file == 0 {
+            loc.end = self.prev_end();
+        }
         Ok((Instr { kind, loc }, call_at))
     }
 
@@ -415,11 +383,7 @@ impl Parser<'_> {
             }
         }
         self.expect(Tok::RParen)?;
-        Ok(Call {
-            func,
-            target: None,
-            args,
-        })
+        Ok(Call { func, target: None, args })
     }
 
     fn expr(&mut self) -> Result<(Expr, Option<usize>), Diagnostic> {

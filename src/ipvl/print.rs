@@ -10,13 +10,7 @@ pub fn print(prog: &Program, locs: bool) -> String {
     let mut out = String::new();
     for f in &prog.functions {
         let params: Vec<&str> = f.params.iter().map(|p| prog.name(*p)).collect();
-        line(
-            &mut out,
-            prog,
-            locs,
-            f.loc,
-            &format!("defun {}({})", prog.name(f.name), params.join(", ")),
-        );
+        line(&mut out, prog, locs, f.loc, &format!("defun {}({})", prog.name(f.name), params.join(", ")));
         for i in &f.body {
             instr(&mut out, prog, locs, i, "  ");
         }
@@ -40,20 +34,12 @@ fn instr(out: &mut String, prog: &Program, locs: bool, i: &Instr, indent: &str) 
     let n = |x: Name| prog.name(x).to_string();
     let text = match &i.kind {
         InstrKind::Label(l) => format!("{}:", n(*l)),
-        InstrKind::Assign {
-            dst,
-            expr: e,
-            is_let,
-        } => {
-            format!(
-                "{indent}{}{} := {};",
-                if *is_let { "let " } else { "" },
-                n(*dst),
-                expr(prog, e)
-            )
+        InstrKind::Assign { dst, expr: e, is_let } => {
+            format!("{indent}{}{} := {};", if *is_let { "let " } else { "" }, n(*dst), expr(prog, e))
         }
         InstrKind::Unlet(x) => format!("{indent}unlet {};", n(*x)),
-        InstrKind::Sym(x, t) => format!("{indent}sym {} {};", n(*x), t.text()),
+        InstrKind::Sym(x, t, None) => format!("{indent}sym {} {};", n(*x), t.text()),
+        InstrKind::Sym(x, t, Some(o)) => format!("{indent}sym {} {} {};", n(*x), t.text(), operand(prog, o)),
         InstrKind::If { cond, label, .. } => {
             format!("{indent}if {} goto {};", operand(prog, cond), n(*label))
         }

@@ -31,11 +31,7 @@ impl PathCond {
         if c.as_bool() == Some(true) {
             return self.clone();
         }
-        PathCond(Some(Arc::new(PcNode {
-            c,
-            parent: self.clone(),
-            len: self.len() + 1,
-        })))
+        PathCond(Some(Arc::new(PcNode { c, parent: self.clone(), len: self.len() + 1 })))
     }
 
     pub fn len(&self) -> usize {
@@ -60,9 +56,7 @@ impl PathCond {
 
     /// The conjunction as a single term.
     pub fn conjunction(&self) -> Term {
-        self.to_vec()
-            .iter()
-            .fold(Term::bool(true), |acc, c| Term::and(&acc, c))
+        self.to_vec().iter().fold(Term::bool(true), |acc, c| Term::and(&acc, c))
     }
 }
 
@@ -118,11 +112,7 @@ pub struct ModelReuse<S> {
 
 impl<S: Solver> ModelReuse<S> {
     pub fn new(inner: S) -> Self {
-        ModelReuse {
-            inner,
-            hits: 0,
-            queries: 0,
-        }
+        ModelReuse { inner, hits: 0, queries: 0 }
     }
 }
 

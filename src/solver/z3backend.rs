@@ -211,8 +211,7 @@ fn app(op: Op, a: &[Z]) -> Z {
 /// floor(a/b) = floor(-a/-b) = div(-a, -b).
 fn floor_div(a: &Int, b: &Int) -> Int {
     let zero = Int::from_i64(0);
-    b.gt(&zero)
-        .ite(&a.div(b), &a.unary_minus().div(b.unary_minus()))
+    b.gt(&zero).ite(&a.div(b), &a.unary_minus().div(b.unary_minus()))
 }
 
 impl Solver for Z3Solver {
@@ -221,12 +220,7 @@ impl Solver for Z3Solver {
             return SatResult::Unknown("cancelled".into());
         }
         let cs = pc.to_vec();
-        let common = self
-            .stack
-            .iter()
-            .zip(cs.iter())
-            .take_while(|(a, b)| **a == b.id())
-            .count();
+        let common = self.stack.iter().zip(cs.iter()).take_while(|(a, b)| **a == b.id()).count();
         if self.stack.len() > common {
             self.solver.pop((self.stack.len() - common) as u32);
             self.stack.truncate(common);
@@ -247,7 +241,9 @@ impl Solver for Z3Solver {
         let out = match r {
             z3::SatResult::Sat => match self.solver.get_model().and_then(|m| self.model(&m)) {
                 Some(m) => SatResult::Sat(Arc::new(m)),
-                None => SatResult::Unknown("the solver's model has a value seecer cannot represent (an irrational number?)".into()),
+                None => SatResult::Unknown(
+                    "the solver's model has a value seecer cannot represent (an irrational number?)".into(),
+                ),
             },
             z3::SatResult::Unsat => SatResult::Unsat,
             z3::SatResult::Unknown => {

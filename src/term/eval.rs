@@ -40,11 +40,7 @@ fn ev(t: &Term, m: &Model, memo: &mut FxHashMap<u64, Const>) -> Option<Const> {
     }
     let r = match t.kind() {
         Kind::Const(c) => return Some(c.clone()),
-        Kind::Var(n) => m
-            .values
-            .get(n)
-            .cloned()
-            .unwrap_or_else(|| Const::default_of(t.sort())),
+        Kind::Var(n) => m.values.get(n).cloned().unwrap_or_else(|| Const::default_of(t.sort())),
         Kind::App(op, args) => {
             // Short-circuit the lazy operators so unused branches are not evaluated.
             match op {

@@ -23,12 +23,8 @@ pub(super) fn mk(sort: Sort, kind: Kind) -> Term {
     let hash = h.finish();
 
     let mut guard = TABLE.lock();
-    let table = guard.get_or_insert_with(|| Table {
-        buckets: FxHashMap::default(),
-        entries: 0,
-        sweep_at: 4096,
-        next_id: 0,
-    });
+    let table =
+        guard.get_or_insert_with(|| Table { buckets: FxHashMap::default(), entries: 0, sweep_at: 4096, next_id: 0 });
     let bucket = table.buckets.entry(hash).or_default();
     for w in bucket.iter() {
         if let Some(n) = w.upgrade() {
@@ -37,11 +33,7 @@ pub(super) fn mk(sort: Sort, kind: Kind) -> Term {
             }
         }
     }
-    let node = Arc::new(Node {
-        id: table.next_id,
-        sort,
-        kind,
-    });
+    let node = Arc::new(Node { id: table.next_id, sort, kind });
     table.next_id += 1;
     bucket.retain(|w| w.strong_count() > 0);
     bucket.push(Arc::downgrade(&node));

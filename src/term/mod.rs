@@ -509,8 +509,7 @@ fn ordered(a: &Term, b: &Term) -> Vec<Term> {
 }
 
 fn is_negation(a: &Term, b: &Term) -> bool {
-    matches!(a.kind(), Kind::App(Op::Not, x) if x[0] == *b)
-        || matches!(b.kind(), Kind::App(Op::Not, x) if x[0] == *a)
+    matches!(a.kind(), Kind::App(Op::Not, x) if x[0] == *b) || matches!(b.kind(), Kind::App(Op::Not, x) if x[0] == *a)
 }
 
 fn is_zero(t: &Term) -> bool {

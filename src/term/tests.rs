@@ -21,10 +21,7 @@ fn constant_folding_and_identities() {
     assert_eq!(Term::add(&x, &i(0)), x);
     assert_eq!(Term::mul(&x, &i(1)), x);
     assert_eq!(Term::mul(&x, &i(0)), i(0));
-    assert_eq!(
-        Term::add(&Term::add(&x, &i(2)), &i(3)),
-        Term::add(&x, &i(5))
-    );
+    assert_eq!(Term::add(&Term::add(&x, &i(2)), &i(3)), Term::add(&x, &i(5)));
     let c = Term::lt(&x, &i(3));
     assert_eq!(Term::not(&Term::not(&c)), c);
     assert_eq!(Term::and(&c, &Term::bool(true)), c);
@@ -48,10 +45,7 @@ fn eval_matches_folding() {
         assert_eq!(eval(&t, &m), folded.as_const().cloned());
     }
     // Unmentioned variables default to zero.
-    assert_eq!(
-        eval(&Term::var("z", Sort::Int), &Model::default()),
-        Some(Const::Int(0.into()))
-    );
+    assert_eq!(eval(&Term::var("z", Sort::Int), &Model::default()), Some(Const::Int(0.into())));
 }
 
 #[test]

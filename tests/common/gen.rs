@@ -122,11 +122,8 @@ impl G<'_> {
                 // Real division and a comparison on the real result.
                 let r = self.name("r");
                 let a = self.int_operand();
-                let b = if self.rng.chance(70) {
-                    self.rng.pick(&["2", "-3", "4"]).to_string()
-                } else {
-                    self.int_operand()
-                };
+                let b =
+                    if self.rng.chance(70) { self.rng.pick(&["2", "-3", "4"]).to_string() } else { self.int_operand() };
                 self.line(&format!("{r} := {a} / {b};"));
                 let c = self.name("c");
                 let x = self.int_operand();
@@ -155,11 +152,7 @@ impl G<'_> {
                 let l = self.name("loop");
                 // The bound is copied to a protected variable so the body cannot move it.
                 let bound = self.name("n");
-                let b = if self.rng.chance(50) {
-                    self.rng.range(0, 3).to_string()
-                } else {
-                    self.int_operand()
-                };
+                let b = if self.rng.chance(50) { self.rng.range(0, 3).to_string() } else { self.int_operand() };
                 self.line(&format!("{bound} := {b};"));
                 self.counters.push(bound.clone());
                 self.line(&format!("{i} := 0;"));
@@ -192,12 +185,7 @@ impl G<'_> {
             }
             77..=81 if self.ints.iter().any(|v| !self.counters.contains(v)) => {
                 // Shadowing: let, use, unlet.
-                let free: Vec<String> = self
-                    .ints
-                    .iter()
-                    .filter(|v| !self.counters.contains(v))
-                    .cloned()
-                    .collect();
+                let free: Vec<String> = self.ints.iter().filter(|v| !self.counters.contains(v)).cloned().collect();
                 let v = self.rng.pick(&free).clone();
                 let a = self.int_operand();
                 self.line(&format!("let {v} := {a} + 1;"));
@@ -272,11 +260,7 @@ impl G<'_> {
             1 => {
                 let m = self.rng.pick(&["3", "-3", "4"]).to_string();
                 self.line(&format!("{v} := {a} mod {m};"));
-                let (lo, hi) = if m.starts_with('-') {
-                    ("<=", ">")
-                } else {
-                    (">=", "<")
-                };
+                let (lo, hi) = if m.starts_with('-') { ("<=", ">") } else { (">=", "<") };
                 let w = self.name("c");
                 self.line(&format!("{w} := {v} {lo} 0;"));
                 self.line(&format!("{c} := {v} {hi} {m};"));
@@ -310,12 +294,7 @@ impl G<'_> {
         c
     }
     fn target_int(&mut self) -> String {
-        let free: Vec<String> = self
-            .ints
-            .iter()
-            .filter(|v| !self.counters.contains(v))
-            .cloned()
-            .collect();
+        let free: Vec<String> = self.ints.iter().filter(|v| !self.counters.contains(v)).cloned().collect();
         if !free.is_empty() && self.rng.chance(30) {
             self.rng.pick(&free).clone()
         } else {
@@ -390,9 +369,5 @@ pub fn program(rng: &mut Rng) -> Generated {
         let c = g.fresh_cond();
         g.line(&format!("assert {c};"));
     }
-    Generated {
-        text: g.out,
-        syms,
-        bool_syms,
-    }
+    Generated { text: g.out, syms, bool_syms }
 }

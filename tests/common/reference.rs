@@ -54,7 +54,7 @@ pub fn run(prog: &Program, inputs: &HashMap<String, CVal>, max_steps: u64) -> Ou
     let mut func: Option<FuncId> = None;
     let mut ip = 0usize;
     let mut frames: Vec<Frame> = Vec::new();
-    let mut sym_counts: HashMap<Name, u32> = HashMap::new();
+    let mut sym_counts: HashMap<String, u32> = HashMap::new();
     let mut steps = 0u64;
 
     macro_rules! viol {
@@ -78,15 +78,14 @@ pub fn run(prog: &Program, inputs: &HashMap<String, CVal>, max_steps: u64) -> Ou
             ret = Some(CVal::Bool(false));
         } else {
             let instr = &body[ip];
-            let lookup =
-                |n: Name, env: &Env, globals: &Env, func: Option<FuncId>| -> Option<CVal> {
-                    if func.is_some() {
-                        if let Some(v) = env.get(&n).and_then(|s| s.last()) {
-                            return Some(v.clone());
-                        }
+            let lookup = |n: Name, env: &Env, globals: &Env, func: Option<FuncId>| -> Option<CVal> {
+                if func.is_some() {
+                    if let Some(v) = env.get(&n).and_then(|s| s.last()) {
+                        return Some(v.clone());
                     }
-                    globals.get(&n).and_then(|s| s.last()).cloned()
-                };
+                }
+                globals.get(&n).and_then(|s| s.last()).cloned()
+            };
             macro_rules! operand {
                 ($o:expr) => {
                     match $o {
@@ -109,12 +108,7 @@ pub fn run(prog: &Program, inputs: &HashMap<String, CVal>, max_steps: u64) -> Ou
                     }
                 };
             }
-            let assign = |n: Name,
-                          v: CVal,
-                          is_let: bool,
-                          env: &mut Env,
-                          globals: &mut Env,
-                          func: Option<FuncId>| {
+            let assign = |n: Name, v: CVal, is_let: bool, env: &mut Env, globals: &mut Env, func: Option<FuncId>| {
                 let in_frame = func.is_some() && env.get(&n).is_some_and(|s| !s.is_empty());
                 let target: &mut Env = if func.is_none() {
                     globals
@@ -159,9 +153,7 @@ pub fn run(prog: &Program, inputs: &HashMap<String, CVal>, max_steps: u64) -> Ou
                             for a in &c.args {
                                 args.push(operand!(a));
                             }
-                            let Some(f) = c.target else {
-                                viol!("unknown-function")
-                            };
+                            let Some(f) = c.target else { viol!("unknown-function") };
                             let fd = &prog.functions[f];
                             if fd.params.len() != args.len() {
                                 viol!("arity");
@@ -170,11 +162,7 @@ pub fn run(prog: &Program, inputs: &HashMap<String, CVal>, max_steps: u64) -> Ou
                             for (p, a) in fd.params.iter().zip(args) {
                                 new_env.entry(*p).or_default().push(a);
                             }
-                            frames.push(Frame {
-                                func,
-                                call_ip: ip,
-                                env: std::mem::replace(&mut env, new_env),
-                            });
+                            frames.push(Frame { func, call_ip: ip, env: std::mem::replace(&mut env, new_env) });
                             func = Some(f);
                             ip = 0;
                             continue;
@@ -187,9 +175,7 @@ pub fn run(prog: &Program, inputs: &HashMap<String, CVal>, max_steps: u64) -> Ou
                     for a in &c.args {
                         args.push(operand!(a));
                     }
-                    let Some(f) = c.target else {
-                        viol!("unknown-function")
-                    };
+                    let Some(f) = c.target else { viol!("unknown-function") };
                     let fd = &prog.functions[f];
                     if fd.params.len() != args.len() {
                         viol!("arity");
@@ -198,11 +184,7 @@ pub fn run(prog: &Program, inputs: &HashMap<String, CVal>, max_steps: u64) -> Ou
                     for (p, a) in fd.params.iter().zip(args) {
                         new_env.entry(*p).or_default().push(a);
                     }
-                    frames.push(Frame {
-                        func,
-                        call_ip: ip,
-                        env: std::mem::replace(&mut env, new_env),
-                    });
+                    frames.push(Frame { func, call_ip: ip, env: std::mem::replace(&mut env, new_env) });
                     func = Some(f);
                     ip = 0;
                     continue;
@@ -217,14 +199,14 @@ pub fn run(prog: &Program, inputs: &HashMap<String, CVal>, max_steps: u64) -> Ou
                         _ => viol!("undefined-variable"),
                     }
                 }
-                InstrKind::Sym(n, t) => {
-                    let c = sym_counts.entry(*n).or_insert(0);
-                    *c += 1;
-                    let key = if *c == 1 {
-                        prog.name(*n).to_string()
-                    } else {
-                        format!("{}#{}", prog.name(*n), c)
+                InstrKind::Sym(n, t, display) => {
+                    let base = match display {
+                        Some(Operand::Str(s)) => s.to_string(),
+                        _ => prog.name(*n).to_string(),
                     };
+                    let c = sym_counts.entry(base.clone()).or_insert(0);
+                    *c += 1;
+                    let key = if *c == 1 { base } else { format!("{base}#{c}") };
                     let v = inputs.get(&key).cloned().unwrap_or(match t {
                         SymType::Int => CVal::Int(BigInt::zero()),
                         SymType::Real => CVal::Real(BigRational::zero()),
@@ -307,9 +289,7 @@ fn binary(op: BinOp, a: &CVal, b: &CVal) -> Result<CVal, &'static str> {
         _ if !num => return Err("type-error"),
         BinOp::Add | BinOp::Sub | BinOp::Mul => {
             if both_int {
-                let (Int(x), Int(y)) = (a, b) else {
-                    unreachable!()
-                };
+                let (Int(x), Int(y)) = (a, b) else { unreachable!() };
                 Int(match op {
                     BinOp::Add => x + y,
                     BinOp::Sub => x - y,
@@ -335,16 +315,12 @@ fn binary(op: BinOp, a: &CVal, b: &CVal) -> Result<CVal, &'static str> {
             match op {
                 BinOp::Div => Real(a.real() / b.real()),
                 BinOp::IntDiv if both_int => {
-                    let (Int(x), Int(y)) = (a, b) else {
-                        unreachable!()
-                    };
+                    let (Int(x), Int(y)) = (a, b) else { unreachable!() };
                     Int(x.div_floor(y))
                 }
                 BinOp::IntDiv => Int((a.real() / b.real()).floor().to_integer()),
                 _ if both_int => {
-                    let (Int(x), Int(y)) = (a, b) else {
-                        unreachable!()
-                    };
+                    let (Int(x), Int(y)) = (a, b) else { unreachable!() };
                     Int(x.mod_floor(y))
                 }
                 _ => {

@@ -1,0 +1,369 @@
+//! Built-in functions: called when a call names no function of the program. They give IPVL
+//! the Lisp data the compiler needs (lists, symbols, designators, strings) and the numeric
+//! functions that are terms rather than control flow (`abs`, `min`, `truncate`, …).
+//! None of them forks: where Lisp would branch on a symbolic value they build `ite` terms.
+
+use super::interp::Executor;
+use super::state::State;
+use super::value::{equal, Designator, Value};
+use super::ViolationKind;
+use crate::term::{Const, Sort, Term};
+use num::{ToPrimitive, Zero};
+use std::sync::Arc;
+
+/// Names of the built-ins, for documentation and for the compiler.
+pub const BUILTINS: &[&str] = &[
+    "truthy",
+    "null",
+    "list",
+    "cons",
+    "car",
+    "cdr",
+    "nth",
+    "length",
+    "append",
+    "reverse",
+    "equal",
+    "symbol",
+    "designator",
+    "desig_prop",
+    "abs",
+    "min",
+    "max",
+    "truncate",
+    "rem",
+    "format",
+    "error",
+    "set_nth",
+    "listp",
+    "numberp",
+    "symbolp",
+    "stringp",
+];
+
+type R = Option<Option<Value>>;
+
+impl Executor<'_> {
+    /// Runs built-in `name`; `None` if there is no such built-in, `Some(None)` if the path
+    /// ended (a violation was reported).
+    pub(super) fn builtin(&mut self, st: &mut State, name: &str, args: &[Value]) -> R {
+        let v = match name {
+            "truthy" => {
+                let [x] = self.arity(st, name, args)?;
+                Value::Scalar(x.truthy())
+            }
+            "null" => {
+                let [x] = self.arity(st, name, args)?;
+                Value::Scalar(Term::not(&x.truthy()))
+            }
+            "listp" => {
+                let [x] = self.arity(st, name, args)?;
+                match x {
+                    Value::List(_) => Value::bool(true),
+                    Value::Scalar(t) if t.sort() == Sort::Bool => Value::Scalar(Term::not(t)),
+                    _ => Value::bool(false),
+                }
+            }
+            "numberp" | "symbolp" | "stringp" => {
+                let [x] = self.arity(st, name, args)?;
+                Value::bool(match name {
+                    "numberp" => x.is_number(),
+                    "stringp" => x.sort() == Some(Sort::Str),
+                    // nil and t are symbols in Lisp.
+                    _ => matches!(x, Value::Symbol(_)) || x.is_bool(),
+                })
+            }
+            "list" => Value::list(args.to_vec()),
+            "cons" => {
+                let [a, b] = self.arity(st, name, args)?;
+                let Some(rest) = b.list_items() else {
+                    return self.fail(
+                        st,
+                        ViolationKind::Unsupported,
+                        format!("`cons` onto a {} (dotted pairs are not supported)", b.type_name()),
+                    );
+                };
+                let mut v = Vec::with_capacity(rest.len() + 1);
+                v.push(a.clone());
+                v.extend_from_slice(rest);
+                Value::list(v)
+            }
+            "car" | "cdr" => {
+                let [l] = self.arity(st, name, args)?;
+                let items = self.list_arg(st, name, l)?;
+                match (name, items.first()) {
+                    (_, None) => Value::nil(),
+                    ("car", Some(x)) => x.clone(),
+                    _ => Value::list(items[1..].to_vec()),
+                }
+            }
+            "nth" => {
+                let [i, l] = self.arity(st, name, args)?;
+                let i = self.index_arg(st, name, i)?;
+                let items = self.list_arg(st, name, l)?;
+                items.get(i).cloned().unwrap_or_else(Value::nil)
+            }
+            "set_nth" => {
+                let [i, l, x] = self.arity(st, name, args)?;
+                let i = self.index_arg(st, name, i)?;
+                let mut items = self.list_arg(st, name, l)?.to_vec();
+                if i >= items.len() {
+                    return self.fail(
+                        st,
+                        ViolationKind::Error,
+                        format!("index {i} is past the end of a list of length {}", items.len()),
+                    );
+                }
+                items[i] = x.clone();
+                Value::list(items)
+            }
+            "length" => {
+                let [l] = self.arity(st, name, args)?;
+                let items = self.list_arg(st, name, l)?;
+                Value::Scalar(Term::int(items.len()))
+            }
+            "append" => {
+                let mut out = Vec::new();
+                for a in args {
+                    out.extend_from_slice(self.list_arg(st, name, a)?);
+                }
+                Value::list(out)
+            }
+            "reverse" => {
+                let [l] = self.arity(st, name, args)?;
+                let mut items = self.list_arg(st, name, l)?.to_vec();
+                items.reverse();
+                Value::list(items)
+            }
+            "equal" => {
+                let [a, b] = self.arity(st, name, args)?;
+                Value::Scalar(equal(a, b))
+            }
+            "symbol" => {
+                let [s] = self.arity(st, name, args)?;
+                let text = self.string_arg(st, name, s)?;
+                Value::Symbol(text)
+            }
+            "designator" => {
+                let Some((kind, props)) = args.split_first() else {
+                    return self.fail(st, ViolationKind::Arity, "`designator` needs a kind".into());
+                };
+                let Value::Symbol(kind) = kind else {
+                    return self.fail(
+                        st,
+                        ViolationKind::TypeError,
+                        format!("a designator kind must be a symbol, got {}", kind.type_name()),
+                    );
+                };
+                if props.len() % 2 != 0 {
+                    return self.fail(st, ViolationKind::Arity, "`designator` needs key/value pairs".into());
+                }
+                let mut ps = Vec::new();
+                for kv in props.chunks(2) {
+                    let Value::Symbol(k) = &kv[0] else {
+                        return self.fail(
+                            st,
+                            ViolationKind::TypeError,
+                            format!("a designator key must be a symbol, got {}", kv[0].type_name()),
+                        );
+                    };
+                    ps.push((k.clone(), kv[1].clone()));
+                }
+                Value::Desig(Arc::new(Designator { kind: kind.clone(), props: ps }))
+            }
+            "desig_prop" => {
+                let [d, k] = self.arity(st, name, args)?;
+                let (Value::Desig(d), Value::Symbol(k)) = (d, k) else {
+                    return self.fail(
+                        st,
+                        ViolationKind::TypeError,
+                        format!(
+                            "`desig-prop-value` needs a designator and a keyword, got {} and {}",
+                            d.type_name(),
+                            k.type_name()
+                        ),
+                    );
+                };
+                d.props.iter().find(|(key, _)| key == k).map(|(_, v)| v.clone()).unwrap_or_else(Value::nil)
+            }
+            "abs" => {
+                let [x] = self.arity(st, name, args)?;
+                let x = self.number_arg(st, name, x)?;
+                let zero = Term::int(0);
+                Value::Scalar(Term::ite(&Term::lt(&x, &zero), &Term::neg(&x), &x))
+            }
+            "min" | "max" => {
+                let Some((first, rest)) = args.split_first() else {
+                    return self.fail(st, ViolationKind::Arity, format!("`{name}` needs at least one argument"));
+                };
+                let mut acc = self.number_arg(st, name, first)?;
+                for a in rest {
+                    let y = self.number_arg(st, name, a)?;
+                    let (p, q) = promote(&acc, &y);
+                    let c = if name == "min" { Term::lt(&q, &p) } else { Term::lt(&p, &q) };
+                    acc = Term::ite(&c, &q, &p);
+                }
+                Value::Scalar(acc)
+            }
+            "truncate" | "rem" => {
+                let [a, b] = self.arity(st, name, args)?;
+                let a = self.number_arg(st, name, a)?;
+                let b = self.number_arg(st, name, b)?;
+                let nonzero = Term::not(&Term::eq(&b, &Term::int(0)));
+                if !self.require(st, nonzero, ViolationKind::DivisionByZero, "division by zero") {
+                    return Some(None);
+                }
+                // truncate = floor, plus one when the quotient is negative and inexact.
+                let q = Term::floor_div(&a, &b);
+                let exact = Term::eq(&Term::mul(&q, &b), &a);
+                let neg = Term::lt(&Term::mul(&a, &b), &Term::int(0));
+                let fix = Term::and(&neg, &Term::not(&exact));
+                let tq = Term::ite(&fix, &Term::add(&q, &Term::int(1)), &q);
+                if name == "truncate" {
+                    Value::Scalar(tq)
+                } else {
+                    Value::Scalar(Term::sub(&a, &Term::mul(&b, &tq)))
+                }
+            }
+            "format" => {
+                let Some((f, rest)) = args.split_first() else {
+                    return self.fail(st, ViolationKind::Arity, "`format` needs a format string".into());
+                };
+                let f = self.string_arg(st, name, f)?;
+                Value::Scalar(Term::string(&format_string(&f, rest)))
+            }
+            "error" => {
+                let msg = match args.split_first() {
+                    Some((f, rest)) => match f.scalar().and_then(|t| t.as_const()) {
+                        Some(Const::Str(s)) => format_string(s, rest),
+                        _ => f.to_string(),
+                    },
+                    None => "error".to_string(),
+                };
+                return self.fail(st, ViolationKind::Error, msg);
+            }
+            _ => return None,
+        };
+        Some(Some(v))
+    }
+
+    fn fail(&mut self, st: &State, kind: ViolationKind, msg: String) -> R {
+        self.error(st, kind, msg);
+        Some(None)
+    }
+
+    /// Checks the argument count; `None` (path ended) if it is wrong.
+    fn arity<'v, const N: usize>(&mut self, st: &State, name: &str, args: &'v [Value]) -> Option<&'v [Value; N]> {
+        match args.try_into() {
+            Ok(a) => Some(a),
+            Err(_) => {
+                self.error(
+                    st,
+                    ViolationKind::Arity,
+                    format!(
+                        "`{name}` takes {N} argument{} but was called with {}",
+                        if N == 1 { "" } else { "s" },
+                        args.len()
+                    ),
+                );
+                None
+            }
+        }
+    }
+
+    fn list_arg<'v>(&mut self, st: &State, name: &str, v: &'v Value) -> Option<&'v [Value]> {
+        match v.list_items() {
+            Some(items) => Some(items),
+            None => {
+                self.error(st, ViolationKind::TypeError, format!("`{name}` needs a list, got {}", v.type_name()));
+                None
+            }
+        }
+    }
+
+    fn number_arg(&mut self, st: &State, name: &str, v: &Value) -> Option<Term> {
+        match v.scalar() {
+            Some(t) if v.is_number() => Some(t.clone()),
+            _ => {
+                self.error(st, ViolationKind::TypeError, format!("`{name}` needs a number, got {}", v.type_name()));
+                None
+            }
+        }
+    }
+
+    fn string_arg(&mut self, st: &State, name: &str, v: &Value) -> Option<Arc<str>> {
+        match v.scalar().and_then(|t| t.as_const()) {
+            Some(Const::Str(s)) => Some(s.clone()),
+            _ => {
+                self.error(
+                    st,
+                    ViolationKind::TypeError,
+                    format!("`{name}` needs a concrete string, got {}", v.type_name()),
+                );
+                None
+            }
+        }
+    }
+
+    fn index_arg(&mut self, st: &State, name: &str, v: &Value) -> Option<usize> {
+        match v.scalar().and_then(|t| t.as_int()) {
+            Some(i) if !i.is_zero() && i < &num::BigInt::zero() => {
+                self.error(st, ViolationKind::TypeError, format!("`{name}` needs a non-negative index, got {i}"));
+                None
+            }
+            Some(i) => Some(i.to_usize().unwrap_or(usize::MAX)),
+            None if v.is_number() => {
+                self.error(st, ViolationKind::Unsupported, format!("`{name}` with a symbolic index is not supported"));
+                None
+            }
+            None => {
+                self.error(
+                    st,
+                    ViolationKind::TypeError,
+                    format!("`{name}` needs an integer index, got {}", v.type_name()),
+                );
+                None
+            }
+        }
+    }
+}
+
+fn promote(a: &Term, b: &Term) -> (Term, Term) {
+    match (a.sort(), b.sort()) {
+        (Sort::Int, Sort::Real) => (crate::term::to_real(a), b.clone()),
+        (Sort::Real, Sort::Int) => (a.clone(), crate::term::to_real(b)),
+        _ => (a.clone(), b.clone()),
+    }
+}
+
+/// Common Lisp `format` for the directives plans use in messages and names: `~a`, `~d`, `~s`
+/// (the next argument), `~%` (newline), `~~`. Symbolic arguments print as their term.
+pub fn format_string(f: &str, args: &[Value]) -> String {
+    let mut out = String::new();
+    let mut it = args.iter();
+    let mut chars = f.chars();
+    while let Some(c) = chars.next() {
+        if c != '~' {
+            out.push(c);
+            continue;
+        }
+        match chars.next().map(|d| d.to_ascii_lowercase()) {
+            Some('a') | Some('d') | Some('s') => match it.next() {
+                Some(Value::Scalar(t)) if t.sort() == Sort::Str => match t.as_const() {
+                    Some(Const::Str(s)) => out.push_str(s),
+                    _ => out.push_str(&t.to_string()),
+                },
+                Some(v) => out.push_str(&v.to_string()),
+                None => {}
+            },
+            Some('%') => out.push('\n'),
+            Some('~') => out.push('~'),
+            Some(d) => {
+                out.push('~');
+                out.push(d);
+            }
+            None => out.push('~'),
+        }
+    }
+    out
+}
