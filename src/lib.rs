@@ -11,4 +11,5 @@ pub mod engine;
 pub mod ipvl;
 pub mod report;
 pub mod solver;
+pub mod syntax;
 pub mod term;

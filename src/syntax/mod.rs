@@ -1,0 +1,452 @@
+//! The Lisp reader, in rust-analyzer's style: a lossless, error-resilient syntax tree (rowan)
+//! that holds every byte of the input, with errors beside it, and a typed layer on top
+//! ([`Form`], [`Atom`]) that classifies atoms the way the Common Lisp reader does.
+//!
+//! Invariant: for every input, `parse(text).text() == text`, and parsing never panics. A file
+//! with one broken form still yields every other top-level form.
+//!
+//! Positions are byte offsets ([`rowan::TextRange`]); lines and columns come from
+//! [`crate::diag::LineIndex`]; UTF-16 is the LSP layer's business.
+
+mod kind;
+mod lexer;
+mod parser;
+
+pub use kind::{Lang, SyntaxElement, SyntaxKind, SyntaxNode, SyntaxToken};
+pub use rowan::{TextRange, TextSize};
+
+use num::{BigInt, BigRational, One, Zero};
+use rowan::{GreenNode, NodeOrToken};
+
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct SyntaxError {
+    pub range: TextRange,
+    pub message: String,
+}
+
+/// The result of reading a file: the tree and the errors found on the way.
+#[derive(Clone, Debug)]
+pub struct Parse {
+    green: GreenNode,
+    pub errors: Vec<SyntaxError>,
+}
+
+/// Reads `text`. Never fails.
+pub fn parse(text: &str) -> Parse {
+    let (green, errors) = parser::parse(text);
+    Parse { green, errors }
+}
+
+impl Parse {
+    pub fn root(&self) -> SyntaxNode {
+        SyntaxNode::new_root(self.green.clone())
+    }
+
+    /// The exact input text.
+    pub fn text(&self) -> String {
+        self.root().text().to_string()
+    }
+
+    /// The top-level forms (datum comments and features not selected are left out).
+    pub fn forms(&self) -> Vec<Form> {
+        forms_of(&self.root())
+    }
+}
+
+/// The features `#+`/`#-` test against: SBCL's on Linux/x86-64, plus `:seecer` (the SBCL
+/// prelude pushes it too, so both readings of a plan agree).
+pub const FEATURES: &[&str] =
+    &["SBCL", "COMMON-LISP", "ANSI-CL", "UNIX", "LINUX", "X86-64", "64-BIT", "LITTLE-ENDIAN", "SEECER"];
+
+/// A form: any element of the tree that is not trivia.
+#[derive(Clone, Debug, PartialEq, Eq, Hash)]
+pub struct Form(pub SyntaxElement);
+
+/// What a form is.
+#[derive(Clone, Debug, PartialEq)]
+pub enum FormKind {
+    List,
+    Vector,
+    /// `'x`, `` `x ``, `,x`, `,@x`, `#'x`: the prefix kind and the form after it.
+    Prefixed(SyntaxKind),
+    Atom(Atom),
+    Str(String),
+    Char(char),
+    /// Something that did not read (the error is in [`Parse::errors`]).
+    Error,
+}
+
+/// A classified atom.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Atom {
+    Int(BigInt),
+    Ratio(BigRational),
+    /// A float, read as the exact decimal it denotes (`0.2d0` is 1/5).
+    Float(BigRational),
+    Symbol(Symbol),
+    /// A lone `.` (dotted pair).
+    Dot,
+}
+
+#[derive(Clone, Debug, PartialEq, Eq, Hash)]
+pub struct Symbol {
+    /// The package prefix (upper-cased), if any; `None` for keywords and plain symbols.
+    pub package: Option<String>,
+    /// The name, case-folded (upper-cased) except inside `|…|` or after `\`.
+    pub name: String,
+    pub keyword: bool,
+    /// `#:name`
+    pub uninterned: bool,
+}
+
+impl Form {
+    pub fn range(&self) -> TextRange {
+        self.0.text_range()
+    }
+
+    pub fn syntax_kind(&self) -> SyntaxKind {
+        self.0.kind()
+    }
+
+    pub fn text(&self) -> String {
+        match &self.0 {
+            NodeOrToken::Node(n) => n.text().to_string(),
+            NodeOrToken::Token(t) => t.text().to_string(),
+        }
+    }
+
+    pub fn kind(&self) -> FormKind {
+        match &self.0 {
+            NodeOrToken::Node(n) => match n.kind() {
+                SyntaxKind::LIST => FormKind::List,
+                SyntaxKind::VECTOR => FormKind::Vector,
+                k @ (SyntaxKind::QUOTE
+                | SyntaxKind::QUASIQUOTE
+                | SyntaxKind::UNQUOTE
+                | SyntaxKind::UNQUOTE_SPLICING
+                | SyntaxKind::FUNCTION) => FormKind::Prefixed(k),
+                _ => FormKind::Error,
+            },
+            NodeOrToken::Token(t) => match t.kind() {
+                SyntaxKind::ATOM => match classify(t.text()) {
+                    Some(a) => FormKind::Atom(a),
+                    None => FormKind::Error,
+                },
+                SyntaxKind::STRING => FormKind::Str(string_value(t.text())),
+                SyntaxKind::CHAR => match char_value(t.text()) {
+                    Some(c) => FormKind::Char(c),
+                    None => FormKind::Error,
+                },
+                _ => FormKind::Error,
+            },
+        }
+    }
+
+    /// The elements of a list or vector, or the form after a prefix.
+    pub fn items(&self) -> Vec<Form> {
+        match &self.0 {
+            NodeOrToken::Node(n) => forms_of(n),
+            NodeOrToken::Token(_) => Vec::new(),
+        }
+    }
+
+    pub fn is_list(&self) -> bool {
+        self.syntax_kind() == SyntaxKind::LIST
+    }
+
+    /// True for a list whose closing paren is missing.
+    pub fn is_unclosed(&self) -> bool {
+        match &self.0 {
+            NodeOrToken::Node(n) if matches!(n.kind(), SyntaxKind::LIST | SyntaxKind::VECTOR) => {
+                n.last_token().map(|t| t.kind()) != Some(SyntaxKind::R_PAREN)
+            }
+            _ => false,
+        }
+    }
+
+    pub fn as_symbol(&self) -> Option<Symbol> {
+        match self.kind() {
+            FormKind::Atom(Atom::Symbol(s)) => Some(s),
+            _ => None,
+        }
+    }
+
+    /// The symbol's name if this is a symbol without a package prefix other than `pkgs`
+    /// (e.g. `cpl:par` or `par`, with `pkgs = ["CPL"]`).
+    pub fn symbol_name(&self) -> Option<String> {
+        self.as_symbol().filter(|s| !s.keyword).map(|s| s.name)
+    }
+}
+
+fn forms_of(n: &SyntaxNode) -> Vec<Form> {
+    let mut out = Vec::new();
+    for c in n.children_with_tokens() {
+        let k = c.kind();
+        if k.is_trivia()
+            || matches!(
+                k,
+                SyntaxKind::L_PAREN
+                    | SyntaxKind::R_PAREN
+                    | SyntaxKind::HASH_PAREN
+                    | SyntaxKind::QUOTE_MARK
+                    | SyntaxKind::BACKQUOTE_MARK
+                    | SyntaxKind::COMMA_MARK
+                    | SyntaxKind::COMMA_AT_MARK
+                    | SyntaxKind::HASH_QUOTE_MARK
+                    | SyntaxKind::DATUM_COMMENT
+            )
+        {
+            continue;
+        }
+        if k == SyntaxKind::FEATURE {
+            if let NodeOrToken::Node(f) = &c {
+                let parts = forms_of_raw(f);
+                let plus = f.first_token().map(|t| t.kind()) == Some(SyntaxKind::HASH_PLUS);
+                if let (Some(test), Some(form)) = (parts.first(), parts.get(1)) {
+                    if feature_holds(test) == plus {
+                        out.push(form.clone());
+                    }
+                }
+            }
+            continue;
+        }
+        out.push(Form(c));
+    }
+    out
+}
+
+/// Children forms without feature selection (for the parts of a `#+` node).
+fn forms_of_raw(n: &SyntaxNode) -> Vec<Form> {
+    n.children_with_tokens()
+        .filter(|c| !c.kind().is_trivia() && !matches!(c.kind(), SyntaxKind::HASH_PLUS | SyntaxKind::HASH_MINUS))
+        .map(Form)
+        .collect()
+}
+
+/// Evaluates a feature expression: a symbol, or `(:and …)`, `(:or …)`, `(:not x)`.
+pub fn feature_holds(f: &Form) -> bool {
+    if let Some(s) = f.as_symbol() {
+        return FEATURES.contains(&s.name.as_str());
+    }
+    if f.is_list() {
+        let items = f.items();
+        let Some(op) = items.first().and_then(|o| o.as_symbol()) else { return false };
+        let rest = &items[1..];
+        return match op.name.as_str() {
+            "AND" => rest.iter().all(feature_holds),
+            "OR" => rest.iter().any(feature_holds),
+            "NOT" => !rest.first().is_some_and(feature_holds),
+            _ => false,
+        };
+    }
+    false
+}
+
+/// Classifies an atom token as the Common Lisp reader would (radix 10).
+pub fn classify(text: &str) -> Option<Atom> {
+    if text == "." {
+        return Some(Atom::Dot);
+    }
+    let has_escape = text.contains('|') || text.contains('\\');
+    if !has_escape {
+        if let Some(n) = number(text) {
+            return Some(n);
+        }
+    }
+    let (uninterned, body) = match text.strip_prefix("#:") {
+        Some(b) => (true, b),
+        None => (false, text),
+    };
+    // Split at the first unescaped colon(s).
+    let mut package = None;
+    let mut name_part = body;
+    let mut keyword = false;
+    if let Some(i) = unescaped_colon(body) {
+        let pkg = &body[..i];
+        let rest = &body[i..];
+        let rest = rest.strip_prefix("::").or_else(|| rest.strip_prefix(':')).unwrap_or(rest);
+        if pkg.is_empty() {
+            keyword = true;
+        } else {
+            package = Some(fold(pkg));
+        }
+        name_part = rest;
+    }
+    Some(Atom::Symbol(Symbol { package, name: fold(name_part), keyword, uninterned }))
+}
+
+fn unescaped_colon(s: &str) -> Option<usize> {
+    let mut in_bar = false;
+    let mut esc = false;
+    for (i, c) in s.char_indices() {
+        if esc {
+            esc = false;
+            continue;
+        }
+        match c {
+            '\\' => esc = true,
+            '|' => in_bar = !in_bar,
+            ':' if !in_bar => return Some(i),
+            _ => {}
+        }
+    }
+    None
+}
+
+/// Upper-cases outside `|…|` and escapes, and removes the escape characters.
+fn fold(s: &str) -> String {
+    let mut out = String::new();
+    let mut in_bar = false;
+    let mut esc = false;
+    for c in s.chars() {
+        if esc {
+            out.push(c);
+            esc = false;
+            continue;
+        }
+        match c {
+            '\\' => esc = true,
+            '|' => in_bar = !in_bar,
+            c if in_bar => out.push(c),
+            c => out.extend(c.to_uppercase()),
+        }
+    }
+    out
+}
+
+fn number(t: &str) -> Option<Atom> {
+    let (neg, body) = match t.as_bytes().first()? {
+        b'-' => (true, &t[1..]),
+        b'+' => (false, &t[1..]),
+        _ => (false, t),
+    };
+    if body.is_empty() {
+        return None;
+    }
+    let sign = |x: BigInt| if neg { -x } else { x };
+    let digits = |s: &str| !s.is_empty() && s.bytes().all(|b| b.is_ascii_digit());
+    // integer, with an optional trailing decimal point
+    let int_body = body.strip_suffix('.').unwrap_or(body);
+    if digits(int_body) {
+        return Some(Atom::Int(sign(int_body.parse().ok()?)));
+    }
+    // ratio
+    if let Some((n, d)) = body.split_once('/') {
+        if digits(n) && digits(d) {
+            let d: BigInt = d.parse().ok()?;
+            if d.is_zero() {
+                return None;
+            }
+            return Some(Atom::Ratio(BigRational::new(sign(n.parse().ok()?), d)));
+        }
+        return None;
+    }
+    // float: [digits][.digits][exponent]
+    let lower = body.to_ascii_lowercase();
+    let (mant, exp) = match lower.find(['e', 's', 'f', 'd', 'l']) {
+        Some(i) => (&lower[..i], Some(&lower[i + 1..])),
+        None => (&lower[..], None),
+    };
+    let (ip, fp) = match mant.split_once('.') {
+        Some((a, b)) => (a, b),
+        None => (mant, ""),
+    };
+    if !(ip.is_empty() || digits(ip)) || !(fp.is_empty() || digits(fp)) || (ip.is_empty() && fp.is_empty()) {
+        return None;
+    }
+    if exp.is_none() && fp.is_empty() {
+        return None;
+    }
+    let e: i64 = match exp {
+        Some(e) => {
+            let (en, ed) = match e.as_bytes().first() {
+                Some(b'-') => (true, &e[1..]),
+                Some(b'+') => (false, &e[1..]),
+                _ => (false, e),
+            };
+            if !digits(ed) || ed.len() > 5 {
+                return None;
+            }
+            let v: i64 = ed.parse().ok()?;
+            if en {
+                -v
+            } else {
+                v
+            }
+        }
+        None => 0,
+    };
+    let m: BigInt = format!("{ip}{fp}").parse().ok()?;
+    let scale = e - fp.len() as i64;
+    let ten = BigInt::from(10);
+    let mut r = BigRational::from_integer(sign(m));
+    if scale > 0 {
+        r *= BigRational::from_integer(num::pow(ten, scale as usize));
+    } else if scale < 0 {
+        r /= BigRational::from_integer(num::pow(ten, (-scale) as usize));
+    }
+    debug_assert!(!r.denom().is_zero() && r.denom() >= &BigInt::one());
+    Some(Atom::Float(r))
+}
+
+/// The value of a string token (`\` escapes the next character, as in Common Lisp).
+pub fn string_value(t: &str) -> String {
+    let body = t.strip_prefix('"').unwrap_or(t);
+    let body = body.strip_suffix('"').unwrap_or(body);
+    let mut out = String::new();
+    let mut esc = false;
+    for c in body.chars() {
+        if esc {
+            out.push(c);
+            esc = false;
+        } else if c == '\\' {
+            esc = true;
+        } else {
+            out.push(c);
+        }
+    }
+    out
+}
+
+/// The value of a character token `#\x` / `#\Name`.
+pub fn char_value(t: &str) -> Option<char> {
+    let body = t.strip_prefix("#\\")?;
+    let mut cs = body.chars();
+    let first = cs.next()?;
+    if cs.next().is_none() {
+        return Some(first);
+    }
+    Some(match body.to_ascii_lowercase().as_str() {
+        "space" => ' ',
+        "newline" | "linefeed" => '\n',
+        "tab" => '\t',
+        "return" => '\r',
+        "page" => '\x0c',
+        "backspace" => '\x08',
+        "rubout" => '\x7f',
+        "nul" | "null" => '\0',
+        "escape" | "esc" => '\x1b',
+        _ => return None,
+    })
+}
+
+/// The `load` targets of a file's top-level `(load "…")` forms, for callers that gather the
+/// files a plan needs before compiling it.
+pub fn load_targets(p: &Parse) -> Vec<String> {
+    let mut out = Vec::new();
+    for f in p.forms() {
+        if !f.is_list() {
+            continue;
+        }
+        let items = f.items();
+        if items.first().and_then(|h| h.symbol_name()).as_deref() == Some("LOAD") {
+            if let Some(FormKind::Str(s)) = items.get(1).map(|a| a.kind()) {
+                out.push(s);
+            }
+        }
+    }
+    out
+}
+
+#[cfg(test)]
+mod tests;
