@@ -13,11 +13,11 @@ fn terminates(c: char) -> bool {
 /// Consumes the rest of a symbol/number token (with `|…|` and `\x` escapes).
 fn atom_rest(lex: &mut Lexer<Tok>) {
     let rest = lex.remainder();
-    let mut chars = rest.char_indices().peekable();
+    let chars = rest.char_indices();
     let mut end = 0;
     let mut in_bar = lex.slice().ends_with('|');
     let mut escaped = lex.slice().ends_with('\\');
-    while let Some((i, c)) = chars.next() {
+    for (i, c) in chars {
         if escaped {
             escaped = false;
             end = i + c.len_utf8();
