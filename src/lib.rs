@@ -6,6 +6,7 @@
 //! I/O; the binaries in `src/bin` and `src/main.rs` read files and print.
 
 pub mod cancel;
+pub mod compile;
 pub mod diag;
 pub mod engine;
 pub mod ipvl;

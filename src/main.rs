@@ -36,11 +36,38 @@ struct RunArgs {
     strategy: String,
 }
 
+#[derive(clap::Args, Clone)]
+struct PlanArgs {
+    /// The plan (annotated CPL); files it `load`s are read relative to it.
+    plan: String,
+    /// Replace the initial value of `*NAME*` (repeatable), e.g. `--set world-size=5`.
+    #[arg(long = "set", value_name = "NAME=VALUE")]
+    set: Vec<String>,
+    /// Files outside this directory cannot be loaded (default: the plan's directory).
+    #[arg(long, value_name = "DIR")]
+    root: Option<String>,
+}
+
 #[derive(Subcommand)]
 enum Cmd {
     /// Verify an IPVL program.
     Run {
         file: String,
+        #[command(flatten)]
+        args: RunArgs,
+    },
+    /// Compile a CPL plan (and what it loads) to IPVL.
+    Compile {
+        #[command(flatten)]
+        plan: PlanArgs,
+        /// Write the IPVL here instead of stdout.
+        #[arg(short = 'o', value_name = "OUT.ipvl")]
+        out: Option<String>,
+    },
+    /// Compile a CPL plan and verify it.
+    Verify {
+        #[command(flatten)]
+        plan: PlanArgs,
         #[command(flatten)]
         args: RunArgs,
     },
@@ -58,6 +85,8 @@ fn main() -> ExitCode {
     // Deep term DAGs (long loops) are walked recursively: give the work a large stack.
     let worker = std::thread::Builder::new().stack_size(1 << 30).spawn(move || match cli.cmd {
         Cmd::Run { file, args } => cmd_run(&file, &args),
+        Cmd::Compile { plan, out } => cmd_compile(&plan, out.as_deref()),
+        Cmd::Verify { plan, args } => cmd_verify(&plan, &args),
     });
     match worker.map(|h| h.join()) {
         Ok(Ok(code)) => ExitCode::from(code),
@@ -108,6 +137,76 @@ fn options(args: &RunArgs) -> Result<Options, String> {
     })
 }
 
+/// Compiles a plan, reading the files it loads from disk. Prints diagnostics (errors and
+/// warnings) to stderr; `Err(3)` if it does not compile.
+fn compile_plan(p: &PlanArgs) -> Result<seecer::ipvl::Program, u8> {
+    use seecer::compile::{Compiler, FileSet, Options, Severity};
+    let mut set = Vec::new();
+    for s in &p.set {
+        match s.split_once('=') {
+            Some((n, v)) if !n.trim().is_empty() && !v.trim().is_empty() => {
+                set.push((n.trim().to_string(), v.trim().to_string()))
+            }
+            _ => {
+                eprintln!("seecer: error: --set needs NAME=VALUE, got `{s}`");
+                return Err(3);
+            }
+        }
+    }
+    let opts = Options { root: p.root.clone(), set };
+    let mut files = FileSet::new();
+    let text = read(&p.plan)?;
+    files.insert(&p.plan, &text);
+    let mut compiler = Compiler::new();
+    let mut tried = std::collections::HashSet::new();
+    loop {
+        let out = compiler.compile(&files, &p.plan, &opts);
+        // Read the files `load` asked for, then compile again.
+        let mut more = false;
+        for m in &out.missing {
+            if tried.insert(m.clone()) {
+                if let Ok(t) = std::fs::read_to_string(m) {
+                    files.insert(m, &t);
+                    more = true;
+                }
+            }
+        }
+        if more {
+            continue;
+        }
+        for d in out.diagnostics.iter().filter(|d| d.severity != Severity::Hint) {
+            eprintln!("{d}");
+        }
+        return out.program.ok_or(3);
+    }
+}
+
+fn cmd_compile(p: &PlanArgs, out: Option<&str>) -> u8 {
+    let prog = match compile_plan(p) {
+        Ok(prog) => prog,
+        Err(c) => return c,
+    };
+    let text = seecer::ipvl::print(&prog, true);
+    match out {
+        Some(path) => {
+            if let Err(e) = std::fs::write(path, text) {
+                eprintln!("{path}:1:1: error: cannot write file: {e}");
+                return 3;
+            }
+        }
+        None => print!("{text}"),
+    }
+    0
+}
+
+fn cmd_verify(p: &PlanArgs, args: &RunArgs) -> u8 {
+    let prog = match compile_plan(p) {
+        Ok(prog) => prog,
+        Err(c) => return c,
+    };
+    verify(&prog, args)
+}
+
 fn cmd_run(file: &str, args: &RunArgs) -> u8 {
     let text = match read(file) {
         Ok(t) => t,
@@ -120,6 +219,10 @@ fn cmd_run(file: &str, args: &RunArgs) -> u8 {
             return 3;
         }
     };
+    verify(&prog, args)
+}
+
+fn verify(prog: &seecer::ipvl::Program, args: &RunArgs) -> u8 {
     let opts = match options(args) {
         Ok(o) => o,
         Err(m) => {
@@ -129,14 +232,14 @@ fn cmd_run(file: &str, args: &RunArgs) -> u8 {
     };
     let show = opts.progress.is_some();
     let cancel = CancelToken::new();
-    let r = engine::run(&prog, opts, &cancel);
+    let r = engine::run(prog, opts, &cancel);
     if show && r.time.as_secs_f64() >= 1.0 {
         eprint!("\r\x1b[2K");
     }
     if args.json {
-        println!("{}", seecer::report::to_json(&prog, &r));
+        println!("{}", seecer::report::to_json(prog, &r));
     } else {
-        print!("{}", seecer::report::to_text(&prog, &r));
+        print!("{}", seecer::report::to_text(prog, &r));
     }
     match r.verdict {
         Verdict::Verified => 0,

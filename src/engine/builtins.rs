@@ -155,7 +155,7 @@ impl Executor<'_> {
                         format!("a designator kind must be a symbol, got {}", kind.type_name()),
                     );
                 };
-                if props.len() % 2 != 0 {
+                if !props.len().is_multiple_of(2) {
                     return self.fail(st, ViolationKind::Arity, "`designator` needs key/value pairs".into());
                 }
                 let mut ps = Vec::new();

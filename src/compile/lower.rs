@@ -1,0 +1,2147 @@
+//! One top-level Lisp form → an IPVL fragment (paper §III-C2: linearisation). Expressions
+//! compile to instructions that leave their value in an operand (a literal or a variable);
+//! `let` scopes end with `unlet` at top level (as in Listing 7); inside functions every local
+//! and temporary is declared in the function's prologue, so a callee never writes a caller's
+//! variables through IPVL's fall-back to top-level bindings.
+
+use super::names;
+use super::{CDiag, Severity};
+use crate::ipvl::{BinOp, Call, Expr, Function, Instr, InstrKind, Loc, Name, Operand, SymType, UnOp};
+use crate::syntax::{Atom, Form, FormKind, SyntaxKind};
+use num::{BigInt, BigRational, Zero};
+use rustc_hash::{FxHashMap, FxHashSet};
+use std::sync::Arc;
+
+type R<T> = Result<T, ()>;
+
+/// What the whole program defines, as far as compiling one form needs to know.
+#[derive(Default, Debug)]
+pub struct Globals {
+    /// Special (global) variables: `defvar`, `defparameter`, `defconstant`.
+    pub specials: FxHashSet<String>,
+    pub functions: FxHashMap<String, Signature>,
+    /// `--set` overrides: Lisp name (`*WORLD-SIZE*`) → value form text.
+    pub overrides: FxHashMap<String, String>,
+}
+
+/// How a function is called: what a caller must know to pass arguments.
+#[derive(Clone, Debug, Hash, PartialEq, Eq, Default)]
+pub struct Signature {
+    pub ipvl: String,
+    pub required: usize,
+    pub optional: usize,
+    /// Keyword names (upper-case, without colon) of `&key` parameters, in order.
+    pub keys: Vec<String>,
+    pub rest: bool,
+}
+
+impl Signature {
+    /// Number of IPVL parameters: required, then (value, supplied-flag) for each optional and
+    /// key parameter, then the rest list.
+    pub fn ipvl_arity(&self) -> usize {
+        self.required + 2 * (self.optional + self.keys.len()) + usize::from(self.rest)
+    }
+}
+
+/// A compiled top-level form. Names index `names`; `Loc`s carry the file and the byte range
+/// relative to the form's start (line and column are filled in when the program is assembled,
+/// so the fragment stays valid when the form moves in its file).
+#[derive(Debug, Default)]
+pub struct Frag {
+    pub names: Vec<Arc<str>>,
+    pub top: Vec<Instr>,
+    pub functions: Vec<Function>,
+    pub diags: Vec<CDiag>,
+    pub failed: bool,
+}
+
+/// The lambda list of a `defun`: the parts a caller needs ([`Signature`]) plus the parameter
+/// forms the callee needs.
+pub struct LambdaList {
+    pub required: Vec<Form>,
+    /// (variable, default, supplied-p variable)
+    pub optional: Vec<(Form, Option<Form>, Option<Form>)>,
+    /// (keyword name, variable, default, supplied-p)
+    pub keys: Vec<(String, Form, Option<Form>, Option<Form>)>,
+    pub rest: Option<Form>,
+}
+
+pub fn lambda_list(list: &Form) -> Result<LambdaList, (Form, String)> {
+    let mut ll = LambdaList { required: vec![], optional: vec![], keys: vec![], rest: None };
+    if !list.is_list() {
+        if list.as_symbol().is_some_and(|s| s.name == "NIL") {
+            return Ok(ll);
+        }
+        return Err((list.clone(), "expected a parameter list".into()));
+    }
+    let mut mode = 0; // 0 required, 1 optional, 2 key, 3 rest
+    for p in list.items() {
+        if let Some(s) = p.as_symbol() {
+            match s.name.as_str() {
+                "&OPTIONAL" => {
+                    mode = 1;
+                    continue;
+                }
+                "&KEY" => {
+                    mode = 2;
+                    continue;
+                }
+                "&REST" | "&BODY" => {
+                    mode = 3;
+                    continue;
+                }
+                n if n.starts_with('&') => {
+                    return Err((p.clone(), format!("`{}` is not in the verifiable subset yet", n.to_lowercase())))
+                }
+                _ => {}
+            }
+        }
+        let (var, default, supplied) = if p.is_list() {
+            let it = p.items();
+            (it.first().cloned(), it.get(1).cloned(), it.get(2).cloned())
+        } else {
+            (Some(p.clone()), None, None)
+        };
+        let Some(var) = var.filter(|v| v.as_symbol().is_some()) else {
+            return Err((p.clone(), "expected a parameter name".into()));
+        };
+        match mode {
+            0 => {
+                if p.is_list() {
+                    return Err((p.clone(), "a required parameter must be a symbol".into()));
+                }
+                ll.required.push(var)
+            }
+            1 => ll.optional.push((var, default, supplied)),
+            2 => {
+                let key = var.as_symbol().map(|s| s.name).unwrap_or_default();
+                ll.keys.push((key, var, default, supplied))
+            }
+            _ => {
+                if ll.rest.is_some() {
+                    return Err((p.clone(), "only one `&rest` parameter is allowed".into()));
+                }
+                ll.rest = Some(var)
+            }
+        }
+    }
+    Ok(ll)
+}
+
+#[derive(Clone)]
+enum Binding {
+    Lexical(Name),
+    /// A variable of an enclosing function, passed by value into a lifted local function:
+    /// it can be read, not assigned.
+    Captured(Name),
+    Special,
+}
+
+struct Block {
+    name: String,
+    end: Name,
+    result: Name,
+    cleanup_depth: usize,
+}
+
+enum Cleanup {
+    Unlet(Name),
+    Restore { global: Name, saved: Name },
+}
+
+struct LocalFn {
+    lisp: String,
+    sig: Signature,
+    /// Captured lexical variables, passed as extra trailing arguments.
+    captured: Vec<Name>,
+}
+
+/// A compiled expression: where its value is, and whether it is known to be a Boolean.
+#[derive(Clone)]
+struct Val {
+    op: Operand,
+    boolean: bool,
+}
+
+impl Val {
+    fn of(op: Operand) -> Val {
+        let boolean = matches!(op, Operand::Bool(_));
+        Val { op, boolean }
+    }
+    fn bool(op: Operand) -> Val {
+        Val { op, boolean: true }
+    }
+    fn nil() -> Val {
+        Val::of(Operand::Bool(false))
+    }
+}
+
+/// The state of one body (top level or a function) being emitted.
+#[derive(Default)]
+struct Body {
+    code: Vec<Instr>,
+    in_fn: bool,
+    scopes: Vec<(String, Binding)>,
+    blocks: Vec<Block>,
+    cleanups: Vec<Cleanup>,
+    locals: Vec<Name>,
+}
+
+pub struct Lower<'g> {
+    g: &'g Globals,
+    file: u32,
+    base: u32,
+    names: Vec<Arc<str>>,
+    name_map: FxHashMap<String, Name>,
+    body: Body,
+    used: FxHashSet<String>,
+    counter: usize,
+    span: (u32, u32),
+    local_fns: Vec<LocalFn>,
+    functions: Vec<Function>,
+    diags: Vec<CDiag>,
+    /// The IPVL name of the function being compiled (for lifted local functions).
+    fn_name: String,
+}
+
+/// Symbol names of the packages whose symbols the compiler knows (`cl:car`, `cpl:par`, …).
+const KNOWN_PACKAGES: &[&str] = &[
+    "CL",
+    "COMMON-LISP",
+    "CPL",
+    "CRAM-LANGUAGE",
+    "DESIG",
+    "CRAM-DESIGNATORS",
+    "EXE",
+    "CRAM-EXECUTIVES",
+    "CL-USER",
+    "COMMON-LISP-USER",
+];
+
+/// The head name of a list form, package prefixes of known packages dropped.
+pub fn head_name(f: &Form) -> Option<String> {
+    let h = f.items().into_iter().next()?;
+    let s = h.as_symbol()?;
+    if s.keyword {
+        return None;
+    }
+    match &s.package {
+        Some(p) if !KNOWN_PACKAGES.contains(&p.as_str()) => Some(format!("{p}:{}", s.name)),
+        _ => Some(s.name),
+    }
+}
+
+const UNSUPPORTED_CPL: &[&str] = &[
+    "PURSUE",
+    "TRY-ALL",
+    "TRY-IN-ORDER",
+    "TRY-EACH-IN-ORDER",
+    "WITH-FAILURE-HANDLING",
+    "FAIL",
+    "MAKE-FLUENT",
+    "VALUE",
+    "WAIT-FOR",
+    "WHENEVER",
+    "PULSED",
+    "FL-AND",
+    "FL-OR",
+    "FL-NOT",
+    "FL-FUNCALL",
+    "WITH-TASK-SUSPENDED",
+    "PARTIAL-ORDER",
+    "RETRY",
+    "WITH-RETRY-COUNTERS",
+    "DO-RETRY",
+    "ON-EVENT",
+    "WITH-POLICY",
+];
+
+impl<'g> Lower<'g> {
+    /// `base` is the form's start offset; `prefix` names the top level in the names of
+    /// lifted local functions (stable for the form's text, so fragments stay cacheable).
+    pub fn new(g: &'g Globals, file: u32, base: u32, prefix: &str) -> Self {
+        Lower {
+            g,
+            file,
+            base,
+            names: Vec::new(),
+            name_map: FxHashMap::default(),
+            body: Body::default(),
+            used: FxHashSet::default(),
+            counter: 0,
+            span: (0, 0),
+            local_fns: Vec::new(),
+            functions: Vec::new(),
+            diags: Vec::new(),
+            fn_name: prefix.to_string(),
+        }
+    }
+
+    pub fn finish(mut self, failed: bool) -> Frag {
+        let mut top = std::mem::take(&mut self.body.code);
+        if resolve_labels(&mut top).is_err() {
+            self.diag(Severity::Error, self.span, "internal: unresolved label".into());
+        }
+        let failed = failed || self.diags.iter().any(|d| d.severity == Severity::Error);
+        Frag { names: self.names, top, functions: self.functions, diags: self.diags, failed }
+    }
+
+    // ----- small helpers -----
+
+    fn name(&mut self, s: &str) -> Name {
+        if let Some(&n) = self.name_map.get(s) {
+            return n;
+        }
+        let n = Name(self.names.len() as u32);
+        self.names.push(Arc::from(s));
+        self.name_map.insert(s.to_string(), n);
+        n
+    }
+
+    fn rel(&self, f: &Form) -> (u32, u32) {
+        let r = f.range();
+        (u32::from(r.start()).saturating_sub(self.base), u32::from(r.end()).saturating_sub(self.base))
+    }
+
+    /// Records a diagnostic; its range is relative to the form's start, like `Loc`s.
+    fn diag(&mut self, severity: Severity, range: (u32, u32), message: String) {
+        self.diags.push(CDiag { file: self.file, start: range.0, end: range.1, severity, message });
+    }
+
+    fn err<T>(&mut self, f: &Form, msg: impl Into<String>) -> R<T> {
+        let r = self.rel(f);
+        self.diag(Severity::Error, r, msg.into());
+        Err(())
+    }
+
+    fn emit(&mut self, kind: InstrKind) {
+        let loc = Loc { file: self.file, line: 0, col: 0, start: self.span.0, end: self.span.1 };
+        self.body.code.push(Instr { kind, loc });
+    }
+
+    fn assign(&mut self, dst: Name, e: Expr) {
+        self.emit(InstrKind::Assign { dst, expr: e, is_let: false });
+    }
+
+    fn fresh(&mut self, base: &str) -> String {
+        let mut cand = base.to_string();
+        let mut k = 1;
+        while self.used.contains(&cand) {
+            k += 1;
+            cand = format!("{base}_{k}");
+        }
+        self.used.insert(cand.clone());
+        cand
+    }
+
+    fn tmp(&mut self) -> Name {
+        self.counter += 1;
+        let s = self.fresh(&format!("_t{}", self.counter));
+        let n = self.name(&s);
+        if self.body.in_fn {
+            self.body.locals.push(n);
+        }
+        n
+    }
+
+    fn label(&mut self, hint: &str) -> Name {
+        self.counter += 1;
+        let s = format!("{hint}{}", self.counter);
+        self.name(&s)
+    }
+
+    fn place_label(&mut self, l: Name) {
+        self.emit(InstrKind::Label(l));
+    }
+
+    fn goto(&mut self, l: Name) {
+        self.emit(InstrKind::Goto { label: l, target: 0 });
+    }
+
+    fn if_goto(&mut self, c: Operand, l: Name) {
+        self.emit(InstrKind::If { cond: c, label: l, target: 0 });
+    }
+
+    /// A fresh variable for a lexical binding of `lisp`.
+    fn local_var(&mut self, lisp: &str) -> Name {
+        let s = self.fresh(&names::local(lisp));
+        let n = self.name(&s);
+        if self.body.in_fn {
+            self.body.locals.push(n);
+        }
+        n
+    }
+
+    /// Stores an operand in a new temporary (to keep a value across later side effects).
+    fn spill(&mut self, v: Val) -> Val {
+        let t = self.tmp();
+        self.assign(t, Expr::Operand(v.op));
+        Val { op: Operand::Var(t), boolean: v.boolean }
+    }
+
+    fn call_builtin(&mut self, f: &str, args: Vec<Operand>) -> Operand {
+        let t = self.tmp();
+        let func = self.name(f);
+        self.assign(t, Expr::Call(Call { func, target: None, args }));
+        Operand::Var(t)
+    }
+
+    fn binop(&mut self, op: BinOp, a: Operand, b: Operand) -> Operand {
+        let t = self.tmp();
+        self.assign(t, Expr::Binary(op, a, b));
+        Operand::Var(t)
+    }
+
+    /// A Boolean operand for `v`: itself if known Boolean, else `truthy(v)`.
+    fn truth(&mut self, v: Val) -> Operand {
+        if v.boolean {
+            v.op
+        } else {
+            self.call_builtin("truthy", vec![v.op])
+        }
+    }
+
+    fn symbol_value(&mut self, lisp_name: &str) -> Operand {
+        self.call_builtin("symbol", vec![Operand::Str(Arc::from(lisp_name))])
+    }
+
+    fn real_operand(&mut self, r: &BigRational) -> Operand {
+        // A decimal literal when exact, else numerator / denominator.
+        let mut d = r.denom().clone();
+        let two = BigInt::from(2);
+        let five = BigInt::from(5);
+        while (&d % &two).is_zero() {
+            d /= &two;
+        }
+        while (&d % &five).is_zero() {
+            d /= &five;
+        }
+        if d == BigInt::from(1) {
+            return Operand::Real(r.clone());
+        }
+        let n = Operand::Int(r.numer().clone());
+        let dn = Operand::Int(r.denom().clone());
+        self.binop(BinOp::Div, n, dn)
+    }
+
+    fn lookup(&self, lisp: &str) -> Option<Binding> {
+        self.body.scopes.iter().rev().find(|(n, _)| n == lisp).map(|(_, b)| b.clone())
+    }
+
+    fn global_name(&mut self, lisp: &str) -> Name {
+        let s = names::global(lisp);
+        self.name(&s)
+    }
+
+    fn with_span<T>(&mut self, f: &Form, k: impl FnOnce(&mut Self) -> T) -> T {
+        let saved = self.span;
+        self.span = self.rel(f);
+        let r = k(self);
+        self.span = saved;
+        r
+    }
+
+    // ----- top-level forms -----
+
+    /// Compiles a top-level form (other than `load`, handled by the caller).
+    pub fn top_form(&mut self, f: &Form) -> R<()> {
+        self.span = self.rel(f);
+        let head = if f.is_list() { head_name(f) } else { None };
+        match head.as_deref() {
+            Some("DEFUN" | "DEF-CRAM-FUNCTION" | "DEF-TOP-LEVEL-CRAM-FUNCTION" | "DEF-PLAN") => self.defun(f),
+            Some("DEFVAR" | "DEFPARAMETER" | "DEFCONSTANT") => self.defvar(f),
+            Some("IN-PACKAGE" | "DEFPACKAGE" | "DECLAIM" | "PROCLAIM") => Ok(()),
+            _ => {
+                self.expr(f)?;
+                Ok(())
+            }
+        }
+    }
+
+    fn defvar(&mut self, f: &Form) -> R<()> {
+        let items = f.items();
+        let Some(var) = items.get(1).and_then(|v| v.as_symbol()) else {
+            return self.err(f, "expected a variable name");
+        };
+        let g = self.global_name(&var.name);
+        let value = if let Some(text) = self.g.overrides.get(&var.name) {
+            let p = crate::syntax::parse(text);
+            match p.forms().first() {
+                Some(vf) if p.errors.is_empty() => {
+                    let vf = vf.clone();
+                    // The override's text is not in the file: give its code the form's span.
+                    let saved = (self.base, self.span);
+                    self.base = 0;
+                    let v = self.expr_in(&vf, Some(saved.1));
+                    (self.base, self.span) = saved;
+                    v?
+                }
+                _ => return self.err(f, format!("--set value `{text}` does not read as a Lisp value")),
+            }
+        } else {
+            match items.get(2) {
+                Some(init) => self.expr(init)?,
+                None => Val::nil(),
+            }
+        };
+        self.assign(g, Expr::Operand(value.op));
+        Ok(())
+    }
+
+    /// Compiles `f` (text that is not in the file, such as a `--set` value) with every
+    /// instruction attributed to `span`.
+    fn expr_in(&mut self, f: &Form, span: Option<(u32, u32)>) -> R<Val> {
+        let start = self.body.code.len();
+        let v = self.expr(f);
+        if let Some(s) = span {
+            for i in &mut self.body.code[start..] {
+                i.loc.start = s.0;
+                i.loc.end = s.1;
+            }
+        }
+        v
+    }
+
+    fn defun(&mut self, f: &Form) -> R<()> {
+        let items = f.items();
+        let Some(name) = items.get(1).and_then(|n| n.as_symbol()) else {
+            return self.err(f, "expected a function name");
+        };
+        let Some(params) = items.get(2) else {
+            return self.err(f, "expected a parameter list");
+        };
+        let ll = match lambda_list(params) {
+            Ok(ll) => ll,
+            Err((at, m)) => return self.err(&at, m),
+        };
+        let ipvl = names::function(&name.name);
+        let mut body: &[Form] = &items[3..];
+        // A docstring (a string followed by more forms) and declarations are skipped.
+        if body.len() > 1 && matches!(body[0].kind(), FormKind::Str(_)) {
+            body = &body[1..];
+        }
+        let loc = Loc { file: self.file, line: 0, col: 0, start: self.span.0, end: self.span.1 };
+        let func = self.function_body(&ipvl, &ll, &[], body, &name.name, loc)?;
+        self.functions.push(func);
+        Ok(())
+    }
+
+    /// Compiles a function body into an IPVL function. `captured` are lexical variables of an
+    /// enclosing scope (for lifted local functions), passed after the regular parameters.
+    fn function_body(
+        &mut self,
+        ipvl: &str,
+        ll: &LambdaList,
+        captured: &[(String, Name)],
+        body: &[Form],
+        block: &str,
+        loc: Loc,
+    ) -> R<Function> {
+        let saved_body = std::mem::replace(&mut self.body, Body { in_fn: true, ..Body::default() });
+        let saved_fn = std::mem::replace(&mut self.fn_name, ipvl.to_string());
+        let r = self.function_body_inner(ipvl, ll, captured, body, block, loc);
+        self.body = saved_body;
+        self.fn_name = saved_fn;
+        r
+    }
+
+    fn function_body_inner(
+        &mut self,
+        ipvl: &str,
+        ll: &LambdaList,
+        captured: &[(String, Name)],
+        body: &[Form],
+        block: &str,
+        loc: Loc,
+    ) -> R<Function> {
+        let mut params = Vec::new();
+        let bind_param = |me: &mut Self, v: &Form| -> Name {
+            let lisp = v.as_symbol().map(|s| s.name).unwrap_or_default();
+            let n = me.local_var(&lisp);
+            me.body.locals.retain(|x| *x != n);
+            if me.g.specials.contains(&lisp) {
+                // A special parameter: bind it dynamically around the body (see `let`).
+                me.body.scopes.push((lisp, Binding::Special));
+            } else {
+                me.body.scopes.push((lisp, Binding::Lexical(n)));
+            }
+            n
+        };
+        for r in &ll.required {
+            params.push(bind_param(self, r));
+        }
+        let mut defaults = Vec::new();
+        for (v, d, sp) in &ll.optional {
+            let n = bind_param(self, v);
+            let flag = self.local_var("supplied");
+            self.body.locals.retain(|x| *x != flag);
+            params.push(n);
+            params.push(flag);
+            defaults.push((n, flag, d.clone(), sp.clone()));
+        }
+        for (_, v, d, sp) in &ll.keys {
+            let n = bind_param(self, v);
+            let flag = self.local_var("supplied");
+            self.body.locals.retain(|x| *x != flag);
+            params.push(n);
+            params.push(flag);
+            defaults.push((n, flag, d.clone(), sp.clone()));
+        }
+        if let Some(r) = &ll.rest {
+            params.push(bind_param(self, r));
+        }
+        for (lisp, n) in captured {
+            let p = self.name(&format!("{}", self.names[n.0 as usize]));
+            params.push(p);
+            self.body.scopes.push((lisp.clone(), Binding::Captured(p)));
+        }
+        // Defaults, evaluated in the callee with the earlier parameters in scope.
+        for (n, flag, d, sp) in defaults {
+            let skip = self.label("supplied");
+            self.if_goto(Operand::Var(flag), skip);
+            let v = match &d {
+                Some(d) => self.expr(d)?,
+                None => Val::nil(),
+            };
+            self.assign(n, Expr::Operand(v.op));
+            self.place_label(skip);
+            if let Some(sp) = sp {
+                let lisp = sp.as_symbol().map(|s| s.name).unwrap_or_default();
+                let spn = self.local_var(&lisp);
+                self.assign(spn, Expr::Operand(Operand::Var(flag)));
+                self.body.scopes.push((lisp, Binding::Lexical(spn)));
+            }
+        }
+        // Special parameters become dynamic bindings of the globals.
+        let specials: Vec<(String, Name)> = ll
+            .required
+            .iter()
+            .filter_map(|v| v.as_symbol().map(|s| s.name))
+            .filter(|n| self.g.specials.contains(n))
+            .zip(params.clone())
+            .collect();
+        for (lisp, p) in &specials {
+            let g = self.global_name(lisp);
+            let saved = self.tmp();
+            self.assign(saved, Expr::Operand(Operand::Var(g)));
+            self.assign(g, Expr::Operand(Operand::Var(*p)));
+            self.body.cleanups.push(Cleanup::Restore { global: g, saved });
+        }
+        // The function is an implicit block named after it.
+        let result = self.tmp();
+        let end = self.label("return");
+        self.body.blocks.push(Block { name: block.to_string(), end, result, cleanup_depth: 0 });
+        let v = self.progn(body)?;
+        self.assign(result, Expr::Operand(v.op));
+        self.place_label(end);
+        self.body.blocks.pop();
+        self.run_cleanups(0);
+        self.emit(InstrKind::Return(Operand::Var(result)));
+        // Prologue: declare every local in this frame.
+        let mut code = Vec::new();
+        let mut seen = FxHashSet::default();
+        for n in std::mem::take(&mut self.body.locals) {
+            if seen.insert(n) && !params.contains(&n) {
+                code.push(Instr {
+                    kind: InstrKind::Assign { dst: n, expr: Expr::Operand(Operand::Bool(false)), is_let: true },
+                    loc,
+                });
+            }
+        }
+        code.append(&mut self.body.code);
+        if resolve_labels(&mut code).is_err() {
+            self.diag(Severity::Error, self.span, "internal: unresolved label".into());
+            return Err(());
+        }
+        let fname = self.name(ipvl);
+        Ok(Function { name: fname, params, body: code, loc })
+    }
+
+    fn run_cleanups(&mut self, depth: usize) {
+        while self.body.cleanups.len() > depth {
+            match self.body.cleanups.pop() {
+                Some(c) => self.emit_cleanup(&c),
+                None => break,
+            }
+        }
+    }
+
+    fn emit_cleanup(&mut self, c: &Cleanup) {
+        match c {
+            Cleanup::Unlet(n) => self.emit(InstrKind::Unlet(*n)),
+            Cleanup::Restore { global, saved } => self.assign(*global, Expr::Operand(Operand::Var(*saved))),
+        }
+    }
+
+    // ----- expressions -----
+
+    fn progn(&mut self, forms: &[Form]) -> R<Val> {
+        let mut last = Val::nil();
+        let mut ok = true;
+        for f in forms {
+            match self.expr(f) {
+                Ok(v) => last = v,
+                Err(()) => ok = false,
+            }
+        }
+        if ok {
+            Ok(last)
+        } else {
+            Err(())
+        }
+    }
+
+    fn expr(&mut self, f: &Form) -> R<Val> {
+        self.with_span(f, |me| me.expr_inner(f))
+    }
+
+    fn expr_inner(&mut self, f: &Form) -> R<Val> {
+        match f.kind() {
+            FormKind::Atom(Atom::Int(i)) => Ok(Val::of(Operand::Int(i))),
+            FormKind::Atom(Atom::Ratio(r)) | FormKind::Atom(Atom::Float(r)) => Ok(Val::of(self.real_operand(&r))),
+            FormKind::Str(s) => Ok(Val::of(Operand::Str(Arc::from(s.as_str())))),
+            FormKind::Char(c) => Ok(Val::of(Operand::Str(Arc::from(c.to_string().as_str())))),
+            FormKind::Atom(Atom::Symbol(s)) => {
+                if s.keyword {
+                    return Ok(Val::of(self.symbol_value(&format!(":{}", s.name))));
+                }
+                match s.name.as_str() {
+                    "T" => return Ok(Val::of(Operand::Bool(true))),
+                    "NIL" => return Ok(Val::nil()),
+                    _ => {}
+                }
+                match self.lookup(&s.name) {
+                    Some(Binding::Lexical(n) | Binding::Captured(n)) => Ok(Val::of(Operand::Var(n))),
+                    Some(Binding::Special) | None => {
+                        if !self.g.specials.contains(&s.name) && self.lookup(&s.name).is_none() {
+                            let r = self.rel(f);
+                            self.diag(Severity::Warning, r, format!("undefined variable `{}`", s.name.to_lowercase()));
+                        }
+                        let g = self.global_name(&s.name);
+                        Ok(Val::of(Operand::Var(g)))
+                    }
+                }
+            }
+            FormKind::Atom(Atom::Dot) => self.err(f, "a dot is only allowed inside a list"),
+            FormKind::Prefixed(SyntaxKind::QUOTE) => {
+                let inner = f.items().into_iter().next();
+                match inner {
+                    Some(q) => self.quoted(&q),
+                    None => self.err(f, "expected a form after `'`"),
+                }
+            }
+            FormKind::Prefixed(SyntaxKind::FUNCTION) => {
+                self.err(f, "a function object (`#'f`) is only supported as the first argument of `funcall`")
+            }
+            FormKind::Prefixed(SyntaxKind::QUASIQUOTE) => {
+                let inner = f.items().into_iter().next();
+                match inner {
+                    Some(q) => self.quasi(&q),
+                    None => self.err(f, "expected a form after the backquote"),
+                }
+            }
+            FormKind::Prefixed(_) => self.err(f, "a comma outside of a backquote"),
+            FormKind::Vector => self.err(f, "vectors (`#(…)`) are not in the verifiable subset yet"),
+            FormKind::Error => self.err(f, "this does not read as a Lisp form"),
+            FormKind::List => {
+                if f.is_unclosed() {
+                    return self.err(f, "this list has no closing `)`");
+                }
+                self.list_form(f)
+            }
+        }
+    }
+
+    fn quoted(&mut self, q: &Form) -> R<Val> {
+        match q.kind() {
+            FormKind::Atom(Atom::Symbol(s)) => {
+                if s.name == "NIL" && !s.keyword {
+                    return Ok(Val::nil());
+                }
+                if s.name == "T" && !s.keyword {
+                    return Ok(Val::of(Operand::Bool(true)));
+                }
+                let text = if s.keyword { format!(":{}", s.name) } else { s.name.clone() };
+                Ok(Val::of(self.symbol_value(&text)))
+            }
+            FormKind::List => {
+                let items = q.items();
+                if items.iter().any(|i| i.kind() == FormKind::Atom(Atom::Dot)) {
+                    return self.err(q, "dotted lists are not in the verifiable subset yet");
+                }
+                let mut ops = Vec::new();
+                for i in &items {
+                    ops.push(self.quoted(i)?.op);
+                }
+                if ops.is_empty() {
+                    return Ok(Val::nil());
+                }
+                Ok(Val::of(self.call_builtin("list", ops)))
+            }
+            FormKind::Prefixed(SyntaxKind::QUOTE) => {
+                let inner = q.items().into_iter().next();
+                match inner {
+                    Some(x) => {
+                        let quote = self.symbol_value("QUOTE");
+                        let v = self.quoted(&x)?;
+                        Ok(Val::of(self.call_builtin("list", vec![quote, v.op])))
+                    }
+                    None => self.err(q, "expected a form"),
+                }
+            }
+            _ => self.expr(q),
+        }
+    }
+
+    /// Backquote: `(a ,b ,@c)` builds a list; unquoted parts are evaluated.
+    fn quasi(&mut self, q: &Form) -> R<Val> {
+        match q.kind() {
+            FormKind::List => {
+                let mut parts: Vec<Operand> = Vec::new(); // lists to append
+                let mut run: Vec<Operand> = Vec::new();
+                for i in q.items() {
+                    match i.kind() {
+                        FormKind::Prefixed(SyntaxKind::UNQUOTE) => {
+                            let inner = i.items().into_iter().next();
+                            let Some(x) = inner else { return self.err(&i, "expected a form after `,`") };
+                            let v = self.expr(&x)?;
+                            let v = self.spill(v);
+                            run.push(v.op);
+                        }
+                        FormKind::Prefixed(SyntaxKind::UNQUOTE_SPLICING) => {
+                            let inner = i.items().into_iter().next();
+                            let Some(x) = inner else { return self.err(&i, "expected a form after `,@`") };
+                            if !run.is_empty() {
+                                let l = self.call_builtin("list", std::mem::take(&mut run));
+                                parts.push(l);
+                            }
+                            let v = self.expr(&x)?;
+                            let v = self.spill(v);
+                            parts.push(v.op);
+                        }
+                        FormKind::Atom(Atom::Dot) => {
+                            return self.err(&i, "dotted lists are not in the verifiable subset yet")
+                        }
+                        _ => {
+                            let v = self.quasi(&i)?;
+                            run.push(v.op);
+                        }
+                    }
+                }
+                if !run.is_empty() {
+                    let l = self.call_builtin("list", run);
+                    parts.push(l);
+                }
+                Ok(Val::of(match parts.len() {
+                    0 => Operand::Bool(false),
+                    1 => parts.remove(0),
+                    _ => self.call_builtin("append", parts),
+                }))
+            }
+            _ => self.quoted(q),
+        }
+    }
+
+    /// Compiles argument forms left to right; variables are copied when a later argument
+    /// could change them, so every argument has its value at the time it was evaluated.
+    fn args(&mut self, forms: &[Form]) -> R<Vec<Val>> {
+        let mut out = Vec::new();
+        let mut ok = true;
+        for (i, f) in forms.iter().enumerate() {
+            match self.expr(f) {
+                Ok(v) => {
+                    let later_effects = forms[i + 1..].iter().any(|g| g.is_list());
+                    let v = if matches!(v.op, Operand::Var(_)) && later_effects { self.spill(v) } else { v };
+                    out.push(v)
+                }
+                Err(()) => ok = false,
+            }
+        }
+        if ok {
+            Ok(out)
+        } else {
+            Err(())
+        }
+    }
+
+    fn list_form(&mut self, f: &Form) -> R<Val> {
+        let items = f.items();
+        let Some(head) = items.first() else { return Ok(Val::nil()) };
+        let args = &items[1..];
+        if head.is_list() {
+            let lambda = head_name(head);
+            if lambda.as_deref() == Some("LAMBDA") {
+                return self.err(head, "lambda expressions are not in the verifiable subset yet");
+            }
+            return self.err(head, "the head of a form must be a symbol");
+        }
+        let Some(sym) = head.as_symbol() else { return self.err(head, "the head of a form must be a symbol") };
+        if sym.keyword {
+            return self.err(head, "a keyword cannot be called");
+        }
+        let name = head_name(f).unwrap_or_default();
+        // Local functions shadow everything.
+        if let Some(i) = self.local_fns.iter().rposition(|l| l.lisp == name) {
+            return self.local_call(f, i, args);
+        }
+        match name.as_str() {
+            "QUOTE" => match args.first() {
+                Some(q) => self.quoted(q),
+                None => self.err(f, "`quote` needs a form"),
+            },
+            "PROGN" | "SEQ" | "TOP-LEVEL" | "WITH-TAGS" => self.progn(args),
+            "PAR" => {
+                let r = self.rel(f);
+                self.diag(Severity::Hint, r, "`par` runs its branches one after the other, in textual order: seecer verifies this one interleaving".into());
+                self.progn(args)
+            }
+            "PROG1" => {
+                let Some((first, rest)) = args.split_first() else { return self.err(f, "`prog1` needs a form") };
+                let v = self.expr(first)?;
+                let v = self.spill(v);
+                self.progn(rest)?;
+                Ok(v)
+            }
+            "IF" => self.if_form(f, args),
+            "WHEN" | "UNLESS" => {
+                let Some((c, body)) = args.split_first() else { return self.err(f, "expected a condition") };
+                let cv = self.expr(c)?;
+                let c = self.truth(cv);
+                let result = self.tmp();
+                self.assign(result, Expr::Operand(Operand::Bool(false)));
+                let skip = self.label("skip");
+                if name == "WHEN" {
+                    let nc = self.binop_unary_not(c);
+                    self.if_goto(nc, skip);
+                } else {
+                    self.if_goto(c, skip);
+                }
+                let v = self.progn(body)?;
+                self.assign(result, Expr::Operand(v.op));
+                self.place_label(skip);
+                Ok(Val::of(Operand::Var(result)))
+            }
+            "COND" => self.cond(f, args),
+            "AND" | "OR" => self.and_or(&name, args),
+            "NOT" | "NULL" | "ENDP" => {
+                let [x] = self.n_args::<1>(f, args)?;
+                let v = self.expr(&x)?;
+                if v.boolean {
+                    let t = self.tmp();
+                    self.assign(t, Expr::Unary(UnOp::Not, v.op));
+                    Ok(Val::bool(Operand::Var(t)))
+                } else {
+                    Ok(Val::bool(self.call_builtin("null", vec![v.op])))
+                }
+            }
+            "CASE" | "ECASE" => self.case(f, &name, args),
+            "LET" | "LET*" => self.let_form(f, name == "LET*", args),
+            "SETQ" | "SETF" => self.setq(f, args),
+            "INCF" | "DECF" => {
+                let Some(place) = args.first() else { return self.err(f, "expected a place") };
+                let delta = match args.get(1) {
+                    Some(d) => self.expr(d)?.op,
+                    None => Operand::Int(1.into()),
+                };
+                let cur = self.expr(place)?;
+                let op = if name == "INCF" { BinOp::Add } else { BinOp::Sub };
+                let new = self.binop(op, cur.op, delta);
+                self.store(place, new.clone())?;
+                Ok(Val::of(new))
+            }
+            "PUSH" => {
+                let [x, place] = self.n_args::<2>(f, args)?;
+                let v = self.expr(&x)?;
+                let v = self.spill(v);
+                let cur = self.expr(&place)?;
+                let new = self.call_builtin("cons", vec![v.op, cur.op]);
+                self.store(&place, new.clone())?;
+                Ok(Val::of(new))
+            }
+            "POP" => {
+                let [place] = self.n_args::<1>(f, args)?;
+                let cur = self.expr(&place)?;
+                let head = self.call_builtin("car", vec![cur.op.clone()]);
+                let rest = self.call_builtin("cdr", vec![cur.op]);
+                self.store(&place, rest)?;
+                Ok(Val::of(head))
+            }
+            "BLOCK" => {
+                let Some((bname, body)) = args.split_first() else { return self.err(f, "`block` needs a name") };
+                let Some(b) = bname.as_symbol() else { return self.err(bname, "a block name must be a symbol") };
+                self.block(&b.name, |me| me.progn(body))
+            }
+            "RETURN-FROM" => {
+                let Some(bname) = args.first().and_then(|b| b.as_symbol()) else {
+                    return self.err(f, "`return-from` needs a block name");
+                };
+                self.return_from(f, &bname.name, args.get(1))
+            }
+            "RETURN" => self.return_from(f, "NIL", args.first()),
+            "LOOP" => self.loop_form(f, args),
+            "DOTIMES" => self.dotimes(f, args),
+            "DOLIST" => self.dolist(f, args),
+            "FLET" | "LABELS" => self.flet(f, name == "LABELS", args),
+            "FUNCALL" => {
+                let Some((fun, rest)) = args.split_first() else { return self.err(f, "`funcall` needs a function") };
+                let target = match fun.kind() {
+                    FormKind::Prefixed(SyntaxKind::FUNCTION) | FormKind::Prefixed(SyntaxKind::QUOTE) => {
+                        fun.items().into_iter().next().and_then(|s| s.as_symbol())
+                    }
+                    _ => None,
+                };
+                let Some(target) = target else {
+                    return self.err(
+                        fun,
+                        "`funcall` of a computed function is not in the verifiable subset yet; use `#'name`",
+                    );
+                };
+                self.call_named(f, &target.name, rest)
+            }
+            "FORMAT" => {
+                let Some((dest, rest)) = args.split_first() else { return self.err(f, "`format` needs a destination") };
+                let d = self.expr(dest)?;
+                let vals = self.args(rest)?;
+                if matches!(d.op, Operand::Bool(false)) {
+                    Ok(Val::of(self.call_builtin("format", vals.into_iter().map(|v| v.op).collect())))
+                } else {
+                    // Output is not modelled: the value is nil.
+                    Ok(Val::nil())
+                }
+            }
+            "ERROR" => {
+                let vals = self.args(args)?;
+                let t = self.tmp();
+                let func = self.name("error");
+                self.assign(t, Expr::Call(Call { func, target: None, args: vals.into_iter().map(|v| v.op).collect() }));
+                Ok(Val::nil())
+            }
+            "ASSERT" => self.assert_form(f, args),
+            "ASSUME" => {
+                let [c] = self.n_args::<1>(f, args)?;
+                let cv = self.expr(&c)?;
+                let c = self.truth(cv);
+                self.emit(InstrKind::Assume(c));
+                Ok(Val::nil())
+            }
+            "SYM-INT" | "SYM-BOOL" | "SYM-REAL" => self.sym_form(f, &name, args),
+            "A" | "AN" => self.designator(f, args),
+            "DESIG-PROP-VALUE" => {
+                let [d, k] = self.n_args::<2>(f, args)?;
+                let vals = self.args(&[d, k])?;
+                Ok(Val::of(self.call_builtin("desig_prop", vals.into_iter().map(|v| v.op).collect())))
+            }
+            "THE" => {
+                let [_, x] = self.n_args::<2>(f, args)?;
+                self.expr(&x)
+            }
+            "DECLARE" => Ok(Val::nil()),
+            "LOAD" => self.err(f, "`load` is only supported at top level"),
+            "DEFUN"
+            | "DEF-CRAM-FUNCTION"
+            | "DEF-TOP-LEVEL-CRAM-FUNCTION"
+            | "DEFVAR"
+            | "DEFPARAMETER"
+            | "DEFCONSTANT" => self.err(f, format!("`{}` is only supported at top level", name.to_lowercase())),
+            n if UNSUPPORTED_CPL.contains(&n) => {
+                self.err(f, format!("`{}` is not in the verifiable subset yet", n.to_lowercase()))
+            }
+            _ => {
+                if let Some(v) = self.arith(f, &name, args) {
+                    return v;
+                }
+                self.call_named(f, &name, args)
+            }
+        }
+    }
+
+    fn binop_unary_not(&mut self, c: Operand) -> Operand {
+        let t = self.tmp();
+        self.assign(t, Expr::Unary(UnOp::Not, c));
+        Operand::Var(t)
+    }
+
+    fn n_args<const N: usize>(&mut self, f: &Form, args: &[Form]) -> R<[Form; N]> {
+        match <[Form; N]>::try_from(args.to_vec()) {
+            Ok(a) => Ok(a),
+            Err(_) => {
+                let name = head_name(f).unwrap_or_default().to_lowercase();
+                self.err(f, format!("`{name}` takes {N} argument{}, got {}", if N == 1 { "" } else { "s" }, args.len()))
+            }
+        }
+    }
+
+    fn if_form(&mut self, f: &Form, args: &[Form]) -> R<Val> {
+        if args.len() < 2 || args.len() > 3 {
+            return self.err(f, format!("`if` takes 2 or 3 arguments, got {}", args.len()));
+        }
+        let cv = self.expr(&args[0])?;
+        let c = self.truth(cv);
+        let result = self.tmp();
+        let then = self.label("then");
+        let end = self.label("endif");
+        self.if_goto(c, then);
+        let e = match args.get(2) {
+            Some(e) => self.expr(e)?,
+            None => Val::nil(),
+        };
+        self.assign(result, Expr::Operand(e.op.clone()));
+        self.goto(end);
+        self.place_label(then);
+        let t = self.expr(&args[1])?;
+        self.assign(result, Expr::Operand(t.op.clone()));
+        self.place_label(end);
+        Ok(Val { op: Operand::Var(result), boolean: t.boolean && e.boolean })
+    }
+
+    fn cond(&mut self, _f: &Form, clauses: &[Form]) -> R<Val> {
+        let result = self.tmp();
+        self.assign(result, Expr::Operand(Operand::Bool(false)));
+        let end = self.label("endcond");
+        for cl in clauses {
+            if !cl.is_list() || cl.items().is_empty() {
+                return self.err(cl, "a `cond` clause must be a list `(test form…)`");
+            }
+            let items = cl.items();
+            let tv = self.expr(&items[0])?;
+            let tv = if items.len() == 1 { self.spill(tv) } else { tv };
+            let c = self.truth(tv.clone());
+            let next = self.label("nextclause");
+            let nc = self.binop_unary_not(c);
+            self.if_goto(nc, next);
+            let v = if items.len() == 1 { tv } else { self.progn(&items[1..])? };
+            self.assign(result, Expr::Operand(v.op));
+            self.goto(end);
+            self.place_label(next);
+        }
+        self.place_label(end);
+        Ok(Val::of(Operand::Var(result)))
+    }
+
+    fn and_or(&mut self, name: &str, args: &[Form]) -> R<Val> {
+        if args.is_empty() {
+            return Ok(Val::of(Operand::Bool(name == "AND")));
+        }
+        let result = self.tmp();
+        let end = self.label(if name == "AND" { "endand" } else { "endor" });
+        let mut all_bool = true;
+        for (i, a) in args.iter().enumerate() {
+            let v = self.expr(a)?;
+            all_bool &= v.boolean;
+            self.assign(result, Expr::Operand(v.op.clone()));
+            if i + 1 < args.len() {
+                let c = self.truth(Val { op: Operand::Var(result), boolean: v.boolean });
+                if name == "AND" {
+                    let nc = self.binop_unary_not(c);
+                    self.if_goto(nc, end);
+                } else {
+                    self.if_goto(c, end);
+                }
+            }
+        }
+        self.place_label(end);
+        Ok(Val { op: Operand::Var(result), boolean: all_bool })
+    }
+
+    fn case(&mut self, f: &Form, name: &str, args: &[Form]) -> R<Val> {
+        let Some((key, clauses)) = args.split_first() else { return self.err(f, "`case` needs a key form") };
+        let k = self.expr(key)?;
+        let k = self.spill(k);
+        let result = self.tmp();
+        self.assign(result, Expr::Operand(Operand::Bool(false)));
+        let end = self.label("endcase");
+        let mut has_default = false;
+        for cl in clauses {
+            let items = cl.items();
+            if !cl.is_list() || items.is_empty() {
+                return self.err(cl, "a `case` clause must be a list `(keys form…)`");
+            }
+            let keys = &items[0];
+            let next = self.label("nextcase");
+            let is_default = keys.as_symbol().is_some_and(|s| !s.keyword && (s.name == "OTHERWISE" || s.name == "T"));
+            if is_default {
+                has_default = true;
+            } else {
+                let key_forms = if keys.is_list() { keys.items() } else { vec![keys.clone()] };
+                let hit = self.label("casehit");
+                for kf in &key_forms {
+                    let kv = self.quoted(kf)?;
+                    let c = self.binop(BinOp::Eq, k.op.clone(), kv.op);
+                    self.if_goto(c, hit);
+                }
+                self.goto(next);
+                self.place_label(hit);
+            }
+            let v = self.progn(&items[1..])?;
+            self.assign(result, Expr::Operand(v.op));
+            self.goto(end);
+            self.place_label(next);
+            if is_default {
+                break;
+            }
+        }
+        if name == "ECASE" && !has_default {
+            let func = self.name("error");
+            let t = self.tmp();
+            self.assign(
+                t,
+                Expr::Call(Call {
+                    func,
+                    target: None,
+                    args: vec![Operand::Str(Arc::from("ecase: no clause matches the key ~a")), k.op],
+                }),
+            );
+        }
+        self.place_label(end);
+        Ok(Val::of(Operand::Var(result)))
+    }
+
+    /// Binds `lisp` to the value in `v` in the current scope (lexical or dynamic).
+    fn bind(&mut self, lisp: &str, v: Operand) {
+        if self.g.specials.contains(lisp) {
+            let g = self.global_name(lisp);
+            if self.body.in_fn {
+                let saved = self.tmp();
+                self.assign(saved, Expr::Operand(Operand::Var(g)));
+                self.assign(g, Expr::Operand(v));
+                self.body.cleanups.push(Cleanup::Restore { global: g, saved });
+            } else {
+                // At top level a `let` binding of the global shadows it for callees too.
+                self.emit(InstrKind::Assign { dst: g, expr: Expr::Operand(v), is_let: true });
+                self.body.cleanups.push(Cleanup::Unlet(g));
+            }
+            self.body.scopes.push((lisp.to_string(), Binding::Special));
+        } else {
+            let n = self.local_var(lisp);
+            self.assign(n, Expr::Operand(v));
+            if !self.body.in_fn {
+                self.body.cleanups.push(Cleanup::Unlet(n));
+            }
+            self.body.scopes.push((lisp.to_string(), Binding::Lexical(n)));
+        }
+    }
+
+    fn let_form(&mut self, f: &Form, star: bool, args: &[Form]) -> R<Val> {
+        let Some((bindings, body)) = args.split_first() else { return self.err(f, "`let` needs a binding list") };
+        let list = if bindings.is_list() {
+            bindings.items()
+        } else if bindings.as_symbol().is_some_and(|s| s.name == "NIL") {
+            vec![]
+        } else {
+            return self.err(bindings, "expected a list of bindings");
+        };
+        let scope_depth = self.body.scopes.len();
+        let cleanup_depth = self.body.cleanups.len();
+        let mut pending = Vec::new();
+        for b in &list {
+            let (var, init) = if b.is_list() {
+                let it = b.items();
+                (it.first().cloned(), it.get(1).cloned())
+            } else {
+                (Some(b.clone()), None)
+            };
+            let Some(var) = var.and_then(|v| v.as_symbol()).filter(|s| !s.keyword) else {
+                return self.err(b, "expected a variable name");
+            };
+            let v = match &init {
+                Some(i) => self.expr(i)?,
+                None => Val::nil(),
+            };
+            if star {
+                self.bind(&var.name, v.op);
+            } else {
+                // `let`: all initial values first, then the bindings.
+                let v = if matches!(v.op, Operand::Var(_)) { self.spill(v) } else { v };
+                pending.push((var.name, v.op));
+            }
+        }
+        for (name, op) in pending {
+            self.bind(&name, op);
+        }
+        let mut body = body;
+        while body.first().is_some_and(|b| b.is_list() && head_name(b).as_deref() == Some("DECLARE")) {
+            body = &body[1..];
+        }
+        let v = self.progn(body);
+        let v = match v {
+            Ok(v) => {
+                // The result must survive the `unlet`s.
+                if matches!(v.op, Operand::Var(_)) {
+                    Ok(self.spill(v))
+                } else {
+                    Ok(v)
+                }
+            }
+            Err(()) => Err(()),
+        };
+        self.run_cleanups(cleanup_depth);
+        self.body.scopes.truncate(scope_depth);
+        v
+    }
+
+    fn setq(&mut self, f: &Form, args: &[Form]) -> R<Val> {
+        if !args.len().is_multiple_of(2) {
+            return self.err(f, "`setq`/`setf` need place/value pairs");
+        }
+        let mut last = Val::nil();
+        for pair in args.chunks(2) {
+            let v = self.expr(&pair[1])?;
+            let v = if matches!(v.op, Operand::Var(_)) { self.spill(v) } else { v };
+            self.store(&pair[0], v.op.clone())?;
+            last = v;
+        }
+        Ok(last)
+    }
+
+    /// Assigns `v` to a place: a variable, or `(car x)`, `(first x)`, `(nth i x)` of one.
+    fn store(&mut self, place: &Form, v: Operand) -> R<()> {
+        if let Some(s) = place.as_symbol() {
+            if s.keyword || s.name == "T" || s.name == "NIL" {
+                return self.err(place, "cannot assign to a constant");
+            }
+            let dst = match self.lookup(&s.name) {
+                Some(Binding::Lexical(n)) => n,
+                Some(Binding::Captured(_)) => {
+                    return self.err(place, format!("assigning `{}`, a variable of an enclosing function, from a local function is not in the verifiable subset yet", s.name.to_lowercase()));
+                }
+                _ => self.global_name(&s.name),
+            };
+            self.assign(dst, Expr::Operand(v));
+            return Ok(());
+        }
+        if place.is_list() {
+            let head = head_name(place).unwrap_or_default();
+            let items = place.items();
+            let (index, target) = match (head.as_str(), items.len()) {
+                ("CAR" | "FIRST", 2) => (Operand::Int(0.into()), &items[1]),
+                ("SECOND", 2) => (Operand::Int(1.into()), &items[1]),
+                ("THIRD", 2) => (Operand::Int(2.into()), &items[1]),
+                ("NTH", 3) => {
+                    let i = self.expr(&items[1])?;
+                    (i.op, &items[2])
+                }
+                _ => return self.err(place, "only variables and `(car x)`, `(nth i x)` of a variable can be assigned"),
+            };
+            if target.as_symbol().is_none() {
+                return self.err(target, "the list of a `setf` place must be a variable");
+            }
+            let cur = self.expr(target)?;
+            let new = self.call_builtin("set_nth", vec![index, cur.op, v]);
+            return self.store(target, new);
+        }
+        self.err(place, "this place cannot be assigned")
+    }
+
+    fn block(&mut self, name: &str, body: impl FnOnce(&mut Self) -> R<Val>) -> R<Val> {
+        let result = self.tmp();
+        self.assign(result, Expr::Operand(Operand::Bool(false)));
+        let end = self.label("endblock");
+        self.body.blocks.push(Block { name: name.to_string(), end, result, cleanup_depth: self.body.cleanups.len() });
+        let v = body(self);
+        self.body.blocks.pop();
+        let v = v?;
+        self.assign(result, Expr::Operand(v.op));
+        self.place_label(end);
+        Ok(Val::of(Operand::Var(result)))
+    }
+
+    fn return_from(&mut self, f: &Form, name: &str, value: Option<&Form>) -> R<Val> {
+        let Some(bi) = self.body.blocks.iter().rposition(|b| b.name == name) else {
+            return self.err(f, format!("no enclosing block named `{}`", name.to_lowercase()));
+        };
+        let v = match value {
+            Some(x) => self.expr(x)?,
+            None => Val::nil(),
+        };
+        let (result, end, depth) = {
+            let b = &self.body.blocks[bi];
+            (b.result, b.end, b.cleanup_depth)
+        };
+        self.assign(result, Expr::Operand(v.op));
+        // Undo the bindings made inside the block, innermost first, without popping them:
+        // the code after this jump still needs them for the other paths.
+        let pending: Vec<Cleanup> = self.body.cleanups[depth..]
+            .iter()
+            .rev()
+            .map(|c| match c {
+                Cleanup::Unlet(n) => Cleanup::Unlet(*n),
+                Cleanup::Restore { global, saved } => Cleanup::Restore { global: *global, saved: *saved },
+            })
+            .collect();
+        for c in &pending {
+            self.emit_cleanup(c);
+        }
+        self.goto(end);
+        Ok(Val::nil())
+    }
+
+    fn dotimes(&mut self, f: &Form, args: &[Form]) -> R<Val> {
+        let Some((spec, body)) = args.split_first() else { return self.err(f, "`dotimes` needs `(var count)`") };
+        let sp = spec.items();
+        let (Some(var), Some(count)) = (sp.first().and_then(|v| v.as_symbol()), sp.get(1)) else {
+            return self.err(spec, "expected `(var count [result])`");
+        };
+        let n = self.expr(count)?;
+        let n = self.spill(n);
+        self.block("NIL", |me| {
+            let depth = me.body.scopes.len();
+            let cleanup_depth = me.body.cleanups.len();
+            me.bind(&var.name, Operand::Int(0.into()));
+            let i = me.var_operand(&var.name);
+            let head = me.label("dotimes");
+            let done = me.label("enddotimes");
+            me.place_label(head);
+            let c = me.binop(BinOp::Ge, i.clone(), n.op.clone());
+            me.if_goto(c, done);
+            me.progn(body)?;
+            let i2 = me.var_operand(&var.name);
+            let next = me.binop(BinOp::Add, i2, Operand::Int(1.into()));
+            me.store_var(&var.name, next);
+            me.goto(head);
+            me.place_label(done);
+            let r = match sp.get(2) {
+                Some(r) => me.expr(r)?,
+                None => Val::nil(),
+            };
+            let r = if matches!(r.op, Operand::Var(_)) { me.spill(r) } else { r };
+            me.run_cleanups(cleanup_depth);
+            me.body.scopes.truncate(depth);
+            Ok(r)
+        })
+    }
+
+    fn var_operand(&mut self, lisp: &str) -> Operand {
+        match self.lookup(lisp) {
+            Some(Binding::Lexical(n) | Binding::Captured(n)) => Operand::Var(n),
+            _ => Operand::Var(self.global_name(lisp)),
+        }
+    }
+
+    fn store_var(&mut self, lisp: &str, v: Operand) {
+        let dst = match self.lookup(lisp) {
+            Some(Binding::Lexical(n)) => n,
+            _ => self.global_name(lisp),
+        };
+        self.assign(dst, Expr::Operand(v));
+    }
+
+    fn dolist(&mut self, f: &Form, args: &[Form]) -> R<Val> {
+        let Some((spec, body)) = args.split_first() else { return self.err(f, "`dolist` needs `(var list)`") };
+        let sp = spec.items();
+        let (Some(var), Some(list)) = (sp.first().and_then(|v| v.as_symbol()), sp.get(1)) else {
+            return self.err(spec, "expected `(var list [result])`");
+        };
+        let l = self.expr(list)?;
+        let rest = self.tmp();
+        self.assign(rest, Expr::Operand(l.op));
+        self.block("NIL", |me| {
+            let depth = me.body.scopes.len();
+            let cleanup_depth = me.body.cleanups.len();
+            me.bind(&var.name, Operand::Bool(false));
+            let head = me.label("dolist");
+            let done = me.label("enddolist");
+            me.place_label(head);
+            let empty = me.call_builtin("null", vec![Operand::Var(rest)]);
+            me.if_goto(empty, done);
+            let x = me.call_builtin("car", vec![Operand::Var(rest)]);
+            me.store_var(&var.name, x);
+            let tail = me.call_builtin("cdr", vec![Operand::Var(rest)]);
+            me.assign(rest, Expr::Operand(tail));
+            me.progn(body)?;
+            me.goto(head);
+            me.place_label(done);
+            let r = match sp.get(2) {
+                Some(r) => me.expr(r)?,
+                None => Val::nil(),
+            };
+            let r = if matches!(r.op, Operand::Var(_)) { me.spill(r) } else { r };
+            me.run_cleanups(cleanup_depth);
+            me.body.scopes.truncate(depth);
+            Ok(r)
+        })
+    }
+
+    /// `loop`: the simple form (a body repeated until `return`) and the clauses `for … from …
+    /// to/below/downto … [by …]`, `for … in …`, `repeat`, `while`, `until`, `do`.
+    fn loop_form(&mut self, f: &Form, args: &[Form]) -> R<Val> {
+        let is_kw = |x: &Form, names: &[&str]| x.as_symbol().is_some_and(|s| names.contains(&s.name.as_str()));
+        let simple = args.iter().all(|a| a.is_list());
+        self.block("NIL", |me| {
+            let depth = me.body.scopes.len();
+            let cleanup_depth = me.body.cleanups.len();
+            let head = me.label("loop");
+            let done = me.label("endloop");
+            if simple {
+                me.place_label(head);
+                me.progn(args)?;
+                me.goto(head);
+                me.place_label(done);
+                return Ok(Val::nil());
+            }
+            // Parse clauses into (test-and-body code emitters) in order.
+            enum Clause {
+                From { var: String, end: Option<(Operand, BinOp)>, step: Operand, down: bool },
+                In { var: String, rest: Name },
+                Repeat { counter: Name },
+                While(Form, bool),
+                Do(Vec<Form>),
+            }
+            let mut clauses = Vec::new();
+            let mut i = 0;
+            while i < args.len() {
+                let a = &args[i];
+                if is_kw(a, &["FOR", "AS"]) {
+                    let Some(var) = args.get(i + 1).and_then(|v| v.as_symbol()) else {
+                        return me.err(a, "expected a variable after `for`");
+                    };
+                    let Some(kw) = args.get(i + 2) else { return me.err(a, "expected `from` or `in`") };
+                    if is_kw(kw, &["IN"]) {
+                        let Some(lf) = args.get(i + 3) else { return me.err(kw, "expected a list") };
+                        let l = me.expr(lf)?;
+                        let rest = me.tmp();
+                        me.assign(rest, Expr::Operand(l.op));
+                        me.bind(&var.name, Operand::Bool(false));
+                        clauses.push(Clause::In { var: var.name.clone(), rest });
+                        i += 4;
+                    } else if is_kw(kw, &["FROM", "UPFROM", "DOWNFROM"]) {
+                        let Some(start) = args.get(i + 3) else { return me.err(kw, "expected a start value") };
+                        let s = me.expr(start)?;
+                        let s = if matches!(s.op, Operand::Var(_)) { me.spill(s) } else { s };
+                        let mut down = is_kw(kw, &["DOWNFROM"]);
+                        let mut end = None;
+                        let mut step = Operand::Int(1.into());
+                        let mut j = i + 4;
+                        loop {
+                            match args.get(j) {
+                                Some(k) if is_kw(k, &["TO", "UPTO", "BELOW", "DOWNTO", "ABOVE"]) => {
+                                    let Some(ef) = args.get(j + 1) else { return me.err(k, "expected an end value") };
+                                    let e = me.expr(ef)?;
+                                    let e = me.spill(e);
+                                    let name = k.as_symbol().map(|s| s.name).unwrap_or_default();
+                                    let op = match name.as_str() {
+                                        "TO" | "UPTO" => BinOp::Gt,
+                                        "BELOW" => BinOp::Ge,
+                                        "DOWNTO" => {
+                                            down = true;
+                                            BinOp::Lt
+                                        }
+                                        _ => {
+                                            down = true;
+                                            BinOp::Le
+                                        }
+                                    };
+                                    end = Some((e.op, op));
+                                    j += 2;
+                                }
+                                Some(k) if is_kw(k, &["BY"]) => {
+                                    let Some(bf) = args.get(j + 1) else { return me.err(k, "expected a step") };
+                                    let b = me.expr(bf)?;
+                                    step = me.spill(b).op;
+                                    j += 2;
+                                }
+                                _ => break,
+                            }
+                        }
+                        me.bind(&var.name, s.op);
+                        clauses.push(Clause::From { var: var.name.clone(), end, step, down });
+                        i = j;
+                    } else {
+                        return me.err(kw, "only `for … from …` and `for … in …` are in the verifiable subset");
+                    }
+                } else if is_kw(a, &["REPEAT"]) {
+                    let Some(nf) = args.get(i + 1) else { return me.err(a, "expected a count") };
+                    let n = me.expr(nf)?;
+                    let counter = me.tmp();
+                    me.assign(counter, Expr::Operand(n.op));
+                    clauses.push(Clause::Repeat { counter });
+                    i += 2;
+                } else if is_kw(a, &["WHILE", "UNTIL"]) {
+                    let Some(c) = args.get(i + 1) else { return me.err(a, "expected a condition") };
+                    clauses.push(Clause::While(c.clone(), is_kw(a, &["WHILE"])));
+                    i += 2;
+                } else if is_kw(a, &["DO", "DOING"]) {
+                    let mut forms = Vec::new();
+                    let mut j = i + 1;
+                    while let Some(x) = args.get(j) {
+                        if !x.is_list() {
+                            break;
+                        }
+                        forms.push(x.clone());
+                        j += 1;
+                    }
+                    clauses.push(Clause::Do(forms));
+                    i = j;
+                } else {
+                    let what = a.text();
+                    return me.err(a, format!("the `loop` clause `{what}` is not in the verifiable subset yet"));
+                }
+            }
+            me.place_label(head);
+            for c in &clauses {
+                match c {
+                    Clause::From { var, end: Some((e, op)), .. } => {
+                        let x = me.var_operand(var);
+                        let t = me.binop(*op, x, e.clone());
+                        me.if_goto(t, done);
+                    }
+                    Clause::From { end: None, .. } => {}
+                    Clause::In { var, rest } => {
+                        let empty = me.call_builtin("null", vec![Operand::Var(*rest)]);
+                        me.if_goto(empty, done);
+                        let x = me.call_builtin("car", vec![Operand::Var(*rest)]);
+                        me.store_var(var, x);
+                    }
+                    Clause::Repeat { counter } => {
+                        let t = me.binop(BinOp::Le, Operand::Var(*counter), Operand::Int(0.into()));
+                        me.if_goto(t, done);
+                        let d = me.binop(BinOp::Sub, Operand::Var(*counter), Operand::Int(1.into()));
+                        me.assign(*counter, Expr::Operand(d));
+                    }
+                    Clause::While(cf, is_while) => {
+                        let v = me.expr(cf)?;
+                        let t = me.truth(v);
+                        if *is_while {
+                            let nt = me.binop_unary_not(t);
+                            me.if_goto(nt, done);
+                        } else {
+                            me.if_goto(t, done);
+                        }
+                    }
+                    Clause::Do(forms) => {
+                        me.progn(forms)?;
+                    }
+                }
+            }
+            for c in &clauses {
+                match c {
+                    Clause::From { var, step, down, .. } => {
+                        let x = me.var_operand(var);
+                        let n = me.binop(if *down { BinOp::Sub } else { BinOp::Add }, x, step.clone());
+                        me.store_var(var, n);
+                    }
+                    Clause::In { rest, .. } => {
+                        let tail = me.call_builtin("cdr", vec![Operand::Var(*rest)]);
+                        me.assign(*rest, Expr::Operand(tail));
+                    }
+                    _ => {}
+                }
+            }
+            me.goto(head);
+            me.place_label(done);
+            me.run_cleanups(cleanup_depth);
+            me.body.scopes.truncate(depth);
+            let _ = f;
+            Ok(Val::nil())
+        })
+    }
+
+    fn flet(&mut self, f: &Form, labels: bool, args: &[Form]) -> R<Val> {
+        let Some((defs, body)) = args.split_first() else { return self.err(f, "expected function definitions") };
+        let defs = defs.items();
+        let fn_depth = self.local_fns.len();
+        // Lexical variables visible here are captured by value.
+        let mut captured: Vec<(String, Name)> = Vec::new();
+        for (lisp, b) in &self.body.scopes {
+            if let Binding::Lexical(n) = b {
+                captured.retain(|(l, _)| l != lisp);
+                captured.push((lisp.clone(), *n));
+            }
+        }
+        let mut compiled = Vec::new();
+        let mut pending = Vec::new();
+        for d in &defs {
+            let it = d.items();
+            let (Some(name), Some(params)) = (it.first().and_then(|n| n.as_symbol()), it.get(1)) else {
+                return self.err(d, "expected `(name (params…) body…)`");
+            };
+            let ll = match lambda_list(params) {
+                Ok(ll) => ll,
+                Err((at, m)) => return self.err(&at, m),
+            };
+            self.counter += 1;
+            let ipvl = format!("{}__{}_{}", self.fn_name, names::mangle(&name.name), self.counter);
+            let sig = Signature {
+                ipvl: ipvl.clone(),
+                required: ll.required.len(),
+                optional: ll.optional.len(),
+                keys: ll.keys.iter().map(|k| k.0.clone()).collect(),
+                rest: ll.rest.is_some(),
+            };
+            pending.push((name.name.clone(), sig, ll, it[2..].to_vec(), d.clone()));
+        }
+        let register = |me: &mut Self, pending: &[(String, Signature, LambdaList, Vec<Form>, Form)]| {
+            for (lisp, sig, _, _, _) in pending {
+                me.local_fns.push(LocalFn {
+                    lisp: lisp.clone(),
+                    sig: sig.clone(),
+                    captured: captured.iter().map(|c| c.1).collect(),
+                });
+            }
+        };
+        if labels {
+            register(self, &pending);
+        }
+        for (lisp, sig, ll, fbody, d) in &pending {
+            let loc = Loc { file: self.file, line: 0, col: 0, start: self.rel(d).0, end: self.rel(d).1 };
+            let cap: Vec<(String, Name)> = captured.iter().map(|(l, n)| (l.clone(), *n)).collect();
+            let func = self.function_body(&sig.ipvl, ll, &cap, fbody, lisp, loc)?;
+            compiled.push(func);
+        }
+        if !labels {
+            register(self, &pending);
+        }
+        self.functions.extend(compiled);
+        let v = self.progn(body);
+        self.local_fns.truncate(fn_depth);
+        v
+    }
+
+    fn local_call(&mut self, f: &Form, i: usize, args: &[Form]) -> R<Val> {
+        let sig = self.local_fns[i].sig.clone();
+        let captured = self.local_fns[i].captured.clone();
+        let mut ops = self.call_args(f, &sig, args)?;
+        ops.extend(captured.into_iter().map(Operand::Var));
+        let t = self.tmp();
+        let func = self.name(&sig.ipvl);
+        self.assign(t, Expr::Call(Call { func, target: None, args: ops }));
+        Ok(Val::of(Operand::Var(t)))
+    }
+
+    /// Arguments for a call of a function with signature `sig`, as IPVL parameters.
+    fn call_args(&mut self, f: &Form, sig: &Signature, args: &[Form]) -> R<Vec<Operand>> {
+        let positional = sig.required + sig.optional;
+        let n_pos = if sig.keys.is_empty() { args.len() } else { args.len().min(positional) };
+        let vals = self.args(args)?;
+        let mut ops: Vec<Operand> = Vec::new();
+        if sig.keys.is_empty() && !sig.rest && (args.len() < sig.required || args.len() > positional) {
+            // Wrong number of arguments: pass them as given so the call fails at run time,
+            // as it does in Lisp.
+            let r = self.rel(f);
+            self.diag(
+                Severity::Warning,
+                r,
+                format!("this call passes {} arguments; the function takes {}", args.len(), describe_arity(sig)),
+            );
+            return Ok(vals.into_iter().map(|v| v.op).collect());
+        }
+        for k in 0..sig.required {
+            ops.push(vals.get(k).map(|v| v.op.clone()).unwrap_or(Operand::Bool(false)));
+        }
+        for k in 0..sig.optional {
+            match vals.get(sig.required + k).filter(|_| sig.required + k < n_pos) {
+                Some(v) => {
+                    ops.push(v.op.clone());
+                    ops.push(Operand::Bool(true));
+                }
+                None => {
+                    ops.push(Operand::Bool(false));
+                    ops.push(Operand::Bool(false));
+                }
+            }
+        }
+        let extra = &args[n_pos.min(args.len())..];
+        let extra_vals = &vals[n_pos.min(vals.len())..];
+        if !sig.keys.is_empty() {
+            if !extra.len().is_multiple_of(2) {
+                return self.err(f, "keyword arguments must come in pairs");
+            }
+            let mut given: Vec<(String, Operand)> = Vec::new();
+            for (kv, pair) in extra_vals.chunks(2).zip(extra.chunks(2)) {
+                let Some(k) = pair[0].as_symbol().filter(|s| s.keyword) else {
+                    return self.err(&pair[0], "expected a keyword");
+                };
+                if !sig.keys.contains(&k.name) {
+                    return self.err(&pair[0], format!("unknown keyword argument `:{}`", k.name.to_lowercase()));
+                }
+                if !given.iter().any(|(g, _)| *g == k.name) {
+                    given.push((k.name.clone(), kv[1].op.clone()));
+                }
+            }
+            for key in &sig.keys {
+                match given.iter().find(|(g, _)| g == key) {
+                    Some((_, v)) => {
+                        ops.push(v.clone());
+                        ops.push(Operand::Bool(true));
+                    }
+                    None => {
+                        ops.push(Operand::Bool(false));
+                        ops.push(Operand::Bool(false));
+                    }
+                }
+            }
+        } else if sig.rest {
+            let rest: Vec<Operand> = extra_vals.iter().map(|v| v.op.clone()).collect();
+            let l = if rest.is_empty() { Operand::Bool(false) } else { self.call_builtin("list", rest) };
+            ops.push(l);
+            return Ok(ops);
+        }
+        if sig.rest {
+            ops.push(Operand::Bool(false));
+        }
+        Ok(ops)
+    }
+
+    fn call_named(&mut self, f: &Form, name: &str, args: &[Form]) -> R<Val> {
+        if let Some(i) = self.local_fns.iter().rposition(|l| l.lisp == name) {
+            return self.local_call(f, i, args);
+        }
+        if let Some(v) = self.list_builtin(f, name, args) {
+            return v;
+        }
+        match self.g.functions.get(name).cloned() {
+            Some(sig) => {
+                let ops = self.call_args(f, &sig, args)?;
+                let t = self.tmp();
+                let func = self.name(&sig.ipvl);
+                self.assign(t, Expr::Call(Call { func, target: None, args: ops }));
+                Ok(Val::of(Operand::Var(t)))
+            }
+            None => {
+                let r = self.rel(f);
+                self.diag(Severity::Warning, r, format!("undefined function `{}`", name.to_lowercase()));
+                let vals = self.args(args)?;
+                let t = self.tmp();
+                let fname = names::function(name);
+                let func = self.name(&fname);
+                self.assign(t, Expr::Call(Call { func, target: None, args: vals.into_iter().map(|v| v.op).collect() }));
+                Ok(Val::of(Operand::Var(t)))
+            }
+        }
+    }
+
+    /// List functions and predicates that map onto built-ins.
+    fn list_builtin(&mut self, f: &Form, name: &str, args: &[Form]) -> Option<R<Val>> {
+        let (builtin, arity, boolean): (&str, Option<usize>, bool) = match name {
+            "LIST" => ("list", None, false),
+            "CONS" => ("cons", Some(2), false),
+            "CAR" | "FIRST" => ("car", Some(1), false),
+            "CDR" | "REST" => ("cdr", Some(1), false),
+            "NTH" => ("nth", Some(2), false),
+            "LENGTH" => ("length", Some(1), false),
+            "APPEND" => ("append", None, false),
+            "REVERSE" => ("reverse", Some(1), false),
+            "EQ" | "EQL" | "EQUAL" => ("equal", Some(2), true),
+            "LISTP" | "CONSP" => ("listp", Some(1), true),
+            "NUMBERP" => ("numberp", Some(1), true),
+            "SYMBOLP" => ("symbolp", Some(1), true),
+            "STRINGP" => ("stringp", Some(1), true),
+            "SECOND" | "THIRD" => {
+                let idx = if name == "SECOND" { 1 } else { 2 };
+                return Some((|| {
+                    let [l] = self.n_args::<1>(f, args)?;
+                    let v = self.expr(&l)?;
+                    Ok(Val::of(self.call_builtin("nth", vec![Operand::Int(idx.into()), v.op])))
+                })());
+            }
+            "MEMBER" => {
+                return Some((|| {
+                    let [x, l] = self.n_args::<2>(f, args)?;
+                    let vals = self.args(&[x, l])?;
+                    Ok(self.member(vals[0].op.clone(), vals[1].op.clone()))
+                })());
+            }
+            _ => return None,
+        };
+        Some((|| {
+            if let Some(n) = arity {
+                if args.len() != n {
+                    return self.err(
+                        f,
+                        format!(
+                            "`{}` takes {n} argument{}, got {}",
+                            name.to_lowercase(),
+                            if n == 1 { "" } else { "s" },
+                            args.len()
+                        ),
+                    );
+                }
+            }
+            let vals = self.args(args)?;
+            let op = self.call_builtin(builtin, vals.into_iter().map(|v| v.op).collect());
+            Ok(Val { op, boolean })
+        })())
+    }
+
+    /// `(member x l)`: the tail of `l` starting at the first element `eql` to `x`, or nil.
+    /// A loop in IPVL, so symbolic comparisons branch like the Lisp code would.
+    fn member(&mut self, x: Operand, l: Operand) -> Val {
+        let rest = self.tmp();
+        self.assign(rest, Expr::Operand(l));
+        let result = self.tmp();
+        self.assign(result, Expr::Operand(Operand::Bool(false)));
+        let head = self.label("member");
+        let done = self.label("endmember");
+        let found = self.label("found");
+        self.place_label(head);
+        let empty = self.call_builtin("null", vec![Operand::Var(rest)]);
+        self.if_goto(empty, done);
+        let e = self.call_builtin("car", vec![Operand::Var(rest)]);
+        let c = self.binop(BinOp::Eq, e, x);
+        self.if_goto(c, found);
+        let tail = self.call_builtin("cdr", vec![Operand::Var(rest)]);
+        self.assign(rest, Expr::Operand(tail));
+        self.goto(head);
+        self.place_label(found);
+        self.assign(result, Expr::Operand(Operand::Var(rest)));
+        self.place_label(done);
+        Val::of(Operand::Var(result))
+    }
+
+    /// Arithmetic, comparison and numeric predicates; `None` if `name` is none of them.
+    fn arith(&mut self, f: &Form, name: &str, args: &[Form]) -> Option<R<Val>> {
+        let r = match name {
+            "+" | "*" => (|| {
+                let vals = self.args(args)?;
+                let op = if name == "+" { BinOp::Add } else { BinOp::Mul };
+                let unit = Operand::Int(if name == "+" { 0 } else { 1 }.into());
+                let mut it = vals.into_iter();
+                let mut acc = match it.next() {
+                    None => return Ok(Val::of(unit)),
+                    // (+ x) is x, but still a number check: x + 0.
+                    Some(v) => v.op,
+                };
+                let mut any = false;
+                for v in it {
+                    acc = self.binop(op, acc, v.op);
+                    any = true;
+                }
+                if !any {
+                    acc = self.binop(op, acc, unit);
+                }
+                Ok(Val::of(acc))
+            })(),
+            "-" | "/" => (|| {
+                let vals = self.args(args)?;
+                let op = if name == "-" { BinOp::Sub } else { BinOp::Div };
+                match vals.len() {
+                    0 => self.err(f, format!("`{}` needs at least one argument", name)),
+                    1 => {
+                        let unit = Operand::Int(if name == "-" { 0 } else { 1 }.into());
+                        Ok(Val::of(self.binop(op, unit, vals[0].op.clone())))
+                    }
+                    _ => {
+                        let mut acc = vals[0].op.clone();
+                        for v in &vals[1..] {
+                            acc = self.binop(op, acc, v.op.clone());
+                        }
+                        Ok(Val::of(acc))
+                    }
+                }
+            })(),
+            "1+" | "1-" => (|| {
+                let [x] = self.n_args::<1>(f, args)?;
+                let v = self.expr(&x)?;
+                let op = if name == "1+" { BinOp::Add } else { BinOp::Sub };
+                Ok(Val::of(self.binop(op, v.op, Operand::Int(1.into()))))
+            })(),
+            "MOD" | "FLOOR" | "REM" | "TRUNCATE" => (|| {
+                let vals = self.args(args)?;
+                let (a, b) = match (name, vals.len()) {
+                    (_, 2) => (vals[0].op.clone(), vals[1].op.clone()),
+                    ("FLOOR" | "TRUNCATE", 1) => (vals[0].op.clone(), Operand::Int(1.into())),
+                    _ => return self.err(f, format!("`{}` takes 2 arguments", name.to_lowercase())),
+                };
+                Ok(Val::of(match name {
+                    "MOD" => self.binop(BinOp::Mod, a, b),
+                    "FLOOR" => self.binop(BinOp::IntDiv, a, b),
+                    "REM" => self.call_builtin("rem", vec![a, b]),
+                    _ => self.call_builtin("truncate", vec![a, b]),
+                }))
+            })(),
+            "MIN" | "MAX" | "ABS" => (|| {
+                let vals = self.args(args)?;
+                if vals.is_empty() || (name == "ABS" && vals.len() != 1) {
+                    return self.err(f, format!("wrong number of arguments to `{}`", name.to_lowercase()));
+                }
+                Ok(Val::of(self.call_builtin(&name.to_lowercase(), vals.into_iter().map(|v| v.op).collect())))
+            })(),
+            "=" | "/=" | "<" | ">" | "<=" | ">=" => (|| {
+                let vals = self.args(args)?;
+                if vals.is_empty() {
+                    return self.err(f, format!("`{}` needs at least one argument", name));
+                }
+                let op = match name {
+                    "=" => BinOp::Eq,
+                    "/=" => BinOp::Ne,
+                    "<" => BinOp::Lt,
+                    ">" => BinOp::Gt,
+                    "<=" => BinOp::Le,
+                    _ => BinOp::Ge,
+                };
+                if vals.len() == 1 {
+                    // (< x) is true for any number; keep the number check.
+                    let t = self.binop(BinOp::Eq, vals[0].op.clone(), vals[0].op.clone());
+                    return Ok(Val::bool(t));
+                }
+                let pairs: Vec<(usize, usize)> = if op == BinOp::Ne {
+                    (0..vals.len()).flat_map(|i| ((i + 1)..vals.len()).map(move |j| (i, j))).collect()
+                } else {
+                    (0..vals.len() - 1).map(|i| (i, i + 1)).collect()
+                };
+                let mut acc: Option<Operand> = None;
+                for (i, j) in pairs {
+                    let c = self.binop(op, vals[i].op.clone(), vals[j].op.clone());
+                    acc = Some(match acc {
+                        None => c,
+                        Some(a) => self.binop(BinOp::And, a, c),
+                    });
+                }
+                Ok(Val::bool(acc.unwrap_or(Operand::Bool(true))))
+            })(),
+            "ZEROP" | "PLUSP" | "MINUSP" | "EVENP" | "ODDP" => (|| {
+                let [x] = self.n_args::<1>(f, args)?;
+                let v = self.expr(&x)?;
+                let zero = Operand::Int(0.into());
+                let t = match name {
+                    "ZEROP" => self.binop(BinOp::Eq, v.op, zero),
+                    "PLUSP" => self.binop(BinOp::Gt, v.op, zero),
+                    "MINUSP" => self.binop(BinOp::Lt, v.op, zero),
+                    _ => {
+                        let m = self.binop(BinOp::Mod, v.op, Operand::Int(2.into()));
+                        let want = if name == "EVENP" { 0 } else { 1 };
+                        self.binop(BinOp::Eq, m, Operand::Int(want.into()))
+                    }
+                };
+                Ok(Val::bool(t))
+            })(),
+            _ => return None,
+        };
+        Some(r)
+    }
+
+    fn assert_form(&mut self, f: &Form, args: &[Form]) -> R<Val> {
+        let Some(test) = args.first() else { return self.err(f, "`assert` needs a test form") };
+        let message = match args.get(2).map(|m| m.kind()) {
+            // The format string is the message; its arguments are not evaluated (Lisp
+            // evaluates them only to print the message of a failed assertion).
+            Some(FormKind::Str(s)) => Some(s),
+            Some(_) => return self.err(&args[2], "the message of `assert` must be a string"),
+            None => None,
+        };
+        if let Some(places) = args.get(1) {
+            let empty =
+                places.is_list() && places.items().is_empty() || places.as_symbol().is_some_and(|s| s.name == "NIL");
+            if !empty {
+                return self.err(places, "`assert` with places to correct is not in the verifiable subset; use `()`");
+            }
+        }
+        let v = self.expr(test)?;
+        let c = self.truth(v);
+        // The assertion's location is the `(assert …)` form itself.
+        let saved = self.span;
+        self.span = self.rel(f);
+        let text = test.text();
+        let msg = message.unwrap_or_else(|| format!("assertion {} failed", squeeze(&text)));
+        self.emit(InstrKind::Assert(c, Some(Arc::from(msg.as_str()))));
+        self.span = saved;
+        Ok(Val::nil())
+    }
+
+    fn sym_form(&mut self, f: &Form, name: &str, args: &[Form]) -> R<Val> {
+        let Some(n) = args.first() else { return self.err(f, "expected a name, e.g. `'x`") };
+        let display: Operand = match n.kind() {
+            FormKind::Prefixed(SyntaxKind::QUOTE) => match n.items().first().and_then(|s| s.as_symbol()) {
+                Some(s) => Operand::Str(Arc::from(s.name.to_lowercase().as_str())),
+                None => return self.err(n, "expected a quoted symbol"),
+            },
+            FormKind::Str(s) => Operand::Str(Arc::from(s.to_lowercase().as_str())),
+            _ => self.expr(n)?.op,
+        };
+        let t = match name {
+            "SYM-INT" => SymType::Int,
+            "SYM-BOOL" => SymType::Bool,
+            _ => SymType::Real,
+        };
+        let base = match &display {
+            Operand::Str(s) => names::local(&s.to_uppercase()),
+            _ => "sym".to_string(),
+        };
+        let s = self.fresh(&format!("_s_{base}"));
+        let v = self.name(&s);
+        if self.body.in_fn {
+            self.body.locals.push(v);
+        }
+        self.emit(InstrKind::Sym(v, t, Some(display)));
+        match (args.get(1), args.get(2)) {
+            (None, None) => {}
+            (Some(lo), Some(hi)) if t != SymType::Bool => {
+                let lo = self.expr(lo)?;
+                let c = self.binop(BinOp::Ge, Operand::Var(v), lo.op);
+                self.emit(InstrKind::Assume(c));
+                let hi = self.expr(hi)?;
+                let c = self.binop(BinOp::Le, Operand::Var(v), hi.op);
+                self.emit(InstrKind::Assume(c));
+            }
+            _ => {
+                return self
+                    .err(f, format!("`{}` takes a name and optionally LOW and HIGH bounds", name.to_lowercase()))
+            }
+        }
+        Ok(Val { op: Operand::Var(v), boolean: t == SymType::Bool })
+    }
+
+    /// `(a kind (key value)…)`: CRAM's property rules: a plain symbol value becomes a keyword,
+    /// a `?var` is evaluated, a nested `(a …)` is a nested designator, other values are
+    /// evaluated (numbers and strings are literal).
+    fn designator(&mut self, f: &Form, args: &[Form]) -> R<Val> {
+        let Some((kind, props)) = args.split_first() else {
+            return self.err(f, "a designator needs a kind, e.g. `(an action …)`");
+        };
+        let Some(k) = kind.as_symbol() else { return self.err(kind, "a designator kind must be a symbol") };
+        let mut ops = vec![self.symbol_value(&k.name)];
+        for p in props {
+            let it = p.items();
+            if !p.is_list() || it.len() != 2 {
+                return self.err(p, "a designator property must be `(key value)`");
+            }
+            let Some(key) = it[0].as_symbol() else { return self.err(&it[0], "a property key must be a symbol") };
+            ops.push(self.symbol_value(&format!(":{}", key.name)));
+            let value = &it[1];
+            let v = match value.as_symbol() {
+                Some(s) if s.keyword => self.symbol_value(&format!(":{}", s.name)),
+                Some(s) if s.name == "T" => Operand::Bool(true),
+                Some(s) if s.name == "NIL" => Operand::Bool(false),
+                Some(s) if s.name.starts_with('?') => self.expr(value)?.op,
+                Some(s) => self.symbol_value(&format!(":{}", s.name)),
+                None => {
+                    let v = self.expr(value)?;
+                    self.spill(v).op
+                }
+            };
+            ops.push(v);
+        }
+        Ok(Val::of(self.call_builtin("designator", ops)))
+    }
+}
+
+fn describe_arity(sig: &Signature) -> String {
+    if sig.optional == 0 {
+        format!("{}", sig.required)
+    } else {
+        format!("{} to {}", sig.required, sig.required + sig.optional)
+    }
+}
+
+/// Collapses white space so a form's text fits in a one-line message.
+fn squeeze(s: &str) -> String {
+    s.split_whitespace().collect::<Vec<_>>().join(" ")
+}
+
+/// Resolves `If`/`Goto` targets to the index of their label in `code`.
+pub fn resolve_labels(code: &mut [Instr]) -> Result<(), ()> {
+    let mut at = FxHashMap::default();
+    for (i, ins) in code.iter().enumerate() {
+        if let InstrKind::Label(l) = ins.kind {
+            at.insert(l, i);
+        }
+    }
+    for ins in code.iter_mut() {
+        match &mut ins.kind {
+            InstrKind::If { label, target, .. } | InstrKind::Goto { label, target } => {
+                *target = *at.get(label).ok_or(())?;
+            }
+            _ => {}
+        }
+    }
+    Ok(())
+}

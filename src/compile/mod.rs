@@ -1,0 +1,580 @@
+//! The CPL → IPVL compiler (paper §III-C2, Listing 1 → Listing 7).
+//!
+//! Pure: files come in as (path, text) pairs in a [`FileSet`], nothing here reads the disk.
+//! Incremental: each top-level form is compiled on its own into a fragment, cached by the
+//! form's text and by what it depends on (the signatures and special-ness of the symbols it
+//! mentions, and a `--set` override of the variable it defines). Fragments hold positions
+//! relative to the form, so a form that only moved in its file is not recompiled. Assembly
+//! then concatenates fragments in execution order into one [`Program`] whose instructions
+//! carry the file, line, column and byte range of the Lisp form they came from.
+
+mod lower;
+pub mod names;
+
+pub use lower::{head_name, Globals, Signature};
+
+use crate::diag::{Diagnostic, LineIndex};
+use crate::ipvl::{Call, Expr, Function, Instr, InstrKind, Loc, Name, Operand, Program};
+use crate::syntax::{self, Form, FormKind, SyntaxKind};
+use lower::{lambda_list, Frag, Lower};
+use rustc_hash::{FxHashMap, FxHasher};
+use std::collections::BTreeMap;
+use std::hash::{Hash, Hasher};
+use std::path::{Component, Path, PathBuf};
+use std::sync::Arc;
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub enum Severity {
+    Error,
+    Warning,
+    Hint,
+}
+
+impl Severity {
+    pub fn as_str(self) -> &'static str {
+        match self {
+            Severity::Error => "error",
+            Severity::Warning => "warning",
+            Severity::Hint => "hint",
+        }
+    }
+}
+
+/// A diagnostic inside a fragment: byte range relative to the form's start.
+#[derive(Clone, Debug, PartialEq)]
+pub struct CDiag {
+    pub file: u32,
+    pub start: u32,
+    pub end: u32,
+    pub severity: Severity,
+    pub message: String,
+}
+
+/// A compile diagnostic with its position resolved.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Diag {
+    pub file: String,
+    pub line: u32,
+    pub col: u32,
+    pub start: u32,
+    pub end: u32,
+    pub severity: Severity,
+    pub message: String,
+}
+
+impl Diag {
+    pub fn to_diagnostic(&self) -> Diagnostic {
+        Diagnostic { file: self.file.clone(), line: self.line, col: self.col, message: self.message.clone() }
+    }
+}
+
+impl std::fmt::Display for Diag {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "{}:{}:{}: {}: {}", self.file, self.line, self.col, self.severity.as_str(), self.message)
+    }
+}
+
+/// The files a compilation may read, by path (as the plan names them, normalised).
+#[derive(Clone, Debug, Default)]
+pub struct FileSet {
+    files: BTreeMap<String, Arc<str>>,
+}
+
+impl FileSet {
+    pub fn new() -> FileSet {
+        FileSet::default()
+    }
+    pub fn insert(&mut self, path: &str, text: &str) {
+        self.files.insert(normalize(Path::new(path)), Arc::from(text));
+    }
+    pub fn get(&self, path: &str) -> Option<&Arc<str>> {
+        self.files.get(&normalize(Path::new(path)))
+    }
+}
+
+/// Lexical normalisation (`a/./b/../c` → `a/c`); no file system access.
+pub fn normalize(p: &Path) -> String {
+    let mut out = PathBuf::new();
+    let mut ups = 0usize;
+    for c in p.components() {
+        match c {
+            Component::CurDir => {}
+            Component::ParentDir => {
+                if !out.pop() {
+                    ups += 1;
+                }
+            }
+            Component::Normal(x) => out.push(x),
+            Component::RootDir => {
+                out.push("/");
+            }
+            Component::Prefix(x) => out.push(x.as_os_str()),
+        }
+    }
+    let mut s = "../".repeat(ups);
+    s.push_str(&out.to_string_lossy());
+    if s.is_empty() {
+        s.push('.');
+    }
+    s
+}
+
+/// The path `load` resolves `target` to, relative to the loading file's directory.
+pub fn resolve_load(from: &str, target: &str) -> String {
+    let dir = Path::new(from).parent().unwrap_or(Path::new(""));
+    normalize(&dir.join(target))
+}
+
+#[derive(Clone, Debug, Default)]
+pub struct Options {
+    /// Files outside this directory cannot be loaded (default: the plan's directory).
+    pub root: Option<String>,
+    /// `--set NAME=VALUE`: the initial value of `*NAME*`.
+    pub set: Vec<(String, String)>,
+}
+
+/// The result of a compilation.
+#[derive(Clone, Debug, Default)]
+pub struct Output {
+    /// `None` if there were errors.
+    pub program: Option<Program>,
+    pub diagnostics: Vec<Diag>,
+    /// Files a `load` asked for that the [`FileSet`] does not have.
+    pub missing: Vec<String>,
+    /// Top-level forms compiled this time (the rest came from the cache).
+    pub compiled_forms: usize,
+    pub reused_forms: usize,
+}
+
+impl Output {
+    pub fn errors(&self) -> impl Iterator<Item = &Diag> {
+        self.diagnostics.iter().filter(|d| d.severity == Severity::Error)
+    }
+}
+
+/// A compiler with a cache of compiled forms; keep one per editor session or CLI run.
+#[derive(Default)]
+pub struct Compiler {
+    parses: FxHashMap<String, (u64, Arc<syntax::Parse>)>,
+    cache: FxHashMap<u64, Arc<Frag>>,
+}
+
+/// A top-level form to compile, with its file.
+struct Item {
+    file: u32,
+    form: Form,
+}
+
+impl Compiler {
+    pub fn new() -> Compiler {
+        Compiler::default()
+    }
+
+    fn parse(&mut self, path: &str, text: &str) -> Arc<syntax::Parse> {
+        let h = hash_of(&text);
+        if let Some((hh, p)) = self.parses.get(path) {
+            if *hh == h {
+                return p.clone();
+            }
+        }
+        let p = Arc::new(syntax::parse(text));
+        self.parses.insert(path.to_string(), (h, p.clone()));
+        p
+    }
+
+    /// Compiles the plan `plan` (a path in `files`) and everything it loads.
+    pub fn compile(&mut self, files: &FileSet, plan: &str, opts: &Options) -> Output {
+        let plan = normalize(Path::new(plan));
+        let root = match &opts.root {
+            Some(r) => normalize(Path::new(r)),
+            None => normalize(Path::new(&plan).parent().unwrap_or(Path::new(""))),
+        };
+        let mut st = Assembly {
+            files: Vec::new(),
+            texts: Vec::new(),
+            diags: Vec::new(),
+            missing: Vec::new(),
+            items: Vec::new(),
+        };
+        let Some(text) = files.get(&plan).cloned() else {
+            st.files.push(plan.clone());
+            st.texts.push(Arc::from(""));
+            st.diag(0, 0, 0, Severity::Error, format!("cannot read `{plan}`"));
+            st.missing.push(plan);
+            return st.output(None, 0, 0);
+        };
+        let mut stack = Vec::new();
+        self.expand(files, &plan, text, &root, &mut stack, &mut st);
+
+        // What the program defines.
+        let mut g = Globals::default();
+        for it in &st.items {
+            let f = &it.form;
+            if !f.is_list() {
+                continue;
+            }
+            let items = f.items();
+            match head_name(f).as_deref() {
+                Some("DEFVAR" | "DEFPARAMETER" | "DEFCONSTANT") => {
+                    if let Some(s) = items.get(1).and_then(|v| v.as_symbol()) {
+                        g.specials.insert(s.name);
+                    }
+                }
+                Some("DEFUN" | "DEF-CRAM-FUNCTION" | "DEF-TOP-LEVEL-CRAM-FUNCTION" | "DEF-PLAN") => {
+                    if let (Some(s), Some(params)) = (items.get(1).and_then(|v| v.as_symbol()), items.get(2)) {
+                        if let Ok(ll) = lambda_list(params) {
+                            g.functions.insert(
+                                s.name.clone(),
+                                Signature {
+                                    ipvl: names::function(&s.name),
+                                    required: ll.required.len(),
+                                    optional: ll.optional.len(),
+                                    keys: ll.keys.iter().map(|k| k.0.clone()).collect(),
+                                    rest: ll.rest.is_some(),
+                                },
+                            );
+                        }
+                    }
+                }
+                _ => {}
+            }
+        }
+        for (name, value) in &opts.set {
+            let lisp = format!("*{}*", name.trim_matches('*').to_uppercase());
+            if !g.specials.contains(&lisp) {
+                st.diag(
+                    0,
+                    0,
+                    0,
+                    Severity::Error,
+                    format!("--set {name}: the plan defines no `{}`", lisp.to_lowercase()),
+                );
+            }
+            g.overrides.insert(lisp, value.clone());
+        }
+
+        // Compile (or reuse) each form.
+        let mut frags = Vec::new();
+        let (mut compiled, mut reused) = (0, 0);
+        let items = std::mem::take(&mut st.items);
+        for it in &items {
+            let key = form_key(&st.files[it.file as usize], &it.form, &g);
+            let frag = match self.cache.get(&key) {
+                Some(f) => {
+                    reused += 1;
+                    f.clone()
+                }
+                None => {
+                    compiled += 1;
+                    let base = u32::from(it.form.range().start());
+                    let mut lw = Lower::new(&g, it.file, base, &format!("top_{:08x}", key as u32));
+                    let ok = lw.top_form(&it.form).is_ok();
+                    let f = Arc::new(lw.finish(!ok));
+                    self.cache.insert(key, f.clone());
+                    f
+                }
+            };
+            frags.push((it.file, u32::from(it.form.range().start()), frag));
+        }
+        // Keep the cache to what the current program uses.
+        let live: rustc_hash::FxHashSet<u64> =
+            items.iter().map(|it| form_key(&st.files[it.file as usize], &it.form, &g)).collect();
+        self.cache.retain(|k, _| live.contains(k));
+
+        let mut failed = false;
+        for (file, base, frag) in &frags {
+            failed |= frag.failed;
+            for d in &frag.diags {
+                st.diag(*file, base + d.start, base + d.end, d.severity, d.message.clone());
+            }
+        }
+        if st.diags.iter().any(|d| d.3 == Severity::Error) {
+            failed = true;
+        }
+        let program = if failed { None } else { Some(st.assemble(&frags)) };
+        st.output(program, compiled, reused)
+    }
+
+    /// Appends the top-level forms of `path` to `st.items`, expanding `(load …)` in place.
+    fn expand(
+        &mut self,
+        files: &FileSet,
+        path: &str,
+        text: Arc<str>,
+        root: &str,
+        stack: &mut Vec<String>,
+        st: &mut Assembly,
+    ) {
+        let id = st.file_id(path, &text);
+        let parse = self.parse(path, &text);
+        for e in &parse.errors {
+            st.diag(id, e.range.start().into(), e.range.end().into(), Severity::Error, e.message.clone());
+        }
+        stack.push(path.to_string());
+        for f in parse.forms() {
+            if f.is_list() && head_name(&f).as_deref() == Some("LOAD") {
+                let items = f.items();
+                let (start, end) = (u32::from(f.range().start()), u32::from(f.range().end()));
+                let target = match items.get(1).map(|t| t.kind()) {
+                    Some(FormKind::Str(s)) if items.len() == 2 => s,
+                    _ => {
+                        st.diag(id, start, end, Severity::Error, "`load` takes one literal file name".into());
+                        continue;
+                    }
+                };
+                let resolved = resolve_load(path, &target);
+                if !within(&resolved, root) {
+                    st.diag(
+                        id,
+                        start,
+                        end,
+                        Severity::Error,
+                        format!("`{target}` is outside the project root `{root}`"),
+                    );
+                    continue;
+                }
+                if stack.contains(&resolved) {
+                    st.diag(
+                        id,
+                        start,
+                        end,
+                        Severity::Error,
+                        format!("load cycle: `{resolved}` is already being loaded"),
+                    );
+                    continue;
+                }
+                match files.get(&resolved).cloned() {
+                    Some(t) => self.expand(files, &resolved, t, root, stack, st),
+                    None => {
+                        st.diag(
+                            id,
+                            start,
+                            end,
+                            Severity::Error,
+                            format!("cannot load `{target}`: no such file `{resolved}`"),
+                        );
+                        st.missing.push(resolved);
+                    }
+                }
+                continue;
+            }
+            st.items.push(Item { file: id, form: f });
+        }
+        stack.pop();
+    }
+}
+
+fn within(path: &str, root: &str) -> bool {
+    if root == "." {
+        return !path.starts_with("../") && !path.starts_with('/');
+    }
+    path == root || path.starts_with(&format!("{}/", root.trim_end_matches('/')))
+}
+
+fn hash_of<T: Hash + ?Sized>(t: &T) -> u64 {
+    let mut h = FxHasher::default();
+    t.hash(&mut h);
+    h.finish()
+}
+
+/// The cache key of a form: its file and text, plus what its compilation depends on.
+fn form_key(file: &str, f: &Form, g: &Globals) -> u64 {
+    let mut h = FxHasher::default();
+    file.hash(&mut h);
+    let text = f.text();
+    text.hash(&mut h);
+    let mut syms: Vec<String> = Vec::new();
+    if let rowan::NodeOrToken::Node(n) = &f.0 {
+        for t in n.descendants_with_tokens().filter_map(|e| e.into_token()) {
+            if t.kind() == SyntaxKind::ATOM {
+                if let Some(syntax::Atom::Symbol(s)) = syntax::classify(t.text()) {
+                    syms.push(s.name);
+                }
+            }
+        }
+    }
+    syms.sort();
+    syms.dedup();
+    for s in &syms {
+        s.hash(&mut h);
+        g.specials.contains(s).hash(&mut h);
+        g.functions.get(s).hash(&mut h);
+        g.overrides.get(s).hash(&mut h);
+    }
+    h.finish()
+}
+
+struct Assembly {
+    files: Vec<String>,
+    texts: Vec<Arc<str>>,
+    diags: Vec<(u32, u32, u32, Severity, String)>,
+    missing: Vec<String>,
+    items: Vec<Item>,
+}
+
+impl Assembly {
+    fn file_id(&mut self, path: &str, text: &Arc<str>) -> u32 {
+        match self.files.iter().position(|f| f == path) {
+            Some(i) => i as u32,
+            None => {
+                self.files.push(path.to_string());
+                self.texts.push(text.clone());
+                (self.files.len() - 1) as u32
+            }
+        }
+    }
+
+    fn diag(&mut self, file: u32, start: u32, end: u32, sev: Severity, msg: String) {
+        self.diags.push((file, start, end, sev, msg));
+    }
+
+    fn output(self, program: Option<Program>, compiled: usize, reused: usize) -> Output {
+        let indexes: Vec<LineIndex> = self.texts.iter().map(|t| LineIndex::new(t)).collect();
+        let diagnostics = self
+            .diags
+            .iter()
+            .map(|(file, start, end, severity, message)| {
+                let (line, col) = indexes
+                    .get(*file as usize)
+                    .zip(self.texts.get(*file as usize))
+                    .map(|(ix, t)| ix.line_col(t, *start as usize))
+                    .unwrap_or((1, 1));
+                Diag {
+                    file: self.files.get(*file as usize).cloned().unwrap_or_default(),
+                    line,
+                    col,
+                    start: *start,
+                    end: *end,
+                    severity: *severity,
+                    message: message.clone(),
+                }
+            })
+            .collect();
+        Output { program, diagnostics, missing: self.missing, compiled_forms: compiled, reused_forms: reused }
+    }
+
+    /// Concatenates fragments into a program.
+    fn assemble(&self, frags: &[(u32, u32, Arc<Frag>)]) -> Program {
+        let indexes: Vec<LineIndex> = self.texts.iter().map(|t| LineIndex::new(t)).collect();
+        let mut prog = Program { files: self.files.clone(), ..Program::default() };
+        let mut interner: FxHashMap<Arc<str>, Name> = FxHashMap::default();
+        let mut intern = |prog: &mut Program, s: &str| -> Name {
+            if let Some(n) = interner.get(s) {
+                return *n;
+            }
+            let n = Name(prog.names.len() as u32);
+            let a: Arc<str> = Arc::from(s);
+            prog.names.push(a.clone());
+            interner.insert(a, n);
+            n
+        };
+        let mut fn_index: FxHashMap<Name, usize> = FxHashMap::default();
+        for (k, (file, base, frag)) in frags.iter().enumerate() {
+            let map: Vec<Name> = frag.names.iter().map(|s| intern(&mut prog, s)).collect();
+            // Top-level labels share one scope: give each fragment's its own prefix.
+            let label_map: Vec<Name> = frag.names.iter().map(|s| intern(&mut prog, &format!("f{k}_{s}"))).collect();
+            let fix_loc = |loc: &mut Loc| {
+                let start = base + loc.start;
+                let end = base + loc.end;
+                let (line, col) = indexes[*file as usize].line_col(&self.texts[*file as usize], start as usize);
+                *loc = Loc { file: *file, line, col, start, end };
+            };
+            let offset = prog.top.len();
+            for ins in &frag.top {
+                let mut i = ins.clone();
+                remap(&mut i, &map, Some(&label_map), offset);
+                fix_loc(&mut i.loc);
+                prog.top.push(i);
+            }
+            for func in &frag.functions {
+                let mut body = Vec::with_capacity(func.body.len());
+                for ins in &func.body {
+                    let mut i = ins.clone();
+                    remap(&mut i, &map, None, 0);
+                    fix_loc(&mut i.loc);
+                    body.push(i);
+                }
+                let mut loc = func.loc;
+                fix_loc(&mut loc);
+                let f = Function {
+                    name: map[func.name.0 as usize],
+                    params: func.params.iter().map(|p| map[p.0 as usize]).collect(),
+                    body,
+                    loc,
+                };
+                // A later definition replaces an earlier one, as in Lisp.
+                match fn_index.get(&f.name) {
+                    Some(&i) => prog.functions[i] = f,
+                    None => {
+                        fn_index.insert(f.name, prog.functions.len());
+                        prog.functions.push(f);
+                    }
+                }
+            }
+        }
+        // Resolve calls.
+        let resolve = |c: &mut Call| c.target = fn_index.get(&c.func).copied();
+        for ins in prog.top.iter_mut().chain(prog.functions.iter_mut().flat_map(|f| f.body.iter_mut())) {
+            match &mut ins.kind {
+                InstrKind::Call(c) | InstrKind::Assign { expr: Expr::Call(c), .. } => resolve(c),
+                _ => {}
+            }
+        }
+        prog
+    }
+}
+
+/// Renames a fragment instruction's names into the program's; labels of top-level code get
+/// `labels` and jump targets move by `offset`.
+fn remap(i: &mut Instr, map: &[Name], labels: Option<&[Name]>, offset: usize) {
+    let m = |n: &mut Name| *n = map[n.0 as usize];
+    let lab = |n: &mut Name| *n = labels.map_or(map[n.0 as usize], |l| l[n.0 as usize]);
+    let op = |o: &mut Operand| {
+        if let Operand::Var(n) = o {
+            *n = map[n.0 as usize];
+        }
+    };
+    let call = |c: &mut Call| {
+        c.func = map[c.func.0 as usize];
+        for a in &mut c.args {
+            if let Operand::Var(n) = a {
+                *n = map[n.0 as usize];
+            }
+        }
+    };
+    match &mut i.kind {
+        InstrKind::Label(l) => lab(l),
+        InstrKind::Assign { dst, expr, .. } => {
+            m(dst);
+            match expr {
+                Expr::Operand(o) | Expr::Unary(_, o) => op(o),
+                Expr::Binary(_, a, b) => {
+                    op(a);
+                    op(b);
+                }
+                Expr::Call(c) => call(c),
+            }
+        }
+        InstrKind::Unlet(n) => m(n),
+        InstrKind::Sym(n, _, d) => {
+            m(n);
+            if let Some(o) = d {
+                op(o);
+            }
+        }
+        InstrKind::If { cond, label, target } => {
+            op(cond);
+            lab(label);
+            *target += offset;
+        }
+        InstrKind::Goto { label, target } => {
+            lab(label);
+            *target += offset;
+        }
+        InstrKind::Assume(o) | InstrKind::Assert(o, _) | InstrKind::Return(o) => op(o),
+        InstrKind::Call(c) => call(c),
+    }
+}
+
+#[cfg(test)]
+mod tests;
