@@ -1181,7 +1181,7 @@ impl<'g> Lower<'g> {
             }
         }
         if name == "ECASE" && !has_default {
-            let func = self.name("error");
+            let func = self.name("type_error");
             let t = self.tmp();
             self.assign(
                 t,

@@ -39,6 +39,7 @@ pub const BUILTINS: &[&str] = &[
     "numberp",
     "symbolp",
     "stringp",
+    "type_error",
 ];
 
 type R = Option<Option<Value>>;
@@ -231,6 +232,14 @@ impl Executor<'_> {
                 };
                 let f = self.string_arg(st, name, f)?;
                 Value::Scalar(Term::string(&format_string(&f, rest)))
+            }
+            // A type error with a message (the compiler's `ecase` fall-through, as in Lisp).
+            "type_error" => {
+                let msg = args.first().map(|a| match a.scalar().and_then(|t| t.as_const()) {
+                    Some(Const::Str(s)) => format_string(s, &args[1..]),
+                    _ => a.to_string(),
+                });
+                return self.fail(st, ViolationKind::TypeError, msg.unwrap_or_else(|| "type error".into()));
             }
             "error" => {
                 let msg = match args.split_first() {

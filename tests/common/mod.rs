@@ -1,2 +1,3 @@
 pub mod gen;
 pub mod reference;
+pub mod sbcl;

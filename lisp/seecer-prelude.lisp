@@ -1,0 +1,257 @@
+;;;; seecer-prelude.lisp: concrete meanings for seecer's annotations and the CPL subset, so
+;;;; that SBCL can run the same plan seecer verifies (the differential tests' oracle).
+;;;;
+;;;;   sbcl --script lisp/seecer-prelude.lisp enumerate PLAN.lisp [NAME=VALUE ...]
+;;;;       runs PLAN once for every assignment of its syms (an odometer over the choices the
+;;;;       run makes: sym-int draws from [LOW, HIGH], or [-6, 6] without bounds; sym-bool from
+;;;;       nil, t; sym-real from -2 -1 -1/2 0 1/2 1 2) and prints one line per run.
+;;;;   sbcl --script lisp/seecer-prelude.lisp replay PLAN.lisp [NAME=VALUE ...] < CEXS
+;;;;       runs PLAN once per line of CEXS (`name=value name=value …`, the sym values) and
+;;;;       prints one line per run.
+;;;; NAME=VALUE arguments are --set overrides of *NAME*.
+;;;;
+;;;; A run's line is `OK`, `PRUNED` (an assume failed) or `VIOLATION<TAB>kind<TAB>message`
+;;;; for the first violation: kind is assert, error, division-by-zero, type-error,
+;;;; undefined-variable, unknown-function or arity, as in seecer's JSON.
+
+(defpackage :seecer-prelude
+  (:use :cl)
+  (:export #:main))
+
+(defpackage :cram-language
+  (:nicknames :cpl)
+  (:use :cl)
+  (:export #:par #:seq #:top-level #:def-cram-function #:def-top-level-cram-function))
+
+(defpackage :cram-designators
+  (:nicknames :desig)
+  (:use :cl)
+  (:export #:a #:an #:desig-prop-value))
+
+(defpackage :cram-executive
+  (:nicknames :exe)
+  (:use :cl)
+  (:export #:perform))
+
+(defpackage :seecer-user
+  (:use :cl :cpl :desig :exe)
+  (:shadow #:assert #:load #:defvar #:defparameter #:format))
+
+(pushnew :seecer *features*)
+
+(in-package :seecer-prelude)
+
+;;; ---------------------------------------------------------------- violations and pruning
+
+(define-condition violation (error)
+  ((kind :initarg :kind :reader violation-kind)
+   (message :initarg :message :reader violation-message)))
+
+(defun violate (kind message)
+  (error 'violation :kind kind :message message))
+
+(defun prune ()
+  (throw 'prune :pruned))
+
+;;; ---------------------------------------------------------------- choices
+
+(defvar *mode* :enumerate)
+(defvar *trail* (make-array 0 :adjustable t :fill-pointer t))
+(defvar *pos* 0)
+(defvar *given* nil)          ; replay: alist name → value
+(defvar *counts* nil)         ; names drawn in this run → count
+(defvar *dir* nil)            ; the directory `load` resolves against
+
+(defun choose (domain)
+  "The next choice of this run: a value from the list DOMAIN."
+  (if (< *pos* (length *trail*))
+      (let ((c (aref *trail* *pos*)))
+        (incf *pos*)
+        (nth (first c) (second c)))
+      (progn
+        (vector-push-extend (list 0 domain) *trail*)
+        (incf *pos*)
+        (first domain))))
+
+(defun advance ()
+  "Moves the odometer to the next assignment; nil when all are done."
+  (loop while (plusp (length *trail*))
+        do (let ((c (aref *trail* (1- (length *trail*)))))
+             (if (< (1+ (first c)) (length (second c)))
+                 (progn (incf (first c)) (return-from advance t))
+                 (vector-pop *trail*))))
+  nil)
+
+(defun sym-key (name)
+  (let* ((base (string-downcase (if (symbolp name) (symbol-name name) (string name))))
+         (n (incf (getf *counts* (intern base :keyword) 0))))
+    (if (= n 1) base (cl:format nil "~a#~a" base n))))
+
+(defun draw (name domain default)
+  (let ((key (sym-key name)))
+    (if (eq *mode* :replay)
+        (let ((v (assoc key *given* :test #'string=)))
+          (if v (cdr v) default))
+        (choose domain))))
+
+(defun range (lo hi)
+  (loop for i from lo to hi collect i))
+
+(in-package :seecer-user)
+
+(defun sym-int (name &optional low high)
+  (let ((v (seecer-prelude::draw name (seecer-prelude::range (or low -6) (or high 6)) 0)))
+    (when (and low (< v low)) (seecer-prelude::prune))
+    (when (and high (> v high)) (seecer-prelude::prune))
+    v))
+
+(defun sym-bool (name)
+  (seecer-prelude::draw name '(nil t) nil))
+
+(defun sym-real (name)
+  (seecer-prelude::draw name '(-2 -1 -1/2 0 1/2 1 2) 0))
+
+(defun assume (test)
+  (unless test (seecer-prelude::prune))
+  nil)
+
+(defmacro assert (test &optional places message &rest args)
+  (declare (ignore places args))
+  `(unless ,test
+     (seecer-prelude::violate
+      "assert"
+      ,(or message
+           (cl:format nil "assertion ~a failed"
+                      (string-downcase (let ((*print-pretty* nil)) (prin1-to-string test))))))))
+
+(defmacro defvar (name &optional (value nil) doc)
+  (declare (ignore doc))
+  `(cl:defparameter ,name (seecer-prelude::initial ',name (lambda () ,value))))
+
+(defmacro defparameter (name value &optional doc)
+  (declare (ignore doc))
+  `(cl:defparameter ,name (seecer-prelude::initial ',name (lambda () ,value))))
+
+(defun format (dest control &rest args)
+  ;; Output is not part of a plan's meaning: (format t …) prints nothing.
+  (if (null dest) (apply #'cl:format nil control args) nil))
+
+(defun load (file)
+  (let* ((path (merge-pathnames file seecer-prelude::*dir*))
+         (seecer-prelude::*dir* (make-pathname :name nil :type nil :defaults path)))
+    (cl:load path)))
+
+;;; ---------------------------------------------------------------- CPL
+
+(in-package :cram-language)
+
+(defmacro par (&body body) `(progn ,@body))
+(defmacro seq (&body body) `(progn ,@body))
+(defmacro top-level (&body body) `(progn ,@body))
+(defmacro def-cram-function (name lambda-list &body body) `(defun ,name ,lambda-list ,@body))
+(defmacro def-top-level-cram-function (name lambda-list &body body) `(defun ,name ,lambda-list ,@body))
+
+(in-package :cram-designators)
+
+(defstruct (designator (:constructor make-designator (kind props))) kind props)
+
+(defun property-value-form (v)
+  (cond ((and (consp v) (member (symbol-name (car v)) '("A" "AN") :test #'string=))
+         `(a ,@(cdr v)))
+        ((keywordp v) v)
+        ((eq v t) t)
+        ((null v) nil)
+        ((and (symbolp v) (char= (char (symbol-name v) 0) #\?)) v)
+        ((symbolp v) (intern (symbol-name v) :keyword))
+        (t v)))
+
+(defmacro a (kind &rest props)
+  `(make-designator ',(intern (symbol-name kind) :keyword)
+                    (list ,@(loop for (k v) in props
+                                  collect `(cons ,(intern (symbol-name k) :keyword) ,(property-value-form v))))))
+
+(defmacro an (kind &rest props) `(a ,kind ,@props))
+
+(defun desig-prop-value (d key)
+  (cdr (assoc key (designator-props d))))
+
+;;; ---------------------------------------------------------------- driver
+
+(in-package :seecer-prelude)
+
+(defvar *overrides* nil)   ; alist symbol-name → value
+
+(defun initial (name thunk)
+  (let ((o (assoc (symbol-name name) *overrides* :test #'string-equal)))
+    (if o (cdr o) (funcall thunk))))
+
+(defun read-value (text)
+  (let ((*package* (find-package :seecer-user))
+        (*read-eval* nil))
+    (read-from-string text)))
+
+(defun classify (e)
+  (typecase e
+    (violation (values (violation-kind e) (violation-message e)))
+    (division-by-zero (values "division-by-zero" ""))
+    (unbound-variable (values "undefined-variable" ""))
+    (undefined-function (values "unknown-function" ""))
+    (type-error (values "type-error" ""))
+    (program-error (values "arity" ""))
+    (simple-error (values "error" (handler-case (apply #'cl:format nil (simple-condition-format-control e)
+                                                        (simple-condition-format-arguments e))
+                                    (error () ""))))
+    (t (values "lisp-error" (cl:format nil "~a" (type-of e))))))
+
+(defun run-once (plan)
+  (setf *pos* 0 *counts* nil)
+  (let ((out *standard-output*))
+    (multiple-value-bind (kind message)
+        (catch 'prune
+          (handler-case
+              (let ((*standard-output* (make-broadcast-stream))
+                    (*error-output* (make-broadcast-stream))
+                    (*package* (find-package :seecer-user))
+                    (*dir* (make-pathname :name nil :type nil :defaults (merge-pathnames plan))))
+                (cl:load plan)
+                :ok)
+            (error (e) (classify e))))
+      (cond ((eq kind :ok) (write-line "OK" out))
+            ((eq kind :pruned) (write-line "PRUNED" out))
+            (t (cl:format out "VIOLATION~c~a~c~a~%" #\Tab kind #\Tab
+                          (substitute #\Space #\Newline (or message ""))))))
+    (finish-output out)))
+
+(defun parse-assignment (line)
+  (let ((out nil) (start 0))
+    (loop
+      (let* ((sp (position #\Space line :start start))
+             (item (subseq line start sp)))
+        (when (plusp (length item))
+          (let ((eq (position #\= item)))
+            (push (cons (subseq item 0 eq) (read-value (subseq item (1+ eq)))) out)))
+        (if sp (setf start (1+ sp)) (return))))
+    out))
+
+(defun main (args)
+  (destructuring-bind (mode plan &rest sets) args
+    (setf *overrides*
+          (loop for s in sets
+                for eq = (position #\= s)
+                collect (cons (cl:format nil "*~a*" (subseq s 0 eq)) (read-value (subseq s (1+ eq))))))
+    (setf sb-ext:*evaluator-mode* :interpret)
+    (cond ((string= mode "enumerate")
+           (setf *mode* :enumerate)
+           (setf (fill-pointer *trail*) 0)
+           (loop do (run-once plan) while (advance)))
+          ((string= mode "replay")
+           (setf *mode* :replay)
+           (loop for line = (read-line *standard-input* nil)
+                 while line
+                 do (setf *given* (parse-assignment line))
+                    (run-once plan)))
+          (t (error "unknown mode ~a" mode)))))
+
+(let ((args (cdr sb-ext:*posix-argv*)))
+  (when (and args (member (first args) '("enumerate" "replay") :test #'string=))
+    (main args)))

@@ -1,0 +1,10 @@
+; expect: verified
+(let* ((a (sym-int 'a 0 3)) (l (list a 2 3)))
+  (assert (= (length l) 3) () "length")
+  (assert (= (car l) a) () "car")
+  (assert (equal (cdr l) '(2 3)) () "cdr")
+  (assert (= (first l) (nth 0 l)) () "first")
+  (assert (= (second l) 2) () "second")
+  (assert (= (third l) 3) () "third")
+  (assert (equal (rest l) (cdr l)) () "rest")
+  (assert (null (nth 5 l)) () "nth past end"))

@@ -1,0 +1,4 @@
+; expect: violated
+(let ((a (sym-int 'a 0 1)))
+  (when (= a 1)
+    (no-such-function a)))

@@ -1,0 +1,10 @@
+; expect: violated
+(defun perform (d)
+  (case (desig-prop-value d :type)
+    (:walking (desig-prop-value d :speed))
+    (:turning (if (eq (desig-prop-value d :direction) :left) -1 1))
+    (t 0)))
+(let ((?speed (sym-int 'speed 0 3)))
+  (assert (= (perform (an action (type turning) (direction left))) -1) () "turn left")
+  (assert (= (perform (a motion (type turning) (direction right))) 1) () "turn right")
+  (assert (< (perform (an action (type walking) (speed ?speed))) 3) () "walk slowly"))
