@@ -1036,6 +1036,7 @@ impl<'g> Lower<'g> {
                 self.expr(&x)
             }
             "DECLARE" => Ok(Val::nil()),
+            "LAMBDA" | "FUNCTION" => self.err(f, "lambda expressions are not in the verifiable subset yet"),
             "LOAD" => self.err(f, "`load` is only supported at top level"),
             "DEFUN"
             | "DEF-CRAM-FUNCTION"

@@ -1,0 +1,20 @@
+;;; Listing 2 of the paper: a CPL high-level plan with `par` and nested designators.
+;;; `perform` is the plan interface; here a mock that records what was asked.
+(defparameter *performed* nil)
+
+(defun perform (designator)
+  (push designator *performed*)
+  t)
+
+(defun place-object (?target-pose ?arm)
+  (par
+    (perform (a motion (type looking)
+                  (target (a location (pose ?target-pose)))))
+    (perform (an action (type placing)
+                  (arm ?arm) (target (a location (pose ?target-pose)))))))
+
+(let ((pose (sym-int 'pose 0 10)))
+  (place-object pose 'left)
+  (assert (= (length *performed*) 2) () "both branches of par were performed")
+  (assert (= (desig-prop-value (desig-prop-value (first *performed*) :target) :pose) pose)
+          () "the placing target is the requested pose"))

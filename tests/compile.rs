@@ -1,0 +1,270 @@
+//! The CPL compiler: the paper's listings, incremental recompilation, `load`, `--set`, and a
+//! message and span for every unsupported form and compile error.
+
+use seecer::cancel::CancelToken;
+use seecer::compile::{Compiler, FileSet, Options, Output, Severity};
+use seecer::engine::{self, Verdict};
+use std::process::Command;
+
+fn compile(text: &str) -> Output {
+    let mut fs = FileSet::new();
+    fs.insert("plan.lisp", text);
+    Compiler::new().compile(&fs, "plan.lisp", &Options::default())
+}
+
+fn verify(text: &str) -> engine::RunResult {
+    let out = compile(text);
+    let prog = out.program.unwrap_or_else(|| panic!("{:?}", out.diagnostics));
+    engine::run(&prog, engine::Options::default(), &CancelToken::new())
+}
+
+#[test]
+fn listing1_is_listing7() {
+    let l1 = std::fs::read_to_string("examples/cpl/listing1.lisp").unwrap();
+    let out = compile(&l1);
+    let ipvl = seecer::ipvl::print(out.program.as_ref().unwrap(), false);
+    assert!(ipvl.contains("a := 10;") && ipvl.contains("b := 12;"), "{ipvl}");
+    assert!(ipvl.contains("unlet a;") && ipvl.contains("unlet b;"), "{ipvl}");
+    // Same result as Listing 7, whose `_result` is 66.
+    let r = verify(&format!("(assert (= {} 66) () \"listing 1 computes 66\")", l1.lines().filter(|l| !l.starts_with(';')).collect::<Vec<_>>().join("\n")));
+    assert_eq!(r.verdict, Verdict::Verified);
+    let l7 = seecer::ipvl::parse("l7.ipvl", &std::fs::read_to_string("examples/ipvl/listing7.ipvl").unwrap()).unwrap();
+    assert_eq!(engine::run(&l7, engine::Options::default(), &CancelToken::new()).verdict, Verdict::Verified);
+    // And a wrong expectation is caught.
+    let r = verify("(assert (= (let* ((a 10) (b 12)) (if (> a 0) (* 3 (+ a b)) (* 3 b))) 36))");
+    assert_eq!(r.verdict, Verdict::Violated);
+}
+
+#[test]
+fn listings_2_and_8_compile_and_verify() {
+    for (f, func) in [("examples/cpl/listing2.lisp", "place_object"), ("examples/cpl/listing8.lisp", "is_neighborhood_safe")] {
+        let out = compile(&std::fs::read_to_string(f).unwrap());
+        let prog = out.program.as_ref().unwrap_or_else(|| panic!("{f}: {:?}", out.diagnostics));
+        assert!(prog.functions.iter().any(|x| prog.name(x.name) == func), "{f}");
+        let r = engine::run(prog, engine::Options::default(), &CancelToken::new());
+        assert_eq!(r.verdict, Verdict::Verified, "{f}: {:?}", r.violations);
+    }
+    // `par` gets a hint saying it is one interleaving.
+    let out = compile(&std::fs::read_to_string("examples/cpl/listing2.lisp").unwrap());
+    let hints: Vec<_> = out.diagnostics.iter().filter(|d| d.severity == Severity::Hint).collect();
+    assert_eq!(hints.len(), 1);
+    assert!(hints[0].message.contains("textual order"));
+    assert_eq!((hints[0].line, hints[0].col), (10, 3));
+}
+
+#[test]
+fn editing_one_defun_recompiles_only_it() {
+    let a = "(defun f (x) (* x 2))\n(defun g (x) (+ (f x) 1))\n(defparameter *p* 3)\n(assert (= (g 1) 3))\n";
+    let mut fs = FileSet::new();
+    fs.insert("plan.lisp", a);
+    let mut c = Compiler::new();
+    let o1 = c.compile(&fs, "plan.lisp", &Options::default());
+    assert_eq!((o1.compiled_forms, o1.reused_forms), (4, 0));
+    // Same text: nothing to do.
+    let o2 = c.compile(&fs, "plan.lisp", &Options::default());
+    assert_eq!((o2.compiled_forms, o2.reused_forms), (0, 4));
+    // Edit f's body, adding lines (so the forms after it move): only f is recompiled.
+    let b = a.replace("(* x 2)", "\n\n  (* x 3)");
+    fs.insert("plan.lisp", &b);
+    let o3 = c.compile(&fs, "plan.lisp", &Options::default());
+    assert_eq!((o3.compiled_forms, o3.reused_forms), (1, 3));
+    // Positions of the moved forms are still right.
+    let prog = o3.program.unwrap();
+    let r = engine::run(&prog, engine::Options::default(), &CancelToken::new());
+    assert_eq!(r.verdict, Verdict::Violated);
+    assert_eq!((r.violations[0].loc.line, r.violations[0].loc.col), (6, 1));
+    // Changing f's signature recompiles its callers too.
+    let c2 = b.replace("(defun f (x)", "(defun f (x &optional y)");
+    fs.insert("plan.lisp", &c2);
+    let o4 = c.compile(&fs, "plan.lisp", &Options::default());
+    assert_eq!((o4.compiled_forms, o4.reused_forms), (2, 2));
+}
+
+#[test]
+fn load_resolves_against_the_loading_file_and_stays_in_the_root() {
+    let mut fs = FileSet::new();
+    fs.insert("p/plan.lisp", "(load \"lib/a.lisp\")\n(assert (= (a-fn) 2))\n");
+    fs.insert("p/lib/a.lisp", "(load \"b.lisp\")\n(defun a-fn () (+ (b-fn) 1))\n");
+    fs.insert("p/lib/b.lisp", "(defun b-fn () 1)\n");
+    let out = Compiler::new().compile(&fs, "p/plan.lisp", &Options::default());
+    let prog = out.program.unwrap_or_else(|| panic!("{:?}", out.diagnostics));
+    assert_eq!(prog.files, vec!["p/plan.lisp", "p/lib/a.lisp", "p/lib/b.lisp"]);
+    assert_eq!(engine::run(&prog, engine::Options::default(), &CancelToken::new()).verdict, Verdict::Verified);
+
+    let mut fs = FileSet::new();
+    fs.insert("p/plan.lisp", "(defun x () 1)\n  (load \"../outside.lisp\")\n");
+    fs.insert("outside.lisp", "(defun y () 2)\n");
+    let out = Compiler::new().compile(&fs, "p/plan.lisp", &Options::default());
+    let e = out.errors().next().unwrap();
+    assert!(e.message.contains("outside the project root"), "{e}");
+    assert_eq!((e.line, e.col), (2, 3));
+    // With a wider root it loads.
+    let out = Compiler::new().compile(&fs, "p/plan.lisp", &Options { root: Some(".".into()), set: vec![] });
+    assert!(out.program.is_some(), "{:?}", out.diagnostics);
+
+    let mut fs = FileSet::new();
+    fs.insert("a.lisp", "(load \"b.lisp\")\n");
+    fs.insert("b.lisp", "(load \"a.lisp\")\n");
+    let out = Compiler::new().compile(&fs, "a.lisp", &Options::default());
+    let e = out.errors().next().unwrap();
+    assert!(e.message.contains("load cycle"), "{e}");
+    assert_eq!((e.file.as_str(), e.line, e.col), ("b.lisp", 1, 1));
+
+    let mut fs = FileSet::new();
+    fs.insert("a.lisp", "(load \"missing.lisp\")\n");
+    let out = Compiler::new().compile(&fs, "a.lisp", &Options::default());
+    assert_eq!(out.missing, vec!["missing.lisp"]);
+    assert!(out.errors().next().unwrap().message.contains("no such file"));
+}
+
+#[test]
+fn set_replaces_initial_values() {
+    let text = "(defparameter *size* 4)\n(defvar *pits* (+ 1 0))\n(assert (= (* *size* *pits*) 4) () \"product\")\n";
+    let mut fs = FileSet::new();
+    fs.insert("plan.lisp", text);
+    let run = |set: Vec<(&str, &str)>| {
+        let opts = Options { root: None, set: set.into_iter().map(|(a, b)| (a.to_string(), b.to_string())).collect() };
+        let out = Compiler::new().compile(&fs, "plan.lisp", &opts);
+        out.program.map(|p| engine::run(&p, engine::Options::default(), &CancelToken::new()).verdict).ok_or(out.diagnostics)
+    };
+    assert_eq!(run(vec![]), Ok(Verdict::Verified));
+    assert_eq!(run(vec![("size", "5")]), Ok(Verdict::Violated));
+    assert_eq!(run(vec![("size", "2"), ("pits", "2")]), Ok(Verdict::Verified));
+    let e = run(vec![("nope", "1")]).unwrap_err();
+    assert!(e[0].message.contains("defines no `*nope*`"), "{e:?}");
+}
+
+/// Every unsupported form and compile error: its message and where it points.
+#[test]
+fn errors_have_messages_and_spans() {
+    let cases: &[(&str, &str, u32, u32)] = &[
+        ("(pursue (a) (b))", "`pursue` is not in the verifiable subset yet", 1, 1),
+        ("(progn\n  (try-all (x)))", "`try-all` is not in the verifiable subset yet", 2, 3),
+        ("(try-in-order (x))", "`try-in-order` is not in the verifiable subset yet", 1, 1),
+        ("(with-failure-handling () (x))", "`with-failure-handling` is not in the verifiable subset yet", 1, 1),
+        ("(fail \"x\")", "`fail` is not in the verifiable subset yet", 1, 1),
+        ("(make-fluent :value 1)", "`make-fluent` is not in the verifiable subset yet", 1, 1),
+        ("(wait-for x)", "`wait-for` is not in the verifiable subset yet", 1, 1),
+        ("(whenever (x) (y))", "`whenever` is not in the verifiable subset yet", 1, 1),
+        ("(defun f (&aux x) x)", "`&aux` is not in the verifiable subset yet", 1, 11),
+        ("(let ((x 1)) (lambda (y) y))", "lambda expressions are not in the verifiable subset yet", 1, 14),
+        ("(funcall f 1)", "`funcall` of a computed function", 1, 10),
+        ("(print #'car)", "`#'f`) is only supported as the first argument of `funcall`", 1, 8),
+        ("(setq x #(1 2))", "vectors (`#(…)`) are not in the verifiable subset yet", 1, 9),
+        ("(list '(1 . 2))", "dotted lists are not in the verifiable subset yet", 1, 8),
+        ("(loop for x across v do (f x))", "only `for … from …` and `for … in …`", 1, 13),
+        ("(loop for i from 1 to 3 collect i)", "the `loop` clause `collect` is not in the verifiable subset yet", 1, 25),
+        ("(setf (gethash k h) 1)", "only variables and `(car x)`, `(nth i x)` of a variable can be assigned", 1, 7),
+        ("(setq t 1)", "cannot assign to a constant", 1, 7),
+        ("(setq x)", "`setq`/`setf` need place/value pairs", 1, 1),
+        ("(if)", "`if` takes 2 or 3 arguments, got 0", 1, 1),
+        ("(return-from nowhere 1)", "no enclosing block named `nowhere`", 1, 1),
+        ("(return 1)", "no enclosing block named `nil`", 1, 1),
+        ("(defun f (x) (defun g () 1))", "`defun` is only supported at top level", 1, 14),
+        ("(progn (load \"x.lisp\"))", "`load` is only supported at top level", 1, 8),
+        ("(load x)", "`load` takes one literal file name", 1, 1),
+        ("(assert (> 1 0) (x) \"m\")", "`assert` with places to correct is not in the verifiable subset", 1, 17),
+        ("(assert (> 1 0) () 42)", "the message of `assert` must be a string", 1, 20),
+        ("(sym-int 'x 1)", "`sym-int` takes a name and optionally LOW and HIGH bounds", 1, 1),
+        ("(sym-int)", "expected a name", 1, 1),
+        ("(an)", "a designator needs a kind", 1, 1),
+        ("(an action type)", "a designator property must be `(key value)`", 1, 12),
+        ("(:key 1)", "a keyword cannot be called", 1, 2),
+        ("((f) 1)", "the head of a form must be a symbol", 1, 2),
+        ("(cond (t 1) x)", "a `cond` clause must be a list", 1, 13),
+        ("(case 1 x)", "a `case` clause must be a list", 1, 9),
+        ("(defun f (x &key a) x)\n(f 1 :a)", "keyword arguments must come in pairs", 2, 1),
+        ("(defun f (&key a) a)\n(f :b 1)", "unknown keyword argument `:b`", 2, 4),
+        ("(defun f (&key a) a)\n(f 1 2)", "expected a keyword", 2, 4),
+        ("(defun f (x (y)) x)", "a required parameter must be a symbol", 1, 13),
+        ("(defun 3 () 1)", "expected a function name", 1, 1),
+        ("(defvar 3)", "expected a variable name", 1, 1),
+        ("(let ((3 1)) 1)", "expected a variable name", 1, 7),
+        ("(dotimes (i) 1)", "expected `(var count [result])`", 1, 10),
+        ("(dolist x 1)", "expected `(var list [result])`", 1, 9),
+        ("(+ 1 . 2)", "a dot is only allowed inside a list", 1, 6),
+        ("(car 1 2)", "`car` takes 1 argument, got 2", 1, 1),
+        ("(not)", "`not` takes 1 argument, got 0", 1, 1),
+        ("(defun f (x)\n  (+ x 1)\n(defun g () 2)", "unclosed `(`", 1, 1),
+        ("(f))", "unmatched `)`", 1, 4),
+        ("(f \"abc)", "unterminated string", 1, 4),
+        ("#x1F", "unsupported `#` reader syntax", 1, 1),
+        ("'", "expected a form after this", 1, 1),
+    ];
+    let mut failures = Vec::new();
+    for (src, msg, line, col) in cases {
+        let out = compile(src);
+        let errs: Vec<_> = out.errors().collect();
+        if out.program.is_some() {
+            failures.push(format!("{src:?}: an erroneous plan must not produce a program"));
+        }
+        match errs.iter().find(|e| e.message.contains(msg)) {
+            None => failures.push(format!("{src:?}: no error saying {msg:?}: {errs:?}")),
+            Some(e) if (e.line, e.col) != (*line, *col) => failures.push(format!("{src:?}: at {}:{}, not {line}:{col}: {e}", e.line, e.col)),
+            Some(e) => assert!(e.end >= e.start),
+        }
+    }
+    assert!(failures.is_empty(), "{}", failures.join("\n"));
+}
+
+#[test]
+fn warnings_do_not_stop_compilation() {
+    let out = compile("(defun f () (g 1))\n(defun h () *undefined*)\n(defun two (a b) (+ a b))\n(two 1)\n");
+    assert!(out.program.is_some());
+    let w: Vec<String> = out.diagnostics.iter().filter(|d| d.severity == Severity::Warning).map(|d| d.message.clone()).collect();
+    assert!(w.iter().any(|m| m.contains("undefined function `g`")), "{w:?}");
+    assert!(w.iter().any(|m| m.contains("undefined variable `*undefined*`")), "{w:?}");
+    assert!(w.iter().any(|m| m.contains("passes 1 arguments; the function takes 2")), "{w:?}");
+}
+
+fn seecer(args: &[&str]) -> std::process::Output {
+    Command::new(env!("CARGO_BIN_EXE_seecer")).args(args).output().unwrap()
+}
+
+#[test]
+fn cli_compile_and_verify() {
+    let dir = std::env::temp_dir().join(format!("seecer-compile-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let plan = dir.join("plan.lisp");
+    std::fs::write(dir.join("lib.lisp"), "(defun bad (x)\n  (assert (< x 2) () \"x too big\"))\n").unwrap();
+    std::fs::write(&plan, "(load \"lib.lisp\")\n(defparameter *n* 3)\n(bad (sym-int 'x 0 *n*))\n").unwrap();
+    let plan = plan.to_string_lossy().to_string();
+    let lib = dir.join("lib.lisp").to_string_lossy().to_string();
+
+    let out = seecer(&["verify", &plan, "--json"]);
+    assert_eq!(out.status.code(), Some(1));
+    let j: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let v = &j["violations"][0];
+    assert_eq!(v["file"], lib.as_str());
+    assert_eq!((v["line"].as_i64(), v["column"].as_i64()), (Some(2), Some(3)));
+    assert_eq!(v["message"], "x too big");
+    assert_eq!(v["counterexample"]["x"], 2);
+    assert_eq!(v["stack"][1]["file"], plan.as_str());
+    assert_eq!((v["stack"][1]["line"].as_i64(), v["stack"][1]["column"].as_i64()), (Some(3), Some(1)));
+
+    let out = seecer(&["verify", &plan, "--set", "n=1"]);
+    assert_eq!(out.status.code(), Some(0), "{}", String::from_utf8_lossy(&out.stdout));
+
+    // `compile` output runs with `run` and reports the Lisp positions.
+    let ipvl = dir.join("plan.ipvl").to_string_lossy().to_string();
+    let out = seecer(&["compile", &plan, "-o", &ipvl]);
+    assert_eq!(out.status.code(), Some(0));
+    let text = std::fs::read_to_string(&ipvl).unwrap();
+    assert!(text.contains(&format!("# {lib}:2:3")), "{text}");
+    let out = seecer(&["run", &ipvl, "--json"]);
+    let j: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(j["violations"][0]["file"], lib.as_str());
+    assert_eq!(j["violations"][0]["line"], 2);
+
+    // Errors: one line each, exit 3.
+    std::fs::write(dir.join("broken.lisp"), "(defun f ()\n  (pursue (x)))\n").unwrap();
+    let broken = dir.join("broken.lisp").to_string_lossy().to_string();
+    let out = seecer(&["verify", &broken]);
+    assert_eq!(out.status.code(), Some(3));
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(err.starts_with(&format!("{broken}:2:3: error: `pursue` is not in the verifiable subset yet")), "{err}");
+    let out = seecer(&["compile", "/no/such/plan.lisp"]);
+    assert_eq!(out.status.code(), Some(3));
+    let out = seecer(&["verify", &plan, "--set", "bogus"]);
+    assert_eq!(out.status.code(), Some(3));
+}
