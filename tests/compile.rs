@@ -26,7 +26,10 @@ fn listing1_is_listing7() {
     assert!(ipvl.contains("a := 10;") && ipvl.contains("b := 12;"), "{ipvl}");
     assert!(ipvl.contains("unlet a;") && ipvl.contains("unlet b;"), "{ipvl}");
     // Same result as Listing 7, whose `_result` is 66.
-    let r = verify(&format!("(assert (= {} 66) () \"listing 1 computes 66\")", l1.lines().filter(|l| !l.starts_with(';')).collect::<Vec<_>>().join("\n")));
+    let r = verify(&format!(
+        "(assert (= {} 66) () \"listing 1 computes 66\")",
+        l1.lines().filter(|l| !l.starts_with(';')).collect::<Vec<_>>().join("\n")
+    ));
     assert_eq!(r.verdict, Verdict::Verified);
     let l7 = seecer::ipvl::parse("l7.ipvl", &std::fs::read_to_string("examples/ipvl/listing7.ipvl").unwrap()).unwrap();
     assert_eq!(engine::run(&l7, engine::Options::default(), &CancelToken::new()).verdict, Verdict::Verified);
@@ -37,7 +40,9 @@ fn listing1_is_listing7() {
 
 #[test]
 fn listings_2_and_8_compile_and_verify() {
-    for (f, func) in [("examples/cpl/listing2.lisp", "place_object"), ("examples/cpl/listing8.lisp", "is_neighborhood_safe")] {
+    for (f, func) in
+        [("examples/cpl/listing2.lisp", "place_object"), ("examples/cpl/listing8.lisp", "is_neighborhood_safe")]
+    {
         let out = compile(&std::fs::read_to_string(f).unwrap());
         let prog = out.program.as_ref().unwrap_or_else(|| panic!("{f}: {:?}", out.diagnostics));
         assert!(prog.functions.iter().any(|x| prog.name(x.name) == func), "{f}");
@@ -125,7 +130,9 @@ fn set_replaces_initial_values() {
     let run = |set: Vec<(&str, &str)>| {
         let opts = Options { root: None, set: set.into_iter().map(|(a, b)| (a.to_string(), b.to_string())).collect() };
         let out = Compiler::new().compile(&fs, "plan.lisp", &opts);
-        out.program.map(|p| engine::run(&p, engine::Options::default(), &CancelToken::new()).verdict).ok_or(out.diagnostics)
+        out.program
+            .map(|p| engine::run(&p, engine::Options::default(), &CancelToken::new()).verdict)
+            .ok_or(out.diagnostics)
     };
     assert_eq!(run(vec![]), Ok(Verdict::Verified));
     assert_eq!(run(vec![("size", "5")]), Ok(Verdict::Violated));
@@ -153,7 +160,12 @@ fn errors_have_messages_and_spans() {
         ("(setq x #(1 2))", "vectors (`#(…)`) are not in the verifiable subset yet", 1, 9),
         ("(list '(1 . 2))", "dotted lists are not in the verifiable subset yet", 1, 8),
         ("(loop for x across v do (f x))", "only `for … from …` and `for … in …`", 1, 13),
-        ("(loop for i from 1 to 3 collect i)", "the `loop` clause `collect` is not in the verifiable subset yet", 1, 25),
+        (
+            "(loop for i from 1 to 3 collect i)",
+            "the `loop` clause `collect` is not in the verifiable subset yet",
+            1,
+            25,
+        ),
         ("(setf (gethash k h) 1)", "only variables and `(car x)`, `(nth i x)` of a variable can be assigned", 1, 7),
         ("(setq t 1)", "cannot assign to a constant", 1, 7),
         ("(setq x)", "`setq`/`setf` need place/value pairs", 1, 1),
@@ -200,7 +212,9 @@ fn errors_have_messages_and_spans() {
         }
         match errs.iter().find(|e| e.message.contains(msg)) {
             None => failures.push(format!("{src:?}: no error saying {msg:?}: {errs:?}")),
-            Some(e) if (e.line, e.col) != (*line, *col) => failures.push(format!("{src:?}: at {}:{}, not {line}:{col}: {e}", e.line, e.col)),
+            Some(e) if (e.line, e.col) != (*line, *col) => {
+                failures.push(format!("{src:?}: at {}:{}, not {line}:{col}: {e}", e.line, e.col))
+            }
             Some(e) => assert!(e.end >= e.start),
         }
     }
@@ -211,7 +225,8 @@ fn errors_have_messages_and_spans() {
 fn warnings_do_not_stop_compilation() {
     let out = compile("(defun f () (g 1))\n(defun h () *undefined*)\n(defun two (a b) (+ a b))\n(two 1)\n");
     assert!(out.program.is_some());
-    let w: Vec<String> = out.diagnostics.iter().filter(|d| d.severity == Severity::Warning).map(|d| d.message.clone()).collect();
+    let w: Vec<String> =
+        out.diagnostics.iter().filter(|d| d.severity == Severity::Warning).map(|d| d.message.clone()).collect();
     assert!(w.iter().any(|m| m.contains("undefined function `g`")), "{w:?}");
     assert!(w.iter().any(|m| m.contains("undefined variable `*undefined*`")), "{w:?}");
     assert!(w.iter().any(|m| m.contains("passes 1 arguments; the function takes 2")), "{w:?}");

@@ -29,18 +29,21 @@ fn check(path: &Path) -> Result<(), String> {
 
     let mut files = FileSet::new();
     files.insert(&plan, &text);
-    let dir = path.parent().unwrap();
-    for entry in std::fs::read_dir(dir).unwrap() {
-        let p = entry.unwrap().path();
-        if p.extension().is_some_and(|e| e == "lisp") {
-            files.insert(&p.to_string_lossy(), &std::fs::read_to_string(&p).unwrap());
-        }
-    }
     let opts = Options {
         root: None,
         set: sets.iter().filter_map(|s| s.split_once('=')).map(|(a, b)| (a.to_string(), b.to_string())).collect(),
     };
-    let out = Compiler::new().compile(&files, &plan, &opts);
+    let mut compiler = Compiler::new();
+    let mut out = compiler.compile(&files, &plan, &opts);
+    // Read what `load` asks for, as the CLI does.
+    while out.missing.iter().any(|m| files.get(m).is_none() && Path::new(m).exists()) {
+        for m in out.missing.clone() {
+            if let Ok(t) = std::fs::read_to_string(&m) {
+                files.insert(&m, &t);
+            }
+        }
+        out = compiler.compile(&files, &plan, &opts);
+    }
     let Some(prog) = out.program else {
         return Err(format!("{plan}: does not compile: {:?}", out.diagnostics));
     };
@@ -84,6 +87,22 @@ fn check(path: &Path) -> Result<(), String> {
         }
     }
     Ok(())
+}
+
+/// The documented examples must agree with SBCL too.
+#[test]
+fn cpl_examples_agree_with_sbcl() {
+    let dir = Path::new(concat!(env!("CARGO_MANIFEST_DIR"), "/examples/cpl"));
+    let mut failures = Vec::new();
+    for e in std::fs::read_dir(dir).unwrap() {
+        let p = e.unwrap().path();
+        if p.extension().is_some_and(|e| e == "lisp") {
+            if let Err(m) = check(&p) {
+                failures.push(m);
+            }
+        }
+    }
+    assert!(failures.is_empty(), "{}", failures.join("\n"));
 }
 
 #[test]

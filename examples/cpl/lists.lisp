@@ -1,0 +1,18 @@
+;;; Lists and symbols. Expect: verified.
+;; expect: verified
+(let* ((a (sym-int 'a 0 3))
+       (l (list a 'b "c")))
+  (assert (= (length l) 3))
+  (assert (eql (first l) a))
+  (assert (eq (second l) 'b))
+  (assert (equal (rest l) '(b "c")))
+  (assert (equal (reverse (list 1 2 a)) (cons a (list 2 1))))
+  (assert (equal (member 'b l) (cdr l)))
+  (let ((stack nil))
+    (push a stack)
+    (push 9 stack)
+    (assert (= (pop stack) 9))
+    (assert (equal stack (list a))))
+  (let ((m (list 0 0)))
+    (setf (nth 1 m) a)
+    (assert (equal m (list 0 a)))))

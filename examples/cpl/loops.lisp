@@ -1,0 +1,16 @@
+;;; Iteration. Expect: violated (for n = 4 the sum of 0..3 is 6).
+;; expect: violated
+(let ((n (sym-int 'n 0 4))
+      (total 0))
+  (dotimes (i n) (incf total i))
+  (assert (= (* 2 total) (* n (- n 1))) () "dotimes adds 0..n-1")
+  (let ((count 0))
+    (loop for i from 1 to n by 2 do (incf count))
+    (assert (= count (floor (+ n 1) 2)) () "odd numbers up to n"))
+  (let ((seen 0))
+    (dolist (x (list 1 2 3)) (when (<= x n) (incf seen)))
+    (assert (<= seen 3) () "dolist"))
+  (let ((i 0))
+    (loop while (< i n) do (incf i))
+    (assert (= i n) () "while"))
+  (assert (< total 6) () "the total stays small"))
