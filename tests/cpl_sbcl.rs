@@ -65,7 +65,7 @@ fn check(path: &Path) -> Result<(), String> {
     if got != want {
         return Err(format!("{plan}: violations differ\n  seecer: {got:?}\n  sbcl:   {want:?}"));
     }
-    if (r.verdict == Verdict::Violated) != !want.is_empty() {
+    if (r.verdict == Verdict::Violated) == want.is_empty() {
         return Err(format!("{plan}: verdict {:?} but SBCL found {want:?}", r.verdict));
     }
     let cexs: Vec<String> = r
