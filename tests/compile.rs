@@ -283,3 +283,13 @@ fn cli_compile_and_verify() {
     let out = seecer(&["verify", &plan, "--set", "bogus"]);
     assert_eq!(out.status.code(), Some(3));
 }
+
+#[test]
+fn pure_boolean_conditions_fork_once() {
+    let r = verify("(let ((a (sym-int 'a 0 9)) (b (sym-int 'b 0 9)))\n  (if (or (and (= a 1) (= b 2)) (and (= a 3) (> b 4)) (= (+ a b) 17)) 1 2))\n");
+    assert_eq!(r.verdict, Verdict::Verified);
+    assert_eq!(r.paths, 2, "one fork on the whole condition");
+    // With a call inside, evaluation must short-circuit (and may fork more).
+    let r = verify("(defun f (x) (= x 2))\n(let ((a (sym-int 'a 0 9)))\n  (if (or (= a 1) (f a)) 1 2))\n");
+    assert_eq!(r.paths, 3);
+}

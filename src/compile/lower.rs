@@ -922,7 +922,13 @@ impl<'g> Lower<'g> {
                 Ok(Val::of(Operand::Var(result)))
             }
             "COND" => self.cond(f, args),
-            "AND" | "OR" => self.and_or(&name, args),
+            "AND" | "OR" => {
+                if pure_bool(f) {
+                    self.eager_bool(f, |me| me.and_or(&name, args))
+                } else {
+                    self.and_or(&name, args)
+                }
+            }
             "NOT" | "NULL" | "ENDP" => {
                 let [x] = self.n_args::<1>(f, args)?;
                 let v = self.expr(&x)?;
@@ -1117,6 +1123,68 @@ impl<'g> Lower<'g> {
         }
         self.place_label(end);
         Ok(Val::of(Operand::Var(result)))
+    }
+
+    /// A pure Boolean combination of comparisons (see [`pure_bool`]) evaluated without
+    /// branching, as one Boolean term: a path forks once on the whole condition instead of once
+    /// per operand. The result equals the short-circuit one whenever no operand can signal an
+    /// error; the only operands that could (ordering comparisons and arithmetic of a variable
+    /// that is not a number) are checked first (types are concrete, so the check never forks),
+    /// and if one is not a number the short-circuit code `lazy` runs instead.
+    fn eager_bool(&mut self, f: &Form, lazy: impl FnOnce(&mut Self) -> R<Val>) -> R<Val> {
+        let mut guarded = Vec::new();
+        numeric_vars(f, false, &mut guarded);
+        guarded.sort_by_key(|g| g.range().start());
+        guarded.dedup_by(|a, b| a.text() == b.text());
+        if guarded.is_empty() {
+            let op = self.eager(f)?;
+            return Ok(Val::bool(op));
+        }
+        let mut ok: Option<Operand> = None;
+        for g in &guarded {
+            let v = self.expr(g)?;
+            let c = self.call_builtin("numberp", vec![v.op]);
+            ok = Some(match ok {
+                None => c,
+                Some(o) => self.binop(BinOp::And, o, c),
+            });
+        }
+        let result = self.tmp();
+        let fast = self.label("eager");
+        let end = self.label("endeager");
+        self.if_goto(ok.unwrap_or(Operand::Bool(true)), fast);
+        let v = lazy(self)?;
+        let t = self.truth(v);
+        self.assign(result, Expr::Operand(t));
+        self.goto(end);
+        self.place_label(fast);
+        let e = self.eager(f)?;
+        self.assign(result, Expr::Operand(e));
+        self.place_label(end);
+        Ok(Val::bool(Operand::Var(result)))
+    }
+
+    fn eager(&mut self, f: &Form) -> R<Operand> {
+        if let Some(s) = f.as_symbol() {
+            return Ok(Operand::Bool(s.name == "T"));
+        }
+        let items = f.items();
+        match head_name(f).as_deref() {
+            Some(h @ ("AND" | "OR")) => {
+                let op = if h == "AND" { BinOp::And } else { BinOp::Or };
+                let mut acc = Operand::Bool(h == "AND");
+                for (i, a) in items[1..].iter().enumerate() {
+                    let x = self.eager(a)?;
+                    acc = if i == 0 { x } else { self.binop(op, acc, x) };
+                }
+                Ok(acc)
+            }
+            Some("NOT" | "NULL") => {
+                let x = self.eager(&items[1])?;
+                Ok(self.binop_unary_not(x))
+            }
+            _ => Ok(self.expr(f)?.op),
+        }
     }
 
     fn and_or(&mut self, name: &str, args: &[Form]) -> R<Val> {
@@ -2120,6 +2188,75 @@ fn describe_arity(sig: &Signature) -> String {
         format!("{}", sig.required)
     } else {
         format!("{} to {}", sig.required, sig.required + sig.optional)
+    }
+}
+
+/// A Boolean combination that can be evaluated without branching: `and`, `or`, `not`, `null`
+/// over comparisons (`= /= < > <= >= eq eql equal`) of variables, literals and `+ - * 1+ 1-`
+/// of those, and `t`/`nil`.
+fn pure_bool(f: &Form) -> bool {
+    if let Some(s) = f.as_symbol() {
+        return !s.keyword && (s.name == "T" || s.name == "NIL");
+    }
+    if !f.is_list() || f.is_unclosed() {
+        return false;
+    }
+    let items = f.items();
+    let args = &items[1..];
+    match head_name(f).as_deref() {
+        Some("AND" | "OR") => args.iter().all(pure_bool),
+        Some("NOT" | "NULL") => args.len() == 1 && pure_bool(&args[0]),
+        Some("=" | "/=" | "<" | ">" | "<=" | ">=") => !args.is_empty() && args.iter().all(pure_num),
+        Some("EQ" | "EQL" | "EQUAL") => args.len() == 2 && args.iter().all(|a| pure_num(a) || pure_const(a)),
+        _ => false,
+    }
+}
+
+fn pure_num(f: &Form) -> bool {
+    match f.kind() {
+        FormKind::Atom(Atom::Int(_) | Atom::Ratio(_) | Atom::Float(_)) => true,
+        FormKind::Atom(Atom::Symbol(s)) => !s.keyword && s.name != "T" && s.name != "NIL",
+        FormKind::List => {
+            let items = f.items();
+            matches!(head_name(f).as_deref(), Some("+" | "-" | "*" | "1+" | "1-"))
+                && items.len() > 1
+                && items[1..].iter().all(pure_num)
+                && !f.is_unclosed()
+        }
+        _ => false,
+    }
+}
+
+fn pure_const(f: &Form) -> bool {
+    match f.kind() {
+        FormKind::Atom(Atom::Symbol(s)) => s.keyword || s.name == "T" || s.name == "NIL",
+        FormKind::Str(_) => true,
+        FormKind::Prefixed(SyntaxKind::QUOTE) => f.items().first().is_some_and(|q| q.as_symbol().is_some()),
+        _ => false,
+    }
+}
+
+/// The variables of a pure Boolean form that appear where a non-number would be an error:
+/// operands of ordering comparisons and of arithmetic.
+fn numeric_vars(f: &Form, numeric: bool, out: &mut Vec<Form>) {
+    if let Some(s) = f.as_symbol() {
+        if numeric && !s.keyword && s.name != "T" && s.name != "NIL" {
+            out.push(f.clone());
+        }
+        return;
+    }
+    if !f.is_list() {
+        return;
+    }
+    let items = f.items();
+    let child_numeric = match head_name(f).as_deref() {
+        Some("<" | ">" | "<=" | ">=" | "+" | "-" | "*" | "1+" | "1-") => true,
+        // `=` and `/=` on non-numbers are errors in Lisp too; in IPVL they compare
+        // structurally, so they need no guard to stay error-free.
+        _ => false,
+    };
+    for a in &items[1..] {
+        numeric_vars(a, child_numeric, out);
     }
 }
 
