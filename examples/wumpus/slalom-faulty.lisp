@@ -1,0 +1,44 @@
+;;;; slalom-faulty.lisp: the faulty Slalom Plan (paper §IV-A1). It explores as slalom.lisp
+;;;; does, but takes an incorrect path home: south first, then west, through rooms it has not
+;;;; explored.
+(load "wumpus-world.lisp")
+(load "agent.lisp")
+
+(defvar *path* nil)
+
+(defun go-home ()
+  "The bug: a direct route home instead of the path the agent came."
+  (face 2)
+  (loop while (> *by* 0) do (step-forward))
+  (face 3)
+  (loop while (> *bx* 0) do (step-forward))
+  (climb-out))
+
+(defun try-move (direction)
+  (face direction)
+  (cond ((and (sense :stench) (not *has-arrow*)) :stop)
+        (t
+         (when (sense :stench) (shoot))
+         (if (step-forward)
+             (progn (push direction *path*) :moved)
+             :wall))))
+
+(defun explore ()
+  (let ((column-direction 0) (done nil))
+    (loop until done do
+      (cond ((grab-if-glitter) (setq done t))
+            ((sense :breeze) (setq done t))
+            (t
+             (let ((r (try-move column-direction)))
+               (when (eq r :wall)
+                 (setq r (try-move 1))
+                 (when (eq r :moved)
+                   (setq column-direction (if (= column-direction 0) 2 0)))
+                 (when (eq r :wall) (setq done t)))
+               (when (eq r :stop) (setq done t))))))))
+
+(cpl:def-top-level-cram-function slalom ()
+  (explore)
+  (go-home))
+
+(cpl:top-level (slalom))
