@@ -14,3 +14,4 @@ pub mod report;
 pub mod solver;
 pub mod syntax;
 pub mod term;
+pub mod wumpus;

@@ -71,6 +71,29 @@ enum Cmd {
         #[command(flatten)]
         args: RunArgs,
     },
+    /// Reproduce the paper's Table I on the Wumpus World plans.
+    Table {
+        /// Plans (files `DIR/PLAN.lisp`), comma-separated.
+        #[arg(long, value_delimiter = ',', default_value = "slalom,column-wise,slalom-faulty,column-wise-faulty")]
+        plans: Vec<String>,
+        /// World sizes: `A..B` or a comma-separated list.
+        #[arg(long, default_value = "3..10")]
+        sizes: String,
+        /// Pit counts, comma-separated.
+        #[arg(long, value_delimiter = ',', default_value = "0,1,5")]
+        pits: Vec<u32>,
+        /// Per-cell timeout in seconds.
+        #[arg(long, default_value_t = 600.0)]
+        timeout: f64,
+        #[arg(long, value_parser = ["md", "csv", "json"], default_value = "md")]
+        format: String,
+        /// Also draw time against world size (log scale), ours and the paper's, as SVG.
+        #[arg(long, value_name = "FILE")]
+        svg: Option<String>,
+        /// Where the plans are.
+        #[arg(long, default_value = "examples/wumpus")]
+        dir: String,
+    },
 }
 
 fn main() -> ExitCode {
@@ -87,6 +110,9 @@ fn main() -> ExitCode {
         Cmd::Run { file, args } => cmd_run(&file, &args),
         Cmd::Compile { plan, out } => cmd_compile(&plan, out.as_deref()),
         Cmd::Verify { plan, args } => cmd_verify(&plan, &args),
+        Cmd::Table { plans, sizes, pits, timeout, format, svg, dir } => {
+            cmd_table(&plans, &sizes, &pits, timeout, &format, svg.as_deref(), &dir)
+        }
     });
     match worker.map(|h| h.join()) {
         Ok(Ok(code)) => ExitCode::from(code),
@@ -134,6 +160,7 @@ fn options(args: &RunArgs) -> Result<Options, String> {
         first: args.first,
         strategy: if args.strategy == "bfs" { Strategy::Bfs } else { Strategy::Dfs },
         progress,
+        trace: Some("perform".to_string()),
     })
 }
 
@@ -239,11 +266,134 @@ fn verify(prog: &seecer::ipvl::Program, args: &RunArgs) -> u8 {
     if args.json {
         println!("{}", seecer::report::to_json(prog, &r));
     } else {
-        print!("{}", seecer::report::to_text(prog, &r));
+        let size = seecer::wumpus::world_size(prog);
+        let extra = |v: &seecer::engine::Violation| plan_extra(v, size);
+        print!("{}", seecer::report::to_text_with(prog, &r, &extra));
     }
     match r.verdict {
         Verdict::Verified => 0,
         Verdict::Violated => 1,
         Verdict::Unknown => 2,
+    }
+}
+
+/// The action trace of a violation and, for the Wumpus World, its counterexample world.
+fn plan_extra(v: &seecer::engine::Violation, size: Option<i64>) -> String {
+    let mut s = String::new();
+    if v.trace.is_empty() {
+        return s;
+    }
+    let (lines, rooms) = seecer::wumpus::trace_lines(&v.trace);
+    s.push_str("  trace:\n");
+    for l in &lines {
+        s.push_str(&format!("    {l}\n"));
+    }
+    if let Some(w) = size.and_then(|n| seecer::wumpus::World::from_counterexample(&v.counterexample, n)) {
+        s.push_str("  world:\n");
+        for l in seecer::wumpus::draw(&w, &rooms).lines() {
+            s.push_str(&format!("    {l}\n"));
+        }
+    }
+    s
+}
+
+fn parse_sizes(s: &str) -> Option<Vec<u32>> {
+    if let Some((a, b)) = s.split_once("..") {
+        let (a, b): (u32, u32) = (a.trim().parse().ok()?, b.trim().parse().ok()?);
+        return (a <= b).then(|| (a..=b).collect());
+    }
+    s.split(',').map(|x| x.trim().parse().ok()).collect()
+}
+
+fn cmd_table(
+    plans: &[String],
+    sizes: &str,
+    pits: &[u32],
+    timeout: f64,
+    format: &str,
+    svg: Option<&str>,
+    dir: &str,
+) -> u8 {
+    use seecer::wumpus::Cell;
+    let Some(sizes) = parse_sizes(sizes).filter(|s| !s.is_empty() && s.iter().all(|n| *n >= 1)) else {
+        eprintln!("seecer: error: --sizes needs A..B or a list of sizes, got `{sizes}`");
+        return 3;
+    };
+    if !(timeout.is_finite() && timeout > 0.0) {
+        eprintln!("seecer: error: --timeout must be a positive number of seconds");
+        return 3;
+    }
+    let total = plans.len() * sizes.len() * pits.len();
+    let show = std::io::stderr().is_terminal();
+    let mut cells = Vec::new();
+    let mut done = 0;
+    for plan in plans {
+        for &k in pits {
+            for &n in &sizes {
+                if show {
+                    let w = 30;
+                    let filled = done * w / total.max(1);
+                    eprint!(
+                        "\r\x1b[2K[{}{}] {done}/{total} {plan} {n}×{n}, {k} pits",
+                        "#".repeat(filled),
+                        ".".repeat(w - filled)
+                    );
+                    let _ = std::io::stderr().flush();
+                }
+                let p = PlanArgs {
+                    plan: format!("{dir}/{plan}.lisp"),
+                    set: vec![format!("world-size={n}"), format!("pit-count={k}")],
+                    root: None,
+                };
+                let prog = match compile_plan(&p) {
+                    Ok(prog) => prog,
+                    Err(c) => return c,
+                };
+                let opts = Options {
+                    max_paths: None,
+                    max_steps: 10_000_000,
+                    timeout: Some(timeout),
+                    first: plan.ends_with("-faulty"),
+                    strategy: Strategy::Dfs,
+                    progress: None,
+                    trace: None,
+                };
+                let r = engine::run(&prog, opts, &CancelToken::new());
+                let timed_out = r.reason.as_deref().is_some_and(|x| x.starts_with("timeout"));
+                cells.push(Cell {
+                    plan: plan.clone(),
+                    size: n,
+                    pits: k,
+                    time: (!timed_out).then(|| r.time.as_secs_f64()),
+                    paths: r.paths,
+                    verdict: r.verdict.as_str().to_string(),
+                });
+                done += 1;
+            }
+        }
+    }
+    if show {
+        eprint!("\r\x1b[2K");
+    }
+    match format {
+        "csv" => print!("{}", seecer::wumpus::csv(&cells)),
+        "json" => println!("{}", seecer::wumpus::json(&cells)),
+        _ => print!("{}", seecer::wumpus::markdown(&cells, timeout)),
+    }
+    if let Some(path) = svg {
+        if let Err(e) = std::fs::write(path, seecer::wumpus::svg(&cells)) {
+            eprintln!("{path}:1:1: error: cannot write file: {e}");
+            return 3;
+        }
+    }
+    // A safe plan that is not verified, or a faulty one that is, is a finding worth an exit code.
+    let wrong = cells.iter().any(|c| {
+        let faulty = c.plan.ends_with("-faulty");
+        c.time.is_some() && ((faulty && c.verdict != "violated") || (!faulty && c.verdict != "verified"))
+    });
+    if wrong {
+        1
+    } else {
+        0
     }
 }

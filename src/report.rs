@@ -15,7 +15,9 @@ pub fn violation_json(prog: &Program, v: &Violation) -> Value {
         .iter()
         .map(|e| json!({"function": e.function, "file": prog.file(e.loc), "line": e.loc.line, "column": e.loc.col}))
         .collect();
+    let (trace, _) = crate::wumpus::trace_lines(&v.trace);
     json!({
+        "trace": trace,
         "kind": v.kind.as_str(),
         "file": prog.file(v.loc),
         "line": v.loc.line,
@@ -60,6 +62,12 @@ pub fn cex_text(v: &Violation) -> String {
 
 /// Human-readable report.
 pub fn to_text(prog: &Program, r: &RunResult) -> String {
+    to_text_with(prog, r, &|_| String::new())
+}
+
+/// Human-readable report, with `extra(v)` printed after each violation (the trace and the
+/// counterexample world, for plans).
+pub fn to_text_with(prog: &Program, r: &RunResult, extra: &dyn Fn(&Violation) -> String) -> String {
     let mut s = String::new();
     for v in &r.violations {
         s.push_str(&format!("{}:{}:{}: {}: {}\n", prog.file(v.loc), v.loc.line, v.loc.col, v.kind.as_str(), v.message));
@@ -70,6 +78,7 @@ pub fn to_text(prog: &Program, r: &RunResult) -> String {
                 s.push_str(&format!("    in {} at {}:{}:{}\n", e.function, prog.file(e.loc), e.loc.line, e.loc.col));
             }
         }
+        s.push_str(&extra(v));
     }
     s.push_str(&format!("verdict: {}\n", r.verdict.as_str()));
     if let Some(reason) = &r.reason {

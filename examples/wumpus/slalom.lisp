@@ -23,12 +23,13 @@
 (defun try-move (direction)
   "Walks one room in DIRECTION if that is safe: :moved, :wall, or :stop (not safe)."
   (face direction)
-  (cond ((and (sense :stench) (not *has-arrow*)) :stop)
-        (t
-         (when (sense :stench) (shoot))
-         (if (step-forward)
-             (progn (push direction *path*) :moved)
-             :wall))))
+  (let ((stench (sense :stench)))
+    (cond ((and stench (not *has-arrow*)) :stop)
+          (t
+           (when stench (shoot))
+           (if (step-forward)
+               (progn (push direction *path*) :moved)
+               :wall)))))
 
 (defun explore ()
   (let ((column-direction 0) (done nil))

@@ -1,7 +1,7 @@
 //! The symbolic interpreter (paper §III-D2): runs one state instruction by instruction until
 //! its path ends or it forks at a branch whose condition is feasible both ways.
 
-use super::state::{Env, Frame, State};
+use super::state::{Env, Frame, State, TraceEvent};
 use super::value::{equal, Value};
 use super::{Options, StackEntry, Stats, Violation, ViolationKind};
 use crate::cancel::CancelToken;
@@ -47,6 +47,7 @@ pub struct Executor<'a> {
     pub reason: Option<String>,
     stop: bool,
     stats: Stats,
+    trace_fn: Option<FuncId>,
 }
 
 impl<'a> Executor<'a> {
@@ -64,6 +65,7 @@ impl<'a> Executor<'a> {
             reason: None,
             stop: false,
             stats: Stats::default(),
+            trace_fn: opts.trace.as_deref().and_then(|t| prog.functions.iter().position(|f| prog.name(f.name) == t)),
         }
     }
 
@@ -282,11 +284,12 @@ impl<'a> Executor<'a> {
             );
             return Flow::End;
         }
+        let traced: Option<Arc<[Value]>> = (self.trace_fn == Some(f)).then(|| args.clone().into());
         let mut env = Env::default();
         for (p, v) in func.params.iter().zip(args) {
             env.push(*p, v);
         }
-        let caller = Frame { func: st.func, call_ip: st.ip, env: std::mem::replace(&mut st.env, env) };
+        let caller = Frame { func: st.func, call_ip: st.ip, env: std::mem::replace(&mut st.env, env), traced };
         st.frames = st.frames.push(caller);
         st.func = Some(f);
         st.ip = 0;
@@ -300,6 +303,9 @@ impl<'a> Executor<'a> {
             return Flow::End;
         };
         st.frames = rest;
+        if let Some(args) = frame.traced {
+            st.trace = st.trace.push(TraceEvent { args, result: Some(v.clone()) });
+        }
         st.func = frame.func;
         st.env = frame.env;
         st.ip = frame.call_ip;
@@ -450,7 +456,16 @@ impl<'a> Executor<'a> {
                 cex.push((key, v));
             }
         }
-        self.violations.push(Violation { kind, loc, message, counterexample: cex, stack });
+        let mut trace = st.trace.to_vec();
+        let mut pending: Vec<TraceEvent> =
+            st.frames.iter().filter_map(|f| f.traced.clone()).map(|args| TraceEvent { args, result: None }).collect();
+        pending.reverse();
+        trace.extend(pending);
+        for e in &mut trace {
+            e.args = e.args.iter().map(|a| concretize(a, model)).collect();
+            e.result = e.result.as_ref().map(|r| concretize(r, model));
+        }
+        self.violations.push(Violation { kind, loc, message, counterexample: cex, stack, trace });
         if self.first {
             self.stop = true;
         }
@@ -581,5 +596,21 @@ pub(super) fn sort_of(t: SymType) -> Sort {
         SymType::Real => Sort::Real,
         SymType::Bool => Sort::Bool,
         SymType::Str => Sort::Str,
+    }
+}
+
+/// `v` with every scalar replaced by its value under `m`.
+pub fn concretize(v: &Value, m: &Model) -> Value {
+    match v {
+        Value::Scalar(t) => match crate::term::eval(t, m) {
+            Some(c) => Value::Scalar(Term::constant(c)),
+            None => v.clone(),
+        },
+        Value::Symbol(_) => v.clone(),
+        Value::List(l) => Value::List(l.iter().map(|x| concretize(x, m)).collect()),
+        Value::Desig(d) => Value::Desig(Arc::new(super::value::Designator {
+            kind: d.kind.clone(),
+            props: d.props.iter().map(|(k, x)| (k.clone(), concretize(x, m))).collect(),
+        })),
     }
 }

@@ -65,6 +65,9 @@ pub struct Violation {
     /// Every `sym` of the program (and repeated executions as `name#k`) with its value.
     pub counterexample: Vec<(String, Const)>,
     pub stack: Vec<StackEntry>,
+    /// The calls of the traced function (see [`Options::trace`]) on the violating path, with
+    /// their values under the counterexample; the last one may still be running (no result).
+    pub trace: Vec<state::TraceEvent>,
 }
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -124,6 +127,8 @@ pub struct Options {
     pub first: bool,
     pub strategy: Strategy,
     pub progress: Option<ProgressFn>,
+    /// A function whose calls are recorded for violation traces (for plans: `perform`).
+    pub trace: Option<String>,
 }
 
 impl Default for Options {
@@ -135,6 +140,7 @@ impl Default for Options {
             first: false,
             strategy: Strategy::Dfs,
             progress: None,
+            trace: None,
         }
     }
 }

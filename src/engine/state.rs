@@ -73,6 +73,37 @@ pub struct Frame {
     /// Index of the call instruction in the caller's body.
     pub call_ip: usize,
     pub env: Env,
+    /// The arguments of the call this frame waits for, if that function is traced.
+    pub traced: Option<Arc<[Value]>>,
+}
+
+/// One call of the traced function (the plan interface `perform`): its arguments and, once it
+/// returned, its result.
+#[derive(Clone, Debug)]
+pub struct TraceEvent {
+    pub args: Arc<[Value]>,
+    pub result: Option<Value>,
+}
+
+/// The calls of the traced function on a path, as a persistent list (latest first).
+#[derive(Clone, Default)]
+pub struct Trace(Option<Arc<(TraceEvent, Trace)>>);
+
+impl Trace {
+    pub fn push(&self, e: TraceEvent) -> Trace {
+        Trace(Some(Arc::new((e, self.clone()))))
+    }
+    /// The events, oldest first.
+    pub fn to_vec(&self) -> Vec<TraceEvent> {
+        let mut v = Vec::new();
+        let mut cur = &self.0;
+        while let Some(n) = cur {
+            v.push(n.0.clone());
+            cur = &n.1 .0;
+        }
+        v.reverse();
+        v
+    }
 }
 
 /// A persistent call stack (innermost caller first).
@@ -114,6 +145,7 @@ pub struct State {
     /// How often each `sym` name has been executed on this path (for unique variable names),
     /// and its type.
     pub sym_counts: imbl::HashMap<Arc<str>, (u32, crate::ipvl::SymType)>,
+    pub trace: Trace,
 }
 
 impl State {
@@ -129,6 +161,7 @@ impl State {
             depth: 0,
             steps: 0,
             sym_counts: imbl::HashMap::new(),
+            trace: Trace::default(),
         }
     }
 

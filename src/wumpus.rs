@@ -1,0 +1,467 @@
+//! The Wumpus World case study (paper §II-D, §IV): what is specific to it on the output side —
+//! the action trace and the counterexample world drawn as a grid — and Table I (the figures of
+//! the paper, and formatting ours beside them). No I/O: the binary runs the cells.
+
+use crate::engine::state::TraceEvent;
+use crate::engine::value::Value;
+use crate::ipvl::{Expr, InstrKind, Operand, Program};
+use crate::term::Const;
+use num::ToPrimitive;
+use std::fmt::Write;
+
+/// A counterexample world.
+#[derive(Clone, Debug, PartialEq)]
+pub struct World {
+    pub size: i64,
+    pub wumpus: (i64, i64),
+    pub gold: (i64, i64),
+    pub pits: Vec<(i64, i64)>,
+}
+
+fn int_of(cex: &[(String, Const)], name: &str) -> Option<i64> {
+    cex.iter().find(|(k, _)| k == name).and_then(|(_, c)| match c {
+        Const::Int(i) => i.to_i64(),
+        _ => None,
+    })
+}
+
+impl World {
+    /// The world a counterexample describes, if it names the Wumpus World's symbols.
+    pub fn from_counterexample(cex: &[(String, Const)], size: i64) -> Option<World> {
+        let wumpus = (int_of(cex, "wumpus-x")?, int_of(cex, "wumpus-y")?);
+        let gold = (int_of(cex, "gold-x")?, int_of(cex, "gold-y")?);
+        let mut pits = Vec::new();
+        for i in 1.. {
+            match (int_of(cex, &format!("pit-{i}-x")), int_of(cex, &format!("pit-{i}-y"))) {
+                (Some(x), Some(y)) => pits.push((x, y)),
+                _ => break,
+            }
+        }
+        Some(World { size, wumpus, gold, pits })
+    }
+}
+
+/// The world size a compiled model starts with (`*world-size*`'s initial value).
+pub fn world_size(prog: &Program) -> Option<i64> {
+    let name = prog.names.iter().position(|n| &**n == "g_world_size")?;
+    prog.top.iter().find_map(|i| match &i.kind {
+        InstrKind::Assign { dst, expr: Expr::Operand(Operand::Int(v)), .. } if dst.0 as usize == name => v.to_i64(),
+        _ => None,
+    })
+}
+
+fn prop<'a>(d: &'a Value, key: &str) -> Option<&'a Value> {
+    match d {
+        Value::Desig(d) => d.props.iter().find(|(k, _)| &**k == key).map(|(_, v)| v),
+        _ => None,
+    }
+}
+
+fn word(v: Option<&Value>) -> String {
+    match v {
+        Some(Value::Symbol(s)) => s.trim_start_matches(':').to_lowercase(),
+        Some(v) => v.to_string(),
+        None => "?".into(),
+    }
+}
+
+fn truth(v: &Option<Value>) -> &'static str {
+    match v {
+        None => "…",
+        Some(Value::Scalar(t)) if t.as_bool() == Some(false) => "nil",
+        Some(_) => "t",
+    }
+}
+
+/// The action trace of a violating path, one line per `perform`, and the rooms the agent
+/// occupied (starting at (0, 0)), replaying walks and turns.
+pub fn trace_lines(trace: &[TraceEvent]) -> (Vec<String>, Vec<(i64, i64)>) {
+    let (mut x, mut y, mut facing) = (0i64, 0i64, 0i64);
+    let mut rooms = vec![(0, 0)];
+    let mut lines = Vec::new();
+    for e in trace {
+        let Some(d) = e.args.first() else { continue };
+        let line = match word(prop(d, ":TYPE")).as_str() {
+            "turning" => {
+                let dir = word(prop(d, ":DIRECTION"));
+                facing = (facing + if dir == "right" { 1 } else { 3 }) % 4;
+                format!("turn {dir}")
+            }
+            "walking" => {
+                let moved = truth(&e.result);
+                if moved == "t" || moved == "…" {
+                    match facing {
+                        0 => y += 1,
+                        1 => x += 1,
+                        2 => y -= 1,
+                        _ => x -= 1,
+                    }
+                    rooms.push((x, y));
+                    format!("walk → ({x},{y})")
+                } else {
+                    "walk → bump".to_string()
+                }
+            }
+            "perceive" => format!("perceive {} → {}", word(prop(d, ":SIGNAL")), truth(&e.result)),
+            "grabbing" => format!("grab → {}", truth(&e.result)),
+            "shooting" => format!("shoot → {}", truth(&e.result)),
+            "climbing" => format!("climb → {}", truth(&e.result)),
+            _ => format!("perform {d} → {}", truth(&e.result)),
+        };
+        lines.push(line);
+    }
+    (lines, rooms)
+}
+
+/// Draws `w` with the agent's path (`rooms`, the last one where the violation happened).
+pub fn draw(w: &World, rooms: &[(i64, i64)]) -> String {
+    let n = w.size.max(1);
+    let mut s = String::new();
+    let sep = format!("    +{}\n", "----+".repeat(n as usize));
+    s.push_str(&sep);
+    for y in (0..n).rev() {
+        let _ = write!(s, "{y:>3} |");
+        for x in 0..n {
+            let mut cell = String::new();
+            if (x, y) == (0, 0) {
+                cell.push('A');
+            }
+            if w.wumpus == (x, y) {
+                cell.push('W');
+            }
+            if w.gold == (x, y) {
+                cell.push('G');
+            }
+            if w.pits.contains(&(x, y)) {
+                cell.push('P');
+            }
+            if rooms.last() == Some(&(x, y)) {
+                cell.push('@');
+            } else if rooms.contains(&(x, y)) {
+                cell.push('*');
+            }
+            let _ = write!(s, "{cell:^4}|");
+        }
+        s.push('\n');
+        s.push_str(&sep);
+    }
+    s.push_str("     ");
+    for x in 0..n {
+        let _ = write!(s, "{x:^5}");
+    }
+    s.push('\n');
+    s.push_str("legend: A entrance (0,0)  W Wumpus  G gold  P pit  * agent's path  @ agent at the violation\n");
+    s
+}
+
+/// The paper's Table I: (plan, pits) → per size 3..=10, (time in seconds, paths); `None` is TO.
+pub const PAPER: &[(&str, u32, [Option<(f64, u64)>; 8])] = &[
+    (
+        "slalom",
+        0,
+        [
+            Some((1.0, 10)),
+            Some((3.0, 22)),
+            Some((7.0, 38)),
+            Some((14.0, 58)),
+            Some((27.0, 82)),
+            Some((46.0, 110)),
+            Some((60.0, 142)),
+            Some((120.0, 178)),
+        ],
+    ),
+    (
+        "slalom",
+        1,
+        [
+            Some((2.0, 13)),
+            Some((5.0, 31)),
+            Some((14.0, 55)),
+            Some((32.0, 85)),
+            Some((60.0, 121)),
+            Some((120.0, 163)),
+            Some((180.0, 211)),
+            Some((360.0, 265)),
+        ],
+    ),
+    (
+        "slalom",
+        5,
+        [
+            Some((2.0, 4)),
+            Some((7.0, 19)),
+            Some((26.0, 43)),
+            Some((60.0, 73)),
+            Some((180.0, 109)),
+            Some((300.0, 151)),
+            Some((540.0, 199)),
+            Some((960.0, 153)),
+        ],
+    ),
+    (
+        "column-wise",
+        0,
+        [
+            Some((1.0, 6)),
+            Some((4.0, 13)),
+            Some((11.0, 22)),
+            Some((26.0, 33)),
+            Some((54.0, 46)),
+            Some((120.0, 61)),
+            Some((180.0, 78)),
+            Some((240.0, 97)),
+        ],
+    ),
+    (
+        "column-wise",
+        1,
+        [
+            Some((5.0, 21)),
+            Some((40.0, 102)),
+            Some((180.0, 306)),
+            Some((720.0, 722)),
+            Some((2040.0, 1464)),
+            Some((5580.0, 2670)),
+            Some((13140.0, 4502)),
+            Some((28560.0, 7146)),
+        ],
+    ),
+    (
+        "column-wise",
+        5,
+        [Some((1.0, 2)), Some((60.0, 115)), Some((1260.0, 1319)), Some((13740.0, 10357)), None, None, None, None],
+    ),
+];
+
+/// The paper's figure for a cell, if the table has one.
+pub fn paper(plan: &str, pits: u32, size: u32) -> Option<Option<(f64, u64)>> {
+    let row = PAPER.iter().find(|(p, k, _)| *p == plan && *k == pits)?;
+    row.2.get(size.checked_sub(3)? as usize).copied()
+}
+
+/// One measured cell of the table.
+#[derive(Clone, Debug)]
+pub struct Cell {
+    pub plan: String,
+    pub size: u32,
+    pub pits: u32,
+    /// Seconds, or `None` if the cell timed out.
+    pub time: Option<f64>,
+    pub paths: u64,
+    pub verdict: String,
+}
+
+/// Human-readable seconds as the paper writes them (`1s`, `2m`, `3h49m`), but more precise
+/// below a minute.
+pub fn fmt_time(t: f64) -> String {
+    if t < 1.0 {
+        format!("{:.0}ms", t * 1000.0)
+    } else if t < 60.0 {
+        format!("{t:.1}s")
+    } else if t < 3600.0 {
+        format!("{}m{:02}s", (t / 60.0) as u64, (t % 60.0) as u64)
+    } else {
+        format!("{}h{:02}m", (t / 3600.0) as u64, ((t % 3600.0) / 60.0) as u64)
+    }
+}
+
+fn fmt_paper(t: f64) -> String {
+    if t < 60.0 {
+        format!("{t:.0}s")
+    } else if t < 3600.0 {
+        format!("{:.0}m", t / 60.0)
+    } else {
+        format!("{}h{:02}m", (t / 3600.0) as u64, ((t % 3600.0) / 60.0).round() as u64)
+    }
+}
+
+/// Markdown: per plan, rows by pit count with our T and #P and the paper's beside them.
+pub fn markdown(cells: &[Cell], timeout: f64) -> String {
+    let mut s = String::new();
+    let mut plans: Vec<&str> = Vec::new();
+    for c in cells {
+        if !plans.contains(&c.plan.as_str()) {
+            plans.push(&c.plan);
+        }
+    }
+    for plan in plans {
+        let mine: Vec<&Cell> = cells.iter().filter(|c| c.plan == plan).collect();
+        let mut sizes: Vec<u32> = mine.iter().map(|c| c.size).collect();
+        sizes.sort();
+        sizes.dedup();
+        let mut pits: Vec<u32> = mine.iter().map(|c| c.pits).collect();
+        pits.sort();
+        pits.dedup();
+        let faulty = plan.ends_with("-faulty");
+        let _ = writeln!(s, "### {plan}{}\n", if faulty { " (time to the first counterexample)" } else { "" });
+        let _ = write!(s, "| pits | |");
+        for n in &sizes {
+            let _ = write!(s, " {n}×{n} |");
+        }
+        let _ = write!(s, "\n|---|---|");
+        for _ in &sizes {
+            s.push_str("---|");
+        }
+        s.push('\n');
+        for k in &pits {
+            let get = |n: u32| mine.iter().find(|c| c.size == n && c.pits == *k);
+            let _ = write!(s, "| {k} | T |");
+            for n in &sizes {
+                let ours = match get(*n) {
+                    Some(Cell { time: Some(t), .. }) => fmt_time(*t),
+                    Some(_) => format!("TO ({timeout}s)"),
+                    None => "—".into(),
+                };
+                let theirs = match paper(plan, *k, *n) {
+                    Some(Some((t, _))) => fmt_paper(t),
+                    Some(None) => "TO".into(),
+                    None => "—".into(),
+                };
+                if faulty {
+                    let _ = write!(s, " {ours} |");
+                } else {
+                    let _ = write!(s, " {ours} ({theirs}) |");
+                }
+            }
+            let _ = write!(s, "\n| | #P |");
+            for n in &sizes {
+                let ours = match get(*n) {
+                    Some(Cell { time: Some(_), paths, .. }) => paths.to_string(),
+                    Some(_) => "—".into(),
+                    None => "—".into(),
+                };
+                let theirs = match paper(plan, *k, *n) {
+                    Some(Some((_, p))) => p.to_string(),
+                    _ => "—".into(),
+                };
+                if faulty {
+                    let _ = write!(s, " {ours} |");
+                } else {
+                    let _ = write!(s, " {ours} ({theirs}) |");
+                }
+            }
+            s.push('\n');
+        }
+        s.push('\n');
+    }
+    s.push_str("Ours, with the paper's figure in parentheses (T: time, #P: paths; TO: timeout).\n");
+    s
+}
+
+pub fn csv(cells: &[Cell]) -> String {
+    let mut s = String::from("plan,size,pits,verdict,time_s,paths,paper_time_s,paper_paths\n");
+    for c in cells {
+        let (pt, pp) = match paper(&c.plan, c.pits, c.size) {
+            Some(Some((t, p))) => (t.to_string(), p.to_string()),
+            Some(None) => ("TO".into(), String::new()),
+            None => (String::new(), String::new()),
+        };
+        let t = c.time.map(|t| format!("{t:.3}")).unwrap_or_else(|| "TO".into());
+        let _ = writeln!(s, "{},{},{},{},{},{},{},{}", c.plan, c.size, c.pits, c.verdict, t, c.paths, pt, pp);
+    }
+    s
+}
+
+pub fn json(cells: &[Cell]) -> serde_json::Value {
+    serde_json::Value::Array(
+        cells
+            .iter()
+            .map(|c| {
+                let paper = paper(&c.plan, c.pits, c.size).flatten();
+                serde_json::json!({
+                    "plan": c.plan, "size": c.size, "pits": c.pits, "verdict": c.verdict,
+                    "time_s": c.time, "paths": c.paths,
+                    "paper_time_s": paper.map(|p| p.0), "paper_paths": paper.map(|p| p.1),
+                })
+            })
+            .collect(),
+    )
+}
+
+/// Time against world size on a log scale, ours (solid) and the paper's (dashed), one line per
+/// plan and pit count.
+pub fn svg(cells: &[Cell]) -> String {
+    let (w, h, ml, mb, mt, mr) = (760.0, 460.0, 70.0, 50.0, 20.0, 200.0);
+    let sizes: Vec<u32> = (3..=10).collect();
+    let (lo, hi) = (-3.0f64, 5.0f64); // 1 ms .. 100000 s
+    let xs = |n: u32| ml + (n as f64 - 3.0) / 7.0 * (w - ml - mr);
+    let ys = |t: f64| {
+        let l = t.max(1e-3).log10().clamp(lo, hi);
+        mt + (hi - l) / (hi - lo) * (h - mt - mb)
+    };
+    let colors = ["#1f77b4", "#ff7f0e", "#2ca02c", "#d62728", "#9467bd", "#8c564b"];
+    let mut s = format!("<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"{w}\" height=\"{h}\" font-family=\"sans-serif\" font-size=\"12\">\n");
+    let _ = writeln!(s, "<rect width=\"{w}\" height=\"{h}\" fill=\"white\"/>");
+    for e in (lo as i32)..=(hi as i32) {
+        let y = ys(10f64.powi(e));
+        let _ = writeln!(s, "<line x1=\"{ml}\" y1=\"{y}\" x2=\"{}\" y2=\"{y}\" stroke=\"#ddd\"/>", w - mr);
+        let label = if e < 0 { format!("{}ms", 10f64.powi(e + 3)) } else { format!("{}s", 10f64.powi(e)) };
+        let _ = writeln!(s, "<text x=\"{}\" y=\"{}\" text-anchor=\"end\">{label}</text>", ml - 6.0, y + 4.0);
+    }
+    for n in &sizes {
+        let x = xs(*n);
+        let _ = writeln!(s, "<text x=\"{x}\" y=\"{}\" text-anchor=\"middle\">{n}×{n}</text>", h - mb + 18.0);
+    }
+    let _ =
+        writeln!(s, "<text x=\"{}\" y=\"{}\" text-anchor=\"middle\">world size</text>", (ml + w - mr) / 2.0, h - 10.0);
+    let mut k = 0;
+    let mut legend_y = mt + 10.0;
+    for (plan, pits, row) in PAPER {
+        let color = colors[k % colors.len()];
+        k += 1;
+        let ours: Vec<(f64, f64)> = sizes
+            .iter()
+            .filter_map(|n| {
+                cells
+                    .iter()
+                    .find(|c| c.plan == *plan && c.pits == *pits && c.size == *n)
+                    .and_then(|c| c.time)
+                    .map(|t| (xs(*n), ys(t)))
+            })
+            .collect();
+        let theirs: Vec<(f64, f64)> =
+            sizes.iter().zip(row.iter()).filter_map(|(n, p)| p.map(|(t, _)| (xs(*n), ys(t)))).collect();
+        for (pts, dash) in [(&ours, ""), (&theirs, " stroke-dasharray=\"5,4\"")] {
+            if pts.len() > 1 {
+                let d: Vec<String> = pts.iter().map(|(x, y)| format!("{x:.1},{y:.1}")).collect();
+                let _ = writeln!(
+                    s,
+                    "<polyline points=\"{}\" fill=\"none\" stroke=\"{color}\" stroke-width=\"2\"{dash}/>",
+                    d.join(" ")
+                );
+            }
+            for (x, y) in pts.iter() {
+                let _ = writeln!(s, "<circle cx=\"{x:.1}\" cy=\"{y:.1}\" r=\"2.5\" fill=\"{color}\"/>");
+            }
+        }
+        let lx = w - mr + 10.0;
+        let _ = writeln!(
+            s,
+            "<line x1=\"{lx}\" y1=\"{legend_y}\" x2=\"{}\" y2=\"{legend_y}\" stroke=\"{color}\" stroke-width=\"2\"/>",
+            lx + 24.0
+        );
+        let _ = writeln!(s, "<text x=\"{}\" y=\"{}\">{plan}, {pits} pits</text>", lx + 30.0, legend_y + 4.0);
+        legend_y += 18.0;
+    }
+    let lx = w - mr + 10.0;
+    let _ = writeln!(s, "<text x=\"{lx}\" y=\"{}\">solid: seecer</text>", legend_y + 10.0);
+    let _ = writeln!(s, "<text x=\"{lx}\" y=\"{}\">dashed: paper (Table I)</text>", legend_y + 28.0);
+    s.push_str("</svg>\n");
+    s
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn paper_figures_are_where_the_table_has_them() {
+        assert_eq!(paper("slalom", 0, 3), Some(Some((1.0, 10))));
+        assert_eq!(paper("column-wise", 5, 7), Some(None));
+        assert_eq!(paper("column-wise", 1, 10), Some(Some((28560.0, 7146))));
+        assert_eq!(paper("slalom-faulty", 0, 3), None);
+        assert_eq!(fmt_time(0.5), "500ms");
+        assert_eq!(fmt_time(75.0), "1m15s");
+        assert_eq!(fmt_paper(13740.0), "3h49m");
+    }
+}
