@@ -154,8 +154,11 @@ pub fn draw(w: &World, rooms: &[(i64, i64)]) -> String {
     s
 }
 
-/// The paper's Table I: (plan, pits) → per size 3..=10, (time in seconds, paths); `None` is TO.
-pub const PAPER: &[(&str, u32, [Option<(f64, u64)>; 8])] = &[
+/// A row of Table I: plan, pits, and per size 3..=10 (time in seconds, paths); `None` is TO.
+pub type PaperRow = (&'static str, u32, [Option<(f64, u64)>; 8]);
+
+/// The paper's Table I.
+pub const PAPER: &[PaperRow] = &[
     (
         "slalom",
         0,
@@ -404,11 +407,9 @@ pub fn svg(cells: &[Cell]) -> String {
     }
     let _ =
         writeln!(s, "<text x=\"{}\" y=\"{}\" text-anchor=\"middle\">world size</text>", (ml + w - mr) / 2.0, h - 10.0);
-    let mut k = 0;
     let mut legend_y = mt + 10.0;
-    for (plan, pits, row) in PAPER {
+    for (k, (plan, pits, row)) in PAPER.iter().enumerate() {
         let color = colors[k % colors.len()];
-        k += 1;
         let ours: Vec<(f64, f64)> = sizes
             .iter()
             .filter_map(|n| {
