@@ -364,7 +364,7 @@ fn cmd_table(
                     plan: plan.clone(),
                     size: n,
                     pits: k,
-                    time: (!timed_out).then(|| r.time.as_secs_f64()),
+                    time: (!timed_out).then_some(r.time.as_secs_f64()),
                     paths: r.paths,
                     verdict: r.verdict.as_str().to_string(),
                 });
