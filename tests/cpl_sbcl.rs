@@ -5,11 +5,8 @@
 
 mod common;
 
-use common::sbcl::{enumerate, key, lisp_value, replay, violations, Run};
-use seecer::cancel::CancelToken;
-use seecer::compile::{Compiler, FileSet, Options};
-use seecer::engine::{self, Verdict};
-use std::collections::BTreeSet;
+use common::sbcl::differential;
+use seecer::engine::Verdict;
 use std::path::Path;
 
 /// `;; set: NAME=VALUE …` on a plan's first line gives --set overrides for both sides.
@@ -22,69 +19,11 @@ fn sets_of(text: &str) -> Vec<String> {
 }
 
 fn check(path: &Path) -> Result<(), String> {
-    let plan = path.to_string_lossy().to_string();
     let text = std::fs::read_to_string(path).unwrap();
-    let sets = sets_of(&text);
-    let set_refs: Vec<&str> = sets.iter().map(|s| s.as_str()).collect();
-
-    let mut files = FileSet::new();
-    files.insert(&plan, &text);
-    let opts = Options {
-        root: None,
-        set: sets.iter().filter_map(|s| s.split_once('=')).map(|(a, b)| (a.to_string(), b.to_string())).collect(),
-    };
-    let mut compiler = Compiler::new();
-    let mut out = compiler.compile(&files, &plan, &opts);
-    // Read what `load` asks for, as the CLI does.
-    while out.missing.iter().any(|m| files.get(m).is_none() && Path::new(m).exists()) {
-        for m in out.missing.clone() {
-            if let Ok(t) = std::fs::read_to_string(&m) {
-                files.insert(&m, &t);
-            }
-        }
-        out = compiler.compile(&files, &plan, &opts);
-    }
-    let Some(prog) = out.program else {
-        return Err(format!("{plan}: does not compile: {:?}", out.diagnostics));
-    };
-    let r = engine::run(&prog, engine::Options::default(), &CancelToken::new());
-    if r.reason.is_some() {
-        return Err(format!("{plan}: incomplete: {:?}", r.reason));
-    }
+    let verdict = differential(path, &sets_of(&text))?;
     let expect = if text.contains("; expect: violated") { Verdict::Violated } else { Verdict::Verified };
-    if r.verdict != expect {
-        return Err(format!("{plan}: expected {expect:?}, seecer says {:?}: {:?}", r.verdict, r.violations));
-    }
-    let got: BTreeSet<(String, String)> = r.violations.iter().map(|v| key(v.kind.as_str(), &v.message)).collect();
-
-    let runs = enumerate(&plan, &set_refs);
-    if runs.iter().all(|r| *r == Run::Pruned) {
-        return Err(format!("{plan}: every SBCL run was pruned"));
-    }
-    let want = violations(&runs);
-    if got != want {
-        return Err(format!("{plan}: violations differ\n  seecer: {got:?}\n  sbcl:   {want:?}"));
-    }
-    if (r.verdict == Verdict::Violated) == want.is_empty() {
-        return Err(format!("{plan}: verdict {:?} but SBCL found {want:?}", r.verdict));
-    }
-    let cexs: Vec<String> = r
-        .violations
-        .iter()
-        .map(|v| v.counterexample.iter().map(|(k, c)| format!("{k}={}", lisp_value(c))).collect::<Vec<_>>().join(" "))
-        .collect();
-    let replays = replay(&plan, &set_refs, &cexs);
-    for (v, rr) in r.violations.iter().zip(&replays) {
-        let expect = key(v.kind.as_str(), &v.message);
-        match rr {
-            Run::Violation(k, m) if key(k, m) == expect => {}
-            other => {
-                return Err(format!(
-                    "{plan}: counterexample {:?} of `{}` at {}:{} gives {other:?} in SBCL",
-                    v.counterexample, v.message, v.loc.line, v.loc.col
-                ))
-            }
-        }
+    if verdict != expect {
+        return Err(format!("{}: expected {expect:?}, seecer says {verdict:?}", path.display()));
     }
     Ok(())
 }

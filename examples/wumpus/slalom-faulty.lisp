@@ -1,17 +1,17 @@
 ;;;; slalom-faulty.lisp: the faulty Slalom Plan (paper §IV-A1). It explores as slalom.lisp
-;;;; does, but takes an incorrect path home: south first, then west, through rooms it has not
-;;;; explored.
+;;;; does, but takes an incorrect path home: it retraces its path with the directions as it
+;;;; walked them, not reversed, so it walks on into rooms it has not explored.
 (load "wumpus-world.lisp")
 (load "agent.lisp")
 
 (defvar *path* nil)
 
 (defun go-home ()
-  "The bug: a direct route home instead of the path the agent came."
-  (face 2)
-  (loop while (> *by* 0) do (step-forward))
-  (face 3)
-  (loop while (> *bx* 0) do (step-forward))
+  "The bug: the walked directions are replayed as they are, not turned around."
+  (dolist (d (reverse *path*))
+    (face d)
+    (step-forward))
+  (setq *path* nil)
   (climb-out))
 
 (defun try-move (direction)
