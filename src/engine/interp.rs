@@ -330,8 +330,12 @@ impl<'a> Executor<'a> {
             Some(false) => return false,
             None => {}
         }
+        if st.known.contains(&c) {
+            return true;
+        }
         match self.solver.check(&st.pc, &c, Some(&st.model)) {
             SatResult::Sat(m) => {
+                st.known.insert(c.clone());
                 st.pc = st.pc.and(c);
                 st.model = m;
                 true
@@ -347,7 +351,7 @@ impl<'a> Executor<'a> {
     /// Checks that `ok` holds on this path; reports a violation if it can fail, then continues
     /// under `ok`. False if the path cannot continue.
     pub(super) fn require(&mut self, st: &mut State, ok: Term, kind: ViolationKind, message: &str) -> bool {
-        if ok.as_bool() == Some(true) {
+        if ok.as_bool() == Some(true) || st.known.contains(&ok) {
             return true;
         }
         let loc = self.prog.body(st.func)[st.ip].loc;
@@ -360,7 +364,10 @@ impl<'a> Executor<'a> {
                         return false;
                     }
                 }
-                SatResult::Unsat => return true,
+                SatResult::Unsat => {
+                    st.known.insert(ok);
+                    return true;
+                }
                 SatResult::Unknown(r) => self.solver_unknown(r),
             }
         }
@@ -372,6 +379,13 @@ impl<'a> Executor<'a> {
             return if b { Flow::Jump(target) } else { Flow::Next };
         }
         let not_c = Term::not(&c);
+        // Decided earlier on this path: no solver call.
+        if st.known.contains(&c) {
+            return Flow::Jump(target);
+        }
+        if st.known.contains(&not_c) {
+            return Flow::Next;
+        }
         // The state's model decides one side; only the other needs the solver.
         let (first, second) = match eval_bool(&c, &st.model) {
             Some(false) => (not_c.clone(), c.clone()),
@@ -391,11 +405,13 @@ impl<'a> Executor<'a> {
             (true, true) => {
                 let mut other = st.clone();
                 if let SatResult::Sat(m) = rf {
+                    other.known.insert(not_c.clone());
                     other.pc = other.pc.and(not_c);
                     other.model = m;
                     other.ip += 1;
                 }
                 if let SatResult::Sat(m) = rt {
+                    st.known.insert(c.clone());
                     st.pc = st.pc.and(c);
                     st.model = m;
                     st.ip = target;
@@ -403,8 +419,14 @@ impl<'a> Executor<'a> {
                 Flow::Fork(other)
             }
             // One side infeasible: the other is implied by the path condition.
-            (true, false) => Flow::Jump(target),
-            (false, true) => Flow::Next,
+            (true, false) => {
+                st.known.insert(c);
+                Flow::Jump(target)
+            }
+            (false, true) => {
+                st.known.insert(not_c);
+                Flow::Next
+            }
             (false, false) => Flow::End,
         }
     }

@@ -146,6 +146,9 @@ pub struct State {
     /// and its type.
     pub sym_counts: imbl::HashMap<Arc<str>, (u32, crate::ipvl::SymType)>,
     pub trace: Trace,
+    /// Conditions known to hold on this path (implied by `pc`, or in it): a condition found
+    /// here again needs no solver call.
+    pub known: imbl::HashSet<crate::term::Term>,
 }
 
 impl State {
@@ -162,6 +165,7 @@ impl State {
             steps: 0,
             sym_counts: imbl::HashMap::new(),
             trace: Trace::default(),
+            known: imbl::HashSet::new(),
         }
     }
 
