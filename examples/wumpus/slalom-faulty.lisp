@@ -3,8 +3,7 @@
 ;;;; walked them, not reversed, so it walks on into rooms it has not explored.
 (load "wumpus-world.lisp")
 (load "agent.lisp")
-
-(defvar *path* nil)
+(load "slalom-explore.lisp")
 
 (defun go-home ()
   "The bug: the walked directions are replayed as they are, not turned around."
@@ -13,30 +12,6 @@
     (step-forward))
   (setq *path* nil)
   (climb-out))
-
-(defun try-move (direction)
-  (face direction)
-  (let ((stench (sense :stench)))
-    (cond ((and stench (not *has-arrow*)) :stop)
-          (t
-           (when stench (shoot))
-           (if (step-forward)
-               (progn (push direction *path*) :moved)
-               :wall)))))
-
-(defun explore ()
-  (let ((column-direction 0) (done nil))
-    (loop until done do
-      (cond ((grab-if-glitter) (setq done t))
-            ((sense :breeze) (setq done t))
-            (t
-             (let ((r (try-move column-direction)))
-               (when (eq r :wall)
-                 (setq r (try-move 1))
-                 (when (eq r :moved)
-                   (setq column-direction (if (= column-direction 0) 2 0)))
-                 (when (eq r :wall) (setq done t)))
-               (when (eq r :stop) (setq done t))))))))
 
 (cpl:def-top-level-cram-function slalom ()
   (explore)
