@@ -169,3 +169,18 @@ fn no_progress_line_when_piped() {
     let out = seecer(&["run", &f]);
     assert!(out.stderr.is_empty(), "{}", String::from_utf8_lossy(&out.stderr));
 }
+
+#[test]
+fn progress_line_on_a_terminal_after_a_second() {
+    // `script` gives the command a terminal; its output (with the progress line) comes back.
+    if Command::new("script").arg("--version").output().is_err() {
+        panic!("`script` (util-linux) is needed for this test");
+    }
+    let f =
+        write_temp("slow-progress.ipvl", "sym a int;\ni := 0;\nl:\ni := i + a;\nc := i != 12345678;\nif c goto l;\n");
+    let cmd = format!("{} run {f} --timeout 1.6 --max-steps 100000000", env!("CARGO_BIN_EXE_seecer"));
+    let out = Command::new("script").args(["-qec", &cmd, "/dev/null"]).output().unwrap();
+    let s = String::from_utf8_lossy(&out.stdout);
+    assert!(s.contains("paths done") && s.contains("waiting"), "{s}");
+    assert!(s.contains("verdict: unknown"), "{s}");
+}

@@ -139,6 +139,11 @@ fn set_replaces_initial_values() {
     assert_eq!(run(vec![("size", "2"), ("pits", "2")]), Ok(Verdict::Verified));
     let e = run(vec![("nope", "1")]).unwrap_err();
     assert!(e[0].message.contains("defines no `*nope*`"), "{e:?}");
+    let e = run(vec![("size", "(1")]).unwrap_err();
+    assert!(
+        e.iter().any(|d| d.message.contains("--set value `(1` does not read as a Lisp value") && d.line == 1),
+        "{e:?}"
+    );
 }
 
 /// Every unsupported form and compile error: its message and where it points.
@@ -202,6 +207,59 @@ fn errors_have_messages_and_spans() {
         ("(f \"abc)", "unterminated string", 1, 4),
         ("#x1F", "unsupported `#` reader syntax", 1, 1),
         ("'", "expected a form after this", 1, 1),
+        ("(quote)", "`quote` needs a form", 1, 1),
+        ("(list ,x)", "a comma outside of a backquote", 1, 7),
+        ("(block)", "`block` needs a name", 1, 1),
+        ("(block 3 1)", "a block name must be a symbol", 1, 8),
+        ("(return-from)", "`return-from` needs a block name", 1, 1),
+        ("(prog1)", "`prog1` needs a form", 1, 1),
+        ("(funcall)", "`funcall` needs a function", 1, 1),
+        ("(format)", "`format` needs a destination", 1, 1),
+        ("(assert)", "`assert` needs a test form", 1, 1),
+        ("(when)", "expected a condition", 1, 1),
+        ("(case)", "`case` needs a key form", 1, 1),
+        ("(let)", "`let` needs a binding list", 1, 1),
+        ("(let x 1)", "expected a list of bindings", 1, 6),
+        ("(dotimes)", "`dotimes` needs `(var count)`", 1, 1),
+        ("(dolist)", "`dolist` needs `(var list)`", 1, 1),
+        ("(loop for)", "expected a variable after `for`", 1, 7),
+        ("(loop for i)", "expected `from` or `in`", 1, 7),
+        ("(loop for i in)", "expected a list", 1, 13),
+        ("(loop for i from)", "expected a start value", 1, 13),
+        ("(loop for i from 1 to)", "expected an end value", 1, 20),
+        ("(loop for i from 1 by)", "expected a step", 1, 20),
+        ("(loop repeat)", "expected a count", 1, 7),
+        ("(loop while)", "expected a condition", 1, 7),
+        ("(flet)", "expected function definitions", 1, 1),
+        ("(flet ((f)) 1)", "expected `(name (params…) body…)`", 1, 8),
+        ("(setf 1 2)", "this place cannot be assigned", 1, 7),
+        ("(setf (car (list 1)) 2)", "the list of a `setf` place must be a variable", 1, 12),
+        ("(sym-int '(1) 0 1)", "expected a quoted symbol", 1, 10),
+        ("(an action (3 x))", "a property key must be a symbol", 1, 13),
+        ("(an 3)", "a designator kind must be a symbol", 1, 5),
+        ("(defun f (&rest a &rest b) a)", "only one `&rest` parameter is allowed", 1, 25),
+        ("(defun f 3 1)", "expected a parameter list", 1, 10),
+        ("(defun f (&optional (3)) 1)", "expected a parameter name", 1, 21),
+        ("(let ((x 1)) (defvar *y* 2))", "`defvar` is only supported at top level", 1, 14),
+        ("(min)", "wrong number of arguments to `min`", 1, 1),
+        ("(-)", "`-` needs at least one argument", 1, 1),
+        ("(=)", "`=` needs at least one argument", 1, 1),
+        ("(mod 1)", "`mod` takes 2 arguments", 1, 1),
+        (
+            "(defun f (x) (flet ((g () (setq x 1))) (g)))",
+            "assigning `x`, a variable of an enclosing function, from a local function",
+            1,
+            33,
+        ),
+        ("(1+)", "`1+` takes 1 argument, got 0", 1, 1),
+        ("(zerop 1 2)", "`zerop` takes 1 argument, got 2", 1, 1),
+        ("(desig-prop-value x)", "`desig-prop-value` takes 2 arguments, got 1", 1, 1),
+        ("(push 1)", "`push` takes 2 arguments, got 1", 1, 1),
+        ("(the fixnum)", "`the` takes 2 arguments, got 1", 1, 1),
+        ("(second)", "`second` takes 1 argument, got 0", 1, 1),
+        ("(member 1)", "`member` takes 2 arguments, got 1", 1, 1),
+        ("`(a ,)", "expected a form after this", 1, 5),
+        ("(if 1 2 3 4)", "`if` takes 2 or 3 arguments, got 4", 1, 1),
     ];
     let mut failures = Vec::new();
     for (src, msg, line, col) in cases {
