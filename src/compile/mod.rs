@@ -257,8 +257,8 @@ impl Compiler {
         let mut frags = Vec::new();
         let (mut compiled, mut reused) = (0, 0);
         let items = std::mem::take(&mut st.items);
-        for it in &items {
-            let key = form_key(&st.files[it.file as usize], &it.form, &g);
+        let keys: Vec<u64> = items.iter().map(|it| form_key(&st.files[it.file as usize], &it.form, &g)).collect();
+        for (it, &key) in items.iter().zip(&keys) {
             let frag = match self.cache.get(&key) {
                 Some(f) => {
                     reused += 1;
@@ -277,8 +277,7 @@ impl Compiler {
             frags.push((it.file, u32::from(it.form.range().start()), frag));
         }
         // Keep the cache to what the current program uses.
-        let live: rustc_hash::FxHashSet<u64> =
-            items.iter().map(|it| form_key(&st.files[it.file as usize], &it.form, &g)).collect();
+        let live: rustc_hash::FxHashSet<u64> = keys.into_iter().collect();
         self.cache.retain(|k, _| live.contains(k));
 
         let mut failed = false;
