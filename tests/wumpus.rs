@@ -21,8 +21,12 @@ fn plan_path(p: &str) -> String {
 fn verify(plan: &str, size: u32, pits: u32, first: bool) -> engine::RunResult {
     let path = plan_path(plan);
     let mut files = FileSet::new();
-    for f in [path.clone(), plan_path("wumpus-world"), plan_path("agent")] {
-        files.insert(&f, &std::fs::read_to_string(&f).unwrap());
+    let dir = format!("{}/examples/wumpus", env!("CARGO_MANIFEST_DIR"));
+    for e in std::fs::read_dir(&dir).unwrap() {
+        let f = e.unwrap().path();
+        if f.extension().is_some_and(|x| x == "lisp") {
+            files.insert(&f.to_string_lossy(), &std::fs::read_to_string(&f).unwrap());
+        }
     }
     let opts = Options {
         root: None,

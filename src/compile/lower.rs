@@ -51,6 +51,9 @@ pub struct Frag {
     pub names: Vec<Arc<str>>,
     pub top: Vec<Instr>,
     pub functions: Vec<Function>,
+    /// For each function, how many instructions at its start are the prologue declaring its
+    /// locals (assembly drops those a top-level binding cannot shadow).
+    pub prologues: Vec<usize>,
     pub diags: Vec<CDiag>,
     pub failed: bool,
 }
@@ -198,7 +201,7 @@ pub struct Lower<'g> {
     counter: usize,
     span: (u32, u32),
     local_fns: Vec<LocalFn>,
-    functions: Vec<Function>,
+    functions: Vec<(Function, usize)>,
     diags: Vec<CDiag>,
     /// The IPVL name of the function being compiled (for lifted local functions).
     fn_name: String,
@@ -283,7 +286,8 @@ impl<'g> Lower<'g> {
             self.diag(Severity::Error, self.span, "internal: unresolved label".into());
         }
         let failed = failed || self.diags.iter().any(|d| d.severity == Severity::Error);
-        Frag { names: self.names, top, functions: self.functions, diags: self.diags, failed }
+        let (functions, prologues) = self.functions.into_iter().unzip();
+        Frag { names: self.names, top, functions, prologues, diags: self.diags, failed }
     }
 
     // ----- small helpers -----
@@ -334,9 +338,12 @@ impl<'g> Lower<'g> {
         cand
     }
 
+    /// A temporary. Top-level ones are `_T…`, function ones `_t…`: no function temporary is
+    /// ever bound at top level, so functions need not declare their temporaries.
     fn tmp(&mut self) -> Name {
         self.counter += 1;
-        let s = self.fresh(&format!("_t{}", self.counter));
+        let prefix = if self.body.in_fn { "_t" } else { "_T" };
+        let s = self.fresh(&format!("{prefix}{}", self.counter));
         let n = self.name(&s);
         if self.body.in_fn {
             self.body.locals.push(n);
@@ -536,7 +543,7 @@ impl<'g> Lower<'g> {
         body: &[Form],
         block: &str,
         loc: Loc,
-    ) -> R<Function> {
+    ) -> R<(Function, usize)> {
         let saved_body = std::mem::replace(&mut self.body, Body { in_fn: true, ..Body::default() });
         let saved_fn = std::mem::replace(&mut self.fn_name, ipvl.to_string());
         let r = self.function_body_inner(ipvl, ll, captured, body, block, loc);
@@ -553,7 +560,7 @@ impl<'g> Lower<'g> {
         body: &[Form],
         block: &str,
         loc: Loc,
-    ) -> R<Function> {
+    ) -> R<(Function, usize)> {
         let mut params = Vec::new();
         let bind_param = |me: &mut Self, v: &Form| -> Name {
             let lisp = v.as_symbol().map(|s| s.name).unwrap_or_default();
@@ -637,7 +644,8 @@ impl<'g> Lower<'g> {
         self.body.blocks.pop();
         self.run_cleanups(0);
         self.emit(InstrKind::Return(Operand::Var(result)));
-        // Prologue: declare every local in this frame.
+        // Prologue: declare every local in this frame (so that no assignment falls back to a
+        // top-level binding of the same name).
         let mut code = Vec::new();
         let mut seen = FxHashSet::default();
         for n in std::mem::take(&mut self.body.locals) {
@@ -648,13 +656,14 @@ impl<'g> Lower<'g> {
                 });
             }
         }
+        let prologue = code.len();
         code.append(&mut self.body.code);
         if resolve_labels(&mut code).is_err() {
             self.diag(Severity::Error, self.span, "internal: unresolved label".into());
             return Err(());
         }
         let fname = self.name(ipvl);
-        Ok(Function { name: fname, params, body: code, loc })
+        Ok((Function { name: fname, params, body: code, loc }, prologue))
     }
 
     fn run_cleanups(&mut self, depth: usize) {
@@ -2125,7 +2134,7 @@ impl<'g> Lower<'g> {
             Operand::Str(s) => names::local(&s.to_uppercase()),
             _ => "sym".to_string(),
         };
-        let s = self.fresh(&format!("_s_{base}"));
+        let s = self.fresh(&format!("{}{base}", if self.body.in_fn { "_s_" } else { "_S_" }));
         let v = self.name(&s);
         if self.body.in_fn {
             self.body.locals.push(v);

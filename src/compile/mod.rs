@@ -468,6 +468,7 @@ impl Assembly {
             n
         };
         let mut fn_index: FxHashMap<Name, usize> = FxHashMap::default();
+        let mut prologues: Vec<usize> = Vec::new();
         for (k, (file, base, frag)) in frags.iter().enumerate() {
             let map: Vec<Name> = frag.names.iter().map(|s| intern(&mut prog, s)).collect();
             // Top-level labels share one scope: give each fragment's its own prefix.
@@ -485,7 +486,8 @@ impl Assembly {
                 fix_loc(&mut i.loc);
                 prog.top.push(i);
             }
-            for func in &frag.functions {
+            for (fi, func) in frag.functions.iter().enumerate() {
+                let prologue = frag.prologues.get(fi).copied().unwrap_or(0);
                 let mut body = Vec::with_capacity(func.body.len());
                 for ins in &func.body {
                     let mut i = ins.clone();
@@ -503,13 +505,54 @@ impl Assembly {
                 };
                 // A later definition replaces an earlier one, as in Lisp.
                 match fn_index.get(&f.name) {
-                    Some(&i) => prog.functions[i] = f,
+                    Some(&i) => {
+                        prog.functions[i] = f;
+                        prologues[i] = prologue;
+                    }
                     None => {
                         fn_index.insert(f.name, prog.functions.len());
                         prog.functions.push(f);
+                        prologues.push(prologue);
                     }
                 }
             }
+        }
+        // A function's prologue declares its locals so that none of them falls back to a
+        // top-level binding; only names the top level binds need it.
+        let mut top_bound = rustc_hash::FxHashSet::default();
+        for ins in &prog.top {
+            match &ins.kind {
+                InstrKind::Assign { dst, .. } | InstrKind::Sym(dst, _, _) => {
+                    top_bound.insert(*dst);
+                }
+                _ => {}
+            }
+        }
+        for (f, &p) in prog.functions.iter_mut().zip(&prologues) {
+            let p = p.min(f.body.len());
+            let keep: Vec<bool> = f.body[..p]
+                .iter()
+                .map(|i| matches!(&i.kind, InstrKind::Assign { dst, .. } if top_bound.contains(dst)))
+                .collect();
+            let removed = keep.iter().filter(|k| !**k).count();
+            if removed == 0 {
+                continue;
+            }
+            let mut body = Vec::with_capacity(f.body.len() - removed);
+            for (i, ins) in f.body.drain(..).enumerate() {
+                if i < p && !keep[i] {
+                    continue;
+                }
+                body.push(ins);
+            }
+            // Jump targets all lie after the prologue.
+            for ins in &mut body {
+                match &mut ins.kind {
+                    InstrKind::If { target, .. } | InstrKind::Goto { target, .. } => *target -= removed,
+                    _ => {}
+                }
+            }
+            f.body = body;
         }
         // Resolve calls.
         let resolve = |c: &mut Call| c.target = fn_index.get(&c.func).copied();
