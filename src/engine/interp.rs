@@ -15,7 +15,7 @@ pub enum Exit {
     /// The path ended (or the run must stop); nothing to schedule.
     End,
     /// The state forked; both halves go back to the searcher.
-    Fork(State),
+    Fork(Box<State>),
 }
 
 /// Control flow after one instruction.
@@ -24,7 +24,7 @@ enum Flow {
     Jump(usize),
     Stay,
     End,
-    Fork(State),
+    Fork(Box<State>),
 }
 
 pub struct Finished {
@@ -416,7 +416,7 @@ impl<'a> Executor<'a> {
                     st.model = m;
                     st.ip = target;
                 }
-                Flow::Fork(other)
+                Flow::Fork(Box::new(other))
             }
             // One side infeasible: the other is implied by the path condition.
             (true, false) => {

@@ -173,7 +173,7 @@ pub fn run_with(prog: &Program, mut opts: Options, cancel: &CancelToken, solver:
             }
         }
         if let interp::Exit::Fork(other) = ex.run_path(&mut st) {
-            searcher.push(other);
+            searcher.push(*other);
             searcher.push(st);
         }
         if let Some(p) = progress.as_mut() {
