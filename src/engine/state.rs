@@ -8,6 +8,9 @@ use crate::solver::PathCond;
 use crate::term::Model;
 use std::sync::Arc;
 
+/// Variable maps are hashed by small integers and term ids: no need for SipHash.
+type FxBuild = std::hash::BuildHasherDefault<rustc_hash::FxHasher>;
+
 /// One binding stack: the innermost binding first; `let` pushes, `unlet` pops.
 #[derive(Clone)]
 pub struct Binding(Arc<BindNode>);
@@ -28,7 +31,7 @@ impl Binding {
 
 /// A variable map of one frame.
 #[derive(Clone, Default)]
-pub struct Env(imbl::HashMap<Name, Binding>);
+pub struct Env(imbl::GenericHashMap<Name, Binding, FxBuild, imbl::shared_ptr::DefaultSharedPtr>);
 
 impl Env {
     pub fn get(&self, n: Name) -> Option<&Value> {
@@ -144,11 +147,11 @@ pub struct State {
     pub steps: u64,
     /// How often each `sym` name has been executed on this path (for unique variable names),
     /// and its type.
-    pub sym_counts: imbl::HashMap<Arc<str>, (u32, crate::ipvl::SymType)>,
+    pub sym_counts: imbl::GenericHashMap<Arc<str>, (u32, crate::ipvl::SymType), FxBuild, imbl::shared_ptr::DefaultSharedPtr>,
     pub trace: Trace,
     /// Conditions known to hold on this path (implied by `pc`, or in it): a condition found
     /// here again needs no solver call.
-    pub known: imbl::HashSet<crate::term::Term>,
+    pub known: imbl::GenericHashSet<crate::term::Term, FxBuild, imbl::shared_ptr::DefaultSharedPtr>,
 }
 
 impl State {
@@ -163,9 +166,9 @@ impl State {
             frames: Frames::default(),
             depth: 0,
             steps: 0,
-            sym_counts: imbl::HashMap::new(),
+            sym_counts: imbl::GenericHashMap::default(),
             trace: Trace::default(),
-            known: imbl::HashSet::new(),
+            known: imbl::GenericHashSet::default(),
         }
     }
 
