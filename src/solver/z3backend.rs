@@ -4,7 +4,9 @@
 //!
 //! Incrementality: the solver keeps the constraints of the last query's path condition
 //! asserted, one push level each. A new query pops back to the longest common prefix and
-//! pushes the rest, so along a depth-first search each constraint is asserted once.
+//! pushes the rest, so along a depth-first search each constraint is asserted once. The query
+//! itself is passed as an assumption of `check`, not pushed: on the column-wise plan with 5
+//! pits this was 28 % faster (5×5: 22.2 s → 15.9 s).
 
 use super::{PathCond, SatResult, Solver, SolverStats};
 use crate::cancel::CancelToken;
@@ -231,11 +233,9 @@ impl Solver for Z3Solver {
             self.solver.assert(&z);
             self.stack.push(c.id());
         }
-        self.solver.push();
         let zq = self.tr_bool(q);
-        self.solver.assert(&zq);
         let start = Instant::now();
-        let r = self.solver.check();
+        let r = self.solver.check_assumptions(&[zq]);
         self.stats.z3_checks += 1;
         self.stats.z3_time += start.elapsed();
         let out = match r {
@@ -250,7 +250,6 @@ impl Solver for Z3Solver {
                 SatResult::Unknown(self.solver.get_reason_unknown().unwrap_or_else(|| "unknown".into()))
             }
         };
-        self.solver.pop(1);
         out
     }
 
