@@ -685,19 +685,7 @@ impl<'g> Lower<'g> {
     // ----- expressions -----
 
     fn progn(&mut self, forms: &[Form]) -> R<Val> {
-        let mut last = Val::nil();
-        let mut ok = true;
-        for f in forms {
-            match self.expr(f) {
-                Ok(v) => last = v,
-                Err(()) => ok = false,
-            }
-        }
-        if ok {
-            Ok(last)
-        } else {
-            Err(())
-        }
+        Ok(self.each(forms, false)?.pop().unwrap_or_else(Val::nil))
     }
 
     fn expr(&mut self, f: &Form) -> R<Val> {
@@ -854,12 +842,18 @@ impl<'g> Lower<'g> {
     /// Compiles argument forms left to right; variables are copied when a later argument
     /// could change them, so every argument has its value at the time it was evaluated.
     fn args(&mut self, forms: &[Form]) -> R<Vec<Val>> {
+        self.each(forms, true)
+    }
+
+    /// Compiles `forms` in order, going on after an error so that every error is reported.
+    /// With `spill`, a variable's value is copied if a later form could change the variable.
+    fn each(&mut self, forms: &[Form], spill: bool) -> R<Vec<Val>> {
         let mut out = Vec::new();
         let mut ok = true;
         for (i, f) in forms.iter().enumerate() {
             match self.expr(f) {
                 Ok(v) => {
-                    let later_effects = forms[i + 1..].iter().any(|g| g.is_list());
+                    let later_effects = spill && forms[i + 1..].iter().any(|g| g.is_list());
                     let v = if matches!(v.op, Operand::Var(_)) && later_effects { self.spill(v) } else { v };
                     out.push(v)
                 }

@@ -10,6 +10,10 @@ use std::sync::Arc;
 
 /// Variable maps are hashed by small integers and term ids: no need for SipHash.
 type FxBuild = std::hash::BuildHasherDefault<rustc_hash::FxHasher>;
+/// A persistent hash map (cheap to clone at a fork).
+type PMap<K, V> = imbl::GenericHashMap<K, V, FxBuild, imbl::shared_ptr::DefaultSharedPtr>;
+/// A persistent hash set.
+type PSet<T> = imbl::GenericHashSet<T, FxBuild, imbl::shared_ptr::DefaultSharedPtr>;
 
 /// One binding stack: the innermost binding first; `let` pushes, `unlet` pops.
 #[derive(Clone)]
@@ -31,7 +35,7 @@ impl Binding {
 
 /// A variable map of one frame.
 #[derive(Clone, Default)]
-pub struct Env(imbl::GenericHashMap<Name, Binding, FxBuild, imbl::shared_ptr::DefaultSharedPtr>);
+pub struct Env(PMap<Name, Binding>);
 
 impl Env {
     pub fn get(&self, n: Name) -> Option<&Value> {
@@ -147,11 +151,11 @@ pub struct State {
     pub steps: u64,
     /// How often each `sym` name has been executed on this path (for unique variable names),
     /// and its type.
-    pub sym_counts: imbl::GenericHashMap<Arc<str>, (u32, crate::ipvl::SymType), FxBuild, imbl::shared_ptr::DefaultSharedPtr>,
+    pub sym_counts: PMap<Arc<str>, (u32, crate::ipvl::SymType)>,
     pub trace: Trace,
     /// Conditions known to hold on this path (implied by `pc`, or in it): a condition found
     /// here again needs no solver call.
-    pub known: imbl::GenericHashSet<crate::term::Term, FxBuild, imbl::shared_ptr::DefaultSharedPtr>,
+    pub known: PSet<crate::term::Term>,
 }
 
 impl State {
@@ -166,9 +170,9 @@ impl State {
             frames: Frames::default(),
             depth: 0,
             steps: 0,
-            sym_counts: imbl::GenericHashMap::default(),
+            sym_counts: PMap::default(),
             trace: Trace::default(),
-            known: imbl::GenericHashSet::default(),
+            known: PSet::default(),
         }
     }
 

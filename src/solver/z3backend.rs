@@ -238,7 +238,7 @@ impl Solver for Z3Solver {
         let r = self.solver.check_assumptions(&[zq]);
         self.stats.z3_checks += 1;
         self.stats.z3_time += start.elapsed();
-        let out = match r {
+        match r {
             z3::SatResult::Sat => match self.solver.get_model().and_then(|m| self.model(&m)) {
                 Some(m) => SatResult::Sat(Arc::new(m)),
                 None => SatResult::Unknown(
@@ -249,8 +249,7 @@ impl Solver for Z3Solver {
             z3::SatResult::Unknown => {
                 SatResult::Unknown(self.solver.get_reason_unknown().unwrap_or_else(|| "unknown".into()))
             }
-        };
-        out
+        }
     }
 
     fn stats(&self) -> SolverStats {
