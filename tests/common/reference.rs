@@ -126,6 +126,26 @@ pub fn run(prog: &Program, inputs: &HashMap<String, CVal>, max_steps: u64) -> Ou
                     *stack.last_mut().unwrap() = v;
                 }
             };
+            // A call (whether its result is assigned or dropped) enters the callee's frame.
+            if let InstrKind::Call(c) | InstrKind::Assign { expr: Expr::Call(c), .. } = &instr.kind {
+                let mut args = Vec::new();
+                for a in &c.args {
+                    args.push(operand!(a));
+                }
+                let Some(f) = c.target else { viol!("unknown-function") };
+                let fd = &prog.functions[f];
+                if fd.params.len() != args.len() {
+                    viol!("arity");
+                }
+                let mut new_env: Env = HashMap::new();
+                for (p, a) in fd.params.iter().zip(args) {
+                    new_env.entry(*p).or_default().push(a);
+                }
+                frames.push(Frame { func, call_ip: ip, env: std::mem::replace(&mut env, new_env) });
+                func = Some(f);
+                ip = 0;
+                continue;
+            }
             match &instr.kind {
                 InstrKind::Label(_) => {}
                 InstrKind::Assign { dst, expr, is_let } => {
@@ -148,47 +168,12 @@ pub fn run(prog: &Program, inputs: &HashMap<String, CVal>, max_steps: u64) -> Ou
                                 Err(k) => viol!(k),
                             }
                         }
-                        Expr::Call(c) => {
-                            let mut args = Vec::new();
-                            for a in &c.args {
-                                args.push(operand!(a));
-                            }
-                            let Some(f) = c.target else { viol!("unknown-function") };
-                            let fd = &prog.functions[f];
-                            if fd.params.len() != args.len() {
-                                viol!("arity");
-                            }
-                            let mut new_env: Env = HashMap::new();
-                            for (p, a) in fd.params.iter().zip(args) {
-                                new_env.entry(*p).or_default().push(a);
-                            }
-                            frames.push(Frame { func, call_ip: ip, env: std::mem::replace(&mut env, new_env) });
-                            func = Some(f);
-                            ip = 0;
-                            continue;
-                        }
+                        // Calls are entered before this match.
+                        Expr::Call(_) => unreachable!(),
                     };
                     assign(*dst, v, *is_let, &mut env, &mut globals, func);
                 }
-                InstrKind::Call(c) => {
-                    let mut args = Vec::new();
-                    for a in &c.args {
-                        args.push(operand!(a));
-                    }
-                    let Some(f) = c.target else { viol!("unknown-function") };
-                    let fd = &prog.functions[f];
-                    if fd.params.len() != args.len() {
-                        viol!("arity");
-                    }
-                    let mut new_env: Env = HashMap::new();
-                    for (p, a) in fd.params.iter().zip(args) {
-                        new_env.entry(*p).or_default().push(a);
-                    }
-                    frames.push(Frame { func, call_ip: ip, env: std::mem::replace(&mut env, new_env) });
-                    func = Some(f);
-                    ip = 0;
-                    continue;
-                }
+                InstrKind::Call(_) => unreachable!(),
                 InstrKind::Unlet(n) => {
                     let in_frame = func.is_some() && env.get(n).is_some_and(|s| !s.is_empty());
                     let target = if in_frame { &mut env } else { &mut globals };
