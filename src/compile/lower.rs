@@ -1,7 +1,8 @@
 //! One top-level Lisp form → an IPVL fragment (paper §III-C2: linearisation). Expressions
 //! compile to instructions that leave their value in an operand (a literal or a variable);
-//! `let` scopes end with `unlet` at top level (as in Listing 7); inside functions every local
-//! and temporary is declared in the function's prologue, so a callee never writes a caller's
+//! `let` scopes end with `unlet` at top level (as in Listing 7); a function declares its locals
+//! in a prologue (assembly keeps the declarations of names the top level binds), and its
+//! temporaries are named apart from top-level ones, so a callee never writes a caller's
 //! variables through IPVL's fall-back to top-level bindings.
 
 use super::names;
