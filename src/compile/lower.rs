@@ -664,7 +664,8 @@ impl<'g> Lower<'g> {
             return Err(());
         }
         let fname = self.name(ipvl);
-        Ok((Function { name: fname, params, body: code, loc }, prologue))
+        let display = Some(Arc::from(block.to_lowercase().as_str()));
+        Ok((Function { name: fname, display, params, body: code, loc }, prologue))
     }
 
     fn run_cleanups(&mut self, depth: usize) {

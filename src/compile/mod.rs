@@ -499,6 +499,7 @@ impl Assembly {
                 fix_loc(&mut loc);
                 let f = Function {
                     name: map[func.name.0 as usize],
+                    display: func.display.clone(),
                     params: func.params.iter().map(|p| map[p.0 as usize]).collect(),
                     body,
                     loc,

@@ -454,7 +454,7 @@ impl<'a> Executor<'a> {
         self.reported.insert((kind, loc));
         let fname = |f: Option<FuncId>| match f {
             None => "<top>".to_string(),
-            Some(i) => prog.name(prog.functions[i].name).to_string(),
+            Some(i) => prog.functions[i].display.as_deref().unwrap_or(prog.name(prog.functions[i].name)).to_string(),
         };
         let mut stack = vec![StackEntry { function: fname(st.func), loc }];
         for fr in st.frames.iter() {

@@ -45,6 +45,8 @@ pub struct Program {
 #[derive(Clone, Debug)]
 pub struct Function {
     pub name: Name,
+    /// The name in the source language (a Lisp `defun`'s), shown in call stacks.
+    pub display: Option<Arc<str>>,
     pub params: Vec<Name>,
     pub body: Vec<Instr>,
     pub loc: Loc,

@@ -99,7 +99,7 @@ pub fn parse(file: &str, text: &str) -> Result<Program, Diagnostic> {
                     }
                 }
                 labels.resolve(&mut body).map_err(|(at, m)| p.err(at, m))?;
-                p.prog.functions.push(Function { name, params, body, loc });
+                p.prog.functions.push(Function { name, display: None, params, body, loc });
             }
             Tok::Ident(s) if s == "end" => {
                 return Err(p.err(p.at(), "`end defun` without a matching `defun`".into()));
