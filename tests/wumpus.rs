@@ -162,6 +162,7 @@ fn cli_verify_prints_trace_and_world_and_table_runs() {
         "legend: A entrance",
         "verdict: violated",
         "paths: ",
+        "    in step-forward at ",
     ] {
         assert!(s.contains(want), "missing {want:?} in\n{s}");
     }
