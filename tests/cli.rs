@@ -184,3 +184,13 @@ fn progress_line_on_a_terminal_after_a_second() {
     assert!(s.contains("paths done") && s.contains("waiting"), "{s}");
     assert!(s.contains("verdict: unknown"), "{s}");
 }
+
+#[test]
+fn strategy_bfs_gives_the_same_verdicts() {
+    for (n, code) in [(3, 0), (6, 1), (7, 0)] {
+        let f = format!("examples/ipvl/listing{n}.ipvl");
+        let out = seecer(&["run", &f, "--json", "--strategy", "bfs"]);
+        assert_eq!(out.status.code(), Some(code), "{f}");
+    }
+    assert_eq!(seecer(&["run", "examples/ipvl/listing3.ipvl", "--strategy", "astar"]).status.code(), Some(3));
+}

@@ -199,3 +199,20 @@ fn cli_verify_prints_trace_and_world_and_table_runs() {
     let s = String::from_utf8_lossy(&out.stdout);
     assert!(s.starts_with("plan,size,pits,verdict,time_s,paths,paper_time_s,paper_paths\nslalom,3,0,verified,"), "{s}");
 }
+
+#[test]
+fn table_exits_1_when_a_plan_does_not_behave_as_named() {
+    // A plan named `…-faulty` that verifies is a finding: exit code 1.
+    let dir = std::env::temp_dir().join(format!("seecer-table-exit-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    std::fs::write(
+        dir.join("fine-faulty.lisp"),
+        "(defparameter *world-size* 3)\n(defparameter *pit-count* 0)\n(assert (> *world-size* 0))\n",
+    )
+    .unwrap();
+    let out = Command::new(env!("CARGO_BIN_EXE_seecer"))
+        .args(["table", "--plans", "fine-faulty", "--sizes", "3", "--pits", "0", "--dir", &dir.to_string_lossy()])
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(1), "{}", String::from_utf8_lossy(&out.stderr));
+}

@@ -387,6 +387,35 @@ impl<'g> Lower<'g> {
         Val { op: Operand::Var(t), boolean: v.boolean }
     }
 
+    /// `v`, copied to a temporary if it is a variable (whose value later code could change).
+    fn spill_var(&mut self, v: Val) -> Val {
+        if matches!(v.op, Operand::Var(_)) {
+            self.spill(v)
+        } else {
+            v
+        }
+    }
+
+    /// Runs `k` in a new lexical scope: the bindings it makes end (with their cleanups: `unlet`,
+    /// restoring dynamically bound globals) when it returns.
+    fn scoped<T>(&mut self, k: impl FnOnce(&mut Self) -> R<T>) -> R<T> {
+        let depth = self.body.scopes.len();
+        let cleanup_depth = self.body.cleanups.len();
+        let r = k(self);
+        self.run_cleanups(cleanup_depth);
+        self.body.scopes.truncate(depth);
+        r
+    }
+
+    /// The value of an optional result form (`dotimes`, `dolist`), kept safe from the cleanups.
+    fn result_form(&mut self, f: Option<&Form>) -> R<Val> {
+        let r = match f {
+            Some(r) => self.expr(r)?,
+            None => Val::nil(),
+        };
+        Ok(self.spill_var(r))
+    }
+
     fn call_builtin(&mut self, f: &str, args: Vec<Operand>) -> Operand {
         let t = self.tmp();
         let func = self.name(f);
@@ -1304,53 +1333,41 @@ impl<'g> Lower<'g> {
         } else {
             return self.err(bindings, "expected a list of bindings");
         };
-        let scope_depth = self.body.scopes.len();
-        let cleanup_depth = self.body.cleanups.len();
-        let mut pending = Vec::new();
-        for b in &list {
-            let (var, init) = if b.is_list() {
-                let it = b.items();
-                (it.first().cloned(), it.get(1).cloned())
-            } else {
-                (Some(b.clone()), None)
-            };
-            let Some(var) = var.and_then(|v| v.as_symbol()).filter(|s| !s.keyword) else {
-                return self.err(b, "expected a variable name");
-            };
-            let v = match &init {
-                Some(i) => self.expr(i)?,
-                None => Val::nil(),
-            };
-            if star {
-                self.bind(&var.name, v.op);
-            } else {
-                // `let`: all initial values first, then the bindings.
-                let v = if matches!(v.op, Operand::Var(_)) { self.spill(v) } else { v };
-                pending.push((var.name, v.op));
-            }
-        }
-        for (name, op) in pending {
-            self.bind(&name, op);
-        }
-        let mut body = body;
-        while body.first().is_some_and(|b| b.is_list() && head_name(b).as_deref() == Some("DECLARE")) {
-            body = &body[1..];
-        }
-        let v = self.progn(body);
-        let v = match v {
-            Ok(v) => {
-                // The result must survive the `unlet`s.
-                if matches!(v.op, Operand::Var(_)) {
-                    Ok(self.spill(v))
+        self.scoped(|me| {
+            let mut pending = Vec::new();
+            for b in &list {
+                let (var, init) = if b.is_list() {
+                    let it = b.items();
+                    (it.first().cloned(), it.get(1).cloned())
                 } else {
-                    Ok(v)
+                    (Some(b.clone()), None)
+                };
+                let Some(var) = var.and_then(|v| v.as_symbol()).filter(|s| !s.keyword) else {
+                    return me.err(b, "expected a variable name");
+                };
+                let v = match &init {
+                    Some(i) => me.expr(i)?,
+                    None => Val::nil(),
+                };
+                if star {
+                    me.bind(&var.name, v.op);
+                } else {
+                    // `let`: all initial values first, then the bindings.
+                    let v = me.spill_var(v);
+                    pending.push((var.name, v.op));
                 }
             }
-            Err(()) => Err(()),
-        };
-        self.run_cleanups(cleanup_depth);
-        self.body.scopes.truncate(scope_depth);
-        v
+            for (name, op) in pending {
+                me.bind(&name, op);
+            }
+            let mut body = body;
+            while body.first().is_some_and(|b| b.is_list() && head_name(b).as_deref() == Some("DECLARE")) {
+                body = &body[1..];
+            }
+            // The result must survive the `unlet`s.
+            let v = me.progn(body)?;
+            Ok(me.spill_var(v))
+        })
     }
 
     fn setq(&mut self, f: &Form, args: &[Form]) -> R<Val> {
@@ -1360,7 +1377,7 @@ impl<'g> Lower<'g> {
         let mut last = Val::nil();
         for pair in args.chunks(2) {
             let v = self.expr(&pair[1])?;
-            let v = if matches!(v.op, Operand::Var(_)) { self.spill(v) } else { v };
+            let v = self.spill_var(v);
             self.store(&pair[0], v.op.clone())?;
             last = v;
         }
@@ -1458,29 +1475,22 @@ impl<'g> Lower<'g> {
         let n = self.expr(count)?;
         let n = self.spill(n);
         self.block("NIL", |me| {
-            let depth = me.body.scopes.len();
-            let cleanup_depth = me.body.cleanups.len();
-            me.bind(&var.name, Operand::Int(0.into()));
-            let i = me.var_operand(&var.name);
-            let head = me.label("dotimes");
-            let done = me.label("enddotimes");
-            me.place_label(head);
-            let c = me.binop(BinOp::Ge, i.clone(), n.op.clone());
-            me.if_goto(c, done);
-            me.progn(body)?;
-            let i2 = me.var_operand(&var.name);
-            let next = me.binop(BinOp::Add, i2, Operand::Int(1.into()));
-            me.store_var(&var.name, next);
-            me.goto(head);
-            me.place_label(done);
-            let r = match sp.get(2) {
-                Some(r) => me.expr(r)?,
-                None => Val::nil(),
-            };
-            let r = if matches!(r.op, Operand::Var(_)) { me.spill(r) } else { r };
-            me.run_cleanups(cleanup_depth);
-            me.body.scopes.truncate(depth);
-            Ok(r)
+            me.scoped(|me| {
+                me.bind(&var.name, Operand::Int(0.into()));
+                let i = me.var_operand(&var.name);
+                let head = me.label("dotimes");
+                let done = me.label("enddotimes");
+                me.place_label(head);
+                let c = me.binop(BinOp::Ge, i, n.op.clone());
+                me.if_goto(c, done);
+                me.progn(body)?;
+                let i2 = me.var_operand(&var.name);
+                let next = me.binop(BinOp::Add, i2, Operand::Int(1.into()));
+                me.store_var(&var.name, next);
+                me.goto(head);
+                me.place_label(done);
+                me.result_form(sp.get(2))
+            })
         })
     }
 
@@ -1509,29 +1519,22 @@ impl<'g> Lower<'g> {
         let rest = self.tmp();
         self.assign(rest, Expr::Operand(l.op));
         self.block("NIL", |me| {
-            let depth = me.body.scopes.len();
-            let cleanup_depth = me.body.cleanups.len();
-            me.bind(&var.name, Operand::Bool(false));
-            let head = me.label("dolist");
-            let done = me.label("enddolist");
-            me.place_label(head);
-            let empty = me.call_builtin("null", vec![Operand::Var(rest)]);
-            me.if_goto(empty, done);
-            let x = me.call_builtin("car", vec![Operand::Var(rest)]);
-            me.store_var(&var.name, x);
-            let tail = me.call_builtin("cdr", vec![Operand::Var(rest)]);
-            me.assign(rest, Expr::Operand(tail));
-            me.progn(body)?;
-            me.goto(head);
-            me.place_label(done);
-            let r = match sp.get(2) {
-                Some(r) => me.expr(r)?,
-                None => Val::nil(),
-            };
-            let r = if matches!(r.op, Operand::Var(_)) { me.spill(r) } else { r };
-            me.run_cleanups(cleanup_depth);
-            me.body.scopes.truncate(depth);
-            Ok(r)
+            me.scoped(|me| {
+                me.bind(&var.name, Operand::Bool(false));
+                let head = me.label("dolist");
+                let done = me.label("enddolist");
+                me.place_label(head);
+                let empty = me.call_builtin("null", vec![Operand::Var(rest)]);
+                me.if_goto(empty, done);
+                let x = me.call_builtin("car", vec![Operand::Var(rest)]);
+                me.store_var(&var.name, x);
+                let tail = me.call_builtin("cdr", vec![Operand::Var(rest)]);
+                me.assign(rest, Expr::Operand(tail));
+                me.progn(body)?;
+                me.goto(head);
+                me.place_label(done);
+                me.result_form(sp.get(2))
+            })
         })
     }
 
@@ -1541,171 +1544,171 @@ impl<'g> Lower<'g> {
         let is_kw = |x: &Form, names: &[&str]| x.as_symbol().is_some_and(|s| names.contains(&s.name.as_str()));
         let simple = args.iter().all(|a| a.is_list());
         self.block("NIL", |me| {
-            let depth = me.body.scopes.len();
-            let cleanup_depth = me.body.cleanups.len();
-            let head = me.label("loop");
-            let done = me.label("endloop");
-            if simple {
-                me.place_label(head);
-                me.progn(args)?;
-                me.goto(head);
-                me.place_label(done);
-                return Ok(Val::nil());
-            }
-            // Parse clauses into (test-and-body code emitters) in order.
-            enum Clause {
-                From { var: String, end: Option<(Operand, BinOp)>, step: Operand, down: bool },
-                In { var: String, rest: Name },
-                Repeat { counter: Name },
-                While(Form, bool),
-                Do(Vec<Form>),
-            }
-            let mut clauses = Vec::new();
-            let mut i = 0;
-            while i < args.len() {
-                let a = &args[i];
-                if is_kw(a, &["FOR", "AS"]) {
-                    let Some(var) = args.get(i + 1).and_then(|v| v.as_symbol()) else {
-                        return me.err(a, "expected a variable after `for`");
-                    };
-                    let Some(kw) = args.get(i + 2) else { return me.err(a, "expected `from` or `in`") };
-                    if is_kw(kw, &["IN"]) {
-                        let Some(lf) = args.get(i + 3) else { return me.err(kw, "expected a list") };
-                        let l = me.expr(lf)?;
-                        let rest = me.tmp();
-                        me.assign(rest, Expr::Operand(l.op));
-                        me.bind(&var.name, Operand::Bool(false));
-                        clauses.push(Clause::In { var: var.name.clone(), rest });
-                        i += 4;
-                    } else if is_kw(kw, &["FROM", "UPFROM", "DOWNFROM"]) {
-                        let Some(start) = args.get(i + 3) else { return me.err(kw, "expected a start value") };
-                        let s = me.expr(start)?;
-                        let s = if matches!(s.op, Operand::Var(_)) { me.spill(s) } else { s };
-                        let mut down = is_kw(kw, &["DOWNFROM"]);
-                        let mut end = None;
-                        let mut step = Operand::Int(1.into());
-                        let mut j = i + 4;
-                        loop {
-                            match args.get(j) {
-                                Some(k) if is_kw(k, &["TO", "UPTO", "BELOW", "DOWNTO", "ABOVE"]) => {
-                                    let Some(ef) = args.get(j + 1) else { return me.err(k, "expected an end value") };
-                                    let e = me.expr(ef)?;
-                                    let e = me.spill(e);
-                                    let name = k.as_symbol().map(|s| s.name).unwrap_or_default();
-                                    let op = match name.as_str() {
-                                        "TO" | "UPTO" => BinOp::Gt,
-                                        "BELOW" => BinOp::Ge,
-                                        "DOWNTO" => {
-                                            down = true;
-                                            BinOp::Lt
-                                        }
-                                        _ => {
-                                            down = true;
-                                            BinOp::Le
-                                        }
-                                    };
-                                    end = Some((e.op, op));
-                                    j += 2;
+            me.scoped(|me| {
+                let head = me.label("loop");
+                let done = me.label("endloop");
+                if simple {
+                    me.place_label(head);
+                    me.progn(args)?;
+                    me.goto(head);
+                    me.place_label(done);
+                    return Ok(Val::nil());
+                }
+                // Parse clauses into (test-and-body code emitters) in order.
+                enum Clause {
+                    From { var: String, end: Option<(Operand, BinOp)>, step: Operand, down: bool },
+                    In { var: String, rest: Name },
+                    Repeat { counter: Name },
+                    While(Form, bool),
+                    Do(Vec<Form>),
+                }
+                let mut clauses = Vec::new();
+                let mut i = 0;
+                while i < args.len() {
+                    let a = &args[i];
+                    if is_kw(a, &["FOR", "AS"]) {
+                        let Some(var) = args.get(i + 1).and_then(|v| v.as_symbol()) else {
+                            return me.err(a, "expected a variable after `for`");
+                        };
+                        let Some(kw) = args.get(i + 2) else { return me.err(a, "expected `from` or `in`") };
+                        if is_kw(kw, &["IN"]) {
+                            let Some(lf) = args.get(i + 3) else { return me.err(kw, "expected a list") };
+                            let l = me.expr(lf)?;
+                            let rest = me.tmp();
+                            me.assign(rest, Expr::Operand(l.op));
+                            me.bind(&var.name, Operand::Bool(false));
+                            clauses.push(Clause::In { var: var.name.clone(), rest });
+                            i += 4;
+                        } else if is_kw(kw, &["FROM", "UPFROM", "DOWNFROM"]) {
+                            let Some(start) = args.get(i + 3) else { return me.err(kw, "expected a start value") };
+                            let s = me.expr(start)?;
+                            let s = me.spill_var(s);
+                            let mut down = is_kw(kw, &["DOWNFROM"]);
+                            let mut end = None;
+                            let mut step = Operand::Int(1.into());
+                            let mut j = i + 4;
+                            loop {
+                                match args.get(j) {
+                                    Some(k) if is_kw(k, &["TO", "UPTO", "BELOW", "DOWNTO", "ABOVE"]) => {
+                                        let Some(ef) = args.get(j + 1) else {
+                                            return me.err(k, "expected an end value");
+                                        };
+                                        let e = me.expr(ef)?;
+                                        let e = me.spill(e);
+                                        let name = k.as_symbol().map(|s| s.name).unwrap_or_default();
+                                        let op = match name.as_str() {
+                                            "TO" | "UPTO" => BinOp::Gt,
+                                            "BELOW" => BinOp::Ge,
+                                            "DOWNTO" => {
+                                                down = true;
+                                                BinOp::Lt
+                                            }
+                                            _ => {
+                                                down = true;
+                                                BinOp::Le
+                                            }
+                                        };
+                                        end = Some((e.op, op));
+                                        j += 2;
+                                    }
+                                    Some(k) if is_kw(k, &["BY"]) => {
+                                        let Some(bf) = args.get(j + 1) else { return me.err(k, "expected a step") };
+                                        let b = me.expr(bf)?;
+                                        step = me.spill(b).op;
+                                        j += 2;
+                                    }
+                                    _ => break,
                                 }
-                                Some(k) if is_kw(k, &["BY"]) => {
-                                    let Some(bf) = args.get(j + 1) else { return me.err(k, "expected a step") };
-                                    let b = me.expr(bf)?;
-                                    step = me.spill(b).op;
-                                    j += 2;
-                                }
-                                _ => break,
                             }
+                            me.bind(&var.name, s.op);
+                            clauses.push(Clause::From { var: var.name.clone(), end, step, down });
+                            i = j;
+                        } else {
+                            return me.err(kw, "only `for … from …` and `for … in …` are in the verifiable subset");
                         }
-                        me.bind(&var.name, s.op);
-                        clauses.push(Clause::From { var: var.name.clone(), end, step, down });
+                    } else if is_kw(a, &["REPEAT"]) {
+                        let Some(nf) = args.get(i + 1) else { return me.err(a, "expected a count") };
+                        let n = me.expr(nf)?;
+                        let counter = me.tmp();
+                        me.assign(counter, Expr::Operand(n.op));
+                        clauses.push(Clause::Repeat { counter });
+                        i += 2;
+                    } else if is_kw(a, &["WHILE", "UNTIL"]) {
+                        let Some(c) = args.get(i + 1) else { return me.err(a, "expected a condition") };
+                        clauses.push(Clause::While(c.clone(), is_kw(a, &["WHILE"])));
+                        i += 2;
+                    } else if is_kw(a, &["DO", "DOING"]) {
+                        let mut forms = Vec::new();
+                        let mut j = i + 1;
+                        while let Some(x) = args.get(j) {
+                            if !x.is_list() {
+                                break;
+                            }
+                            forms.push(x.clone());
+                            j += 1;
+                        }
+                        clauses.push(Clause::Do(forms));
                         i = j;
                     } else {
-                        return me.err(kw, "only `for … from …` and `for … in …` are in the verifiable subset");
+                        let what = a.text();
+                        return me.err(a, format!("the `loop` clause `{what}` is not in the verifiable subset yet"));
                     }
-                } else if is_kw(a, &["REPEAT"]) {
-                    let Some(nf) = args.get(i + 1) else { return me.err(a, "expected a count") };
-                    let n = me.expr(nf)?;
-                    let counter = me.tmp();
-                    me.assign(counter, Expr::Operand(n.op));
-                    clauses.push(Clause::Repeat { counter });
-                    i += 2;
-                } else if is_kw(a, &["WHILE", "UNTIL"]) {
-                    let Some(c) = args.get(i + 1) else { return me.err(a, "expected a condition") };
-                    clauses.push(Clause::While(c.clone(), is_kw(a, &["WHILE"])));
-                    i += 2;
-                } else if is_kw(a, &["DO", "DOING"]) {
-                    let mut forms = Vec::new();
-                    let mut j = i + 1;
-                    while let Some(x) = args.get(j) {
-                        if !x.is_list() {
-                            break;
-                        }
-                        forms.push(x.clone());
-                        j += 1;
-                    }
-                    clauses.push(Clause::Do(forms));
-                    i = j;
-                } else {
-                    let what = a.text();
-                    return me.err(a, format!("the `loop` clause `{what}` is not in the verifiable subset yet"));
                 }
-            }
-            me.place_label(head);
-            for c in &clauses {
-                match c {
-                    Clause::From { var, end: Some((e, op)), .. } => {
-                        let x = me.var_operand(var);
-                        let t = me.binop(*op, x, e.clone());
-                        me.if_goto(t, done);
-                    }
-                    Clause::From { end: None, .. } => {}
-                    Clause::In { var, rest } => {
-                        let empty = me.call_builtin("null", vec![Operand::Var(*rest)]);
-                        me.if_goto(empty, done);
-                        let x = me.call_builtin("car", vec![Operand::Var(*rest)]);
-                        me.store_var(var, x);
-                    }
-                    Clause::Repeat { counter } => {
-                        let t = me.binop(BinOp::Le, Operand::Var(*counter), Operand::Int(0.into()));
-                        me.if_goto(t, done);
-                        let d = me.binop(BinOp::Sub, Operand::Var(*counter), Operand::Int(1.into()));
-                        me.assign(*counter, Expr::Operand(d));
-                    }
-                    Clause::While(cf, is_while) => {
-                        let v = me.expr(cf)?;
-                        let t = me.truth(v);
-                        if *is_while {
-                            let nt = me.binop_unary_not(t);
-                            me.if_goto(nt, done);
-                        } else {
+                me.place_label(head);
+                for c in &clauses {
+                    match c {
+                        Clause::From { var, end: Some((e, op)), .. } => {
+                            let x = me.var_operand(var);
+                            let t = me.binop(*op, x, e.clone());
                             me.if_goto(t, done);
                         }
-                    }
-                    Clause::Do(forms) => {
-                        me.progn(forms)?;
+                        Clause::From { end: None, .. } => {}
+                        Clause::In { var, rest } => {
+                            let empty = me.call_builtin("null", vec![Operand::Var(*rest)]);
+                            me.if_goto(empty, done);
+                            let x = me.call_builtin("car", vec![Operand::Var(*rest)]);
+                            me.store_var(var, x);
+                        }
+                        Clause::Repeat { counter } => {
+                            let t = me.binop(BinOp::Le, Operand::Var(*counter), Operand::Int(0.into()));
+                            me.if_goto(t, done);
+                            let d = me.binop(BinOp::Sub, Operand::Var(*counter), Operand::Int(1.into()));
+                            me.assign(*counter, Expr::Operand(d));
+                        }
+                        Clause::While(cf, is_while) => {
+                            let v = me.expr(cf)?;
+                            let t = me.truth(v);
+                            if *is_while {
+                                let nt = me.binop_unary_not(t);
+                                me.if_goto(nt, done);
+                            } else {
+                                me.if_goto(t, done);
+                            }
+                        }
+                        Clause::Do(forms) => {
+                            me.progn(forms)?;
+                        }
                     }
                 }
-            }
-            for c in &clauses {
-                match c {
-                    Clause::From { var, step, down, .. } => {
-                        let x = me.var_operand(var);
-                        let n = me.binop(if *down { BinOp::Sub } else { BinOp::Add }, x, step.clone());
-                        me.store_var(var, n);
+                for c in &clauses {
+                    match c {
+                        Clause::From { var, step, down, .. } => {
+                            let x = me.var_operand(var);
+                            let n = me.binop(if *down { BinOp::Sub } else { BinOp::Add }, x, step.clone());
+                            me.store_var(var, n);
+                        }
+                        Clause::In { rest, .. } => {
+                            let tail = me.call_builtin("cdr", vec![Operand::Var(*rest)]);
+                            me.assign(*rest, Expr::Operand(tail));
+                        }
+                        _ => {}
                     }
-                    Clause::In { rest, .. } => {
-                        let tail = me.call_builtin("cdr", vec![Operand::Var(*rest)]);
-                        me.assign(*rest, Expr::Operand(tail));
-                    }
-                    _ => {}
                 }
-            }
-            me.goto(head);
-            me.place_label(done);
-            me.run_cleanups(cleanup_depth);
-            me.body.scopes.truncate(depth);
-            let _ = f;
-            Ok(Val::nil())
+                me.goto(head);
+                me.place_label(done);
+                let _ = f;
+                Ok(Val::nil())
+            })
         })
     }
 
