@@ -387,11 +387,16 @@ impl<'a> Executor<'a> {
             return Flow::Next;
         }
         // The state's model decides one side; only the other needs the solver.
-        let (first, second) = match eval_bool(&c, &st.model) {
+        let decided = eval_bool(&c, &st.model);
+        let (first, second) = match decided {
             Some(false) => (not_c.clone(), c.clone()),
             _ => (c.clone(), not_c.clone()),
         };
-        let r1 = self.solver.check(&st.pc, &first, Some(&st.model));
+        // The side the model decides is satisfiable with that very model.
+        let r1 = match decided {
+            Some(_) => SatResult::Sat(st.model.clone()),
+            None => self.solver.check(&st.pc, &first, Some(&st.model)),
+        };
         let r2 = self.solver.check(&st.pc, &second, Some(&st.model));
         let taken = |r: &SatResult| matches!(r, SatResult::Sat(_));
         for r in [&r1, &r2] {
