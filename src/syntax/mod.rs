@@ -8,6 +8,7 @@
 //! Positions are byte offsets ([`rowan::TextRange`]); lines and columns come from
 //! [`crate::diag::LineIndex`]; UTF-16 is the LSP layer's business.
 
+pub mod ast;
 mod kind;
 mod lexer;
 mod parser;
