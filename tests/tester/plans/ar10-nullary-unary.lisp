@@ -1,0 +1,6 @@
+; (+) (*) (- x) (/ x)
+(let ((x (sym-int 'x 1 4)))
+  (assert (= (+) 0) () "+")
+  (assert (= (*) 1) () "*")
+  (assert (= (- x) (* -1 x)) () "negate")
+  (assert (= (* (/ x) x) 1) () "reciprocal"))

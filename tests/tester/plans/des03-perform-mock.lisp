@@ -1,0 +1,12 @@
+; perform defined by the environment model, dispatching on the designator type
+(defparameter *pos* 0)
+(defun perform (d)
+  (case (desig-prop-value d :type)
+    (:walking (setq *pos* (+ *pos* (desig-prop-value d :steps))) *pos*)
+    (:waiting nil)
+    (t (error "cannot perform ~a" (desig-prop-value d :type)))))
+(let ((?n (sym-int 'n 0 3)) (b (sym-bool 'b)))
+  (exe:perform (an action (type walking) (steps ?n)))
+  (perform (a motion (type waiting)))
+  (when b (perform (a motion (type flying))))
+  (assert (< *pos* 3) () "did not walk too far"))

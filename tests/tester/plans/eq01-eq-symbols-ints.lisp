@@ -1,0 +1,5 @@
+; eq on symbols (reader folds case) and on small integers (fixnums are eq in SBCL)
+(let ((x (sym-int 'x 0 3)))
+  (assert (eq 'Foo 'FOO) () "case folded")
+  (assert (eq x (+ x 0)) () "fixnum eq")
+  (assert (not (eq :a 'a)) () "keyword differs"))

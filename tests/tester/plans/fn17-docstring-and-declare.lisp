@@ -1,0 +1,7 @@
+; docstring and declarations in a defun, (the fixnum ...)
+(defun f (x)
+  "Doubles X."
+  (declare (type integer x) (optimize speed))
+  (the fixnum (* 2 x)))
+(let ((x (sym-int 'x -3 3)))
+  (assert (evenp (f x)) () "even"))

@@ -1,0 +1,3 @@
+; length of a number: type error
+(let ((b (sym-bool 'b)))
+  (length (if b 5 (list 1))))

@@ -1,0 +1,5 @@
+; push onto a place that is (car l)
+(let ((l (list nil 2)) (x (sym-int 'x 0 2)))
+  (push x (car l))
+  (push 7 (car l))
+  (assert (equal l (list (list 7 x) 2)) () "push place"))

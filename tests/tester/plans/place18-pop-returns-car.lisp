@@ -1,0 +1,5 @@
+; pop from a local list, and a wrong expectation (violated)
+(let ((l (list 1 2 3)) (x (sym-int 'x 1 3)))
+  (pop l)
+  (assert (= (length l) 2) () "popped")
+  (assert (/= (car l) x) () "car differs"))

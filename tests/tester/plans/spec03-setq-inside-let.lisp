@@ -1,0 +1,10 @@
+; setq of a special inside a let binding changes the binding, not the global value
+(defparameter *n* 0)
+(defun bump () (setq *n* (+ *n* 1)))
+(let ((k (sym-int 'k 0 3)))
+  (let ((*n* 10))
+    (dotimes (i k) (bump))
+    (assert (= *n* (+ 10 k)) () "binding bumped"))
+  (assert (= *n* 0) () "global untouched")
+  (bump)
+  (assert (= *n* 1) () "global bumped"))

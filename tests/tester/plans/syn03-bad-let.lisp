@@ -1,0 +1,4 @@
+; tester: reject
+; malformed let bindings
+(let ((x 1 2))
+  x)

@@ -1,0 +1,5 @@
+; two assumes that contradict each other
+(let ((x (sym-int 'x 0 5)))
+  (assume (< x 2))
+  (assume (> x 3))
+  (assert (= x 100) () "unreachable"))
