@@ -1,0 +1,142 @@
+;;; seecer-test.el --- ERT: seecer.el with eglot against the real seecer-lsp  -*- lexical-binding: t; -*-
+
+;; Run: SEECER_LSP=/path/to/seecer-lsp emacs -Q --batch -l tests/editors/emacs/seecer-test.el
+;;        -f ert-run-tests-batch-and-exit
+;; Opens a copy of examples/wumpus/slalom-faulty.lisp, waits for the violation's diagnostic,
+;; shows the counterexample world, fixes the plan as a user types and waits for the
+;; diagnostics to clear.
+
+(require 'package)
+;; Debian's elpa-eglot (Emacs 28) lives here; `emacs -Q' does not look there by itself.
+(add-to-list 'package-directory-list "/usr/share/emacs/site-lisp/elpa")
+(package-initialize)
+
+(defconst seecer-test--root
+  (expand-file-name "../../.." (file-name-directory (or load-file-name buffer-file-name))))
+(add-to-list 'load-path (expand-file-name "editors/emacs" seecer-test--root))
+
+(require 'ert)
+(require 'eglot)
+(require 'seecer)
+
+(defconst seecer-test--timeout 120 "Seconds to wait for the server at each step.")
+
+(defun seecer-test--wait (what pred)
+  "Wait until PRED returns non-nil (its value), at most `seecer-test--timeout' s."
+  (let ((deadline (+ (float-time) seecer-test--timeout)) v)
+    (while (and (not (setq v (funcall pred))) (< (float-time) deadline))
+      (accept-process-output nil 0.1))
+    (or v (ert-fail (format "timed out waiting for %s" what)))))
+
+(defun seecer-test--errors ()
+  "This buffer's Flymake errors, as (LINE . MESSAGE), sorted."
+  (flymake-start)
+  (sort (cl-loop for d in (flymake-diagnostics (point-min) (point-max))
+                 when (memq (flymake-diagnostic-type d) '(:error eglot-error))
+                 collect (cons (line-number-at-pos (flymake-diagnostic-beg d))
+                               (flymake-diagnostic-text d)))
+        (lambda (a b) (< (car a) (car b)))))
+
+(defun seecer-test--result (server)
+  "The `seecer/verificationResult' of this buffer's latest version."
+  (eglot--signal-textDocument/didChange)
+  (jsonrpc-request server :seecer/verificationResult
+                   (list :textDocument (list :uri (seecer--buffer-uri)))
+                   :timeout seecer-test--timeout))
+
+(ert-deftest seecer-faulty-slalom-then-fixed ()
+  (let* ((dir (make-temp-file "seecer-emacs-" t))
+         (plan (expand-file-name "wumpus/slalom-faulty.lisp" dir))
+         (seecer-set '(("world-size" . "4") ("pit-count" . "1")))
+         (eglot-sync-connect t)
+         (buf nil))
+    (unwind-protect
+        (progn
+          (copy-directory (expand-file-name "examples/wumpus" seecer-test--root)
+                          (expand-file-name "wumpus" dir))
+          (setq buf (find-file-noselect plan))
+          (with-current-buffer buf
+            (should (eq major-mode 'lisp-mode))
+            ;; As M-x eglot does, without its prompts.
+            (apply #'eglot (eglot--guess-contact))
+            (let ((server (seecer-test--wait "the server" #'eglot-current-server)))
+              (should (cl-typep server 'seecer-eglot-server))
+              ;; 1. The faulty plan: violated, the error at the plan's form on the failing
+              ;;    path (go-home's (step-forward), line 12; the assert is in the model).
+              (should (equal (plist-get (seecer-test--result server) :verdict) "violated"))
+              (let ((errors (seecer-test--wait "the violation's diagnostic" #'seecer-test--errors)))
+                (should (assq 12 errors))
+                (should (string-match-p "walked into a pit" (cdr (assq 12 errors)))))
+              ;; The mode line, from seecer/status.
+              (seecer-test--wait "seecer/status violated"
+                                 (lambda () (equal (plist-get seecer--status :state) "violated")))
+              (should (string-match-p "violation" (seecer-mode-line-string)))
+              ;; 2. The counterexample world at the diagnostic.
+              (goto-char (point-min))
+              (forward-line 11)
+              (back-to-indentation)
+              (let ((cx (seecer-show-counterexample)))
+                (with-current-buffer cx
+                  (should (equal (buffer-name) "*seecer counterexample*"))
+                  (let ((text (buffer-string)))
+                    (should (string-match-p "the agent walked into a pit" text))
+                    (should (string-match-p (regexp-quote "+----+----+----+----+\n") text)) ; the 4×4 grid
+                    (should (string-match-p "| *W *|" text))                ; the Wumpus
+                    (should (string-match-p "@" text))                       ; the agent
+                    (should (string-match-p "walk → " text)))))              ; the trace
+              ;; 3. The fix, typed: turn each walked direction around (as slalom.lisp does).
+              (goto-char (point-min))
+              (search-forward "(reverse *path*)")
+              (replace-match "*path*" t t)
+              (search-forward "(face d)")
+              (backward-char 2)
+              (delete-char 1)
+              (insert "(mod (+ d 2) 4)")
+              (should (equal (plist-get (seecer-test--result server) :verdict) "verified"))
+              (seecer-test--wait "the diagnostics to clear" (lambda () (null (seecer-test--errors))))
+              (seecer-test--wait "seecer/status verified"
+                                 (lambda () (equal (plist-get seecer--status :state) "verified")))
+              (should (string-match-p "verified" (seecer-mode-line-string))))))
+      (when (buffer-live-p buf)
+        (with-current-buffer buf
+          (when (eglot-current-server)
+            (ignore-errors (eglot-shutdown (eglot-current-server))))
+          (set-buffer-modified-p nil))
+        (kill-buffer buf))
+      (delete-directory dir t))))
+
+(ert-deftest seecer-settings-encode-as-the-contract-says ()
+  (let ((seecer-max-paths 500) (seecer-timeout-seconds 3)
+        (seecer-set '(("*world-size*" . "5") ("pit-count" . 2))) (seecer-verify "onSave"))
+    (should (equal (json-encode (seecer-settings))
+                   "{\"maxPaths\":500,\"timeoutSeconds\":3,\"set\":{\"world-size\":\"5\",\"pit-count\":\"2\"},\"verify\":\"onSave\"}")))
+  (let ((seecer-max-paths nil) (seecer-set nil))
+    (should (equal (json-encode (seecer-settings))
+                   "{\"timeoutSeconds\":10,\"set\":{},\"verify\":\"onChange\"}"))))
+
+(ert-deftest seecer-counterexample-buffer-from-a-recorded-result ()
+  (let* ((json-object-type 'plist) (json-array-type 'vector) (json-false :json-false)
+         (result (json-read-file (expand-file-name "editors/vscode/test/fixtures/counterexample.json"
+                                                   seecer-test--root))))
+    (with-temp-buffer
+      (seecer-insert-counterexample result)
+      (let ((text (buffer-string)))
+        (should (string-match-p "^assert: the agent walked into a pit$" text))
+        (should (string-match-p "wumpus-world.lisp:104:11" text))
+        (should (string-match-p "| P@ |" text))
+        (should (string-match-p "^  wumpus-x +3$" text))
+        (should (string-match-p "^  \\*arrow\\* +nil$" text))))))
+
+(ert-deftest seecer-mode-line-states ()
+  (with-temp-buffer
+    (should (null (seecer-mode-line-string)))
+    (dolist (c '(((:state "verifying" :paths 120) . " seecer:verifying(120)")
+                 ((:state "verified") . " seecer:verified")
+                 ((:state "violated" :violations 2) . " seecer:2 violations")
+                 ((:state "violated" :violations 1) . " seecer:1 violation")
+                 ((:state "incomplete") . " seecer:incomplete")
+                 ((:state "stale") . " seecer:stale")))
+      (setq seecer--status (car c))
+      (should (equal (substring-no-properties (seecer-mode-line-string)) (cdr c))))))
+
+;;; seecer-test.el ends here
