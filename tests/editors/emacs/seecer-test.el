@@ -81,7 +81,7 @@
                   (let ((text (buffer-string)))
                     (should (string-match-p "the agent walked into a pit" text))
                     (should (string-match-p (regexp-quote "+----+----+----+----+\n") text)) ; the 4×4 grid
-                    (should (string-match-p "| *W *|" text))                ; the Wumpus
+                    (should (string-match-p (regexp-quote "| W") text))      ; the Wumpus
                     (should (string-match-p "@" text))                       ; the agent
                     (should (string-match-p "walk → " text)))))              ; the trace
               ;; 3. The fix, typed: turn each walked direction around (as slalom.lisp does).

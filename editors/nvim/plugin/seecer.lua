@@ -1,0 +1,1 @@
+-- Nothing starts until require("seecer").setup{} (so a user's options come first).
