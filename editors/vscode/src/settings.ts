@@ -27,21 +27,22 @@ const VERIFY_MODES = ["onChange", "onSave", "off"] as const;
 /**
  * The settings the server gets: invalid values fall back to the defaults instead of being sent
  * (the server would reject them, and a typo in settings.json must not stop verification).
- * `set` values are stringified, as `--set NAME=VALUE` takes text.
+ * `set` values are stringified (booleans as `t`/`nil`), as `--set NAME=VALUE` takes text.
  */
 export function serverSettings(raw: RawSettings): ServerSettings {
   const out: ServerSettings = { timeoutSeconds: 10, set: {}, verify: "onChange" };
   if (typeof raw.maxPaths === "number" && Number.isInteger(raw.maxPaths) && raw.maxPaths > 0) {
     out.maxPaths = raw.maxPaths;
   }
-  if (typeof raw.timeoutSeconds === "number" && Number.isFinite(raw.timeoutSeconds) && raw.timeoutSeconds >= 0) {
+  if (typeof raw.timeoutSeconds === "number" && Number.isFinite(raw.timeoutSeconds) && raw.timeoutSeconds > 0) {
     out.timeoutSeconds = raw.timeoutSeconds;
   }
   if (raw.set !== null && typeof raw.set === "object" && !Array.isArray(raw.set)) {
     for (const [name, value] of Object.entries(raw.set as Record<string, unknown>)) {
       const bare = name.replace(/^\*(.*)\*$/, "$1");
       if (bare === "" || value === null || value === undefined || typeof value === "object") continue;
-      out.set[bare] = String(value);
+      // A Lisp boolean, as the server reads JSON booleans.
+      out.set[bare] = typeof value === "boolean" ? (value ? "t" : "nil") : String(value);
     }
   }
   if (typeof raw.verify === "string" && (VERIFY_MODES as readonly string[]).includes(raw.verify)) {

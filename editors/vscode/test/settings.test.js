@@ -23,7 +23,9 @@ test("invalid values fall back to the defaults", () => {
 
 test("set: *earmuffs* are dropped, objects and empty names ignored", () => {
   const s = serverSettings({ set: { "*world-size*": 5, "": "1", deep: { a: 1 }, none: null, flag: true } });
-  assert.deepEqual(s.set, { "world-size": "5", flag: "true" });
+  assert.deepEqual(s.set, { "world-size": "5", flag: "t" });
+  assert.equal(serverSettings({ set: { off: false } }).set.off, "nil");
+  assert.equal(serverSettings({ timeoutSeconds: 0 }).timeoutSeconds, 10, "the server ignores 0");
 });
 
 test("server: the setting wins, relative to the workspace", () => {

@@ -19,14 +19,15 @@ function M.server_settings(s)
   if type(s.maxPaths) == "number" and s.maxPaths >= 1 and math.floor(s.maxPaths) == s.maxPaths then
     out.maxPaths = s.maxPaths
   end
-  if type(s.timeoutSeconds) == "number" and s.timeoutSeconds >= 0 then
+  if type(s.timeoutSeconds) == "number" and s.timeoutSeconds > 0 then
     out.timeoutSeconds = s.timeoutSeconds
   end
   if type(s.set) == "table" then
     for k, v in pairs(s.set) do
       local name = tostring(k):gsub("^%*(.*)%*$", "%1")
       if name ~= "" and type(v) ~= "table" then
-        out.set[name] = tostring(v)
+        -- A Lisp boolean, as the server reads JSON booleans.
+        out.set[name] = type(v) == "boolean" and (v and "t" or "nil") or tostring(v)
       end
     end
   end
