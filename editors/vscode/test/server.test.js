@@ -95,13 +95,15 @@ test("the faulty Slalom plan through seecer-lsp", { skip: present ? false : `no 
     assert.match(cx.text, /\+----\+----\+----\+----\+/);
 
     await within(STEP_MS, "shutdown", conn.sendRequest("shutdown"));
-    conn.sendNotification("exit");
+    const exited = new Promise((resolve) => proc.once("exit", resolve));
+    await conn.sendNotification("exit");
+    await within(10000, "the server to exit", exited);
   } catch (e) {
     e.message += `\nserver stderr:\n${stderr.slice(-4000)}`;
     throw e;
   } finally {
     conn.dispose();
-    proc.kill();
+    if (proc.exitCode === null) proc.kill();
     fs.rmSync(dir, { recursive: true, force: true });
   }
 });

@@ -5,7 +5,11 @@ const fs = require("node:fs");
 const path = require("node:path");
 const { renderCounterexample, agentSteps, escapeHtml } = require("../out/world.js");
 
+// Recorded from seecer-lsp (test/server.test.js with SEECER_RECORD; temp paths renamed).
 const fixture = JSON.parse(fs.readFileSync(path.join(__dirname, "fixtures", "counterexample.json"), "utf8"));
+// Made from `seecer verify --json` before the server existed (scripts/fixture-from-cli.py):
+// it has the contract's `wumpus.path` and `state`, which the recording lacks.
+const cliFixture = JSON.parse(fs.readFileSync(path.join(__dirname, "fixtures", "counterexample-cli.json"), "utf8"));
 const opts = { nonce: "abc123", cspSource: "vscode-webview://x" };
 
 test("the Wumpus World grid with its objects", () => {
@@ -23,7 +27,7 @@ test("the Wumpus World grid with its objects", () => {
 
 test("the agent's path: one segment per move, tagged with its step", () => {
   const html = renderCounterexample(fixture, opts);
-  const moves = fixture.wumpus.path.length - 1; // rooms after the entrance
+  const moves = fixture.trace.filter((t) => /^walk → \(/.test(t.text)).length; // walks into a room
   const lines = [...html.matchAll(/<line class="path" data-step="(\d+)"/g)].map((m) => Number(m[1]));
   assert.equal(lines.length, moves);
   // Each segment's step is a walk into a new room.
@@ -44,6 +48,12 @@ test("the slider steps through the whole trace", () => {
   assert.deepEqual(data.steps[4].position, [0, 1]); // after "walk → (0,1)"
   assert.deepEqual(data.steps[n].position, [3, 3]);
   assert.equal(data.texts[n - 1], "walk → (3,3)");
+});
+
+test("the environment state, when the result has it", () => {
+  const html = renderCounterexample(cliFixture, opts);
+  assert.match(html, /<caption>Environment state at the violation<\/caption>/);
+  assert.match(html, /<th scope="row">\*arrow\*<\/th><td><code>nil<\/code>/);
 });
 
 test("the page is themed by VS Code's variables and safe under its CSP", () => {
@@ -87,7 +97,7 @@ test("hostile text cannot leave the data script", () => {
 });
 
 test("no trace, unknown positions: the recorded path is drawn whole", () => {
-  const cx = { ...fixture, trace: [] };
+  const cx = { ...cliFixture, trace: [] };
   const html = renderCounterexample(cx, opts);
   assert.match(html, /<polyline class="path" points=/);
   assert.doesNotMatch(html, /type="range"/);

@@ -64,9 +64,10 @@
               ;; 1. The faulty plan: violated, the error at the plan's form on the failing
               ;;    path (go-home's (step-forward), line 12; the assert is in the model).
               (should (equal (plist-get (seecer-test--result server) :verdict) "violated"))
+              ;; Others are reached there too (the live Wumpus), and at climb-out (line 14).
               (let ((errors (seecer-test--wait "the violation's diagnostic" #'seecer-test--errors)))
-                (should (assq 12 errors))
-                (should (string-match-p "walked into a pit" (cdr (assq 12 errors)))))
+                (should (cl-find-if (lambda (e) (and (= (car e) 12) (string-match-p "walked into a pit" (cdr e))))
+                                    errors)))
               ;; The mode line, from seecer/status.
               (seecer-test--wait "seecer/status violated"
                                  (lambda () (equal (plist-get seecer--status :state) "violated")))
@@ -79,7 +80,7 @@
                 (with-current-buffer cx
                   (should (equal (buffer-name) "*seecer counterexample*"))
                   (let ((text (buffer-string)))
-                    (should (string-match-p "the agent walked into a pit" text))
+                    (should (string-match-p "the agent walked into \\(a pit\\|the live Wumpus\\)" text))
                     (should (string-match-p (regexp-quote "+----+----+----+----+\n") text)) ; the 4×4 grid
                     (should (string-match-p (regexp-quote "| W") text))      ; the Wumpus
                     (should (string-match-p "@" text))                       ; the agent
@@ -114,18 +115,26 @@
     (should (equal (json-encode (seecer-settings))
                    "{\"timeoutSeconds\":10,\"set\":{},\"verify\":\"onChange\"}"))))
 
-(ert-deftest seecer-counterexample-buffer-from-a-recorded-result ()
+(defun seecer-test--fixture (name)
+  "The counterexample text of the recorded result NAME (editors/vscode/test/fixtures)."
   (let* ((json-object-type 'plist) (json-array-type 'vector) (json-false :json-false)
-         (result (json-read-file (expand-file-name "editors/vscode/test/fixtures/counterexample.json"
+         (result (json-read-file (expand-file-name (concat "editors/vscode/test/fixtures/" name)
                                                    seecer-test--root))))
     (with-temp-buffer
       (seecer-insert-counterexample result)
-      (let ((text (buffer-string)))
-        (should (string-match-p "^assert: the agent walked into a pit$" text))
-        (should (string-match-p "wumpus-world.lisp:104:11" text))
-        (should (string-match-p "| P@ |" text))
-        (should (string-match-p "^  wumpus-x +3$" text))
-        (should (string-match-p "^  \\*arrow\\* +nil$" text))))))
+      (buffer-string))))
+
+(ert-deftest seecer-counterexample-buffer-from-a-recorded-result ()
+  ;; Recorded from seecer-lsp.
+  (let ((text (seecer-test--fixture "counterexample.json")))
+    (should (string-match-p "^assert: the agent walked into a pit$" text))
+    (should (string-match-p "wumpus-world.lisp:104:11" text))
+    (should (string-match-p "| P@ |" text))
+    (should (string-match-p "^  wumpus-x +3$" text)))
+  ;; Made from the CLI's JSON: it has the environment state too.
+  (let ((text (seecer-test--fixture "counterexample-cli.json")))
+    (should (string-match-p "^state at the violation:$" text))
+    (should (string-match-p "^  \\*arrow\\* +nil$" text))))
 
 (ert-deftest seecer-mode-line-states ()
   (with-temp-buffer

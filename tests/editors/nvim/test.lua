@@ -96,14 +96,14 @@ live_test("faulty slalom: diagnostic, counterexample, fix", function()
   check(vim.wait(TIMEOUT, function()
     return #errors(bufnr) > 0
   end, 50), "the violation's diagnostic")
+  -- Others are reached there too (the live Wumpus), and at climb-out (line 14).
   local at12
   for _, d in ipairs(errors(bufnr)) do
-    if d.lnum == 11 then
+    if d.lnum == 11 and d.message:find("walked into a pit", 1, true) then
       at12 = d
     end
   end
-  check(at12, "an error on line 12: " .. vim.inspect(errors(bufnr)))
-  check(at12.message:find("walked into a pit", 1, true), at12.message)
+  check(at12, "the pit's error on line 12: " .. vim.inspect(errors(bufnr)))
   check(vim.wait(TIMEOUT, function()
     return seecer.status[bufnr] and seecer.status[bufnr].state == "violated"
   end, 50), "seecer/status violated: " .. vim.inspect(seecer.status[bufnr]))
@@ -116,7 +116,7 @@ live_test("faulty slalom: diagnostic, counterexample, fix", function()
   check(cx ~= -1, "the scratch buffer")
   check(vim.api.nvim_buf_get_option(cx, "buftype") == "nofile", "a scratch buffer")
   local text = table.concat(vim.api.nvim_buf_get_lines(cx, 0, -1, false), "\n")
-  check(text:find("the agent walked into a pit", 1, true), text)
+  check(text:find("the agent walked into a pit", 1, true) or text:find("the agent walked into the live Wumpus", 1, true), text)
   check(text:find("+----+----+----+----+\n", 1, true), "the 4x4 grid:\n" .. text)
   check(text:find("| W", 1, true), "the Wumpus")
   check(text:find("@", 1, true), "the agent")
