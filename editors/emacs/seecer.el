@@ -24,11 +24,12 @@
 (require 'subr-x)
 (require 'json)
 (require 'flymake)
+(require 'url-util)
 
 (declare-function eglot-current-server "eglot")
-(declare-function eglot--uri-to-path "eglot")
-(declare-function eglot--path-to-uri "eglot")
 (declare-function jsonrpc-request "jsonrpc")
+(declare-function jsonrpc-async-request "jsonrpc")
+(declare-function lsp-request-async "lsp-mode")
 (declare-function jsonrpc-notify "jsonrpc")
 (declare-function lsp-request "lsp-mode")
 (declare-function lsp-cur-line-diagnostics "lsp-diagnostics")
@@ -142,14 +143,57 @@ A plist (:uri :version :state :paths :violations :message).")
   (push seecer--mode-line-entry mode-line-misc-info))
 
 (defun seecer--uri-to-path (uri)
+  "The file name of URI, as the client in use converts it."
   (cond ((fboundp 'eglot-uri-to-path) (funcall 'eglot-uri-to-path uri))
-        ((fboundp 'eglot--uri-to-path) (eglot--uri-to-path uri))
+        ((fboundp 'eglot--uri-to-path) (funcall 'eglot--uri-to-path uri))
+        ((fboundp 'lsp--uri-to-path) (funcall 'lsp--uri-to-path uri))
         (t (url-unhex-string (string-remove-prefix "file://" uri)))))
 
 (defun seecer--path-to-uri (path)
+  "The URI of the file PATH, as the client in use converts it."
   (cond ((fboundp 'eglot-path-to-uri) (funcall 'eglot-path-to-uri path))
-        ((fboundp 'eglot--path-to-uri) (eglot--path-to-uri path))
-        (t (concat "file://" (expand-file-name path)))))
+        ((fboundp 'eglot--path-to-uri) (funcall 'eglot--path-to-uri path))
+        ((fboundp 'lsp--path-to-uri) (funcall 'lsp--path-to-uri path))
+        (t (concat "file://" (url-hexify-string (expand-file-name path) url-path-allowed-chars)))))
+
+(defvar-local seecer--asked nil
+  "The version whose `seecer/verificationResult' this buffer awaits, or nil.")
+
+(defun seecer--status-of-result (r)
+  "The `seecer/status' plist matching the `seecer/verificationResult' R (a plist)."
+  (let ((verdict (plist-get r :verdict)))
+    (list :uri (plist-get r :uri) :version (plist-get r :version)
+          :state (pcase verdict ("unknown" "incomplete") (_ verdict))
+          :paths (plist-get r :paths)
+          :violations (length (plist-get r :violations)))))
+
+(defun seecer--take-result (buf r)
+  "Show the verification result R in BUF's mode line unless a newer state is there."
+  (when (buffer-live-p buf)
+    (with-current-buffer buf
+      (setq seecer--asked nil)
+      (let ((r (seecer--plist r)))
+        (when (and r (equal (plist-get seecer--status :state) "verifying")
+                   (>= (or (plist-get r :version) 0) (or (plist-get seecer--status :version) 0)))
+          (setq seecer--status (seecer--status-of-result r))
+          (force-mode-line-update))))))
+
+(defun seecer--ask-result ()
+  "Ask for this buffer's verification result, which answers when it is done.
+The mode line then shows it even if the final `seecer/status' is not read (the
+clients leave messages that come with a synchronous request's answer unread)."
+  (let ((buf (current-buffer))
+        (params (list :textDocument (list :uri (seecer--buffer-uri)))))
+    (setq seecer--asked (plist-get seecer--status :version))
+    (cond ((seecer--eglot-server)
+           (jsonrpc-async-request (seecer--eglot-server) :seecer/verificationResult params
+                                  :success-fn (lambda (r) (seecer--take-result buf r))
+                                  :error-fn (lambda (_) (seecer--take-result buf nil))
+                                  :timeout-fn (lambda () (seecer--take-result buf nil))))
+          ((bound-and-true-p lsp-mode)
+           (lsp-request-async "seecer/verificationResult" params
+                              (lambda (r) (seecer--take-result buf r))
+                              :error-handler (lambda (_) (seecer--take-result buf nil)))))))
 
 (defun seecer--handle-status (params)
   "Record a `seecer/status' notification (PARAMS, a plist) in its buffer."
@@ -157,6 +201,9 @@ A plist (:uri :version :state :paths :violations :message).")
               (buf (find-buffer-visiting (seecer--uri-to-path uri))))
     (with-current-buffer buf
       (setq seecer--status params)
+      (when (and (equal (plist-get params :state) "verifying")
+                 (not (equal seecer--asked (plist-get params :version))))
+        (seecer--ask-result))
       (force-mode-line-update))))
 
 ;;;; Talking to the server (eglot or lsp-mode)
@@ -211,10 +258,7 @@ Else of one on this line, else of the buffer's first."
           (cl-some (lambda (d) (violation (seecer--diag-data d))) near))
       (when (bound-and-true-p lsp-mode)
         (cl-some (lambda (d) (violation (seecer--plist (if (hash-table-p d) (gethash "data" d) (plist-get d :data)))))
-                 (append (lsp-cur-line-diagnostics)
-                         (let (acc) (maphash (lambda (_k v) (setq acc (append acc v)))
-                                             (lsp--get-buffer-diagnostics))
-                              acc)))))))
+                 (append (lsp-cur-line-diagnostics) (lsp--get-buffer-diagnostics)))))))
 
 (defun seecer--plist (v)
   "V (a hash table from lsp-mode, or a plist) as a plist with keyword keys."

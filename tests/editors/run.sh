@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Runs the editor integrations' tests: VS Code (npm test: the extension's logic, and the server
-# driven through the same client library), Emacs (ERT with eglot) and Neovim (headless), the
-# last two driving the real seecer-lsp from the real editor.
+# driven through the same client library), Emacs (ERT, with eglot and with lsp-mode) and Neovim
+# (headless), the last two driving the real seecer-lsp from the real editor.
 #
 #   tests/editors/run.sh            # the server: $SEECER_LSP, else target/release/seecer-lsp
 #
@@ -67,6 +67,20 @@ else
   run emacs "$log_dir/emacs.log" emacs -Q --batch -l "$root/tests/editors/emacs/seecer-test.el" \
     --eval "(ert-run-tests-batch-and-exit (quote $selector))"
   grep -E '^Ran [0-9]+ tests' "$log_dir/emacs.log" | sed 's/^/    /'
+fi
+
+# --- Emacs with lsp-mode instead of eglot (Debian: elpa-lsp-mode). ---
+lspmode='(progn (require (quote package)) (add-to-list (quote package-directory-list) "/usr/share/emacs/site-lisp/elpa") (package-initialize) (require (quote lsp-mode)))'
+if ! command -v emacs >/dev/null; then
+  missing "emacs lsp-mode" "emacs not installed (apt-get install emacs-nox)"
+elif ! emacs -Q --batch --eval "$lspmode" >/dev/null 2>&1; then
+  missing "emacs lsp-mode" "lsp-mode not installed (apt-get install elpa-lsp-mode)"
+elif [ $have_server = 0 ]; then
+  missing "emacs lsp-mode" "$server_msg"
+else
+  run "emacs lsp-mode" "$log_dir/lsp-mode.log" emacs -Q --batch -l "$root/tests/editors/emacs/seecer-lsp-mode-test.el" \
+    -f ert-run-tests-batch-and-exit
+  grep -E '^Ran [0-9]+ tests' "$log_dir/lsp-mode.log" | sed 's/^/    /'
 fi
 
 # --- Neovim: headless, the real server. ---

@@ -54,21 +54,34 @@ function updateStatusBar(): void {
   statusItem.show();
 }
 
-/** Asks the server for the verification result of a document the status bar knows nothing of. */
-async function requestResult(doc: vscode.TextDocument): Promise<void> {
-  if (!client || client.state !== State.Running || states.has(doc.uri.toString())) return;
+/** The version whose verification result is asked for, per URI. */
+const asked = new Map<string, number | undefined>();
+
+/**
+ * Asks the server for a document's verification result (it answers once the latest version is
+ * verified) and shows it unless a newer state came meanwhile: the status bar is right even if
+ * the final `seecer/status` is lost, and for a document it knows nothing of yet.
+ */
+async function requestResult(uri: string, version?: number): Promise<void> {
+  if (!client || client.state !== State.Running || (asked.has(uri) && asked.get(uri) === version)) return;
+  asked.set(uri, version);
   try {
-    const r = await client.sendRequest<VerificationResult | null>("seecer/verificationResult", {
-      textDocument: { uri: doc.uri.toString() },
-    });
-    if (r && !states.has(r.uri)) {
+    const r = await client.sendRequest<VerificationResult | null>("seecer/verificationResult", { textDocument: { uri } });
+    const last = lastStatus.get(uri);
+    const newer = last && last.state !== "verifying" ? true : (last?.version ?? -1) > (r?.version ?? -1);
+    if (r && !newer) {
       states.set(r.uri, statusFromResult(r));
       updateStatusBar();
     }
   } catch (e) {
     output.appendLine(`seecer/verificationResult: ${e}`);
+  } finally {
+    if (asked.get(uri) === version) asked.delete(uri);
   }
 }
+
+/** The last `seecer/status` per URI. */
+const lastStatus = new Map<string, StatusNotification>();
 
 function showWorld(result: Counterexample | null | undefined): void {
   if (!result) {
@@ -137,19 +150,23 @@ async function startClient(context: vscode.ExtensionContext): Promise<void> {
   };
   client = new LanguageClient("seecer", "seecer", serverOptions, clientOptions);
   client.onNotification("seecer/status", (s: StatusNotification) => {
+    lastStatus.set(s.uri, s);
     states.set(s.uri, statusFromNotification(s));
     updateStatusBar();
+    if (s.state === "verifying") void requestResult(s.uri, s.version);
   });
   output.appendLine(`seecer: starting ${command} ${serverArgs().join(" ")}`);
   await client.start();
   const doc = vscode.window.activeTextEditor?.document;
-  if (isPlan(doc)) void requestResult(doc);
+  if (isPlan(doc) && !states.has(doc.uri.toString())) void requestResult(doc.uri.toString());
 }
 
 async function stopClient(): Promise<void> {
   const c = client;
   client = undefined;
   states.clear();
+  lastStatus.clear();
+  asked.clear();
   if (c && c.state !== State.Stopped) await c.stop();
 }
 
@@ -183,7 +200,8 @@ export async function activate(context: vscode.ExtensionContext): Promise<void> 
     vscode.commands.registerCommand("seecer.showServerLog", () => output.show(true)),
     vscode.window.onDidChangeActiveTextEditor((e) => {
       updateStatusBar();
-      if (isPlan(e?.document)) void requestResult(e!.document);
+      const uri = e?.document.uri.toString();
+      if (isPlan(e?.document) && uri && !states.has(uri)) void requestResult(uri);
     }),
     vscode.workspace.onDidChangeConfiguration(async (e) => {
       if (!e.affectsConfiguration("seecer")) return;

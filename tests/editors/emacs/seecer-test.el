@@ -38,11 +38,17 @@
         (lambda (a b) (< (car a) (car b)))))
 
 (defun seecer-test--result (server)
-  "The `seecer/verificationResult' of this buffer's latest version."
+  "The `seecer/verificationResult' of this buffer's latest version.
+Asked asynchronously: a synchronous `jsonrpc-request' leaves the messages that
+arrive with its answer unread until the server sends more (jsonrpc 1.0 throws
+out of its process filter), and the final diagnostics come with the answer."
   (eglot--signal-textDocument/didChange)
-  (jsonrpc-request server :seecer/verificationResult
-                   (list :textDocument (list :uri (seecer--buffer-uri)))
-                   :timeout seecer-test--timeout))
+  (let ((answer nil))
+    (jsonrpc-async-request server :seecer/verificationResult
+                           (list :textDocument (list :uri (seecer--buffer-uri)))
+                           :success-fn (lambda (r) (setq answer (list r)))
+                           :timeout seecer-test--timeout)
+    (car (seecer-test--wait "seecer/verificationResult" (lambda () answer)))))
 
 (ert-deftest seecer-faulty-slalom-then-fixed ()
   (let* ((dir (make-temp-file "seecer-emacs-" t))
