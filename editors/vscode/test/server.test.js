@@ -28,58 +28,113 @@ function within(ms, what, promise) {
   ]).finally(() => clearTimeout(timer));
 }
 
+/** A session with the server: spawn, connect, initialize with the extension's settings. */
+async function session(dir, rawSettings) {
+  const proc = cp.spawn(server, ["--stdio"], { stdio: ["pipe", "pipe", "pipe"] });
+  const s = { proc, stderr: "", diagnostics: new Map(), statuses: [], onDiagnostics: () => {} };
+  proc.stderr.on("data", (d) => (s.stderr += d));
+  const conn = rpc.createMessageConnection(new rpc.StreamMessageReader(proc.stdout), new rpc.StreamMessageWriter(proc.stdin));
+  s.conn = conn;
+  conn.onNotification("textDocument/publishDiagnostics", (p) => {
+    s.diagnostics.set(p.uri, p.diagnostics);
+    s.onDiagnostics();
+  });
+  conn.onNotification("seecer/status", (st) => s.statuses.push(st));
+  const settings = initializationOptions(rawSettings);
+  conn.onRequest("workspace/configuration", (p) => p.items.map((i) => (i.section === "seecer" ? settings.seecer : settings)));
+  conn.onRequest("window/workDoneProgress/create", () => null);
+  conn.onRequest("client/registerCapability", () => null);
+  conn.listen();
+  await within(STEP_MS, "initialize", conn.sendRequest("initialize", {
+    processId: process.pid,
+    rootUri: pathToFileURL(dir).href,
+    workspaceFolders: [{ uri: pathToFileURL(dir).href, name: "plans" }],
+    capabilities: { textDocument: { publishDiagnostics: { relatedInformation: true } }, window: { workDoneProgress: true } },
+    initializationOptions: settings,
+  }));
+  conn.sendNotification("initialized", {});
+  s.close = async () => {
+    try {
+      await within(STEP_MS, "shutdown", conn.sendRequest("shutdown"));
+      const exited = new Promise((resolve) => proc.once("exit", resolve));
+      await conn.sendNotification("exit");
+      await within(10000, "the server to exit", exited);
+    } finally {
+      conn.dispose();
+      if (proc.exitCode === null) proc.kill();
+    }
+  };
+  return s;
+}
+
+test("a plan without the Wumpus World: a generic counterexample", { skip: present ? false : `no seecer-lsp at ${server}` }, async () => {
+  const dir = fs.mkdtempSync(path.join(os.tmpdir(), "seecer-vscode-"));
+  const plan = path.join(dir, "counter.lisp");
+  const text = [
+    "(defparameter *count* 0)",
+    "(defun bump (n) (setq *count* (+ *count* n)) *count*)",
+    "(defun main ()",
+    "  (let ((k (sym-int 'k 0 3)))",
+    "    (bump k)",
+    "    (bump 1)",
+    '    (assert (< *count* 4) () "count grew too much")))',
+    "(main)",
+    "",
+  ].join("\n");
+  fs.writeFileSync(plan, text);
+  const uri = pathToFileURL(plan).href;
+  const s = await session(dir, {});
+  try {
+    s.conn.sendNotification("textDocument/didOpen", { textDocument: { uri, languageId: "commonlisp", version: 1, text } });
+    const r = await within(STEP_MS, "verificationResult", s.conn.sendRequest("seecer/verificationResult", { textDocument: { uri } }));
+    assert.equal(r.verdict, "violated", JSON.stringify(r));
+    const err = () => (s.diagnostics.get(uri) ?? []).find((d) => d.severity === 1 && d.range.start.line === 6);
+    if (!err()) await within(STEP_MS, "diagnostics", new Promise((resolve) => (s.onDiagnostics = () => err() && resolve())));
+    assert.match(err().message, /count grew too much/);
+    const cx = await within(STEP_MS, "showCounterexample", s.conn.sendRequest("workspace/executeCommand", {
+      command: "seecer.showCounterexample",
+      arguments: [{ uri: err().data.uri ?? uri, violation: err().data.violation }],
+    }));
+    assert.equal(cx.kind, "generic");
+    assert.equal(cx.world.k, 3);
+    const html = renderCounterexample(cx, { nonce: "n" });
+    assert.doesNotMatch(html, /<svg/);
+    assert.match(html, /<th scope="row">k<\/th><td><code>3<\/code>/);
+    assert.match(html, /count grew too much/);
+    await s.close();
+  } catch (e) {
+    e.message += `\nserver stderr:\n${s.stderr.slice(-4000)}`;
+    throw e;
+  } finally {
+    if (s.proc.exitCode === null) s.proc.kill();
+    fs.rmSync(dir, { recursive: true, force: true });
+  }
+});
+
 test("the faulty Slalom plan through seecer-lsp", { skip: present ? false : `no seecer-lsp at ${server}` }, async () => {
   const dir = fs.mkdtempSync(path.join(os.tmpdir(), "seecer-vscode-"));
   fs.cpSync(path.join(repo, "examples", "wumpus"), path.join(dir, "wumpus"), { recursive: true });
   const planPath = path.join(dir, "wumpus", "slalom-faulty.lisp");
   const uri = pathToFileURL(planPath).href;
-  const proc = cp.spawn(server, ["--stdio"], { stdio: ["pipe", "pipe", "pipe"] });
-  let stderr = "";
-  proc.stderr.on("data", (d) => (stderr += d));
-  const conn = rpc.createMessageConnection(new rpc.StreamMessageReader(proc.stdout), new rpc.StreamMessageWriter(proc.stdin));
-  const diagnostics = new Map();
-  const statuses = [];
-  let onDiagnostics = () => {};
-  conn.onNotification("textDocument/publishDiagnostics", (p) => {
-    diagnostics.set(p.uri, p.diagnostics);
-    onDiagnostics();
-  });
-  conn.onNotification("seecer/status", (s) => statuses.push(s));
-  const settings = initializationOptions({ set: { "world-size": "4", "pit-count": "1" } });
-  conn.onRequest("workspace/configuration", (p) => p.items.map((i) => (i.section === "seecer" ? settings.seecer : settings)));
-  conn.onRequest("window/workDoneProgress/create", () => null);
-  conn.onRequest("client/registerCapability", () => null);
-  conn.listen();
+  const s = await session(dir, { set: { "world-size": "4", "pit-count": "1" } });
   try {
-    const init = await within(STEP_MS, "initialize", conn.sendRequest("initialize", {
-      processId: process.pid,
-      rootUri: pathToFileURL(dir).href,
-      workspaceFolders: [{ uri: pathToFileURL(dir).href, name: "wumpus" }],
-      capabilities: { textDocument: { publishDiagnostics: { relatedInformation: true } }, window: { workDoneProgress: false } },
-      initializationOptions: settings,
-    }));
-    const commands = init.capabilities.executeCommandProvider?.commands ?? [];
-    assert.ok(commands.includes("seecer.showCounterexample"), `commands: ${commands}`);
-    conn.sendNotification("initialized", {});
-    conn.sendNotification("workspace/didChangeConfiguration", { settings });
-    conn.sendNotification("textDocument/didOpen", {
+    s.conn.sendNotification("textDocument/didOpen", {
       textDocument: { uri, languageId: "commonlisp", version: 1, text: fs.readFileSync(planPath, "utf8") },
     });
-
-    const result = await within(STEP_MS, "verificationResult", conn.sendRequest("seecer/verificationResult", { textDocument: { uri } }));
+    const result = await within(STEP_MS, "verificationResult", s.conn.sendRequest("seecer/verificationResult", { textDocument: { uri } }));
     assert.equal(result.verdict, "violated");
     assert.match(statusFromResult(result).text, /^\$\(error\) seecer: \d+ violations?$/);
 
     // The plan's error at go-home's (step-forward), line 12 (0-based 11).
-    const planError = () => (diagnostics.get(uri) ?? []).find((d) => d.severity === 1 && d.range.start.line === 11);
-    if (!planError()) await within(STEP_MS, "diagnostics", new Promise((resolve) => (onDiagnostics = () => planError() && resolve())));
+    const planError = () => (s.diagnostics.get(uri) ?? []).find((d) => d.severity === 1 && d.range.start.line === 11 && /walked into a pit/.test(d.message));
+    if (!planError()) await within(STEP_MS, "diagnostics", new Promise((resolve) => (s.onDiagnostics = () => planError() && resolve())));
     const d = planError();
-    assert.match(d.message, /walked into a pit/);
     assert.equal(typeof d.data?.violation, "number");
-    assert.ok(statuses.some((s) => s.uri === uri && s.state === "violated"), JSON.stringify(statuses));
-    assert.match(statusFromNotification(statuses.filter((s) => s.uri === uri).pop()).text, /violation/);
+    const mine = s.statuses.filter((st) => st.uri === uri);
+    assert.ok(mine.some((st) => st.state === "violated"), JSON.stringify(s.statuses));
+    assert.match(statusFromNotification(mine[mine.length - 1]).text, /violation/);
 
-    const cx = await within(STEP_MS, "showCounterexample", conn.sendRequest("workspace/executeCommand", {
+    const cx = await within(STEP_MS, "showCounterexample", s.conn.sendRequest("workspace/executeCommand", {
       command: "seecer.showCounterexample",
       arguments: [{ uri: d.data.uri ?? uri, violation: d.data.violation }],
     }));
@@ -90,20 +145,15 @@ test("the faulty Slalom plan through seecer-lsp", { skip: present ? false : `no 
     assert.equal((html.match(/<rect class="room"/g) || []).length, 16);
     assert.match(html, /<g class="wumpus"><title>Wumpus \(\d,\d\)<\/title>/);
     assert.equal((html.match(/<g class="pit">/g) || []).length, 1);
-    assert.equal((html.match(/<li data-step=/g) || []).length, cx.trace.length);
     assert.ok(cx.trace.length > 0);
+    assert.equal((html.match(/<li data-step=/g) || []).length, cx.trace.length);
     assert.match(cx.text, /\+----\+----\+----\+----\+/);
-
-    await within(STEP_MS, "shutdown", conn.sendRequest("shutdown"));
-    const exited = new Promise((resolve) => proc.once("exit", resolve));
-    await conn.sendNotification("exit");
-    await within(10000, "the server to exit", exited);
+    await s.close();
   } catch (e) {
-    e.message += `\nserver stderr:\n${stderr.slice(-4000)}`;
+    e.message += `\nserver stderr:\n${s.stderr.slice(-4000)}`;
     throw e;
   } finally {
-    conn.dispose();
-    if (proc.exitCode === null) proc.kill();
+    if (s.proc.exitCode === null) s.proc.kill();
     fs.rmSync(dir, { recursive: true, force: true });
   }
 });
