@@ -91,6 +91,27 @@ out of its process filter), and the final diagnostics come with the answer."
                     (should (string-match-p (regexp-quote "| W") text))      ; the Wumpus
                     (should (string-match-p "@" text))                       ; the agent
                     (should (string-match-p "walk → " text)))))              ; the trace
+              ;; The server's code action at the diagnostic runs the same command.
+              (kill-buffer "*seecer counterexample*")
+              (let* ((actions (jsonrpc-request
+                               server :textDocument/codeAction
+                               (list :textDocument (list :uri (seecer--buffer-uri))
+                                     :range (list :start (list :line 11 :character 4)
+                                                  :end (list :line 11 :character 4))
+                                     :context
+                                     (list :diagnostics
+                                           (vconcat
+                                            (mapcar (lambda (d) (alist-get 'eglot-lsp-diag (flymake-diagnostic-data d)))
+                                                    (flymake-diagnostics (line-beginning-position)
+                                                                         (line-end-position))))))))
+                     (show (cl-find-if (lambda (a) (equal (plist-get a :title) "Show counterexample world"))
+                                       actions))
+                     (cmd (or (plist-get show :command) show)))
+                (should show)
+                (eglot-execute-command server (plist-get cmd :command) (plist-get cmd :arguments))
+                (should (get-buffer "*seecer counterexample*"))
+                (with-current-buffer "*seecer counterexample*"
+                  (should (string-match-p (regexp-quote "+----+----+----+----+\n") (buffer-string)))))
               ;; 3. The fix, typed: turn each walked direction around (as slalom.lisp does).
               (goto-char (point-min))
               (search-forward "(reverse *path*)")
@@ -103,7 +124,10 @@ out of its process filter), and the final diagnostics come with the answer."
               (seecer-test--wait "the diagnostics to clear" (lambda () (null (seecer-test--errors))))
               (seecer-test--wait "seecer/status verified"
                                  (lambda () (equal (plist-get seecer--status :state) "verified")))
-              (should (string-match-p "verified" (seecer-mode-line-string))))))
+              (should (string-match-p "verified" (seecer-mode-line-string)))
+              ;; M-x seecer-verify: verifies again, and stays verified.
+              (seecer-verify)
+              (should (equal (plist-get (seecer-test--result server) :verdict) "verified")))))
       (when (buffer-live-p buf)
         (with-current-buffer buf
           (when (eglot-current-server)

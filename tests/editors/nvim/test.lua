@@ -122,6 +122,30 @@ live_test("faulty slalom: diagnostic, counterexample, fix", function()
   check(text:find("@", 1, true), "the agent")
   check(text:find("walk → ", 1, true), "the trace")
 
+  -- The server's code action at the diagnostic runs the same command, shown by the plugin.
+  vim.api.nvim_buf_delete(cx, { force = true })
+  local client = vim.lsp.buf_get_clients(bufnr)[next(vim.lsp.buf_get_clients(bufnr))]
+  local resp = client.request_sync("textDocument/codeAction", {
+    textDocument = { uri = vim.uri_from_bufnr(bufnr) },
+    range = { start = { line = 11, character = at12.col }, ["end"] = { line = 11, character = at12.col } },
+    context = { diagnostics = vim.lsp.diagnostic.get_line_diagnostics(bufnr, 11) },
+  }, TIMEOUT, bufnr)
+  local show
+  for _, a in ipairs(resp and resp.result or {}) do
+    if a.title == "Show counterexample world" then
+      show = a.command and type(a.command) == "table" and a.command or a
+    end
+  end
+  check(show and show.command == "seecer.showCounterexample", "the code action: " .. vim.inspect(resp))
+  -- As vim.lsp.buf.code_action applies it: the client's own command handler first.
+  local handler = client.commands[show.command] or vim.lsp.commands[show.command]
+  check(handler, "a client-side handler for " .. show.command)
+  handler(show, { bufnr = bufnr, client_id = client.id })
+  cx = vim.fn.bufnr("seecer counterexample")
+  check(cx ~= -1, "the code action showed the scratch buffer")
+  text = table.concat(vim.api.nvim_buf_get_lines(cx, 0, -1, false), "\n")
+  check(text:find("+----+----+----+----+\n", 1, true), "the grid, from the code action")
+
   -- 3. The fix, typed: turn each walked direction around (as slalom.lisp does).
   vim.api.nvim_set_current_buf(bufnr)
   vim.cmd([[%s/(reverse \*path\*)/*path*/]])
@@ -135,6 +159,10 @@ live_test("faulty slalom: diagnostic, counterexample, fix", function()
   check(vim.wait(TIMEOUT, function()
     return seecer.status[bufnr] and seecer.status[bufnr].state == "verified"
   end, 50), "seecer/status verified: " .. vim.inspect(seecer.status[bufnr]))
+  -- :SeecerVerify verifies again; still verified.
+  vim.cmd("SeecerVerify")
+  r = seecer.verification_result(bufnr)
+  check(r and r.verdict == "verified", "verdict after :SeecerVerify " .. vim.inspect(r))
   vim.cmd("bufdo set nomodified")
   for _, c in pairs(vim.lsp.get_active_clients()) do
     c.stop()
