@@ -209,6 +209,7 @@ clients leave messages that come with a synchronous request's answer unread)."
 ;;;; Talking to the server (eglot or lsp-mode)
 
 (defun seecer--eglot-server ()
+  "This buffer's eglot server, or nil."
   (and (fboundp 'eglot-current-server) (eglot-current-server)))
 
 (defun seecer--request (method params)
@@ -223,6 +224,7 @@ clients leave messages that come with a synchronous request's answer unread)."
                    (list :command command :arguments (vconcat arguments))))
 
 (defun seecer--buffer-uri ()
+  "The URI of the file this buffer visits."
   (seecer--path-to-uri (or buffer-file-name (user-error "seecer: the buffer visits no file"))))
 
 (defvar seecer-settings-changed-hook nil
@@ -323,6 +325,8 @@ RESULT is a `seecer.showCounterexample' result (a plist)."
     (seecer--display-counterexample result)))
 
 (defun seecer--display-counterexample (result)
+  "Show RESULT (a `seecer.showCounterexample' result) in *seecer counterexample*.
+Return the buffer."
   (unless result (user-error "seecer: the server has no counterexample for this violation"))
   (let ((buf (get-buffer-create "*seecer counterexample*")))
     (with-current-buffer buf
