@@ -64,7 +64,7 @@ else
     missing "emacs (live)" "$server_msg"
     selector='(not seecer-faulty-slalom-then-fixed)'
   fi
-  run emacs "$log_dir/emacs.log" emacs -Q --batch -l "$root/tests/editors/emacs/seecer-test.el" \
+  run emacs "$log_dir/emacs.log" timeout 600 emacs -Q --batch -l "$root/tests/editors/emacs/seecer-test.el" \
     --eval "(ert-run-tests-batch-and-exit (quote $selector))"
   grep -E '^Ran [0-9]+ tests' "$log_dir/emacs.log" | sed 's/^/    /'
 fi
@@ -78,7 +78,7 @@ elif ! emacs -Q --batch --eval "$lspmode" >/dev/null 2>&1; then
 elif [ $have_server = 0 ]; then
   missing "emacs lsp-mode" "$server_msg"
 else
-  run "emacs lsp-mode" "$log_dir/lsp-mode.log" emacs -Q --batch -l "$root/tests/editors/emacs/seecer-lsp-mode-test.el" \
+  run "emacs lsp-mode" "$log_dir/lsp-mode.log" timeout 600 emacs -Q --batch -l "$root/tests/editors/emacs/seecer-lsp-mode-test.el" \
     -f ert-run-tests-batch-and-exit
   grep -E '^Ran [0-9]+ tests' "$log_dir/lsp-mode.log" | sed 's/^/    /'
 fi
