@@ -26,8 +26,7 @@
 (defun seecer-eglot--show (server command arguments)
   "Run COMMAND with ARGUMENTS on SERVER and show the counterexample it returns."
   (seecer--display-counterexample
-   (jsonrpc-request server :workspace/executeCommand
-                    (list :command command :arguments arguments))))
+   (seecer--request :workspace/executeCommand (list :command command :arguments arguments) server)))
 
 ;; The server's code action "Show counterexample world" runs this command: show its result.
 ;; eglot 1.9 up to Emacs 29's call `eglot-execute-command'; newer eglot calls `eglot-execute'.

@@ -41,9 +41,9 @@
              (lambda (action)
                (let ((a (seecer--plist action)))
                  (seecer--display-counterexample
-                  (lsp-request "workspace/executeCommand"
-                               (list :command "seecer.showCounterexample"
-                                     :arguments (plist-get a :arguments))))))
+                  (seecer--request :workspace/executeCommand
+                                   (list :command "seecer.showCounterexample"
+                                         :arguments (plist-get a :arguments))))))
              h)
     h)))
 

@@ -27,11 +27,9 @@
 (require 'url-util)
 
 (declare-function eglot-current-server "eglot")
-(declare-function jsonrpc-request "jsonrpc")
 (declare-function jsonrpc-async-request "jsonrpc")
 (declare-function lsp-request-async "lsp-mode")
 (declare-function jsonrpc-notify "jsonrpc")
-(declare-function lsp-request "lsp-mode")
 (declare-function lsp-cur-line-diagnostics "lsp-diagnostics")
 (declare-function lsp--get-buffer-diagnostics "lsp-mode")
 (defvar lsp-mode)
@@ -212,11 +210,35 @@ clients leave messages that come with a synchronous request's answer unread)."
   "This buffer's eglot server, or nil."
   (and (fboundp 'eglot-current-server) (eglot-current-server)))
 
-(defun seecer--request (method params)
-  "Send the request METHOD with PARAMS to this buffer's server; return its result."
-  (cond ((seecer--eglot-server) (jsonrpc-request (seecer--eglot-server) method params))
-        ((bound-and-true-p lsp-mode) (lsp-request (substring (symbol-name method) 1) params))
-        (t (user-error "seecer: no language server in this buffer (M-x eglot)"))))
+(defcustom seecer-request-timeout 120
+  "Seconds to wait for the server's answer to a command."
+  :type 'number
+  :group 'seecer)
+
+(defun seecer--request (method params &optional server)
+  "Send the request METHOD with PARAMS to SERVER; return its result.
+SERVER is an eglot server, by default this buffer's (else lsp-mode's).
+Asynchronously, waiting here: a synchronous `jsonrpc-request' or `lsp-request'
+throws out of the process filter on its answer, which leaves the messages that
+came with it (the final diagnostics, `seecer/status') unread."
+  (let ((done nil) (result nil) (failure nil)
+        (deadline (+ (float-time) seecer-request-timeout)))
+    (cond ((setq server (or server (seecer--eglot-server)))
+           (jsonrpc-async-request server method params
+                                  :success-fn (lambda (r) (setq done t result r))
+                                  :error-fn (lambda (e) (setq done t failure e))
+                                  :timeout-fn (lambda () (setq done t failure "timed out"))
+                                  :timeout seecer-request-timeout))
+          ((bound-and-true-p lsp-mode)
+           (lsp-request-async (substring (symbol-name method) 1) params
+                              (lambda (r) (setq done t result r))
+                              :error-handler (lambda (e) (setq done t failure e))))
+          (t (user-error "seecer: no language server in this buffer (M-x eglot)")))
+    (while (and (not done) (< (float-time) deadline))
+      (accept-process-output nil 0.05))
+    (cond (failure (error "seecer: %s: %S" method failure))
+          ((not done) (error "seecer: %s: no answer in %s s" method seecer-request-timeout))
+          (t result))))
 
 (defun seecer--execute (command &rest arguments)
   "Run the server's COMMAND with ARGUMENTS (`workspace/executeCommand')."

@@ -127,7 +127,23 @@ out of its process filter), and the final diagnostics come with the answer."
               (should (string-match-p "verified" (seecer-mode-line-string)))
               ;; M-x seecer-verify: verifies again, and stays verified.
               (seecer-verify)
-              (should (equal (plist-get (seecer-test--result server) :verdict) "verified")))))
+              (should (equal (plist-get (seecer-test--result server) :verdict) "verified"))
+              ;; A changed setting is sent to the server (workspace/didChangeConfiguration).
+              (let ((old seecer-max-paths) (sent nil))
+                (cl-letf* ((notify (symbol-function 'jsonrpc-notify))
+                           ((symbol-function 'jsonrpc-notify)
+                            (lambda (conn method params)
+                              (when (and (eq conn server) (eq method :workspace/didChangeConfiguration))
+                                (push params sent))
+                              (funcall notify conn method params))))
+                  (unwind-protect
+                      (customize-set-variable 'seecer-max-paths 1)
+                    (customize-set-variable 'seecer-max-paths old)))
+                (should (equal (mapcar #'json-encode sent)
+                               '("{\"settings\":{\"seecer\":{\"timeoutSeconds\":10,\"set\":{\"world-size\":\"4\",\"pit-count\":\"1\"},\"verify\":\"onChange\"}}}"
+                                 "{\"settings\":{\"seecer\":{\"maxPaths\":1,\"timeoutSeconds\":10,\"set\":{\"world-size\":\"4\",\"pit-count\":\"1\"},\"verify\":\"onChange\"}}}")))
+                ;; The server still answers after it.
+                (should (plist-get (seecer-test--result server) :verdict))))))
       (when (buffer-live-p buf)
         (with-current-buffer buf
           (when (eglot-current-server)
