@@ -24,20 +24,28 @@
   (seecer--handle-status params))
 
 (defun seecer-eglot--show (server command arguments)
-  "Run COMMAND with ARGUMENTS on SERVER and show the counterexample it returns."
-  (seecer--display-counterexample
-   (seecer--request :workspace/executeCommand (list :command command :arguments arguments) server)))
+  "Run COMMAND with ARGUMENTS on SERVER and show what it returns.
+The counterexample world, or for the copy command the text on the kill ring."
+  (let ((result (seecer--request :workspace/executeCommand
+                                 (list :command command :arguments arguments) server)))
+    (if (equal command "seecer.copyCounterexampleAsTest")
+        (seecer--copy-as-test result)
+      (seecer--display-counterexample result))))
+
+(defconst seecer-eglot--client-commands
+  '("seecer.showCounterexample" "seecer.copyCounterexampleAsTest")
+  "The server's commands whose result the client shows.")
 
 ;; The server's code action "Show counterexample world" runs this command: show its result.
 ;; eglot 1.9 up to Emacs 29's call `eglot-execute-command'; newer eglot calls `eglot-execute'.
 (cl-defmethod eglot-execute-command ((server seecer-eglot-server) command arguments)
-  (if (equal command "seecer.showCounterexample")
+  (if (member command seecer-eglot--client-commands)
       (seecer-eglot--show server command arguments)
     (cl-call-next-method)))
 
 (when (and (fboundp 'eglot-execute) (cl-generic-p 'eglot-execute))
   (cl-defmethod eglot-execute ((server seecer-eglot-server) action)
-    (if (equal (plist-get action :command) "seecer.showCounterexample")
+    (if (member (plist-get action :command) seecer-eglot--client-commands)
         (seecer-eglot--show server (plist-get action :command) (plist-get action :arguments))
       (cl-call-next-method))))
 

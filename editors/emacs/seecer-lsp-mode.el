@@ -45,6 +45,14 @@
                                    (list :command "seecer.showCounterexample"
                                          :arguments (plist-get a :arguments))))))
              h)
+    (puthash "seecer.copyCounterexampleAsTest"
+             (lambda (action)
+               (let ((a (seecer--plist action)))
+                 (seecer--copy-as-test
+                  (seecer--request :workspace/executeCommand
+                                   (list :command "seecer.copyCounterexampleAsTest"
+                                         :arguments (plist-get a :arguments))))))
+             h)
     h)))
 
 (provide 'seecer-lsp-mode)

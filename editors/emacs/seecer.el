@@ -335,6 +335,22 @@ RESULT is a `seecer.showCounterexample' result (a plist)."
         (dolist (kv pairs)
           (insert (format "  %-16s %s\n" (car kv) (seecer--value (cdr kv)))))))))
 
+(defun seecer--copy-as-test (result)
+  "Put the text of RESULT (a `seecer.copyCounterexampleAsTest' result) on the kill ring."
+  (let ((text (plist-get (seecer--plist result) :text)))
+    (unless (stringp text) (user-error "seecer: the server has no counterexample for this violation"))
+    (kill-new text)
+    (message "seecer: the counterexample is on the kill ring, as forms that pin its world")
+    text))
+
+;;;###autoload
+(defun seecer-copy-counterexample-as-test ()
+  "Put the counterexample at point on the kill ring, as forms that pin its world."
+  (interactive)
+  (seecer--copy-as-test
+   (seecer--execute "seecer.copyCounterexampleAsTest"
+                    (or (seecer--violation-at-point) (user-error "seecer: no violation here")))))
+
 (define-derived-mode seecer-counterexample-mode special-mode "seecer-cx"
   "The world of a counterexample, as `seecer-show-counterexample' shows it.")
 

@@ -17,6 +17,7 @@ import { StatusNotification, statusFromNotification, statusFromResult, StatusVie
 import { Counterexample, renderCounterexample } from "./world";
 
 const SHOW_COUNTEREXAMPLE = "seecer.showCounterexample";
+const COPY_AS_TEST = "seecer.copyCounterexampleAsTest";
 
 let client: LanguageClient | undefined;
 let output: vscode.OutputChannel;
@@ -103,6 +104,16 @@ function showWorld(result: Counterexample | null | undefined): void {
   panel.reveal(undefined, true);
 }
 
+/** "Copy counterexample as a test": the forms pinning the world, to the clipboard. */
+async function copyAsTest(result: { text?: unknown } | null): Promise<void> {
+  if (!result || typeof result.text !== "string") {
+    void vscode.window.showInformationMessage("seecer: the server has no counterexample for this diagnostic");
+    return;
+  }
+  await vscode.env.clipboard.writeText(result.text);
+  void vscode.window.showInformationMessage("seecer: the counterexample is on the clipboard, as forms that pin its world");
+}
+
 /** The seecer diagnostic at the cursor (or the file's first), and its violation index. */
 function violationAtCursor(editor: vscode.TextEditor): { uri: string; violation: number } | undefined {
   const diags = vscode.languages
@@ -144,6 +155,7 @@ async function startClient(context: vscode.ExtensionContext): Promise<void> {
       executeCommand: async (cmd, args, next) => {
         const result = await next(cmd, args);
         if (cmd === SHOW_COUNTEREXAMPLE) showWorld(result as Counterexample);
+        if (cmd === COPY_AS_TEST) await copyAsTest(result as { text?: unknown } | null);
         return result;
       },
     },

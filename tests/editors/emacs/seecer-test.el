@@ -111,7 +111,20 @@ out of its process filter), and the final diagnostics come with the answer."
                 (eglot-execute-command server (plist-get cmd :command) (plist-get cmd :arguments))
                 (should (get-buffer "*seecer counterexample*"))
                 (with-current-buffer "*seecer counterexample*"
-                  (should (string-match-p (regexp-quote "+----+----+----+----+\n") (buffer-string)))))
+                  (should (string-match-p (regexp-quote "+----+----+----+----+\n") (buffer-string))))
+                ;; "Copy counterexample as a test": the world's forms on the kill ring.
+                (let* ((copy (cl-find-if (lambda (a) (equal (plist-get a :title) "Copy counterexample as a test"))
+                                         actions))
+                       (cmd (or (plist-get copy :command) copy)))
+                  (should copy)
+                  (setq kill-ring nil)
+                  (eglot-execute-command server (plist-get cmd :command) (plist-get cmd :arguments))
+                  (should (stringp (car kill-ring)))
+                  (should (string-match-p "wumpus-x" (car kill-ring)))
+                  ;; M-x seecer-copy-counterexample-as-test (the violation at point).
+                  (let ((text (seecer-copy-counterexample-as-test)))
+                    (should (string-match-p "wumpus-x" text))
+                    (should (equal text (car kill-ring))))))
               ;; 3. The fix, typed: turn each walked direction around (as slalom.lisp does).
               (goto-char (point-min))
               (search-forward "(reverse *path*)")

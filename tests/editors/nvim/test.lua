@@ -145,6 +145,17 @@ live_test("faulty slalom: diagnostic, counterexample, fix", function()
   check(cx ~= -1, "the code action showed the scratch buffer")
   text = table.concat(vim.api.nvim_buf_get_lines(cx, 0, -1, false), "\n")
   check(text:find("+----+----+----+----+\n", 1, true), "the grid, from the code action")
+  -- "Copy counterexample as a test": the world's forms in the unnamed register.
+  local copy
+  for _, a in ipairs(resp.result) do
+    if a.title == "Copy counterexample as a test" then
+      copy = type(a.command) == "table" and a.command or a
+    end
+  end
+  check(copy and client.commands[copy.command], "the copy code action: " .. vim.inspect(resp.result))
+  vim.fn.setreg('"', "")
+  client.commands[copy.command](copy, { bufnr = bufnr, client_id = client.id })
+  check(vim.fn.getreg('"'):find("wumpus-x", 1, true), "the register: " .. vim.fn.getreg('"'))
 
   -- 3. The fix, typed: turn each walked direction around (as slalom.lisp does).
   vim.api.nvim_set_current_buf(bufnr)

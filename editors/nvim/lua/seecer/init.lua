@@ -293,6 +293,19 @@ local function client_config(bufnr)
           M.show_world(execute(client, ctx.bufnr, command.command, command.arguments))
         end
       end,
+      -- "Copy counterexample as a test": the forms pinning the world, to the unnamed register
+      -- (and the clipboard when there is one).
+      ["seecer.copyCounterexampleAsTest"] = function(command, ctx)
+        local client = vim.lsp.get_client_by_id(ctx.client_id)
+        local result = client and execute(client, ctx.bufnr, command.command, command.arguments)
+        if type(result) == "table" and type(result.text) == "string" then
+          vim.fn.setreg('"', result.text)
+          if vim.fn.has("clipboard") == 1 then
+            pcall(vim.fn.setreg, "+", result.text)
+          end
+          vim.notify("seecer: the counterexample is in the unnamed register, as forms that pin its world")
+        end
+      end,
     },
   }
 end
