@@ -1,1 +1,0 @@
--- Nothing starts until require("seecer").setup{} (so a user's options come first).
