@@ -163,6 +163,9 @@ pub struct Compiler {
 struct Item {
     file: u32,
     form: Form,
+    /// The reader reported an error inside it: it is not compiled, so that each reader
+    /// problem is reported once (by the reader), not again by the compiler.
+    broken: bool,
 }
 
 impl Compiler {
@@ -259,6 +262,9 @@ impl Compiler {
         let items = std::mem::take(&mut st.items);
         let keys: Vec<u64> = items.iter().map(|it| form_key(&st.files[it.file as usize], &it.form, &g)).collect();
         for (it, &key) in items.iter().zip(&keys) {
+            if it.broken {
+                continue;
+            }
             let frag = match self.cache.get(&key) {
                 Some(f) => {
                     reused += 1;
@@ -310,10 +316,17 @@ impl Compiler {
             st.diag(id, e.range.start().into(), e.range.end().into(), Severity::Error, e.message.clone());
         }
         stack.push(path.to_string());
+        let mut error_starts: Vec<u32> = parse.errors.iter().map(|e| e.range.start().into()).collect();
+        error_starts.sort_unstable();
         for f in parse.forms() {
+            let (start, end) = (u32::from(f.range().start()), u32::from(f.range().end()));
+            let first_after = error_starts.partition_point(|&s| s < start);
+            if error_starts.get(first_after).is_some_and(|&s| s < end) {
+                st.items.push(Item { file: id, form: f, broken: true });
+                continue;
+            }
             if f.is_list() && head_name(&f).as_deref() == Some("LOAD") {
                 let items = f.items();
-                let (start, end) = (u32::from(f.range().start()), u32::from(f.range().end()));
                 let target = match items.get(1).map(|t| t.kind()) {
                     Some(FormKind::Str(s)) if items.len() == 2 => s,
                     _ => {
@@ -357,7 +370,7 @@ impl Compiler {
                 }
                 continue;
             }
-            st.items.push(Item { file: id, form: f });
+            st.items.push(Item { file: id, form: f, broken: false });
         }
         stack.pop();
     }

@@ -13,6 +13,7 @@ mod lexer;
 mod parser;
 
 pub use kind::{Lang, SyntaxElement, SyntaxKind, SyntaxNode, SyntaxToken};
+pub use parser::MAX_NESTING;
 pub use rowan::{TextRange, TextSize};
 
 use num::{BigInt, BigRational, One, Zero};
@@ -252,6 +253,9 @@ pub fn classify(text: &str) -> Option<Atom> {
         if let Some(n) = number(text) {
             return Some(n);
         }
+        if zero_ratio(text) {
+            return None;
+        }
     }
     let (uninterned, body) = match text.strip_prefix("#:") {
         Some(b) => (true, b),
@@ -312,6 +316,17 @@ fn fold(s: &str) -> String {
         }
     }
     out
+}
+
+/// `1/0`, `-3/00`: a ratio with a zero denominator, which the Common Lisp reader rejects
+/// (division by zero) rather than reading as a symbol.
+pub fn zero_ratio(t: &str) -> bool {
+    let body = t.strip_prefix(['-', '+']).unwrap_or(t);
+    let digits = |s: &str| !s.is_empty() && s.bytes().all(|b| b.is_ascii_digit());
+    match body.split_once('/') {
+        Some((n, d)) => digits(n) && digits(d) && d.bytes().all(|b| b == b'0'),
+        None => false,
+    }
 }
 
 fn number(t: &str) -> Option<Atom> {

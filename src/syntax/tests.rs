@@ -127,3 +127,58 @@ fn load_targets_are_found() {
     let p = parse("(load \"wumpus-world.lisp\")\n(defun f ())\n(cl:load \"b.lisp\")");
     assert_eq!(load_targets(&p), vec!["wumpus-world.lisp", "b.lisp"]);
 }
+
+/// Every depth of nesting, by lists and by prefixes, reads in linear time: within the limit
+/// without error, beyond it with exactly one error at the first node too deep.
+#[test]
+fn nesting_is_bounded_with_one_error() {
+    let n = MAX_NESTING;
+    let closed = |d: usize| format!("{}x{}", "(".repeat(d), ")".repeat(d));
+    let p = parse(&closed(n));
+    assert!(p.errors.is_empty(), "{:?}", p.errors);
+    let quotes = format!("{}x", "'".repeat(n));
+    assert!(parse(&quotes).errors.is_empty());
+    for text in [
+        closed(n + 1),
+        closed(100_000),
+        "(".repeat(100_000),
+        format!("{}x", "'".repeat(100_000)),
+        format!("{}x", "#+sbcl ".repeat(100_000)),
+        format!("{}1{}", "(a '#(".repeat(40_000), ")".repeat(80_000)),
+    ] {
+        let t = std::time::Instant::now();
+        let p = parse(&text);
+        assert!(t.elapsed().as_secs_f64() < 5.0, "{:?}", t.elapsed());
+        assert_eq!(p.text(), text);
+        let msgs: Vec<&str> = p.errors.iter().map(|e| e.message.as_str()).collect();
+        assert_eq!(msgs, vec![format!("nesting deeper than {n}")], "{}", &text[..40]);
+        // Deeper elements are kept flat: no node is nested much deeper than the limit.
+        let (mut depth, mut max) = (0usize, 0usize);
+        for e in p.root().preorder() {
+            match e {
+                rowan::WalkEvent::Enter(_) => {
+                    depth += 1;
+                    max = max.max(depth);
+                }
+                rowan::WalkEvent::Leave(_) => depth -= 1,
+            }
+        }
+        let depth = max;
+        assert!(depth <= n + 3, "{depth}");
+    }
+    // The rest of the file is still read after a too-deep form that closes.
+    let p = parse(&format!("{}\n(defun f ())", closed(5000)));
+    assert_eq!(p.errors.len(), 1);
+    assert_eq!(p.forms().len(), 2);
+}
+
+/// A ratio with a zero denominator is a reader error (as in Common Lisp), not a symbol.
+#[test]
+fn zero_denominator_is_a_reader_error() {
+    for t in ["1/0", "-3/00", "+0/0"] {
+        let p = parse(t);
+        assert_eq!(p.errors.len(), 1, "{t}");
+        assert_eq!(p.forms()[0].kind(), FormKind::Error, "{t}");
+    }
+    assert_eq!(parse("1/2 a/0 1/0a").errors.len(), 0);
+}
