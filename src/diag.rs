@@ -25,17 +25,26 @@ impl std::error::Error for Diagnostic {}
 #[derive(Clone, Debug)]
 pub struct LineIndex {
     starts: Vec<usize>,
+    /// Per line: true if it is all ASCII, so a column is a byte difference (counting
+    /// characters per lookup made a long one-line file quadratic).
+    ascii: Vec<bool>,
 }
 
 impl LineIndex {
     pub fn new(text: &str) -> LineIndex {
         let mut starts = vec![0];
+        let mut ascii = vec![true];
         for (i, b) in text.bytes().enumerate() {
             if b == b'\n' {
                 starts.push(i + 1);
+                ascii.push(true);
+            } else if !b.is_ascii() {
+                if let Some(a) = ascii.last_mut() {
+                    *a = false;
+                }
             }
         }
-        LineIndex { starts }
+        LineIndex { starts, ascii }
     }
 
     /// 1-based line and character column of byte `offset` in `text`.
@@ -46,6 +55,9 @@ impl LineIndex {
             Err(l) => l - 1,
         };
         let start = self.starts[line];
+        if self.ascii.get(line).copied().unwrap_or(false) {
+            return (line as u32 + 1, (offset - start) as u32 + 1);
+        }
         let col = text.get(start..offset).map(|s| s.chars().count()).unwrap_or(offset - start);
         (line as u32 + 1, col as u32 + 1)
     }

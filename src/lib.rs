@@ -10,6 +10,7 @@ pub mod compile;
 pub mod diag;
 pub mod engine;
 pub mod ipvl;
+pub mod loader;
 pub mod report;
 pub mod solver;
 pub mod syntax;

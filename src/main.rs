@@ -123,11 +123,16 @@ fn main() -> ExitCode {
     }
 }
 
+/// Reads a file named on the command line (only a regular file of at most 64 MiB).
 fn read(file: &str) -> Result<String, u8> {
-    std::fs::read_to_string(file).map_err(|e| {
-        eprintln!("{file}:1:1: error: cannot read file: {e}");
-        3
-    })
+    use seecer::loader::FileSource;
+    match seecer::loader::DiskSource.read(file, None) {
+        Ok(t) => Ok(t.to_string()),
+        Err(e) => {
+            eprintln!("{file}:1:1: error: cannot read file: {e}");
+            Err(3)
+        }
+    }
 }
 
 fn options(args: &RunArgs) -> Result<Options, String> {
@@ -167,45 +172,23 @@ fn options(args: &RunArgs) -> Result<Options, String> {
 /// Compiles a plan, reading the files it loads from disk. Prints diagnostics (errors and
 /// warnings) to stderr; `Err(3)` if it does not compile.
 fn compile_plan(p: &PlanArgs) -> Result<seecer::ipvl::Program, u8> {
-    use seecer::compile::{Compiler, FileSet, Options, Severity};
+    use seecer::compile::{Compiler, Options, Severity};
     let mut set = Vec::new();
     for s in &p.set {
-        match s.split_once('=') {
-            Some((n, v)) if !n.trim().is_empty() && !v.trim().is_empty() => {
-                set.push((n.trim().to_string(), v.trim().to_string()))
-            }
-            _ => {
-                eprintln!("seecer: error: --set needs NAME=VALUE, got `{s}`");
+        match seecer::compile::parse_set(s) {
+            Ok(nv) => set.push(nv),
+            Err(m) => {
+                eprintln!("seecer: error: --set `{s}`: {m}");
                 return Err(3);
             }
         }
     }
     let opts = Options { root: p.root.clone(), set };
-    let mut files = FileSet::new();
-    let text = read(&p.plan)?;
-    files.insert(&p.plan, &text);
-    let mut compiler = Compiler::new();
-    let mut tried = std::collections::HashSet::new();
-    loop {
-        let out = compiler.compile(&files, &p.plan, &opts);
-        // Read the files `load` asked for, then compile again.
-        let mut more = false;
-        for m in &out.missing {
-            if tried.insert(m.clone()) {
-                if let Ok(t) = std::fs::read_to_string(m) {
-                    files.insert(m, &t);
-                    more = true;
-                }
-            }
-        }
-        if more {
-            continue;
-        }
-        for d in out.diagnostics.iter().filter(|d| d.severity != Severity::Hint) {
-            eprintln!("{d}");
-        }
-        return out.program.ok_or(3);
+    let out = seecer::loader::compile(&mut Compiler::new(), &seecer::loader::DiskSource, &p.plan, &opts);
+    for d in out.diagnostics.iter().filter(|d| d.severity != Severity::Hint) {
+        eprintln!("{d}");
     }
+    out.program.ok_or(3)
 }
 
 fn cmd_compile(p: &PlanArgs, out: Option<&str>) -> u8 {

@@ -6,7 +6,7 @@ mod common;
 
 use common::sbcl::differential;
 use seecer::cancel::CancelToken;
-use seecer::compile::{Compiler, FileSet, Options};
+use seecer::compile::{Compiler, Options};
 use seecer::engine::{self, Verdict};
 use seecer::wumpus::{draw, trace_lines, World};
 use std::path::Path;
@@ -20,19 +20,11 @@ fn plan_path(p: &str) -> String {
 
 fn verify(plan: &str, size: u32, pits: u32, first: bool) -> engine::RunResult {
     let path = plan_path(plan);
-    let mut files = FileSet::new();
-    let dir = format!("{}/examples/wumpus", env!("CARGO_MANIFEST_DIR"));
-    for e in std::fs::read_dir(&dir).unwrap() {
-        let f = e.unwrap().path();
-        if f.extension().is_some_and(|x| x == "lisp") {
-            files.insert(&f.to_string_lossy(), &std::fs::read_to_string(&f).unwrap());
-        }
-    }
     let opts = Options {
         root: None,
         set: vec![("world-size".into(), size.to_string()), ("pit-count".into(), pits.to_string())],
     };
-    let out = Compiler::new().compile(&files, &path, &opts);
+    let out = seecer::loader::compile(&mut Compiler::new(), &seecer::loader::DiskSource, &path, &opts);
     let prog = out.program.unwrap_or_else(|| panic!("{plan}: {:?}", out.diagnostics));
     let opts = engine::Options { first, trace: Some("perform".into()), ..engine::Options::default() };
     engine::run(&prog, opts, &CancelToken::new())

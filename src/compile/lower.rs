@@ -881,10 +881,12 @@ impl<'g> Lower<'g> {
     fn each(&mut self, forms: &[Form], spill: bool) -> R<Vec<Val>> {
         let mut out = Vec::new();
         let mut ok = true;
+        // Computed once: asking per argument made a call with many arguments quadratic.
+        let last_list = forms.iter().rposition(|g| g.is_list());
         for (i, f) in forms.iter().enumerate() {
             match self.expr(f) {
                 Ok(v) => {
-                    let later_effects = spill && forms[i + 1..].iter().any(|g| g.is_list());
+                    let later_effects = spill && last_list.is_some_and(|j| j > i);
                     let v = if matches!(v.op, Operand::Var(_)) && later_effects { self.spill(v) } else { v };
                     out.push(v)
                 }

@@ -10,11 +10,14 @@
 
 mod lower;
 pub mod names;
+mod set;
 
 pub use lower::{head_name, Globals, Signature};
+pub use set::parse_set;
 
 use crate::diag::{Diagnostic, LineIndex};
 use crate::ipvl::{Call, Expr, Function, Instr, InstrKind, Loc, Name, Operand, Program};
+use crate::loader::ReadError;
 use crate::syntax::{self, Form, FormKind, SyntaxKind};
 use lower::{lambda_list, Frag, Lower};
 use rustc_hash::{FxHashMap, FxHasher};
@@ -74,10 +77,11 @@ impl std::fmt::Display for Diag {
     }
 }
 
-/// The files a compilation may read, by path (as the plan names them, normalised).
+/// The files a compilation may read, by path (as the plan names them, normalised), and the
+/// files that could not be read, with why (reported at the `load` that names them).
 #[derive(Clone, Debug, Default)]
 pub struct FileSet {
-    files: BTreeMap<String, Arc<str>>,
+    files: BTreeMap<String, Result<Arc<str>, ReadError>>,
 }
 
 impl FileSet {
@@ -85,9 +89,18 @@ impl FileSet {
         FileSet::default()
     }
     pub fn insert(&mut self, path: &str, text: &str) {
-        self.files.insert(normalize(Path::new(path)), Arc::from(text));
+        self.files.insert(normalize(Path::new(path)), Ok(Arc::from(text)));
     }
+    /// Records the outcome of reading `path` (see [`crate::loader`]).
+    pub fn insert_read(&mut self, path: &str, read: Result<Arc<str>, ReadError>) {
+        self.files.insert(normalize(Path::new(path)), read);
+    }
+    /// The text of `path`, if it was read.
     pub fn get(&self, path: &str) -> Option<&Arc<str>> {
+        self.files.get(&normalize(Path::new(path))).and_then(|r| r.as_ref().ok())
+    }
+    /// The outcome of reading `path`, if it was tried.
+    pub fn read_result(&self, path: &str) -> Option<&Result<Arc<str>, ReadError>> {
         self.files.get(&normalize(Path::new(path)))
     }
 }
@@ -123,6 +136,18 @@ pub fn normalize(p: &Path) -> String {
 pub fn resolve_load(from: &str, target: &str) -> String {
     let dir = Path::new(from).parent().unwrap_or(Path::new(""));
     normalize(&dir.join(target))
+}
+
+/// How deep `load`s may nest (a file loading a file loading …): deeper is an error at the
+/// `load`, so that expansion (which recurses per file) stays bounded.
+pub const MAX_LOAD_DEPTH: usize = 100;
+
+/// The directory `load` is confined to: `opts.root`, or else the plan's directory.
+pub fn root_of(plan: &str, opts: &Options) -> String {
+    match &opts.root {
+        Some(r) => normalize(Path::new(r)),
+        None => normalize(Path::new(&normalize(Path::new(plan))).parent().unwrap_or(Path::new(""))),
+    }
 }
 
 #[derive(Clone, Debug, Default)]
@@ -187,24 +212,31 @@ impl Compiler {
 
     /// Compiles the plan `plan` (a path in `files`) and everything it loads.
     pub fn compile(&mut self, files: &FileSet, plan: &str, opts: &Options) -> Output {
+        let root = root_of(plan, opts);
         let plan = normalize(Path::new(plan));
-        let root = match &opts.root {
-            Some(r) => normalize(Path::new(r)),
-            None => normalize(Path::new(&plan).parent().unwrap_or(Path::new(""))),
-        };
         let mut st = Assembly {
             files: Vec::new(),
+            ids: FxHashMap::default(),
             texts: Vec::new(),
             diags: Vec::new(),
             missing: Vec::new(),
             items: Vec::new(),
         };
-        let Some(text) = files.get(&plan).cloned() else {
-            st.files.push(plan.clone());
-            st.texts.push(Arc::from(""));
-            st.diag(0, 0, 0, Severity::Error, format!("cannot read `{plan}`"));
-            st.missing.push(plan);
-            return st.output(None, 0, 0);
+        let text = match files.read_result(&plan) {
+            Some(Ok(t)) => t.clone(),
+            other => {
+                st.files.push(plan.clone());
+                st.texts.push(Arc::from(""));
+                let why = match other {
+                    Some(Err(e)) => format!(": {e}"),
+                    _ => String::new(),
+                };
+                st.diag(0, 0, 0, Severity::Error, format!("cannot read `{plan}`{why}"));
+                if other.is_none() {
+                    st.missing.push(plan);
+                }
+                return st.output(None, 0, 0);
+            }
         };
         let mut stack = Vec::new();
         self.expand(files, &plan, text, &root, &mut stack, &mut st);
@@ -345,6 +377,16 @@ impl Compiler {
                     );
                     continue;
                 }
+                if stack.len() >= MAX_LOAD_DEPTH {
+                    st.diag(
+                        id,
+                        start,
+                        end,
+                        Severity::Error,
+                        format!("`load`s nested deeper than {MAX_LOAD_DEPTH} files"),
+                    );
+                    continue;
+                }
                 if stack.contains(&resolved) {
                     st.diag(
                         id,
@@ -355,9 +397,11 @@ impl Compiler {
                     );
                     continue;
                 }
-                match files.get(&resolved).cloned() {
-                    Some(t) => self.expand(files, &resolved, t, root, stack, st),
-                    None => {
+                let outside = format!("`{target}` is outside the project root `{root}`");
+                match files.read_result(&resolved).cloned() {
+                    Some(Ok(t)) => self.expand(files, &resolved, t, root, stack, st),
+                    Some(Err(ReadError::OutsideRoot)) => st.diag(id, start, end, Severity::Error, outside),
+                    Some(Err(ReadError::NotFound)) | None => {
                         st.diag(
                             id,
                             start,
@@ -365,7 +409,12 @@ impl Compiler {
                             Severity::Error,
                             format!("cannot load `{target}`: no such file `{resolved}`"),
                         );
-                        st.missing.push(resolved);
+                        if files.read_result(&resolved).is_none() {
+                            st.missing.push(resolved);
+                        }
+                    }
+                    Some(Err(e)) => {
+                        st.diag(id, start, end, Severity::Error, format!("cannot load `{target}` (`{resolved}`): {e}"))
                     }
                 }
                 continue;
@@ -418,6 +467,7 @@ fn form_key(file: &str, f: &Form, g: &Globals) -> u64 {
 
 struct Assembly {
     files: Vec<String>,
+    ids: FxHashMap<String, u32>,
     texts: Vec<Arc<str>>,
     diags: Vec<(u32, u32, u32, Severity, String)>,
     missing: Vec<String>,
@@ -426,14 +476,14 @@ struct Assembly {
 
 impl Assembly {
     fn file_id(&mut self, path: &str, text: &Arc<str>) -> u32 {
-        match self.files.iter().position(|f| f == path) {
-            Some(i) => i as u32,
-            None => {
-                self.files.push(path.to_string());
-                self.texts.push(text.clone());
-                (self.files.len() - 1) as u32
-            }
+        if let Some(&i) = self.ids.get(path) {
+            return i;
         }
+        let i = self.files.len() as u32;
+        self.ids.insert(path.to_string(), i);
+        self.files.push(path.to_string());
+        self.texts.push(text.clone());
+        i
     }
 
     fn diag(&mut self, file: u32, start: u32, end: u32, sev: Severity, msg: String) {

@@ -3,7 +3,7 @@
 #![allow(dead_code)]
 
 use seecer::cancel::CancelToken;
-use seecer::compile::{Compiler, FileSet, Options};
+use seecer::compile::{Compiler, Options};
 use seecer::engine::{self, Verdict};
 use std::collections::BTreeSet;
 use std::io::Write;
@@ -99,26 +99,14 @@ pub fn lisp_value(v: &seecer::term::Const) -> String {
 /// must reproduce its violation in SBCL. Returns seecer's verdict.
 pub fn differential(path: &Path, sets: &[String]) -> Result<Verdict, String> {
     let plan = path.to_string_lossy().to_string();
-    let text = std::fs::read_to_string(path).unwrap();
     let set_refs: Vec<&str> = sets.iter().map(|s| s.as_str()).collect();
 
-    let mut files = FileSet::new();
-    files.insert(&plan, &text);
-    let opts = Options {
-        root: None,
-        set: sets.iter().filter_map(|s| s.split_once('=')).map(|(a, b)| (a.to_string(), b.to_string())).collect(),
-    };
-    let mut compiler = Compiler::new();
-    let mut out = compiler.compile(&files, &plan, &opts);
-    // Read what `load` asks for, as the CLI does.
-    while out.missing.iter().any(|m| files.get(m).is_none() && Path::new(m).exists()) {
-        for m in out.missing.clone() {
-            if let Ok(t) = std::fs::read_to_string(&m) {
-                files.insert(&m, &t);
-            }
-        }
-        out = compiler.compile(&files, &plan, &opts);
+    let mut set = Vec::new();
+    for s in sets {
+        set.push(seecer::compile::parse_set(s).map_err(|e| format!("{plan}: --set {s}: {e}"))?);
     }
+    let opts = Options { root: None, set };
+    let out = seecer::loader::compile(&mut Compiler::new(), &seecer::loader::DiskSource, &plan, &opts);
     let Some(prog) = out.program else {
         return Err(format!("{plan}: does not compile: {:?}", out.diagnostics));
     };
