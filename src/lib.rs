@@ -2,8 +2,8 @@
 //!
 //! The pipeline flows one way: [`ipvl`] (the intermediate language: syntax tree, parser,
 //! printer) → [`engine`] (symbolic execution over [`term`]s, with [`solver`] at the edge) →
-//! [`engine::RunResult`] (verdict, paths, violations with counterexamples). No module here does
-//! I/O; the binaries in `src/bin` and `src/main.rs` read files and print.
+//! [`engine::RunResult`] (verdict, paths, violations with counterexamples). Only
+//! [`loader::DiskSource`] reads files; the binary (`src/main.rs`) prints.
 
 pub mod cancel;
 pub mod compile;
