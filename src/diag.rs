@@ -58,6 +58,9 @@ pub struct LineIndex {
     starts: Vec<usize>,
     /// Byte offset where each line's text ends (before its terminator).
     ends: Vec<usize>,
+    /// Per line: true if it is all ASCII, so a column is a byte difference (counting
+    /// characters per lookup made a long one-line file quadratic).
+    ascii: Vec<bool>,
 }
 
 impl LineIndex {
@@ -65,12 +68,14 @@ impl LineIndex {
         let b = text.as_bytes();
         let mut starts = vec![0];
         let mut ends = Vec::new();
+        let mut ascii = vec![true];
         let mut i = 0;
         while i < b.len() {
             match b[i] {
                 b'\n' => {
                     ends.push(i);
                     starts.push(i + 1);
+                    ascii.push(true);
                 }
                 b'\r' => {
                     ends.push(i);
@@ -78,13 +83,19 @@ impl LineIndex {
                         i += 1;
                     }
                     starts.push(i + 1);
+                    ascii.push(true);
+                }
+                c if !c.is_ascii() => {
+                    if let Some(a) = ascii.last_mut() {
+                        *a = false;
+                    }
                 }
                 _ => {}
             }
             i += 1;
         }
         ends.push(b.len());
-        LineIndex { starts, ends }
+        LineIndex { starts, ends, ascii }
     }
 
     /// The number of lines (a text without a trailing newline still has its last line).
@@ -107,6 +118,9 @@ impl LineIndex {
         let line = self.line_of(offset);
         let start = self.starts[line];
         let end = self.ends[line].min(offset);
+        if self.ascii[line] {
+            return LineCol { line: line as u32, col: (end - start) as u32 };
+        }
         let col: usize = text
             .get(start..)
             .map(|s| s.char_indices().take_while(|(i, _)| start + i < end).map(|(_, c)| enc.width(c)).sum())
@@ -123,8 +137,11 @@ impl LineIndex {
             return text.len();
         }
         let (start, end) = (self.starts[line], self.ends[line]);
-        let mut col = 0usize;
         let want = pos.col as usize;
+        if self.ascii[line] {
+            return (start + want).min(end);
+        }
+        let mut col = 0usize;
         for (i, c) in text.get(start..end).unwrap_or("").char_indices() {
             let w = enc.width(c);
             if col + w > want {
