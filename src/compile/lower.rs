@@ -5,10 +5,15 @@
 //! temporaries are named apart from top-level ones, so a callee never writes a caller's
 //! variables through IPVL's fall-back to top-level bindings.
 
+mod lambda;
+mod undeclared;
+
 use super::names;
 use super::{CDiag, Severity};
 use crate::ipvl::{BinOp, Call, Expr, Function, Instr, InstrKind, Loc, Name, Operand, SymType, UnOp};
 use crate::syntax::{Atom, Form, FormKind, SyntaxKind};
+use lambda::CallArgs;
+pub use lambda::{lambda_list, LambdaList};
 use num::{BigInt, BigRational, Zero};
 use rustc_hash::{FxHashMap, FxHashSet};
 use std::sync::Arc;
@@ -34,6 +39,9 @@ pub struct Signature {
     /// Keyword names (upper-case, without colon) of `&key` parameters, in order.
     pub keys: Vec<String>,
     pub rest: bool,
+    /// `&key` appears in the lambda list.
+    pub key: bool,
+    pub allow_other_keys: bool,
 }
 
 impl Signature {
@@ -57,79 +65,12 @@ pub struct Frag {
     pub prologues: Vec<usize>,
     pub diags: Vec<CDiag>,
     pub failed: bool,
-}
-
-/// The lambda list of a `defun`: the parts a caller needs ([`Signature`]) plus the parameter
-/// forms the callee needs.
-pub struct LambdaList {
-    pub required: Vec<Form>,
-    /// (variable, default, supplied-p variable)
-    pub optional: Vec<(Form, Option<Form>, Option<Form>)>,
-    /// (keyword name, variable, default, supplied-p)
-    pub keys: Vec<(String, Form, Option<Form>, Option<Form>)>,
-    pub rest: Option<Form>,
-}
-
-pub fn lambda_list(list: &Form) -> Result<LambdaList, (Form, String)> {
-    let mut ll = LambdaList { required: vec![], optional: vec![], keys: vec![], rest: None };
-    if !list.is_list() {
-        if list.as_symbol().is_some_and(|s| s.name == "NIL") {
-            return Ok(ll);
-        }
-        return Err((list.clone(), "expected a parameter list".into()));
-    }
-    let mut mode = 0; // 0 required, 1 optional, 2 key, 3 rest
-    for p in list.items() {
-        if let Some(s) = p.as_symbol() {
-            match s.name.as_str() {
-                "&OPTIONAL" => {
-                    mode = 1;
-                    continue;
-                }
-                "&KEY" => {
-                    mode = 2;
-                    continue;
-                }
-                "&REST" | "&BODY" => {
-                    mode = 3;
-                    continue;
-                }
-                n if n.starts_with('&') => {
-                    return Err((p.clone(), format!("`{}` is not in the verifiable subset yet", n.to_lowercase())))
-                }
-                _ => {}
-            }
-        }
-        let (var, default, supplied) = if p.is_list() {
-            let it = p.items();
-            (it.first().cloned(), it.get(1).cloned(), it.get(2).cloned())
-        } else {
-            (Some(p.clone()), None, None)
-        };
-        let Some(var) = var.filter(|v| v.as_symbol().is_some()) else {
-            return Err((p.clone(), "expected a parameter name".into()));
-        };
-        match mode {
-            0 => {
-                if p.is_list() {
-                    return Err((p.clone(), "a required parameter must be a symbol".into()));
-                }
-                ll.required.push(var)
-            }
-            1 => ll.optional.push((var, default, supplied)),
-            2 => {
-                let key = var.as_symbol().map(|s| s.name).unwrap_or_default();
-                ll.keys.push((key, var, default, supplied))
-            }
-            _ => {
-                if ll.rest.is_some() {
-                    return Err((p.clone(), "only one `&rest` parameter is allowed".into()));
-                }
-                ll.rest = Some(var)
-            }
-        }
-    }
-    Ok(ll)
+    /// IPVL names that stand for a name of the plan (globals, functions), with that name as
+    /// the plan spells it: messages show it instead of the IPVL name.
+    pub sources: Vec<(Name, Arc<str>)>,
+    /// (value, assigned-flag) of each undeclared global the form reads or assigns: assembly
+    /// binds them at the start of the program (see `undeclared.rs`).
+    pub undeclared: Vec<(Name, Name)>,
 }
 
 #[derive(Clone)]
@@ -206,6 +147,8 @@ pub struct Lower<'g> {
     diags: Vec<CDiag>,
     /// The IPVL name of the function being compiled (for lifted local functions).
     fn_name: String,
+    sources: FxHashMap<Name, Arc<str>>,
+    undeclared: Vec<(Name, Name)>,
 }
 
 /// Symbol names of the packages whose symbols the compiler knows (`cl:car`, `cpl:par`, …).
@@ -234,6 +177,30 @@ pub fn head_name(f: &Form) -> Option<String> {
         _ => Some(s.name),
     }
 }
+
+/// Forms that define a function: `defun` and CRAM's macros for plans (compiled as `defun`).
+pub const FUNCTION_DEFINERS: &[&str] = &["DEFUN", "DEF-CRAM-FUNCTION", "DEF-TOP-LEVEL-CRAM-FUNCTION", "DEF-PLAN"];
+/// Forms that define a special variable.
+pub const VARIABLE_DEFINERS: &[&str] = &["DEFVAR", "DEFPARAMETER", "DEFCONSTANT"];
+/// Top-level declarations without a meaning for verification.
+const IGNORED_AT_TOP: &[&str] = &["IN-PACKAGE", "DEFPACKAGE", "DECLAIM", "PROCLAIM"];
+/// Definitions and macro forms outside the subset, wherever they appear.
+const UNSUPPORTED_DEFINERS: &[&str] = &[
+    "DEFMACRO",
+    "DEFINE-SYMBOL-MACRO",
+    "DEFINE-COMPILER-MACRO",
+    "DEFINE-MODIFY-MACRO",
+    "MACROLET",
+    "SYMBOL-MACROLET",
+    "DEFSTRUCT",
+    "DEFCLASS",
+    "DEFMETHOD",
+    "DEFGENERIC",
+    "DEFINE-CONDITION",
+    "DEFTYPE",
+    "DEFSETF",
+    "DEFINE-SETF-EXPANDER",
+];
 
 const UNSUPPORTED_CPL: &[&str] = &[
     "PURSUE",
@@ -278,6 +245,8 @@ impl<'g> Lower<'g> {
             functions: Vec::new(),
             diags: Vec::new(),
             fn_name: prefix.to_string(),
+            sources: FxHashMap::default(),
+            undeclared: Vec::new(),
         }
     }
 
@@ -288,7 +257,18 @@ impl<'g> Lower<'g> {
         }
         let failed = failed || self.diags.iter().any(|d| d.severity == Severity::Error);
         let (functions, prologues) = self.functions.into_iter().unzip();
-        Frag { names: self.names, top, functions, prologues, diags: self.diags, failed }
+        let mut sources: Vec<(Name, Arc<str>)> = self.sources.into_iter().collect();
+        sources.sort_by_key(|s| s.0);
+        Frag {
+            names: self.names,
+            top,
+            functions,
+            prologues,
+            diags: self.diags,
+            failed,
+            sources,
+            undeclared: self.undeclared,
+        }
     }
 
     // ----- small helpers -----
@@ -301,6 +281,11 @@ impl<'g> Lower<'g> {
         self.names.push(Arc::from(s));
         self.name_map.insert(s.to_string(), n);
         n
+    }
+
+    /// Records that the IPVL name `n` stands for the plan's `lisp` (shown in messages).
+    fn source(&mut self, n: Name, lisp: &str) {
+        self.sources.entry(n).or_insert_with(|| Arc::from(lisp.to_lowercase().as_str()));
     }
 
     fn rel(&self, f: &Form) -> (u32, u32) {
@@ -467,7 +452,9 @@ impl<'g> Lower<'g> {
 
     fn global_name(&mut self, lisp: &str) -> Name {
         let s = names::global(lisp);
-        self.name(&s)
+        let n = self.name(&s);
+        self.source(n, lisp);
+        n
     }
 
     fn with_span<T>(&mut self, f: &Form, k: impl FnOnce(&mut Self) -> T) -> T {
@@ -485,9 +472,9 @@ impl<'g> Lower<'g> {
         self.span = self.rel(f);
         let head = if f.is_list() { head_name(f) } else { None };
         match head.as_deref() {
-            Some("DEFUN" | "DEF-CRAM-FUNCTION" | "DEF-TOP-LEVEL-CRAM-FUNCTION" | "DEF-PLAN") => self.defun(f),
-            Some("DEFVAR" | "DEFPARAMETER" | "DEFCONSTANT") => self.defvar(f),
-            Some("IN-PACKAGE" | "DEFPACKAGE" | "DECLAIM" | "PROCLAIM") => Ok(()),
+            Some(h) if FUNCTION_DEFINERS.contains(&h) => self.defun(f),
+            Some(h) if VARIABLE_DEFINERS.contains(&h) => self.defvar(f),
+            Some(h) if IGNORED_AT_TOP.contains(&h) => Ok(()),
             _ => {
                 self.expr(f)?;
                 Ok(())
@@ -591,79 +578,7 @@ impl<'g> Lower<'g> {
         block: &str,
         loc: Loc,
     ) -> R<(Function, usize)> {
-        let mut params = Vec::new();
-        let bind_param = |me: &mut Self, v: &Form| -> Name {
-            let lisp = v.as_symbol().map(|s| s.name).unwrap_or_default();
-            let n = me.local_var(&lisp);
-            me.body.locals.retain(|x| *x != n);
-            if me.g.specials.contains(&lisp) {
-                // A special parameter: bind it dynamically around the body (see `let`).
-                me.body.scopes.push((lisp, Binding::Special));
-            } else {
-                me.body.scopes.push((lisp, Binding::Lexical(n)));
-            }
-            n
-        };
-        for r in &ll.required {
-            params.push(bind_param(self, r));
-        }
-        let mut defaults = Vec::new();
-        for (v, d, sp) in &ll.optional {
-            let n = bind_param(self, v);
-            let flag = self.local_var("supplied");
-            self.body.locals.retain(|x| *x != flag);
-            params.push(n);
-            params.push(flag);
-            defaults.push((n, flag, d.clone(), sp.clone()));
-        }
-        for (_, v, d, sp) in &ll.keys {
-            let n = bind_param(self, v);
-            let flag = self.local_var("supplied");
-            self.body.locals.retain(|x| *x != flag);
-            params.push(n);
-            params.push(flag);
-            defaults.push((n, flag, d.clone(), sp.clone()));
-        }
-        if let Some(r) = &ll.rest {
-            params.push(bind_param(self, r));
-        }
-        for (lisp, n) in captured {
-            let p = self.name(&format!("{}", self.names[n.0 as usize]));
-            params.push(p);
-            self.body.scopes.push((lisp.clone(), Binding::Captured(p)));
-        }
-        // Defaults, evaluated in the callee with the earlier parameters in scope.
-        for (n, flag, d, sp) in defaults {
-            let skip = self.label("supplied");
-            self.if_goto(Operand::Var(flag), skip);
-            let v = match &d {
-                Some(d) => self.expr(d)?,
-                None => Val::nil(),
-            };
-            self.assign(n, Expr::Operand(v.op));
-            self.place_label(skip);
-            if let Some(sp) = sp {
-                let lisp = sp.as_symbol().map(|s| s.name).unwrap_or_default();
-                let spn = self.local_var(&lisp);
-                self.assign(spn, Expr::Operand(Operand::Var(flag)));
-                self.body.scopes.push((lisp, Binding::Lexical(spn)));
-            }
-        }
-        // Special parameters become dynamic bindings of the globals.
-        let specials: Vec<(String, Name)> = ll
-            .required
-            .iter()
-            .filter_map(|v| v.as_symbol().map(|s| s.name))
-            .filter(|n| self.g.specials.contains(n))
-            .zip(params.clone())
-            .collect();
-        for (lisp, p) in &specials {
-            let g = self.global_name(lisp);
-            let saved = self.tmp();
-            self.assign(saved, Expr::Operand(Operand::Var(g)));
-            self.assign(g, Expr::Operand(Operand::Var(*p)));
-            self.body.cleanups.push(Cleanup::Restore { global: g, saved });
-        }
+        let params = self.bind_params(ll, captured)?;
         // The function is an implicit block named after it.
         let result = self.tmp();
         let end = self.label("return");
@@ -693,6 +608,7 @@ impl<'g> Lower<'g> {
             return Err(());
         }
         let fname = self.name(ipvl);
+        self.source(fname, block);
         let display = Some(Arc::from(block.to_lowercase().as_str()));
         Ok((Function { name: fname, display, params, body: code, loc }, prologue))
     }
@@ -744,6 +660,7 @@ impl<'g> Lower<'g> {
                         if !self.g.specials.contains(&s.name) && self.lookup(&s.name).is_none() {
                             let r = self.rel(f);
                             self.diag(Severity::Warning, r, format!("undefined variable `{}`", s.name.to_lowercase()));
+                            return Ok(self.read_undeclared(&s.name));
                         }
                         let g = self.global_name(&s.name);
                         Ok(Val::of(Operand::Var(g)))
@@ -1078,12 +995,12 @@ impl<'g> Lower<'g> {
             "DECLARE" => Ok(Val::nil()),
             "LAMBDA" | "FUNCTION" => self.err(f, "lambda expressions are not in the verifiable subset yet"),
             "LOAD" => self.err(f, "`load` is only supported at top level"),
-            "DEFUN"
-            | "DEF-CRAM-FUNCTION"
-            | "DEF-TOP-LEVEL-CRAM-FUNCTION"
-            | "DEFVAR"
-            | "DEFPARAMETER"
-            | "DEFCONSTANT" => self.err(f, format!("`{}` is only supported at top level", name.to_lowercase())),
+            n if FUNCTION_DEFINERS.contains(&n) || VARIABLE_DEFINERS.contains(&n) || IGNORED_AT_TOP.contains(&n) => {
+                self.err(f, format!("`{}` inside another form is not in the verifiable subset yet: seecer compiles definitions at top level only", n.to_lowercase()))
+            }
+            n if UNSUPPORTED_DEFINERS.contains(&n) => {
+                self.err(f, format!("`{}` is not in the verifiable subset yet", n.to_lowercase()))
+            }
             n if UNSUPPORTED_CPL.contains(&n) => {
                 self.err(f, format!("`{}` is not in the verifiable subset yet", n.to_lowercase()))
             }
@@ -1395,7 +1312,12 @@ impl<'g> Lower<'g> {
                 Some(Binding::Captured(_)) => {
                     return self.err(place, format!("assigning `{}`, a variable of an enclosing function, from a local function is not in the verifiable subset yet", s.name.to_lowercase()));
                 }
-                _ => self.global_name(&s.name),
+                Some(Binding::Special) => self.global_name(&s.name),
+                None if self.g.specials.contains(&s.name) => self.global_name(&s.name),
+                None => {
+                    self.write_undeclared(&s.name, v);
+                    return Ok(());
+                }
             };
             self.assign(dst, Expr::Operand(v));
             return Ok(());
@@ -1533,6 +1455,8 @@ impl<'g> Lower<'g> {
                 me.progn(body)?;
                 me.goto(head);
                 me.place_label(done);
+                // The result form sees the variable bound to nil (CLHS `dolist`).
+                me.store_var(&var.name, Operand::Bool(false));
                 me.result_form(sp.get(2))
             })
         })
@@ -1737,13 +1661,7 @@ impl<'g> Lower<'g> {
             };
             self.counter += 1;
             let ipvl = format!("{}__{}_{}", self.fn_name, names::mangle(&name.name), self.counter);
-            let sig = Signature {
-                ipvl: ipvl.clone(),
-                required: ll.required.len(),
-                optional: ll.optional.len(),
-                keys: ll.keys.iter().map(|k| k.0.clone()).collect(),
-                rest: ll.rest.is_some(),
-            };
+            let sig = ll.signature(ipvl.clone());
             pending.push((name.name.clone(), sig, ll, it[2..].to_vec(), d.clone()));
         }
         let register = |me: &mut Self, pending: &[(String, Signature, LambdaList, Vec<Form>, Form)]| {
@@ -1776,86 +1694,24 @@ impl<'g> Lower<'g> {
     fn local_call(&mut self, f: &Form, i: usize, args: &[Form]) -> R<Val> {
         let sig = self.local_fns[i].sig.clone();
         let captured = self.local_fns[i].captured.clone();
-        let mut ops = self.call_args(f, &sig, args)?;
-        ops.extend(captured.into_iter().map(Operand::Var));
-        let t = self.tmp();
-        let func = self.name(&sig.ipvl);
-        self.assign(t, Expr::Call(Call { func, target: None, args: ops }));
-        Ok(Val::of(Operand::Var(t)))
+        let lisp = self.local_fns[i].lisp.clone();
+        let ops = match self.call_args(f, &sig, args)? {
+            CallArgs::Ok(mut ops) => {
+                ops.extend(captured.into_iter().map(Operand::Var));
+                ops
+            }
+            CallArgs::Mismatch(ops) => mismatched(ops, sig.ipvl_arity() + captured.len()),
+        };
+        Ok(self.call_user(&sig.ipvl, &lisp, ops))
     }
 
-    /// Arguments for a call of a function with signature `sig`, as IPVL parameters.
-    fn call_args(&mut self, f: &Form, sig: &Signature, args: &[Form]) -> R<Vec<Operand>> {
-        let positional = sig.required + sig.optional;
-        let n_pos = if sig.keys.is_empty() { args.len() } else { args.len().min(positional) };
-        let vals = self.args(args)?;
-        let mut ops: Vec<Operand> = Vec::new();
-        if sig.keys.is_empty() && !sig.rest && (args.len() < sig.required || args.len() > positional) {
-            // Wrong number of arguments: pass them as given so the call fails at run time,
-            // as it does in Lisp.
-            let r = self.rel(f);
-            self.diag(
-                Severity::Warning,
-                r,
-                format!("this call passes {} arguments; the function takes {}", args.len(), describe_arity(sig)),
-            );
-            return Ok(vals.into_iter().map(|v| v.op).collect());
-        }
-        for k in 0..sig.required {
-            ops.push(vals.get(k).map(|v| v.op.clone()).unwrap_or(Operand::Bool(false)));
-        }
-        for k in 0..sig.optional {
-            match vals.get(sig.required + k).filter(|_| sig.required + k < n_pos) {
-                Some(v) => {
-                    ops.push(v.op.clone());
-                    ops.push(Operand::Bool(true));
-                }
-                None => {
-                    ops.push(Operand::Bool(false));
-                    ops.push(Operand::Bool(false));
-                }
-            }
-        }
-        let extra = &args[n_pos.min(args.len())..];
-        let extra_vals = &vals[n_pos.min(vals.len())..];
-        if !sig.keys.is_empty() {
-            if !extra.len().is_multiple_of(2) {
-                return self.err(f, "keyword arguments must come in pairs");
-            }
-            let mut given: Vec<(String, Operand)> = Vec::new();
-            for (kv, pair) in extra_vals.chunks(2).zip(extra.chunks(2)) {
-                let Some(k) = pair[0].as_symbol().filter(|s| s.keyword) else {
-                    return self.err(&pair[0], "expected a keyword");
-                };
-                if !sig.keys.contains(&k.name) {
-                    return self.err(&pair[0], format!("unknown keyword argument `:{}`", k.name.to_lowercase()));
-                }
-                if !given.iter().any(|(g, _)| *g == k.name) {
-                    given.push((k.name.clone(), kv[1].op.clone()));
-                }
-            }
-            for key in &sig.keys {
-                match given.iter().find(|(g, _)| g == key) {
-                    Some((_, v)) => {
-                        ops.push(v.clone());
-                        ops.push(Operand::Bool(true));
-                    }
-                    None => {
-                        ops.push(Operand::Bool(false));
-                        ops.push(Operand::Bool(false));
-                    }
-                }
-            }
-        } else if sig.rest {
-            let rest: Vec<Operand> = extra_vals.iter().map(|v| v.op.clone()).collect();
-            let l = if rest.is_empty() { Operand::Bool(false) } else { self.call_builtin("list", rest) };
-            ops.push(l);
-            return Ok(ops);
-        }
-        if sig.rest {
-            ops.push(Operand::Bool(false));
-        }
-        Ok(ops)
+    /// A call of a user function `ipvl` (the plan's `lisp`), its value in a temporary.
+    fn call_user(&mut self, ipvl: &str, lisp: &str, ops: Vec<Operand>) -> Val {
+        let t = self.tmp();
+        let func = self.name(ipvl);
+        self.source(func, lisp);
+        self.assign(t, Expr::Call(Call { func, target: None, args: ops }));
+        Val::of(Operand::Var(t))
     }
 
     fn call_named(&mut self, f: &Form, name: &str, args: &[Form]) -> R<Val> {
@@ -1867,21 +1723,17 @@ impl<'g> Lower<'g> {
         }
         match self.g.functions.get(name).cloned() {
             Some(sig) => {
-                let ops = self.call_args(f, &sig, args)?;
-                let t = self.tmp();
-                let func = self.name(&sig.ipvl);
-                self.assign(t, Expr::Call(Call { func, target: None, args: ops }));
-                Ok(Val::of(Operand::Var(t)))
+                let ops = match self.call_args(f, &sig, args)? {
+                    CallArgs::Ok(ops) => ops,
+                    CallArgs::Mismatch(ops) => mismatched(ops, sig.ipvl_arity()),
+                };
+                Ok(self.call_user(&sig.ipvl, name, ops))
             }
             None => {
                 let r = self.rel(f);
                 self.diag(Severity::Warning, r, format!("undefined function `{}`", name.to_lowercase()));
                 let vals = self.args(args)?;
-                let t = self.tmp();
-                let fname = names::function(name);
-                let func = self.name(&fname);
-                self.assign(t, Expr::Call(Call { func, target: None, args: vals.into_iter().map(|v| v.op).collect() }));
-                Ok(Val::of(Operand::Var(t)))
+                Ok(self.call_user(&names::function(name), name, vals.into_iter().map(|v| v.op).collect()))
             }
         }
     }
@@ -2114,21 +1966,59 @@ impl<'g> Lower<'g> {
         Ok(Val::nil())
     }
 
+    /// `(sym-int NAME [LOW HIGH])`, `(sym-real NAME [LOW HIGH])`, `(sym-bool NAME)`. NAME is a
+    /// quoted symbol, a keyword, a string, or a form computing a string; literal arguments of
+    /// the wrong kind are compile errors.
     fn sym_form(&mut self, f: &Form, name: &str, args: &[Form]) -> R<Val> {
-        let Some(n) = args.first() else { return self.err(f, "expected a name, e.g. `'x`") };
-        let display: Operand = match n.kind() {
-            FormKind::Prefixed(SyntaxKind::QUOTE) => match n.items().first().and_then(|s| s.as_symbol()) {
-                Some(s) => Operand::Str(Arc::from(s.name.to_lowercase().as_str())),
-                None => return self.err(n, "expected a quoted symbol"),
-            },
-            FormKind::Str(s) => Operand::Str(Arc::from(s.to_lowercase().as_str())),
-            _ => self.expr(n)?.op,
-        };
+        let lower = name.to_lowercase();
         let t = match name {
             "SYM-INT" => SymType::Int,
             "SYM-BOOL" => SymType::Bool,
             _ => SymType::Real,
         };
+        let counts_ok = if t == SymType::Bool { args.len() == 1 } else { args.len() == 1 || args.len() == 3 };
+        if !counts_ok {
+            let n = args.len();
+            let msg = if t == SymType::Bool {
+                format!("`{lower}` takes one argument, a name, e.g. `({lower} 'b)`; got {n}")
+            } else {
+                format!("`{lower}` takes a name and optionally LOW and HIGH bounds, e.g. `({lower} 'x 0 3)`; got {n} argument{}", if n == 1 { "" } else { "s" })
+            };
+            return self.err(f, msg);
+        }
+        let n = &args[0];
+        let bad_name =
+            |me: &mut Self| me.err(n, format!("the name of `{lower}` must be a quoted symbol or a string, e.g. `'x`"));
+        let display: Operand = match n.kind() {
+            FormKind::Prefixed(SyntaxKind::QUOTE) => match n.items().first().and_then(|s| s.as_symbol()) {
+                Some(s) => Operand::Str(Arc::from(s.name.to_lowercase().as_str())),
+                None => return bad_name(self),
+            },
+            FormKind::Str(s) => Operand::Str(Arc::from(s.to_lowercase().as_str())),
+            FormKind::Atom(Atom::Symbol(s)) if s.keyword => Operand::Str(Arc::from(s.name.to_lowercase().as_str())),
+            FormKind::Atom(Atom::Symbol(s)) if s.name != "T" && s.name != "NIL" => self.expr(n)?.op,
+            FormKind::List | FormKind::Prefixed(SyntaxKind::QUASIQUOTE) => {
+                let v = self.expr(n)?;
+                self.spill_var(v).op
+            }
+            _ => return bad_name(self),
+        };
+        let mut bounds = Vec::new();
+        for b in &args[1..] {
+            let literal_ok = match b.kind() {
+                FormKind::Atom(Atom::Int(_)) => true,
+                FormKind::Atom(Atom::Ratio(_) | Atom::Float(_)) => t == SymType::Real,
+                FormKind::Atom(Atom::Symbol(s)) => !s.keyword && s.name != "T" && s.name != "NIL",
+                FormKind::List => true,
+                _ => false,
+            };
+            if !literal_ok {
+                let what = if t == SymType::Int { "integers" } else { "numbers" };
+                return self.err(b, format!("the bounds of `{lower}` must be {what}"));
+            }
+            let v = self.expr(b)?;
+            bounds.push(self.spill_var(v).op);
+        }
         let base = match &display {
             Operand::Str(s) => names::local(&s.to_uppercase()),
             _ => "sym".to_string(),
@@ -2138,21 +2028,12 @@ impl<'g> Lower<'g> {
         if self.body.in_fn {
             self.body.locals.push(v);
         }
-        self.emit(InstrKind::Sym(v, t, Some(display)));
-        match (args.get(1), args.get(2)) {
-            (None, None) => {}
-            (Some(lo), Some(hi)) if t != SymType::Bool => {
-                let lo = self.expr(lo)?;
-                let c = self.binop(BinOp::Ge, Operand::Var(v), lo.op);
-                self.emit(InstrKind::Assume(c));
-                let hi = self.expr(hi)?;
-                let c = self.binop(BinOp::Le, Operand::Var(v), hi.op);
-                self.emit(InstrKind::Assume(c));
-            }
-            _ => {
-                return self
-                    .err(f, format!("`{}` takes a name and optionally LOW and HIGH bounds", name.to_lowercase()))
-            }
+        self.with_span(f, |me| me.emit(InstrKind::Sym(v, t, Some(display))));
+        if let [lo, hi] = &bounds[..] {
+            let c = self.binop(BinOp::Ge, Operand::Var(v), lo.clone());
+            self.emit(InstrKind::Assume(c));
+            let c = self.binop(BinOp::Le, Operand::Var(v), hi.clone());
+            self.emit(InstrKind::Assume(c));
         }
         Ok(Val { op: Operand::Var(v), boolean: t == SymType::Bool })
     }
@@ -2188,14 +2069,6 @@ impl<'g> Lower<'g> {
             ops.push(v);
         }
         Ok(Val::of(self.call_builtin("designator", ops)))
-    }
-}
-
-fn describe_arity(sig: &Signature) -> String {
-    if sig.optional == 0 {
-        format!("{}", sig.required)
-    } else {
-        format!("{} to {}", sig.required, sig.required + sig.optional)
     }
 }
 
@@ -2266,6 +2139,15 @@ fn numeric_vars(f: &Form, numeric: bool, out: &mut Vec<Form>) {
     for a in &items[1..] {
         numeric_vars(a, child_numeric, out);
     }
+}
+
+/// The arguments of a call that cannot match its callee's lambda list, made sure not to match
+/// its IPVL arity either, so that the call is an `arity` violation when it runs.
+fn mismatched(mut ops: Vec<Operand>, ipvl_arity: usize) -> Vec<Operand> {
+    if ops.len() == ipvl_arity {
+        ops.push(Operand::Bool(false));
+    }
+    ops
 }
 
 /// Collapses white space so a form's text fits in a one-line message.

@@ -215,24 +215,15 @@ impl Compiler {
             }
             let items = f.items();
             match head_name(f).as_deref() {
-                Some("DEFVAR" | "DEFPARAMETER" | "DEFCONSTANT") => {
+                Some(h) if lower::VARIABLE_DEFINERS.contains(&h) => {
                     if let Some(s) = items.get(1).and_then(|v| v.as_symbol()) {
                         g.specials.insert(s.name);
                     }
                 }
-                Some("DEFUN" | "DEF-CRAM-FUNCTION" | "DEF-TOP-LEVEL-CRAM-FUNCTION" | "DEF-PLAN") => {
+                Some(h) if lower::FUNCTION_DEFINERS.contains(&h) => {
                     if let (Some(s), Some(params)) = (items.get(1).and_then(|v| v.as_symbol()), items.get(2)) {
                         if let Ok(ll) = lambda_list(params) {
-                            g.functions.insert(
-                                s.name.clone(),
-                                Signature {
-                                    ipvl: names::function(&s.name),
-                                    required: ll.required.len(),
-                                    optional: ll.optional.len(),
-                                    keys: ll.keys.iter().map(|k| k.0.clone()).collect(),
-                                    rest: ll.rest.is_some(),
-                                },
-                            );
+                            g.functions.insert(s.name.clone(), ll.signature(names::function(&s.name)));
                         }
                     }
                 }
@@ -469,8 +460,27 @@ impl Assembly {
         };
         let mut fn_index: FxHashMap<Name, usize> = FxHashMap::default();
         let mut prologues: Vec<usize> = Vec::new();
+        // Undeclared globals exist from the start (unassigned), so that a function's `setq`
+        // reaches them (see `lower/undeclared.rs`).
+        let mut seen = rustc_hash::FxHashSet::default();
+        for (_, _, frag) in frags {
+            for (g, flag) in &frag.undeclared {
+                let g = intern(&mut prog, &frag.names[g.0 as usize]);
+                let flag = intern(&mut prog, &frag.names[flag.0 as usize]);
+                if seen.insert(g) {
+                    for n in [g, flag] {
+                        let kind =
+                            InstrKind::Assign { dst: n, expr: Expr::Operand(Operand::Bool(false)), is_let: false };
+                        prog.top.push(Instr { kind, loc: Loc { line: 1, col: 1, ..Loc::default() } });
+                    }
+                }
+            }
+        }
         for (k, (file, base, frag)) in frags.iter().enumerate() {
             let map: Vec<Name> = frag.names.iter().map(|s| intern(&mut prog, s)).collect();
+            for (n, lisp) in &frag.sources {
+                prog.source_names.entry(map[n.0 as usize]).or_insert_with(|| lisp.clone());
+            }
             // Top-level labels share one scope: give each fragment's its own prefix.
             let label_map: Vec<Name> = frag.names.iter().map(|s| intern(&mut prog, &format!("f{k}_{s}"))).collect();
             let fix_loc = |loc: &mut Loc| {

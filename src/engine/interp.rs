@@ -152,7 +152,7 @@ impl<'a> Executor<'a> {
                     self.error(
                         st,
                         ViolationKind::UndefinedVariable,
-                        format!("`unlet` of undefined variable `{}`", prog.name(*n)),
+                        format!("`unlet` of undefined variable `{}`", prog.source_name(*n)),
                     );
                     Flow::End
                 }
@@ -253,7 +253,8 @@ impl<'a> Executor<'a> {
             let name = prog.name(c.func);
             return match self.builtin(st, name, &args) {
                 None => {
-                    self.error(st, ViolationKind::UnknownFunction, format!("call of unknown function `{name}`"));
+                    let shown = prog.source_name(c.func);
+                    self.error(st, ViolationKind::UnknownFunction, format!("call of unknown function `{shown}`"));
                     Flow::End
                 }
                 Some(None) => Flow::End,
@@ -271,17 +272,19 @@ impl<'a> Executor<'a> {
         };
         let func = &prog.functions[f];
         if func.params.len() != args.len() {
-            self.error(
-                st,
-                ViolationKind::Arity,
-                format!(
+            // A compiled function's IPVL parameters (supplied flags, captured variables) are not
+            // its source parameters: name it as the plan does, without counts that would mislead.
+            let message = match &func.display {
+                Some(d) => format!("`{d}` was called with the wrong number of arguments"),
+                None => format!(
                     "`{}` takes {} argument{} but was called with {}",
                     prog.name(func.name),
                     func.params.len(),
                     if func.params.len() == 1 { "" } else { "s" },
                     args.len()
                 ),
-            );
+            };
+            self.error(st, ViolationKind::Arity, message);
             return Flow::End;
         }
         let traced: Option<Arc<[Value]>> = (self.trace_fn == Some(f)).then(|| args.clone().into());
@@ -508,7 +511,7 @@ impl<'a> Executor<'a> {
                     self.error(
                         st,
                         ViolationKind::UndefinedVariable,
-                        format!("undefined variable `{}`", self.prog.name(*n)),
+                        format!("undefined variable `{}`", self.prog.source_name(*n)),
                     );
                     return None;
                 }

@@ -40,6 +40,9 @@ pub struct Program {
     /// Top-level code; execution starts at its first instruction.
     pub top: Vec<Instr>,
     pub functions: Vec<Function>,
+    /// The source-language name an IPVL name stands for (a compiled plan's `*world-size*` for
+    /// `g_world_size`), for messages; names without an entry are shown as they are.
+    pub source_names: std::collections::BTreeMap<Name, Arc<str>>,
 }
 
 #[derive(Clone, Debug)]
@@ -183,6 +186,11 @@ impl SymType {
 impl Program {
     pub fn name(&self, n: Name) -> &str {
         self.names.get(n.0 as usize).map(|s| &**s).unwrap_or("?")
+    }
+
+    /// The name to show for `n` in messages: the source name it stands for, else itself.
+    pub fn source_name(&self, n: Name) -> &str {
+        self.source_names.get(&n).map(|s| &**s).unwrap_or_else(|| self.name(n))
     }
 
     pub fn file(&self, loc: Loc) -> &str {
