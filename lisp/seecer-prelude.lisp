@@ -203,7 +203,24 @@
                                     (error () ""))))
     (t (values "lisp-error" (cl:format nil "~a" (type-of e))))))
 
+(defvar *baseline* nil)   ; the symbols of seecer-user before any run
+
+(defun plan-symbols ()
+  (let ((pkg (find-package :seecer-user)) (out nil))
+    (do-symbols (s pkg)
+      (when (eq (symbol-package s) pkg) (push s out)))
+    out))
+
+(defun reset-plan-state ()
+  "Forgets the functions and global values earlier runs defined, so that every run starts
+as a fresh `sbcl --script PLAN` would (a call before the plan's defun stays undefined)."
+  (dolist (s (plan-symbols))
+    (unless (member s *baseline*)
+      (when (fboundp s) (fmakunbound s))
+      (when (and (boundp s) (not (constantp s))) (makunbound s)))))
+
 (defun run-once (plan)
+  (reset-plan-state)
   (setf *pos* 0 *counts* nil)
   (let ((out *standard-output*))
     (multiple-value-bind (kind message)
@@ -240,6 +257,7 @@
                 for eq = (position #\= s)
                 collect (cons (cl:format nil "*~a*" (subseq s 0 eq)) (read-value (subseq s (1+ eq))))))
     (setf sb-ext:*evaluator-mode* :interpret)
+    (setf *baseline* (plan-symbols))
     (cond ((string= mode "enumerate")
            (setf *mode* :enumerate)
            (setf (fill-pointer *trail*) 0)

@@ -65,6 +65,8 @@ pub struct Frag {
     pub prologues: Vec<usize>,
     pub diags: Vec<CDiag>,
     pub failed: bool,
+    /// The index in `functions` of the function a top-level `defun` defines.
+    pub defun: Option<usize>,
     /// IPVL names that stand for a name of the plan (globals, functions), with that name as
     /// the plan spells it: messages show it instead of the IPVL name.
     pub sources: Vec<(Name, Arc<str>)>,
@@ -149,6 +151,7 @@ pub struct Lower<'g> {
     fn_name: String,
     sources: FxHashMap<Name, Arc<str>>,
     undeclared: Vec<(Name, Name)>,
+    defun: Option<usize>,
 }
 
 /// Symbol names of the packages whose symbols the compiler knows (`cl:car`, `cpl:par`, …).
@@ -247,6 +250,7 @@ impl<'g> Lower<'g> {
             fn_name: prefix.to_string(),
             sources: FxHashMap::default(),
             undeclared: Vec::new(),
+            defun: None,
         }
     }
 
@@ -268,6 +272,7 @@ impl<'g> Lower<'g> {
             failed,
             sources,
             undeclared: self.undeclared,
+            defun: self.defun,
         }
     }
 
@@ -546,6 +551,7 @@ impl<'g> Lower<'g> {
         }
         let loc = Loc { file: self.file, line: 0, col: 0, start: self.span.0, end: self.span.1 };
         let func = self.function_body(&ipvl, &ll, &[], body, &name.name, loc)?;
+        self.defun = Some(self.functions.len());
         self.functions.push(func);
         Ok(())
     }

@@ -8,6 +8,7 @@
 //! then concatenates fragments in execution order into one [`Program`] whose instructions
 //! carry the file, line, column and byte range of the Lisp form they came from.
 
+mod dispatch;
 mod lower;
 pub mod names;
 
@@ -208,6 +209,7 @@ impl Compiler {
 
         // What the program defines.
         let mut g = Globals::default();
+        let mut diags = Vec::new();
         for it in &st.items {
             let f = &it.form;
             if !f.is_list() {
@@ -223,12 +225,25 @@ impl Compiler {
                 Some(h) if lower::FUNCTION_DEFINERS.contains(&h) => {
                     if let (Some(s), Some(params)) = (items.get(1).and_then(|v| v.as_symbol()), items.get(2)) {
                         if let Ok(ll) = lambda_list(params) {
-                            g.functions.insert(s.name.clone(), ll.signature(names::function(&s.name)));
+                            let sig = ll.signature(names::function(&s.name));
+                            if g.functions.get(&s.name).is_some_and(|old| *old != sig) {
+                                // Callers are compiled against one argument layout.
+                                let (start, end) = (u32::from(f.range().start()), u32::from(f.range().end()));
+                                let msg = format!(
+                                    "`{}` is defined again with a different lambda list: redefining a function with other parameters is not in the verifiable subset yet",
+                                    s.name.to_lowercase()
+                                );
+                                diags.push((it.file, start, end, msg));
+                            }
+                            g.functions.insert(s.name.clone(), sig);
                         }
                     }
                 }
                 _ => {}
             }
+        }
+        for (file, start, end, msg) in diags {
+            st.diag(file, start, end, Severity::Error, msg);
         }
         for (name, value) in &opts.set {
             let lisp = format!("*{}*", name.trim_matches('*').to_uppercase());
@@ -447,26 +462,16 @@ impl Assembly {
     fn assemble(&self, frags: &[(u32, u32, Arc<Frag>)]) -> Program {
         let indexes: Vec<LineIndex> = self.texts.iter().map(|t| LineIndex::new(t)).collect();
         let mut prog = Program { files: self.files.clone(), ..Program::default() };
-        let mut interner: FxHashMap<Arc<str>, Name> = FxHashMap::default();
-        let mut intern = |prog: &mut Program, s: &str| -> Name {
-            if let Some(n) = interner.get(s) {
-                return *n;
-            }
-            let n = Name(prog.names.len() as u32);
-            let a: Arc<str> = Arc::from(s);
-            prog.names.push(a.clone());
-            interner.insert(a, n);
-            n
-        };
-        let mut fn_index: FxHashMap<Name, usize> = FxHashMap::default();
+        let mut names = dispatch::Interner::default();
+        let mut origins = dispatch::Origins::default();
         let mut prologues: Vec<usize> = Vec::new();
         // Undeclared globals exist from the start (unassigned), so that a function's `setq`
         // reaches them (see `lower/undeclared.rs`).
         let mut seen = rustc_hash::FxHashSet::default();
         for (_, _, frag) in frags {
             for (g, flag) in &frag.undeclared {
-                let g = intern(&mut prog, &frag.names[g.0 as usize]);
-                let flag = intern(&mut prog, &frag.names[flag.0 as usize]);
+                let g = names.intern(&mut prog, &frag.names[g.0 as usize]);
+                let flag = names.intern(&mut prog, &frag.names[flag.0 as usize]);
                 if seen.insert(g) {
                     for n in [g, flag] {
                         let kind =
@@ -477,22 +482,47 @@ impl Assembly {
             }
         }
         for (k, (file, base, frag)) in frags.iter().enumerate() {
-            let map: Vec<Name> = frag.names.iter().map(|s| intern(&mut prog, s)).collect();
+            let map: Vec<Name> = frag.names.iter().map(|s| names.intern(&mut prog, s)).collect();
             for (n, lisp) in &frag.sources {
                 prog.source_names.entry(map[n.0 as usize]).or_insert_with(|| lisp.clone());
             }
             // Top-level labels share one scope: give each fragment's its own prefix.
-            let label_map: Vec<Name> = frag.names.iter().map(|s| intern(&mut prog, &format!("f{k}_{s}"))).collect();
+            let label_map: Vec<Name> = frag.names.iter().map(|s| names.intern(&mut prog, &format!("f{k}_{s}"))).collect();
             let fix_loc = |loc: &mut Loc| {
                 let start = base + loc.start;
                 let end = base + loc.end;
                 let (line, col) = indexes[*file as usize].line_col(&self.texts[*file as usize], start as usize);
                 *loc = Loc { file: *file, line, col, start, end };
             };
+            // Function names already taken by an earlier fragment: each definition is its own
+            // IPVL function (see `dispatch.rs`), and lifted local functions keep unique names.
+            let mut rename: FxHashMap<Name, Name> = FxHashMap::default();
+            for func in &frag.functions {
+                let n = map[func.name.0 as usize];
+                if origins.defs.contains_key(&n) || origins.locals.contains_key(&n) {
+                    let fresh = {
+                        let base = prog.names[n.0 as usize].clone();
+                        names.unused(&mut prog, &base)
+                    };
+                    rename.insert(n, fresh);
+                }
+            }
+            let defun_name = frag.defun.map(|i| map[frag.functions[i].name.0 as usize]);
+            let local_rename = |i: &mut Instr| {
+                if let InstrKind::Call(c) | InstrKind::Assign { expr: Expr::Call(c), .. } = &mut i.kind {
+                    if Some(c.func) != defun_name {
+                        if let Some(r) = rename.get(&c.func) {
+                            c.func = *r;
+                        }
+                    }
+                }
+            };
+            origins.top_start.push(prog.top.len());
             let offset = prog.top.len();
             for ins in &frag.top {
                 let mut i = ins.clone();
                 remap(&mut i, &map, Some(&label_map), offset);
+                local_rename(&mut i);
                 fix_loc(&mut i.loc);
                 prog.top.push(i);
             }
@@ -502,30 +532,32 @@ impl Assembly {
                 for ins in &func.body {
                     let mut i = ins.clone();
                     remap(&mut i, &map, None, 0);
+                    local_rename(&mut i);
                     fix_loc(&mut i.loc);
                     body.push(i);
                 }
                 let mut loc = func.loc;
                 fix_loc(&mut loc);
+                let name = map[func.name.0 as usize];
                 let f = Function {
-                    name: map[func.name.0 as usize],
+                    name: rename.get(&name).copied().unwrap_or(name),
                     display: func.display.clone(),
                     params: func.params.iter().map(|p| map[p.0 as usize]).collect(),
                     body,
                     loc,
                 };
-                // A later definition replaces an earlier one, as in Lisp.
-                match fn_index.get(&f.name) {
-                    Some(&i) => {
-                        prog.functions[i] = f;
-                        prologues[i] = prologue;
-                    }
-                    None => {
-                        fn_index.insert(f.name, prog.functions.len());
-                        prog.functions.push(f);
-                        prologues.push(prologue);
-                    }
+                let id = prog.functions.len();
+                if frag.defun == Some(fi) {
+                    origins.defs.entry(name).or_default().push((k, id));
+                } else {
+                    origins.locals.insert(f.name, id);
                 }
+                if let Some(s) = prog.source_names.get(&name).cloned() {
+                    prog.source_names.insert(f.name, s);
+                }
+                origins.function_frag.push((k, frag.defun.is_some()));
+                prog.functions.push(f);
+                prologues.push(prologue);
             }
         }
         // A function's prologue declares its locals so that none of them falls back to a
@@ -565,14 +597,7 @@ impl Assembly {
             }
             f.body = body;
         }
-        // Resolve calls.
-        let resolve = |c: &mut Call| c.target = fn_index.get(&c.func).copied();
-        for ins in prog.top.iter_mut().chain(prog.functions.iter_mut().flat_map(|f| f.body.iter_mut())) {
-            match &mut ins.kind {
-                InstrKind::Call(c) | InstrKind::Assign { expr: Expr::Call(c), .. } => resolve(c),
-                _ => {}
-            }
-        }
+        dispatch::resolve(&mut prog, &origins, &mut names);
         prog
     }
 }

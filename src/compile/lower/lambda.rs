@@ -1,4 +1,4 @@
-//! Lambda lists: parsing (`&optional`, `&rest`/`&body`, `&key` with `((:kw var) default sp)`,
+//! Lambda lists: parsing (`&optional`, `&rest`, `&key` with `((:kw var) default sp)`,
 //! `&allow-other-keys`, `&aux`), the IPVL argument layout of a call, and the binding of the
 //! parameters in the callee (sequential, as in Lisp: a default sees the parameters before it,
 //! and a special parameter is bound dynamically for the call).
@@ -73,7 +73,8 @@ pub fn lambda_list(list: &Form) -> Result<LambdaList, (Form, String)> {
         if let Some(s) = p.as_symbol().filter(|s| s.name.starts_with('&')) {
             let next = match s.name.as_str() {
                 "&OPTIONAL" => Section::Optional,
-                "&REST" | "&BODY" => Section::Rest,
+                "&REST" => Section::Rest,
+                "&BODY" => return Err((p.clone(), "`&body` is only allowed in macro lambda lists; use `&rest`".into())),
                 "&KEY" => Section::Key,
                 "&ALLOW-OTHER-KEYS" => Section::AllowOtherKeys,
                 "&AUX" => Section::Aux,

@@ -1,0 +1,26 @@
+; expect: violated
+; &rest together with &key sees the keyword arguments; &allow-other-keys and
+; :allow-other-keys t accept unknown keywords; an unknown keyword otherwise is an error
+; when the call runs (SBCL: program-error).
+(defun rk (&rest all &key a (b 2)) (list all a b))
+(defun ork (x &optional y &rest all &key z) (list x y all z))
+(defun other (&key a &allow-other-keys) a)
+(defun strict (&key a) a)
+(defun key-only (&key) 0)
+(let ((n (sym-int 'n 0 3)))
+  (assert (equal (rk) '(nil nil 2)))
+  (assert (equal (rk :a n) (list (list :a n) n 2)))
+  (assert (equal (rk :b 5 :a 1) '((:b 5 :a 1) 1 5)))
+  (assert (equal (rk :a 1 :a 2) '((:a 1 :a 2) 1 2)))
+  (assert (equal (ork 1) '(1 nil nil nil)))
+  (assert (equal (ork 1 2 :z 3) '(1 2 (:z 3) 3)))
+  (assert (= (other :a n :c 4) n))
+  (assert (null (other :zz 1)))
+  (assert (= (strict :a 1 :b 2 :allow-other-keys t) 1))
+  (assert (= (key-only) 0))
+  (when (= n 1)
+    (strict :b 2))
+  (when (= n 2)
+    (strict :a 1 :allow-other-keys nil :b 3))
+  (when (= n 3)
+    (key-only :a 1)))

@@ -1,0 +1,23 @@
+; setq, setf, incf, decf, push and pop of an undeclared variable assign the global
+; wherever they run: at top level, in let bodies, in loops, in functions and local
+; functions.
+(setq top 1)
+(defun bump () (incf top) (decf top 2) (incf top 3))
+(defun note (x) (push x seen))
+(defun take () (pop seen))
+(let ((a (sym-int 'a 0 2)))
+  (setf seen nil)
+  (bump)
+  (assert (= top 3))
+  (let ((z 5))
+    (setq from-let (+ z a)))
+  (assert (= from-let (+ 5 a)))
+  (dotimes (i 3) (note i))
+  (assert (equal seen '(2 1 0)))
+  (assert (= (take) 2))
+  (assert (equal seen '(1 0)))
+  (loop for i from 1 to 2 do (setq last-i i))
+  (assert (= last-i 2))
+  (flet ((set-it (v) (setf counter v)))
+    (set-it a))
+  (assert (= counter a)))
