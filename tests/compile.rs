@@ -258,6 +258,57 @@ fn errors_have_messages_and_spans() {
         ("(member 1)", "`member` takes 2 arguments, got 1", 1, 1),
         ("`(a ,)", "expected a form after this", 1, 5),
         ("(if 1 2 3 4)", "`if` takes 2 or 3 arguments, got 4", 1, 1),
+        ("(defun f (x &body b) b)", "`&body` is only allowed in macro lambda lists", 1, 13),
+        ("(defun f (&key a &optional b) a)", "`&optional` is out of place in this lambda list", 1, 18),
+        ("(defun f (&aux a &rest b) a)", "`&rest` is out of place in this lambda list", 1, 18),
+        ("(defun f (&optional a &allow-other-keys) a)", "`&allow-other-keys` must follow `&key`", 1, 23),
+        ("(defun f (&key a &allow-other-keys b) a)", "no parameters may follow `&allow-other-keys`", 1, 36),
+        ("(defun f (&rest) 1)", "`&rest` needs a variable", 1, 11),
+        ("(defun f (&rest &key a) 1)", "`&rest` needs a variable", 1, 11),
+        ("(defun f (&rest a b) 1)", "`&rest` takes exactly one variable", 1, 19),
+        ("(defun f (x &optional x) x)", "the parameter `x` appears twice", 1, 23),
+        ("(defun f (&optional (a 1 a)) a)", "the parameter `a` appears twice", 1, 26),
+        ("(defun f (&key ((a) 1)) a)", "expected `(:keyword variable)`", 1, 17),
+        ("(defun f (&optional (a 1 2)) a)", "expected a variable name", 1, 26),
+        ("(defun f (&aux (a 1 2)) a)", "a parameter is `(name [default [supplied-p]])`", 1, 16),
+        ("(defun f (:k) 1)", "expected a parameter name", 1, 11),
+        (
+            "(defun f (&key a) a)\n(f :allow-other-keys x :b 1)",
+            "the value of `:allow-other-keys` must be a constant",
+            2,
+            22,
+        ),
+        ("(defun f (x) x)\n(defun f (x y) x)", "`f` is defined again with a different lambda list", 2, 1),
+        (
+            "(defun f (x) (def-plan g () 1))",
+            "`def-plan` inside another form is not in the verifiable subset yet",
+            1,
+            14,
+        ),
+        ("(progn (def-cram-function g () 1))", "`def-cram-function` inside another form", 1, 8),
+        ("(when t (def-top-level-cram-function g () 1))", "`def-top-level-cram-function` inside another form", 1, 9),
+        ("(let () (defparameter *p* 1))", "`defparameter` inside another form", 1, 9),
+        ("(defun f () (in-package :foo))", "`in-package` inside another form", 1, 13),
+        ("(defmacro m (x) x)", "`defmacro` is not in the verifiable subset yet", 1, 1),
+        ("(defun f () (defmacro m (x) x))", "`defmacro` is not in the verifiable subset yet", 1, 13),
+        ("(defstruct point x y)", "`defstruct` is not in the verifiable subset yet", 1, 1),
+        (
+            "(sym-int 'x 0)",
+            "`sym-int` takes a name and optionally LOW and HIGH bounds, e.g. `(sym-int 'x 0 3)`; got 2 arguments",
+            1,
+            1,
+        ),
+        ("(sym-int 'x 0 1 2)", "`sym-int` takes a name and optionally LOW and HIGH bounds", 1, 1),
+        ("(sym-real 'x 0)", "`sym-real` takes a name and optionally LOW and HIGH bounds", 1, 1),
+        ("(sym-bool 'b 0 1)", "`sym-bool` takes one argument, a name, e.g. `(sym-bool 'b)`; got 3", 1, 1),
+        ("(sym-bool)", "`sym-bool` takes one argument, a name", 1, 1),
+        ("(sym-int 3)", "the name of `sym-int` must be a quoted symbol or a string", 1, 10),
+        ("(sym-bool nil)", "the name of `sym-bool` must be a quoted symbol or a string", 1, 11),
+        ("(sym-real '3)", "the name of `sym-real` must be a quoted symbol or a string", 1, 11),
+        ("(sym-int 'x 0 2.5)", "the bounds of `sym-int` must be integers", 1, 15),
+        ("(sym-int 'x 1/2 3)", "the bounds of `sym-int` must be integers", 1, 13),
+        ("(sym-int 'x \"0\" 3)", "the bounds of `sym-int` must be integers", 1, 13),
+        ("(sym-real 'x :a 3)", "the bounds of `sym-real` must be numbers", 1, 14),
     ];
     let mut failures = Vec::new();
     for (src, msg, line, col) in cases {
@@ -272,6 +323,39 @@ fn errors_have_messages_and_spans() {
                 failures.push(format!("{src:?}: at {}:{}, not {line}:{col}: {e}", e.line, e.col))
             }
             Some(e) => assert!(e.end >= e.start),
+        }
+    }
+    assert!(failures.is_empty(), "{}", failures.join("\n"));
+}
+
+/// Violations name variables and functions as the plan spells them, never by their IPVL names.
+#[test]
+fn run_time_messages_use_the_plans_names() {
+    let cases: &[(&str, &str)] = &[
+        ("(print *never-defined*)", "undefined variable `*never-defined*`"),
+        ("(defun f () *late*)\n(f)\n(defvar *late* 1)", "undefined variable `*late*`"),
+        ("(print foo-bar)", "undefined variable `foo-bar`"),
+        ("(defun f () (+ 1 never-set))\n(f)", "undefined variable `never-set`"),
+        ("(list-stuff 1)", "call of unknown function `list-stuff`"),
+        ("(truthy 1)", "call of unknown function `truthy`"),
+        ("(defun g () (h))\n(g)\n(defun h () 1)", "call of unknown function `h`"),
+        ("(later 1)\n(defun later (x) x)", "call of unknown function `later`"),
+        ("(defun two (a b) (+ a b))\n(two 1)", "`two` was called with the wrong number of arguments"),
+        ("(defun opt (a &optional b) a)\n(opt 1 2 3)", "`opt` was called with the wrong number of arguments"),
+        ("(defun k (&key a) a)\n(k :b 1)", "`k` was called with the wrong number of arguments"),
+        ("(defun k (&key a) a)\n(k :a)", "`k` was called with the wrong number of arguments"),
+        ("(flet ((step-it (x) x)) (step-it))", "`step-it` was called with the wrong number of arguments"),
+        (
+            "(let ((y 1)) (flet ((g (a &optional b) (+ a y))) (g 1 2 3)))",
+            "`g` was called with the wrong number of arguments",
+        ),
+    ];
+    let mut failures = Vec::new();
+    for (src, msg) in cases {
+        let r = verify(src);
+        let msgs: Vec<&str> = r.violations.iter().map(|v| v.message.as_str()).collect();
+        if msgs.as_slice() != [*msg] {
+            failures.push(format!("{src:?}: {msgs:?}, expected [{msg:?}]"));
         }
     }
     assert!(failures.is_empty(), "{}", failures.join("\n"));

@@ -85,7 +85,7 @@ impl Origins {
 /// call's definition depends on when it runs.
 pub(super) fn resolve(prog: &mut Program, o: &Origins, names: &mut Interner) {
     let mut dispatched: FxHashMap<Name, Name> = FxHashMap::default(); // defined name → `_D_…`
-    // Top-level code.
+                                                                      // Top-level code.
     let mut top = std::mem::take(&mut prog.top);
     let mut frag = 0;
     for (j, ins) in top.iter_mut().enumerate() {
@@ -105,13 +105,20 @@ pub(super) fn resolve(prog: &mut Program, o: &Origins, names: &mut Interner) {
         for (j, ins) in body.iter_mut().enumerate() {
             let loc = ins.loc;
             let Some(c) = call_of(ins) else { continue };
-            let dynamic = resolve_static(prog, o, names, c, |defs| {
-                if after {
-                    o.reach_after(defs, k)
-                } else {
-                    o.reach_at(defs, k)
-                }
-            });
+            let dynamic =
+                resolve_static(
+                    prog,
+                    o,
+                    names,
+                    c,
+                    |defs| {
+                        if after {
+                            o.reach_after(defs, k)
+                        } else {
+                            o.reach_at(defs, k)
+                        }
+                    },
+                );
             if dynamic {
                 let defs = &o.defs[&c.func];
                 let flag = *dispatched
@@ -207,7 +214,9 @@ fn dispatch(
     let end = label(names, prog, 0);
     let with_call = |c: Call| -> InstrKind {
         match &ins.kind {
-            InstrKind::Assign { dst, is_let, .. } => InstrKind::Assign { dst: *dst, expr: Expr::Call(c), is_let: *is_let },
+            InstrKind::Assign { dst, is_let, .. } => {
+                InstrKind::Assign { dst: *dst, expr: Expr::Call(c), is_let: *is_let }
+            }
             _ => InstrKind::Call(c),
         }
     };

@@ -487,7 +487,8 @@ impl Assembly {
                 prog.source_names.entry(map[n.0 as usize]).or_insert_with(|| lisp.clone());
             }
             // Top-level labels share one scope: give each fragment's its own prefix.
-            let label_map: Vec<Name> = frag.names.iter().map(|s| names.intern(&mut prog, &format!("f{k}_{s}"))).collect();
+            let label_map: Vec<Name> =
+                frag.names.iter().map(|s| names.intern(&mut prog, &format!("f{k}_{s}"))).collect();
             let fix_loc = |loc: &mut Loc| {
                 let start = base + loc.start;
                 let end = base + loc.end;

@@ -74,7 +74,9 @@ pub fn lambda_list(list: &Form) -> Result<LambdaList, (Form, String)> {
             let next = match s.name.as_str() {
                 "&OPTIONAL" => Section::Optional,
                 "&REST" => Section::Rest,
-                "&BODY" => return Err((p.clone(), "`&body` is only allowed in macro lambda lists; use `&rest`".into())),
+                "&BODY" => {
+                    return Err((p.clone(), "`&body` is only allowed in macro lambda lists; use `&rest`".into()))
+                }
                 "&KEY" => Section::Key,
                 "&ALLOW-OTHER-KEYS" => Section::AllowOtherKeys,
                 "&AUX" => Section::Aux,
@@ -121,7 +123,7 @@ pub fn lambda_list(list: &Form) -> Result<LambdaList, (Form, String)> {
             }
             v => (None, v),
         };
-        let Some(var) = var.filter(|v| is_variable(v)) else {
+        let Some(var) = var.filter(is_variable) else {
             return Err((p.clone(), "expected a parameter name".into()));
         };
         for v in std::iter::once(&var).chain(supplied.iter()) {
