@@ -34,5 +34,7 @@
   (setq *w* 9)
   (assert (= (opt) 7))
   (assert (= *w* 9))
+  (assert (equal (flet ((lf (*w* &optional (*v* (w))) (list (w) (v)))) (lf a)) (list a a)))
+  (assert (equal (list *w* *v*) '(9 100)))
   (when (= a 3)
     (assert (= (w) (second (req 0 a))))))
