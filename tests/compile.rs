@@ -349,6 +349,10 @@ fn run_time_messages_use_the_plans_names() {
             "(let ((y 1)) (flet ((g (a &optional b) (+ a y))) (g 1 2 3)))",
             "`g` was called with the wrong number of arguments",
         ),
+        // A built-in's failed check is one violation (not also an unknown function), named as
+        // the plan writes it.
+        ("(let ((x 5)) (setf (nth 0 x) 1))", "`(setf nth)` needs a list, got int"),
+        ("(car 5)", "`car` needs a list, got int"),
     ];
     let mut failures = Vec::new();
     for (src, msg) in cases {

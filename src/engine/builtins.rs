@@ -44,6 +44,18 @@ pub const BUILTINS: &[&str] = &[
 
 type R = Option<Option<Value>>;
 
+/// The name a plan knows a built-in by, for messages (`set_nth` is `(setf nth)`).
+fn shown(name: &str) -> &str {
+    match name {
+        "set_nth" => "(setf nth)",
+        "desig_prop" => "desig-prop-value",
+        "type_error" => "ecase",
+        "symbol" => "quote",
+        "designator" => "a",
+        _ => name,
+    }
+}
+
 impl Executor<'_> {
     /// Runs built-in `name`; `None` if there is no such built-in, `Some(None)` if the path
     /// ended (a violation was reported).
@@ -195,7 +207,11 @@ impl Executor<'_> {
             }
             "min" | "max" => {
                 let Some((first, rest)) = args.split_first() else {
-                    return self.fail(st, ViolationKind::Arity, format!("`{name}` needs at least one argument"));
+                    return self.fail(
+                        st,
+                        ViolationKind::Arity,
+                        format!("`{}` needs at least one argument", shown(name)),
+                    );
                 };
                 let mut acc = self.number_arg(st, name, first)?;
                 for a in rest {
@@ -270,7 +286,8 @@ impl Executor<'_> {
                     st,
                     ViolationKind::Arity,
                     format!(
-                        "`{name}` takes {N} argument{} but was called with {}",
+                        "`{}` takes {N} argument{} but was called with {}",
+                        shown(name),
                         if N == 1 { "" } else { "s" },
                         args.len()
                     ),
@@ -284,7 +301,11 @@ impl Executor<'_> {
         match v.list_items() {
             Some(items) => Some(items),
             None => {
-                self.error(st, ViolationKind::TypeError, format!("`{name}` needs a list, got {}", v.type_name()));
+                self.error(
+                    st,
+                    ViolationKind::TypeError,
+                    format!("`{}` needs a list, got {}", shown(name), v.type_name()),
+                );
                 None
             }
         }
@@ -294,7 +315,11 @@ impl Executor<'_> {
         match v.scalar() {
             Some(t) if v.is_number() => Some(t.clone()),
             _ => {
-                self.error(st, ViolationKind::TypeError, format!("`{name}` needs a number, got {}", v.type_name()));
+                self.error(
+                    st,
+                    ViolationKind::TypeError,
+                    format!("`{}` needs a number, got {}", shown(name), v.type_name()),
+                );
                 None
             }
         }
@@ -307,7 +332,7 @@ impl Executor<'_> {
                 self.error(
                     st,
                     ViolationKind::TypeError,
-                    format!("`{name}` needs a concrete string, got {}", v.type_name()),
+                    format!("`{}` needs a concrete string, got {}", shown(name), v.type_name()),
                 );
                 None
             }
@@ -317,19 +342,27 @@ impl Executor<'_> {
     fn index_arg(&mut self, st: &State, name: &str, v: &Value) -> Option<usize> {
         match v.scalar().and_then(|t| t.as_int()) {
             Some(i) if !i.is_zero() && i < &num::BigInt::zero() => {
-                self.error(st, ViolationKind::TypeError, format!("`{name}` needs a non-negative index, got {i}"));
+                self.error(
+                    st,
+                    ViolationKind::TypeError,
+                    format!("`{}` needs a non-negative index, got {i}", shown(name)),
+                );
                 None
             }
             Some(i) => Some(i.to_usize().unwrap_or(usize::MAX)),
             None if v.is_number() => {
-                self.error(st, ViolationKind::Unsupported, format!("`{name}` with a symbolic index is not supported"));
+                self.error(
+                    st,
+                    ViolationKind::Unsupported,
+                    format!("`{}` with a symbolic index is not supported", shown(name)),
+                );
                 None
             }
             None => {
                 self.error(
                     st,
                     ViolationKind::TypeError,
-                    format!("`{name}` needs an integer index, got {}", v.type_name()),
+                    format!("`{}` needs an integer index, got {}", shown(name), v.type_name()),
                 );
                 None
             }

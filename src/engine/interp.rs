@@ -252,6 +252,8 @@ impl<'a> Executor<'a> {
         let Some(f) = c.target else {
             let name = prog.name(c.func);
             return match self.builtin(st, name, &args) {
+                // A built-in whose argument check failed has reported its violation.
+                None if super::BUILTINS.contains(&name) => Flow::End,
                 None => {
                     let shown = prog.source_name(c.func);
                     self.error(st, ViolationKind::UnknownFunction, format!("call of unknown function `{shown}`"));
