@@ -374,6 +374,24 @@ fn warnings_do_not_stop_compilation() {
     assert!(w.iter().any(|m| m.contains("undefined function `g`")), "{w:?}");
     assert!(w.iter().any(|m| m.contains("undefined variable `*undefined*`")), "{w:?}");
     assert!(w.iter().any(|m| m.contains("passes 1 arguments; the function takes 2")), "{w:?}");
+    // A top-level call before the function's defun, and keyword mismatches.
+    let out = compile("(early 1)\n(defun early (x) x)\n(early 2)\n(defun k (&key a) a)\n(k :b 1)\n(k :a)\n");
+    assert!(out.program.is_some());
+    let w: Vec<(u32, u32, String)> = out
+        .diagnostics
+        .iter()
+        .filter(|d| d.severity == Severity::Warning)
+        .map(|d| (d.line, d.col, d.message.clone()))
+        .collect();
+    let want = [
+        (1, 1, "`early` is called here before its `defun` runs"),
+        (5, 4, "unknown keyword argument `:b`"),
+        (6, 4, "keyword arguments must come in pairs"),
+    ];
+    for (l, c, m) in want {
+        assert!(w.iter().any(|x| x.0 == l && x.1 == c && x.2.contains(m)), "{m}: {w:?}");
+    }
+    assert_eq!(w.len(), want.len(), "{w:?}");
 }
 
 fn seecer(args: &[&str]) -> std::process::Output {

@@ -82,8 +82,10 @@ impl Origins {
 }
 
 /// Resolves every call of `prog` (targets were unset) and adds the run-time dispatch where a
-/// call's definition depends on when it runs.
-pub(super) fn resolve(prog: &mut Program, o: &Origins, names: &mut Interner) {
+/// call's definition depends on when it runs. Returns the top-level calls that run before any
+/// definition of their function (with its source name), for a warning.
+pub(super) fn resolve(prog: &mut Program, o: &Origins, names: &mut Interner) -> Vec<(crate::ipvl::Loc, String)> {
+    let mut early = Vec::new();
     let mut dispatched: FxHashMap<Name, Name> = FxHashMap::default(); // defined name → `_D_…`
                                                                       // Top-level code.
     let mut top = std::mem::take(&mut prog.top);
@@ -92,8 +94,14 @@ pub(super) fn resolve(prog: &mut Program, o: &Origins, names: &mut Interner) {
         while frag + 1 < o.top_start.len() && o.top_start[frag + 1] <= j {
             frag += 1;
         }
+        let loc = ins.loc;
         if let Some(c) = call_of(ins) {
+            let defined = o.defs.contains_key(&c.func);
+            let name = prog.source_name(c.func).to_string();
             resolve_static(prog, o, names, c, |defs| o.reach_at(defs, frag));
+            if defined && c.target.is_none() {
+                early.push((loc, name));
+            }
         }
     }
     prog.top = top;
@@ -149,6 +157,7 @@ pub(super) fn resolve(prog: &mut Program, o: &Origins, names: &mut Interner) {
     }
     inserts.sort_by_key(|x| x.0);
     insert_before(&mut prog.top, inserts);
+    early
 }
 
 /// The call an instruction makes, if any.

@@ -296,7 +296,18 @@ impl Compiler {
         if st.diags.iter().any(|d| d.3 == Severity::Error) {
             failed = true;
         }
-        let program = if failed { None } else { Some(st.assemble(&frags)) };
+        let program = if failed {
+            None
+        } else {
+            let (prog, early) = st.assemble(&frags);
+            for (loc, name) in early {
+                let msg = format!(
+                    "`{name}` is called here before its `defun` runs: an `unknown-function` violation if this call is reached"
+                );
+                st.diag(loc.file, loc.start, loc.end, Severity::Warning, msg);
+            }
+            Some(prog)
+        };
         st.output(program, compiled, reused)
     }
 
@@ -459,7 +470,8 @@ impl Assembly {
     }
 
     /// Concatenates fragments into a program.
-    fn assemble(&self, frags: &[(u32, u32, Arc<Frag>)]) -> Program {
+    /// Also returns the top-level calls that run before any definition of their function.
+    fn assemble(&self, frags: &[(u32, u32, Arc<Frag>)]) -> (Program, Vec<(Loc, String)>) {
         let indexes: Vec<LineIndex> = self.texts.iter().map(|t| LineIndex::new(t)).collect();
         let mut prog = Program { files: self.files.clone(), ..Program::default() };
         let mut names = dispatch::Interner::default();
@@ -598,8 +610,8 @@ impl Assembly {
             }
             f.body = body;
         }
-        dispatch::resolve(&mut prog, &origins, &mut names);
-        prog
+        let early = dispatch::resolve(&mut prog, &origins, &mut names);
+        (prog, early)
     }
 }
 
