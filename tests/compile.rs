@@ -361,6 +361,15 @@ fn run_time_messages_use_the_plans_names() {
         if msgs.as_slice() != [*msg] {
             failures.push(format!("{src:?}: {msgs:?}, expected [{msg:?}]"));
         }
+        // The printed IPVL (what `seecer compile` writes) carries the names for `seecer run`.
+        let printed = seecer::ipvl::print(compile(src).program.as_ref().unwrap(), true);
+        let back = seecer::ipvl::parse("plan.ipvl", &printed).unwrap();
+        assert_eq!(seecer::ipvl::print(&back, true), printed, "{src:?}");
+        let r = engine::run(&back, engine::Options::default(), &CancelToken::new());
+        let msgs: Vec<&str> = r.violations.iter().map(|v| v.message.as_str()).collect();
+        if msgs.as_slice() != [*msg] {
+            failures.push(format!("{src:?} printed and parsed: {msgs:?}, expected [{msg:?}]"));
+        }
     }
     assert!(failures.is_empty(), "{}", failures.join("\n"));
 }

@@ -20,8 +20,11 @@ pub fn parse(file: &str, text: &str) -> Result<Program, Diagnostic> {
     };
     let (toks, comments) = lex(text).map_err(|(at, m)| err(at, m))?;
     let mut loc_comments = FxHashMap::default();
+    let mut sources: Vec<(String, String)> = Vec::new();
     for (at, c) in comments {
-        if let Some(l) = parse_loc_comment(&c) {
+        if let Some(s) = parse_source_comment(&c) {
+            sources.push(s);
+        } else if let Some(l) = parse_loc_comment(&c) {
             loc_comments.insert(index.line_col(text, at).0, l);
         }
     }
@@ -127,7 +130,27 @@ pub fn parse(file: &str, text: &str) -> Result<Program, Diagnostic> {
         };
         call.target = fn_names.get(&call.func).map(|&(f, _)| f);
     }
+    // The source names of a compiled plan (for messages and call stacks).
+    for (ipvl, source) in sources {
+        if let Some(&n) = p.names.get(&ipvl) {
+            p.prog.source_names.insert(n, Arc::from(source.as_str()));
+        }
+    }
+    for f in &mut p.prog.functions {
+        f.display = p.prog.source_names.get(&f.name).cloned();
+    }
     Ok(p.prog)
+}
+
+/// `# source NAME = SOURCE-NAME` (as `seecer compile` writes) → (NAME, SOURCE-NAME).
+fn parse_source_comment(c: &str) -> Option<(String, String)> {
+    let body = c.strip_prefix('#')?.trim_start().strip_prefix("source ")?;
+    let (ipvl, source) = body.split_once(" = ")?;
+    let ipvl = ipvl.trim();
+    if ipvl.is_empty() || !ipvl.chars().all(|c| c.is_ascii_alphanumeric() || c == '_') || source.is_empty() {
+        return None;
+    }
+    Some((ipvl.to_string(), source.to_string()))
 }
 
 #[derive(Default)]

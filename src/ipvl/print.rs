@@ -5,9 +5,19 @@ use num::{BigInt, Integer, Signed, ToPrimitive, Zero};
 use std::fmt::Write;
 
 /// Prints `prog` as IPVL. With `locs`, every instruction gets a `# file:line:col` comment
-/// naming the source it came from.
+/// naming the source it came from, and the program starts with a `# source NAME = NAME`
+/// comment for each name that stands for a source name.
 pub fn print(prog: &Program, locs: bool) -> String {
     let mut out = String::new();
+    if locs {
+        // By name, so that the text does not depend on the order names were interned in.
+        let mut sources: Vec<(&str, &str)> =
+            prog.source_names.iter().map(|(n, s)| (prog.name(*n), &**s)).filter(|(_, s)| !s.contains('\n')).collect();
+        sources.sort();
+        for (n, s) in sources {
+            let _ = writeln!(out, "# source {n} = {s}");
+        }
+    }
     for f in &prog.functions {
         let params: Vec<&str> = f.params.iter().map(|p| prog.name(*p)).collect();
         line(&mut out, prog, locs, f.loc, &format!("defun {}({})", prog.name(f.name), params.join(", ")));
