@@ -158,7 +158,7 @@ fn errors_have_messages_and_spans() {
         ("(make-fluent :value 1)", "`make-fluent` is not in the verifiable subset yet", 1, 1),
         ("(wait-for x)", "`wait-for` is not in the verifiable subset yet", 1, 1),
         ("(whenever (x) (y))", "`whenever` is not in the verifiable subset yet", 1, 1),
-        ("(defun f (&aux x) x)", "`&aux` is not in the verifiable subset yet", 1, 11),
+        ("(defun f (&whole w x) x)", "`&whole` is not in the verifiable subset yet", 1, 11),
         ("(let ((x 1)) (lambda (y) y))", "lambda expressions are not in the verifiable subset yet", 1, 14),
         ("(funcall f 1)", "`funcall` of a computed function", 1, 10),
         ("(print #'car)", "`#'f`) is only supported as the first argument of `funcall`", 1, 8),
@@ -177,22 +177,20 @@ fn errors_have_messages_and_spans() {
         ("(if)", "`if` takes 2 or 3 arguments, got 0", 1, 1),
         ("(return-from nowhere 1)", "no enclosing block named `nowhere`", 1, 1),
         ("(return 1)", "no enclosing block named `nil`", 1, 1),
-        ("(defun f (x) (defun g () 1))", "`defun` is only supported at top level", 1, 14),
+        ("(defun f (x) (defun g () 1))", "`defun` inside another form is not in the verifiable subset yet", 1, 14),
         ("(progn (load \"x.lisp\"))", "`load` is only supported at top level", 1, 8),
         ("(load x)", "`load` takes one literal file name", 1, 1),
         ("(assert (> 1 0) (x) \"m\")", "`assert` with places to correct is not in the verifiable subset", 1, 17),
         ("(assert (> 1 0) () 42)", "the message of `assert` must be a string", 1, 20),
         ("(sym-int 'x 1)", "`sym-int` takes a name and optionally LOW and HIGH bounds", 1, 1),
-        ("(sym-int)", "expected a name", 1, 1),
+        ("(sym-int)", "`sym-int` takes a name and optionally LOW and HIGH bounds", 1, 1),
         ("(an)", "a designator needs a kind", 1, 1),
         ("(an action type)", "a designator property must be `(key value)`", 1, 12),
         ("(:key 1)", "a keyword cannot be called", 1, 2),
         ("((f) 1)", "the head of a form must be a symbol", 1, 2),
         ("(cond (t 1) x)", "a `cond` clause must be a list", 1, 13),
         ("(case 1 x)", "a `case` clause must be a list", 1, 9),
-        ("(defun f (x &key a) x)\n(f 1 :a)", "keyword arguments must come in pairs", 2, 1),
-        ("(defun f (&key a) a)\n(f :b 1)", "unknown keyword argument `:b`", 2, 4),
-        ("(defun f (&key a) a)\n(f 1 2)", "expected a keyword", 2, 4),
+        ("(defun f (&key a) a)\n(f x 2)", "expected a keyword: keyword arguments must be literal", 2, 4),
         ("(defun f (x (y)) x)", "a required parameter must be a symbol", 1, 13),
         ("(defun 3 () 1)", "expected a function name", 1, 1),
         ("(defvar 3)", "expected a variable name", 1, 1),
@@ -234,13 +232,13 @@ fn errors_have_messages_and_spans() {
         ("(flet ((f)) 1)", "expected `(name (params…) body…)`", 1, 8),
         ("(setf 1 2)", "this place cannot be assigned", 1, 7),
         ("(setf (car (list 1)) 2)", "the list of a `setf` place must be a variable", 1, 12),
-        ("(sym-int '(1) 0 1)", "expected a quoted symbol", 1, 10),
+        ("(sym-int '(1) 0 1)", "the name of `sym-int` must be a quoted symbol or a string", 1, 10),
         ("(an action (3 x))", "a property key must be a symbol", 1, 13),
         ("(an 3)", "a designator kind must be a symbol", 1, 5),
-        ("(defun f (&rest a &rest b) a)", "only one `&rest` parameter is allowed", 1, 25),
+        ("(defun f (&rest a &rest b) a)", "only one `&rest` parameter is allowed", 1, 19),
         ("(defun f 3 1)", "expected a parameter list", 1, 10),
         ("(defun f (&optional (3)) 1)", "expected a parameter name", 1, 21),
-        ("(let ((x 1)) (defvar *y* 2))", "`defvar` is only supported at top level", 1, 14),
+        ("(let ((x 1)) (defvar *y* 2))", "`defvar` inside another form is not in the verifiable subset yet", 1, 14),
         ("(min)", "wrong number of arguments to `min`", 1, 1),
         ("(-)", "`-` needs at least one argument", 1, 1),
         ("(=)", "`=` needs at least one argument", 1, 1),
@@ -260,6 +258,57 @@ fn errors_have_messages_and_spans() {
         ("(member 1)", "`member` takes 2 arguments, got 1", 1, 1),
         ("`(a ,)", "expected a form after this", 1, 5),
         ("(if 1 2 3 4)", "`if` takes 2 or 3 arguments, got 4", 1, 1),
+        ("(defun f (x &body b) b)", "`&body` is only allowed in macro lambda lists", 1, 13),
+        ("(defun f (&key a &optional b) a)", "`&optional` is out of place in this lambda list", 1, 18),
+        ("(defun f (&aux a &rest b) a)", "`&rest` is out of place in this lambda list", 1, 18),
+        ("(defun f (&optional a &allow-other-keys) a)", "`&allow-other-keys` must follow `&key`", 1, 23),
+        ("(defun f (&key a &allow-other-keys b) a)", "no parameters may follow `&allow-other-keys`", 1, 36),
+        ("(defun f (&rest) 1)", "`&rest` needs a variable", 1, 11),
+        ("(defun f (&rest &key a) 1)", "`&rest` needs a variable", 1, 11),
+        ("(defun f (&rest a b) 1)", "`&rest` takes exactly one variable", 1, 19),
+        ("(defun f (x &optional x) x)", "the parameter `x` appears twice", 1, 23),
+        ("(defun f (&optional (a 1 a)) a)", "the parameter `a` appears twice", 1, 26),
+        ("(defun f (&key ((a) 1)) a)", "expected `(:keyword variable)`", 1, 17),
+        ("(defun f (&optional (a 1 2)) a)", "expected a variable name", 1, 26),
+        ("(defun f (&aux (a 1 2)) a)", "a parameter is `(name [default [supplied-p]])`", 1, 16),
+        ("(defun f (:k) 1)", "expected a parameter name", 1, 11),
+        (
+            "(defun f (&key a) a)\n(f :allow-other-keys x :b 1)",
+            "the value of `:allow-other-keys` must be a constant",
+            2,
+            22,
+        ),
+        ("(defun f (x) x)\n(defun f (x y) x)", "`f` is defined again with a different lambda list", 2, 1),
+        (
+            "(defun f (x) (def-plan g () 1))",
+            "`def-plan` inside another form is not in the verifiable subset yet",
+            1,
+            14,
+        ),
+        ("(progn (def-cram-function g () 1))", "`def-cram-function` inside another form", 1, 8),
+        ("(when t (def-top-level-cram-function g () 1))", "`def-top-level-cram-function` inside another form", 1, 9),
+        ("(let () (defparameter *p* 1))", "`defparameter` inside another form", 1, 9),
+        ("(defun f () (in-package :foo))", "`in-package` inside another form", 1, 13),
+        ("(defmacro m (x) x)", "`defmacro` is not in the verifiable subset yet", 1, 1),
+        ("(defun f () (defmacro m (x) x))", "`defmacro` is not in the verifiable subset yet", 1, 13),
+        ("(defstruct point x y)", "`defstruct` is not in the verifiable subset yet", 1, 1),
+        (
+            "(sym-int 'x 0)",
+            "`sym-int` takes a name and optionally LOW and HIGH bounds, e.g. `(sym-int 'x 0 3)`; got 2 arguments",
+            1,
+            1,
+        ),
+        ("(sym-int 'x 0 1 2)", "`sym-int` takes a name and optionally LOW and HIGH bounds", 1, 1),
+        ("(sym-real 'x 0)", "`sym-real` takes a name and optionally LOW and HIGH bounds", 1, 1),
+        ("(sym-bool 'b 0 1)", "`sym-bool` takes one argument, a name, e.g. `(sym-bool 'b)`; got 3", 1, 1),
+        ("(sym-bool)", "`sym-bool` takes one argument, a name", 1, 1),
+        ("(sym-int 3)", "the name of `sym-int` must be a quoted symbol or a string", 1, 10),
+        ("(sym-bool nil)", "the name of `sym-bool` must be a quoted symbol or a string", 1, 11),
+        ("(sym-real '3)", "the name of `sym-real` must be a quoted symbol or a string", 1, 11),
+        ("(sym-int 'x 0 2.5)", "the bounds of `sym-int` must be integers", 1, 15),
+        ("(sym-int 'x 1/2 3)", "the bounds of `sym-int` must be integers", 1, 13),
+        ("(sym-int 'x \"0\" 3)", "the bounds of `sym-int` must be integers", 1, 13),
+        ("(sym-real 'x :a 3)", "the bounds of `sym-real` must be numbers", 1, 14),
     ];
     let mut failures = Vec::new();
     for (src, msg, line, col) in cases {
@@ -279,6 +328,52 @@ fn errors_have_messages_and_spans() {
     assert!(failures.is_empty(), "{}", failures.join("\n"));
 }
 
+/// Violations name variables and functions as the plan spells them, never by their IPVL names.
+#[test]
+fn run_time_messages_use_the_plans_names() {
+    let cases: &[(&str, &str)] = &[
+        ("(print *never-defined*)", "undefined variable `*never-defined*`"),
+        ("(defun f () *late*)\n(f)\n(defvar *late* 1)", "undefined variable `*late*`"),
+        ("(print foo-bar)", "undefined variable `foo-bar`"),
+        ("(defun f () (+ 1 never-set))\n(f)", "undefined variable `never-set`"),
+        ("(list-stuff 1)", "call of unknown function `list-stuff`"),
+        ("(truthy 1)", "call of unknown function `truthy`"),
+        ("(defun g () (h))\n(g)\n(defun h () 1)", "call of unknown function `h`"),
+        ("(later 1)\n(defun later (x) x)", "call of unknown function `later`"),
+        ("(defun two (a b) (+ a b))\n(two 1)", "`two` was called with the wrong number of arguments"),
+        ("(defun opt (a &optional b) a)\n(opt 1 2 3)", "`opt` was called with the wrong number of arguments"),
+        ("(defun k (&key a) a)\n(k :b 1)", "`k` was called with the wrong number of arguments"),
+        ("(defun k (&key a) a)\n(k :a)", "`k` was called with the wrong number of arguments"),
+        ("(flet ((step-it (x) x)) (step-it))", "`step-it` was called with the wrong number of arguments"),
+        (
+            "(let ((y 1)) (flet ((g (a &optional b) (+ a y))) (g 1 2 3)))",
+            "`g` was called with the wrong number of arguments",
+        ),
+        // A built-in's failed check is one violation (not also an unknown function), named as
+        // the plan writes it.
+        ("(let ((x 5)) (setf (nth 0 x) 1))", "`(setf nth)` needs a list, got int"),
+        ("(car 5)", "`car` needs a list, got int"),
+    ];
+    let mut failures = Vec::new();
+    for (src, msg) in cases {
+        let r = verify(src);
+        let msgs: Vec<&str> = r.violations.iter().map(|v| v.message.as_str()).collect();
+        if msgs.as_slice() != [*msg] {
+            failures.push(format!("{src:?}: {msgs:?}, expected [{msg:?}]"));
+        }
+        // The printed IPVL (what `seecer compile` writes) carries the names for `seecer run`.
+        let printed = seecer::ipvl::print(compile(src).program.as_ref().unwrap(), true);
+        let back = seecer::ipvl::parse("plan.ipvl", &printed).unwrap();
+        assert_eq!(seecer::ipvl::print(&back, true), printed, "{src:?}");
+        let r = engine::run(&back, engine::Options::default(), &CancelToken::new());
+        let msgs: Vec<&str> = r.violations.iter().map(|v| v.message.as_str()).collect();
+        if msgs.as_slice() != [*msg] {
+            failures.push(format!("{src:?} printed and parsed: {msgs:?}, expected [{msg:?}]"));
+        }
+    }
+    assert!(failures.is_empty(), "{}", failures.join("\n"));
+}
+
 #[test]
 fn warnings_do_not_stop_compilation() {
     let out = compile("(defun f () (g 1))\n(defun h () *undefined*)\n(defun two (a b) (+ a b))\n(two 1)\n");
@@ -288,6 +383,24 @@ fn warnings_do_not_stop_compilation() {
     assert!(w.iter().any(|m| m.contains("undefined function `g`")), "{w:?}");
     assert!(w.iter().any(|m| m.contains("undefined variable `*undefined*`")), "{w:?}");
     assert!(w.iter().any(|m| m.contains("passes 1 arguments; the function takes 2")), "{w:?}");
+    // A top-level call before the function's defun, and keyword mismatches.
+    let out = compile("(early 1)\n(defun early (x) x)\n(early 2)\n(defun k (&key a) a)\n(k :b 1)\n(k :a)\n");
+    assert!(out.program.is_some());
+    let w: Vec<(u32, u32, String)> = out
+        .diagnostics
+        .iter()
+        .filter(|d| d.severity == Severity::Warning)
+        .map(|d| (d.line, d.col, d.message.clone()))
+        .collect();
+    let want = [
+        (1, 1, "`early` is called here before its `defun` runs"),
+        (5, 4, "unknown keyword argument `:b`"),
+        (6, 4, "keyword arguments must come in pairs"),
+    ];
+    for (l, c, m) in want {
+        assert!(w.iter().any(|x| x.0 == l && x.1 == c && x.2.contains(m)), "{m}: {w:?}");
+    }
+    assert_eq!(w.len(), want.len(), "{w:?}");
 }
 
 fn seecer(args: &[&str]) -> std::process::Output {
