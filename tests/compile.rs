@@ -161,7 +161,7 @@ fn errors_have_messages_and_spans() {
         ("(defun f (&aux x) x)", "`&aux` is not in the verifiable subset yet", 1, 11),
         ("(let ((x 1)) (lambda (y) y))", "lambda expressions are not in the verifiable subset yet", 1, 14),
         ("(funcall f 1)", "`funcall` of a computed function", 1, 10),
-        ("(print #'car)", "`#'f`) is only supported as the first argument of `funcall`", 1, 8),
+        ("(list #'car)", "`#'f`) is only supported as the first argument of `funcall`", 1, 7),
         ("(setq x #(1 2))", "vectors (`#(…)`) are not in the verifiable subset yet", 1, 9),
         ("(list '(1 . 2))", "dotted lists are not in the verifiable subset yet", 1, 8),
         ("(loop for x across v do (f x))", "only `for … from …` and `for … in …`", 1, 13),
@@ -277,6 +277,53 @@ fn errors_have_messages_and_spans() {
         }
     }
     assert!(failures.is_empty(), "{}", failures.join("\n"));
+}
+
+/// Every operator of Common Lisp (special operator, macro, function) and every unsupported CRAM
+/// form either compiles to code without calls of unknown functions or is an error at the form:
+/// none becomes a run-time "unknown function" (SBCL would run it).
+#[test]
+fn no_lisp_operator_compiles_to_an_unknown_call() {
+    use seecer::compile::subset;
+    use seecer::ipvl::{Expr, InstrKind};
+    let all =
+        subset::SPECIAL_OPERATORS.iter().chain(subset::MACROS).chain(subset::FUNCTIONS).chain(subset::UNSUPPORTED_CPL);
+    let mut failures = Vec::new();
+    let mut rejected = 0;
+    for name in all {
+        for args in ["", " 1", " x 2", " 'car '(b) \"s\""] {
+            let src = format!("(defvar x 1)\n({}{args})\n", name.to_lowercase());
+            let out = compile(&src);
+            let Some(prog) = out.program else {
+                let msg = format!("`{}` is not in the verifiable subset yet", name.to_lowercase());
+                rejected += usize::from(out.errors().any(|e| e.message == msg && (e.line, e.col) == (2, 1)));
+                continue;
+            };
+            let bodies = prog.top.iter().chain(prog.functions.iter().flat_map(|f| f.body.iter()));
+            for i in bodies {
+                let c = match &i.kind {
+                    InstrKind::Call(c) | InstrKind::Assign { expr: Expr::Call(c), .. } => c,
+                    _ => continue,
+                };
+                let callee = prog.name(c.func);
+                if c.target.is_none() && !seecer::engine::BUILTINS.contains(&callee) {
+                    failures.push(format!("{src:?} calls unknown `{callee}`"));
+                }
+            }
+        }
+    }
+    assert!(failures.is_empty(), "{}", failures.join("\n"));
+    // Most operators are outside the subset, each rejected with the message at the form.
+    assert!(rejected > 2000, "only {rejected} rejections");
+    for (src, col) in [("(tagbody a (go a))", 1), ("(progn (prog () 1))", 8), ("(defun f () (handler-case 1))", 13)] {
+        let out = compile(src);
+        let head = src[col as usize..].split([' ', ')']).next().unwrap_or_default().to_string();
+        assert!(
+            out.errors().any(|e| e.message == format!("`{head}` is not in the verifiable subset yet") && e.col == col),
+            "{src}: {:?}",
+            out.diagnostics
+        );
+    }
 }
 
 #[test]

@@ -6,6 +6,7 @@
 //! variables through IPVL's fall-back to top-level bindings.
 
 use super::names;
+use super::subset;
 use super::{CDiag, Severity};
 use crate::ipvl::{BinOp, Call, Expr, Function, Instr, InstrKind, Loc, Name, Operand, SymType, UnOp};
 use crate::syntax::{Atom, Form, FormKind, SyntaxKind};
@@ -234,31 +235,6 @@ pub fn head_name(f: &Form) -> Option<String> {
         _ => Some(s.name),
     }
 }
-
-const UNSUPPORTED_CPL: &[&str] = &[
-    "PURSUE",
-    "TRY-ALL",
-    "TRY-IN-ORDER",
-    "TRY-EACH-IN-ORDER",
-    "WITH-FAILURE-HANDLING",
-    "FAIL",
-    "MAKE-FLUENT",
-    "VALUE",
-    "WAIT-FOR",
-    "WHENEVER",
-    "PULSED",
-    "FL-AND",
-    "FL-OR",
-    "FL-NOT",
-    "FL-FUNCALL",
-    "WITH-TASK-SUSPENDED",
-    "PARTIAL-ORDER",
-    "RETRY",
-    "WITH-RETRY-COUNTERS",
-    "DO-RETRY",
-    "ON-EVENT",
-    "WITH-POLICY",
-];
 
 impl<'g> Lower<'g> {
     /// `base` is the form's start offset; `prefix` names the top level in the names of
@@ -1084,7 +1060,7 @@ impl<'g> Lower<'g> {
             | "DEFVAR"
             | "DEFPARAMETER"
             | "DEFCONSTANT" => self.err(f, format!("`{}` is only supported at top level", name.to_lowercase())),
-            n if UNSUPPORTED_CPL.contains(&n) => {
+            n if subset::UNSUPPORTED_CPL.contains(&n) => {
                 self.err(f, format!("`{}` is not in the verifiable subset yet", n.to_lowercase()))
             }
             _ => {
@@ -1874,6 +1850,10 @@ impl<'g> Lower<'g> {
                 Ok(Val::of(Operand::Var(t)))
             }
             None => {
+                // A Common Lisp operator the compiler did not handle: outside the subset.
+                if let Some(m) = subset::not_in_subset(name) {
+                    return self.err(f, m);
+                }
                 let r = self.rel(f);
                 self.diag(Severity::Warning, r, format!("undefined function `{}`", name.to_lowercase()));
                 let vals = self.args(args)?;
@@ -2037,6 +2017,7 @@ impl<'g> Lower<'g> {
                 if vals.is_empty() {
                     return self.err(f, format!("`{}` needs at least one argument", name));
                 }
+                let vals = if matches!(name, "=" | "/=") { self.numbers(name, vals) } else { vals };
                 let op = match name {
                     "=" => BinOp::Eq,
                     "/=" => BinOp::Ne,
@@ -2068,6 +2049,14 @@ impl<'g> Lower<'g> {
             "ZEROP" | "PLUSP" | "MINUSP" | "EVENP" | "ODDP" => (|| {
                 let [x] = self.n_args::<1>(f, args)?;
                 let v = self.expr(&x)?;
+                let v = match name {
+                    "ZEROP" => self.numbers("zerop", vec![v]).remove(0),
+                    "EVENP" | "ODDP" => {
+                        let op = Operand::Str(Arc::from(name.to_lowercase().as_str()));
+                        Val::of(self.call_builtin("check_integer", vec![v.op, op]))
+                    }
+                    _ => v,
+                };
                 let zero = Operand::Int(0.into());
                 let t = match name {
                     "ZEROP" => self.binop(BinOp::Eq, v.op, zero),
@@ -2084,6 +2073,17 @@ impl<'g> Lower<'g> {
             _ => return None,
         };
         Some(r)
+    }
+
+    /// `vals`, each checked to be a number (IPVL's `=` is structural; Lisp's `=` and `zerop`
+    /// signal a type error on anything else). Numeric literals need no check.
+    fn numbers(&mut self, op: &str, vals: Vec<Val>) -> Vec<Val> {
+        vals.into_iter()
+            .map(|v| match v.op {
+                Operand::Int(_) | Operand::Real(_) => v,
+                _ => Val::of(self.call_builtin("check_number", vec![v.op, Operand::Str(Arc::from(op))])),
+            })
+            .collect()
     }
 
     fn assert_form(&mut self, f: &Form, args: &[Form]) -> R<Val> {
@@ -2258,9 +2258,8 @@ fn numeric_vars(f: &Form, numeric: bool, out: &mut Vec<Form>) {
     }
     let items = f.items();
     let child_numeric = match head_name(f).as_deref() {
-        Some("<" | ">" | "<=" | ">=" | "+" | "-" | "*" | "1+" | "1-") => true,
-        // `=` and `/=` on non-numbers are errors in Lisp too; in IPVL they compare
-        // structurally, so they need no guard to stay error-free.
+        // `=` and `/=` check their operands are numbers too (see `Lower::numbers`).
+        Some("<" | ">" | "<=" | ">=" | "+" | "-" | "*" | "1+" | "1-" | "=" | "/=") => true,
         _ => false,
     };
     for a in &items[1..] {

@@ -10,6 +10,7 @@
 
 mod lower;
 pub mod names;
+pub mod subset;
 
 pub use lower::{head_name, Globals, Signature};
 

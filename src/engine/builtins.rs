@@ -40,14 +40,26 @@ pub const BUILTINS: &[&str] = &[
     "symbolp",
     "stringp",
     "type_error",
+    "check_number",
+    "check_integer",
 ];
 
-type R = Option<Option<Value>>;
+/// A built-in's result: `None` if the path ended (exactly one violation was reported).
+type R = Option<Value>;
 
 impl Executor<'_> {
     /// Runs built-in `name`; `None` if there is no such built-in, `Some(None)` if the path
-    /// ended (a violation was reported).
-    pub(super) fn builtin(&mut self, st: &mut State, name: &str, args: &[Value]) -> R {
+    /// ended (a violation was reported). The check for the name comes first and apart from
+    /// the body, so an argument error inside the body (`?` on a failed check) can only end
+    /// the path, never fall back to "unknown function" (which gave a second violation).
+    pub(super) fn builtin(&mut self, st: &mut State, name: &str, args: &[Value]) -> Option<Option<Value>> {
+        if !BUILTINS.contains(&name) {
+            return None;
+        }
+        Some(self.builtin_body(st, name, args))
+    }
+
+    fn builtin_body(&mut self, st: &mut State, name: &str, args: &[Value]) -> R {
         let v = match name {
             "truthy" => {
                 let [x] = self.arity(st, name, args)?;
@@ -73,6 +85,38 @@ impl Executor<'_> {
                     // nil and t are symbols in Lisp.
                     _ => matches!(x, Value::Symbol(_)) || x.is_bool(),
                 })
+            }
+            // `(= x y)` and `zerop` compare numbers only: anything else is a type error, as
+            // in Lisp (IPVL's `=` itself is structural).
+            "check_number" => {
+                let [x, op] = self.arity(st, name, args)?;
+                let op = match op.scalar().and_then(|t| t.as_const()) {
+                    Some(Const::Str(s)) => s.clone(),
+                    _ => Arc::from("="),
+                };
+                self.number_arg(st, &op, x)?;
+                x.clone()
+            }
+            // `evenp`/`oddp` take integers only.
+            "check_integer" => {
+                let [x, op] = self.arity(st, name, args)?;
+                let op = match op.scalar().and_then(|t| t.as_const()) {
+                    Some(Const::Str(s)) => s.clone(),
+                    _ => Arc::from("evenp"),
+                };
+                match self.integer_test(st, &op, x)? {
+                    true => x.clone(),
+                    false => {
+                        return self.fail(
+                            st,
+                            ViolationKind::TypeError,
+                            format!(
+                                "`{op}` needs an integer, got {}",
+                                if x.is_number() { x.to_string() } else { x.type_name().to_string() }
+                            ),
+                        )
+                    }
+                }
             }
             "list" => Value::list(args.to_vec()),
             "cons" => {
@@ -125,7 +169,15 @@ impl Executor<'_> {
             }
             "append" => {
                 let mut out = Vec::new();
-                for a in args {
+                for (i, a) in args.iter().enumerate() {
+                    if i + 1 == args.len() && a.list_items().is_none() {
+                        // Lisp's `(append '(1) 2)` is the dotted list `(1 . 2)`, no error.
+                        return self.fail(
+                            st,
+                            ViolationKind::Unsupported,
+                            format!("`append` onto a {} (dotted lists are not supported)", a.type_name()),
+                        );
+                    }
                     out.extend_from_slice(self.list_arg(st, name, a)?);
                 }
                 Value::list(out)
@@ -212,7 +264,7 @@ impl Executor<'_> {
                 let b = self.number_arg(st, name, b)?;
                 let nonzero = Term::not(&Term::eq(&b, &Term::int(0)));
                 if !self.require(st, nonzero, ViolationKind::DivisionByZero, "division by zero") {
-                    return Some(None);
+                    return None;
                 }
                 // truncate = floor, plus one when the quotient is negative and inexact.
                 let q = Term::floor_div(&a, &b);
@@ -251,14 +303,14 @@ impl Executor<'_> {
                 };
                 return self.fail(st, ViolationKind::Error, msg);
             }
-            _ => return None,
+            _ => return self.fail(st, ViolationKind::UnknownFunction, format!("call of unknown function `{name}`")),
         };
-        Some(Some(v))
+        Some(v)
     }
 
     fn fail(&mut self, st: &State, kind: ViolationKind, msg: String) -> R {
         self.error(st, kind, msg);
-        Some(None)
+        None
     }
 
     /// Checks the argument count; `None` (path ended) if it is wrong.
@@ -277,6 +329,27 @@ impl Executor<'_> {
                 );
                 None
             }
+        }
+    }
+
+    /// Whether `v` is an integer: an `int` is, a non-number is not. seecer's reals are exact and
+    /// do not record whether they were floats (`2.0`) or exact quotients (`(/ 4 2)`, an integer
+    /// in Lisp), so a real that is not a concrete non-integer is an `unsupported` violation.
+    pub(super) fn integer_test(&mut self, st: &State, op: &str, v: &Value) -> Option<bool> {
+        match v.sort() {
+            Some(Sort::Int) => Some(true),
+            Some(Sort::Real) => match v.scalar().and_then(|t| t.as_real()) {
+                Some(r) if !r.is_integer() => Some(false),
+                _ => {
+                    self.error(
+                        st,
+                        ViolationKind::Unsupported,
+                        format!("`{op}` of a real: seecer does not model whether a real is an integer or a float"),
+                    );
+                    None
+                }
+            },
+            _ => Some(false),
         }
     }
 
