@@ -163,7 +163,15 @@
         ((null v) nil)
         ((and (symbolp v) (char= (char (symbol-name v) 0) #\?)) v)
         ((symbolp v) (intern (symbol-name v) :keyword))
+        ;; Any other form is not evaluated: it is quoted with its symbols made keywords, as
+        ;; cram-designators does ((type (list 1 2)) holds (:list 1 2)).
+        ((consp v) `',(keywordize v))
         (t v)))
+
+(defun keywordize (x)
+  (cond ((consp x) (mapcar #'keywordize x))
+        ((and (symbolp x) x (not (eq x t))) (intern (symbol-name x) :keyword))
+        (t x)))
 
 (defmacro a (kind &rest props)
   `(make-designator ',(intern (symbol-name kind) :keyword)

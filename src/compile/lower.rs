@@ -14,6 +14,9 @@ use num::{BigInt, BigRational, Zero};
 use rustc_hash::{FxHashMap, FxHashSet};
 use std::sync::Arc;
 
+#[path = "types.rs"]
+mod types;
+
 type R<T> = Result<T, ()>;
 
 /// What the whole program defines, as far as compiling one form needs to know.
@@ -951,6 +954,8 @@ impl<'g> Lower<'g> {
                 }
             }
             "CASE" | "ECASE" => self.case(f, &name, args),
+            "TYPEP" => self.typep_form(f, args),
+            "TYPECASE" | "ETYPECASE" | "CTYPECASE" => self.typecase(f, &name, args),
             "LET" | "LET*" => self.let_form(f, name == "LET*", args),
             "SETQ" | "SETF" => self.setq(f, args),
             "INCF" | "DECF" => {
@@ -2157,9 +2162,10 @@ impl<'g> Lower<'g> {
         Ok(Val { op: Operand::Var(v), boolean: t == SymType::Bool })
     }
 
-    /// `(a kind (key value)…)`: CRAM's property rules: a plain symbol value becomes a keyword,
-    /// a `?var` is evaluated, a nested `(a …)` is a nested designator, other values are
-    /// evaluated (numbers and strings are literal).
+    /// `(a kind (key value)…)`: CRAM's property rules: the key and a plain symbol value become
+    /// keywords, a `?var` is evaluated when the designator is made (and kept as it is: a symbol
+    /// stays that symbol), a nested `(a …)` is a nested designator, any other form is quoted
+    /// (see [`Self::desig_literal`]); numbers and strings are literal.
     fn designator(&mut self, f: &Form, args: &[Form]) -> R<Val> {
         let Some((kind, props)) = args.split_first() else {
             return self.err(f, "a designator needs a kind, e.g. `(an action …)`");
@@ -2180,14 +2186,60 @@ impl<'g> Lower<'g> {
                 Some(s) if s.name == "NIL" => Operand::Bool(false),
                 Some(s) if s.name.starts_with('?') => self.expr(value)?.op,
                 Some(s) => self.symbol_value(&format!(":{}", s.name)),
-                None => {
+                None if value.is_list() && matches!(head_name(value).as_deref(), Some("A" | "AN")) => {
                     let v = self.expr(value)?;
                     self.spill(v).op
                 }
+                None => self.desig_literal(value)?,
             };
             ops.push(v);
         }
         Ok(Val::of(self.call_builtin("designator", ops)))
+    }
+
+    /// A designator property value that is neither a symbol, a `?var` nor a nested designator:
+    /// as in `cram-designators`, it is not evaluated but quoted, with its symbols made keywords
+    /// (`(type (list 1 2))` holds `(:list 1 2)`). Where the real macro's treatment is not
+    /// certain (a `?var`, `t`, `nil` or a designator inside such a list, reader prefixes), the
+    /// form is rejected rather than guessed.
+    fn desig_literal(&mut self, v: &Form) -> R<Operand> {
+        match v.kind() {
+            FormKind::Atom(Atom::Symbol(s)) => {
+                if s.name.starts_with('?') || (!s.keyword && (s.name == "T" || s.name == "NIL")) {
+                    return self.err(
+                        v,
+                        format!(
+                            "`{}` inside a list-valued designator property is not in the verifiable subset yet",
+                            s.name.to_lowercase()
+                        ),
+                    );
+                }
+                Ok(self.symbol_value(&format!(":{}", s.name)))
+            }
+            FormKind::List if !v.is_unclosed() => {
+                let items = v.items();
+                if items.is_empty() {
+                    return self
+                        .err(v, "`()` inside a list-valued designator property is not in the verifiable subset yet");
+                }
+                let mut ops = Vec::new();
+                for i in &items {
+                    if i.kind() == FormKind::Atom(Atom::Dot) {
+                        return self.err(i, "dotted lists are not in the verifiable subset yet");
+                    }
+                    if i.is_list() && matches!(head_name(i).as_deref(), Some("A" | "AN")) {
+                        return self.err(
+                            i,
+                            "a designator inside a list-valued designator property is not in the verifiable subset yet",
+                        );
+                    }
+                    ops.push(self.desig_literal(i)?);
+                }
+                Ok(self.call_builtin("list", ops))
+            }
+            FormKind::Atom(_) | FormKind::Str(_) | FormKind::Char(_) => Ok(self.expr(v)?.op),
+            _ => self.err(v, "this designator property value is not in the verifiable subset yet"),
+        }
     }
 }
 

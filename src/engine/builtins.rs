@@ -42,6 +42,7 @@ pub const BUILTINS: &[&str] = &[
     "type_error",
     "check_number",
     "check_integer",
+    "typep",
 ];
 
 /// A built-in's result: `None` if the path ended (exactly one violation was reported).
@@ -118,6 +119,7 @@ impl Executor<'_> {
                     }
                 }
             }
+            "typep" => Value::Scalar(self.typep(st, args)?),
             "list" => Value::list(args.to_vec()),
             "cons" => {
                 let [a, b] = self.arity(st, name, args)?;
@@ -350,6 +352,85 @@ impl Executor<'_> {
                 }
             },
             _ => Some(false),
+        }
+    }
+
+    /// `typep(x, TYPE)` and `typep(x, "INTEGER", LOW, HIGH)` (bounds an int or `"*"`): the
+    /// atomic types of `compile::types`. Types are concrete, so the answer is a constant except
+    /// where it depends on a symbolic Boolean (nil is a list, t is not) or integer (ranges).
+    /// Exact reals cannot tell floats from ratios, so `rational`, `ratio` and `float` of a real
+    /// are `unsupported`, as is `string` of a one-character (or symbolic) string, which may
+    /// be a character (seecer represents characters as strings).
+    fn typep(&mut self, st: &State, args: &[Value]) -> Option<Term> {
+        let (x, ty) = match args {
+            [x, ty] | [x, ty, _, _] => (x, ty),
+            _ => {
+                self.fail(st, ViolationKind::Arity, "`typep` takes a value and a type".into());
+                return None;
+            }
+        };
+        let Some(Const::Str(ty)) = ty.scalar().and_then(|t| t.as_const()) else {
+            self.fail(st, ViolationKind::TypeError, "`typep` needs a type name".into());
+            return None;
+        };
+        let yes = |b: bool| Some(Term::bool(b));
+        let unsupported = |me: &mut Self, what: &str| {
+            me.fail(
+                st,
+                ViolationKind::Unsupported,
+                format!("`typep` of {what}: seecer's exact reals and strings do not model this type"),
+            );
+            None
+        };
+        let range = |x: &Term, lo: &Value, hi: &Value| {
+            let mut c = Term::bool(true);
+            if let Some(l) = lo.scalar().filter(|_| lo.sort() == Some(Sort::Int)) {
+                c = Term::and(&c, &Term::le(l, x));
+            }
+            if let Some(h) = hi.scalar().filter(|_| hi.sort() == Some(Sort::Int)) {
+                c = Term::and(&c, &Term::le(x, h));
+            }
+            c
+        };
+        match (&**ty, x) {
+            ("INTEGER" | "FIXNUM", _) => {
+                if !self.integer_test(st, "typep", x)? || !x.is_number() {
+                    return yes(false);
+                }
+                let Some(t) = x.scalar() else { return yes(false) };
+                if ty.as_ref() == "FIXNUM" {
+                    let most = num::BigInt::from(i64::MAX >> 1);
+                    let lo = Value::Scalar(Term::int(-most.clone() - 1));
+                    return Some(range(t, &lo, &Value::Scalar(Term::int(most))));
+                }
+                match args {
+                    [_, _, lo, hi] => Some(range(t, lo, hi)),
+                    _ => yes(true),
+                }
+            }
+            ("NUMBER" | "REAL", _) => yes(x.is_number()),
+            ("RATIONAL" | "RATIO" | "FLOAT", _) => match x.sort() {
+                Some(Sort::Int) => yes(ty.as_ref() == "RATIONAL"),
+                Some(Sort::Real) => unsupported(self, "a real"),
+                _ => yes(false),
+            },
+            ("STRING", _) => match (x.sort(), x.scalar().and_then(|t| t.as_const())) {
+                (Some(Sort::Str), Some(Const::Str(s))) if s.chars().count() != 1 => yes(true),
+                (Some(Sort::Str), _) => unsupported(self, "a one-character or symbolic string"),
+                _ => yes(false),
+            },
+            ("SYMBOL", _) => yes(matches!(x, Value::Symbol(_)) || x.is_bool()),
+            ("KEYWORD", Value::Symbol(s)) => yes(s.starts_with(':')),
+            ("LIST", Value::Scalar(t)) if x.is_bool() => Some(Term::not(t)),
+            ("NULL", Value::Scalar(t)) if x.is_bool() => Some(Term::not(t)),
+            ("LIST" | "CONS", Value::List(_)) => yes(true),
+            ("BOOLEAN", _) => yes(x.is_bool()),
+            ("ATOM", _) => yes(!matches!(x, Value::List(_))),
+            ("KEYWORD" | "LIST" | "NULL" | "CONS", _) => yes(false),
+            _ => {
+                self.fail(st, ViolationKind::Unsupported, format!("`typep` of the type `{}`", ty.to_lowercase()));
+                None
+            }
         }
     }
 

@@ -1,0 +1,136 @@
+//! `typep` and `typecase`/`etypecase`/`ctypecase`: a type specifier compiles to a Boolean
+//! built from the `typep` built-in (one atomic type or an integer range per call) and `and`,
+//! `or`, `not`. Types are checked on the value's run-time representation (see
+//! `engine::builtins` `typep` for what each type means, in particular for exact reals).
+
+use super::{head_name, Lower, Val, R};
+use crate::ipvl::{BinOp, Call, Expr, Operand, UnOp};
+use crate::syntax::{Atom, Form, FormKind, SyntaxKind};
+use std::sync::Arc;
+
+/// The atomic type specifiers the `typep` built-in knows.
+pub const ATOMIC_TYPES: &[&str] = &[
+    "T", "NIL", "INTEGER", "FIXNUM", "NUMBER", "REAL", "RATIONAL", "RATIO", "FLOAT", "STRING", "SYMBOL", "KEYWORD",
+    "LIST", "CONS", "NULL", "BOOLEAN", "ATOM",
+];
+
+impl Lower<'_> {
+    /// `(typep x 'type)`: the type must be a quoted (constant) specifier.
+    pub(super) fn typep_form(&mut self, f: &Form, args: &[Form]) -> R<Val> {
+        let [x, ty] = self.n_args::<2>(f, args)?;
+        let spec = match ty.kind() {
+            FormKind::Prefixed(SyntaxKind::QUOTE) => ty.items().into_iter().next(),
+            _ => None,
+        };
+        let Some(spec) = spec else {
+            return self.err(&ty, "`typep` of a computed type is not in the verifiable subset yet; quote the type");
+        };
+        let v = self.expr(&x)?;
+        let v = self.spill_var(v);
+        Ok(Val::bool(self.type_test(v.op, &spec)?))
+    }
+
+    /// A Boolean operand: whether the value in `x` is of type `spec`.
+    pub(super) fn type_test(&mut self, x: Operand, spec: &Form) -> R<Operand> {
+        if let Some(s) = spec.as_symbol() {
+            if s.keyword || !ATOMIC_TYPES.contains(&s.name.as_str()) {
+                return self
+                    .err(spec, format!("the type `{}` is not in the verifiable subset yet", s.name.to_lowercase()));
+            }
+            return Ok(match s.name.as_str() {
+                "T" => Operand::Bool(true),
+                "NIL" => Operand::Bool(false),
+                n => self.call_builtin("typep", vec![x, Operand::Str(Arc::from(n))]),
+            });
+        }
+        if !spec.is_list() || spec.is_unclosed() || spec.items().is_empty() {
+            return self.err(spec, "expected a type specifier");
+        }
+        let items = spec.items();
+        let parts = &items[1..];
+        match head_name(spec).as_deref() {
+            Some(op @ ("OR" | "AND")) => {
+                let bop = if op == "OR" { BinOp::Or } else { BinOp::And };
+                let mut acc = Operand::Bool(op == "AND");
+                for (i, p) in parts.iter().enumerate() {
+                    let t = self.type_test(x.clone(), p)?;
+                    acc = if i == 0 { t } else { self.binop(bop, acc, t) };
+                }
+                Ok(acc)
+            }
+            Some("NOT") if parts.len() == 1 => {
+                let t = self.type_test(x, &parts[0])?;
+                let n = self.tmp();
+                self.assign(n, Expr::Unary(UnOp::Not, t));
+                Ok(Operand::Var(n))
+            }
+            Some("INTEGER") if parts.len() <= 2 => {
+                let mut bounds = Vec::new();
+                for k in 0..2 {
+                    bounds.push(match parts.get(k) {
+                        None => Operand::Str(Arc::from("*")),
+                        Some(b) => match b.kind() {
+                            FormKind::Atom(Atom::Int(i)) => Operand::Int(i),
+                            FormKind::Atom(Atom::Symbol(s)) if s.name == "*" => Operand::Str(Arc::from("*")),
+                            _ => return self.err(b, "an integer type bound must be an integer or `*`"),
+                        },
+                    });
+                }
+                let mut args = vec![x, Operand::Str(Arc::from("INTEGER"))];
+                args.extend(bounds);
+                Ok(self.call_builtin("typep", args))
+            }
+            _ => self.err(spec, format!("the type `{}` is not in the verifiable subset yet", spec.text())),
+        }
+    }
+
+    /// `typecase`, `etypecase` and `ctypecase` (no match is a `type-error` for the last two; the
+    /// correction `ctypecase` offers is not modelled).
+    pub(super) fn typecase(&mut self, f: &Form, name: &str, args: &[Form]) -> R<Val> {
+        let Some((key, clauses)) = args.split_first() else {
+            return self.err(f, format!("`{}` needs a key form", name.to_lowercase()));
+        };
+        let k = self.expr(key)?;
+        let k = self.spill(k);
+        let result = self.tmp();
+        self.assign(result, Expr::Operand(Operand::Bool(false)));
+        let end = self.label("endtypecase");
+        let mut has_default = false;
+        for cl in clauses {
+            let items = cl.items();
+            if !cl.is_list() || items.is_empty() {
+                return self.err(cl, "a `typecase` clause must be a list `(type form…)`");
+            }
+            let ty = &items[0];
+            let is_default = name == "TYPECASE"
+                && ty.as_symbol().is_some_and(|s| !s.keyword && (s.name == "OTHERWISE" || s.name == "T"));
+            let next = self.label("nexttype");
+            if is_default {
+                has_default = true;
+            } else {
+                let c = self.type_test(k.op.clone(), ty)?;
+                let nc = self.tmp();
+                self.assign(nc, Expr::Unary(UnOp::Not, c));
+                self.if_goto(Operand::Var(nc), next);
+            }
+            let v = self.progn(&items[1..])?;
+            self.assign(result, Expr::Operand(v.op));
+            self.goto(end);
+            self.place_label(next);
+            if is_default {
+                break;
+            }
+        }
+        if name != "TYPECASE" && !has_default {
+            let func = self.name("type_error");
+            let t = self.tmp();
+            let msg = format!("{}: the value ~a is of none of the types", name.to_lowercase());
+            self.assign(
+                t,
+                Expr::Call(Call { func, target: None, args: vec![Operand::Str(Arc::from(msg.as_str())), k.op] }),
+            );
+        }
+        self.place_label(end);
+        Ok(Val::of(Operand::Var(result)))
+    }
+}
