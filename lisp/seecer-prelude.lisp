@@ -206,6 +206,10 @@
     (undefined-function (values "unknown-function" ""))
     (type-error (values "type-error" ""))
     (program-error (values "arity" ""))
+    ;; SBCL's uncaught throw; seecer words it the same way.
+    (control-error (values "error" (let ((*package* (find-package :seecer-user)))
+                                     (cl:format nil "throw to tag ~(~s~): no catch is waiting"
+                                                (first (ignore-errors (simple-condition-format-arguments e)))))))
     (simple-error (values "error" (handler-case (apply #'cl:format nil (simple-condition-format-control e)
                                                         (simple-condition-format-arguments e))
                                     (error () ""))))

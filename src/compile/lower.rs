@@ -14,6 +14,8 @@ use num::{BigInt, BigRational, Zero};
 use rustc_hash::{FxHashMap, FxHashSet};
 use std::sync::Arc;
 
+#[path = "control_flow.rs"]
+mod control_flow;
 #[path = "types.rs"]
 mod types;
 
@@ -27,6 +29,8 @@ pub struct Globals {
     pub functions: FxHashMap<String, Signature>,
     /// `--set` overrides: Lisp name (`*WORLD-SIZE*`) → value form text.
     pub overrides: FxHashMap<String, String>,
+    /// Whether any form mentions `throw` (then calls test for a throw in flight).
+    pub throws: bool,
 }
 
 /// How a function is called: what a caller must know to pass arguments.
@@ -152,9 +156,21 @@ struct Block {
     cleanup_depth: usize,
 }
 
+#[derive(Clone)]
 enum Cleanup {
     Unlet(Name),
-    Restore { global: Name, saved: Name },
+    Restore {
+        global: Name,
+        saved: Name,
+    },
+    /// The cleanup forms of an `unwind-protect`, run on a `return-from` through it (see
+    /// `control_flow`), with the lexical context depths they were written in.
+    Forms {
+        forms: Vec<Form>,
+        scope_depth: usize,
+        block_depth: usize,
+        handler_depth: usize,
+    },
 }
 
 struct LocalFn {
@@ -193,6 +209,7 @@ struct Body {
     blocks: Vec<Block>,
     cleanups: Vec<Cleanup>,
     locals: Vec<Name>,
+    handlers: Vec<control_flow::Handler>,
 }
 
 pub struct Lower<'g> {
@@ -468,6 +485,7 @@ impl<'g> Lower<'g> {
             Some("DEFVAR" | "DEFPARAMETER" | "DEFCONSTANT") => self.defvar(f),
             Some("IN-PACKAGE" | "DEFPACKAGE" | "DECLAIM" | "PROCLAIM") => Ok(()),
             _ => {
+                self.init_throw_state();
                 self.expr(f)?;
                 Ok(())
             }
@@ -689,6 +707,9 @@ impl<'g> Lower<'g> {
         match c {
             Cleanup::Unlet(n) => self.emit(InstrKind::Unlet(*n)),
             Cleanup::Restore { global, saved } => self.assign(*global, Expr::Operand(Operand::Var(*saved))),
+            Cleanup::Forms { forms, scope_depth, block_depth, handler_depth } => {
+                self.emit_cleanup_forms(forms, *scope_depth, *block_depth, *handler_depth)
+            }
         }
     }
 
@@ -954,6 +975,9 @@ impl<'g> Lower<'g> {
                 }
             }
             "CASE" | "ECASE" => self.case(f, &name, args),
+            "CATCH" => self.catch_form(f, args),
+            "THROW" => self.throw_form(f, args),
+            "UNWIND-PROTECT" => self.unwind_protect(f, args),
             "TYPEP" => self.typep_form(f, args),
             "TYPECASE" | "ETYPECASE" | "CTYPECASE" => self.typecase(f, &name, args),
             "LET" | "LET*" => self.let_form(f, name == "LET*", args),
@@ -1432,16 +1456,12 @@ impl<'g> Lower<'g> {
         self.assign(result, Expr::Operand(v.op));
         // Undo the bindings made inside the block, innermost first, without popping them:
         // the code after this jump still needs them for the other paths.
-        let pending: Vec<Cleanup> = self.body.cleanups[depth..]
-            .iter()
-            .rev()
-            .map(|c| match c {
-                Cleanup::Unlet(n) => Cleanup::Unlet(*n),
-                Cleanup::Restore { global, saved } => Cleanup::Restore { global: *global, saved: *saved },
-            })
-            .collect();
-        for c in &pending {
+        let pending: Vec<Cleanup> = self.body.cleanups[depth..].to_vec();
+        for (i, c) in pending.iter().enumerate().rev() {
+            // An `unwind-protect`'s cleanup forms run with only the cleanups outside it.
+            let kept = self.body.cleanups.split_off(depth + i);
             self.emit_cleanup(c);
+            self.body.cleanups.extend(kept);
         }
         self.goto(end);
         Ok(Val::nil())
@@ -1762,6 +1782,7 @@ impl<'g> Lower<'g> {
         let t = self.tmp();
         let func = self.name(&sig.ipvl);
         self.assign(t, Expr::Call(Call { func, target: None, args: ops }));
+        self.after_call();
         Ok(Val::of(Operand::Var(t)))
     }
 
@@ -1852,6 +1873,7 @@ impl<'g> Lower<'g> {
                 let t = self.tmp();
                 let func = self.name(&sig.ipvl);
                 self.assign(t, Expr::Call(Call { func, target: None, args: ops }));
+                self.after_call();
                 Ok(Val::of(Operand::Var(t)))
             }
             None => {

@@ -211,6 +211,7 @@ impl Compiler {
         let mut g = Globals::default();
         for it in &st.items {
             let f = &it.form;
+            g.throws |= mentions(f, "THROW");
             if !f.is_list() {
                 continue;
             }
@@ -395,6 +396,7 @@ fn form_key(file: &str, f: &Form, g: &Globals) -> u64 {
     }
     syms.sort();
     syms.dedup();
+    g.throws.hash(&mut h);
     for s in &syms {
         s.hash(&mut h);
         g.specials.contains(s).hash(&mut h);
@@ -402,6 +404,15 @@ fn form_key(file: &str, f: &Form, g: &Globals) -> u64 {
         g.overrides.get(s).hash(&mut h);
     }
     h.finish()
+}
+
+/// Whether `f` contains the symbol `name` (in any package).
+fn mentions(f: &Form, name: &str) -> bool {
+    let rowan::NodeOrToken::Node(n) = &f.0 else { return false };
+    n.descendants_with_tokens().filter_map(|e| e.into_token()).any(|t| {
+        t.kind() == SyntaxKind::ATOM
+            && matches!(syntax::classify(t.text()), Some(syntax::Atom::Symbol(s)) if s.name == name)
+    })
 }
 
 struct Assembly {

@@ -1,0 +1,179 @@
+//! Non-local exits across forms and functions: `catch`/`throw` and `unwind-protect`.
+//!
+//! A `throw` sets three top-level IPVL variables (`_throwing`, `_throw_tag`, `_throw_val`)
+//! and jumps to the innermost *handler* of its function: a `catch` (which compares the tag
+//! and either takes the value or passes the throw on) or an `unwind-protect` (which runs its
+//! cleanup forms with the throw suspended and then passes it on). With no handler left, a
+//! function undoes its bindings and returns, and every call of a plan function in a program
+//! that throws is followed by a test of `_throwing` that continues the propagation in the
+//! caller; at top level an uncaught throw is a violation of kind `error` (SBCL's
+//! `control-error`). The flag and the tests exist only in programs that mention `throw`
+//! (`Globals::throws`), so other plans pay nothing.
+//!
+//! `return-from`/`return` through an `unwind-protect` run its cleanup forms too (a
+//! `Cleanup::Forms` on the cleanup stack). A violation ends its path at once: no cleanup runs
+//! after it, which cannot hide a violation (the path is already violated).
+
+use super::{Cleanup, Lower, Val, R};
+use crate::ipvl::{BinOp, Expr, InstrKind, Name, Operand, UnOp};
+use crate::syntax::Form;
+
+/// A place a throw in flight jumps to: a `catch` or `unwind-protect` of the current body.
+pub(super) struct Handler {
+    pub(super) label: Name,
+    /// The cleanups the handler itself keeps (those above it are undone before the jump).
+    pub(super) cleanup_depth: usize,
+}
+
+const THROWING: &str = "_throwing";
+const TAG: &str = "_throw_tag";
+const VALUE: &str = "_throw_val";
+
+impl Lower<'_> {
+    /// At the start of every top-level form of a program that throws: no throw is in flight
+    /// (this also defines the flag before any function can read it).
+    pub(super) fn init_throw_state(&mut self) {
+        if self.g.throws {
+            // All three, so that a function's assignment reaches the top-level binding.
+            for v in [THROWING, TAG, VALUE] {
+                let t = self.name(v);
+                self.assign(t, Expr::Operand(Operand::Bool(false)));
+            }
+        }
+    }
+
+    /// After a call of a plan function: if a throw is in flight, continue it here.
+    pub(super) fn after_call(&mut self) {
+        if !self.g.throws {
+            return;
+        }
+        let t = self.name(THROWING);
+        let n = self.tmp();
+        self.assign(n, Expr::Unary(UnOp::Not, Operand::Var(t)));
+        let cont = self.label("nothrow");
+        self.if_goto(Operand::Var(n), cont);
+        self.propagate();
+        self.place_label(cont);
+    }
+
+    /// Jumps to the innermost handler, undoing the bindings between here and there; with no
+    /// handler, leaves the function (or, at top level, reports the uncaught throw).
+    fn propagate(&mut self) {
+        let depth = self.body.handlers.last().map_or(0, |h| h.cleanup_depth);
+        let pending: Vec<Cleanup> = self.body.cleanups[depth.min(self.body.cleanups.len())..].to_vec();
+        for c in pending.iter().rev() {
+            self.emit_cleanup(c);
+        }
+        match self.body.handlers.last() {
+            Some(h) => {
+                let l = h.label;
+                self.goto(l);
+            }
+            None if self.body.in_fn => self.emit(InstrKind::Return(Operand::Bool(false))),
+            None => {
+                let tag = self.name(TAG);
+                let msg = Operand::Str("throw to tag ~s: no catch is waiting".into());
+                let _ = self.call_builtin("error", vec![msg, Operand::Var(tag)]);
+            }
+        }
+    }
+
+    /// `(throw tag value)`.
+    pub(super) fn throw_form(&mut self, f: &Form, args: &[Form]) -> R<Val> {
+        let [tag, value] = self.n_args::<2>(f, args)?;
+        let t = self.expr(&tag)?;
+        let t = self.spill_var(t);
+        let v = self.expr(&value)?;
+        let (tn, vn, fl) = (self.name(TAG), self.name(VALUE), self.name(THROWING));
+        self.assign(tn, Expr::Operand(t.op));
+        self.assign(vn, Expr::Operand(v.op));
+        self.assign(fl, Expr::Operand(Operand::Bool(true)));
+        self.propagate();
+        Ok(Val::nil())
+    }
+
+    /// `(catch tag body…)`: the tag is evaluated; a throw to a tag `eql` to it (compared as
+    /// values: symbols and numbers as in Lisp) ends the body with the thrown value.
+    pub(super) fn catch_form(&mut self, f: &Form, args: &[Form]) -> R<Val> {
+        let Some((tag, body)) = args.split_first() else { return self.err(f, "`catch` needs a tag") };
+        let t = self.expr(tag)?;
+        let t = self.spill(t);
+        let result = self.tmp();
+        let land = self.label("catch");
+        let end = self.label("endcatch");
+        self.body.handlers.push(Handler { label: land, cleanup_depth: self.body.cleanups.len() });
+        let v = self.progn(body);
+        self.body.handlers.pop();
+        let v = v?;
+        self.assign(result, Expr::Operand(v.op));
+        self.goto(end);
+        self.place_label(land);
+        let tn = self.name(TAG);
+        let hit = self.binop(BinOp::Eq, t.op, Operand::Var(tn));
+        let take = self.label("caught");
+        self.if_goto(hit, take);
+        self.propagate();
+        self.place_label(take);
+        let (vn, fl) = (self.name(VALUE), self.name(THROWING));
+        self.assign(fl, Expr::Operand(Operand::Bool(false)));
+        self.assign(result, Expr::Operand(Operand::Var(vn)));
+        self.place_label(end);
+        Ok(Val::of(Operand::Var(result)))
+    }
+
+    /// `(unwind-protect protected cleanup…)`: the cleanup forms run when the protected form
+    /// ends normally, by `return-from`/`return`, or by a `throw` through it.
+    pub(super) fn unwind_protect(&mut self, f: &Form, args: &[Form]) -> R<Val> {
+        let Some((protected, cleanup)) = args.split_first() else {
+            return self.err(f, "`unwind-protect` needs a form");
+        };
+        let land = self.label("unwind");
+        let end = self.label("endunwind");
+        self.body.cleanups.push(Cleanup::Forms {
+            forms: cleanup.to_vec(),
+            scope_depth: self.body.scopes.len(),
+            block_depth: self.body.blocks.len(),
+            handler_depth: self.body.handlers.len(),
+        });
+        self.body.handlers.push(Handler { label: land, cleanup_depth: self.body.cleanups.len() });
+        let v = self.expr(protected);
+        self.body.handlers.pop();
+        self.body.cleanups.pop();
+        let v = self.spill(v?);
+        self.progn(cleanup)?;
+        self.goto(end);
+        // A throw in flight: run the cleanup with the throw suspended, then pass it on.
+        self.place_label(land);
+        let (tn, vn, fl) = (self.name(TAG), self.name(VALUE), self.name(THROWING));
+        let (st, sv) = (self.tmp(), self.tmp());
+        self.assign(st, Expr::Operand(Operand::Var(tn)));
+        self.assign(sv, Expr::Operand(Operand::Var(vn)));
+        self.assign(fl, Expr::Operand(Operand::Bool(false)));
+        self.progn(cleanup)?;
+        self.assign(tn, Expr::Operand(Operand::Var(st)));
+        self.assign(vn, Expr::Operand(Operand::Var(sv)));
+        self.assign(fl, Expr::Operand(Operand::Bool(true)));
+        self.propagate();
+        self.place_label(end);
+        Ok(v)
+    }
+
+    /// Emits the cleanup forms of an `unwind-protect` at an exit through it (`return-from`),
+    /// in the lexical context of the `unwind-protect` itself.
+    pub(super) fn emit_cleanup_forms(
+        &mut self,
+        forms: &[Form],
+        scope_depth: usize,
+        block_depth: usize,
+        handler_depth: usize,
+    ) {
+        let scopes = self.body.scopes.split_off(scope_depth.min(self.body.scopes.len()));
+        let blocks = self.body.blocks.split_off(block_depth.min(self.body.blocks.len()));
+        let handlers = self.body.handlers.split_off(handler_depth.min(self.body.handlers.len()));
+        // Errors are already recorded as diagnostics (the fragment fails).
+        let _ = self.progn(forms);
+        self.body.scopes.extend(scopes);
+        self.body.blocks.extend(blocks);
+        self.body.handlers.extend(handlers);
+    }
+}
