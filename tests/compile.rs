@@ -260,6 +260,31 @@ fn errors_have_messages_and_spans() {
         ("(member 1)", "`member` takes 2 arguments, got 1", 1, 1),
         ("`(a ,)", "expected a form after this", 1, 5),
         ("(if 1 2 3 4)", "`if` takes 2 or 3 arguments, got 4", 1, 1),
+        (
+            "(defun f () 1)\n(multiple-value-bind (a b) (f) a)",
+            "`multiple-value-bind` of this form is not in the verifiable subset yet",
+            2,
+            28,
+        ),
+        (
+            "(multiple-value-list (if t 1 2))",
+            "`multiple-value-list` of this form is not in the verifiable subset yet",
+            1,
+            22,
+        ),
+        ("(nth-value k (floor 1 2))", "`nth-value` with a computed index", 1, 12),
+        ("(multiple-value-bind (1) 2)", "expected a variable name", 1, 23),
+        ("(typep 1 x)", "`typep` of a computed type", 1, 10),
+        ("(typep 1 'vector)", "the type `vector` is not in the verifiable subset yet", 1, 11),
+        ("(typecase 1 ((integer a) 1))", "an integer type bound must be an integer or `*`", 1, 23),
+        ("(etypecase 1 (otherwise 1))", "the type `otherwise` is not in the verifiable subset yet", 1, 15),
+        ("(typecase)", "`typecase` needs a key form", 1, 1),
+        ("(catch)", "`catch` needs a tag", 1, 1),
+        ("(throw 'a)", "`throw` takes 2 arguments, got 1", 1, 1),
+        ("(unwind-protect)", "`unwind-protect` needs a form", 1, 1),
+        ("(an action (pose (list ?x)))", "`?x` inside a list-valued designator property", 1, 24),
+        ("(an action (pose (list (a b))))", "a designator inside a list-valued designator property", 1, 24),
+        ("(an action (pose `(1 ,x)))", "this designator property value is not in the verifiable subset yet", 1, 18),
     ];
     let mut failures = Vec::new();
     for (src, msg, line, col) in cases {

@@ -18,6 +18,8 @@ use std::sync::Arc;
 mod control_flow;
 #[path = "types.rs"]
 mod types;
+#[path = "values.rs"]
+mod values;
 
 type R<T> = Result<T, ()>;
 
@@ -975,6 +977,10 @@ impl<'g> Lower<'g> {
                 }
             }
             "CASE" | "ECASE" => self.case(f, &name, args),
+            "VALUES" => self.values_form(args),
+            "MULTIPLE-VALUE-BIND" => self.multiple_value_bind(f, args),
+            "MULTIPLE-VALUE-LIST" => self.multiple_value_list(f, args),
+            "NTH-VALUE" => self.nth_value(f, args),
             "CATCH" => self.catch_form(f, args),
             "THROW" => self.throw_form(f, args),
             "UNWIND-PROTECT" => self.unwind_protect(f, args),
