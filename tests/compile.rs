@@ -423,3 +423,29 @@ fn pure_boolean_conditions_fork_once() {
     let r = verify("(defun f (x) (= x 2))\n(let ((a (sym-int 'a 0 9)))\n  (if (or (= a 1) (f a)) 1 2))\n");
     assert_eq!(r.paths, 3);
 }
+
+/// Where `eq`/`eql`/`member` of lists, strings or designators would depend on their identity
+/// (not modelled: they are values), the path ends with an `unsupported` violation, never a
+/// guessed answer; where contents differ, or one side is a symbol or number, the answer is
+/// exact.
+#[test]
+fn identity_comparisons_are_unsupported_not_guessed() {
+    for (src, unsupported) in [
+        ("(eql (list 1 2) (list 1 2))", true),
+        ("(eq \"ab\" \"ab\")", true),
+        ("(member (list 1) (list (list 1)))", true),
+        ("(eql (an action (type a)) (an action (type a)))", true),
+        ("(let ((l (list 1))) (assert (eq l l)))", false),
+        ("(assert (not (eql (list 1) (list 2))))", false),
+        ("(assert (not (eql \"a\" 'a)))", false),
+        ("(assert (member (list 1) (list (list 1)) :test #'equal))", false),
+    ] {
+        let r = verify(src);
+        let kinds: Vec<&str> = r.violations.iter().map(|v| v.kind.as_str()).collect();
+        if unsupported {
+            assert_eq!(kinds, ["unsupported"], "{src}");
+        } else {
+            assert!(kinds.is_empty() && r.verdict == Verdict::Verified, "{src}: {kinds:?}");
+        }
+    }
+}

@@ -1910,7 +1910,8 @@ impl<'g> Lower<'g> {
             "LENGTH" => ("length", Some(1), false),
             "APPEND" => ("append", None, false),
             "REVERSE" => ("reverse", Some(1), false),
-            "EQ" | "EQL" | "EQUAL" => ("equal", Some(2), true),
+            "EQ" | "EQL" => ("eql", Some(2), true),
+            "EQUAL" => ("equal", Some(2), true),
             "LISTP" | "CONSP" => ("listp", Some(1), true),
             "NUMBERP" => ("numberp", Some(1), true),
             "SYMBOLP" => ("symbolp", Some(1), true),
@@ -1925,9 +1926,29 @@ impl<'g> Lower<'g> {
             }
             "MEMBER" => {
                 return Some((|| {
-                    let [x, l] = self.n_args::<2>(f, args)?;
+                    // `:test #'equal` (or `eq`/`eql`); the default test is `eql`.
+                    let (test, pos) = match args.get(2..) {
+                        Some([k, t]) if k.as_symbol().is_some_and(|s| s.keyword && s.name == "TEST") => {
+                            let fun = match t.kind() {
+                                FormKind::Prefixed(SyntaxKind::FUNCTION | SyntaxKind::QUOTE) => {
+                                    t.items().into_iter().next().and_then(|s| s.as_symbol())
+                                }
+                                _ => None,
+                            };
+                            match fun.map(|s| s.name).as_deref() {
+                                Some("EQUAL") => ("equal", &args[..2]),
+                                Some("EQ" | "EQL") => ("eql", &args[..2]),
+                                _ => {
+                                    return self
+                                        .err(t, "`member` with this `:test` is not in the verifiable subset yet")
+                                }
+                            }
+                        }
+                        _ => ("eql", args),
+                    };
+                    let [x, l] = self.n_args::<2>(f, pos)?;
                     let vals = self.args(&[x, l])?;
-                    Ok(self.member(vals[0].op.clone(), vals[1].op.clone()))
+                    Ok(self.member(vals[0].op.clone(), vals[1].op.clone(), test))
                 })());
             }
             _ => return None,
@@ -1954,7 +1975,7 @@ impl<'g> Lower<'g> {
 
     /// `(member x l)`: the tail of `l` starting at the first element `eql` to `x`, or nil.
     /// A loop in IPVL, so symbolic comparisons branch like the Lisp code would.
-    fn member(&mut self, x: Operand, l: Operand) -> Val {
+    fn member(&mut self, x: Operand, l: Operand, test: &str) -> Val {
         let rest = self.tmp();
         self.assign(rest, Expr::Operand(l));
         let result = self.tmp();
@@ -1966,7 +1987,7 @@ impl<'g> Lower<'g> {
         let empty = self.call_builtin("null", vec![Operand::Var(rest)]);
         self.if_goto(empty, done);
         let e = self.call_builtin("car", vec![Operand::Var(rest)]);
-        let c = self.binop(BinOp::Eq, e, x);
+        let c = self.call_builtin(test, vec![x, e]);
         self.if_goto(c, found);
         let tail = self.call_builtin("cdr", vec![Operand::Var(rest)]);
         self.assign(rest, Expr::Operand(tail));

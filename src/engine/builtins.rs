@@ -43,6 +43,7 @@ pub const BUILTINS: &[&str] = &[
     "check_number",
     "check_integer",
     "typep",
+    "eql",
 ];
 
 /// A built-in's result: `None` if the path ended (exactly one violation was reported).
@@ -189,6 +190,34 @@ impl Executor<'_> {
                 let mut items = self.list_arg(st, name, l)?.to_vec();
                 items.reverse();
                 Value::list(items)
+            }
+            // `eq`/`eql`: identity. seecer's lists, strings and designators are values, so when
+            // both sides are such objects with possibly equal contents the answer depends on
+            // identity, which is not modelled (the same object, by sharing, is identical).
+            "eql" => {
+                let [a, b] = self.arity(st, name, args)?;
+                let object = |v: &Value| match v {
+                    Value::List(_) | Value::Desig(_) => true,
+                    Value::Scalar(t) => t.sort() == Sort::Str,
+                    Value::Symbol(_) => false,
+                };
+                let same = match (a, b) {
+                    (Value::List(x), Value::List(y)) => Arc::ptr_eq(x, y),
+                    (Value::Desig(x), Value::Desig(y)) => Arc::ptr_eq(x, y),
+                    _ => false,
+                };
+                let e = equal(a, b);
+                if object(a) && object(b) && !same && e.as_bool() != Some(false) {
+                    return self.fail(
+                        st,
+                        ViolationKind::Unsupported,
+                        format!(
+                            "`eql` of two {}s: seecer does not model the identity of lists, strings and designators",
+                            a.type_name()
+                        ),
+                    );
+                }
+                Value::Scalar(if same { Term::bool(true) } else { e })
             }
             "equal" => {
                 let [a, b] = self.arity(st, name, args)?;
