@@ -155,23 +155,20 @@
 
 (defstruct (designator (:constructor make-designator (kind props))) kind props)
 
+;; A property value as cram-designators' parse-key-value-pairs makes it when the macro expands
+;; (without its expansion-time lookup of bound symbols, which seecer rejects): ?vars are
+;; evaluated, keywords, t and nil are themselves, other symbols become keywords, a nested
+;; (a ...) is a designator, any other list is the list of its parsed elements, at any depth.
 (defun property-value-form (v)
-  (cond ((and (consp v) (member (symbol-name (car v)) '("A" "AN") :test #'string=))
+  (cond ((and (consp v) (symbolp (car v)) (member (symbol-name (car v)) '("A" "AN") :test #'string=))
          `(a ,@(cdr v)))
+        ((consp v) `(list ,@(mapcar #'property-value-form v)))
         ((keywordp v) v)
         ((eq v t) t)
         ((null v) nil)
         ((and (symbolp v) (char= (char (symbol-name v) 0) #\?)) v)
         ((symbolp v) (intern (symbol-name v) :keyword))
-        ;; Any other form is not evaluated: it is quoted with its symbols made keywords, as
-        ;; cram-designators does ((type (list 1 2)) holds (:list 1 2)).
-        ((consp v) `',(keywordize v))
         (t v)))
-
-(defun keywordize (x)
-  (cond ((consp x) (mapcar #'keywordize x))
-        ((and (symbolp x) x (not (eq x t))) (intern (symbol-name x) :keyword))
-        (t x)))
 
 (defmacro a (kind &rest props)
   `(make-designator ',(intern (symbol-name kind) :keyword)

@@ -282,8 +282,8 @@ fn errors_have_messages_and_spans() {
         ("(catch)", "`catch` needs a tag", 1, 1),
         ("(throw 'a)", "`throw` takes 2 arguments, got 1", 1, 1),
         ("(unwind-protect)", "`unwind-protect` needs a form", 1, 1),
-        ("(an action (pose (list ?x)))", "`?x` inside a list-valued designator property", 1, 24),
-        ("(an action (pose (list (a b))))", "a designator inside a list-valued designator property", 1, 24),
+        ("(defvar *v* 1)\n(an action (pose (list *v*)))", "the special variable `*v*` in a designator", 2, 24),
+        ("(an action (pose (when ?x (k ?x))))", "`when` in a designator is not in the verifiable subset yet", 1, 18),
         ("(an action (pose `(1 ,x)))", "this designator property value is not in the verifiable subset yet", 1, 18),
     ];
     let mut failures = Vec::new();
