@@ -96,3 +96,28 @@ fn loc_comments_give_instruction_locations() {
     let v = &r.violations[0];
     assert_eq!((p.file(v.loc), v.loc.line, v.loc.col), ("plan.lisp", 9, 5));
 }
+
+/// Every built-in, called with each number of arguments from 0 to 4 and with arguments of
+/// every kind (int, string, symbol, list, bool): a call either succeeds or ends its path with
+/// exactly one violation, never one of kind `unknown-function` (a built-in's argument error
+/// once fell back to "unknown function" and gave a second violation).
+#[test]
+fn argument_errors_give_one_violation_and_never_unknown_function() {
+    let values = ["5", "\"s\"", "sy", "li", "true"];
+    let mut checked = 0;
+    for name in engine::BUILTINS {
+        for n in 0..=4usize {
+            for v in values {
+                let args = vec![v; n].join(", ");
+                let r = run(&format!("sy := symbol(\"X\");\nli := list(1, 2);\nx := {name}({args});\n"));
+                let kinds: Vec<&str> = r.violations.iter().map(|v| v.kind.as_str()).collect();
+                assert!(kinds.len() <= 1, "{name}({args}): {kinds:?}");
+                assert!(!kinds.contains(&"unknown-function"), "{name}({args}): {kinds:?}");
+                checked += 1;
+            }
+        }
+    }
+    let r = run("x := no_such_builtin(1);\n");
+    assert_eq!(r.violations.iter().map(|v| v.kind.as_str()).collect::<Vec<_>>(), ["unknown-function"]);
+    assert!(checked > 500);
+}
