@@ -220,6 +220,8 @@
           (handler-case
               (let ((*standard-output* (make-broadcast-stream))
                     (*error-output* (make-broadcast-stream))
+                    (*terminal-io* (make-two-way-stream (make-concatenated-stream)
+                                                        (make-broadcast-stream)))
                     (*package* (find-package :seecer-user))
                     (*dir* (make-pathname :name nil :type nil :defaults (merge-pathnames plan))))
                 (cl:load plan)

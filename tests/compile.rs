@@ -280,6 +280,8 @@ fn errors_have_messages_and_spans() {
         ("(etypecase 1 (otherwise 1))", "the type `otherwise` is not in the verifiable subset yet", 1, 15),
         ("(typecase)", "`typecase` needs a key form", 1, 1),
         ("(catch)", "`catch` needs a tag", 1, 1),
+        ("(print 1 s)", "`print` takes an object and an optional stream `t` or `nil`", 1, 1),
+        ("(terpri 1 2)", "`terpri` takes an optional stream `t` or `nil`", 1, 1),
         ("(throw 'a)", "`throw` takes 2 arguments, got 1", 1, 1),
         ("(unwind-protect)", "`unwind-protect` needs a form", 1, 1),
         ("(defvar *v* 1)\n(an action (pose (list *v*)))", "the special variable `*v*` in a designator", 2, 24),

@@ -977,6 +977,24 @@ impl<'g> Lower<'g> {
                 }
             }
             "CASE" | "ECASE" => self.case(f, &name, args),
+            // Output is not modelled (as `format` to a stream): the value is the object.
+            "PRINT" | "PRIN1" | "PRINC" | "TERPRI" => {
+                let n_obj = usize::from(name != "TERPRI");
+                let stream_ok =
+                    args.get(n_obj).is_none_or(|s| s.as_symbol().is_some_and(|s| s.name == "T" || s.name == "NIL"));
+                if args.len() > n_obj + 1 || args.len() < n_obj || !stream_ok {
+                    return self.err(
+                        f,
+                        format!(
+                            "`{}` takes {}an optional stream `t` or `nil`",
+                            name.to_lowercase(),
+                            if n_obj == 1 { "an object and " } else { "" }
+                        ),
+                    );
+                }
+                let v = self.args(&args[..n_obj])?;
+                Ok(v.into_iter().next().unwrap_or_else(Val::nil))
+            }
             "VALUES" => self.values_form(args),
             "MULTIPLE-VALUE-BIND" => self.multiple_value_bind(f, args),
             "MULTIPLE-VALUE-LIST" => self.multiple_value_list(f, args),
