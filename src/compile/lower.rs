@@ -486,7 +486,10 @@ impl<'g> Lower<'g> {
         let head = if f.is_list() { head_name(f) } else { None };
         match head.as_deref() {
             Some("DEFUN" | "DEF-CRAM-FUNCTION" | "DEF-TOP-LEVEL-CRAM-FUNCTION" | "DEF-PLAN") => self.defun(f),
-            Some("DEFVAR" | "DEFPARAMETER" | "DEFCONSTANT") => self.defvar(f),
+            Some("DEFVAR" | "DEFPARAMETER" | "DEFCONSTANT") => {
+                self.init_throw_state();
+                self.defvar(f)
+            }
             Some("IN-PACKAGE" | "DEFPACKAGE" | "DECLAIM" | "PROCLAIM") => Ok(()),
             _ => {
                 self.init_throw_state();
