@@ -155,9 +155,14 @@
 
 (defstruct (designator (:constructor make-designator (kind props))) kind props)
 
+;; A property value as cram-designators' parse-key-value-pairs makes it when the macro expands
+;; (without its expansion-time lookup of bound symbols, which seecer rejects): ?vars are
+;; evaluated, keywords, t and nil are themselves, other symbols become keywords, a nested
+;; (a ...) is a designator, any other list is the list of its parsed elements, at any depth.
 (defun property-value-form (v)
-  (cond ((and (consp v) (member (symbol-name (car v)) '("A" "AN") :test #'string=))
+  (cond ((and (consp v) (symbolp (car v)) (member (symbol-name (car v)) '("A" "AN") :test #'string=))
          `(a ,@(cdr v)))
+        ((consp v) `(list ,@(mapcar #'property-value-form v)))
         ((keywordp v) v)
         ((eq v t) t)
         ((null v) nil)
@@ -198,6 +203,10 @@
     (undefined-function (values "unknown-function" ""))
     (type-error (values "type-error" ""))
     (program-error (values "arity" ""))
+    ;; SBCL's uncaught throw; seecer words it the same way.
+    (control-error (values "error" (let ((*package* (find-package :seecer-user)))
+                                     (cl:format nil "throw to tag ~(~s~): no catch is waiting"
+                                                (first (ignore-errors (simple-condition-format-arguments e)))))))
     (simple-error (values "error" (handler-case (apply #'cl:format nil (simple-condition-format-control e)
                                                         (simple-condition-format-arguments e))
                                     (error () ""))))
@@ -228,6 +237,8 @@ as a fresh `sbcl --script PLAN` would (a call before the plan's defun stays unde
           (handler-case
               (let ((*standard-output* (make-broadcast-stream))
                     (*error-output* (make-broadcast-stream))
+                    (*terminal-io* (make-two-way-stream (make-concatenated-stream)
+                                                        (make-broadcast-stream)))
                     (*package* (find-package :seecer-user))
                     (*dir* (make-pathname :name nil :type nil :defaults (merge-pathnames plan))))
                 (cl:load plan)

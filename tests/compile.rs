@@ -161,7 +161,7 @@ fn errors_have_messages_and_spans() {
         ("(defun f (&whole w x) x)", "`&whole` is not in the verifiable subset yet", 1, 11),
         ("(let ((x 1)) (lambda (y) y))", "lambda expressions are not in the verifiable subset yet", 1, 14),
         ("(funcall f 1)", "`funcall` of a computed function", 1, 10),
-        ("(print #'car)", "`#'f`) is only supported as the first argument of `funcall`", 1, 8),
+        ("(list #'car)", "`#'f`) is only supported as the first argument of `funcall`", 1, 7),
         ("(setq x #(1 2))", "vectors (`#(…)`) are not in the verifiable subset yet", 1, 9),
         ("(list '(1 . 2))", "dotted lists are not in the verifiable subset yet", 1, 8),
         ("(loop for x across v do (f x))", "only `for … from …` and `for … in …`", 1, 13),
@@ -309,6 +309,33 @@ fn errors_have_messages_and_spans() {
         ("(sym-int 'x 1/2 3)", "the bounds of `sym-int` must be integers", 1, 13),
         ("(sym-int 'x \"0\" 3)", "the bounds of `sym-int` must be integers", 1, 13),
         ("(sym-real 'x :a 3)", "the bounds of `sym-real` must be numbers", 1, 14),
+        (
+            "(defun f () 1)\n(multiple-value-bind (a b) (f) a)",
+            "`multiple-value-bind` of this form is not in the verifiable subset yet",
+            2,
+            28,
+        ),
+        (
+            "(multiple-value-list (if t 1 2))",
+            "`multiple-value-list` of this form is not in the verifiable subset yet",
+            1,
+            22,
+        ),
+        ("(nth-value k (floor 1 2))", "`nth-value` with a computed index", 1, 12),
+        ("(multiple-value-bind (1) 2)", "expected a variable name", 1, 23),
+        ("(typep 1 x)", "`typep` of a computed type", 1, 10),
+        ("(typep 1 'vector)", "the type `vector` is not in the verifiable subset yet", 1, 11),
+        ("(typecase 1 ((integer a) 1))", "an integer type bound must be an integer or `*`", 1, 23),
+        ("(etypecase 1 (otherwise 1))", "the type `otherwise` is not in the verifiable subset yet", 1, 15),
+        ("(typecase)", "`typecase` needs a key form", 1, 1),
+        ("(catch)", "`catch` needs a tag", 1, 1),
+        ("(print 1 s)", "`print` takes an object and an optional stream `t` or `nil`", 1, 1),
+        ("(terpri 1 2)", "`terpri` takes an optional stream `t` or `nil`", 1, 1),
+        ("(throw 'a)", "`throw` takes 2 arguments, got 1", 1, 1),
+        ("(unwind-protect)", "`unwind-protect` needs a form", 1, 1),
+        ("(defvar *v* 1)\n(an action (pose (list *v*)))", "the special variable `*v*` in a designator", 2, 24),
+        ("(an action (pose (when ?x (k ?x))))", "`when` in a designator is not in the verifiable subset yet", 1, 18),
+        ("(an action (pose `(1 ,x)))", "this designator property value is not in the verifiable subset yet", 1, 18),
     ];
     let mut failures = Vec::new();
     for (src, msg, line, col) in cases {
@@ -372,6 +399,53 @@ fn run_time_messages_use_the_plans_names() {
         }
     }
     assert!(failures.is_empty(), "{}", failures.join("\n"));
+}
+
+/// Every operator of Common Lisp (special operator, macro, function) and every unsupported CRAM
+/// form either compiles to code without calls of unknown functions or is an error at the form:
+/// none becomes a run-time "unknown function" (SBCL would run it).
+#[test]
+fn no_lisp_operator_compiles_to_an_unknown_call() {
+    use seecer::compile::subset;
+    use seecer::ipvl::{Expr, InstrKind};
+    let all =
+        subset::SPECIAL_OPERATORS.iter().chain(subset::MACROS).chain(subset::FUNCTIONS).chain(subset::UNSUPPORTED_CPL);
+    let mut failures = Vec::new();
+    let mut rejected = 0;
+    for name in all {
+        for args in ["", " 1", " x 2", " 'car '(b) \"s\""] {
+            let src = format!("(defvar x 1)\n({}{args})\n", name.to_lowercase());
+            let out = compile(&src);
+            let Some(prog) = out.program else {
+                let msg = format!("`{}` is not in the verifiable subset yet", name.to_lowercase());
+                rejected += usize::from(out.errors().any(|e| e.message == msg && (e.line, e.col) == (2, 1)));
+                continue;
+            };
+            let bodies = prog.top.iter().chain(prog.functions.iter().flat_map(|f| f.body.iter()));
+            for i in bodies {
+                let c = match &i.kind {
+                    InstrKind::Call(c) | InstrKind::Assign { expr: Expr::Call(c), .. } => c,
+                    _ => continue,
+                };
+                let callee = prog.name(c.func);
+                if c.target.is_none() && !seecer::engine::BUILTINS.contains(&callee) {
+                    failures.push(format!("{src:?} calls unknown `{callee}`"));
+                }
+            }
+        }
+    }
+    assert!(failures.is_empty(), "{}", failures.join("\n"));
+    // Most operators are outside the subset, each rejected with the message at the form.
+    assert!(rejected > 2000, "only {rejected} rejections");
+    for (src, col) in [("(tagbody a (go a))", 1), ("(progn (prog () 1))", 8), ("(defun f () (handler-case 1))", 13)] {
+        let out = compile(src);
+        let head = src[col as usize..].split([' ', ')']).next().unwrap_or_default().to_string();
+        assert!(
+            out.errors().any(|e| e.message == format!("`{head}` is not in the verifiable subset yet") && e.col == col),
+            "{src}: {:?}",
+            out.diagnostics
+        );
+    }
 }
 
 #[test]
@@ -463,4 +537,30 @@ fn pure_boolean_conditions_fork_once() {
     // With a call inside, evaluation must short-circuit (and may fork more).
     let r = verify("(defun f (x) (= x 2))\n(let ((a (sym-int 'a 0 9)))\n  (if (or (= a 1) (f a)) 1 2))\n");
     assert_eq!(r.paths, 3);
+}
+
+/// Where `eq`/`eql`/`member` of lists, strings or designators would depend on their identity
+/// (not modelled: they are values), the path ends with an `unsupported` violation, never a
+/// guessed answer; where contents differ, or one side is a symbol or number, the answer is
+/// exact.
+#[test]
+fn identity_comparisons_are_unsupported_not_guessed() {
+    for (src, unsupported) in [
+        ("(eql (list 1 2) (list 1 2))", true),
+        ("(eq \"ab\" \"ab\")", true),
+        ("(member (list 1) (list (list 1)))", true),
+        ("(eql (an action (type a)) (an action (type a)))", true),
+        ("(let ((l (list 1))) (assert (eq l l)))", false),
+        ("(assert (not (eql (list 1) (list 2))))", false),
+        ("(assert (not (eql \"a\" 'a)))", false),
+        ("(assert (member (list 1) (list (list 1)) :test #'equal))", false),
+    ] {
+        let r = verify(src);
+        let kinds: Vec<&str> = r.violations.iter().map(|v| v.kind.as_str()).collect();
+        if unsupported {
+            assert_eq!(kinds, ["unsupported"], "{src}");
+        } else {
+            assert!(kinds.is_empty() && r.verdict == Verdict::Verified, "{src}: {kinds:?}");
+        }
+    }
 }

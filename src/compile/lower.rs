@@ -9,6 +9,7 @@ mod lambda;
 mod undeclared;
 
 use super::names;
+use super::subset;
 use super::{CDiag, Severity};
 use crate::ipvl::{BinOp, Call, Expr, Function, Instr, InstrKind, Loc, Name, Operand, SymType, UnOp};
 use crate::syntax::{Atom, Form, FormKind, SyntaxKind};
@@ -17,6 +18,15 @@ pub use lambda::{lambda_list, LambdaList};
 use num::{BigInt, BigRational, Zero};
 use rustc_hash::{FxHashMap, FxHashSet};
 use std::sync::Arc;
+
+#[path = "control_flow.rs"]
+mod control_flow;
+#[path = "designators.rs"]
+mod designators;
+#[path = "types.rs"]
+mod types;
+#[path = "values.rs"]
+mod values;
 
 type R<T> = Result<T, ()>;
 
@@ -28,6 +38,8 @@ pub struct Globals {
     pub functions: FxHashMap<String, Signature>,
     /// `--set` overrides: Lisp name (`*WORLD-SIZE*`) → value form text.
     pub overrides: FxHashMap<String, String>,
+    /// Whether any form mentions `throw` (then calls test for a throw in flight).
+    pub throws: bool,
 }
 
 /// How a function is called: what a caller must know to pass arguments.
@@ -91,9 +103,21 @@ struct Block {
     cleanup_depth: usize,
 }
 
+#[derive(Clone)]
 enum Cleanup {
     Unlet(Name),
-    Restore { global: Name, saved: Name },
+    Restore {
+        global: Name,
+        saved: Name,
+    },
+    /// The cleanup forms of an `unwind-protect`, run on a `return-from` through it (see
+    /// `control_flow`), with the lexical context depths they were written in.
+    Forms {
+        forms: Vec<Form>,
+        scope_depth: usize,
+        block_depth: usize,
+        handler_depth: usize,
+    },
 }
 
 struct LocalFn {
@@ -132,6 +156,7 @@ struct Body {
     blocks: Vec<Block>,
     cleanups: Vec<Cleanup>,
     locals: Vec<Name>,
+    handlers: Vec<control_flow::Handler>,
 }
 
 pub struct Lower<'g> {
@@ -203,31 +228,6 @@ const UNSUPPORTED_DEFINERS: &[&str] = &[
     "DEFTYPE",
     "DEFSETF",
     "DEFINE-SETF-EXPANDER",
-];
-
-const UNSUPPORTED_CPL: &[&str] = &[
-    "PURSUE",
-    "TRY-ALL",
-    "TRY-IN-ORDER",
-    "TRY-EACH-IN-ORDER",
-    "WITH-FAILURE-HANDLING",
-    "FAIL",
-    "MAKE-FLUENT",
-    "VALUE",
-    "WAIT-FOR",
-    "WHENEVER",
-    "PULSED",
-    "FL-AND",
-    "FL-OR",
-    "FL-NOT",
-    "FL-FUNCALL",
-    "WITH-TASK-SUSPENDED",
-    "PARTIAL-ORDER",
-    "RETRY",
-    "WITH-RETRY-COUNTERS",
-    "DO-RETRY",
-    "ON-EVENT",
-    "WITH-POLICY",
 ];
 
 impl<'g> Lower<'g> {
@@ -478,9 +478,13 @@ impl<'g> Lower<'g> {
         let head = if f.is_list() { head_name(f) } else { None };
         match head.as_deref() {
             Some(h) if FUNCTION_DEFINERS.contains(&h) => self.defun(f),
-            Some(h) if VARIABLE_DEFINERS.contains(&h) => self.defvar(f),
+            Some(h) if VARIABLE_DEFINERS.contains(&h) => {
+                self.init_throw_state();
+                self.defvar(f)
+            }
             Some(h) if IGNORED_AT_TOP.contains(&h) => Ok(()),
             _ => {
+                self.init_throw_state();
                 self.expr(f)?;
                 Ok(())
             }
@@ -632,6 +636,9 @@ impl<'g> Lower<'g> {
         match c {
             Cleanup::Unlet(n) => self.emit(InstrKind::Unlet(*n)),
             Cleanup::Restore { global, saved } => self.assign(*global, Expr::Operand(Operand::Var(*saved))),
+            Cleanup::Forms { forms, scope_depth, block_depth, handler_depth } => {
+                self.emit_cleanup_forms(forms, *scope_depth, *block_depth, *handler_depth)
+            }
         }
     }
 
@@ -900,6 +907,33 @@ impl<'g> Lower<'g> {
                 }
             }
             "CASE" | "ECASE" => self.case(f, &name, args),
+            // Output is not modelled (as `format` to a stream): the value is the object.
+            "PRINT" | "PRIN1" | "PRINC" | "TERPRI" => {
+                let n_obj = usize::from(name != "TERPRI");
+                let stream_ok =
+                    args.get(n_obj).is_none_or(|s| s.as_symbol().is_some_and(|s| s.name == "T" || s.name == "NIL"));
+                if args.len() > n_obj + 1 || args.len() < n_obj || !stream_ok {
+                    return self.err(
+                        f,
+                        format!(
+                            "`{}` takes {}an optional stream `t` or `nil`",
+                            name.to_lowercase(),
+                            if n_obj == 1 { "an object and " } else { "" }
+                        ),
+                    );
+                }
+                let v = self.args(&args[..n_obj])?;
+                Ok(v.into_iter().next().unwrap_or_else(Val::nil))
+            }
+            "VALUES" => self.values_form(args),
+            "MULTIPLE-VALUE-BIND" => self.multiple_value_bind(f, args),
+            "MULTIPLE-VALUE-LIST" => self.multiple_value_list(f, args),
+            "NTH-VALUE" => self.nth_value(f, args),
+            "CATCH" => self.catch_form(f, args),
+            "THROW" => self.throw_form(f, args),
+            "UNWIND-PROTECT" => self.unwind_protect(f, args),
+            "TYPEP" => self.typep_form(f, args),
+            "TYPECASE" | "ETYPECASE" | "CTYPECASE" => self.typecase(f, &name, args),
             "LET" | "LET*" => self.let_form(f, name == "LET*", args),
             "SETQ" | "SETF" => self.setq(f, args),
             "INCF" | "DECF" => {
@@ -1009,7 +1043,7 @@ impl<'g> Lower<'g> {
             n if UNSUPPORTED_DEFINERS.contains(&n) => {
                 self.err(f, format!("`{}` is not in the verifiable subset yet", n.to_lowercase()))
             }
-            n if UNSUPPORTED_CPL.contains(&n) => {
+            n if subset::UNSUPPORTED_CPL.contains(&n) => {
                 self.err(f, format!("`{}` is not in the verifiable subset yet", n.to_lowercase()))
             }
             _ => {
@@ -1381,16 +1415,12 @@ impl<'g> Lower<'g> {
         self.assign(result, Expr::Operand(v.op));
         // Undo the bindings made inside the block, innermost first, without popping them:
         // the code after this jump still needs them for the other paths.
-        let pending: Vec<Cleanup> = self.body.cleanups[depth..]
-            .iter()
-            .rev()
-            .map(|c| match c {
-                Cleanup::Unlet(n) => Cleanup::Unlet(*n),
-                Cleanup::Restore { global, saved } => Cleanup::Restore { global: *global, saved: *saved },
-            })
-            .collect();
-        for c in &pending {
+        let pending: Vec<Cleanup> = self.body.cleanups[depth..].to_vec();
+        for (i, c) in pending.iter().enumerate().rev() {
+            // An `unwind-protect`'s cleanup forms run with only the cleanups outside it.
+            let kept = self.body.cleanups.split_off(depth + i);
             self.emit_cleanup(c);
+            self.body.cleanups.extend(kept);
         }
         self.goto(end);
         Ok(Val::nil())
@@ -1719,6 +1749,7 @@ impl<'g> Lower<'g> {
         let func = self.name(ipvl);
         self.source(func, lisp);
         self.assign(t, Expr::Call(Call { func, target: None, args: ops }));
+        self.after_call();
         Val::of(Operand::Var(t))
     }
 
@@ -1738,6 +1769,10 @@ impl<'g> Lower<'g> {
                 Ok(self.call_user(&sig.ipvl, name, ops))
             }
             None => {
+                // A Common Lisp operator the compiler did not handle: outside the subset.
+                if let Some(m) = subset::not_in_subset(name) {
+                    return self.err(f, m);
+                }
                 let r = self.rel(f);
                 self.diag(Severity::Warning, r, format!("undefined function `{}`", name.to_lowercase()));
                 let vals = self.args(args)?;
@@ -1757,7 +1792,8 @@ impl<'g> Lower<'g> {
             "LENGTH" => ("length", Some(1), false),
             "APPEND" => ("append", None, false),
             "REVERSE" => ("reverse", Some(1), false),
-            "EQ" | "EQL" | "EQUAL" => ("equal", Some(2), true),
+            "EQ" | "EQL" => ("eql", Some(2), true),
+            "EQUAL" => ("equal", Some(2), true),
             "LISTP" | "CONSP" => ("listp", Some(1), true),
             "NUMBERP" => ("numberp", Some(1), true),
             "SYMBOLP" => ("symbolp", Some(1), true),
@@ -1772,9 +1808,29 @@ impl<'g> Lower<'g> {
             }
             "MEMBER" => {
                 return Some((|| {
-                    let [x, l] = self.n_args::<2>(f, args)?;
+                    // `:test #'equal` (or `eq`/`eql`); the default test is `eql`.
+                    let (test, pos) = match args.get(2..) {
+                        Some([k, t]) if k.as_symbol().is_some_and(|s| s.keyword && s.name == "TEST") => {
+                            let fun = match t.kind() {
+                                FormKind::Prefixed(SyntaxKind::FUNCTION | SyntaxKind::QUOTE) => {
+                                    t.items().into_iter().next().and_then(|s| s.as_symbol())
+                                }
+                                _ => None,
+                            };
+                            match fun.map(|s| s.name).as_deref() {
+                                Some("EQUAL") => ("equal", &args[..2]),
+                                Some("EQ" | "EQL") => ("eql", &args[..2]),
+                                _ => {
+                                    return self
+                                        .err(t, "`member` with this `:test` is not in the verifiable subset yet")
+                                }
+                            }
+                        }
+                        _ => ("eql", args),
+                    };
+                    let [x, l] = self.n_args::<2>(f, pos)?;
                     let vals = self.args(&[x, l])?;
-                    Ok(self.member(vals[0].op.clone(), vals[1].op.clone()))
+                    Ok(self.member(vals[0].op.clone(), vals[1].op.clone(), test))
                 })());
             }
             _ => return None,
@@ -1801,7 +1857,7 @@ impl<'g> Lower<'g> {
 
     /// `(member x l)`: the tail of `l` starting at the first element `eql` to `x`, or nil.
     /// A loop in IPVL, so symbolic comparisons branch like the Lisp code would.
-    fn member(&mut self, x: Operand, l: Operand) -> Val {
+    fn member(&mut self, x: Operand, l: Operand, test: &str) -> Val {
         let rest = self.tmp();
         self.assign(rest, Expr::Operand(l));
         let result = self.tmp();
@@ -1813,7 +1869,7 @@ impl<'g> Lower<'g> {
         let empty = self.call_builtin("null", vec![Operand::Var(rest)]);
         self.if_goto(empty, done);
         let e = self.call_builtin("car", vec![Operand::Var(rest)]);
-        let c = self.binop(BinOp::Eq, e, x);
+        let c = self.call_builtin(test, vec![x, e]);
         self.if_goto(c, found);
         let tail = self.call_builtin("cdr", vec![Operand::Var(rest)]);
         self.assign(rest, Expr::Operand(tail));
@@ -1897,6 +1953,7 @@ impl<'g> Lower<'g> {
                 if vals.is_empty() {
                     return self.err(f, format!("`{}` needs at least one argument", name));
                 }
+                let vals = if matches!(name, "=" | "/=") { self.numbers(name, vals) } else { vals };
                 let op = match name {
                     "=" => BinOp::Eq,
                     "/=" => BinOp::Ne,
@@ -1928,6 +1985,14 @@ impl<'g> Lower<'g> {
             "ZEROP" | "PLUSP" | "MINUSP" | "EVENP" | "ODDP" => (|| {
                 let [x] = self.n_args::<1>(f, args)?;
                 let v = self.expr(&x)?;
+                let v = match name {
+                    "ZEROP" => self.numbers("zerop", vec![v]).remove(0),
+                    "EVENP" | "ODDP" => {
+                        let op = Operand::Str(Arc::from(name.to_lowercase().as_str()));
+                        Val::of(self.call_builtin("check_integer", vec![v.op, op]))
+                    }
+                    _ => v,
+                };
                 let zero = Operand::Int(0.into());
                 let t = match name {
                     "ZEROP" => self.binop(BinOp::Eq, v.op, zero),
@@ -1944,6 +2009,17 @@ impl<'g> Lower<'g> {
             _ => return None,
         };
         Some(r)
+    }
+
+    /// `vals`, each checked to be a number (IPVL's `=` is structural; Lisp's `=` and `zerop`
+    /// signal a type error on anything else). Numeric literals need no check.
+    fn numbers(&mut self, op: &str, vals: Vec<Val>) -> Vec<Val> {
+        vals.into_iter()
+            .map(|v| match v.op {
+                Operand::Int(_) | Operand::Real(_) => v,
+                _ => Val::of(self.call_builtin("check_number", vec![v.op, Operand::Str(Arc::from(op))])),
+            })
+            .collect()
     }
 
     fn assert_form(&mut self, f: &Form, args: &[Form]) -> R<Val> {
@@ -2045,39 +2121,6 @@ impl<'g> Lower<'g> {
         }
         Ok(Val { op: Operand::Var(v), boolean: t == SymType::Bool })
     }
-
-    /// `(a kind (key value)…)`: CRAM's property rules: a plain symbol value becomes a keyword,
-    /// a `?var` is evaluated, a nested `(a …)` is a nested designator, other values are
-    /// evaluated (numbers and strings are literal).
-    fn designator(&mut self, f: &Form, args: &[Form]) -> R<Val> {
-        let Some((kind, props)) = args.split_first() else {
-            return self.err(f, "a designator needs a kind, e.g. `(an action …)`");
-        };
-        let Some(k) = kind.as_symbol() else { return self.err(kind, "a designator kind must be a symbol") };
-        let mut ops = vec![self.symbol_value(&k.name)];
-        for p in props {
-            let it = p.items();
-            if !p.is_list() || it.len() != 2 {
-                return self.err(p, "a designator property must be `(key value)`");
-            }
-            let Some(key) = it[0].as_symbol() else { return self.err(&it[0], "a property key must be a symbol") };
-            ops.push(self.symbol_value(&format!(":{}", key.name)));
-            let value = &it[1];
-            let v = match value.as_symbol() {
-                Some(s) if s.keyword => self.symbol_value(&format!(":{}", s.name)),
-                Some(s) if s.name == "T" => Operand::Bool(true),
-                Some(s) if s.name == "NIL" => Operand::Bool(false),
-                Some(s) if s.name.starts_with('?') => self.expr(value)?.op,
-                Some(s) => self.symbol_value(&format!(":{}", s.name)),
-                None => {
-                    let v = self.expr(value)?;
-                    self.spill(v).op
-                }
-            };
-            ops.push(v);
-        }
-        Ok(Val::of(self.call_builtin("designator", ops)))
-    }
 }
 
 /// A Boolean combination that can be evaluated without branching: `and`, `or`, `not`, `null`
@@ -2139,9 +2182,8 @@ fn numeric_vars(f: &Form, numeric: bool, out: &mut Vec<Form>) {
     }
     let items = f.items();
     let child_numeric = match head_name(f).as_deref() {
-        Some("<" | ">" | "<=" | ">=" | "+" | "-" | "*" | "1+" | "1-") => true,
-        // `=` and `/=` on non-numbers are errors in Lisp too; in IPVL they compare
-        // structurally, so they need no guard to stay error-free.
+        // `=` and `/=` check their operands are numbers too (see `Lower::numbers`).
+        Some("<" | ">" | "<=" | ">=" | "+" | "-" | "*" | "1+" | "1-" | "=" | "/=") => true,
         _ => false,
     };
     for a in &items[1..] {

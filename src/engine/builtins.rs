@@ -40,9 +40,14 @@ pub const BUILTINS: &[&str] = &[
     "symbolp",
     "stringp",
     "type_error",
+    "check_number",
+    "check_integer",
+    "typep",
+    "eql",
 ];
 
-type R = Option<Option<Value>>;
+/// A built-in's result: `None` if the path ended (exactly one violation was reported).
+type R = Option<Value>;
 
 /// The name a plan knows a built-in by, for messages (`set_nth` is `(setf nth)`).
 fn shown(name: &str) -> &str {
@@ -58,8 +63,17 @@ fn shown(name: &str) -> &str {
 
 impl Executor<'_> {
     /// Runs built-in `name`; `None` if there is no such built-in, `Some(None)` if the path
-    /// ended (a violation was reported).
-    pub(super) fn builtin(&mut self, st: &mut State, name: &str, args: &[Value]) -> R {
+    /// ended (a violation was reported). The check for the name comes first and apart from
+    /// the body, so an argument error inside the body (`?` on a failed check) can only end
+    /// the path, never fall back to "unknown function" (which gave a second violation).
+    pub(super) fn builtin(&mut self, st: &mut State, name: &str, args: &[Value]) -> Option<Option<Value>> {
+        if !BUILTINS.contains(&name) {
+            return None;
+        }
+        Some(self.builtin_body(st, name, args))
+    }
+
+    fn builtin_body(&mut self, st: &mut State, name: &str, args: &[Value]) -> R {
         let v = match name {
             "truthy" => {
                 let [x] = self.arity(st, name, args)?;
@@ -86,6 +100,39 @@ impl Executor<'_> {
                     _ => matches!(x, Value::Symbol(_)) || x.is_bool(),
                 })
             }
+            // `(= x y)` and `zerop` compare numbers only: anything else is a type error, as
+            // in Lisp (IPVL's `=` itself is structural).
+            "check_number" => {
+                let [x, op] = self.arity(st, name, args)?;
+                let op = match op.scalar().and_then(|t| t.as_const()) {
+                    Some(Const::Str(s)) => s.clone(),
+                    _ => Arc::from("="),
+                };
+                self.number_arg(st, &op, x)?;
+                x.clone()
+            }
+            // `evenp`/`oddp` take integers only.
+            "check_integer" => {
+                let [x, op] = self.arity(st, name, args)?;
+                let op = match op.scalar().and_then(|t| t.as_const()) {
+                    Some(Const::Str(s)) => s.clone(),
+                    _ => Arc::from("evenp"),
+                };
+                match self.integer_test(st, &op, x)? {
+                    true => x.clone(),
+                    false => {
+                        return self.fail(
+                            st,
+                            ViolationKind::TypeError,
+                            format!(
+                                "`{op}` needs an integer, got {}",
+                                if x.is_number() { x.to_string() } else { x.type_name().to_string() }
+                            ),
+                        )
+                    }
+                }
+            }
+            "typep" => Value::Scalar(self.typep(st, args)?),
             "list" => Value::list(args.to_vec()),
             "cons" => {
                 let [a, b] = self.arity(st, name, args)?;
@@ -137,7 +184,15 @@ impl Executor<'_> {
             }
             "append" => {
                 let mut out = Vec::new();
-                for a in args {
+                for (i, a) in args.iter().enumerate() {
+                    if i + 1 == args.len() && a.list_items().is_none() {
+                        // Lisp's `(append '(1) 2)` is the dotted list `(1 . 2)`, no error.
+                        return self.fail(
+                            st,
+                            ViolationKind::Unsupported,
+                            format!("`append` onto a {} (dotted lists are not supported)", a.type_name()),
+                        );
+                    }
                     out.extend_from_slice(self.list_arg(st, name, a)?);
                 }
                 Value::list(out)
@@ -147,6 +202,34 @@ impl Executor<'_> {
                 let mut items = self.list_arg(st, name, l)?.to_vec();
                 items.reverse();
                 Value::list(items)
+            }
+            // `eq`/`eql`: identity. seecer's lists, strings and designators are values, so when
+            // both sides are such objects with possibly equal contents the answer depends on
+            // identity, which is not modelled (the same object, by sharing, is identical).
+            "eql" => {
+                let [a, b] = self.arity(st, name, args)?;
+                let object = |v: &Value| match v {
+                    Value::List(_) | Value::Desig(_) => true,
+                    Value::Scalar(t) => t.sort() == Sort::Str,
+                    Value::Symbol(_) => false,
+                };
+                let same = match (a, b) {
+                    (Value::List(x), Value::List(y)) => Arc::ptr_eq(x, y),
+                    (Value::Desig(x), Value::Desig(y)) => Arc::ptr_eq(x, y),
+                    _ => false,
+                };
+                let e = equal(a, b);
+                if object(a) && object(b) && !same && e.as_bool() != Some(false) {
+                    return self.fail(
+                        st,
+                        ViolationKind::Unsupported,
+                        format!(
+                            "`eql` of two {}s: seecer does not model the identity of lists, strings and designators",
+                            a.type_name()
+                        ),
+                    );
+                }
+                Value::Scalar(if same { Term::bool(true) } else { e })
             }
             "equal" => {
                 let [a, b] = self.arity(st, name, args)?;
@@ -228,7 +311,7 @@ impl Executor<'_> {
                 let b = self.number_arg(st, name, b)?;
                 let nonzero = Term::not(&Term::eq(&b, &Term::int(0)));
                 if !self.require(st, nonzero, ViolationKind::DivisionByZero, "division by zero") {
-                    return Some(None);
+                    return None;
                 }
                 // truncate = floor, plus one when the quotient is negative and inexact.
                 let q = Term::floor_div(&a, &b);
@@ -267,14 +350,14 @@ impl Executor<'_> {
                 };
                 return self.fail(st, ViolationKind::Error, msg);
             }
-            _ => return None,
+            _ => return self.fail(st, ViolationKind::UnknownFunction, format!("call of unknown function `{name}`")),
         };
-        Some(Some(v))
+        Some(v)
     }
 
     fn fail(&mut self, st: &State, kind: ViolationKind, msg: String) -> R {
         self.error(st, kind, msg);
-        Some(None)
+        None
     }
 
     /// Checks the argument count; `None` (path ended) if it is wrong.
@@ -292,6 +375,106 @@ impl Executor<'_> {
                         args.len()
                     ),
                 );
+                None
+            }
+        }
+    }
+
+    /// Whether `v` is an integer: an `int` is, a non-number is not. seecer's reals are exact and
+    /// do not record whether they were floats (`2.0`) or exact quotients (`(/ 4 2)`, an integer
+    /// in Lisp), so a real that is not a concrete non-integer is an `unsupported` violation.
+    pub(super) fn integer_test(&mut self, st: &State, op: &str, v: &Value) -> Option<bool> {
+        match v.sort() {
+            Some(Sort::Int) => Some(true),
+            Some(Sort::Real) => match v.scalar().and_then(|t| t.as_real()) {
+                Some(r) if !r.is_integer() => Some(false),
+                _ => {
+                    self.error(
+                        st,
+                        ViolationKind::Unsupported,
+                        format!("`{op}` of a real: seecer does not model whether a real is an integer or a float"),
+                    );
+                    None
+                }
+            },
+            _ => Some(false),
+        }
+    }
+
+    /// `typep(x, TYPE)` and `typep(x, "INTEGER", LOW, HIGH)` (bounds an int or `"*"`): the
+    /// atomic types of `compile::types`. Types are concrete, so the answer is a constant except
+    /// where it depends on a symbolic Boolean (nil is a list, t is not) or integer (ranges).
+    /// Exact reals cannot tell floats from ratios, so `rational`, `ratio` and `float` of a real
+    /// are `unsupported`, as is `string` of a one-character (or symbolic) string, which may
+    /// be a character (seecer represents characters as strings).
+    fn typep(&mut self, st: &State, args: &[Value]) -> Option<Term> {
+        let (x, ty) = match args {
+            [x, ty] | [x, ty, _, _] => (x, ty),
+            _ => {
+                self.fail(st, ViolationKind::Arity, "`typep` takes a value and a type".into());
+                return None;
+            }
+        };
+        let Some(Const::Str(ty)) = ty.scalar().and_then(|t| t.as_const()) else {
+            self.fail(st, ViolationKind::TypeError, "`typep` needs a type name".into());
+            return None;
+        };
+        let yes = |b: bool| Some(Term::bool(b));
+        let unsupported = |me: &mut Self, what: &str| {
+            me.fail(
+                st,
+                ViolationKind::Unsupported,
+                format!("`typep` of {what}: seecer's exact reals and strings do not model this type"),
+            );
+            None
+        };
+        let range = |x: &Term, lo: &Value, hi: &Value| {
+            let mut c = Term::bool(true);
+            if let Some(l) = lo.scalar().filter(|_| lo.sort() == Some(Sort::Int)) {
+                c = Term::and(&c, &Term::le(l, x));
+            }
+            if let Some(h) = hi.scalar().filter(|_| hi.sort() == Some(Sort::Int)) {
+                c = Term::and(&c, &Term::le(x, h));
+            }
+            c
+        };
+        match (&**ty, x) {
+            ("INTEGER" | "FIXNUM", _) => {
+                if !self.integer_test(st, "typep", x)? || !x.is_number() {
+                    return yes(false);
+                }
+                let Some(t) = x.scalar() else { return yes(false) };
+                if ty.as_ref() == "FIXNUM" {
+                    let most = num::BigInt::from(i64::MAX >> 1);
+                    let lo = Value::Scalar(Term::int(-most.clone() - 1));
+                    return Some(range(t, &lo, &Value::Scalar(Term::int(most))));
+                }
+                match args {
+                    [_, _, lo, hi] => Some(range(t, lo, hi)),
+                    _ => yes(true),
+                }
+            }
+            ("NUMBER" | "REAL", _) => yes(x.is_number()),
+            ("RATIONAL" | "RATIO" | "FLOAT", _) => match x.sort() {
+                Some(Sort::Int) => yes(ty.as_ref() == "RATIONAL"),
+                Some(Sort::Real) => unsupported(self, "a real"),
+                _ => yes(false),
+            },
+            ("STRING", _) => match (x.sort(), x.scalar().and_then(|t| t.as_const())) {
+                (Some(Sort::Str), Some(Const::Str(s))) if s.chars().count() != 1 => yes(true),
+                (Some(Sort::Str), _) => unsupported(self, "a one-character or symbolic string"),
+                _ => yes(false),
+            },
+            ("SYMBOL", _) => yes(matches!(x, Value::Symbol(_)) || x.is_bool()),
+            ("KEYWORD", Value::Symbol(s)) => yes(s.starts_with(':')),
+            ("LIST", Value::Scalar(t)) if x.is_bool() => Some(Term::not(t)),
+            ("NULL", Value::Scalar(t)) if x.is_bool() => Some(Term::not(t)),
+            ("LIST" | "CONS", Value::List(_)) => yes(true),
+            ("BOOLEAN", _) => yes(x.is_bool()),
+            ("ATOM", _) => yes(!matches!(x, Value::List(_))),
+            ("KEYWORD" | "LIST" | "NULL" | "CONS", _) => yes(false),
+            _ => {
+                self.fail(st, ViolationKind::Unsupported, format!("`typep` of the type `{}`", ty.to_lowercase()));
                 None
             }
         }
