@@ -79,7 +79,7 @@ impl Z3Solver {
                 Const::Bool(b) => Z::B(Bool::from_bool(*b)),
                 Const::Int(i) => Z::I(Int::from_big_int(i)),
                 Const::Real(r) => Z::R(Real::from_big_rational(r)),
-                Const::Str(s) => Z::S(ZStr::from(&**s)),
+                Const::Str(s) => Z::S(z3_string(s)),
             },
             Kind::Var(name) => {
                 let z = match t.sort() {
@@ -121,7 +121,7 @@ impl Z3Solver {
                     let v = m.eval(r, true)?;
                     Const::Real(parse_rational(&numeral(raw, v.get_z3_ast())?)?)
                 }
-                Z::S(s) => Const::Str(Arc::from(m.eval(s, true)?.as_string()?.as_str())),
+                Z::S(s) => Const::Str(Arc::from(model_string(m, s)?.as_str())),
             };
             out.values.insert(name.clone(), c);
         }
@@ -205,8 +205,94 @@ fn app(op: Op, a: &[Z]) -> Z {
         }
         (Op::ToReal, [I(x)]) => R(x.to_real()),
         (Op::Floor, [R(x)]) => I(x.to_int()),
+        (Op::StrConcat, parts) => {
+            let mut ss = Vec::with_capacity(parts.len());
+            for p in parts {
+                let S(p) = p else { return fallback() };
+                ss.push(p.clone());
+            }
+            match ss.len() {
+                0 => S(z3_string("")),
+                1 => S(ss[0].clone()),
+                _ => S(ZStr::concat(&ss)),
+            }
+        }
+        (Op::StrLen, [S(x)]) => I(x.length()),
+        (Op::StrLt, [S(x), S(y)]) => B(x.str_lt(y)),
+        (Op::StrPrefix, [S(p), S(x)]) => B(p.prefix(x)),
+        (Op::IntToDec, [I(n)]) => {
+            // `int.to.str` is the empty string for negatives: print |n| after a `-`.
+            let zero = Int::from_i64(0);
+            let neg = n.lt(&zero);
+            let minus = ZStr::concat(&[z3_string("-"), int_to_str(&n.unary_minus())]);
+            S(neg.ite(&minus, &int_to_str(n)))
+        }
         _ => fallback(),
     }
+}
+
+/// `int.to.str` (the crate has no wrapper for it).
+fn int_to_str(n: &Int) -> ZStr {
+    let ctx = z3::Context::thread_local();
+    // SAFETY: `n` is a live AST of this thread's context; Z3_mk_int_to_str returns a new AST
+    // of the same context, which `wrap` reference-counts.
+    unsafe {
+        let raw = ctx.get_z3_context();
+        match z3_sys::Z3_mk_int_to_str(raw, n.get_z3_ast()) {
+            Some(a) => ZStr::wrap(&ctx, a),
+            None => z3_string(""),
+        }
+    }
+}
+
+/// A Z3 string constant with exactly the characters of `s`. `Z3_mk_string` reads escape
+/// sequences (`\u{…}`), so every character outside printable ASCII, and `\` itself, is
+/// passed escaped; this also keeps NUL out of the C string.
+fn z3_string(s: &str) -> ZStr {
+    let mut e = String::with_capacity(s.len());
+    for c in s.chars() {
+        if (' '..='~').contains(&c) && c != '\\' {
+            e.push(c);
+        } else {
+            e.push_str(&format!("\\u{{{:x}}}", c as u32));
+        }
+    }
+    ZStr::from(e.as_str())
+}
+
+/// The value of string `s` in `m`. Z3 4.8.12 prints non-ASCII characters as `\\u{…}` but a
+/// backslash as itself, so the printed text is ambiguous: each reading is checked against the
+/// model, and `None` (an unknown answer, never a wrong value) if neither is the value.
+fn model_string(m: &z3::Model, s: &ZStr) -> Option<String> {
+    let printed = m.eval(s, true)?.as_string()?;
+    let mut candidates = vec![printed.clone()];
+    if let Some(u) = unescape(&printed) {
+        if u != printed {
+            candidates.insert(0, u);
+        }
+    }
+    candidates.into_iter().find(|c| m.eval(&s.eq(z3_string(c)), true).and_then(|b| b.as_bool()) == Some(true))
+}
+
+/// The characters of a string Z3 printed with escapes (`Z3_get_string` escapes every
+/// character outside printable ASCII as `\u{…}`); `None` for an escape it cannot be.
+fn unescape(s: &str) -> Option<String> {
+    let mut out = String::with_capacity(s.len());
+    let mut rest = s;
+    while let Some(i) = rest.find('\\') {
+        out.push_str(&rest[..i]);
+        let after = &rest[i + 1..];
+        if let Some(body) = after.strip_prefix("u{") {
+            let end = body.find('}')?;
+            out.push(char::from_u32(u32::from_str_radix(&body[..end], 16).ok()?)?);
+            rest = &body[end + 1..];
+        } else {
+            out.push('\\');
+            rest = after;
+        }
+    }
+    out.push_str(rest);
+    Some(out)
 }
 
 /// Floor division from SMT-LIB's Euclidean `div`: for b > 0 they agree; for b < 0,

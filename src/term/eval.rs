@@ -130,6 +130,7 @@ fn apply(op: Op, sort: Sort, v: &[Const]) -> Option<Const> {
         }
         (Op::ToReal, [a]) => Real(real(a)?),
         (Op::Floor, [Real(a)]) => Int(a.floor().to_integer()),
+        (Op::StrConcat | Op::StrLen | Op::StrLt | Op::StrPrefix | Op::IntToDec, _) => super::strings::apply(op, v)?,
         _ => {
             let _ = sort;
             return None;

@@ -8,6 +8,7 @@
 
 mod eval;
 mod intern;
+mod strings;
 
 pub use eval::{eval, eval_bool, Model};
 
@@ -61,6 +62,16 @@ pub enum Op {
     ToReal,
     /// Real → Int, rounding toward −∞.
     Floor,
+    /// Str × … → Str: concatenation (`str.++`), flattened, at least two parts.
+    StrConcat,
+    /// Str → Int: length in characters.
+    StrLen,
+    /// Str × Str → Bool: lexicographic `<` by character code.
+    StrLt,
+    /// Str × Str → Bool: the first is a prefix of the second.
+    StrPrefix,
+    /// Int → Str: Common Lisp decimal printing (`-` before negatives).
+    IntToDec,
 }
 
 /// A concrete constant.
@@ -563,6 +574,11 @@ impl fmt::Display for Term {
                     Op::FloorMod => "mod",
                     Op::ToReal => "to_real",
                     Op::Floor => "to_int",
+                    Op::StrConcat => "str.++",
+                    Op::StrLen => "str.len",
+                    Op::StrLt => "str.<",
+                    Op::StrPrefix => "str.prefixof",
+                    Op::IntToDec => "int_to_dec",
                 };
                 write!(f, "({name}")?;
                 for a in args.iter() {
