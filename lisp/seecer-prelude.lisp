@@ -198,8 +198,10 @@
     (undefined-function (values "unknown-function" ""))
     (type-error (values "type-error" ""))
     (program-error (values "arity" ""))
-    (simple-error (values "error" (handler-case (apply #'cl:format nil (simple-condition-format-control e)
-                                                        (simple-condition-format-arguments e))
+    ;; The message as the plan's code would print it: symbols relative to its package.
+    (simple-error (values "error" (handler-case (let ((*package* (find-package :seecer-user)))
+                                                  (apply #'cl:format nil (simple-condition-format-control e)
+                                                         (simple-condition-format-arguments e)))
                                     (error () ""))))
     (t (values "lisp-error" (cl:format nil "~a" (type-of e))))))
 

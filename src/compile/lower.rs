@@ -13,6 +13,8 @@ use num::{BigInt, BigRational, Zero};
 use rustc_hash::{FxHashMap, FxHashSet};
 use std::sync::Arc;
 
+mod strings;
+
 type R<T> = Result<T, ()>;
 
 /// What the whole program defines, as far as compiling one form needs to know.
@@ -1863,6 +1865,9 @@ impl<'g> Lower<'g> {
             return self.local_call(f, i, args);
         }
         if let Some(v) = self.list_builtin(f, name, args) {
+            return v;
+        }
+        if let Some(v) = self.string_builtin(f, name, args) {
             return v;
         }
         match self.g.functions.get(name).cloned() {

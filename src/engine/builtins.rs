@@ -3,11 +3,12 @@
 //! functions that are terms rather than control flow (`abs`, `min`, `truncate`, …).
 //! None of them forks: where Lisp would branch on a symbolic value they build `ite` terms.
 
-use super::interp::Executor;
+use super::format::{format_term, FormatError};
+use super::interp::{concretize, Executor};
 use super::state::State;
 use super::value::{equal, Designator, Value};
 use super::ViolationKind;
-use crate::term::{Const, Sort, Term};
+use crate::term::{Const, Model, Sort, Term};
 use num::{ToPrimitive, Zero};
 use std::sync::Arc;
 
@@ -40,9 +41,17 @@ pub const BUILTINS: &[&str] = &[
     "symbolp",
     "stringp",
     "type_error",
+    "string_eq",
+    "string_lt",
+    "string_mismatch",
+    "string",
+    "string_upcase",
+    "string_downcase",
+    "string_capitalize",
+    "concatenate_string",
 ];
 
-type R = Option<Option<Value>>;
+pub(super) type R = Option<Option<Value>>;
 
 impl Executor<'_> {
     /// Runs built-in `name`; `None` if there is no such built-in, `Some(None)` if the path
@@ -120,6 +129,9 @@ impl Executor<'_> {
             }
             "length" => {
                 let [l] = self.arity(st, name, args)?;
+                if let Some(t) = l.scalar().filter(|t| t.sort() == Sort::Str) {
+                    return Some(Some(Value::Scalar(Term::str_len(t))));
+                }
                 let items = self.list_arg(st, name, l)?;
                 Value::Scalar(Term::int(items.len()))
             }
@@ -231,38 +243,40 @@ impl Executor<'_> {
                     return self.fail(st, ViolationKind::Arity, "`format` needs a format string".into());
                 };
                 let f = self.string_arg(st, name, f)?;
-                Value::Scalar(Term::string(&format_string(&f, rest)))
+                match format_term(&f, rest) {
+                    Ok(t) => Value::Scalar(t),
+                    Err(FormatError::Unsupported(what)) => {
+                        return self.fail(st, ViolationKind::Unsupported, format!("`format`: {what}"))
+                    }
+                    Err(FormatError::Error(m)) => return self.fail(st, ViolationKind::Error, m),
+                }
             }
             // A type error with a message (the compiler's `ecase` fall-through, as in Lisp).
             "type_error" => {
-                let msg = args.first().map(|a| match a.scalar().and_then(|t| t.as_const()) {
-                    Some(Const::Str(s)) => format_string(s, &args[1..]),
-                    _ => a.to_string(),
-                });
-                return self.fail(st, ViolationKind::TypeError, msg.unwrap_or_else(|| "type error".into()));
+                let msg = if args.is_empty() { "type error".to_string() } else { message(args, &st.model) };
+                return self.fail(st, ViolationKind::TypeError, msg);
             }
             "error" => {
-                let msg = match args.split_first() {
-                    Some((f, rest)) => match f.scalar().and_then(|t| t.as_const()) {
-                        Some(Const::Str(s)) => format_string(s, rest),
-                        _ => f.to_string(),
-                    },
-                    None => "error".to_string(),
-                };
+                let msg = if args.is_empty() { "error".to_string() } else { message(args, &st.model) };
                 return self.fail(st, ViolationKind::Error, msg);
             }
-            _ => return None,
+            _ => return self.string_builtin(st, name, args),
         };
         Some(Some(v))
     }
 
-    fn fail(&mut self, st: &State, kind: ViolationKind, msg: String) -> R {
+    pub(super) fn fail(&mut self, st: &State, kind: ViolationKind, msg: String) -> R {
         self.error(st, kind, msg);
         Some(None)
     }
 
     /// Checks the argument count; `None` (path ended) if it is wrong.
-    fn arity<'v, const N: usize>(&mut self, st: &State, name: &str, args: &'v [Value]) -> Option<&'v [Value; N]> {
+    pub(super) fn arity<'v, const N: usize>(
+        &mut self,
+        st: &State,
+        name: &str,
+        args: &'v [Value],
+    ) -> Option<&'v [Value; N]> {
         match args.try_into() {
             Ok(a) => Some(a),
             Err(_) => {
@@ -303,6 +317,14 @@ impl Executor<'_> {
     fn string_arg(&mut self, st: &State, name: &str, v: &Value) -> Option<Arc<str>> {
         match v.scalar().and_then(|t| t.as_const()) {
             Some(Const::Str(s)) => Some(s.clone()),
+            None if v.sort() == Some(Sort::Str) => {
+                self.error(
+                    st,
+                    ViolationKind::Unsupported,
+                    format!("`{name}` of a symbolic string (one computed from a symbolic value) is not supported"),
+                );
+                None
+            }
             _ => {
                 self.error(
                     st,
@@ -345,34 +367,32 @@ fn promote(a: &Term, b: &Term) -> (Term, Term) {
     }
 }
 
-/// Common Lisp `format` for the directives plans use in messages and names: `~a`, `~d`, `~s`
-/// (the next argument), `~%` (newline), `~~`. Symbolic arguments print as their term.
-pub fn format_string(f: &str, args: &[Value]) -> String {
-    let mut out = String::new();
-    let mut it = args.iter();
-    let mut chars = f.chars();
-    while let Some(c) = chars.next() {
-        if c != '~' {
-            out.push(c);
-            continue;
-        }
-        match chars.next().map(|d| d.to_ascii_lowercase()) {
-            Some('a') | Some('d') | Some('s') => match it.next() {
-                Some(Value::Scalar(t)) if t.sort() == Sort::Str => match t.as_const() {
-                    Some(Const::Str(s)) => out.push_str(s),
-                    _ => out.push_str(&t.to_string()),
-                },
-                Some(v) => out.push_str(&v.to_string()),
-                None => {}
-            },
-            Some('%') => out.push('\n'),
-            Some('~') => out.push('~'),
-            Some(d) => {
-                out.push('~');
-                out.push(d);
-            }
-            None => out.push('~'),
-        }
+/// The message of `error` (or of a `type-error`): the format string and its arguments as
+/// Lisp prints them, with every symbolic value taken from `model` — the counterexample the
+/// violation is reported with. A message Lisp prints but seecer cannot is shown as the
+/// control string and its arguments, marked as such.
+fn message(args: &[Value], model: &Model) -> String {
+    let args: Vec<Value> = args.iter().map(|a| concretize(a, model)).collect();
+    let Some((f, rest)) = args.split_first() else { return String::new() };
+    match f.scalar().and_then(|t| t.as_const()) {
+        Some(Const::Str(s)) => format_string(s, rest),
+        _ => f.to_string(),
     }
-    out
+}
+
+/// `(format nil f args…)` of concrete arguments, as text. Where the result is not a
+/// constant string (symbolic arguments, or a directive seecer cannot print), the control
+/// string and the arguments are shown instead, so a message is never silently wrong.
+pub fn format_string(f: &str, args: &[Value]) -> String {
+    let fallback = |why: &str| {
+        let shown: Vec<String> = args.iter().map(|a| a.to_string()).collect();
+        format!("{f:?} {} [seecer cannot print this message: {why}]", shown.join(" "))
+    };
+    match format_term(f, args) {
+        Ok(t) => match t.as_const() {
+            Some(Const::Str(s)) => s.to_string(),
+            _ => fallback("it depends on symbolic values"),
+        },
+        Err(FormatError::Unsupported(w)) | Err(FormatError::Error(w)) => fallback(&w),
+    }
 }

@@ -163,8 +163,18 @@ impl<'a> Executor<'a> {
                     Some(o) => {
                         let Some(v) = self.operand(st, o) else { return Flow::End };
                         match &v {
+                            // Names are lower case, whether written or computed (a `~a`
+                            // of a symbol prints it upper case): "pit-1-x", as in docs/cpl.md.
                             Value::Scalar(t) => match t.as_const() {
-                                Some(Const::Str(s)) => s.clone(),
+                                Some(Const::Str(s)) => Arc::from(s.to_lowercase()),
+                                None if t.sort() == Sort::Str => {
+                                    self.error(
+                                        st,
+                                        ViolationKind::Unsupported,
+                                        "a `sym` name computed from a symbolic value is not supported".into(),
+                                    );
+                                    return Flow::End;
+                                }
                                 _ => {
                                     self.error(
                                         st,

@@ -6,10 +6,12 @@
 //! does no I/O (progress goes to a callback).
 
 mod builtins;
+pub mod format;
 pub use builtins::{format_string, BUILTINS};
 mod interp;
 pub mod searcher;
 pub mod state;
+mod strings;
 pub mod value;
 
 use crate::cancel::{CancelToken, StopReason};

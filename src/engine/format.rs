@@ -1,0 +1,681 @@
+//! Common Lisp `format` with destination `nil`, and the Lisp printer it uses (`princ` for
+//! `~a`, `prin1` for `~s`), over values that may be symbolic. The result is a string term:
+//! a constant when every printed value is concrete, otherwise a term over the symbolic
+//! values (integers print through [`Term::int_to_dec`], Booleans as `ite(c, "T", "NIL")`), so
+//! a string built from a symbolic value is never a guess. What cannot be printed exactly — a
+//! symbolic real, `~x` of a symbolic integer, a directive outside the subset below — is
+//! [`FormatError::Unsupported`].
+//!
+//! Directives: `~a ~s ~d ~b ~o ~x ~c ~p ~% ~& ~~ ~*`, `~` + newline, case conversion
+//! `~( … ~)` (all four variants), iteration `~{ … ~}` / `~@{ … ~}` / `~:{ … ~}` with `~^`.
+//! No prefix parameters (`~5d`) and no modifiers other than those named.
+//!
+//! This printer follows SBCL (upper-case symbol names, `|…|` where `prin1` needs them,
+//! ratios as `1/2`); the lower-case `Display` of `Value` stays the one used in seecer's own
+//! messages.
+
+use super::value::{equal, Value};
+use crate::term::{Const, Kind, Op, Sort, Term};
+use num::{BigInt, BigRational, One};
+
+/// Why a `format` call has no exact result.
+#[derive(Debug, Clone, PartialEq)]
+pub enum FormatError {
+    /// Lisp would print something seecer cannot represent exactly.
+    Unsupported(String),
+    /// Lisp signals an error (too few arguments, a malformed control string).
+    Error(String),
+}
+
+type Res<T> = Result<T, FormatError>;
+
+fn unsupported<T>(what: impl Into<String>) -> Res<T> {
+    Err(FormatError::Unsupported(what.into()))
+}
+
+/// `(format nil control args…)` as a string term.
+pub fn format_term(control: &str, args: &[Value]) -> Res<Term> {
+    let dirs = parse(control)?;
+    let mut f = Formatter { bufs: vec![Vec::new()], steps: 0 };
+    let mut cur = Args { items: args, pos: 0 };
+    f.run(&dirs, &mut cur)?;
+    let out = f.bufs.pop().unwrap_or_default();
+    Ok(Term::str_concat(&out))
+}
+
+/// `princ` (`escape` false) or `prin1` of a value, numbers in `base`.
+pub fn print(v: &Value, escape: bool, base: u32) -> Res<Term> {
+    Ok(match v {
+        Value::Scalar(t) => match t.as_const() {
+            Some(c) => Term::string(&print_const(c, escape, base)),
+            None => match t.sort() {
+                Sort::Bool => Term::ite(t, &Term::string("T"), &Term::string("NIL")),
+                Sort::Int if base == 10 => Term::int_to_dec(t),
+                Sort::Int => return unsupported(format!("printing the symbolic integer `{t}` in base {base}")),
+                Sort::Real => return unsupported(format!("printing the symbolic real `{t}`")),
+                Sort::Str if !escape => t.clone(),
+                Sort::Str if quote_free(t) => Term::str_concat(&[Term::string("\""), t.clone(), Term::string("\"")]),
+                Sort::Str => return unsupported(format!("`~s` of the symbolic string `{t}`")),
+            },
+        },
+        Value::Symbol(name) => Term::string(&print_symbol(name, escape)),
+        Value::List(items) => {
+            let mut parts = vec![Term::string("(")];
+            for (i, x) in items.iter().enumerate() {
+                if i > 0 {
+                    parts.push(Term::string(" "));
+                }
+                parts.push(print(x, escape, base)?);
+            }
+            parts.push(Term::string(")"));
+            Term::str_concat(&parts)
+        }
+        // As CRAM's `print-object` for designators: quantifier and class, then one
+        // `(KEY VALUE)` per line, keywords without their colon.
+        Value::Desig(d) => {
+            let mut parts = vec![Term::string(&format!("#<A {}", no_colon(&d.kind)))];
+            for (k, v) in &d.props {
+                parts.push(Term::string(&format!("\n    ({} ", print_symbol(no_colon(k), escape))));
+                parts.push(match v {
+                    Value::Symbol(s) => Term::string(&print_symbol(no_colon(s), escape)),
+                    _ => print(v, escape, base)?,
+                });
+                parts.push(Term::string(")"));
+            }
+            parts.push(Term::string(">"));
+            Term::str_concat(&parts)
+        }
+    })
+}
+
+fn no_colon(s: &str) -> &str {
+    s.strip_prefix(':').unwrap_or(s)
+}
+
+fn print_const(c: &Const, escape: bool, base: u32) -> String {
+    match c {
+        Const::Bool(true) => "T".into(),
+        Const::Bool(false) => "NIL".into(),
+        Const::Int(i) => radix(i, base),
+        // seecer's reals are exact rationals: printed as Lisp prints a rational.
+        Const::Real(r) => print_ratio(r, base),
+        Const::Str(s) if escape => quote(s),
+        Const::Str(s) => s.to_string(),
+    }
+}
+
+fn radix(i: &BigInt, base: u32) -> String {
+    i.to_str_radix(base).to_uppercase()
+}
+
+fn print_ratio(r: &BigRational, base: u32) -> String {
+    if r.denom().is_one() {
+        radix(r.numer(), base)
+    } else {
+        format!("{}/{}", radix(r.numer(), base), radix(r.denom(), base))
+    }
+}
+
+/// A string as `prin1` writes it: in double quotes, `"` and `\` escaped.
+fn quote(s: &str) -> String {
+    let mut out = String::with_capacity(s.len() + 2);
+    out.push('"');
+    for c in s.chars() {
+        if c == '"' || c == '\\' {
+            out.push('\\');
+        }
+        out.push(c);
+    }
+    out.push('"');
+    out
+}
+
+/// Whether a symbolic string can contain no `"` or `\` (so `~s` only adds the quotes):
+/// true for printed integers and Booleans and constants without them.
+fn quote_free(t: &Term) -> bool {
+    match t.kind() {
+        Kind::Const(Const::Str(s)) => !s.contains(['"', '\\']),
+        Kind::App(Op::IntToDec, _) => true,
+        Kind::App(Op::StrConcat, a) => a.iter().all(quote_free),
+        Kind::App(Op::Ite, a) => quote_free(&a[1]) && quote_free(&a[2]),
+        _ => false,
+    }
+}
+
+/// A symbol as `princ` (its name; a keyword without the colon) or `prin1` writes it.
+fn print_symbol(name: &str, escape: bool) -> String {
+    let (colon, bare) = match name.strip_prefix(':') {
+        Some(b) => (":", b),
+        None => ("", name),
+    };
+    if !escape {
+        return bare.to_string();
+    }
+    if needs_bars(bare) {
+        let mut out = format!("{colon}|");
+        for c in bare.chars() {
+            if c == '|' || c == '\\' {
+                out.push('\\');
+            }
+            out.push(c);
+        }
+        out.push('|');
+        out
+    } else {
+        format!("{colon}{bare}")
+    }
+}
+
+/// SBCL's test for `|…|` around a symbol name: empty, all dots, a character that is not an
+/// upper-case constituent, or a token that could read as a number (CLHS 2.3.1.1).
+fn needs_bars(s: &str) -> bool {
+    if s.is_empty() || s.chars().all(|c| c == '.') {
+        return true;
+    }
+    let plain = |c: char| {
+        c.is_ascii_uppercase()
+            || c.is_ascii_digit()
+            || "!$%&*+-./<=>?@[]^_{}~".contains(c)
+            || (!c.is_ascii() && !c.is_lowercase() && !c.is_whitespace())
+    };
+    if !s.chars().all(plain) {
+        return true;
+    }
+    potential_number(s)
+}
+
+fn potential_number(s: &str) -> bool {
+    let cs: Vec<char> = s.chars().collect();
+    let allowed = |c: char| c.is_ascii_digit() || "+-/.^_".contains(c) || c.is_ascii_alphabetic();
+    cs.iter().all(|&c| allowed(c))
+        && cs.iter().any(|c| c.is_ascii_digit())
+        && cs.first().is_some_and(|&c| c.is_ascii_digit() || "+-.^_".contains(c))
+        && cs.last().is_some_and(|&c| c != '+' && c != '-')
+        && !cs.windows(2).any(|w| w[0].is_ascii_alphabetic() && w[1].is_ascii_alphabetic())
+}
+
+// ----- control strings -----
+
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Case {
+    Down,
+    Up,
+    /// Every word capitalized (`~:(`).
+    Words,
+    /// The first word capitalized, the rest lower case (`~@(`).
+    First,
+}
+
+#[derive(Debug)]
+enum Dir {
+    Text(String),
+    /// `~a` (princ) / `~s` (prin1) / `~d ~b ~o ~x` (a number in that base, anything else as `~a`).
+    Print {
+        escape: bool,
+        base: u32,
+    },
+    Char,
+    /// `~p`: `back` reuses the previous argument, `ies` prints y/ies.
+    Plural {
+        back: bool,
+        ies: bool,
+    },
+    FreshLine,
+    Skip,
+    Escape,
+    Case(Case, Vec<Dir>),
+    /// `~{ … ~}`; `rest`: over the remaining arguments (`~@{`); `sub`: each element is a list
+    /// of arguments (`~:{`).
+    Iter {
+        rest: bool,
+        sub: bool,
+        body: Vec<Dir>,
+    },
+}
+
+/// Parses a control string into directives; what is outside the subset is unsupported.
+fn parse(s: &str) -> Res<Vec<Dir>> {
+    let chars: Vec<char> = s.chars().collect();
+    let mut pos = 0;
+    let (dirs, end) = parse_seq(&chars, &mut pos, 0)?;
+    match end {
+        None => Ok(dirs),
+        Some(c) => Err(FormatError::Error(format!("format: `~{c}` without its opening directive"))),
+    }
+}
+
+/// Parses until a closing `~)` / `~}` (returned) or the end (`None`).
+fn parse_seq(cs: &[char], pos: &mut usize, depth: usize) -> Res<(Vec<Dir>, Option<char>)> {
+    if depth > 32 {
+        return unsupported("format directives nested more than 32 deep");
+    }
+    let mut out = Vec::new();
+    let mut text = String::new();
+    while *pos < cs.len() {
+        let c = cs[*pos];
+        *pos += 1;
+        if c != '~' {
+            text.push(c);
+            continue;
+        }
+        let start = *pos - 1;
+        let (mut colon, mut at) = (false, false);
+        while *pos < cs.len() && (cs[*pos] == ':' || cs[*pos] == '@') {
+            if cs[*pos] == ':' {
+                colon = true;
+            } else {
+                at = true;
+            }
+            *pos += 1;
+        }
+        let Some(&d) = cs.get(*pos) else {
+            return Err(FormatError::Error("format: the control string ends in a `~`".into()));
+        };
+        *pos += 1;
+        let directive: String = cs[start..*pos].iter().collect();
+        let plain = !colon && !at;
+        let dir = match d.to_ascii_lowercase() {
+            'a' | 's' | 'd' | 'b' | 'o' | 'x' | 'c' | '%' | '&' | '~' | '*' | '^' if !plain => {
+                return unsupported(format!("the format directive `{directive}`"))
+            }
+            'a' => Dir::Print { escape: false, base: 10 },
+            's' => Dir::Print { escape: true, base: 10 },
+            'd' => Dir::Print { escape: false, base: 10 },
+            'b' => Dir::Print { escape: false, base: 2 },
+            'o' => Dir::Print { escape: false, base: 8 },
+            'x' => Dir::Print { escape: false, base: 16 },
+            'c' => Dir::Char,
+            'p' => Dir::Plural { back: colon, ies: at },
+            '%' => Dir::Text("\n".into()),
+            '&' => Dir::FreshLine,
+            '~' => Dir::Text("~".into()),
+            '*' => Dir::Skip,
+            '^' => Dir::Escape,
+            '\n' => {
+                // `~` newline: skip the newline (unless `@`… no: `@` keeps it) and the
+                // whitespace after it (unless `:`).
+                if at {
+                    text.push('\n');
+                }
+                if !colon {
+                    while *pos < cs.len() && (cs[*pos] == ' ' || cs[*pos] == '\t') {
+                        *pos += 1;
+                    }
+                }
+                continue;
+            }
+            '(' => {
+                let (body, end) = parse_seq(cs, pos, depth + 1)?;
+                if end != Some(')') {
+                    return Err(FormatError::Error("format: `~(` without `~)`".into()));
+                }
+                let case = match (colon, at) {
+                    (false, false) => Case::Down,
+                    (true, false) => Case::Words,
+                    (false, true) => Case::First,
+                    (true, true) => Case::Up,
+                };
+                Dir::Case(case, body)
+            }
+            '{' => {
+                let (body, end) = parse_seq(cs, pos, depth + 1)?;
+                if end != Some('}') {
+                    return Err(FormatError::Error("format: `~{` without `~}`".into()));
+                }
+                Dir::Iter { rest: at, sub: colon, body }
+            }
+            ')' | '}' if plain => {
+                if !text.is_empty() {
+                    out.push(Dir::Text(std::mem::take(&mut text)));
+                }
+                return Ok((out, Some(d)));
+            }
+            _ => return unsupported(format!("the format directive `{directive}`")),
+        };
+        if !text.is_empty() {
+            out.push(Dir::Text(std::mem::take(&mut text)));
+        }
+        out.push(dir);
+    }
+    if !text.is_empty() {
+        out.push(Dir::Text(text));
+    }
+    Ok((out, None))
+}
+
+// ----- interpretation -----
+
+struct Args<'a> {
+    items: &'a [Value],
+    pos: usize,
+}
+
+impl<'a> Args<'a> {
+    fn next(&mut self, directive: &str) -> Res<&'a Value> {
+        let v = self
+            .items
+            .get(self.pos)
+            .ok_or_else(|| FormatError::Error(format!("format: no argument left for `{directive}`")))?;
+        self.pos += 1;
+        Ok(v)
+    }
+    fn done(&self) -> bool {
+        self.pos >= self.items.len()
+    }
+}
+
+/// The flow out of a directive sequence: `~^` ends the enclosing iteration (or the call).
+#[derive(PartialEq)]
+enum Flow {
+    Go,
+    Escaped,
+}
+
+struct Formatter {
+    /// Output pieces; nested buffers for case conversion, innermost last.
+    bufs: Vec<Vec<Term>>,
+    /// Iterations run, bounded so a body that consumes nothing cannot loop forever.
+    steps: usize,
+}
+
+const MAX_ITERATIONS: usize = 10_000;
+
+impl Formatter {
+    fn emit(&mut self, t: Term) {
+        if let Some(b) = self.bufs.last_mut() {
+            b.push(t);
+        }
+    }
+
+    /// Whether `t`, printed next, surely ends by column [`RIGHT_MARGIN`] of its line.
+    fn fits_line(&self, t: &Term) -> bool {
+        let Some((mut col, _)) = line_width(t) else { return false };
+        'outer: for b in self.bufs.iter().rev() {
+            for p in b.iter().rev() {
+                match line_width(p) {
+                    Some((w, true)) => {
+                        col += w;
+                        break 'outer;
+                    }
+                    Some((w, false)) => col += w,
+                    None => return false,
+                }
+            }
+        }
+        col <= RIGHT_MARGIN
+    }
+
+    /// Whether the output so far is empty or ends in a newline (for `~&`).
+    fn at_line_start(&self) -> Res<bool> {
+        for b in self.bufs.iter().rev() {
+            for t in b.iter().rev() {
+                match ends_in_newline(t) {
+                    Some(Some(e)) => return Ok(e),
+                    Some(None) => continue,
+                    None => return unsupported("`~&` after a symbolic string that may end in a newline"),
+                }
+            }
+        }
+        Ok(true)
+    }
+
+    fn run(&mut self, dirs: &[Dir], args: &mut Args) -> Res<Flow> {
+        for d in dirs {
+            match d {
+                Dir::Text(s) => self.emit(Term::string(s)),
+                Dir::Print { escape, base } => {
+                    let v = args.next(if *escape { "~s" } else { "~a" })?;
+                    let t = print(v, *escape, *base)?;
+                    if has_long_list(v) && !self.fits_line(&t) {
+                        return unsupported(format!(
+                            "a list printed past column {RIGHT_MARGIN} (SBCL's pretty printer breaks the line there)"
+                        ));
+                    }
+                    self.emit(t);
+                }
+                Dir::Char => {
+                    let v = args.next("~c")?;
+                    match v.scalar().and_then(|t| t.as_const()) {
+                        Some(Const::Str(s)) if s.chars().count() == 1 => self.emit(Term::string(s)),
+                        _ => return unsupported(format!("`~c` of a {}", v.type_name())),
+                    }
+                }
+                Dir::Plural { back, ies } => {
+                    let v = if *back {
+                        match args.pos.checked_sub(1).and_then(|i| args.items.get(i)) {
+                            Some(v) => v,
+                            None => return Err(FormatError::Error("format: `~:p` with no previous argument".into())),
+                        }
+                    } else {
+                        args.next("~p")?
+                    };
+                    let one = equal(v, &Value::Scalar(Term::int(1)));
+                    let (sing, plur) = if *ies { ("y", "ies") } else { ("", "s") };
+                    self.emit(Term::ite(&one, &Term::string(sing), &Term::string(plur)));
+                }
+                Dir::FreshLine => {
+                    if !self.at_line_start()? {
+                        self.emit(Term::string("\n"));
+                    }
+                }
+                Dir::Skip => {
+                    args.next("~*")?;
+                }
+                Dir::Escape => {
+                    if args.done() {
+                        return Ok(Flow::Escaped);
+                    }
+                }
+                Dir::Case(case, body) => {
+                    self.bufs.push(Vec::new());
+                    let flow = self.run(body, args)?;
+                    let inner = Term::str_concat(&self.bufs.pop().unwrap_or_default());
+                    self.emit(convert_case(&inner, *case)?);
+                    if flow == Flow::Escaped {
+                        return Ok(flow);
+                    }
+                }
+                Dir::Iter { rest, sub, body } => {
+                    let items: &[Value] = if *rest {
+                        let r = &args.items[args.pos.min(args.items.len())..];
+                        args.pos = args.items.len();
+                        r
+                    } else {
+                        let v = args.next("~{")?;
+                        match v.list_items() {
+                            Some(items) => items,
+                            None => {
+                                return Err(FormatError::Error(format!(
+                                    "format: `~{{` needs a list, got {}",
+                                    v.type_name()
+                                )))
+                            }
+                        }
+                    };
+                    self.iterate(items, *sub, body)?;
+                }
+            }
+        }
+        Ok(Flow::Go)
+    }
+
+    fn iterate(&mut self, items: &[Value], sub: bool, body: &[Dir]) -> Res<()> {
+        let mut it = Args { items, pos: 0 };
+        while !it.done() {
+            self.steps += 1;
+            if self.steps > MAX_ITERATIONS {
+                return unsupported(format!("a `~{{` that runs more than {MAX_ITERATIONS} iterations"));
+            }
+            let before = it.pos;
+            if sub {
+                let v = it.next("~:{")?;
+                let Some(inner) = v.list_items() else {
+                    return Err(FormatError::Error(format!(
+                        "format: `~:{{` needs a list of lists, got a {}",
+                        v.type_name()
+                    )));
+                };
+                // `~^` in `~:{` ends this sublist's iteration only.
+                self.run(body, &mut Args { items: inner, pos: 0 })?;
+            } else if self.run(body, &mut it)? == Flow::Escaped {
+                break;
+            }
+            if it.pos == before {
+                return unsupported("a `~{` whose body consumes no argument");
+            }
+        }
+        Ok(())
+    }
+}
+
+/// SBCL's line width for `format nil` with `*print-pretty*` (its default): a list of two or
+/// more elements that would end past this column is broken across lines.
+const RIGHT_MARGIN: usize = 80;
+
+/// Whether printing `v` prints a list of two or more elements (one the pretty printer can
+/// break).
+fn has_long_list(v: &Value) -> bool {
+    match v {
+        Value::List(items) => items.len() > 1 || items.iter().any(has_long_list),
+        Value::Desig(d) => d.props.iter().any(|(_, x)| has_long_list(x)),
+        _ => false,
+    }
+}
+
+/// The most characters `t` can put after the last newline it surely contains, and whether it
+/// surely contains one; `None` if unbounded.
+fn line_width(t: &Term) -> Option<(usize, bool)> {
+    match t.kind() {
+        Kind::Const(Const::Str(s)) => Some(match s.rfind('\n') {
+            Some(i) => (s[i + 1..].chars().count(), true),
+            None => (s.chars().count(), false),
+        }),
+        Kind::App(Op::Ite, a) => match (line_width(&a[1])?, line_width(&a[2])?) {
+            ((x, false), (y, false)) => Some((x.max(y), false)),
+            _ => None,
+        },
+        Kind::App(Op::StrConcat, a) => {
+            let mut w = 0;
+            for p in a.iter().rev() {
+                let (pw, nl) = line_width(p)?;
+                w += pw;
+                if nl {
+                    return Some((w, true));
+                }
+            }
+            Some((w, false))
+        }
+        _ => None,
+    }
+}
+
+/// `Some(Some(b))`: the string is non-empty and ends in a newline iff `b`; `Some(None)`: it
+/// is empty; `None`: unknown.
+fn ends_in_newline(t: &Term) -> Option<Option<bool>> {
+    match t.kind() {
+        Kind::Const(Const::Str(s)) => Some(s.chars().last().map(|c| c == '\n')),
+        Kind::App(Op::IntToDec, _) => Some(Some(false)),
+        Kind::App(Op::Ite, a) => {
+            let (x, y) = (ends_in_newline(&a[1])?, ends_in_newline(&a[2])?);
+            (x == y).then_some(x)
+        }
+        Kind::App(Op::StrConcat, a) => {
+            for p in a.iter().rev() {
+                match ends_in_newline(p)? {
+                    None => continue,
+                    e => return Some(e),
+                }
+            }
+            Some(None)
+        }
+        _ => None,
+    }
+}
+
+/// Case conversion of a (possibly symbolic) string: constants are converted; printed
+/// integers have no letters; Booleans and concatenations are converted part by part where
+/// the conversion does not depend on the neighbours (lower and upper case only).
+pub fn convert_case(t: &Term, case: Case) -> Res<Term> {
+    if let Some(Const::Str(s)) = t.as_const() {
+        return Ok(Term::string(&case_string(s, case)));
+    }
+    if matches!(case, Case::Words | Case::First) {
+        return unsupported("capitalizing (`~:(` or `~@(`) a symbolic string");
+    }
+    Ok(match t.kind() {
+        Kind::App(Op::IntToDec, _) => t.clone(),
+        Kind::App(Op::Ite, a) => Term::ite(&a[0], &convert_case(&a[1], case)?, &convert_case(&a[2], case)?),
+        Kind::App(Op::StrConcat, a) => {
+            let parts: Res<Vec<Term>> = a.iter().map(|p| convert_case(p, case)).collect();
+            Term::str_concat(&parts?)
+        }
+        _ => return unsupported(format!("case conversion of the symbolic string `{t}`")),
+    })
+}
+
+fn one_char(c: char, up: bool) -> char {
+    let mut it: Box<dyn Iterator<Item = char>> =
+        if up { Box::new(c.to_uppercase()) } else { Box::new(c.to_lowercase()) };
+    match (it.next(), it.next()) {
+        (Some(x), None) => x,
+        _ => c,
+    }
+}
+
+/// Lisp's `string-downcase`/`string-upcase`/`string-capitalize` (words are runs of
+/// alphanumeric characters) and `~@(`'s first-word capitalization.
+fn case_string(s: &str, case: Case) -> String {
+    let mut out = String::with_capacity(s.len());
+    let (mut in_word, mut words) = (false, 0);
+    for c in s.chars() {
+        let alnum = c.is_alphanumeric();
+        let starts = alnum && !in_word;
+        words += usize::from(starts);
+        in_word = alnum;
+        let up = match case {
+            Case::Down => false,
+            Case::Up => true,
+            Case::Words => starts,
+            Case::First => starts && words == 1,
+        };
+        out.push(one_char(c, up));
+    }
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn symbol_bars_follow_sbcl() {
+        for (name, want) in [
+            ("FOO", "FOO"),
+            ("foo", "|foo|"),
+            ("1", "|1|"),
+            ("1+", "1+"),
+            ("+", "+"),
+            ("-", "-"),
+            (".", "|.|"),
+            ("+1", "|+1|"),
+            ("1E3", "|1E3|"),
+            ("1A", "|1A|"),
+            ("+.", "+."),
+            ("A#B", "|A#B|"),
+            ("A:B", "|A:B|"),
+            ("FOO-BAR*", "FOO-BAR*"),
+            ("", "||"),
+            (":FOO", ":FOO"),
+        ] {
+            assert_eq!(print_symbol(name, true), want, "{name}");
+        }
+    }
+
+    #[test]
+    fn case_conversion_follows_sbcl() {
+        assert_eq!(case_string("hello WORLD a1b", Case::Words), "Hello World A1b");
+        assert_eq!(case_string("hello WORLD", Case::First), "Hello world");
+        assert_eq!(case_string("Hello FOO", Case::Down), "hello foo");
+        assert_eq!(case_string("hello", Case::Up), "HELLO");
+    }
+}

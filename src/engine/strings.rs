@@ -1,0 +1,133 @@
+//! The string built-ins behind `string=`, `string<`, `string-upcase`, `concatenate 'string`
+//! and friends. They accept Lisp's string designators (strings, symbols, `nil`/`t`) and work
+//! on symbolic strings through the string terms; the one thing without an exact term — the
+//! mismatch index of two symbolic strings — is `unsupported`.
+
+use super::builtins::R;
+use super::format::{convert_case, print, Case, FormatError};
+use super::interp::Executor;
+use super::state::State;
+use super::value::Value;
+use super::ViolationKind;
+use crate::term::{Const, Sort, Term};
+
+/// Longest constant string the mismatch index is unrolled over.
+const MAX_UNROLL: usize = 4096;
+
+impl Executor<'_> {
+    /// Runs string built-in `name`; `None` if it is not one.
+    pub(super) fn string_builtin(&mut self, st: &mut State, name: &str, args: &[Value]) -> R {
+        let v = match name {
+            "string_eq" | "string_lt" | "string_mismatch" => {
+                let [a, b] = self.arity(st, name, args)?;
+                let a = self.designator_arg(st, name, a)?;
+                let b = self.designator_arg(st, name, b)?;
+                match name {
+                    "string_eq" => Value::Scalar(Term::eq(&a, &b)),
+                    "string_lt" => Value::Scalar(Term::str_lt(&a, &b)),
+                    _ => match mismatch(&a, &b) {
+                        Some(t) => Value::Scalar(t),
+                        None => {
+                            return self.fail(
+                                st,
+                                ViolationKind::Unsupported,
+                                "the mismatch index of two symbolic strings (the value of `string/=`, `string<`, …) is not supported".into(),
+                            )
+                        }
+                    },
+                }
+            }
+            "string" => {
+                let [a] = self.arity(st, name, args)?;
+                Value::Scalar(self.designator_arg(st, name, a)?)
+            }
+            "string_upcase" | "string_downcase" | "string_capitalize" => {
+                let [a] = self.arity(st, name, args)?;
+                let s = self.designator_arg(st, name, a)?;
+                let case = match name {
+                    "string_upcase" => Case::Up,
+                    "string_downcase" => Case::Down,
+                    _ => Case::Words,
+                };
+                match convert_case(&s, case) {
+                    Ok(t) => Value::Scalar(t),
+                    Err(FormatError::Unsupported(m) | FormatError::Error(m)) => {
+                        return self.fail(st, ViolationKind::Unsupported, format!("`{}`: {m}", name.replace('_', "-")))
+                    }
+                }
+            }
+            "concatenate_string" => {
+                let mut parts = Vec::with_capacity(args.len());
+                for a in args {
+                    match a {
+                        Value::Scalar(t) if t.sort() == Sort::Str => parts.push(t.clone()),
+                        // nil is the empty sequence.
+                        Value::Scalar(t) if t.as_bool() == Some(false) => {}
+                        _ => {
+                            return self.fail(
+                                st,
+                                ViolationKind::TypeError,
+                                format!("`concatenate 'string` needs strings, got {}", a.type_name()),
+                            )
+                        }
+                    }
+                }
+                Value::Scalar(Term::str_concat(&parts))
+            }
+            _ => return None,
+        };
+        Some(Some(v))
+    }
+
+    /// A string designator (string, symbol, `nil`, `t`) as a string term.
+    fn designator_arg(&mut self, st: &State, name: &str, v: &Value) -> Option<Term> {
+        match v {
+            Value::Scalar(t) if t.sort() == Sort::Str => Some(t.clone()),
+            Value::Symbol(_) => print(v, false, 10).ok(),
+            Value::Scalar(t) if t.sort() == Sort::Bool => print(v, false, 10).ok(),
+            _ => {
+                self.error(
+                    st,
+                    ViolationKind::TypeError,
+                    format!("`{}` needs a string, got {}", name.replace('_', "-"), v.type_name()),
+                );
+                None
+            }
+        }
+    }
+}
+
+/// Lisp's mismatch index of two strings known to differ: the first position where they
+/// differ or one ends. Exact when at least one side is constant (an `ite` over its
+/// prefixes); `None` when both are symbolic.
+fn mismatch(a: &Term, b: &Term) -> Option<Term> {
+    let (ca, cb) = (const_str(a), const_str(b));
+    if let (Some(x), Some(y)) = (&ca, &cb) {
+        let n = x.chars().zip(y.chars()).take_while(|(p, q)| p == q).count();
+        return Some(Term::int(n));
+    }
+    let (c, s) = match (ca, cb) {
+        (Some(c), None) => (c, b),
+        (None, Some(c)) => (c, a),
+        _ => return None,
+    };
+    let chars: Vec<char> = c.chars().collect();
+    if chars.len() > MAX_UNROLL {
+        return None;
+    }
+    // The first i whose prefix c[..=i] is not a prefix of s; len(c) if all are.
+    let mut idx = Term::int(chars.len());
+    for i in (0..chars.len()).rev() {
+        let prefix: String = chars[..=i].iter().collect();
+        let matches = Term::str_prefix(&Term::string(&prefix), s);
+        idx = Term::ite(&matches, &idx, &Term::int(i));
+    }
+    Some(idx)
+}
+
+fn const_str(t: &Term) -> Option<String> {
+    match t.as_const() {
+        Some(Const::Str(s)) => Some(s.to_string()),
+        _ => None,
+    }
+}
