@@ -96,3 +96,33 @@ fn loc_comments_give_instruction_locations() {
     let v = &r.violations[0];
     assert_eq!((p.file(v.loc), v.loc.line, v.loc.col), ("plan.lisp", 9, 5));
 }
+
+/// What `format` cannot print exactly is `unsupported`, never a guess.
+#[test]
+fn format_reports_what_it_cannot_print() {
+    for (prog, what) in [
+        ("sym r real;\ns := format(\"~a\", r);\n", "symbolic real"),
+        ("sym n int;\ns := format(\"~x\", n);\n", "base 16"),
+        ("s := format(\"~5d\", 3);\n", "`~5d`"),
+        ("sym n int;\ns := format(\"~a\", n);\nsym p int s;\n", "`sym` name"),
+        ("sym n int;\na := format(\"~a\", n);\nb := format(\"~a!\", n);\nm := string_mismatch(a, b);\n", "mismatch"),
+        ("sym n int;\ns := format(\"~a\", n);\ny := symbol(s);\n", "symbolic string"),
+    ] {
+        let r = run(prog);
+        assert_eq!(r.violations.len(), 1, "{prog}");
+        assert_eq!(r.violations[0].kind.as_str(), "unsupported", "{prog}");
+        assert!(r.violations[0].message.contains(what), "{prog}: {}", r.violations[0].message);
+    }
+}
+
+/// `error`'s message shows symbolic values as the counterexample has them.
+#[test]
+fn error_message_is_evaluated_under_the_counterexample() {
+    let r = run("sym a int;\nc := a = 7;\nif c goto bad;\ngoto done;\nbad:\nl := list(a, true);\nerror(\"bad ~a in ~s\", a, l);\ndone:\n");
+    assert_eq!(r.violations[0].message, "bad 7 in (7 T)");
+    // A long list of symbolic numbers may cross column 80: unsupported only where it can.
+    let r = run("sym a int;\nc := a < 1000;\nassume c;\nl := list(a, a);\ns := format(\"~a\", l);\n");
+    assert_eq!(r.verdict, Verdict::Violated);
+    assert_eq!(r.violations[0].kind.as_str(), "unsupported");
+    verified("sym a int;\nc := a < 1000;\nassume c;\nc := a > -1000;\nassume c;\nl := list(a, a);\ns := format(\"~a\", l);\n");
+}

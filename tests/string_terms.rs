@@ -42,6 +42,20 @@ fn decimal_printing_agrees_with_z3() {
     let framed = Term::str_concat(&[s("<"), dec.clone(), s(">")]);
     agrees(&mut z, &framed, &[("n", Sort::Int)], &ints(-15, 15));
     agrees(&mut z, &Term::str_len(&framed), &[("n", Sort::Int)], &ints(-15, 15));
+    // The digit count by magnitude, at the boundaries and past the unrolled range.
+    let big: Vec<Vec<Const>> = ["999999999999999999", "1000000000000000000", "-1000000000000000000", "-99", "100"]
+        .iter()
+        .map(|v| vec![Const::Int(v.parse().unwrap())])
+        .collect();
+    agrees(&mut z, &Term::str_len(&dec), &[("n", Sort::Int)], &big);
+    // Equalities with constants are rewritten (prefix and suffix matched off, `dec(n) = "7"`
+    // to `n = 7`); the rewrite must mean the same on every point.
+    for c in ["<7>", "<-3>", "<07>", "<>", "7>", "<+1>", "x"] {
+        let e = Term::eq(&framed, &s(c));
+        agrees(&mut z, &e, &[("n", Sort::Int)], &ints(-9, 9));
+    }
+    assert_eq!(Term::eq(&framed, &s("<7>")), Term::eq(&n, &Term::int(7)));
+    assert_eq!(Term::eq(&framed, &s("<07>")), Term::bool(false));
     // Constants fold; negative numbers keep their sign.
     assert_eq!(Term::int_to_dec(&Term::int(-42)), s("-42"));
     assert_eq!(Term::str_concat(&[s("a"), s(""), s("b")]), s("ab"));

@@ -244,7 +244,13 @@ impl Executor<'_> {
                 };
                 let f = self.string_arg(st, name, f)?;
                 match format_term(&f, rest) {
-                    Ok(t) => Value::Scalar(t),
+                    Ok(r) => {
+                        let msg = "`format`: a list printed past column 80 (SBCL's pretty printer breaks the line there; seecer does not)";
+                        if !self.require(st, r.fits, ViolationKind::Unsupported, msg) {
+                            return Some(None);
+                        }
+                        Value::Scalar(r.text)
+                    }
                     Err(FormatError::Unsupported(what)) => {
                         return self.fail(st, ViolationKind::Unsupported, format!("`format`: {what}"))
                     }
@@ -389,8 +395,9 @@ pub fn format_string(f: &str, args: &[Value]) -> String {
         format!("{f:?} {} [seecer cannot print this message: {why}]", shown.join(" "))
     };
     match format_term(f, args) {
-        Ok(t) => match t.as_const() {
-            Some(Const::Str(s)) => s.to_string(),
+        Ok(r) => match (r.text.as_const(), r.fits.as_bool()) {
+            (Some(Const::Str(s)), Some(true)) => s.to_string(),
+            (_, Some(false)) => fallback("SBCL's pretty printer breaks a list printed past column 80"),
             _ => fallback("it depends on symbolic values"),
         },
         Err(FormatError::Unsupported(w)) | Err(FormatError::Error(w)) => fallback(&w),

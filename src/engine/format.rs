@@ -33,14 +33,23 @@ fn unsupported<T>(what: impl Into<String>) -> Res<T> {
     Err(FormatError::Unsupported(what.into()))
 }
 
+/// The result of `format`: the string, exact where `fits` holds.
+pub struct Formatted {
+    pub text: Term,
+    /// Every list printed ends by column 80 of its line. Past it SBCL's pretty printer (on by
+    /// default) breaks the line, which seecer does not model: the caller reports `unsupported`
+    /// where this can be false.
+    pub fits: Term,
+}
+
 /// `(format nil control args…)` as a string term.
-pub fn format_term(control: &str, args: &[Value]) -> Res<Term> {
+pub fn format_term(control: &str, args: &[Value]) -> Res<Formatted> {
     let dirs = parse(control)?;
-    let mut f = Formatter { bufs: vec![Vec::new()], steps: 0 };
+    let mut f = Formatter { bufs: vec![Vec::new()], fits: Term::bool(true), steps: 0 };
     let mut cur = Args { items: args, pos: 0 };
     f.run(&dirs, &mut cur)?;
     let out = f.bufs.pop().unwrap_or_default();
-    Ok(Term::str_concat(&out))
+    Ok(Formatted { text: Term::str_concat(&out), fits: f.fits })
 }
 
 /// `princ` (`escape` false) or `prin1` of a value, numbers in `base`.
@@ -259,6 +268,18 @@ fn parse_seq(cs: &[char], pos: &mut usize, depth: usize) -> Res<(Vec<Dir>, Optio
             continue;
         }
         let start = *pos - 1;
+        // Prefix parameters (`~5d`, `~,,'0d`, `~vd`, `~#[`): none is supported.
+        let mut params = false;
+        while let Some(&p) = cs.get(*pos) {
+            if p.is_ascii_digit() || matches!(p, ',' | '+' | '-' | '#' | 'v' | 'V') {
+                *pos += 1;
+            } else if p == '\'' {
+                *pos += 2;
+            } else {
+                break;
+            }
+            params = true;
+        }
         let (mut colon, mut at) = (false, false);
         while *pos < cs.len() && (cs[*pos] == ':' || cs[*pos] == '@') {
             if cs[*pos] == ':' {
@@ -272,7 +293,10 @@ fn parse_seq(cs: &[char], pos: &mut usize, depth: usize) -> Res<(Vec<Dir>, Optio
             return Err(FormatError::Error("format: the control string ends in a `~`".into()));
         };
         *pos += 1;
-        let directive: String = cs[start..*pos].iter().collect();
+        let directive: String = cs[start..(*pos).min(cs.len())].iter().collect();
+        if params {
+            return unsupported(format!("the format directive `{directive}` (prefix parameters)"));
+        }
         let plain = !colon && !at;
         let dir = match d.to_ascii_lowercase() {
             'a' | 's' | 'd' | 'b' | 'o' | 'x' | 'c' | '%' | '&' | '~' | '*' | '^' if !plain => {
@@ -374,6 +398,8 @@ enum Flow {
 struct Formatter {
     /// Output pieces; nested buffers for case conversion, innermost last.
     bufs: Vec<Vec<Term>>,
+    /// The condition that no printed list reaches past the right margin.
+    fits: Term,
     /// Iterations run, bounded so a body that consumes nothing cannot loop forever.
     steps: usize,
 }
@@ -387,22 +413,24 @@ impl Formatter {
         }
     }
 
-    /// Whether `t`, printed next, surely ends by column [`RIGHT_MARGIN`] of its line.
-    fn fits_line(&self, t: &Term) -> bool {
-        let Some((mut col, _)) = line_width(t) else { return false };
+    /// The condition that `t`, printed next, ends by column [`RIGHT_MARGIN`] of its line.
+    /// Widths are counted from the last newline surely in the output; a symbolic part counts
+    /// with its whole length (a newline in it could only make the line shorter).
+    fn fits_line(&self, t: &Term) -> Term {
+        let mut parts = vec![t.clone()];
         'outer: for b in self.bufs.iter().rev() {
             for p in b.iter().rev() {
-                match line_width(p) {
-                    Some((w, true)) => {
-                        col += w;
+                if let Some(Const::Str(s)) = p.as_const() {
+                    if let Some(i) = s.rfind('\n') {
+                        parts.push(Term::string(&s[i + 1..]));
                         break 'outer;
                     }
-                    Some((w, false)) => col += w,
-                    None => return false,
                 }
+                parts.push(p.clone());
             }
         }
-        col <= RIGHT_MARGIN
+        parts.reverse();
+        Term::le(&Term::str_len(&Term::str_concat(&parts)), &Term::int(RIGHT_MARGIN))
     }
 
     /// Whether the output so far is empty or ends in a newline (for `~&`).
@@ -426,10 +454,9 @@ impl Formatter {
                 Dir::Print { escape, base } => {
                     let v = args.next(if *escape { "~s" } else { "~a" })?;
                     let t = print(v, *escape, *base)?;
-                    if has_long_list(v) && !self.fits_line(&t) {
-                        return unsupported(format!(
-                            "a list printed past column {RIGHT_MARGIN} (SBCL's pretty printer breaks the line there)"
-                        ));
+                    if has_long_list(v) {
+                        let fits = self.fits_line(&t);
+                        self.fits = Term::and(&self.fits, &fits);
                     }
                     self.emit(t);
                 }
@@ -539,33 +566,6 @@ fn has_long_list(v: &Value) -> bool {
         Value::List(items) => items.len() > 1 || items.iter().any(has_long_list),
         Value::Desig(d) => d.props.iter().any(|(_, x)| has_long_list(x)),
         _ => false,
-    }
-}
-
-/// The most characters `t` can put after the last newline it surely contains, and whether it
-/// surely contains one; `None` if unbounded.
-fn line_width(t: &Term) -> Option<(usize, bool)> {
-    match t.kind() {
-        Kind::Const(Const::Str(s)) => Some(match s.rfind('\n') {
-            Some(i) => (s[i + 1..].chars().count(), true),
-            None => (s.chars().count(), false),
-        }),
-        Kind::App(Op::Ite, a) => match (line_width(&a[1])?, line_width(&a[2])?) {
-            ((x, false), (y, false)) => Some((x.max(y), false)),
-            _ => None,
-        },
-        Kind::App(Op::StrConcat, a) => {
-            let mut w = 0;
-            for p in a.iter().rev() {
-                let (pw, nl) = line_width(p)?;
-                w += pw;
-                if nl {
-                    return Some((w, true));
-                }
-            }
-            Some((w, false))
-        }
-        _ => None,
     }
 }
 

@@ -262,6 +262,8 @@ impl<'a> Executor<'a> {
         let Some(f) = c.target else {
             let name = prog.name(c.func);
             return match self.builtin(st, name, &args) {
+                // A built-in's argument check ended the path (and reported why).
+                None if super::BUILTINS.contains(&name) => Flow::End,
                 None => {
                     self.error(st, ViolationKind::UnknownFunction, format!("call of unknown function `{name}`"));
                     Flow::End

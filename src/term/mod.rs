@@ -315,6 +315,11 @@ impl Term {
         if a == b {
             return Term::bool(true);
         }
+        if a.sort() == Sort::Str {
+            if let Some(t) = strings::eq_simplify(&a, &b) {
+                return t;
+            }
+        }
         if let (Some(x), Some(y)) = (a.as_const(), b.as_const()) {
             return Term::bool(x == y);
         }

@@ -56,6 +56,25 @@ impl Term {
             Kind::App(Op::StrConcat, args) => {
                 args.iter().fold(Term::int(0), |acc, a| Term::add(&acc, &Term::str_len(a)))
             }
+            // The number of digits by magnitude (an exact `ite`; Z3 is slow on the length of
+            // `int.to.str`), plus one for the sign.
+            Kind::App(Op::IntToDec, n) => {
+                let n = &n[0];
+                let neg = Term::lt(n, &Term::int(0));
+                let abs = Term::ite(&neg, &Term::neg(n), n);
+                let mut digits = Term::app(Op::StrLen, Sort::Int, vec![s.clone()]);
+                let mut bound = BigInt::from(10).pow(18);
+                for d in (1..=18).rev() {
+                    digits = Term::ite(&Term::lt(&abs, &Term::int(bound.clone())), &Term::int(d), &digits);
+                    bound /= 10;
+                }
+                // The fallback counts the sign itself.
+                Term::ite(
+                    &Term::lt(&abs, &Term::int(BigInt::from(10).pow(18))),
+                    &Term::add(&digits, &Term::ite(&neg, &Term::int(1), &Term::int(0))),
+                    &digits,
+                )
+            }
             _ => Term::app(Op::StrLen, Sort::Int, vec![s.clone()]),
         }
     }
@@ -116,4 +135,58 @@ pub(super) fn apply(op: Op, v: &[Const]) -> Option<Const> {
         (Op::IntToDec, [Int(i)]) => Str(i.to_string().into()),
         _ => return None,
     })
+}
+
+/// `a = b` on strings where one side is constant, rewritten without string reasoning where it
+/// can be (Z3's `int.to.str` is slow): constant prefixes and suffixes of a concatenation are
+/// matched off, `dec(n) = "42"` becomes `n = 42`, and an `ite` of constants folds. `None`
+/// leaves the equality to the solver.
+pub(super) fn eq_simplify(a: &Term, b: &Term) -> Option<Term> {
+    let (c, t) = match (a.as_const(), b.as_const()) {
+        (Some(Const::Str(c)), None) => (c.to_string(), b),
+        (None, Some(Const::Str(c))) => (c.to_string(), a),
+        _ => return None,
+    };
+    match t.kind() {
+        Kind::App(Op::IntToDec, n) => Some(match canonical_int(&c) {
+            Some(k) => Term::eq(&n[0], &Term::int(k)),
+            None => Term::bool(false),
+        }),
+        Kind::App(Op::Ite, x) if x[1].is_const() || x[2].is_const() => {
+            let s = Term::string(&c);
+            Some(Term::ite(&x[0], &Term::eq(&x[1], &s), &Term::eq(&x[2], &s)))
+        }
+        Kind::App(Op::StrConcat, parts) => {
+            let mut parts = parts.to_vec();
+            let mut rest = c;
+            let mut changed = false;
+            if let Some(p) = const_str(parts.first()) {
+                let Some(r) = rest.strip_prefix(p.as_str()) else { return Some(Term::bool(false)) };
+                rest = r.to_string();
+                parts.remove(0);
+                changed = true;
+            }
+            if let Some(q) = const_str(parts.last()) {
+                let Some(r) = rest.strip_suffix(q.as_str()) else { return Some(Term::bool(false)) };
+                rest = r.to_string();
+                parts.pop();
+                changed = true;
+            }
+            changed.then(|| Term::eq(&Term::str_concat(&parts), &Term::string(&rest)))
+        }
+        _ => None,
+    }
+}
+
+fn const_str(t: Option<&Term>) -> Option<String> {
+    match t?.as_const() {
+        Some(Const::Str(s)) => Some(s.to_string()),
+        _ => None,
+    }
+}
+
+/// The integer whose Lisp decimal printing is exactly `s` (no `+`, no leading zeros).
+fn canonical_int(s: &str) -> Option<BigInt> {
+    let k: BigInt = s.parse().ok()?;
+    (k.to_string() == s).then_some(k)
 }
