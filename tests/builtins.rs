@@ -126,3 +126,23 @@ fn error_message_is_evaluated_under_the_counterexample() {
     assert_eq!(r.violations[0].kind.as_str(), "unsupported");
     verified("sym a int;\nc := a < 1000;\nassume c;\nc := a > -1000;\nassume c;\nl := list(a, a);\ns := format(\"~a\", l);\n");
 }
+
+/// Designators print as CRAM's `print-object` does: the quantifier and class, then one
+/// `(KEY VALUE)` line per property, keywords without their colon.
+#[test]
+fn designators_print_as_cram_does() {
+    use seecer::engine::format::format_term;
+    use seecer::engine::value::{Designator, Value};
+    use seecer::term::{Const, Term};
+    use std::sync::Arc;
+    let d = Value::Desig(Arc::new(Designator {
+        kind: Arc::from("ACTION"),
+        props: vec![
+            (Arc::from(":TYPE"), Value::Symbol(Arc::from(":WALKING"))),
+            (Arc::from(":TO"), Value::Scalar(Term::string("x"))),
+        ],
+    }));
+    let r = format_term("~a|~s", &[d.clone(), d]).unwrap();
+    let want = "#<A ACTION\n    (TYPE WALKING)\n    (TO x)>|#<A ACTION\n    (TYPE WALKING)\n    (TO \"x\")>";
+    assert_eq!(r.text.as_const(), Some(&Const::Str(Arc::from(want))));
+}
