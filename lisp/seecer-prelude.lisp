@@ -207,8 +207,10 @@
     (control-error (values "error" (let ((*package* (find-package :seecer-user)))
                                      (cl:format nil "throw to tag ~(~s~): no catch is waiting"
                                                 (first (ignore-errors (simple-condition-format-arguments e)))))))
-    (simple-error (values "error" (handler-case (apply #'cl:format nil (simple-condition-format-control e)
-                                                        (simple-condition-format-arguments e))
+    ;; The message as the plan's code would print it: symbols relative to its package.
+    (simple-error (values "error" (handler-case (let ((*package* (find-package :seecer-user)))
+                                                  (apply #'cl:format nil (simple-condition-format-control e)
+                                                         (simple-condition-format-arguments e)))
                                     (error () ""))))
     (t (values "lisp-error" (cl:format nil "~a" (type-of e))))))
 

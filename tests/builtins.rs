@@ -121,3 +121,53 @@ fn argument_errors_give_one_violation_and_never_unknown_function() {
     assert_eq!(r.violations.iter().map(|v| v.kind.as_str()).collect::<Vec<_>>(), ["unknown-function"]);
     assert!(checked > 500);
 }
+
+/// What `format` cannot print exactly is `unsupported`, never a guess.
+#[test]
+fn format_reports_what_it_cannot_print() {
+    for (prog, what) in [
+        ("sym r real;\ns := format(\"~a\", r);\n", "symbolic real"),
+        ("sym n int;\ns := format(\"~x\", n);\n", "base 16"),
+        ("s := format(\"~5d\", 3);\n", "`~5d`"),
+        ("sym n int;\ns := format(\"~a\", n);\nsym p int s;\n", "`sym` name"),
+        ("sym n int;\na := format(\"~a\", n);\nb := format(\"~a!\", n);\nm := string_mismatch(a, b);\n", "mismatch"),
+        ("sym n int;\ns := format(\"~a\", n);\ny := symbol(s);\n", "symbolic string"),
+    ] {
+        let r = run(prog);
+        assert_eq!(r.violations.len(), 1, "{prog}");
+        assert_eq!(r.violations[0].kind.as_str(), "unsupported", "{prog}");
+        assert!(r.violations[0].message.contains(what), "{prog}: {}", r.violations[0].message);
+    }
+}
+
+/// `error`'s message shows symbolic values as the counterexample has them.
+#[test]
+fn error_message_is_evaluated_under_the_counterexample() {
+    let r = run("sym a int;\nc := a = 7;\nif c goto bad;\ngoto done;\nbad:\nl := list(a, true);\nerror(\"bad ~a in ~s\", a, l);\ndone:\n");
+    assert_eq!(r.violations[0].message, "bad 7 in (7 T)");
+    // A long list of symbolic numbers may cross column 80: unsupported only where it can.
+    let r = run("sym a int;\nc := a < 1000;\nassume c;\nl := list(a, a);\ns := format(\"~a\", l);\n");
+    assert_eq!(r.verdict, Verdict::Violated);
+    assert_eq!(r.violations[0].kind.as_str(), "unsupported");
+    verified("sym a int;\nc := a < 1000;\nassume c;\nc := a > -1000;\nassume c;\nl := list(a, a);\ns := format(\"~a\", l);\n");
+}
+
+/// Designators print as CRAM's `print-object` does: the quantifier and class, then one
+/// `(KEY VALUE)` line per property, keywords without their colon.
+#[test]
+fn designators_print_as_cram_does() {
+    use seecer::engine::format::format_term;
+    use seecer::engine::value::{Designator, Value};
+    use seecer::term::{Const, Term};
+    use std::sync::Arc;
+    let d = Value::Desig(Arc::new(Designator {
+        kind: Arc::from("ACTION"),
+        props: vec![
+            (Arc::from(":TYPE"), Value::Symbol(Arc::from(":WALKING"))),
+            (Arc::from(":TO"), Value::Scalar(Term::string("x"))),
+        ],
+    }));
+    let r = format_term("~a|~s", &[d.clone(), d]).unwrap();
+    let want = "#<A ACTION\n    (TYPE WALKING)\n    (TO x)>|#<A ACTION\n    (TYPE WALKING)\n    (TO \"x\")>";
+    assert_eq!(r.text.as_const(), Some(&Const::Str(Arc::from(want))));
+}

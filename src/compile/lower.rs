@@ -23,6 +23,7 @@ use std::sync::Arc;
 mod control_flow;
 #[path = "designators.rs"]
 mod designators;
+mod strings;
 #[path = "types.rs"]
 mod types;
 #[path = "values.rs"]
@@ -1758,6 +1759,9 @@ impl<'g> Lower<'g> {
             return self.local_call(f, i, args);
         }
         if let Some(v) = self.list_builtin(f, name, args) {
+            return v;
+        }
+        if let Some(v) = self.string_builtin(f, name, args) {
             return v;
         }
         match self.g.functions.get(name).cloned() {
