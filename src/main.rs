@@ -26,8 +26,17 @@ struct RunArgs {
     #[arg(long, value_name = "N")]
     max_paths: Option<u64>,
     /// Cut a path after this many instructions (verdict unknown).
-    #[arg(long, value_name = "N", default_value_t = 1_000_000)]
+    #[arg(long, value_name = "N", default_value_t = engine::DEFAULT_MAX_STEPS)]
     max_steps: u64,
+    /// Cut a path whose call stack grows deeper than this (verdict unknown).
+    #[arg(long, value_name = "N", default_value_t = engine::DEFAULT_MAX_DEPTH)]
+    max_depth: usize,
+    /// Stop when more than this many paths wait to be explored (verdict unknown).
+    #[arg(long, value_name = "N", default_value_t = engine::DEFAULT_MAX_FRONTIER)]
+    max_frontier: usize,
+    /// Stop when the process's resident memory passes this many MiB (verdict unknown).
+    #[arg(long, value_name = "MIB", default_value_t = engine::DEFAULT_MAX_MEMORY >> 20)]
+    max_memory: u64,
     /// Stop after this many seconds (verdict unknown).
     #[arg(long, value_name = "S")]
     timeout: Option<f64>,
@@ -153,15 +162,17 @@ fn options(args: &RunArgs) -> Result<Options, String> {
     } else {
         None
     };
-    Ok(Options {
-        max_paths: args.max_paths,
-        max_steps: args.max_steps,
-        timeout: args.timeout,
-        first: args.first,
-        strategy: if args.strategy == "bfs" { Strategy::Bfs } else { Strategy::Dfs },
-        progress,
-        trace: Some("perform".to_string()),
-    })
+    Ok(Options::default()
+        .max_paths(args.max_paths)
+        .max_steps(args.max_steps)
+        .max_depth(args.max_depth)
+        .max_frontier(args.max_frontier)
+        .max_memory(args.max_memory.saturating_mul(1 << 20))
+        .timeout(args.timeout)
+        .first(args.first)
+        .strategy(if args.strategy == "bfs" { Strategy::Bfs } else { Strategy::Dfs })
+        .progress(progress)
+        .trace(Some("perform".to_string())))
 }
 
 /// Compiles a plan, reading the files it loads from disk. Prints diagnostics (errors and
@@ -349,17 +360,10 @@ fn cmd_table(
                     Ok(prog) => prog,
                     Err(c) => return c,
                 };
-                let opts = Options {
-                    max_paths: None,
-                    max_steps: 10_000_000,
-                    timeout: Some(timeout),
-                    first: plan.ends_with("-faulty"),
-                    strategy: Strategy::Dfs,
-                    progress: None,
-                    trace: None,
-                };
+                let opts =
+                    Options::default().max_steps(10_000_000).timeout(Some(timeout)).first(plan.ends_with("-faulty"));
                 let r = engine::run(&prog, opts, &CancelToken::new());
-                let timed_out = r.reason.as_deref().is_some_and(|x| x.starts_with("timeout"));
+                let timed_out = matches!(r.reason, Some(engine::Incomplete::Timeout(_)));
                 cells.push(Cell {
                     plan: plan.clone(),
                     size: n,

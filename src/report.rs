@@ -35,8 +35,9 @@ pub fn to_json(prog: &Program, r: &RunResult) -> Value {
     o.insert("paths".into(), json!(r.paths));
     o.insert("time_ms".into(), json!(r.time.as_secs_f64() * 1000.0));
     if let Some(reason) = &r.reason {
-        o.insert("reason".into(), json!(reason));
+        o.insert("reason".into(), json!(reason.to_string()));
     }
+    o.insert("vacuous".into(), json!(r.vacuous));
     o.insert("violations".into(), Value::Array(r.violations.iter().map(|v| violation_json(prog, v)).collect()));
     o.insert(
         "stats".into(),
@@ -80,7 +81,11 @@ pub fn to_text_with(prog: &Program, r: &RunResult, extra: &dyn Fn(&Violation) ->
         }
         s.push_str(&extra(v));
     }
-    s.push_str(&format!("verdict: {}\n", r.verdict.as_str()));
+    if r.vacuous {
+        s.push_str("verdict: verified vacuously: every path was pruned by an assumption\n");
+    } else {
+        s.push_str(&format!("verdict: {}\n", r.verdict.as_str()));
+    }
     if let Some(reason) = &r.reason {
         s.push_str(&format!("reason: {reason}\n"));
     }

@@ -37,7 +37,7 @@ fn endless_symbolic_loop_stops_within_100ms() {
     );
     assert!(lag < Duration::from_millis(100), "took {lag:?} to stop");
     assert_eq!(r.verdict, Verdict::Unknown);
-    assert_eq!(r.reason.as_deref(), Some("cancelled"));
+    assert_eq!(r.reason.as_ref().map(ToString::to_string).as_deref(), Some("cancelled"));
     assert!(r.stats.forks > 0, "the loop forked");
 }
 

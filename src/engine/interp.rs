@@ -1,9 +1,10 @@
 //! The symbolic interpreter (paper §III-D2): runs one state instruction by instruction until
 //! its path ends or it forks at a branch whose condition is feasible both ways.
 
+use super::observer::{Observer, PathEnd, PathId};
 use super::state::{Env, Frame, State, TraceEvent};
 use super::value::{equal, Value};
-use super::{Options, StackEntry, Stats, Violation, ViolationKind};
+use super::{Incomplete, Options, StackEntry, Stats, Violation, ViolationKind};
 use crate::cancel::CancelToken;
 use crate::ipvl::{BinOp, Call, Expr, FuncId, InstrKind, Loc, Operand, Program, SymType, UnOp};
 use crate::solver::{SatResult, Solver};
@@ -29,7 +30,10 @@ enum Flow {
 
 pub struct Finished {
     pub paths: u64,
-    pub reason: Option<String>,
+    /// Paths that reached the end of the program, and paths pruned by `assume` (vacuity).
+    pub ended: u64,
+    pub pruned: u64,
+    pub reason: Option<Incomplete>,
     pub violations: Vec<Violation>,
     pub stats: Stats,
 }
@@ -37,6 +41,8 @@ pub struct Finished {
 pub struct Executor<'a> {
     pub(super) prog: &'a Program,
     max_steps: u64,
+    max_depth: usize,
+    max_memory: u64,
     first: bool,
     cancel: &'a CancelToken,
     solver: &'a mut dyn Solver,
@@ -44,17 +50,35 @@ pub struct Executor<'a> {
     reported: FxHashSet<(ViolationKind, Loc)>,
     pub violations: Vec<Violation>,
     pub paths: u64,
-    pub reason: Option<String>,
+    ended: u64,
+    pruned: u64,
+    /// How the current path ended, set where it ends (for the observer).
+    end: Option<PathEnd>,
+    pub reason: Option<Incomplete>,
     stop: bool,
     stats: Stats,
     trace_fn: Option<FuncId>,
+    observer: Option<&'a mut dyn Observer>,
+    next_path: PathId,
 }
 
+/// Resident memory is polled once per this many instructions (a read of `/proc/self/statm`
+/// costs a few microseconds; an instruction a fraction of one).
+const MEMORY_POLL: u64 = 1 << 14;
+
 impl<'a> Executor<'a> {
-    pub fn new(prog: &'a Program, opts: &Options, cancel: &'a CancelToken, solver: &'a mut dyn Solver) -> Self {
+    pub fn new(
+        prog: &'a Program,
+        opts: &Options,
+        cancel: &'a CancelToken,
+        solver: &'a mut dyn Solver,
+        observer: Option<&'a mut dyn Observer>,
+    ) -> Self {
         Executor {
             prog,
             max_steps: opts.max_steps,
+            max_depth: opts.max_depth,
+            max_memory: opts.max_memory,
             first: opts.first,
             cancel,
             solver,
@@ -62,10 +86,15 @@ impl<'a> Executor<'a> {
             reported: FxHashSet::default(),
             violations: Vec::new(),
             paths: 0,
+            ended: 0,
+            pruned: 0,
+            end: None,
             reason: None,
             stop: false,
             stats: Stats::default(),
             trace_fn: opts.trace.as_deref().and_then(|t| prog.functions.iter().position(|f| prog.name(f.name) == t)),
+            observer,
+            next_path: 1,
         }
     }
 
@@ -74,7 +103,7 @@ impl<'a> Executor<'a> {
     }
 
     /// Records that exploration is incomplete; the first reason wins.
-    pub fn incomplete(&mut self, why: String) {
+    pub fn incomplete(&mut self, why: Incomplete) {
         if self.reason.is_none() {
             self.reason = Some(why);
         }
@@ -83,10 +112,43 @@ impl<'a> Executor<'a> {
     pub fn finish(self) -> Finished {
         let mut stats = self.stats;
         stats.solver = self.solver.stats();
-        Finished { paths: self.paths, reason: self.reason, violations: self.violations, stats }
+        Finished {
+            paths: self.paths,
+            ended: self.ended,
+            pruned: self.pruned,
+            reason: self.reason,
+            violations: self.violations,
+            stats,
+        }
+    }
+
+    /// Counts the current path as terminated, and how.
+    fn end_path(&mut self, how: PathEnd) {
+        self.paths += 1;
+        match how {
+            PathEnd::Finished => self.ended += 1,
+            PathEnd::Pruned => self.pruned += 1,
+            _ => {}
+        }
+        self.end = Some(how);
     }
 
     pub fn run_path(&mut self, st: &mut State) -> Exit {
+        let exit = self.run_until_exit(st);
+        match &exit {
+            Exit::End => {
+                let how = self.end.take().unwrap_or(PathEnd::Cut);
+                if let Some(o) = self.observer.as_deref_mut() {
+                    o.on_path_end(st.id, how);
+                }
+            }
+            Exit::Fork(_) => self.end = None,
+        }
+        exit
+    }
+
+    fn run_until_exit(&mut self, st: &mut State) -> Exit {
+        self.end = None;
         loop {
             if self.stop {
                 return Exit::End;
@@ -98,7 +160,10 @@ impl<'a> Executor<'a> {
             st.steps += 1;
             self.stats.instructions += 1;
             if st.steps > self.max_steps {
-                self.incomplete(format!("max-steps: a path ran longer than {} instructions", self.max_steps));
+                self.incomplete(Incomplete::MaxSteps(self.max_steps));
+                return Exit::End;
+            }
+            if self.stats.instructions & (MEMORY_POLL - 1) == 0 && self.over_memory() {
                 return Exit::End;
             }
             let body = self.prog.body(st.func);
@@ -110,19 +175,39 @@ impl<'a> Executor<'a> {
                         _ => return Exit::End,
                     }
                 }
-                self.paths += 1;
+                self.end_path(PathEnd::Finished);
                 return Exit::End;
+            }
+            if let Some(o) = self.observer.as_deref_mut() {
+                o.on_instr(st.id, &body[st.ip].loc, &st.pc);
             }
             match self.step(st) {
                 Flow::Next => st.ip += 1,
                 Flow::Jump(t) => st.ip = t,
                 Flow::Stay => {}
                 Flow::End => return Exit::End,
-                Flow::Fork(other) => {
+                Flow::Fork(mut other) => {
                     self.stats.forks += 1;
+                    other.id = self.next_path;
+                    self.next_path += 1;
+                    if let Some(o) = self.observer.as_deref_mut() {
+                        o.on_fork(st.id, other.id);
+                    }
                     return Exit::Fork(other);
                 }
             }
+        }
+    }
+
+    /// True (and the run stops) if the process holds more memory than `--max-memory`.
+    fn over_memory(&mut self) -> bool {
+        match super::memory::resident_bytes() {
+            Some(b) if b > self.max_memory => {
+                self.incomplete(Incomplete::MaxMemory(self.max_memory));
+                self.stop = true;
+                true
+            }
+            _ => false,
         }
     }
 
@@ -206,7 +291,7 @@ impl<'a> Executor<'a> {
                 if self.assume(st, c) {
                     Flow::Next
                 } else {
-                    self.paths += 1;
+                    self.end_path(PathEnd::Pruned);
                     Flow::End
                 }
             }
@@ -229,7 +314,7 @@ impl<'a> Executor<'a> {
                     return Flow::End;
                 };
                 if st.func.is_none() {
-                    self.paths += 1;
+                    self.end_path(PathEnd::Finished);
                     return Flow::End;
                 }
                 self.do_return(st, v)
@@ -284,6 +369,10 @@ impl<'a> Executor<'a> {
             );
             return Flow::End;
         }
+        if st.depth >= self.max_depth {
+            self.incomplete(Incomplete::MaxDepth(self.max_depth));
+            return Flow::End;
+        }
         let traced: Option<Arc<[Value]>> = (self.trace_fn == Some(f)).then(|| args.clone().into());
         let mut env = Env::default();
         for (p, v) in func.params.iter().zip(args) {
@@ -299,7 +388,7 @@ impl<'a> Executor<'a> {
 
     fn do_return(&mut self, st: &mut State, v: Value) -> Flow {
         let Some((frame, rest)) = st.frames.pop() else {
-            self.paths += 1;
+            self.end_path(PathEnd::Finished);
             return Flow::End;
         };
         st.frames = rest;
@@ -358,9 +447,12 @@ impl<'a> Executor<'a> {
         if !self.reported.contains(&(kind, loc)) {
             match self.solver.check(&st.pc, &Term::not(&ok), Some(&st.model)) {
                 SatResult::Sat(m) => {
-                    self.report(st, kind, message.to_string(), &m);
+                    let cond = st.pc.and(Term::not(&ok)).conjunction();
+                    self.report(st, kind, message.to_string(), &m, cond);
+                    // The violating half ends here; this state goes on under `ok`.
                     self.paths += 1;
                     if self.stop {
+                        self.end = Some(PathEnd::Violated);
                         return false;
                     }
                 }
@@ -440,7 +532,7 @@ impl<'a> Executor<'a> {
         if self.cancel.is_cancelled() {
             return;
         }
-        self.incomplete(format!("solver: Z3 answered unknown ({why})"));
+        self.incomplete(Incomplete::SolverUnknown(why));
     }
 
     /// A violation that ends the path unconditionally (type errors and the like).
@@ -448,12 +540,12 @@ impl<'a> Executor<'a> {
         let model = st.model.clone();
         let loc = self.prog.body(st.func)[st.ip].loc;
         if !self.reported.contains(&(kind, loc)) {
-            self.report(st, kind, message, &model);
+            self.report(st, kind, message, &model, st.pc.conjunction());
         }
-        self.paths += 1;
+        self.end_path(PathEnd::Violated);
     }
 
-    fn report(&mut self, st: &State, kind: ViolationKind, message: String, model: &Model) {
+    fn report(&mut self, st: &State, kind: ViolationKind, message: String, model: &Model, condition: Term) {
         let prog = self.prog;
         let loc = prog.body(st.func)[st.ip].loc;
         self.reported.insert((kind, loc));
@@ -492,7 +584,7 @@ impl<'a> Executor<'a> {
             e.args = e.args.iter().map(|a| concretize(a, model)).collect();
             e.result = e.result.as_ref().map(|r| concretize(r, model));
         }
-        self.violations.push(Violation { kind, loc, message, counterexample: cex, stack, trace });
+        self.violations.push(Violation { kind, loc, message, counterexample: cex, stack, trace, condition });
         if self.first {
             self.stop = true;
         }

@@ -8,6 +8,8 @@
 mod builtins;
 pub use builtins::{format_string, BUILTINS};
 mod interp;
+mod memory;
+pub mod observer;
 pub mod searcher;
 pub mod state;
 pub mod value;
@@ -15,9 +17,11 @@ pub mod value;
 use crate::cancel::{CancelToken, StopReason};
 use crate::ipvl::{Loc, Program};
 use crate::solver::{Solver, SolverStats};
-use crate::term::Const;
+use crate::term::{Const, Term};
+use std::fmt;
 use std::time::{Duration, Instant};
 
+pub use observer::{Observer, PathEnd, PathId, RecordingObserver};
 pub use searcher::Strategy;
 
 /// The kinds of violation: user assertions and the generic ones every run checks.
@@ -68,6 +72,10 @@ pub struct Violation {
     /// The calls of the traced function (see [`Options::trace`]) on the violating path, with
     /// their values under the counterexample; the last one may still be running (no result).
     pub trace: Vec<state::TraceEvent>,
+    /// The condition under which the violation happens: the path condition at the failing
+    /// instruction, conjoined with the failure (`not ok` for an assertion). Print it with
+    /// [`Term::to_lisp`], which bounds its size.
+    pub condition: Term,
 }
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -94,9 +102,52 @@ pub struct RunResult {
     pub paths: u64,
     pub time: Duration,
     /// Why exploration was incomplete (a bound, a cancellation, a solver `unknown`), if it was.
-    pub reason: Option<String>,
+    pub reason: Option<Incomplete>,
+    /// Verified only because `assume` pruned every path: no path reached the end of the
+    /// program, none was cut by a violation, at least one was pruned, and exploration was
+    /// complete. Editors show a warning: such a plan proves nothing.
+    pub vacuous: bool,
     pub violations: Vec<Violation>,
     pub stats: Stats,
+}
+
+/// Why a run did not explore every path. `Display` gives the `reason` text of the reports,
+/// which starts with the bound's option name (`max-steps: …`).
+#[derive(Clone, Debug, PartialEq)]
+pub enum Incomplete {
+    /// `--timeout`, in seconds.
+    Timeout(f64),
+    /// `--max-paths`: the bound that was reached.
+    MaxPaths(u64),
+    /// `--max-steps`: a path ran longer than this many instructions.
+    MaxSteps(u64),
+    /// `--max-depth`: a call stack grew deeper than this.
+    MaxDepth(usize),
+    /// `--max-memory`, in bytes: the process's resident memory passed it.
+    MaxMemory(u64),
+    /// `--max-frontier`: more paths than this were waiting.
+    MaxFrontier(usize),
+    /// Stopped through the [`CancelToken`].
+    Cancelled,
+    /// Z3 answered `unknown`; its reason.
+    SolverUnknown(String),
+}
+
+impl fmt::Display for Incomplete {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            Incomplete::Timeout(s) => write!(f, "timeout: the run took longer than {s} s"),
+            Incomplete::MaxPaths(n) => write!(f, "max-paths: the bound of {n} paths was reached"),
+            Incomplete::MaxSteps(n) => write!(f, "max-steps: a path ran longer than {n} instructions"),
+            Incomplete::MaxDepth(n) => write!(f, "max-depth: a call stack grew deeper than {n} calls"),
+            Incomplete::MaxMemory(b) => {
+                write!(f, "max-memory: the process used more than {} MiB", b / (1024 * 1024))
+            }
+            Incomplete::MaxFrontier(n) => write!(f, "max-frontier: more than {n} paths were waiting"),
+            Incomplete::Cancelled => write!(f, "cancelled"),
+            Incomplete::SolverUnknown(why) => write!(f, "solver: Z3 answered unknown ({why})"),
+        }
+    }
 }
 
 #[derive(Clone, Debug, Default)]
@@ -118,10 +169,20 @@ pub struct Progress {
 /// A progress callback, called a few times a second.
 pub type ProgressFn = Box<dyn FnMut(&Progress) + Send>;
 
+/// How a run is bounded and reported. Build it with `Options::default()` and the setters (or
+/// struct update syntax), so new options break no caller.
 pub struct Options {
     pub max_paths: Option<u64>,
     /// Instructions per path; a path that runs longer is cut (verdict `unknown`).
     pub max_steps: u64,
+    /// Call-stack depth per path; a deeper call cuts the path (verdict `unknown`). Bounds the
+    /// memory of a runaway recursion (a frame costs a few KB).
+    pub max_depth: usize,
+    /// Waiting states; more stop the run (verdict `unknown`). Bounds a breadth-first frontier.
+    pub max_frontier: usize,
+    /// Resident memory of the process in bytes, polled every few thousand instructions; more
+    /// stop the run (verdict `unknown`). Only where `/proc/self/statm` exists (Linux).
+    pub max_memory: u64,
     pub timeout: Option<f64>,
     /// Stop at the first violation (the paper's behaviour).
     pub first: bool,
@@ -131,17 +192,69 @@ pub struct Options {
     pub trace: Option<String>,
 }
 
+/// Default bounds: generous for real plans, and together well under the machine's memory.
+pub const DEFAULT_MAX_STEPS: u64 = 1_000_000;
+pub const DEFAULT_MAX_DEPTH: usize = 100_000;
+pub const DEFAULT_MAX_FRONTIER: usize = 100_000;
+pub const DEFAULT_MAX_MEMORY: u64 = 4 << 30;
+
 impl Default for Options {
     fn default() -> Self {
         Options {
             max_paths: None,
-            max_steps: 1_000_000,
+            max_steps: DEFAULT_MAX_STEPS,
+            max_depth: DEFAULT_MAX_DEPTH,
+            max_frontier: DEFAULT_MAX_FRONTIER,
+            max_memory: DEFAULT_MAX_MEMORY,
             timeout: None,
             first: false,
             strategy: Strategy::Dfs,
             progress: None,
             trace: None,
         }
+    }
+}
+
+impl Options {
+    pub fn max_paths(mut self, n: Option<u64>) -> Self {
+        self.max_paths = n;
+        self
+    }
+    pub fn max_steps(mut self, n: u64) -> Self {
+        self.max_steps = n;
+        self
+    }
+    pub fn max_depth(mut self, n: usize) -> Self {
+        self.max_depth = n;
+        self
+    }
+    pub fn max_frontier(mut self, n: usize) -> Self {
+        self.max_frontier = n;
+        self
+    }
+    pub fn max_memory(mut self, bytes: u64) -> Self {
+        self.max_memory = bytes;
+        self
+    }
+    pub fn timeout(mut self, secs: Option<f64>) -> Self {
+        self.timeout = secs;
+        self
+    }
+    pub fn first(mut self, first: bool) -> Self {
+        self.first = first;
+        self
+    }
+    pub fn strategy(mut self, s: Strategy) -> Self {
+        self.strategy = s;
+        self
+    }
+    pub fn progress(mut self, p: Option<ProgressFn>) -> Self {
+        self.progress = p;
+        self
+    }
+    pub fn trace(mut self, f: Option<String>) -> Self {
+        self.trace = f;
+        self
     }
 }
 
@@ -152,14 +265,26 @@ pub fn run(prog: &Program, opts: Options, cancel: &CancelToken) -> RunResult {
 }
 
 /// Explores every path of `prog`, asking `solver` the feasibility questions.
-pub fn run_with(prog: &Program, mut opts: Options, cancel: &CancelToken, solver: &mut dyn Solver) -> RunResult {
+pub fn run_with(prog: &Program, opts: Options, cancel: &CancelToken, solver: &mut dyn Solver) -> RunResult {
+    run_observed(prog, opts, cancel, solver, None)
+}
+
+/// Explores every path of `prog`, reporting each instruction, fork and path end to `observer`
+/// (KLEE's event hooks). Without an observer this is [`run_with`].
+pub fn run_observed<'a>(
+    prog: &'a Program,
+    mut opts: Options,
+    cancel: &'a CancelToken,
+    solver: &'a mut dyn Solver,
+    observer: Option<&'a mut dyn Observer>,
+) -> RunResult {
     let start = Instant::now();
     if let Some(t) = opts.timeout {
         cancel.stop_after(t);
     }
     let mut progress = opts.progress.take();
     let mut searcher = opts.strategy.make();
-    let mut ex = interp::Executor::new(prog, &opts, cancel, solver);
+    let mut ex = interp::Executor::new(prog, &opts, cancel, solver, observer);
     searcher.push(state::State::initial());
     let mut last_progress = Instant::now();
     while let Some(mut st) = searcher.pop() {
@@ -168,11 +293,15 @@ pub fn run_with(prog: &Program, mut opts: Options, cancel: &CancelToken, solver:
         }
         if let Some(m) = opts.max_paths {
             if ex.paths >= m {
-                ex.incomplete(format!("max-paths: the bound of {m} paths was reached"));
+                ex.incomplete(Incomplete::MaxPaths(m));
                 break;
             }
         }
         if let interp::Exit::Fork(other) = ex.run_path(&mut st) {
+            if searcher.len() + 2 > opts.max_frontier {
+                ex.incomplete(Incomplete::MaxFrontier(opts.max_frontier));
+                break;
+            }
             searcher.push(*other);
             searcher.push(st);
         }
@@ -190,10 +319,11 @@ pub fn run_with(prog: &Program, mut opts: Options, cancel: &CancelToken, solver:
     }
     if cancel.is_cancelled() && ex.reason.is_none() {
         ex.incomplete(match cancel.reason() {
-            Some(StopReason::Timeout) => format!("timeout: the run took longer than {} s", opts.timeout.unwrap_or(0.0)),
-            _ => "cancelled".to_string(),
+            Some(StopReason::Timeout) => Incomplete::Timeout(opts.timeout.unwrap_or(0.0)),
+            _ => Incomplete::Cancelled,
         });
     }
+    drop(searcher);
     let finished = ex.finish();
     let verdict = if !finished.violations.is_empty() {
         Verdict::Violated
@@ -202,11 +332,13 @@ pub fn run_with(prog: &Program, mut opts: Options, cancel: &CancelToken, solver:
     } else {
         Verdict::Verified
     };
+    let vacuous = verdict == Verdict::Verified && finished.ended == 0 && finished.pruned > 0;
     RunResult {
         verdict,
         paths: finished.paths,
         time: start.elapsed(),
         reason: finished.reason,
+        vacuous,
         violations: finished.violations,
         stats: finished.stats,
     }

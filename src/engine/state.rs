@@ -136,6 +136,8 @@ impl Frames {
 
 #[derive(Clone)]
 pub struct State {
+    /// This path's identity for observers (a fork's new half gets a fresh one).
+    pub id: super::observer::PathId,
     pub pc: PathCond,
     /// A model of `pc` (invariant): lets most queries be answered without the solver.
     pub model: Arc<Model>,
@@ -161,6 +163,7 @@ pub struct State {
 impl State {
     pub fn initial() -> State {
         State {
+            id: 0,
             pc: PathCond::new(),
             model: Arc::new(Model::default()),
             func: None,

@@ -54,6 +54,16 @@ impl PathCond {
         v
     }
 
+    /// The constraints, newest first (no allocation).
+    pub fn iter(&self) -> impl Iterator<Item = &Term> {
+        let mut cur = &self.0;
+        std::iter::from_fn(move || {
+            let n = cur.as_ref()?;
+            cur = &n.parent.0;
+            Some(&n.c)
+        })
+    }
+
     /// The conjunction as a single term.
     pub fn conjunction(&self) -> Term {
         self.to_vec().iter().fold(Term::bool(true), |acc, c| Term::and(&acc, c))

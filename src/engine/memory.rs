@@ -1,0 +1,53 @@
+//! The process's resident memory, for `--max-memory`. Read from `/proc/self/statm` (one short
+//! line, a few microseconds), so the engine can poll it every few thousand instructions.
+//! Where that file does not exist (not Linux) the bound is not checked.
+
+use std::io::Read;
+use std::sync::OnceLock;
+
+/// Resident set size in bytes, or `None` where the kernel does not tell.
+pub fn resident_bytes() -> Option<u64> {
+    let mut buf = [0u8; 128];
+    let n = std::fs::File::open("/proc/self/statm").ok()?.read(&mut buf).ok()?;
+    let text = std::str::from_utf8(&buf[..n]).ok()?;
+    let pages: u64 = text.split_ascii_whitespace().nth(1)?.parse().ok()?;
+    Some(pages * page_size())
+}
+
+/// The page size, learnt once by comparing `statm` (pages) with `VmRSS` of
+/// `/proc/self/status` (KiB); 4 KiB if that fails.
+fn page_size() -> u64 {
+    static PAGE: OnceLock<u64> = OnceLock::new();
+    *PAGE.get_or_init(|| {
+        let measured = (|| {
+            let status = std::fs::read_to_string("/proc/self/status").ok()?;
+            let statm = std::fs::read_to_string("/proc/self/statm").ok()?;
+            let kib: u64 = status
+                .lines()
+                .find_map(|l| l.strip_prefix("VmRSS:"))?
+                .trim()
+                .trim_end_matches("kB")
+                .trim()
+                .parse()
+                .ok()?;
+            let pages: u64 = statm.split_ascii_whitespace().nth(1)?.parse().ok()?;
+            let ratio = (kib * 1024).checked_div(pages)?;
+            // Round to the nearest power of two (the two files are read a moment apart).
+            [4096u64, 16384, 65536].into_iter().min_by_key(|p| p.abs_diff(ratio))
+        })();
+        measured.unwrap_or(4096)
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    #[test]
+    fn resident_memory_is_measured_and_grows_with_allocation() {
+        let Some(before) = super::resident_bytes() else { return };
+        assert!(before > 0);
+        let big = vec![1u8; 64 << 20];
+        let after = super::resident_bytes().unwrap_or(0);
+        assert!(after >= before + (32 << 20), "{before} → {after}");
+        drop(big);
+    }
+}
