@@ -1,0 +1,98 @@
+//! The engine's observer hooks (issue 8): path identities, forks, path ends, and the
+//! `RecordingObserver` that the language server's hover reads.
+
+use seecer::cancel::CancelToken;
+use seecer::engine::{self, Observer, Options, PathEnd, PathId, RecordingObserver, Verdict};
+use seecer::ipvl::Loc;
+use seecer::solver::PathCond;
+use seecer::term::{Sort, Term};
+
+const BRANCH: &str = "sym c bool;\nif c goto t;\ny := 2;\ngoto e;\nt:\ny := 1;\ne:\nz := y;\n";
+
+fn offset_of(text: &str, needle: &str) -> u32 {
+    text.find(needle).unwrap_or_else(|| panic!("{needle}")) as u32
+}
+
+#[test]
+fn recording_observer_counts_paths_and_conditions_per_span() {
+    let prog = seecer::ipvl::parse("b.ipvl", BRANCH).unwrap();
+    let mut rec = RecordingObserver::new();
+    let mut solver = seecer::solver::default_solver(&CancelToken::new());
+    let r = engine::run_observed(&prog, Options::default(), &CancelToken::new(), &mut solver, Some(&mut rec));
+    assert_eq!((r.verdict, r.paths), (Verdict::Verified, 2));
+    let c = Term::var("c", Sort::Bool);
+    // Inside `then`: one path, under `c`.
+    let then = rec.at(0, offset_of(BRANCH, "y := 1"));
+    let (_, info) = then.first().expect("the then-branch was reached");
+    assert_eq!(info.paths, 1);
+    assert_eq!(info.conditions, vec![c.clone()]);
+    // Inside `else`: one path, under `not c`.
+    let (_, info) = rec.at(0, offset_of(BRANCH, "y := 2")).into_iter().next().unwrap();
+    assert_eq!((info.paths, info.conditions), (1, vec![Term::not(&c)]));
+    // Before the branch: both paths, with the same (trivial) condition once.
+    let (_, info) = rec.at(0, offset_of(BRANCH, "if c")).into_iter().next().unwrap();
+    assert_eq!((info.paths, info.conditions), (2, vec![Term::bool(true)]));
+    // After the join: both paths, with their two conditions.
+    let (_, info) = rec.at(0, offset_of(BRANCH, "z := y")).into_iter().next().unwrap();
+    assert_eq!(info.paths, 2);
+    let mut got: Vec<u64> = info.conditions.iter().map(Term::id).collect();
+    let mut want = vec![c.id(), Term::not(&c).id()];
+    got.sort();
+    want.sort();
+    assert_eq!(got, want);
+    // A position no instruction covers.
+    assert!(rec.at(0, BRANCH.len() as u32 + 10).is_empty());
+}
+
+/// Logs every event, to check the protocol.
+#[derive(Default)]
+struct Log {
+    instrs: Vec<(PathId, u32)>,
+    forks: Vec<(PathId, PathId)>,
+    ends: Vec<(PathId, PathEnd)>,
+}
+
+impl Observer for Log {
+    fn on_instr(&mut self, path: PathId, loc: &Loc, _pc: &PathCond) {
+        self.instrs.push((path, loc.line));
+    }
+    fn on_fork(&mut self, parent: PathId, child: PathId) {
+        self.forks.push((parent, child));
+    }
+    fn on_path_end(&mut self, path: PathId, end: PathEnd) {
+        self.ends.push((path, end));
+    }
+}
+
+#[test]
+fn events_give_forks_fresh_ids_and_end_every_path_once() {
+    let text = "sym a int;\nc := a > 0;\nif c goto t;\nd := a < -5;\nassume d;\ngoto e;\nt:\nok := a > 1;\nassert ok;\ne:\n";
+    let prog = seecer::ipvl::parse("e.ipvl", text).unwrap();
+    let mut log = Log::default();
+    let mut solver = seecer::solver::default_solver(&CancelToken::new());
+    let r = engine::run_observed(&prog, Options::default(), &CancelToken::new(), &mut solver, Some(&mut log));
+    assert_eq!(r.verdict, Verdict::Violated);
+    assert_eq!(log.forks, vec![(0, 1)]);
+    // Every path id that ran ends exactly once.
+    let mut ended: Vec<PathId> = log.ends.iter().map(|e| e.0).collect();
+    ended.sort();
+    assert_eq!(ended, vec![0, 1]);
+    assert!(log.ends.iter().all(|e| e.1 == PathEnd::Finished), "{:?}", log.ends);
+    // The instructions before the fork belong to path 0; each half runs its own side.
+    assert_eq!(&log.instrs[..3], &[(0, 1), (0, 2), (0, 3)]);
+    assert!(log.instrs.iter().filter(|i| i.1 == 4).count() == 1);
+    assert!(log.instrs.iter().filter(|i| i.1 == 8).count() == 1);
+    // One event per instruction executed; each of the two states also counts a step past the
+    // last instruction (where it ends), which has no instruction to report.
+    assert_eq!(log.instrs.len() as u64, r.stats.instructions - 2);
+
+    // Pruned paths and violations end as such.
+    let prog = seecer::ipvl::parse("p.ipvl", "sym b bool;\nif b goto t;\nassume false;\nt:\nerror(\"boom\");\n").unwrap();
+    let mut log = Log::default();
+    let mut solver = seecer::solver::default_solver(&CancelToken::new());
+    engine::run_observed(&prog, Options::default(), &CancelToken::new(), &mut solver, Some(&mut log));
+    let mut ends = log.ends.clone();
+    ends.sort_by_key(|e| e.0);
+    let kinds: Vec<PathEnd> = ends.iter().map(|e| e.1).collect();
+    assert!(kinds.contains(&PathEnd::Pruned) && kinds.contains(&PathEnd::Violated), "{ends:?}");
+}
