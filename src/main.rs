@@ -114,8 +114,8 @@ fn main() -> ExitCode {
             return ExitCode::from(code);
         }
     };
-    // Deep term DAGs (long loops) are walked recursively: give the work a large stack.
-    let worker = std::thread::Builder::new().stack_size(1 << 30).spawn(move || match cli.cmd {
+    // Term walks are iterative; the stack is for the compiler's recursion over nested forms.
+    let worker = std::thread::Builder::new().stack_size(WORKER_STACK).spawn(move || match cli.cmd {
         Cmd::Run { file, args } => cmd_run(&file, &args),
         Cmd::Compile { plan, out } => cmd_compile(&plan, out.as_deref()),
         Cmd::Verify { plan, args } => cmd_verify(&plan, &args),
@@ -131,6 +131,10 @@ fn main() -> ExitCode {
         }
     }
 }
+
+/// The worker thread's stack: 16 MiB (terms of any depth need no stack; see
+/// `tests/deep_terms.rs`).
+const WORKER_STACK: usize = 16 << 20;
 
 fn read(file: &str) -> Result<String, u8> {
     std::fs::read_to_string(file).map_err(|e| {

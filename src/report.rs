@@ -23,6 +23,7 @@ pub fn violation_json(prog: &Program, v: &Violation) -> Value {
         "line": v.loc.line,
         "column": v.loc.col,
         "message": v.message,
+        "condition": v.condition.to_lisp(crate::term::print::DEFAULT_MAX_CHARS),
         "counterexample": cex,
         "stack": stack,
     })

@@ -66,7 +66,8 @@ impl Observer for Log {
 
 #[test]
 fn events_give_forks_fresh_ids_and_end_every_path_once() {
-    let text = "sym a int;\nc := a > 0;\nif c goto t;\nd := a < -5;\nassume d;\ngoto e;\nt:\nok := a > 1;\nassert ok;\ne:\n";
+    let text =
+        "sym a int;\nc := a > 0;\nif c goto t;\nd := a < -5;\nassume d;\ngoto e;\nt:\nok := a > 1;\nassert ok;\ne:\n";
     let prog = seecer::ipvl::parse("e.ipvl", text).unwrap();
     let mut log = Log::default();
     let mut solver = seecer::solver::default_solver(&CancelToken::new());
@@ -87,7 +88,8 @@ fn events_give_forks_fresh_ids_and_end_every_path_once() {
     assert_eq!(log.instrs.len() as u64, r.stats.instructions - 2);
 
     // Pruned paths and violations end as such.
-    let prog = seecer::ipvl::parse("p.ipvl", "sym b bool;\nif b goto t;\nassume false;\nt:\nerror(\"boom\");\n").unwrap();
+    let prog =
+        seecer::ipvl::parse("p.ipvl", "sym b bool;\nif b goto t;\nassume false;\nt:\nerror(\"boom\");\n").unwrap();
     let mut log = Log::default();
     let mut solver = seecer::solver::default_solver(&CancelToken::new());
     engine::run_observed(&prog, Options::default(), &CancelToken::new(), &mut solver, Some(&mut log));

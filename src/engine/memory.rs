@@ -45,7 +45,11 @@ mod tests {
     fn resident_memory_is_measured_and_grows_with_allocation() {
         let Some(before) = super::resident_bytes() else { return };
         assert!(before > 0);
-        let big = vec![1u8; 64 << 20];
+        let mut big = vec![0u8; 64 << 20];
+        for i in (0..big.len()).step_by(4096) {
+            big[i] = 1;
+        }
+        std::hint::black_box(&mut big);
         let after = super::resident_bytes().unwrap_or(0);
         assert!(after >= before + (32 << 20), "{before} → {after}");
         drop(big);

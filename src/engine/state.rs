@@ -117,6 +117,26 @@ impl Trace {
 #[derive(Clone, Default)]
 pub struct Frames(Option<Arc<(Frame, Frames)>>);
 
+// Both lists are unlinked iteratively: a deep recursion (or a long trace) would otherwise be
+// dropped by a recursion as deep as the list.
+impl Drop for Frames {
+    fn drop(&mut self) {
+        let mut next = self.0.take();
+        while let Some(n) = next {
+            next = Arc::into_inner(n).and_then(|(_, mut rest)| rest.0.take());
+        }
+    }
+}
+
+impl Drop for Trace {
+    fn drop(&mut self) {
+        let mut next = self.0.take();
+        while let Some(n) = next {
+            next = Arc::into_inner(n).and_then(|(_, mut rest)| rest.0.take());
+        }
+    }
+}
+
 impl Frames {
     pub fn push(&self, f: Frame) -> Frames {
         Frames(Some(Arc::new((f, self.clone()))))

@@ -70,34 +70,49 @@ impl Z3Solver {
         }
     }
 
+    /// Translates `t` (and every subterm not yet in the cache), children first with an
+    /// explicit stack: a term a million nodes deep needs no deep native stack.
     fn tr(&mut self, t: &Term) -> Z {
-        if let Some((_, z)) = self.cache.get(&t.id()) {
-            return z.clone();
+        let mut stack: Vec<Term> = vec![t.clone()];
+        while let Some(x) = stack.last().cloned() {
+            if self.cache.contains_key(&x.id()) {
+                stack.pop();
+                continue;
+            }
+            let z = match x.kind() {
+                Kind::Const(c) => match c {
+                    Const::Bool(b) => Z::B(Bool::from_bool(*b)),
+                    Const::Int(i) => Z::I(Int::from_big_int(i)),
+                    Const::Real(r) => Z::R(Real::from_big_rational(r)),
+                    Const::Str(s) => Z::S(ZStr::from(&**s)),
+                },
+                Kind::Var(name) => {
+                    let z = match x.sort() {
+                        Sort::Bool => Z::B(Bool::new_const(&**name)),
+                        Sort::Int => Z::I(Int::new_const(&**name)),
+                        Sort::Real => Z::R(Real::new_const(&**name)),
+                        Sort::Str => Z::S(ZStr::new_const(&**name)),
+                    };
+                    self.vars.insert(name.clone(), z.clone());
+                    z
+                }
+                Kind::App(op, args) => {
+                    let before = stack.len();
+                    stack.extend(args.iter().filter(|a| !self.cache.contains_key(&a.id())).cloned());
+                    if stack.len() > before {
+                        continue;
+                    }
+                    let a: Vec<Z> = args.iter().filter_map(|a| self.cache.get(&a.id()).map(|e| e.1.clone())).collect();
+                    app(*op, &a)
+                }
+            };
+            self.cache.insert(x.id(), (x.clone(), z));
+            stack.pop();
         }
-        let z = match t.kind() {
-            Kind::Const(c) => match c {
-                Const::Bool(b) => Z::B(Bool::from_bool(*b)),
-                Const::Int(i) => Z::I(Int::from_big_int(i)),
-                Const::Real(r) => Z::R(Real::from_big_rational(r)),
-                Const::Str(s) => Z::S(ZStr::from(&**s)),
-            },
-            Kind::Var(name) => {
-                let z = match t.sort() {
-                    Sort::Bool => Z::B(Bool::new_const(&**name)),
-                    Sort::Int => Z::I(Int::new_const(&**name)),
-                    Sort::Real => Z::R(Real::new_const(&**name)),
-                    Sort::Str => Z::S(ZStr::new_const(&**name)),
-                };
-                self.vars.insert(name.clone(), z.clone());
-                z
-            }
-            Kind::App(op, args) => {
-                let a: Vec<Z> = args.iter().map(|x| self.tr(x)).collect();
-                app(*op, &a)
-            }
-        };
-        self.cache.insert(t.id(), (t.clone(), z.clone()));
-        z
+        match self.cache.get(&t.id()) {
+            Some((_, z)) => z.clone(),
+            None => Z::B(Bool::from_bool(false)),
+        }
     }
 
     fn tr_bool(&mut self, t: &Term) -> Bool {

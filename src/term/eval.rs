@@ -21,9 +21,87 @@ impl Model {
 
 /// Evaluates `t` under `m`. Returns `None` only for an undefined operation (division by zero),
 /// which the engine rules out on every feasible path before the term is built.
+///
+/// Iterative (an explicit stack and a memo by term id), so a term a million nodes deep needs
+/// no deep native stack. `ite`, `and` and `or` are lazy: an unused branch is not evaluated
+/// (it may divide by zero where the condition rules that out).
 pub fn eval(t: &Term, m: &Model) -> Option<Const> {
-    let mut memo = FxHashMap::default();
-    ev(t, m, &mut memo)
+    let mut memo: FxHashMap<u64, Const> = FxHashMap::default();
+    let mut stack: Vec<&Term> = vec![t];
+    while let Some(&x) = stack.last() {
+        if is_known(x, &memo) {
+            stack.pop();
+            continue;
+        }
+        let Kind::App(op, args) = x.kind() else { unreachable!("leaves are always known") };
+        let r = match op {
+            Op::Ite => match known(&args[0], m, &memo) {
+                None => {
+                    stack.push(&args[0]);
+                    continue;
+                }
+                Some(c) => {
+                    let branch = if as_bool(c)? { &args[1] } else { &args[2] };
+                    match known(branch, m, &memo) {
+                        None => {
+                            stack.push(branch);
+                            continue;
+                        }
+                        Some(v) => v,
+                    }
+                }
+            },
+            Op::And | Op::Or => match known(&args[0], m, &memo) {
+                None => {
+                    stack.push(&args[0]);
+                    continue;
+                }
+                Some(c) => {
+                    let a = as_bool(c)?;
+                    if a == (*op == Op::Or) {
+                        Const::Bool(a)
+                    } else {
+                        match known(&args[1], m, &memo) {
+                            None => {
+                                stack.push(&args[1]);
+                                continue;
+                            }
+                            Some(v) => Const::Bool(as_bool(v)?),
+                        }
+                    }
+                }
+            },
+            _ => {
+                let before = stack.len();
+                for a in args.iter() {
+                    if !is_known(a, &memo) {
+                        stack.push(a);
+                    }
+                }
+                if stack.len() > before {
+                    continue;
+                }
+                let vals: Option<Vec<Const>> = args.iter().map(|a| known(a, m, &memo)).collect();
+                apply(*op, x.sort(), &vals?)?
+            }
+        };
+        memo.insert(x.id(), r);
+        stack.pop();
+    }
+    known(t, m, &memo)
+}
+
+fn is_known(t: &Term, memo: &FxHashMap<u64, Const>) -> bool {
+    !matches!(t.kind(), Kind::App(..)) || memo.contains_key(&t.id())
+}
+
+/// The value of `t` if it is a leaf or already evaluated.
+fn known(t: &Term, m: &Model, memo: &FxHashMap<u64, Const>) -> Option<Const> {
+    match t.kind() {
+        Kind::Const(c) => Some(c.clone()),
+        Kind::Var(n) => Some(m.values.get(n).cloned().unwrap_or_else(|| Const::default_of(t.sort()))),
+        Kind::App(..) => memo.get(&t.id()).cloned(),
+    }
 }
 
 /// Evaluates a Boolean term; `None` if undefined.
@@ -32,50 +110,6 @@ pub fn eval_bool(t: &Term, m: &Model) -> Option<bool> {
         Const::Bool(b) => Some(b),
         _ => None,
     }
-}
-
-fn ev(t: &Term, m: &Model, memo: &mut FxHashMap<u64, Const>) -> Option<Const> {
-    if let Some(c) = memo.get(&t.id()) {
-        return Some(c.clone());
-    }
-    let r = match t.kind() {
-        Kind::Const(c) => return Some(c.clone()),
-        Kind::Var(n) => m.values.get(n).cloned().unwrap_or_else(|| Const::default_of(t.sort())),
-        Kind::App(op, args) => {
-            // Short-circuit the lazy operators so unused branches are not evaluated.
-            match op {
-                Op::Ite => {
-                    let c = as_bool(ev(&args[0], m, memo)?)?;
-                    return ev(if c { &args[1] } else { &args[2] }, m, memo);
-                }
-                Op::And => {
-                    let a = as_bool(ev(&args[0], m, memo)?)?;
-                    if !a {
-                        Const::Bool(false)
-                    } else {
-                        Const::Bool(as_bool(ev(&args[1], m, memo)?)?)
-                    }
-                }
-                Op::Or => {
-                    let a = as_bool(ev(&args[0], m, memo)?)?;
-                    if a {
-                        Const::Bool(true)
-                    } else {
-                        Const::Bool(as_bool(ev(&args[1], m, memo)?)?)
-                    }
-                }
-                _ => {
-                    let mut vals = Vec::with_capacity(args.len());
-                    for a in args.iter() {
-                        vals.push(ev(a, m, memo)?);
-                    }
-                    apply(*op, t.sort(), &vals)?
-                }
-            }
-        }
-    };
-    memo.insert(t.id(), r.clone());
-    Some(r)
 }
 
 fn as_bool(c: Const) -> Option<bool> {

@@ -1,50 +1,106 @@
-//! The global hash-consing table. Entries are weak, so terms no path refers to any more are
-//! freed; dead entries are swept when the table has doubled since the last sweep.
+//! The global hash-consing table, sharded so that threads building terms side by side (two
+//! verifications, an editor and a CLI run) rarely meet on a lock: 64 shards chosen by the
+//! node's hash, each behind its own mutex; ids come from one atomic counter. Entries are weak,
+//! so terms no path refers to any more are freed; a shard sweeps its dead entries when it has
+//! doubled since its last sweep.
 
 use super::{Kind, Node, Sort, Term};
 use parking_lot::Mutex;
 use rustc_hash::{FxHashMap, FxHasher};
 use std::hash::{Hash, Hasher};
+use std::sync::atomic::{AtomicU64, Ordering};
 use std::sync::{Arc, Weak};
 
-struct Table {
-    buckets: FxHashMap<u64, Vec<Weak<Node>>>,
-    entries: usize,
-    sweep_at: usize,
-    next_id: u64,
+const SHARDS: usize = 64;
+
+/// Nodes by hash. Almost every hash has one node, so a bucket is a single weak pointer until
+/// a collision makes it a list (no allocation per entry beyond the map's own).
+enum Bucket {
+    One(Weak<Node>),
+    Many(Vec<Weak<Node>>),
 }
 
-static TABLE: Mutex<Option<Table>> = Mutex::new(None);
+#[derive(Default)]
+struct Shard {
+    buckets: FxHashMap<u64, Bucket>,
+    sweep_at: usize,
+}
+
+static SHARD_TABLE: [Mutex<Option<Shard>>; SHARDS] = [const { Mutex::new(None) }; SHARDS];
+static NEXT_ID: AtomicU64 = AtomicU64::new(0);
+
+fn find(w: &Weak<Node>, sort: Sort, kind: &Kind) -> Option<Arc<Node>> {
+    let n = w.upgrade()?;
+    (n.sort == sort && n.kind == *kind).then_some(n)
+}
 
 pub(super) fn mk(sort: Sort, kind: Kind) -> Term {
     let mut h = FxHasher::default();
     sort.hash(&mut h);
     kind.hash(&mut h);
     let hash = h.finish();
-
-    let mut guard = TABLE.lock();
-    let table =
-        guard.get_or_insert_with(|| Table { buckets: FxHashMap::default(), entries: 0, sweep_at: 4096, next_id: 0 });
-    let bucket = table.buckets.entry(hash).or_default();
-    for w in bucket.iter() {
-        if let Some(n) = w.upgrade() {
-            if n.sort == sort && n.kind == kind {
+    // The high bits pick the shard (the map uses the low ones).
+    let mut guard = SHARD_TABLE[(hash >> 58) as usize % SHARDS].lock();
+    let shard = guard.get_or_insert_with(|| Shard { buckets: FxHashMap::default(), sweep_at: 1024 });
+    let node = match shard.buckets.get_mut(&hash) {
+        Some(Bucket::One(w)) => {
+            if let Some(n) = find(w, sort, &kind) {
                 return Term(n);
             }
+            let node = new_node(sort, kind);
+            if w.strong_count() == 0 {
+                *w = Arc::downgrade(&node);
+            } else {
+                let old = w.clone();
+                shard.buckets.insert(hash, Bucket::Many(vec![old, Arc::downgrade(&node)]));
+            }
+            node
         }
-    }
-    let node = Arc::new(Node { id: table.next_id, sort, kind });
-    table.next_id += 1;
-    bucket.retain(|w| w.strong_count() > 0);
-    bucket.push(Arc::downgrade(&node));
-    table.entries += 1;
-    if table.entries >= table.sweep_at {
-        table.buckets.retain(|_, b| {
-            b.retain(|w| w.strong_count() > 0);
-            !b.is_empty()
+        Some(Bucket::Many(v)) => {
+            if let Some(n) = v.iter().find_map(|w| find(w, sort, &kind)) {
+                return Term(n);
+            }
+            let node = new_node(sort, kind);
+            v.retain(|w| w.strong_count() > 0);
+            v.push(Arc::downgrade(&node));
+            node
+        }
+        None => {
+            let node = new_node(sort, kind);
+            shard.buckets.insert(hash, Bucket::One(Arc::downgrade(&node)));
+            node
+        }
+    };
+    if shard.buckets.len() >= shard.sweep_at {
+        shard.buckets.retain(|_, b| match b {
+            Bucket::One(w) => w.strong_count() > 0,
+            Bucket::Many(v) => {
+                v.retain(|w| w.strong_count() > 0);
+                !v.is_empty()
+            }
         });
-        table.entries = table.buckets.values().map(Vec::len).sum();
-        table.sweep_at = (table.entries * 2).max(4096);
+        shard.sweep_at = (shard.buckets.len() * 2).max(1024);
     }
     Term(node)
+}
+
+fn new_node(sort: Sort, kind: Kind) -> Arc<Node> {
+    Arc::new(Node { id: NEXT_ID.fetch_add(1, Ordering::Relaxed), sort, kind })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::super::{Sort, Term};
+
+    #[test]
+    fn threads_building_the_same_terms_get_the_same_nodes() {
+        let build =
+            || (0..20_000).map(|i| Term::add(&Term::var("x", Sort::Int), &Term::int(i)).id()).collect::<Vec<u64>>();
+        let keep: Vec<Term> = (0..20_000).map(|i| Term::add(&Term::var("x", Sort::Int), &Term::int(i))).collect();
+        let a = std::thread::spawn(build);
+        let b = std::thread::spawn(build);
+        let (a, b) = (a.join().unwrap(), b.join().unwrap());
+        assert_eq!(a, b);
+        assert_eq!(a, keep.iter().map(Term::id).collect::<Vec<_>>());
+    }
 }

@@ -8,6 +8,7 @@
 
 mod eval;
 mod intern;
+pub mod print;
 
 pub use eval::{eval, eval_bool, Model};
 
@@ -540,35 +541,26 @@ fn cmp_consts(a: &Term, b: &Term) -> Option<std::cmp::Ordering> {
     }
 }
 
+/// Lisp syntax, shared subterms in a `let*`, cut at [`print::DEFAULT_MAX_CHARS`].
 impl fmt::Display for Term {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        match self.kind() {
-            Kind::Const(c) => write!(f, "{c}"),
-            Kind::Var(n) => write!(f, "{n}"),
-            Kind::App(op, args) => {
-                let name = match op {
-                    Op::Not => "not",
-                    Op::And => "and",
-                    Op::Or => "or",
-                    Op::Ite => "ite",
-                    Op::Eq => "=",
-                    Op::Lt => "<",
-                    Op::Le => "<=",
-                    Op::Add => "+",
-                    Op::Sub => "-",
-                    Op::Mul => "*",
-                    Op::Neg => "-",
-                    Op::Div => "/",
-                    Op::FloorDiv => "floor",
-                    Op::FloorMod => "mod",
-                    Op::ToReal => "to_real",
-                    Op::Floor => "to_int",
-                };
-                write!(f, "({name}")?;
-                for a in args.iter() {
-                    write!(f, " {a}")?;
+        f.write_str(&self.to_lisp(print::DEFAULT_MAX_CHARS))
+    }
+}
+
+/// Dropping a term whose last reference goes away frees its subterms with a worklist, not by
+/// recursion: a term built by a long loop is a chain a million nodes deep.
+impl Drop for Node {
+    fn drop(&mut self) {
+        let Kind::App(_, args) = &mut self.kind else { return };
+        let mut todo: Vec<Term> = std::mem::take(args).into_vec();
+        while let Some(t) = todo.pop() {
+            // `into_inner` succeeds only for the last strong reference (weak interner
+            // entries do not count), so shared subterms are left alone.
+            if let Some(mut n) = Arc::into_inner(t.0) {
+                if let Kind::App(_, a) = &mut n.kind {
+                    todo.extend(std::mem::take(a).into_vec());
                 }
-                write!(f, ")")
             }
         }
     }
