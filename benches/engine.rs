@@ -1,9 +1,11 @@
-//! Engine throughput on branching-heavy IPVL: `cargo bench --bench engine`.
+//! Engine throughput on branching-heavy IPVL, the cost of the observer hooks on the Slalom
+//! plan, and two verifications side by side: `cargo bench --bench engine [-- GROUP]`.
 //! Figures and the machine they came from are in docs/benchmarks.md.
 
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion};
 use seecer::cancel::CancelToken;
-use seecer::engine::{self, Options, Verdict};
+use seecer::engine::{self, Observer, Options, Verdict};
+use seecer::ipvl::Program;
 
 /// `n` independent symbolic branches in sequence: 2^n paths, each ending in an assertion
 /// that needs the solver.
@@ -55,5 +57,71 @@ fn bench(c: &mut Criterion) {
     g.finish();
 }
 
-criterion_group!(benches, bench);
+/// The Slalom plan of the case study on an `n`×`n` world with `pits` pits, as `seecer table`
+/// runs it.
+fn slalom(n: u32, pits: u32) -> Program {
+    use seecer::compile::{Compiler, FileSet, Options};
+    let dir = concat!(env!("CARGO_MANIFEST_DIR"), "/examples/wumpus");
+    let mut files = FileSet::new();
+    for e in std::fs::read_dir(dir).unwrap() {
+        let f = e.unwrap().path();
+        if f.extension().is_some_and(|x| x == "lisp") {
+            files.insert(&f.to_string_lossy(), &std::fs::read_to_string(&f).unwrap());
+        }
+    }
+    let opts =
+        Options { root: None, set: vec![("world-size".into(), n.to_string()), ("pit-count".into(), pits.to_string())] };
+    Compiler::new().compile(&files, &format!("{dir}/slalom.lisp"), &opts).program.expect("slalom compiles")
+}
+
+/// An observer that does nothing: what the hooks cost by themselves.
+struct NoOp;
+impl Observer for NoOp {}
+
+fn verify(p: &Program, observer: Option<&mut dyn Observer>) -> engine::RunResult {
+    let cancel = CancelToken::new();
+    let mut solver = seecer::solver::default_solver(&cancel);
+    engine::run_observed(p, Options::default().max_steps(10_000_000), &cancel, &mut solver, observer)
+}
+
+/// `verify` of slalom 6×6 without pits, with and without a no-op observer.
+fn observer(c: &mut Criterion) {
+    let mut g = c.benchmark_group("observer");
+    g.sample_size(10);
+    let prog = slalom(6, 0);
+    g.bench_function("slalom6x6/none", |b| {
+        b.iter(|| assert_eq!(verify(&prog, None).verdict, Verdict::Verified));
+    });
+    g.bench_function("slalom6x6/noop", |b| {
+        b.iter(|| assert_eq!(verify(&prog, Some(&mut NoOp)).verdict, Verdict::Verified));
+    });
+    g.finish();
+}
+
+/// Two verifications side by side (two threads, as an editor and a CLI run would) against
+/// one: with an uncontended interner two take as long as one, given two free cores.
+fn parallel(c: &mut Criterion) {
+    let mut g = c.benchmark_group("parallel");
+    g.sample_size(10);
+    let prog = std::sync::Arc::new(slalom(5, 0));
+    g.bench_function("slalom5x5/one", |b| {
+        b.iter(|| assert_eq!(verify(&prog, None).verdict, Verdict::Verified));
+    });
+    g.bench_function("slalom5x5/two", |b| {
+        b.iter(|| {
+            let hs: Vec<_> = (0..2)
+                .map(|_| {
+                    let p = prog.clone();
+                    std::thread::spawn(move || verify(&p, None).verdict)
+                })
+                .collect();
+            for h in hs {
+                assert_eq!(h.join().unwrap(), Verdict::Verified);
+            }
+        });
+    });
+    g.finish();
+}
+
+criterion_group!(benches, bench, observer, parallel);
 criterion_main!(benches);

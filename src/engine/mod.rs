@@ -271,13 +271,19 @@ pub fn run_with(prog: &Program, opts: Options, cancel: &CancelToken, solver: &mu
 
 /// Explores every path of `prog`, reporting each instruction, fork and path end to `observer`
 /// (KLEE's event hooks). Without an observer this is [`run_with`].
-pub fn run_observed<'a>(
-    prog: &'a Program,
+pub fn run_observed(
+    prog: &Program,
     mut opts: Options,
-    cancel: &'a CancelToken,
-    solver: &'a mut dyn Solver,
-    observer: Option<&'a mut dyn Observer>,
+    cancel: &CancelToken,
+    solver: &mut dyn Solver,
+    mut observer: Option<&mut dyn Observer>,
 ) -> RunResult {
+    // Reborrow both trait objects for the executor's one lifetime.
+    let observer: Option<&mut dyn Observer> = match observer {
+        Some(ref mut o) => Some(&mut **o),
+        None => None,
+    };
+    let solver: &mut dyn Solver = &mut *solver;
     let start = Instant::now();
     if let Some(t) = opts.timeout {
         cancel.stop_after(t);
