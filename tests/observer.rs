@@ -98,3 +98,30 @@ fn events_give_forks_fresh_ids_and_end_every_path_once() {
     let kinds: Vec<PathEnd> = ends.iter().map(|e| e.1).collect();
     assert!(kinds.contains(&PathEnd::Pruned) && kinds.contains(&PathEnd::Violated), "{ends:?}");
 }
+
+/// On a plan, spans are the Lisp forms: the form inside `then` is reached on one path, under
+/// the branch's condition, in Lisp syntax over the sym's name.
+#[test]
+fn recording_observer_on_a_plan() {
+    use seecer::compile::{Compiler, FileSet, Options as CompileOptions};
+    let text = "(defparameter *c* (sym-bool 'c))\n(defparameter *y* 0)\n(if *c* (setq *y* 1) (setq *y* 2))\n(assert (> *y* 0))\n";
+    let mut fs = FileSet::new();
+    fs.insert("plan.lisp", text);
+    let out = Compiler::new().compile(&fs, "plan.lisp", &CompileOptions { root: None, set: vec![] });
+    let prog = out.program.expect("compiles");
+    let mut rec = RecordingObserver::new();
+    let mut solver = seecer::solver::default_solver(&CancelToken::new());
+    let r = engine::run_observed(&prog, Options::default(), &CancelToken::new(), &mut solver, Some(&mut rec));
+    assert_eq!(r.verdict, Verdict::Verified);
+    let file = prog.files.iter().position(|f| f == "plan.lisp").unwrap() as u32;
+    let (span, info) = rec.at(file, offset_of(text, "(setq *y* 1)") + 1).into_iter().next().unwrap();
+    assert!(span.start >= offset_of(text, "(setq *y* 1)") && span.end <= offset_of(text, " (setq *y* 2)"), "{span:?}");
+    assert_eq!(info.paths, 1);
+    let conds: Vec<String> = info.conditions.iter().map(|c| c.to_lisp(100)).collect();
+    assert_eq!(conds, vec!["c"]);
+    let (_, info) = rec.at(file, offset_of(text, "(setq *y* 2)") + 1).into_iter().next().unwrap();
+    let conds: Vec<String> = info.conditions.iter().map(|c| c.to_lisp(100)).collect();
+    assert_eq!((info.paths, conds), (1, vec!["(not c)".to_string()]));
+    let (_, info) = rec.at(file, offset_of(text, "(assert") + 1).into_iter().next().unwrap();
+    assert_eq!(info.paths, 2);
+}
