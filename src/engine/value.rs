@@ -96,6 +96,44 @@ impl Value {
     }
 }
 
+/// The empty list that a dropped list's place is taken by (shared, so taking costs no
+/// allocation).
+static HOLLOW: std::sync::LazyLock<Arc<[Value]>> = std::sync::LazyLock::new(|| Arc::from(Vec::new()));
+
+/// Nested lists (`(setq l (list l))` in a loop) are dropped with a worklist, not by a recursion
+/// as deep as the nesting: a list held only here is emptied into the worklist first.
+impl Drop for Value {
+    fn drop(&mut self) {
+        let mut todo: Vec<Arc<[Value]>> = Vec::new();
+        let take = |v: &mut Value, todo: &mut Vec<Arc<[Value]>>| match v {
+            Value::List(l) if Arc::strong_count(l) == 1 && !l.is_empty() => {
+                todo.push(std::mem::replace(l, HOLLOW.clone()));
+            }
+            Value::Desig(d) => {
+                if let Some(d) = Arc::get_mut(d) {
+                    for (_, x) in d.props.iter_mut() {
+                        if let Value::List(l) = x {
+                            if Arc::strong_count(l) == 1 && !l.is_empty() {
+                                todo.push(std::mem::replace(l, HOLLOW.clone()));
+                            }
+                        }
+                    }
+                }
+            }
+            _ => {}
+        };
+        take(self, &mut todo);
+        while let Some(mut l) = todo.pop() {
+            if let Some(items) = Arc::get_mut(&mut l) {
+                for x in items.iter_mut() {
+                    take(x, &mut todo);
+                }
+            }
+            // `l`'s elements hold no unique nested list any more: this drop is shallow.
+        }
+    }
+}
+
 /// Structural equality as a Boolean term: numbers by value (int and real alike), other
 /// scalars of one sort by value, symbols by name, lists element-wise, designators by identity
 /// of their contents. Values of different types are unequal.
