@@ -151,14 +151,14 @@ fn the_cli_verifies_a_million_step_accumulation() {
     assert!(cond.len() < 5000);
 }
 
-/// A list nested 300 000 deep (`(setq l (list l))` in a loop) is dropped without a recursion
-/// as deep (the CLI's worker has a 16 MiB stack).
+/// A list nested 300 000 deep (`(setq l (list l))` in a loop) is compared with `equal` and
+/// dropped without a recursion as deep (the CLI's worker has a 16 MiB stack).
 #[test]
 fn the_cli_drops_a_deeply_nested_list() {
     let dir = std::env::temp_dir().join(format!("seecer-deep-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
     let f = dir.join("nested.lisp");
-    std::fs::write(&f, "(defparameter *l* nil)\n(dotimes (i 300000) (setq *l* (list *l*)))\n(assert (consp *l*))\n")
+    std::fs::write(&f, "(defparameter *l* nil)\n(dotimes (i 300000) (setq *l* (list *l*)))\n(assert (consp *l*))\n(assert (equal *l* (list (car *l*))))\n")
         .unwrap();
     let out = std::process::Command::new(env!("CARGO_BIN_EXE_seecer"))
         .args(["verify", &f.to_string_lossy(), "--max-steps", "100000000", "--json"])

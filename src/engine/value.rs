@@ -137,40 +137,51 @@ impl Drop for Value {
 /// Structural equality as a Boolean term: numbers by value (int and real alike), other
 /// scalars of one sort by value, symbols by name, lists element-wise, designators by identity
 /// of their contents. Values of different types are unequal.
+///
+/// Iterative (a worklist of pairs), so lists nested arbitrarily deep compare without a deep
+/// native stack.
 pub fn equal(a: &Value, b: &Value) -> Term {
-    match (a, b) {
-        (Value::Scalar(x), Value::Scalar(y)) => {
-            let num = |s: Sort| matches!(s, Sort::Int | Sort::Real);
-            if x.sort() == y.sort() || (num(x.sort()) && num(y.sort())) {
-                Term::eq(x, y)
-            } else {
-                Term::bool(false)
-            }
-        }
-        (Value::Symbol(x), Value::Symbol(y)) => Term::bool(x == y),
-        (Value::List(x), Value::List(y)) => {
-            if x.len() != y.len() {
-                return Term::bool(false);
-            }
-            x.iter().zip(y.iter()).fold(Term::bool(true), |acc, (p, q)| Term::and(&acc, &equal(p, q)))
-        }
-        (Value::Desig(x), Value::Desig(y)) => {
-            if Arc::ptr_eq(x, y) {
-                return Term::bool(true);
-            }
-            if x.kind != y.kind || x.props.len() != y.props.len() {
-                return Term::bool(false);
-            }
-            x.props.iter().zip(y.props.iter()).fold(Term::bool(true), |acc, ((k1, v1), (k2, v2))| {
-                if k1 != k2 {
-                    Term::bool(false)
+    let mut acc = Term::bool(true);
+    let mut todo = vec![(a, b)];
+    while let Some((a, b)) = todo.pop() {
+        let t = match (a, b) {
+            (Value::Scalar(x), Value::Scalar(y)) => {
+                let num = |s: Sort| matches!(s, Sort::Int | Sort::Real);
+                if x.sort() == y.sort() || (num(x.sort()) && num(y.sort())) {
+                    Term::eq(x, y)
                 } else {
-                    Term::and(&acc, &equal(v1, v2))
+                    Term::bool(false)
                 }
-            })
+            }
+            (Value::Symbol(x), Value::Symbol(y)) => Term::bool(x == y),
+            (Value::List(x), Value::List(y)) => {
+                if x.len() != y.len() {
+                    return Term::bool(false);
+                }
+                todo.extend(x.iter().zip(y.iter()).rev());
+                continue;
+            }
+            (Value::Desig(x), Value::Desig(y)) => {
+                if Arc::ptr_eq(x, y) {
+                    continue;
+                }
+                if x.kind != y.kind
+                    || x.props.len() != y.props.len()
+                    || x.props.iter().zip(y.props.iter()).any(|((k1, _), (k2, _))| k1 != k2)
+                {
+                    return Term::bool(false);
+                }
+                todo.extend(x.props.iter().zip(y.props.iter()).map(|((_, v1), (_, v2))| (v1, v2)).rev());
+                continue;
+            }
+            _ => Term::bool(false),
+        };
+        acc = Term::and(&acc, &t);
+        if acc.as_bool() == Some(false) {
+            return acc;
         }
-        _ => Term::bool(false),
     }
+    acc
 }
 
 impl fmt::Display for Value {
