@@ -184,32 +184,87 @@ pub fn equal(a: &Value, b: &Value) -> Term {
     acc
 }
 
+/// Lisp printing, iterative (an explicit stack), so a list nested arbitrarily deep prints
+/// without a deep native stack.
 impl fmt::Display for Value {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        match self {
-            Value::Scalar(t) => match t.as_bool() {
-                Some(true) => write!(f, "t"),
-                Some(false) => write!(f, "nil"),
-                None => write!(f, "{t}"),
-            },
-            Value::Symbol(s) => write!(f, "{}", s.to_lowercase()),
-            Value::List(l) => {
-                write!(f, "(")?;
-                for (i, v) in l.iter().enumerate() {
-                    if i > 0 {
-                        write!(f, " ")?;
+        enum Item<'a> {
+            V(&'a Value),
+            Text(&'static str),
+            Key(&'a str),
+        }
+        let mut stack = vec![Item::V(self)];
+        while let Some(item) = stack.pop() {
+            let v = match item {
+                Item::Text(t) => {
+                    f.write_str(t)?;
+                    continue;
+                }
+                Item::Key(k) => {
+                    write!(f, " ({} ", k.trim_start_matches(':').to_lowercase())?;
+                    continue;
+                }
+                Item::V(v) => v,
+            };
+            match v {
+                Value::Scalar(t) => match t.as_bool() {
+                    Some(true) => f.write_str("t")?,
+                    Some(false) => f.write_str("nil")?,
+                    None => write!(f, "{t}")?,
+                },
+                Value::Symbol(s) => write!(f, "{}", s.to_lowercase())?,
+                Value::List(l) => {
+                    f.write_str("(")?;
+                    stack.push(Item::Text(")"));
+                    for (i, x) in l.iter().enumerate().rev() {
+                        stack.push(Item::V(x));
+                        if i > 0 {
+                            stack.push(Item::Text(" "));
+                        }
                     }
-                    write!(f, "{v}")?;
                 }
-                write!(f, ")")
-            }
-            Value::Desig(d) => {
-                write!(f, "(a {}", d.kind.to_lowercase())?;
-                for (k, v) in &d.props {
-                    write!(f, " ({} {v})", k.trim_start_matches(':').to_lowercase())?;
+                Value::Desig(d) => {
+                    write!(f, "(a {}", d.kind.to_lowercase())?;
+                    stack.push(Item::Text(")"));
+                    for (k, x) in d.props.iter().rev() {
+                        stack.push(Item::Text(")"));
+                        stack.push(Item::V(x));
+                        stack.push(Item::Key(k));
+                    }
                 }
-                write!(f, ")")
             }
         }
+        Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn printing_is_lisp_and_handles_deep_nesting() {
+        let sym = |s: &str| Value::Symbol(Arc::from(s));
+        let d = Value::Desig(Arc::new(Designator {
+            kind: Arc::from("ACTION"),
+            props: vec![(Arc::from(":TYPE"), sym("GOING")), (Arc::from(":TO"), Value::list(vec![Value::bool(true)]))],
+        }));
+        let v = Value::list(vec![Value::Scalar(Term::int(1)), d, Value::nil(), Value::list(vec![sym("A")])]);
+        assert_eq!(v.to_string(), "(1 (a action (type going) (to (t))) nil (a))");
+        let mut deep = Value::nil();
+        for _ in 0..200_000 {
+            deep = Value::list(vec![deep]);
+        }
+        let text = std::thread::Builder::new()
+            .stack_size(1 << 20)
+            .spawn(move || {
+                let t = deep.to_string();
+                assert_eq!(equal(&deep, &deep).as_bool(), Some(true));
+                t
+            })
+            .unwrap()
+            .join()
+            .unwrap();
+        assert_eq!(text.len(), 2 * 200_000 + 3);
     }
 }
