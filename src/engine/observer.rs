@@ -10,7 +10,8 @@ use crate::term::Term;
 use rustc_hash::{FxHashMap, FxHashSet};
 
 /// A path's identity. The initial state is path 0; at a fork the half that continues keeps
-/// its id and the other half gets a fresh one.
+/// its id and the other half gets a fresh one. (The violating half of an assertion that can
+/// fail has none: the state continues, as the same path, under the assertion.)
 pub type PathId = u64;
 
 /// How a path ended.
