@@ -26,8 +26,17 @@ struct RunArgs {
     #[arg(long, value_name = "N")]
     max_paths: Option<u64>,
     /// Cut a path after this many instructions (verdict unknown).
-    #[arg(long, value_name = "N", default_value_t = 1_000_000)]
+    #[arg(long, value_name = "N", default_value_t = engine::DEFAULT_MAX_STEPS)]
     max_steps: u64,
+    /// Cut a path whose call stack grows deeper than this (verdict unknown).
+    #[arg(long, value_name = "N", default_value_t = engine::DEFAULT_MAX_DEPTH)]
+    max_depth: usize,
+    /// Stop when more than this many paths wait to be explored (verdict unknown).
+    #[arg(long, value_name = "N", default_value_t = engine::DEFAULT_MAX_FRONTIER)]
+    max_frontier: usize,
+    /// Stop when the process's resident memory passes this many MiB (verdict unknown).
+    #[arg(long, value_name = "MIB", default_value_t = engine::DEFAULT_MAX_MEMORY >> 20)]
+    max_memory: u64,
     /// Stop after this many seconds (verdict unknown).
     #[arg(long, value_name = "S")]
     timeout: Option<f64>,
@@ -105,8 +114,8 @@ fn main() -> ExitCode {
             return ExitCode::from(code);
         }
     };
-    // Deep term DAGs (long loops) are walked recursively: give the work a large stack.
-    let worker = std::thread::Builder::new().stack_size(1 << 30).spawn(move || match cli.cmd {
+    // Term walks are iterative; the stack is for the compiler's recursion over nested forms.
+    let worker = std::thread::Builder::new().stack_size(WORKER_STACK).spawn(move || match cli.cmd {
         Cmd::Run { file, args } => cmd_run(&file, &args),
         Cmd::Compile { plan, out } => cmd_compile(&plan, out.as_deref()),
         Cmd::Verify { plan, args } => cmd_verify(&plan, &args),
@@ -122,6 +131,10 @@ fn main() -> ExitCode {
         }
     }
 }
+
+/// The worker thread's stack: 16 MiB (terms of any depth need no stack; see
+/// `tests/deep_terms.rs`).
+const WORKER_STACK: usize = 16 << 20;
 
 /// Reads a file named on the command line (only a regular file of at most 64 MiB).
 fn read(file: &str) -> Result<String, u8> {
@@ -158,15 +171,17 @@ fn options(args: &RunArgs) -> Result<Options, String> {
     } else {
         None
     };
-    Ok(Options {
-        max_paths: args.max_paths,
-        max_steps: args.max_steps,
-        timeout: args.timeout,
-        first: args.first,
-        strategy: if args.strategy == "bfs" { Strategy::Bfs } else { Strategy::Dfs },
-        progress,
-        trace: Some("perform".to_string()),
-    })
+    Ok(Options::default()
+        .max_paths(args.max_paths)
+        .max_steps(args.max_steps)
+        .max_depth(args.max_depth)
+        .max_frontier(args.max_frontier)
+        .max_memory(args.max_memory.saturating_mul(1 << 20))
+        .timeout(args.timeout)
+        .first(args.first)
+        .strategy(if args.strategy == "bfs" { Strategy::Bfs } else { Strategy::Dfs })
+        .progress(progress)
+        .trace(Some("perform".to_string())))
 }
 
 /// Compiles a plan, reading the files it loads from disk. Prints diagnostics (errors and
@@ -332,17 +347,10 @@ fn cmd_table(
                     Ok(prog) => prog,
                     Err(c) => return c,
                 };
-                let opts = Options {
-                    max_paths: None,
-                    max_steps: 10_000_000,
-                    timeout: Some(timeout),
-                    first: plan.ends_with("-faulty"),
-                    strategy: Strategy::Dfs,
-                    progress: None,
-                    trace: None,
-                };
+                let opts =
+                    Options::default().max_steps(10_000_000).timeout(Some(timeout)).first(plan.ends_with("-faulty"));
                 let r = engine::run(&prog, opts, &CancelToken::new());
-                let timed_out = r.reason.as_deref().is_some_and(|x| x.starts_with("timeout"));
+                let timed_out = matches!(r.reason, Some(engine::Incomplete::Timeout(_)));
                 cells.push(Cell {
                     plan: plan.clone(),
                     size: n,

@@ -117,6 +117,26 @@ impl Trace {
 #[derive(Clone, Default)]
 pub struct Frames(Option<Arc<(Frame, Frames)>>);
 
+// Both lists are unlinked iteratively: a deep recursion (or a long trace) would otherwise be
+// dropped by a recursion as deep as the list.
+impl Drop for Frames {
+    fn drop(&mut self) {
+        let mut next = self.0.take();
+        while let Some(n) = next {
+            next = Arc::into_inner(n).and_then(|(_, mut rest)| rest.0.take());
+        }
+    }
+}
+
+impl Drop for Trace {
+    fn drop(&mut self) {
+        let mut next = self.0.take();
+        while let Some(n) = next {
+            next = Arc::into_inner(n).and_then(|(_, mut rest)| rest.0.take());
+        }
+    }
+}
+
 impl Frames {
     pub fn push(&self, f: Frame) -> Frames {
         Frames(Some(Arc::new((f, self.clone()))))
@@ -136,6 +156,8 @@ impl Frames {
 
 #[derive(Clone)]
 pub struct State {
+    /// This path's identity for observers (a fork's new half gets a fresh one).
+    pub id: super::observer::PathId,
     pub pc: PathCond,
     /// A model of `pc` (invariant): lets most queries be answered without the solver.
     pub model: Arc<Model>,
@@ -161,6 +183,7 @@ pub struct State {
 impl State {
     pub fn initial() -> State {
         State {
+            id: 0,
             pc: PathCond::new(),
             model: Arc::new(Model::default()),
             func: None,

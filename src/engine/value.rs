@@ -96,71 +96,175 @@ impl Value {
     }
 }
 
-/// Structural equality as a Boolean term: numbers by value (int and real alike), other
-/// scalars of one sort by value, symbols by name, lists element-wise, designators by identity
-/// of their contents. Values of different types are unequal.
-pub fn equal(a: &Value, b: &Value) -> Term {
-    match (a, b) {
-        (Value::Scalar(x), Value::Scalar(y)) => {
-            let num = |s: Sort| matches!(s, Sort::Int | Sort::Real);
-            if x.sort() == y.sort() || (num(x.sort()) && num(y.sort())) {
-                Term::eq(x, y)
-            } else {
-                Term::bool(false)
+/// The empty list that a dropped list's place is taken by (shared, so taking costs no
+/// allocation).
+static HOLLOW: std::sync::LazyLock<Arc<[Value]>> = std::sync::LazyLock::new(|| Arc::from(Vec::new()));
+
+/// Nested lists (`(setq l (list l))` in a loop) are dropped with a worklist, not by a recursion
+/// as deep as the nesting: a list held only here is emptied into the worklist first.
+impl Drop for Value {
+    fn drop(&mut self) {
+        let mut todo: Vec<Arc<[Value]>> = Vec::new();
+        let take = |v: &mut Value, todo: &mut Vec<Arc<[Value]>>| match v {
+            Value::List(l) if Arc::strong_count(l) == 1 && !l.is_empty() => {
+                todo.push(std::mem::replace(l, HOLLOW.clone()));
             }
-        }
-        (Value::Symbol(x), Value::Symbol(y)) => Term::bool(x == y),
-        (Value::List(x), Value::List(y)) => {
-            if x.len() != y.len() {
-                return Term::bool(false);
-            }
-            x.iter().zip(y.iter()).fold(Term::bool(true), |acc, (p, q)| Term::and(&acc, &equal(p, q)))
-        }
-        (Value::Desig(x), Value::Desig(y)) => {
-            if Arc::ptr_eq(x, y) {
-                return Term::bool(true);
-            }
-            if x.kind != y.kind || x.props.len() != y.props.len() {
-                return Term::bool(false);
-            }
-            x.props.iter().zip(y.props.iter()).fold(Term::bool(true), |acc, ((k1, v1), (k2, v2))| {
-                if k1 != k2 {
-                    Term::bool(false)
-                } else {
-                    Term::and(&acc, &equal(v1, v2))
+            Value::Desig(d) => {
+                if let Some(d) = Arc::get_mut(d) {
+                    for (_, x) in d.props.iter_mut() {
+                        if let Value::List(l) = x {
+                            if Arc::strong_count(l) == 1 && !l.is_empty() {
+                                todo.push(std::mem::replace(l, HOLLOW.clone()));
+                            }
+                        }
+                    }
                 }
-            })
+            }
+            _ => {}
+        };
+        take(self, &mut todo);
+        while let Some(mut l) = todo.pop() {
+            if let Some(items) = Arc::get_mut(&mut l) {
+                for x in items.iter_mut() {
+                    take(x, &mut todo);
+                }
+            }
+            // `l`'s elements hold no unique nested list any more: this drop is shallow.
         }
-        _ => Term::bool(false),
     }
 }
 
+/// Structural equality as a Boolean term: numbers by value (int and real alike), other
+/// scalars of one sort by value, symbols by name, lists element-wise, designators by identity
+/// of their contents. Values of different types are unequal.
+///
+/// Iterative (a worklist of pairs), so lists nested arbitrarily deep compare without a deep
+/// native stack.
+pub fn equal(a: &Value, b: &Value) -> Term {
+    let mut acc = Term::bool(true);
+    let mut todo = vec![(a, b)];
+    while let Some((a, b)) = todo.pop() {
+        let t = match (a, b) {
+            (Value::Scalar(x), Value::Scalar(y)) => {
+                let num = |s: Sort| matches!(s, Sort::Int | Sort::Real);
+                if x.sort() == y.sort() || (num(x.sort()) && num(y.sort())) {
+                    Term::eq(x, y)
+                } else {
+                    Term::bool(false)
+                }
+            }
+            (Value::Symbol(x), Value::Symbol(y)) => Term::bool(x == y),
+            (Value::List(x), Value::List(y)) => {
+                if x.len() != y.len() {
+                    return Term::bool(false);
+                }
+                todo.extend(x.iter().zip(y.iter()).rev());
+                continue;
+            }
+            (Value::Desig(x), Value::Desig(y)) => {
+                if Arc::ptr_eq(x, y) {
+                    continue;
+                }
+                if x.kind != y.kind
+                    || x.props.len() != y.props.len()
+                    || x.props.iter().zip(y.props.iter()).any(|((k1, _), (k2, _))| k1 != k2)
+                {
+                    return Term::bool(false);
+                }
+                todo.extend(x.props.iter().zip(y.props.iter()).map(|((_, v1), (_, v2))| (v1, v2)).rev());
+                continue;
+            }
+            _ => Term::bool(false),
+        };
+        acc = Term::and(&acc, &t);
+        if acc.as_bool() == Some(false) {
+            return acc;
+        }
+    }
+    acc
+}
+
+/// Lisp printing, iterative (an explicit stack), so a list nested arbitrarily deep prints
+/// without a deep native stack.
 impl fmt::Display for Value {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        match self {
-            Value::Scalar(t) => match t.as_bool() {
-                Some(true) => write!(f, "t"),
-                Some(false) => write!(f, "nil"),
-                None => write!(f, "{t}"),
-            },
-            Value::Symbol(s) => write!(f, "{}", s.to_lowercase()),
-            Value::List(l) => {
-                write!(f, "(")?;
-                for (i, v) in l.iter().enumerate() {
-                    if i > 0 {
-                        write!(f, " ")?;
+        enum Item<'a> {
+            V(&'a Value),
+            Text(&'static str),
+            Key(&'a str),
+        }
+        let mut stack = vec![Item::V(self)];
+        while let Some(item) = stack.pop() {
+            let v = match item {
+                Item::Text(t) => {
+                    f.write_str(t)?;
+                    continue;
+                }
+                Item::Key(k) => {
+                    write!(f, " ({} ", k.trim_start_matches(':').to_lowercase())?;
+                    continue;
+                }
+                Item::V(v) => v,
+            };
+            match v {
+                Value::Scalar(t) => match t.as_bool() {
+                    Some(true) => f.write_str("t")?,
+                    Some(false) => f.write_str("nil")?,
+                    None => write!(f, "{t}")?,
+                },
+                Value::Symbol(s) => write!(f, "{}", s.to_lowercase())?,
+                Value::List(l) => {
+                    f.write_str("(")?;
+                    stack.push(Item::Text(")"));
+                    for (i, x) in l.iter().enumerate().rev() {
+                        stack.push(Item::V(x));
+                        if i > 0 {
+                            stack.push(Item::Text(" "));
+                        }
                     }
-                    write!(f, "{v}")?;
                 }
-                write!(f, ")")
-            }
-            Value::Desig(d) => {
-                write!(f, "(a {}", d.kind.to_lowercase())?;
-                for (k, v) in &d.props {
-                    write!(f, " ({} {v})", k.trim_start_matches(':').to_lowercase())?;
+                Value::Desig(d) => {
+                    write!(f, "(a {}", d.kind.to_lowercase())?;
+                    stack.push(Item::Text(")"));
+                    for (k, x) in d.props.iter().rev() {
+                        stack.push(Item::Text(")"));
+                        stack.push(Item::V(x));
+                        stack.push(Item::Key(k));
+                    }
                 }
-                write!(f, ")")
             }
         }
+        Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn printing_is_lisp_and_handles_deep_nesting() {
+        let sym = |s: &str| Value::Symbol(Arc::from(s));
+        let d = Value::Desig(Arc::new(Designator {
+            kind: Arc::from("ACTION"),
+            props: vec![(Arc::from(":TYPE"), sym("GOING")), (Arc::from(":TO"), Value::list(vec![Value::bool(true)]))],
+        }));
+        let v = Value::list(vec![Value::Scalar(Term::int(1)), d, Value::nil(), Value::list(vec![sym("A")])]);
+        assert_eq!(v.to_string(), "(1 (a action (type going) (to (t))) nil (a))");
+        let mut deep = Value::nil();
+        for _ in 0..200_000 {
+            deep = Value::list(vec![deep]);
+        }
+        let text = std::thread::Builder::new()
+            .stack_size(1 << 20)
+            .spawn(move || {
+                let t = deep.to_string();
+                assert_eq!(equal(&deep, &deep).as_bool(), Some(true));
+                t
+            })
+            .unwrap()
+            .join()
+            .unwrap();
+        assert_eq!(text.len(), 2 * 200_000 + 3);
     }
 }
