@@ -205,7 +205,7 @@
     (program-error (values "arity" ""))
     ;; SBCL's uncaught throw; seecer words it the same way.
     (control-error (values "error" (let ((*package* (find-package :seecer-user)))
-                                     (cl:format nil "throw to tag ~(~s~): no catch is waiting"
+                                     (cl:format nil "throw to tag ~s: no catch is waiting"
                                                 (first (ignore-errors (simple-condition-format-arguments e)))))))
     ;; The message as the plan's code would print it: symbols relative to its package.
     (simple-error (values "error" (handler-case (let ((*package* (find-package :seecer-user)))
