@@ -5,11 +5,13 @@
 //! [`engine::RunResult`] (verdict, paths, violations with counterexamples). No module here does
 //! I/O; the binaries in `src/bin` and `src/main.rs` read files and print.
 
+pub mod analysis;
 pub mod cancel;
 pub mod compile;
 pub mod diag;
 pub mod engine;
 pub mod ipvl;
+pub mod lsp;
 pub mod report;
 pub mod solver;
 pub mod syntax;

@@ -1,0 +1,174 @@
+//! Settings: the client's (`initializationOptions`, `workspace/didChangeConfiguration`) and a
+//! `seecer.toml` at the workspace root, which takes precedence. The CLI reads the same file.
+
+use serde_json::Value;
+
+/// When verifications run.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+pub enum VerifyMode {
+    #[default]
+    OnChange,
+    OnSave,
+    Off,
+}
+
+#[derive(Clone, Debug, PartialEq)]
+pub struct Settings {
+    pub max_paths: Option<u64>,
+    pub timeout: f64,
+    pub max_steps: u64,
+    /// `--set NAME=VALUE` pairs.
+    pub set: Vec<(String, String)>,
+    pub verify: VerifyMode,
+    pub debounce_ms: u64,
+    /// Files verified as entries (workspace-relative or absolute); `None`: detected.
+    pub entries: Option<Vec<String>>,
+}
+
+impl Default for Settings {
+    fn default() -> Self {
+        Settings {
+            max_paths: None,
+            timeout: 10.0,
+            max_steps: 1_000_000,
+            set: Vec::new(),
+            verify: VerifyMode::OnChange,
+            debounce_ms: 300,
+            entries: None,
+        }
+    }
+}
+
+/// What `seecer.toml` says; every field optional.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct FileConfig {
+    pub set: Vec<(String, String)>,
+    pub max_paths: Option<u64>,
+    pub timeout: Option<f64>,
+    pub entries: Option<Vec<String>>,
+}
+
+fn value_text(v: &toml::Value) -> Option<String> {
+    Some(match v {
+        toml::Value::String(s) => s.clone(),
+        toml::Value::Integer(i) => i.to_string(),
+        toml::Value::Float(f) => f.to_string(),
+        toml::Value::Boolean(b) => if *b { "t" } else { "nil" }.to_string(),
+        _ => return None,
+    })
+}
+
+/// Parses `seecer.toml`: `[set]` (NAME = value), `max-paths`, `timeout`, `entries`.
+pub fn parse_toml(text: &str) -> Result<FileConfig, String> {
+    let t: toml::Table = text.parse().map_err(|e: toml::de::Error| format!("seecer.toml: {}", e.message()))?;
+    let mut c = FileConfig::default();
+    for (k, v) in &t {
+        match (k.as_str(), v) {
+            ("set", toml::Value::Table(s)) => {
+                for (n, v) in s {
+                    let v = value_text(v).ok_or_else(|| format!("seecer.toml: [set] {n}: a string or number"))?;
+                    c.set.push((n.clone(), v));
+                }
+            }
+            ("max-paths", toml::Value::Integer(n)) if *n > 0 => c.max_paths = Some(*n as u64),
+            ("timeout", toml::Value::Integer(n)) if *n > 0 => c.timeout = Some(*n as f64),
+            ("timeout", toml::Value::Float(f)) if f.is_finite() && *f > 0.0 => c.timeout = Some(*f),
+            ("entries", toml::Value::Array(a)) => {
+                let e: Option<Vec<String>> = a.iter().map(|x| x.as_str().map(str::to_string)).collect();
+                c.entries = Some(e.ok_or("seecer.toml: entries: a list of file names")?);
+            }
+            (k, _) => return Err(format!("seecer.toml: unknown or invalid key `{k}`")),
+        }
+    }
+    Ok(c)
+}
+
+/// The client's settings: the `seecer` object of `initializationOptions` or of
+/// `didChangeConfiguration`'s `settings` (either `{"seecer": {…}}` or the object itself).
+pub fn from_client(base: &Settings, v: &Value) -> Settings {
+    let mut s = base.clone();
+    let o = v.get("seecer").unwrap_or(v);
+    if let Some(n) = o.get("maxPaths") {
+        s.max_paths = n.as_u64().filter(|n| *n > 0);
+    }
+    if let Some(t) = o.get("timeoutSeconds").and_then(Value::as_f64).filter(|t| t.is_finite() && *t > 0.0) {
+        s.timeout = t;
+    }
+    if let Some(m) = o.get("set").and_then(Value::as_object) {
+        s.set = m
+            .iter()
+            .filter_map(|(k, v)| {
+                let v = match v {
+                    Value::String(x) => x.clone(),
+                    Value::Number(n) => n.to_string(),
+                    Value::Bool(b) => if *b { "t" } else { "nil" }.to_string(),
+                    _ => return None,
+                };
+                Some((k.clone(), v))
+            })
+            .collect();
+    }
+    if let Some(m) = o.get("verify").and_then(Value::as_str) {
+        s.verify = match m {
+            "onSave" => VerifyMode::OnSave,
+            "off" => VerifyMode::Off,
+            _ => VerifyMode::OnChange,
+        };
+    }
+    if let Some(d) = o.get("debounceMs").and_then(Value::as_u64) {
+        s.debounce_ms = d.min(60_000);
+    }
+    s
+}
+
+/// `seecer.toml` over the client's settings.
+pub fn merge(client: &Settings, file: &FileConfig) -> Settings {
+    let mut s = client.clone();
+    if !file.set.is_empty() {
+        let mut set = file.set.clone();
+        for (k, v) in &client.set {
+            if !set.iter().any(|(n, _)| n == k) {
+                set.push((k.clone(), v.clone()));
+            }
+        }
+        s.set = set;
+    }
+    if file.max_paths.is_some() {
+        s.max_paths = file.max_paths;
+    }
+    if let Some(t) = file.timeout {
+        s.timeout = t;
+    }
+    if file.entries.is_some() {
+        s.entries = file.entries.clone();
+    }
+    s
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn toml_overrides_client_settings() {
+        let f = parse_toml(
+            "max-paths = 50\ntimeout = 2.5\nentries = [\"a.lisp\"]\n[set]\nworld-size = 4\npit-count = \"1\"\n",
+        )
+        .unwrap();
+        assert_eq!(f.set, vec![("pit-count".into(), "1".into()), ("world-size".into(), "4".into())]);
+        let client = from_client(
+            &Settings::default(),
+            &serde_json::json!({"seecer": {"maxPaths": 7, "timeoutSeconds": 3, "set": {"world-size": "5", "x": 1}, "verify": "onSave"}}),
+        );
+        assert_eq!(client.max_paths, Some(7));
+        assert_eq!(client.verify, VerifyMode::OnSave);
+        let s = merge(&client, &f);
+        assert_eq!(s.max_paths, Some(50));
+        assert_eq!(s.timeout, 2.5);
+        assert!(s.set.contains(&("world-size".into(), "4".into())));
+        assert!(s.set.contains(&("x".into(), "1".into())));
+        assert_eq!(s.entries, Some(vec!["a.lisp".to_string()]));
+        assert!(parse_toml("bogus = 1").is_err());
+        assert!(parse_toml("[set\n").is_err());
+    }
+}

@@ -1,0 +1,262 @@
+//! Diagnostics: compile errors, violations of a verification (at the violated form, and at
+//! the innermost form of the failing path in every other file it passes through), an
+//! incomplete run, and plans that redefine a global of a file they load.
+
+use super::text::{Encoding, Range, Text};
+use super::VerifyResult;
+use crate::compile;
+use crate::engine::Violation;
+use crate::ipvl::{Loc, Program};
+use crate::syntax;
+use serde_json::{json, Value};
+use std::collections::BTreeMap;
+use std::path::Path;
+use std::sync::Arc;
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Severity {
+    Error,
+    Warning,
+    Information,
+    Hint,
+}
+
+/// Related information: a place (path, range) and what it is.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Related {
+    pub path: String,
+    pub range: Range,
+    pub message: String,
+}
+
+#[derive(Clone, Debug, PartialEq)]
+pub struct Diagnostic {
+    pub range: Range,
+    pub severity: Severity,
+    /// The violation kind (`assert`, `division-by-zero`, …), for violations.
+    pub code: Option<String>,
+    pub message: String,
+    pub related: Vec<Related>,
+    /// `{"violation": index, "path": entry}`, for code actions.
+    pub data: Option<Value>,
+}
+
+impl Diagnostic {
+    pub fn new(range: Range, severity: Severity, message: String) -> Diagnostic {
+        Diagnostic { range, severity, code: None, message, related: Vec::new(), data: None }
+    }
+}
+
+pub fn compile_diag(d: &compile::Diag, text: &Text, enc: Encoding) -> Diagnostic {
+    let severity = match d.severity {
+        compile::Severity::Error => Severity::Error,
+        compile::Severity::Warning => Severity::Warning,
+        compile::Severity::Hint => Severity::Hint,
+    };
+    Diagnostic::new(text.range(d.start as usize, d.end as usize, enc), severity, d.message.clone())
+}
+
+fn file_of(prog: &Program, loc: Loc) -> String {
+    compile::normalize(Path::new(prog.file(loc)))
+}
+
+fn loc_range(texts: &BTreeMap<String, Text>, prog: &Program, loc: Loc, enc: Encoding) -> Range {
+    match texts.get(&file_of(prog, loc)) {
+        Some(t) => t.range(loc.start as usize, loc.end as usize, enc),
+        None => Range::default(),
+    }
+}
+
+fn short(path: &str) -> String {
+    Path::new(path).file_name().map(|s| s.to_string_lossy().to_string()).unwrap_or_else(|| path.to_string())
+}
+
+/// The violation diagnostics of `r` (the result of entry `root`) that land in `path`.
+pub fn violations(
+    root: &str,
+    path: &str,
+    r: &VerifyResult,
+    texts: &BTreeMap<String, Text>,
+    stale: bool,
+    enc: Encoding,
+    out: &mut Vec<Diagnostic>,
+) {
+    let prog = &r.program;
+    let suffix = if stale { " (stale)" } else { "" };
+    for (i, v) in r.run.violations.iter().enumerate() {
+        let vfile = file_of(prog, v.loc);
+        let data = json!({"violation": i, "path": root, "version": r.version});
+        let related: Vec<Related> = v
+            .stack
+            .iter()
+            .map(|e| Related {
+                path: file_of(prog, e.loc),
+                range: loc_range(texts, prog, e.loc, enc),
+                message: format!("in {}", e.function),
+            })
+            .collect();
+        if vfile == path {
+            out.push(Diagnostic {
+                range: loc_range(texts, prog, v.loc, enc),
+                severity: Severity::Error,
+                code: Some(v.kind.as_str().to_string()),
+                message: format!("{}: {}{suffix}", v.kind.as_str(), v.message),
+                related: related.clone(),
+                data: Some(data.clone()),
+            });
+            continue;
+        }
+        // Elsewhere: the innermost form of the failing path in this file, or the `load`
+        // that brought the failing code in.
+        let at = v.stack.iter().find(|e| file_of(prog, e.loc) == path).map(|e| loc_range(texts, prog, e.loc, enc));
+        let at = at.or_else(|| {
+            let t = texts.get(path)?;
+            let (s, e) = load_bringing(path, &vfile, texts)?;
+            Some(t.range(s, e, enc))
+        });
+        if let Some(range) = at {
+            out.push(Diagnostic {
+                range,
+                severity: Severity::Error,
+                code: Some(v.kind.as_str().to_string()),
+                message: format!(
+                    "violates {} at {}:{}:{}: {}{suffix}",
+                    v.kind.as_str(),
+                    short(&vfile),
+                    v.loc.line,
+                    v.loc.col,
+                    v.message
+                ),
+                related,
+                data: Some(data),
+            });
+        }
+    }
+    if path == root {
+        if let Some(reason) = &r.run.reason {
+            let range =
+                texts.get(root).and_then(|t| first_form(t).map(|(s, e)| t.range(s, e, enc))).unwrap_or_default();
+            out.push(Diagnostic {
+                range,
+                severity: Severity::Information,
+                code: Some("incomplete".into()),
+                message: format!("verification incomplete: {reason}, {} paths explored{suffix}", r.run.paths),
+                related: Vec::new(),
+                data: None,
+            });
+        }
+    }
+}
+
+fn first_form(t: &Text) -> Option<(usize, usize)> {
+    let p = syntax::parse(&t.to_text());
+    let f = p.forms().into_iter().next()?;
+    Some((f.range().start().into(), f.range().end().into()))
+}
+
+/// The `(load …)` form of `path` through which `target` is loaded (directly or not).
+fn load_bringing(path: &str, target: &str, texts: &BTreeMap<String, Text>) -> Option<(usize, usize)> {
+    let t = texts.get(path)?.to_text();
+    let p = syntax::parse(&t);
+    for f in p.forms() {
+        if !(f.is_list() && compile::head_name(&f).as_deref() == Some("LOAD")) {
+            continue;
+        }
+        let Some(syntax::FormKind::Str(name)) = f.items().get(1).map(|x| x.kind()) else { continue };
+        let resolved = compile::resolve_load(path, &name);
+        if resolved == target || loads(&resolved, target, texts, 0) {
+            return Some((f.range().start().into(), f.range().end().into()));
+        }
+    }
+    None
+}
+
+fn loads(from: &str, target: &str, texts: &BTreeMap<String, Text>, depth: usize) -> bool {
+    if depth > 64 {
+        return false;
+    }
+    let Some(t) = texts.get(from) else { return false };
+    let p = syntax::parse(&t.to_text());
+    syntax::load_targets(&p).iter().any(|n| {
+        let r = compile::resolve_load(from, n);
+        r == target || loads(&r, target, texts, depth + 1)
+    })
+}
+
+/// Warnings where `root` redefines (`defvar`, `defparameter`, `defconstant`) a global that
+/// a file it loads defines: (file, start, end, message).
+pub fn redefinitions(root: &str, texts: &[(String, Arc<str>)]) -> Vec<(String, u32, u32, String)> {
+    let defs = |t: &str| -> Vec<(String, u32, u32, String)> {
+        let p = syntax::parse(t);
+        p.forms()
+            .iter()
+            .filter(|f| f.is_list())
+            .filter_map(|f| {
+                let head = compile::head_name(f)?;
+                if !matches!(head.as_str(), "DEFVAR" | "DEFPARAMETER" | "DEFCONSTANT") {
+                    return None;
+                }
+                let name = f.items().get(1)?.as_symbol()?.name;
+                Some((name, u32::from(f.range().start()), u32::from(f.range().end()), head.to_lowercase()))
+            })
+            .collect()
+    };
+    let Some((_, rt)) = texts.iter().find(|(p, _)| p == root) else { return Vec::new() };
+    let mine = defs(rt);
+    let mut out = Vec::new();
+    for (name, s, e, head) in mine {
+        for (p, t) in texts.iter().filter(|(p, _)| p != root) {
+            if defs(t).iter().any(|(n, ..)| *n == name) {
+                let what = if head == "defvar" {
+                    "has no effect (a defvar keeps the value it has)".to_string()
+                } else {
+                    "changes the value the loaded code sees".to_string()
+                };
+                out.push((
+                    root.to_string(),
+                    s,
+                    e,
+                    format!("`{}` is already defined in `{}`: this {head} {what}", name.to_lowercase(), short(p)),
+                ));
+                break;
+            }
+        }
+    }
+    out
+}
+
+pub fn violation_json(prog: &Program, v: &Violation, texts: Option<&BTreeMap<String, Text>>, enc: Encoding) -> Value {
+    let mut o = crate::report::violation_json(prog, v);
+    o["path"] = json!(file_of(prog, v.loc));
+    if let Some(t) = texts {
+        let r = loc_range(t, prog, v.loc, enc);
+        o["range"] = range_json(r);
+    }
+    o
+}
+
+pub fn range_json(r: Range) -> Value {
+    json!({"start": {"line": r.start.line, "character": r.start.character},
+           "end": {"line": r.end.line, "character": r.end.character}})
+}
+
+/// The answer of `seecer/verificationResult`.
+pub fn result_json(
+    root: &str,
+    version: Option<i32>,
+    r: &VerifyResult,
+    texts: &BTreeMap<String, Text>,
+    enc: Encoding,
+) -> Value {
+    let run = &r.run;
+    json!({
+        "path": root,
+        "version": version,
+        "verdict": run.verdict.as_str(),
+        "paths": run.paths,
+        "timeMs": run.time.as_secs_f64() * 1000.0,
+        "reused": r.reused,
+        "reason": run.reason,
+        "violations": run.violations.iter().map(|v| violation_json(&r.program, v, Some(texts), enc)).collect::<Vec<_>>(),
+    })
+}

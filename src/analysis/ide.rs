@@ -1,0 +1,305 @@
+//! Editor features over the syntax tree: document symbols, the symbol at a position,
+//! folding ranges, semantic tokens for the annotations, and hover.
+
+use super::text::{Encoding, Range, Text};
+use super::Context;
+use crate::compile;
+use crate::syntax::{self, Atom, Form, FormKind, SyntaxKind, SyntaxNode, TextSize};
+use std::path::Path;
+use std::sync::Arc;
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum SymbolKind {
+    Function,
+    Macro,
+    Variable,
+    Constant,
+}
+
+#[derive(Clone, Debug, PartialEq)]
+pub struct Symbol {
+    /// As written (`step-forward`).
+    pub name: String,
+    /// As the reader folds it (`STEP-FORWARD`), for matching.
+    pub lisp_name: String,
+    pub kind: SymbolKind,
+    /// The definition's head (`defun`, `defparameter`, …).
+    pub head: String,
+    pub range: Range,
+    pub selection: Range,
+    /// `(step-forward)`, `(face direction)`, or the initial value form of a variable.
+    pub detail: String,
+    pub doc: Option<String>,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct FoldRange {
+    pub start_line: u32,
+    pub end_line: u32,
+}
+
+/// A semantic token: line, start and length in the position encoding, index in
+/// [`TOKEN_TYPES`].
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct SemToken {
+    pub line: u32,
+    pub start: u32,
+    pub length: u32,
+    pub token_type: u32,
+}
+
+/// The semantic token legend: `assert`/`assume` are keywords, `sym-*` functions.
+pub const TOKEN_TYPES: &[&str] = &["keyword", "function"];
+
+const DEFINERS: &[(&str, SymbolKind)] = &[
+    ("DEFUN", SymbolKind::Function),
+    ("DEF-CRAM-FUNCTION", SymbolKind::Function),
+    ("DEF-TOP-LEVEL-CRAM-FUNCTION", SymbolKind::Function),
+    ("DEF-PLAN", SymbolKind::Function),
+    ("DEFMACRO", SymbolKind::Macro),
+    ("DEFVAR", SymbolKind::Variable),
+    ("DEFPARAMETER", SymbolKind::Variable),
+    ("DEFCONSTANT", SymbolKind::Constant),
+];
+
+fn range_of(f: &Form, t: &Text, enc: Encoding) -> Range {
+    t.range(f.range().start().into(), f.range().end().into(), enc)
+}
+
+pub fn symbols(src: &str, t: &Text, enc: Encoding) -> Vec<Symbol> {
+    let p = syntax::parse(src);
+    let mut out = Vec::new();
+    for f in p.forms() {
+        if !f.is_list() {
+            continue;
+        }
+        let Some(head) = compile::head_name(&f) else { continue };
+        let Some(&(_, kind)) = DEFINERS.iter().find(|(h, _)| *h == head) else { continue };
+        let items = f.items();
+        let Some(name_form) = items.get(1) else { continue };
+        let Some(sym) = name_form.as_symbol() else { continue };
+        let written = name_form.text();
+        let doc_at = 3;
+        let doc = match items.get(doc_at).map(|d| d.kind()) {
+            Some(FormKind::Str(s))
+                if !matches!(kind, SymbolKind::Function | SymbolKind::Macro) || items.len() > doc_at + 1 =>
+            {
+                Some(s)
+            }
+            _ => None,
+        };
+        let detail = match kind {
+            SymbolKind::Function | SymbolKind::Macro => {
+                let params = items.get(2).map(|p| p.text()).unwrap_or_else(|| "()".into());
+                let inner = params.trim().trim_start_matches('(').trim_end_matches(')').trim().to_string();
+                if inner.is_empty() {
+                    format!("({written})")
+                } else {
+                    format!("({written} {inner})")
+                }
+            }
+            _ => items.get(2).map(|v| v.text()).unwrap_or_default(),
+        };
+        out.push(Symbol {
+            name: written,
+            lisp_name: sym.name,
+            kind,
+            head: head.to_lowercase(),
+            range: range_of(&f, t, enc),
+            selection: range_of(name_form, t, enc),
+            detail,
+            doc,
+        });
+    }
+    out
+}
+
+/// The symbol (reader-folded name) at byte `off`.
+pub fn symbol_at(src: &str, off: usize) -> Option<String> {
+    let root = syntax::parse(src).root();
+    let tok = atom_at(&root, off)?;
+    match syntax::classify(tok.text())? {
+        Atom::Symbol(s) if !s.keyword => Some(s.name),
+        _ => None,
+    }
+}
+
+fn atom_at(root: &SyntaxNode, off: usize) -> Option<syntax::SyntaxToken> {
+    let off = TextSize::from(u32::try_from(off.min(u32::MAX as usize)).ok()?);
+    if off > root.text_range().end() {
+        return None;
+    }
+    let toks = root.token_at_offset(off);
+    let mut best = None;
+    for t in toks {
+        if t.kind() == SyntaxKind::ATOM {
+            best = Some(t);
+        }
+    }
+    best
+}
+
+pub fn folding(src: &str, t: &Text) -> Vec<FoldRange> {
+    let root = syntax::parse(src).root();
+    let mut out = Vec::new();
+    for n in root.descendants().take(1_000_000) {
+        if !matches!(n.kind(), SyntaxKind::LIST | SyntaxKind::VECTOR) {
+            continue;
+        }
+        let r = n.text_range();
+        let a = t.pos(r.start().into(), Encoding::Utf8).line;
+        let b = t.pos(r.end().into(), Encoding::Utf8).line;
+        if b > a {
+            out.push(FoldRange { start_line: a, end_line: b });
+        }
+    }
+    out
+}
+
+pub fn semantic_tokens(src: &str, t: &Text, enc: Encoding) -> Vec<SemToken> {
+    let root = syntax::parse(src).root();
+    let mut out = Vec::new();
+    for n in root.descendants().take(1_000_000) {
+        if n.kind() != SyntaxKind::LIST {
+            continue;
+        }
+        let Some(head) = n.children_with_tokens().find(|c| !c.kind().is_trivia() && c.kind() != SyntaxKind::L_PAREN)
+        else {
+            continue;
+        };
+        let Some(tok) = head.into_token().filter(|t| t.kind() == SyntaxKind::ATOM) else { continue };
+        let Some(Atom::Symbol(s)) = syntax::classify(tok.text()) else { continue };
+        let ty = match s.name.as_str() {
+            "ASSERT" | "ASSUME" => 0,
+            n if n.starts_with("SYM-") => 1,
+            _ => continue,
+        };
+        let r = tok.text_range();
+        let a = t.pos(r.start().into(), enc);
+        let b = t.pos(r.end().into(), enc);
+        if a.line == b.line {
+            out.push(SemToken { line: a.line, start: a.character, length: b.character - a.character, token_type: ty });
+        }
+    }
+    out.sort_by_key(|s| (s.line, s.start));
+    out
+}
+
+/// One part of a hover: code (shown as Lisp) or prose.
+#[derive(Clone, Debug, PartialEq)]
+pub enum HoverPart {
+    Code(String),
+    Text(String),
+}
+
+/// Hover at byte `off` of `path`: the definition of the symbol there, and the violations
+/// whose form (or failing path) covers it.
+pub fn hover(
+    path: &str,
+    src: &str,
+    t: &Text,
+    off: usize,
+    enc: Encoding,
+    ctx: Option<(&str, &Context)>,
+    text_of: &dyn Fn(&str) -> Option<Arc<str>>,
+) -> Option<(Range, Vec<HoverPart>)> {
+    let mut parts = Vec::new();
+    let mut range = None;
+    let root = syntax::parse(src).root();
+    if let Some(tok) = atom_at(&root, off) {
+        if let Some(Atom::Symbol(s)) = syntax::classify(tok.text()) {
+            let mut files = vec![path.to_string()];
+            if let Some((_, c)) = ctx {
+                files.extend(c.texts.keys().filter(|f| *f != path).cloned());
+            }
+            for f in files {
+                let Some(ft) = text_of(&f) else { continue };
+                let idx = Text::new(&ft);
+                if let Some(d) = symbols(&ft, &idx, enc).into_iter().find(|d| d.lisp_name == s.name && !s.keyword) {
+                    parts.push(HoverPart::Code(format!(
+                        "({} {}{})",
+                        d.head,
+                        d.name,
+                        match d.kind {
+                            SymbolKind::Function | SymbolKind::Macro => {
+                                let sig = d.detail.trim_start_matches('(').trim_end_matches(')');
+                                let rest = sig.strip_prefix(d.name.as_str()).unwrap_or("").trim();
+                                format!(" ({rest})")
+                            }
+                            _ => format!(" {}", d.detail),
+                        }
+                    )));
+                    if let Some(doc) = &d.doc {
+                        parts.push(HoverPart::Text(doc.clone()));
+                    }
+                    if f != path {
+                        parts.push(HoverPart::Text(format!(
+                            "defined in {}",
+                            Path::new(&f).file_name().map(|x| x.to_string_lossy().to_string()).unwrap_or(f.clone())
+                        )));
+                    }
+                    let r = tok.text_range();
+                    range = Some(t.range(r.start().into(), r.end().into(), enc));
+                    break;
+                }
+            }
+        }
+    }
+    if let Some((_, c)) = ctx {
+        if let Some(r) = &c.result {
+            let prog = &r.program;
+            let stale = if r.gen != c.gen { " (stale)" } else { "" };
+            // The innermost violated form (or failing-path call) covering `off`.
+            let mut best: Option<(u32, usize, bool)> = None;
+            for (i, v) in r.run.violations.iter().enumerate() {
+                let locs = std::iter::once((v.loc, true)).chain(v.stack.iter().map(|e| (e.loc, false)));
+                for (loc, own) in locs {
+                    if compile::normalize(Path::new(prog.file(loc))) == path
+                        && (loc.start as usize) <= off
+                        && off <= loc.end as usize
+                        && best.is_none_or(|(w, _, _)| loc.end - loc.start < w)
+                    {
+                        best = Some((loc.end - loc.start, i, own));
+                    }
+                }
+            }
+            if let Some((_, i, own)) = best {
+                let v = &r.run.violations[i];
+                let what = if own {
+                    format!("**{}**: {}{stale}", v.kind.as_str(), v.message)
+                } else {
+                    format!(
+                        "on the failing path of **{}** at {}:{}:{}: {}{stale}",
+                        v.kind.as_str(),
+                        Path::new(prog.file(v.loc))
+                            .file_name()
+                            .map(|x| x.to_string_lossy().to_string())
+                            .unwrap_or_default(),
+                        v.loc.line,
+                        v.loc.col,
+                        v.message
+                    )
+                };
+                parts.push(HoverPart::Text(what));
+                parts.push(HoverPart::Text("counterexample:".into()));
+                parts.push(HoverPart::Code(crate::report::cex_text(v).replace(", ", "\n")));
+                if range.is_none() {
+                    let loc = if own {
+                        v.loc
+                    } else {
+                        v.stack
+                            .iter()
+                            .find(|e| compile::normalize(Path::new(prog.file(e.loc))) == path)
+                            .map(|e| e.loc)
+                            .unwrap_or(v.loc)
+                    };
+                    range = Some(t.range(loc.start as usize, loc.end as usize, enc));
+                }
+            }
+        }
+    }
+    if parts.is_empty() {
+        return None;
+    }
+    Some((range.unwrap_or_else(|| t.range(off, off, enc)), parts))
+}

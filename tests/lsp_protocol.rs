@@ -1,0 +1,224 @@
+//! End to end: text synchronisation, editor features and robustness of `seecer-lsp --stdio`.
+
+#[path = "common/lsp_client.rs"]
+mod lsp_client;
+
+use lsp_client::{frame, range, repo, Client};
+use serde_json::{json, Value};
+use std::time::Duration;
+
+fn tmp(name: &str) -> std::path::PathBuf {
+    let d = std::env::temp_dir().join(format!("seecer-lsp-{}-{name}", std::process::id()));
+    std::fs::create_dir_all(&d).unwrap();
+    d
+}
+
+/// The client's model of a buffer, edited like the server's (UTF-16 positions).
+fn apply(text: &mut Vec<char>, line: usize, col: usize, del: usize, ins: &str) {
+    let mut l = 0;
+    let mut i = 0;
+    while l < line {
+        if text[i] == '\n' {
+            l += 1;
+        }
+        i += 1;
+    }
+    let at = i + col;
+    text.splice(at..at + del, ins.chars());
+}
+
+#[test]
+fn a_burst_of_1000_single_character_edits_arrives_in_order() {
+    let dir = tmp("burst");
+    let mut c = Client::spawn();
+    c.initialize(&dir, json!({"seecer": {"verify": "off"}}), json!({}));
+    let path = dir.join("burst.lisp");
+    let start = "(defun f (x)\n  (+ x 1))\n\n(f 2)\n";
+    let u = c.open(&path, start);
+    let mut model: Vec<char> = start.chars().collect();
+    // A deterministic mix of inserts and deletes on several lines; each depends on the
+    // previous ones, so any reordering changes the text.
+    let mut seed: u64 = 12345;
+    let mut frames = Vec::new();
+    for k in 0..1000 {
+        seed = seed.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+        let lines: Vec<usize> = {
+            let s: String = model.iter().collect();
+            s.split('\n').map(|l| l.chars().count()).collect()
+        };
+        let line = (seed >> 33) as usize % lines.len();
+        let col = (seed >> 17) as usize % (lines[line] + 1);
+        let delete = lines[line] > 0 && col < lines[line] && (seed >> 5).is_multiple_of(3);
+        let ch = ["a", "b", "(", ")", " ", "é", "x"][(seed >> 40) as usize % 7];
+        let (r, ins) = if delete {
+            apply(&mut model, line, col, 1, "");
+            (range(line as u32, col as u32, line as u32, col as u32 + 1), "")
+        } else {
+            apply(&mut model, line, col, 0, ch);
+            (range(line as u32, col as u32, line as u32, col as u32), ch)
+        };
+        frames.extend(frame(&json!({"jsonrpc": "2.0", "method": "textDocument/didChange",
+            "params": {"textDocument": {"uri": u, "version": k + 2}, "contentChanges": [{"range": r, "text": ins}]}})));
+    }
+    c.send_raw(&frames);
+    let t = c.request("seecer/documentText", json!({"textDocument": {"uri": u}}));
+    let want: String = model.iter().collect();
+    assert_eq!(t["version"], 1001);
+    assert_eq!(t["text"].as_str().unwrap(), want);
+    assert!(c.shutdown().success());
+}
+
+#[test]
+fn symbols_definition_folding_semantic_tokens_and_utf8_positions() {
+    let dir = repo("examples/wumpus");
+    let mut c = Client::spawn();
+    let init = c.initialize(
+        &dir,
+        json!({"seecer": {"verify": "off"}}),
+        json!({"general": {"positionEncodings": ["utf-8", "utf-16"]}, "textDocument": {"hover": {"contentFormat": ["markdown"]}}}),
+    );
+    assert_eq!(init["capabilities"]["positionEncoding"], "utf-8");
+    let plan = dir.join("slalom.lisp");
+    let text = std::fs::read_to_string(&plan).unwrap();
+    let pu = c.open(&plan, &text);
+    let syms = c.request("textDocument/documentSymbol", json!({"textDocument": {"uri": pu}}));
+    let names: Vec<&str> = syms.as_array().unwrap().iter().map(|s| s["name"].as_str().unwrap()).collect();
+    assert!(names.contains(&"go-home") && names.contains(&"slalom"), "{names:?}");
+    // Go to the definition of `explore` (in slalom-explore.lisp) and `*path*` (agent's).
+    let (l, ch) = text.lines().enumerate().find_map(|(i, l)| l.find("(explore)").map(|c| (i, c + 1))).unwrap();
+    let d = c.request(
+        "textDocument/definition",
+        json!({"textDocument": {"uri": pu}, "position": {"line": l, "character": ch}}),
+    );
+    let d = d.as_array().unwrap();
+    assert_eq!(d.len(), 1);
+    assert!(d[0]["uri"].as_str().unwrap().ends_with("slalom-explore.lisp"), "{d:?}");
+    let (l, ch) = text.lines().enumerate().find_map(|(i, l)| l.find("*path*").map(|c| (i, c + 2))).unwrap();
+    let d = c.request(
+        "textDocument/definition",
+        json!({"textDocument": {"uri": pu}, "position": {"line": l, "character": ch}}),
+    );
+    assert!(!d.as_array().unwrap().is_empty(), "no definition of *path*");
+    let f = c.request("textDocument/foldingRange", json!({"textDocument": {"uri": pu}}));
+    assert!(f.as_array().unwrap().iter().any(|r| r["endLine"].as_u64() > r["startLine"].as_u64()));
+    // Semantic tokens for annotations, in UTF-8 columns after a multi-byte character.
+    let p2 = dir.join("not-on-disk-tokens.lisp");
+    let u2 = c.open(&p2, ";; é\n(é (assert (= 1 1)) (sym-int 'a 0 1))\n");
+    let t = c.request("textDocument/semanticTokens/full", json!({"textDocument": {"uri": u2}}));
+    let data: Vec<u64> = t["data"].as_array().unwrap().iter().map(|x| x.as_u64().unwrap()).collect();
+    // `assert` at line 1, byte column 5 (`(é (` is 5 bytes), length 6, type 0; then
+    // `sym-int` on the same line.
+    assert_eq!(&data[..5], &[1, 5, 6, 0, 0]);
+    assert_eq!(data[5..].len(), 5);
+    assert_eq!(data[8], 1);
+    // Hover in markdown over a symbol.
+    let h =
+        c.request("textDocument/hover", json!({"textDocument": {"uri": pu}, "position": {"line": l, "character": ch}}));
+    assert_eq!(h["contents"]["kind"], "markdown");
+    assert!(h["contents"]["value"].as_str().unwrap().contains("```lisp"));
+    assert!(c.shutdown().success());
+}
+
+#[test]
+fn malformed_input_unknown_methods_and_documents_get_errors_not_crashes() {
+    let dir = tmp("robust");
+    let mut c = Client::spawn();
+    c.initialize(&dir, json!({}), json!({}));
+    // Not JSON.
+    let body = b"{this is not json";
+    c.send_raw(format!("Content-Length: {}\r\n\r\n", body.len()).as_bytes());
+    c.send_raw(body);
+    // Unknown method.
+    let id = c.send_request("seecer/noSuchMethod", json!({}));
+    let r = c.response(id, Duration::from_secs(10));
+    assert_eq!(r["error"]["code"], -32601);
+    // Unknown document: empty answers, no crash.
+    let ghost = "file:///no/such/file.lisp";
+    let h = c.request(
+        "textDocument/hover",
+        json!({"textDocument": {"uri": ghost}, "position": {"line": 0, "character": 0}}),
+    );
+    assert!(h.is_null());
+    let r = c.result(ghost);
+    assert_eq!(r["verdict"], "error");
+    c.change(ghost, 2, None, "(x)");
+    // Out-of-range positions are clamped.
+    let path = dir.join("a.lisp");
+    let u = c.open(&path, "(defun f () 1)\n(f)\n");
+    c.change(&u, 2, Some(range(0, 400, 99, 7)), " ; tail");
+    let t = c.request("seecer/documentText", json!({"textDocument": {"uri": u}}));
+    assert_eq!(t["text"], "(defun f () 1) ; tail");
+    let h = c.request(
+        "textDocument/hover",
+        json!({"textDocument": {"uri": u}, "position": {"line": 9999, "character": 9999}}),
+    );
+    assert!(h.is_null() || h.is_object());
+    // Params of the wrong shape.
+    let id = c.send_request("textDocument/hover", json!({"bogus": 1}));
+    let r = c.response(id, Duration::from_secs(10));
+    assert!(r.get("error").is_some(), "{r}");
+    c.notify("textDocument/didChange", json!({"nonsense": true}));
+    // A 10 MB file: kept, not analysed, answered.
+    let big = format!("(defun g () 1)\n{}", "; padding padding padding padding padding padding\n".repeat(210_000));
+    let bu = c.open(&dir.join("big.lisp"), &big);
+    let t = c.request("seecer/documentText", json!({"textDocument": {"uri": bu}}));
+    assert_eq!(t["text"].as_str().unwrap().len(), big.len());
+    let syms = c.request("textDocument/documentSymbol", json!({"textDocument": {"uri": bu}}));
+    assert_eq!(syms.as_array().unwrap().len(), 1);
+    // Still alive and well.
+    let s = c.request("textDocument/documentSymbol", json!({"textDocument": {"uri": u}}));
+    assert_eq!(s.as_array().unwrap().len(), 1);
+    assert!(c.shutdown().success());
+}
+
+#[test]
+fn a_vanishing_client_and_exit_without_shutdown_end_the_server() {
+    // stdin closed after `shutdown`, without `exit` (eglot): exit 0.
+    let mut c = Client::spawn();
+    c.initialize(&tmp("vanish"), json!({}), json!({}));
+    let _ = c.request("shutdown", Value::Null);
+    c.close_stdin();
+    assert_eq!(c.wait_exit(Duration::from_secs(5)).code(), Some(0));
+    // stdin closed with no shutdown: exit 1, promptly.
+    let mut c = Client::spawn();
+    c.initialize(&tmp("vanish2"), json!({}), json!({}));
+    c.close_stdin();
+    assert_eq!(c.wait_exit(Duration::from_secs(5)).code(), Some(1));
+    // `exit` without `shutdown`: exit 1.
+    let mut c = Client::spawn();
+    c.initialize(&tmp("vanish3"), json!({}), json!({}));
+    c.notify("exit", Value::Null);
+    assert_eq!(c.wait_exit(Duration::from_secs(5)).code(), Some(1));
+    // `--version`.
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_seecer-lsp")).arg("--version").output().unwrap();
+    assert!(String::from_utf8_lossy(&out.stdout).starts_with("seecer-lsp "));
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_seecer-lsp")).arg("--bogus").output().unwrap();
+    assert_eq!(out.status.code(), Some(3));
+}
+
+#[test]
+fn syntax_and_compile_errors_are_published_with_the_version() {
+    let dir = tmp("errors");
+    let mut c = Client::spawn();
+    c.initialize(&dir, json!({"seecer": {"debounceMs": 0}}), json!({}));
+    let path = dir.join("e.lisp");
+    let u = c.open(&path, "(defun f (x) (+ x 1))\n(assert (= (f 1) 2))\n");
+    let r = c.result(&u);
+    assert_eq!(r["verdict"], "verified", "{r}");
+    c.change(&u, 2, Some(range(1, 0, 1, 0)), "(unwind-protect-nonsense ))\n");
+    c.settle(Duration::from_millis(300));
+    let last = c.diags[&u].last().unwrap().clone();
+    assert_eq!(last["version"], 2);
+    let d = last["diagnostics"].as_array().unwrap();
+    assert!(d.iter().any(|x| x["severity"] == 1 && x["range"]["start"]["line"] == 1), "{d:?}");
+    let r = c.result(&u);
+    assert_eq!(r["verdict"], "error");
+    // A violated top-level assert of the file itself.
+    c.change(&u, 3, None, "(defvar *x* (sym-int 'x 0 3))\n(assert (< *x* 3) () \"x is small\")\n");
+    let r = c.result(&u);
+    assert_eq!(r["verdict"], "violated", "{r}");
+    assert_eq!(r["violations"][0]["counterexample"]["x"], 3);
+    let d = c.latest_diags(&u);
+    assert!(d.iter().any(|x| x["message"] == "assert: x is small" && x["range"]["start"]["line"] == 1), "{d:?}");
+    assert!(c.shutdown().success());
+}
