@@ -94,6 +94,22 @@ fn faulty_slalom_diagnostics_hover_counterexample_then_fix_then_break_the_agent(
     let t = c.request("workspace/executeCommand", json!({"command": cmd["command"], "arguments": cmd["arguments"]}));
     let tt = t["text"].as_str().unwrap();
     assert!(tt.contains("--set wumpus-x=") && tt.contains("; expect: violated"), "{tt}");
+    // The pinned world replays: `seecer verify` with those values has no symbolic world left
+    // and walks into the same pit.
+    let mut cmd = std::process::Command::new(env!("CARGO_BIN_EXE_seecer"));
+    cmd.arg("verify").arg(&plan).arg("--json");
+    for l in tt.lines().filter_map(|l| l.strip_prefix(";; set: ")) {
+        cmd.arg("--set").arg(l);
+    }
+    let out = cmd.output().unwrap();
+    let rep: Value =
+        serde_json::from_slice(&out.stdout).unwrap_or_else(|_| panic!("{}", String::from_utf8_lossy(&out.stderr)));
+    assert_eq!(rep["verdict"], "violated", "{rep}");
+    assert_eq!(rep["paths"], 1, "one concrete path: {rep}");
+    assert!(
+        rep["violations"].as_array().unwrap().iter().any(|v| v["message"] == "the agent walked into a pit"),
+        "{rep}"
+    );
 
     // One incremental edit turns go-home into the safe version: the Errors clear.
     let safe = "  \"Back to (0, 0) on the path the agent came, then out.\"\n  (dolist (d *path*)\n    (face (mod (+ d 2) 4))\n";

@@ -15,6 +15,8 @@ mod cex;
 pub mod config;
 mod diagnostics;
 mod ide;
+#[cfg(test)]
+mod tests;
 pub mod text;
 
 pub use adapter::FileSource;

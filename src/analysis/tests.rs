@@ -1,0 +1,190 @@
+//! In-process tests of the analysis core, without LSP: files come from a map.
+
+use super::*;
+use std::sync::mpsc::{channel, Receiver};
+
+struct Mem(HashMap<String, String>);
+
+impl FileSource for Mem {
+    fn read(&self, path: &str) -> Option<String> {
+        self.0.get(path).cloned()
+    }
+}
+
+const MODEL: &str = "(defparameter *limit* 3)\n(defvar *x* (sym-int 'x 0 5))\n\n(defun step-it (n)\n  \"Checks N against the limit.\"\n  (assert (<= n *limit*) () \"n is over the limit\")\n  n)\n";
+const PLAN: &str = "(load \"model.lisp\")\n\n(defun run ()\n  (step-it *x*))\n\n(run)\n";
+
+fn setup(files: &[(&str, &str)]) -> (Analysis, Receiver<Event>) {
+    let m: HashMap<String, String> = files.iter().map(|(p, t)| (p.to_string(), t.to_string())).collect();
+    let (tx, rx) = channel();
+    let tx = parking_lot::Mutex::new(tx);
+    let notify: Notify = Arc::new(move |e| {
+        let _ = tx.lock().send(e);
+    });
+    let mut a = Analysis::new(Arc::new(Mem(m)), notify);
+    a.set_client_settings(&json!({"seecer": {"debounceMs": 0}}));
+    (a, rx)
+}
+
+/// Runs due verifications and feeds their reports back until none is running.
+fn settle(a: &mut Analysis, rx: &Receiver<Event>) {
+    a.update(Instant::now());
+    a.start_due(Instant::now() + Duration::from_secs(3600));
+    while a.contexts.values().any(|c| c.job.is_some()) {
+        let e = rx.recv_timeout(Duration::from_secs(60)).expect("a worker report");
+        a.on_event(e, Instant::now());
+    }
+}
+
+fn errors(a: &Analysis, p: &str) -> Vec<Diagnostic> {
+    a.diagnostics(p).into_iter().filter(|d| d.severity == Severity::Error).collect()
+}
+
+#[test]
+fn a_violation_in_a_loaded_model_lands_in_both_files_and_goes_stale_on_edit() {
+    let (mut a, rx) = setup(&[("w/model.lisp", MODEL)]);
+    a.open("w/plan.lisp", PLAN, 1);
+    settle(&mut a, &rx);
+    let r = a.verification_result("w/plan.lisp").expect("done");
+    assert_eq!(r["verdict"], "violated");
+    assert_eq!(r["violations"][0]["counterexample"]["x"], 4);
+    let m = errors(&a, "w/model.lisp");
+    assert_eq!(m.len(), 1);
+    assert_eq!(m[0].message, "assert: n is over the limit");
+    assert_eq!(m[0].range.start, Pos { line: 5, character: 2 });
+    assert_eq!(m[0].related.len(), 3, "{:?}", m[0].related);
+    let p = errors(&a, "w/plan.lisp");
+    assert_eq!(p.len(), 1);
+    assert!(p[0].message.starts_with("violates assert at model.lisp:6:3"), "{}", p[0].message);
+    assert_eq!(p[0].range.start, Pos { line: 3, character: 2 }, "the call in `run`");
+    // An edit that changes the IPVL: until the new result, the old one is stale.
+    assert!(a.change("w/plan.lisp", 2, &[Edit { range: None, text: PLAN.replace("(run)\n", "(run)\n(run)\n") }]));
+    a.update(Instant::now());
+    assert!(a.verification_result("w/plan.lisp").is_none(), "pending");
+    assert!(errors(&a, "w/model.lisp")[0].message.ends_with(" (stale)"));
+    settle(&mut a, &rx);
+    let r = a.verification_result("w/plan.lisp").expect("done");
+    assert_eq!(r["version"], 2);
+    assert_eq!(r["reused"], false);
+    assert!(!errors(&a, "w/model.lisp")[0].message.ends_with(" (stale)"));
+    // The model is not an entry and, loaded by the open plan, no context of its own.
+    a.open("w/model.lisp", MODEL, 1);
+    a.update(Instant::now());
+    assert_eq!(a.entries(), vec!["w/plan.lisp".to_string()]);
+    assert!(!a.contexts.contains_key("w/model.lisp"));
+    // Fix the model in its buffer: the plan verifies.
+    a.change("w/model.lisp", 2, &[Edit { range: None, text: MODEL.replace("*limit* 3", "*limit* 5") }]);
+    settle(&mut a, &rx);
+    assert_eq!(a.verification_result("w/plan.lisp").unwrap()["verdict"], "verified");
+    assert!(errors(&a, "w/model.lisp").is_empty() && errors(&a, "w/plan.lisp").is_empty());
+}
+
+#[test]
+fn whitespace_and_comments_reuse_the_result_at_the_new_positions() {
+    let (mut a, rx) = setup(&[("w/model.lisp", MODEL)]);
+    a.open("w/plan.lisp", PLAN, 1);
+    settle(&mut a, &rx);
+    a.change("w/plan.lisp", 2, &[Edit { range: None, text: format!(";; hello\n\n{PLAN}") }]);
+    a.update(Instant::now());
+    assert!(a.next_deadline().is_none(), "nothing to verify");
+    let r = a.verification_result("w/plan.lisp").expect("no wait");
+    assert_eq!(r["reused"], true);
+    assert_eq!(r["version"], 2);
+    let p = errors(&a, "w/plan.lisp");
+    assert_eq!(p[0].range.start, Pos { line: 5, character: 2 }, "moved down two lines");
+    assert!(!p[0].message.ends_with("(stale)"));
+}
+
+#[test]
+fn the_counterexample_pins_a_replayable_world() {
+    let (mut a, rx) = setup(&[("w/model.lisp", MODEL)]);
+    a.open("w/plan.lisp", PLAN, 1);
+    settle(&mut a, &rx);
+    let t = a.counterexample_as_test("w/plan.lisp", 0).unwrap();
+    let t = t["text"].as_str().unwrap();
+    assert!(t.contains(";; set: x=4"), "{t}");
+    // Replay: the pinned program has no symbolic input left and fails at the same place.
+    let sets: Vec<(String, String)> = t
+        .lines()
+        .filter_map(|l| l.strip_prefix(";; set: "))
+        .filter_map(|l| l.split_once('=').map(|(k, v)| (k.to_string(), v.to_string())))
+        .collect();
+    let mut files = compile::FileSet::new();
+    files.insert("w/plan.lisp", PLAN);
+    files.insert("w/model.lisp", MODEL);
+    let out = Compiler::new().compile(&files, "w/plan.lisp", &compile::Options { root: None, set: sets });
+    let prog = out.program.expect("compiles");
+    let r = crate::engine::run(&prog, crate::engine::Options::default(), &CancelToken::new());
+    assert_eq!(r.verdict, crate::engine::Verdict::Violated);
+    assert_eq!(r.violations[0].loc.line, 6);
+    assert!(r.violations[0].counterexample.is_empty());
+    let show = a.show_counterexample("w/plan.lisp", 0).unwrap();
+    assert_eq!(show["world"]["x"], 4);
+    assert_eq!(show["kind"], "generic");
+    assert!(show["text"].as_str().unwrap().contains("model.lisp:6:3: assert: n is over the limit"));
+}
+
+#[test]
+fn closing_drops_results_and_redefinitions_warn() {
+    let (mut a, rx) = setup(&[("w/model.lisp", MODEL)]);
+    a.open("w/plan.lisp", &format!("{PLAN}(defparameter *limit* 10)\n"), 1);
+    settle(&mut a, &rx);
+    let w: Vec<Diagnostic> =
+        a.diagnostics("w/plan.lisp").into_iter().filter(|d| d.severity == Severity::Warning).collect();
+    assert_eq!(w.len(), 1, "{w:?}");
+    assert!(w[0].message.contains("`*limit*` is already defined in `model.lisp`"));
+    assert_eq!(w[0].range.start.line, 6);
+    a.close("w/plan.lisp");
+    a.update(Instant::now());
+    assert!(a.contexts.is_empty());
+    assert!(a.diagnostics("w/model.lisp").is_empty());
+    assert!(a.involved_files().is_empty());
+}
+
+#[test]
+fn hover_shows_signatures_docstrings_and_violations() {
+    let (mut a, rx) = setup(&[("w/model.lisp", MODEL)]);
+    a.open("w/plan.lisp", PLAN, 1);
+    settle(&mut a, &rx);
+    // Over `step-it` in the plan: its signature and docstring from the model, and the
+    // violation on whose path the call lies.
+    let (_, parts) = a.hover("w/plan.lisp", Pos { line: 3, character: 4 }).unwrap();
+    assert_eq!(parts[0], HoverPart::Code("(defun step-it (n))".into()));
+    assert_eq!(parts[1], HoverPart::Text("Checks N against the limit.".into()));
+    assert!(parts.iter().any(|p| matches!(p, HoverPart::Text(t) if t.contains("on the failing path of **assert**"))));
+    assert!(parts.contains(&HoverPart::Code("x = 4".into())));
+    assert!(a.hover("w/plan.lisp", Pos { line: 1, character: 0 }).is_none());
+    assert!(a.hover("w/nope.lisp", Pos { line: 0, character: 0 }).is_none());
+    // Symbols and definitions across the loaded file.
+    let s = a.symbols("w/plan.lisp");
+    assert_eq!(s.len(), 1);
+    assert_eq!(s[0].detail, "(run)");
+    let d = a.definition("w/plan.lisp", Pos { line: 3, character: 4 });
+    assert_eq!(
+        d,
+        vec![(
+            "w/model.lisp".to_string(),
+            Range { start: Pos { line: 3, character: 7 }, end: Pos { line: 3, character: 14 } }
+        )]
+    );
+}
+
+#[test]
+fn verify_off_and_bounds_are_reported() {
+    let (mut a, rx) = setup(&[("w/model.lisp", MODEL)]);
+    a.set_client_settings(&json!({"seecer": {"maxPaths": 1}}));
+    let plan = "(defvar *y* (sym-int 'y 0 9))\n(if (> *y* 4) (assert (> *y* 0)) (assert (>= *y* 0)))\n";
+    a.open("w/p.lisp", plan, 1);
+    settle(&mut a, &rx);
+    let r = a.verification_result("w/p.lisp").unwrap();
+    assert_eq!(r["verdict"], "unknown");
+    let info: Vec<Diagnostic> =
+        a.diagnostics("w/p.lisp").into_iter().filter(|d| d.severity == Severity::Information).collect();
+    assert_eq!(info.len(), 1);
+    assert!(info[0].message.starts_with("verification incomplete: max-paths"), "{}", info[0].message);
+    assert!(info[0].message.ends_with("1 paths explored"));
+    assert_eq!(info[0].range.start, Pos { line: 0, character: 0 });
+    a.set_client_settings(&json!({"seecer": {"verify": "off"}}));
+    a.update(Instant::now());
+    assert_eq!(a.verification_result("w/p.lisp").unwrap()["verdict"], "off");
+}
