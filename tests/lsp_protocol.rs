@@ -222,3 +222,40 @@ fn syntax_and_compile_errors_are_published_with_the_version() {
     assert!(d.iter().any(|x| x["message"] == "assert: x is small" && x["range"]["start"]["line"] == 1), "{d:?}");
     assert!(c.shutdown().success());
 }
+
+#[test]
+fn latency_of_diagnostics_and_hover_over_the_pipes() {
+    let dir = tmp("latency");
+    let mut c = Client::spawn();
+    c.initialize(&dir, json!({"seecer": {"debounceMs": 0}}), json!({}));
+    let mut text = String::from("(defvar *n* (sym-int 'n 0 10))\n");
+    for i in 0..199 {
+        text.push_str(&format!(
+            "(defun f{i} (x)\n  \"Function {i}.\"\n  (let ((y (+ x {i})))\n    (assert (>= y 0) () \"f{i}\")\n    (* y 2)))\n"
+        ));
+    }
+    text.push_str("(f0 *n*)\n");
+    let u = c.open(&dir.join("big.lisp"), &text);
+    assert_eq!(c.result(&u)["verdict"], "verified");
+    let mut worst = Duration::ZERO;
+    for v in 2..12 {
+        // Break and mend `f99` in turn: an unclosed string is a syntax error.
+        let t0 = std::time::Instant::now();
+        let ins = if v % 2 == 0 { "(x" } else { "" };
+        let r = if v % 2 == 0 { range(500, 0, 500, 0) } else { range(500, 0, 500, 2) };
+        c.change(&u, v, Some(r), ins);
+        let note = c.wait_note(Duration::from_secs(10), |n| {
+            n["method"] == "textDocument/publishDiagnostics" && n["params"]["uri"] == json!(u) && n["params"]["version"] == v
+        });
+        assert!(note.is_some(), "no diagnostics for version {v}");
+        worst = worst.max(t0.elapsed());
+    }
+    assert_eq!(c.result(&u)["verdict"], "verified");
+    let t0 = std::time::Instant::now();
+    let h = c.request("textDocument/hover", json!({"textDocument": {"uri": u}, "position": {"line": 996, "character": 2}}));
+    let hover = t0.elapsed();
+    assert!(h["contents"]["value"].as_str().unwrap().contains("(defun f0 (x))"));
+    eprintln!("latency: edit → diagnostics worst of 10: {worst:?}; hover after verification: {hover:?}");
+    assert!(worst < Duration::from_millis(500), "{worst:?}");
+    assert!(c.shutdown().success());
+}

@@ -201,6 +201,7 @@ fn an_edit_cancels_a_long_verification_within_100_ms() {
     let wall = t0.elapsed();
     let cancelled = cancelled.expect("no cancellation reported");
     let ms = cancelled["params"]["cancelMs"].as_f64().unwrap();
+    eprintln!("cancel: the run stopped {ms:.1} ms after the cancel; the client heard of it after {:?}", t0.elapsed());
     assert!(ms < 100.0, "the run stopped {ms} ms after the cancel");
     assert!(wall < Duration::from_millis(1000), "the client heard of it after {wall:?}");
     assert_eq!(cancelled["params"]["uri"], json!(pu));
