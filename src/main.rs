@@ -105,6 +105,11 @@ fn main() -> ExitCode {
             return ExitCode::from(code);
         }
     };
+    let mut cli = cli;
+    if let Err(e) = apply_seecer_toml(&mut cli.cmd) {
+        eprintln!("seecer.toml:1:1: error: {e}");
+        return ExitCode::from(3);
+    }
     // Deep term DAGs (long loops) are walked recursively: give the work a large stack.
     let worker = std::thread::Builder::new().stack_size(1 << 30).spawn(move || match cli.cmd {
         Cmd::Run { file, args } => cmd_run(&file, &args),
@@ -121,6 +126,30 @@ fn main() -> ExitCode {
             ExitCode::from(4)
         }
     }
+}
+
+/// `seecer.toml` in the current directory (the language server reads it at the workspace
+/// root): its `[set]` values come before the command line's `--set`s (so those win), its
+/// `max-paths` and `timeout` apply when the options are not given.
+fn apply_seecer_toml(cmd: &mut Cmd) -> Result<(), String> {
+    let Ok(text) = std::fs::read_to_string("seecer.toml") else { return Ok(()) };
+    let cfg = seecer::analysis::config::parse_toml(&text)?;
+    let (plan, args) = match cmd {
+        Cmd::Verify { plan, args } => (Some(plan), Some(args)),
+        Cmd::Compile { plan, .. } => (Some(plan), None),
+        Cmd::Run { args, .. } => (None, Some(args)),
+        Cmd::Table { .. } => (None, None),
+    };
+    if let Some(p) = plan {
+        let mut set: Vec<String> = cfg.set.iter().map(|(k, v)| format!("{k}={v}")).collect();
+        set.append(&mut p.set);
+        p.set = set;
+    }
+    if let Some(a) = args {
+        a.max_paths = a.max_paths.or(cfg.max_paths);
+        a.timeout = a.timeout.or(cfg.timeout);
+    }
+    Ok(())
 }
 
 fn read(file: &str) -> Result<String, u8> {

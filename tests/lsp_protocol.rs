@@ -245,14 +245,17 @@ fn latency_of_diagnostics_and_hover_over_the_pipes() {
         let r = if v % 2 == 0 { range(500, 0, 500, 0) } else { range(500, 0, 500, 2) };
         c.change(&u, v, Some(r), ins);
         let note = c.wait_note(Duration::from_secs(10), |n| {
-            n["method"] == "textDocument/publishDiagnostics" && n["params"]["uri"] == json!(u) && n["params"]["version"] == v
+            n["method"] == "textDocument/publishDiagnostics"
+                && n["params"]["uri"] == json!(u)
+                && n["params"]["version"] == v
         });
         assert!(note.is_some(), "no diagnostics for version {v}");
         worst = worst.max(t0.elapsed());
     }
     assert_eq!(c.result(&u)["verdict"], "verified");
     let t0 = std::time::Instant::now();
-    let h = c.request("textDocument/hover", json!({"textDocument": {"uri": u}, "position": {"line": 996, "character": 2}}));
+    let h =
+        c.request("textDocument/hover", json!({"textDocument": {"uri": u}, "position": {"line": 996, "character": 2}}));
     let hover = t0.elapsed();
     assert!(h["contents"]["value"].as_str().unwrap().contains("(defun f0 (x))"));
     eprintln!("latency: edit → diagnostics worst of 10: {worst:?}; hover after verification: {hover:?}");
