@@ -85,13 +85,51 @@ pub fn fingerprint(prog: &Program, settings: &Settings) -> u64 {
     h.finish()
 }
 
+/// What the engine's observer saw of one source span: how many explored paths reached it, and
+/// their path conditions on reaching it, printed in Lisp syntax (at most [`MAX_CONDITIONS`]).
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct SpanCoverage {
+    pub file: u32,
+    pub start: u32,
+    pub end: u32,
+    pub paths: u64,
+    pub conditions: Vec<String>,
+    /// Distinct conditions beyond those kept.
+    pub more: usize,
+}
+
+pub const MAX_CONDITIONS: usize = 4;
+
+/// Per source span, the paths reaching it (for hover).
+#[derive(Clone, Debug, Default)]
+pub struct Coverage {
+    pub spans: Vec<SpanCoverage>,
+}
+
+impl Coverage {
+    /// The innermost span of `file` containing byte `off`.
+    pub fn at(&self, file: u32, off: u32) -> Option<&SpanCoverage> {
+        self.spans
+            .iter()
+            .filter(|s| s.file == file && s.start <= off && off < s.end.max(s.start + 1))
+            .min_by_key(|s| s.end - s.start)
+    }
+}
+
 /// Runs the engine on the calling thread (which must have a large stack; Z3 lives here).
+/// The coverage is `None` until the engine's observer (`engine::run_observed` with a
+/// `RecordingObserver`, on the `engine` branch) is merged: then this is the one place to
+/// fill it, printing each condition with `Term::to_lisp`.
 pub fn verify(
     prog: &Program,
     settings: &Settings,
     cancel: &CancelToken,
     progress: Box<dyn FnMut(u64) + Send>,
-) -> RunResult {
+) -> (RunResult, Option<Coverage>) {
+    (run(prog, settings, cancel, progress), None)
+}
+
+fn run(prog: &Program, settings: &Settings, cancel: &CancelToken, progress: Box<dyn FnMut(u64) + Send>) -> RunResult {
     let mut progress = progress;
     let opts = engine::Options {
         max_paths: settings.max_paths,
@@ -113,13 +151,13 @@ pub fn was_cancelled(r: &RunResult) -> bool {
 /// Maps the locations of `old` onto those of `new`, two programs with the same fingerprint
 /// (instruction for instruction the same, at other positions).
 pub fn loc_map(old: &Program, new: &Program) -> impl Fn(Loc) -> Loc {
-    let mut m: FxHashMap<Loc, Loc> = FxHashMap::default();
+    let mut m: FxHashMap<(u32, u32, u32), Loc> = FxHashMap::default();
     let pairs = old.top.iter().zip(&new.top).map(|(a, b)| (a.loc, b.loc));
     let fpairs = old.functions.iter().zip(&new.functions).flat_map(|(f, g)| {
         std::iter::once((f.loc, g.loc)).chain(f.body.iter().zip(&g.body).map(|(a, b)| (a.loc, b.loc)))
     });
     for (a, b) in pairs.chain(fpairs) {
-        m.entry(a).or_insert(b);
+        m.entry((a.file, a.start, a.end)).or_insert(b);
     }
-    move |l| m.get(&l).copied().unwrap_or(l)
+    move |l| m.get(&(l.file, l.start, l.end)).copied().unwrap_or(l)
 }

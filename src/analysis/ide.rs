@@ -298,8 +298,75 @@ pub fn hover(
             }
         }
     }
+    if let Some((_, c)) = ctx {
+        if let Some((r, cov)) = c.result.as_ref().and_then(|r| Some((r, r.coverage.as_ref()?))) {
+            let file = r.program.files.iter().position(|f| compile::normalize(Path::new(f)) == path);
+            if let Some(file) = file {
+                let off32 = u32::try_from(off).unwrap_or(u32::MAX);
+                parts.extend(coverage_parts(cov.at(file as u32, off32)));
+            }
+        }
+    }
     if parts.is_empty() {
         return None;
     }
     Some((range.unwrap_or_else(|| t.range(off, off, enc)), parts))
+}
+
+/// The hover lines for a span's coverage: on how many explored paths it is reached, and the
+/// disjunction of their conditions, cut to [`super::adapter::MAX_CONDITIONS`] disjuncts.
+pub fn coverage_parts(s: Option<&super::adapter::SpanCoverage>) -> Vec<HoverPart> {
+    let Some(s) = s else { return vec![HoverPart::Text("not reached on any explored path".into())] };
+    let mut out = vec![HoverPart::Text(format!(
+        "reached on {} explored path{}, under:",
+        s.paths,
+        if s.paths == 1 { "" } else { "s" }
+    ))];
+    let cond = match s.conditions.as_slice() {
+        [] => "t".to_string(),
+        [one] if s.more == 0 => one.clone(),
+        many => format!("(or {})", many.iter().map(|c| format!("\n    {c}")).collect::<String>()),
+    };
+    out.push(HoverPart::Code(cond));
+    if s.more > 0 {
+        out.push(HoverPart::Text(format!("… and {} more path{}", s.more, if s.more == 1 { "" } else { "s" })));
+    }
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::analysis::adapter::{Coverage, SpanCoverage};
+
+    #[test]
+    fn coverage_is_shown_innermost_and_cut() {
+        let span = |start, end, paths, n: usize, more| SpanCoverage {
+            file: 0,
+            start,
+            end,
+            paths,
+            conditions: (0..n).map(|i| format!("(= wumpus-x {i})")).collect(),
+            more,
+        };
+        let cov = Coverage { spans: vec![span(0, 100, 45, 4, 40), span(10, 20, 1, 1, 0)] };
+        assert_eq!(cov.at(0, 15).unwrap().paths, 1);
+        assert_eq!(cov.at(0, 50).unwrap().paths, 45);
+        assert!(cov.at(1, 15).is_none());
+        let p = coverage_parts(cov.at(0, 15));
+        assert_eq!(
+            p,
+            vec![
+                HoverPart::Text("reached on 1 explored path, under:".into()),
+                HoverPart::Code("(= wumpus-x 0)".into())
+            ]
+        );
+        let p = coverage_parts(cov.at(0, 50));
+        assert_eq!(p.len(), 3);
+        assert!(
+            matches!(&p[1], HoverPart::Code(c) if c.starts_with("(or \n    (= wumpus-x 0)") && c.ends_with("(= wumpus-x 3))"))
+        );
+        assert_eq!(p[2], HoverPart::Text("… and 40 more paths".into()));
+        assert_eq!(coverage_parts(None), vec![HoverPart::Text("not reached on any explored path".into())]);
+    }
 }

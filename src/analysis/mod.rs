@@ -42,7 +42,7 @@ pub const MAX_COMPILED_BYTES: usize = 4 << 20;
 /// [`Analysis::on_event`] on its own thread.
 pub enum Event {
     Progress { entry: String, job: u64, paths: u64 },
-    Finished { entry: String, job: u64, result: Box<RunResult> },
+    Finished { entry: String, job: u64, result: Box<RunResult>, coverage: Option<adapter::Coverage> },
 }
 
 pub type Notify = Arc<dyn Fn(Event) + Send + Sync>;
@@ -84,6 +84,8 @@ pub struct VerifyResult {
     pub run: Arc<RunResult>,
     pub reused: bool,
     pub fingerprint: u64,
+    /// Per span, the paths reaching it (`None` without the engine's observer).
+    pub coverage: Option<Arc<adapter::Coverage>>,
 }
 
 struct Context {
@@ -505,8 +507,8 @@ impl Analysis {
                     let n2 = notify.clone();
                     let e2 = entry.clone();
                     let progress = Box::new(move |paths| n2(Event::Progress { entry: e2.clone(), job: id, paths }));
-                    let r = adapter::verify(&prog, &settings, &cancel, progress);
-                    notify(Event::Finished { entry, job: id, result: Box::new(r) });
+                    let (r, coverage) = adapter::verify(&prog, &settings, &cancel, progress);
+                    notify(Event::Finished { entry, job: id, result: Box::new(r), coverage });
                 });
             if spawned.is_ok() {
                 c.job = Some(job);
@@ -526,7 +528,7 @@ impl Analysis {
                     out.status.push(entry);
                 }
             }
-            Event::Finished { entry, job, result } => {
+            Event::Finished { entry, job, result, coverage } => {
                 let Some(c) = self.contexts.get_mut(&entry) else { return out };
                 if let Some(at) = c.cancelling.remove(&job) {
                     out.cancelled = Some((entry.clone(), now.saturating_duration_since(at).as_secs_f64() * 1000.0));
@@ -543,6 +545,7 @@ impl Analysis {
                     run: Arc::from(result),
                     reused: false,
                     fingerprint: j.fingerprint,
+                    coverage: coverage.map(Arc::new),
                 };
                 if let Some(prog) = c.compiled.as_ref().and_then(|x| x.program.clone()) {
                     if c.fingerprint == Some(j.fingerprint) && !Arc::ptr_eq(&prog, &j.program) {
@@ -795,6 +798,14 @@ fn remap(r: &mut VerifyResult, prog: &Arc<Program>) {
         }
     }
     r.run = Arc::new(run);
+    if let Some(c) = &r.coverage {
+        let mut c = (**c).clone();
+        for s in &mut c.spans {
+            let l = f(crate::ipvl::Loc { file: s.file, line: 0, col: 0, start: s.start, end: s.end });
+            (s.start, s.end) = (l.start, l.end);
+        }
+        r.coverage = Some(Arc::new(c));
+    }
     r.program = prog.clone();
 }
 
