@@ -262,3 +262,27 @@ fn latency_of_diagnostics_and_hover_over_the_pipes() {
     assert!(worst < Duration::from_millis(500), "{worst:?}");
     assert!(c.shutdown().success());
 }
+
+#[test]
+fn progress_tokens_and_status_notifications_accompany_a_verification() {
+    let dir = tmp("progress");
+    let mut c = Client::spawn();
+    c.initialize(&dir, json!({"seecer": {"debounceMs": 0}}), json!({"window": {"workDoneProgress": true}}));
+    let u = c.open(&dir.join("p.lisp"), "(defvar *x* (sym-int 'x 0 3))\n(assert (<= *x* 3))\n");
+    assert_eq!(c.result(&u)["verdict"], "verified");
+    c.settle(Duration::from_millis(300));
+    let notes = c.notes.clone();
+    let begin = notes.iter().find(|n| n["method"] == "$/progress" && n["params"]["value"]["kind"] == "begin");
+    let begin = begin.expect("a progress begin");
+    assert_eq!(begin["params"]["value"]["title"], "Verifying p.lisp");
+    let token = begin["params"]["token"].clone();
+    let end = notes.iter().find(|n| {
+        n["method"] == "$/progress" && n["params"]["token"] == token && n["params"]["value"]["kind"] == "end"
+    });
+    assert!(end.is_some(), "no progress end");
+    let st = notes.iter().find(|n| n["method"] == "seecer/status" && n["params"]["state"] == "verified");
+    let st = st.expect("a verified status");
+    assert_eq!(st["params"]["uri"], json!(u));
+    assert!(st["params"]["message"].as_str().unwrap().starts_with("p.lisp: verified, "));
+    assert!(c.shutdown().success());
+}

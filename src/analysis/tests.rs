@@ -188,3 +188,24 @@ fn verify_off_and_bounds_are_reported() {
     a.update(Instant::now());
     assert_eq!(a.verification_result("w/p.lisp").unwrap()["verdict"], "off");
 }
+
+#[test]
+fn on_save_mode_verifies_only_on_save() {
+    let (mut a, rx) = setup(&[("w/model.lisp", MODEL)]);
+    a.set_client_settings(&json!({"seecer": {"verify": "onSave"}}));
+    a.open("w/plan.lisp", PLAN, 1);
+    a.update(Instant::now());
+    assert!(a.next_deadline().is_none());
+    assert_eq!(a.verification_result("w/plan.lisp").unwrap()["verdict"], "unknown");
+    a.save("w/plan.lisp", Instant::now());
+    assert!(a.next_deadline().is_some());
+    settle(&mut a, &rx);
+    assert_eq!(a.verification_result("w/plan.lisp").unwrap()["verdict"], "violated");
+    // An edit does not verify; the result is shown stale until the next save.
+    a.change("w/plan.lisp", 2, &[Edit { range: None, text: PLAN.replace("(run)\n", "(run)\n(run)\n") }]);
+    a.update(Instant::now());
+    assert!(a.next_deadline().is_none());
+    let r = a.verification_result("w/plan.lisp").unwrap();
+    assert_eq!(r["stale"], true);
+    assert!(errors(&a, "w/plan.lisp")[0].message.ends_with("(stale)"));
+}
