@@ -41,8 +41,23 @@ pub const MAX_COMPILED_BYTES: usize = 4 << 20;
 /// What a verification worker reports back; the owner of the [`Analysis`] passes it to
 /// [`Analysis::on_event`] on its own thread.
 pub enum Event {
-    Progress { entry: String, job: u64, paths: u64 },
-    Finished { entry: String, job: u64, result: Box<RunResult>, coverage: Option<adapter::Coverage> },
+    Progress {
+        entry: String,
+        job: u64,
+        paths: u64,
+    },
+    Finished {
+        entry: String,
+        job: u64,
+        result: Box<RunResult>,
+        coverage: Option<adapter::Coverage>,
+    },
+    /// The worker panicked (a bug): the entry shows an error instead of waiting forever.
+    Failed {
+        entry: String,
+        job: u64,
+        message: String,
+    },
 }
 
 pub type Notify = Arc<dyn Fn(Event) + Send + Sync>;
@@ -104,6 +119,8 @@ struct Context {
     result: Option<VerifyResult>,
     /// Diagnostics of the plan found by analysis (e.g. redefined globals).
     lints: Vec<(String, u32, u32, String)>,
+    /// A verification of this generation that crashed, with its message.
+    failure: Option<(u64, String)>,
 }
 
 pub struct Analysis {
@@ -373,6 +390,7 @@ impl Analysis {
                     due: None,
                     result: None,
                     lints: Vec::new(),
+                    failure: None,
                 });
                 if c.dirty {
                     touched.extend(c.texts.keys().cloned());
@@ -507,8 +525,20 @@ impl Analysis {
                     let n2 = notify.clone();
                     let e2 = entry.clone();
                     let progress = Box::new(move |paths| n2(Event::Progress { entry: e2.clone(), job: id, paths }));
-                    let (r, coverage) = adapter::verify(&prog, &settings, &cancel, progress);
-                    notify(Event::Finished { entry, job: id, result: Box::new(r), coverage });
+                    let run = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
+                        adapter::verify(&prog, &settings, &cancel, progress)
+                    }));
+                    match run {
+                        Ok((r, coverage)) => notify(Event::Finished { entry, job: id, result: Box::new(r), coverage }),
+                        Err(p) => {
+                            let message = p
+                                .downcast_ref::<&str>()
+                                .map(|s| s.to_string())
+                                .or_else(|| p.downcast_ref::<String>().cloned())
+                                .unwrap_or_else(|| "panic".into());
+                            notify(Event::Failed { entry, job: id, message })
+                        }
+                    }
                 });
             if spawned.is_ok() {
                 c.job = Some(job);
@@ -526,6 +556,17 @@ impl Analysis {
                 if let Some(j) = self.contexts.get_mut(&entry).and_then(|c| c.job.as_mut()).filter(|j| j.id == job) {
                     j.paths = paths;
                     out.status.push(entry);
+                }
+            }
+            Event::Failed { entry, job, message } => {
+                if let Some(c) = self.contexts.get_mut(&entry) {
+                    c.cancelling.remove(&job);
+                    if c.job.take_if(|j| j.id == job).is_some() {
+                        c.failure = Some((c.gen, format!("internal error in the verifier: {message}")));
+                        c.result = None;
+                        out.files.extend(c.texts.keys().cloned());
+                        out.status.push(entry);
+                    }
                 }
             }
             Event::Finished { entry, job, result, coverage } => {
@@ -636,6 +677,11 @@ impl Analysis {
         if self.settings.verify == VerifyMode::Off {
             return Some(base("off", Value::Null));
         }
+        if let Some((g, m)) = &c.failure {
+            if *g == c.gen && c.job.is_none() && c.due.is_none() {
+                return Some(base("error", json!(m)));
+            }
+        }
         match &c.result {
             Some(r) if r.gen == c.gen && c.job.is_none() => {
                 Some(diagnostics::result_json(root, version, r, &c.texts, self.encoding))
@@ -682,6 +728,9 @@ impl Analysis {
                 if *root == path {
                     out.push(Diagnostic::new(Range::default(), Severity::Warning, cfg.clone()));
                 }
+            }
+            if let Some((_, m)) = c.failure.as_ref().filter(|(g, _)| *g == c.gen && *root == path) {
+                out.push(Diagnostic::new(Range::default(), Severity::Error, m.clone()));
             }
             if let Some(r) = &c.result {
                 let stale = r.gen != c.gen;
