@@ -17,6 +17,27 @@ mod diagnostics;
 mod ide;
 #[cfg(test)]
 mod tests;
+
+#[cfg(test)]
+#[test]
+fn entries_are_files_that_run_something() {
+    assert!(is_entry_text("(defun f () 1)\n(cpl:top-level (f))"));
+    assert!(is_entry_text("(f)"));
+    assert!(is_entry_text("(assert t)"));
+    assert!(is_entry_text("(let ((x (sym-int 'x 0 1))) (assert (< x 2)))"));
+    assert!(!is_entry_text("(defun f () (assert t))\n(defvar *x* (sym-int 'x 0 1))\n(load \"a.lisp\")"));
+    // The model runs code at load (its world's assumptions): an entry when alone.
+    assert!(is_entry_text(&std::fs::read_to_string("examples/wumpus/wumpus-world.lisp").unwrap()));
+    assert!(!is_entry_text(&std::fs::read_to_string("examples/wumpus/agent.lisp").unwrap()));
+    assert!(is_entry_text(&std::fs::read_to_string("examples/wumpus/slalom.lisp").unwrap()));
+    // Every plan of the SBCL differential suite runs something.
+    for e in std::fs::read_dir("tests/cpl").unwrap() {
+        let p = e.unwrap().path();
+        if p.extension().is_some_and(|x| x == "lisp") && !p.ends_with("_helper.lisp") {
+            assert!(is_entry_text(&std::fs::read_to_string(&p).unwrap()), "{}", p.display());
+        }
+    }
+}
 pub mod text;
 
 pub use adapter::FileSource;
@@ -137,9 +158,8 @@ pub struct Analysis {
     next_job: u64,
 }
 
-/// Heads of top-level forms that only define or set up; any other top-level form (a call,
-/// `assert`, `top-level`) makes a file an entry.
-const SETUP: &[&str] = &[
+/// Heads of top-level forms that only define: a file of nothing else runs no plan.
+const DEFINING: &[&str] = &[
     "DEFUN",
     "DEFMACRO",
     "DEFVAR",
@@ -153,26 +173,18 @@ const SETUP: &[&str] = &[
     "DEFPACKAGE",
     "DECLAIM",
     "PROCLAIM",
-    "EVAL-WHEN",
-    "SETQ",
-    "SETF",
-    "LET",
-    "LET*",
-    "DOTIMES",
-    "DOLIST",
-    "LOOP",
-    "PUSH",
-    "ASSUME",
     "DEFSTRUCT",
     "DEFTYPE",
 ];
 
+/// Does a top-level form of `text` run code (`top-level`, a call, `assert`, a `let`, …)?
+/// Such a file is an entry unless another open entry loads it (a model run by its plans).
 fn is_entry_text(text: &str) -> bool {
     if text.len() > MAX_COMPILED_BYTES {
         return false;
     }
     let p = crate::syntax::parse(text);
-    p.forms().iter().any(|f| f.is_list() && compile::head_name(f).is_some_and(|h| !SETUP.contains(&h.as_str())))
+    p.forms().iter().any(|f| f.is_list() && compile::head_name(f).is_some_and(|h| !DEFINING.contains(&h.as_str())))
 }
 
 impl Analysis {
@@ -337,8 +349,15 @@ impl Analysis {
         let mut want: Vec<(String, bool)> = Vec::new();
         let mut paths: Vec<&String> = self.docs.keys().collect();
         paths.sort();
-        for p in &paths {
-            if self.is_entry(p, &self.docs[*p]) {
+        let cands: Vec<&String> = paths.iter().copied().filter(|p| self.is_entry(p, &self.docs[*p])).collect();
+        for p in &cands {
+            // A file another open entry loads is part of that entry (the model of a plan),
+            // unless `seecer.toml` names the entries.
+            let loaded = self.settings.entries.is_none()
+                && cands
+                    .iter()
+                    .any(|q| q != p && self.contexts.get(*q).is_some_and(|c| c.entry && c.texts.contains_key(*p)));
+            if !loaded {
                 want.push(((*p).clone(), true));
             }
         }

@@ -209,3 +209,19 @@ fn on_save_mode_verifies_only_on_save() {
     assert_eq!(r["stale"], true);
     assert!(errors(&a, "w/plan.lisp")[0].message.ends_with("(stale)"));
 }
+
+#[test]
+fn a_model_that_runs_code_is_an_entry_only_while_no_open_plan_loads_it() {
+    let model = format!("{MODEL}(assume (>= *x* 0))\n");
+    let (mut a, rx) = setup(&[("w/model.lisp", &model)]);
+    a.open("w/model.lisp", &model, 1);
+    a.open("w/plan.lisp", PLAN, 1);
+    settle(&mut a, &rx);
+    assert_eq!(a.entries(), vec!["w/plan.lisp".to_string()]);
+    assert_eq!(a.verification_result("w/model.lisp").unwrap()["uri"], serde_json::Value::Null);
+    assert_eq!(a.verification_result("w/model.lisp").unwrap()["path"], "w/plan.lisp");
+    a.close("w/plan.lisp");
+    settle(&mut a, &rx);
+    assert_eq!(a.entries(), vec!["w/model.lisp".to_string()]);
+    assert_eq!(a.verification_result("w/model.lisp").unwrap()["verdict"], "verified");
+}
