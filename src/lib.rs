@@ -5,12 +5,14 @@
 //! [`engine::RunResult`] (verdict, paths, violations with counterexamples). Only
 //! [`loader::DiskSource`] reads files; the binary (`src/main.rs`) prints.
 
+pub mod analysis;
 pub mod cancel;
 pub mod compile;
 pub mod diag;
 pub mod engine;
 pub mod ipvl;
 pub mod loader;
+pub mod lsp;
 pub mod report;
 pub mod solver;
 pub mod syntax;

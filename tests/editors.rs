@@ -2,8 +2,7 @@
 //! `seecer-lsp --stdio` from Emacs (ERT + eglot) and Neovim (headless) and runs the VS Code
 //! extension's `npm test`. With `CI` set, a missing editor fails there instead of skipping.
 //!
-//! The server: `$SEECER_LSP`, else `target/release/seecer-lsp`. Until the `seecer-lsp` binary
-//! is part of this crate (then: `env!("CARGO_BIN_EXE_seecer-lsp")`), no server means a skip.
+//! The server is this crate's `seecer-lsp` (or `$SEECER_LSP`, to try another build).
 
 use std::path::PathBuf;
 use std::process::Command;
@@ -11,12 +10,10 @@ use std::process::Command;
 #[test]
 fn editors_drive_the_real_server() {
     let root = PathBuf::from(env!("CARGO_MANIFEST_DIR"));
-    let server =
-        std::env::var_os("SEECER_LSP").map(PathBuf::from).unwrap_or_else(|| root.join("target/release/seecer-lsp"));
-    if !server.is_file() {
-        eprintln!("skipped: no seecer-lsp at {} (build it, or set SEECER_LSP)", server.display());
-        return;
-    }
+    let server = std::env::var_os("SEECER_LSP")
+        .map(PathBuf::from)
+        .unwrap_or_else(|| PathBuf::from(env!("CARGO_BIN_EXE_seecer-lsp")));
+    assert!(server.is_file(), "no seecer-lsp at {}", server.display());
     let out = Command::new("bash")
         .arg(root.join("tests/editors/run.sh"))
         .env("SEECER_LSP", &server)
