@@ -42,6 +42,19 @@ pub enum ViolationKind {
 }
 
 impl ViolationKind {
+    /// Every kind, in declaration order (for documentation checks and tools). The exhaustive
+    /// `match` in `as_str`'s unit test fails to compile when a kind is added and not listed.
+    pub const ALL: [ViolationKind; 8] = [
+        ViolationKind::Assert,
+        ViolationKind::DivisionByZero,
+        ViolationKind::TypeError,
+        ViolationKind::UndefinedVariable,
+        ViolationKind::UnknownFunction,
+        ViolationKind::Arity,
+        ViolationKind::Error,
+        ViolationKind::Unsupported,
+    ];
+
     pub fn as_str(self) -> &'static str {
         match self {
             ViolationKind::Assert => "assert",
@@ -52,6 +65,29 @@ impl ViolationKind {
             ViolationKind::Arity => "arity",
             ViolationKind::Error => "error",
             ViolationKind::Unsupported => "unsupported",
+        }
+    }
+}
+
+#[cfg(test)]
+mod kind_tests {
+    use super::ViolationKind;
+
+    #[test]
+    fn all_lists_every_kind_once() {
+        for (i, k) in ViolationKind::ALL.iter().enumerate() {
+            // Exhaustive: a new kind does not compile until it gets a position here and in ALL.
+            let pos = match k {
+                ViolationKind::Assert => 0,
+                ViolationKind::DivisionByZero => 1,
+                ViolationKind::TypeError => 2,
+                ViolationKind::UndefinedVariable => 3,
+                ViolationKind::UnknownFunction => 4,
+                ViolationKind::Arity => 5,
+                ViolationKind::Error => 6,
+                ViolationKind::Unsupported => 7,
+            };
+            assert_eq!(pos, i, "{k:?}");
         }
     }
 }
