@@ -180,8 +180,16 @@ fn options(args: &RunArgs) -> Result<Options, String> {
         .timeout(args.timeout)
         .first(args.first)
         .strategy(if args.strategy == "bfs" { Strategy::Bfs } else { Strategy::Dfs })
-        .progress(progress)
-        .trace(Some("perform".to_string())))
+        .progress(progress))
+}
+
+/// The IPVL name of the program's `perform` (by its source name), the function a violation's
+/// trace records; `None` if the program has none.
+fn traced_perform(prog: &seecer::ipvl::Program) -> Option<String> {
+    prog.functions
+        .iter()
+        .find(|f| prog.source_name(f.name).eq_ignore_ascii_case("perform"))
+        .map(|f| prog.name(f.name).to_string())
 }
 
 /// Compiles a plan, reading the files it loads from disk. Prints diagnostics (errors and
@@ -229,7 +237,7 @@ fn cmd_verify(p: &PlanArgs, args: &RunArgs) -> u8 {
         Ok(prog) => prog,
         Err(c) => return c,
     };
-    verify(&prog, args)
+    verify(&prog, args, &p.plan)
 }
 
 fn cmd_run(file: &str, args: &RunArgs) -> u8 {
@@ -244,12 +252,13 @@ fn cmd_run(file: &str, args: &RunArgs) -> u8 {
             return 3;
         }
     };
-    verify(&prog, args)
+    verify(&prog, args, file)
 }
 
-fn verify(prog: &seecer::ipvl::Program, args: &RunArgs) -> u8 {
+/// Runs `prog` (from the file `plan` named on the command line) and prints the report.
+fn verify(prog: &seecer::ipvl::Program, args: &RunArgs, plan: &str) -> u8 {
     let opts = match options(args) {
-        Ok(o) => o,
+        Ok(o) => o.trace(traced_perform(prog)),
         Err(m) => {
             eprintln!("seecer: error: {m}");
             return 3;
@@ -261,38 +270,24 @@ fn verify(prog: &seecer::ipvl::Program, args: &RunArgs) -> u8 {
     if show && r.time.as_secs_f64() >= 1.0 {
         eprint!("\r\x1b[2K");
     }
-    if args.json {
-        println!("{}", seecer::report::to_json(prog, &r));
+    let presenter: Box<dyn seecer::report::Presenter> = if seecer::wumpus::is_wumpus(prog) {
+        Box::new(seecer::wumpus::WumpusPresenter::new(prog))
     } else {
-        let size = seecer::wumpus::world_size(prog);
-        let extra = |v: &seecer::engine::Violation| plan_extra(v, size);
-        print!("{}", seecer::report::to_text_with(prog, &r, &extra));
+        Box::new(seecer::report::Generic::default())
+    };
+    if r.vacuous {
+        eprintln!("{plan}:1:1: warning: verified vacuously: every path was pruned by an assumption");
+    }
+    if args.json {
+        println!("{}", seecer::report::to_json_with(prog, &r, presenter.as_ref()));
+    } else {
+        print!("{}", seecer::report::to_text_with(prog, &r, presenter.as_ref(), Some(plan)));
     }
     match r.verdict {
         Verdict::Verified => 0,
         Verdict::Violated => 1,
         Verdict::Unknown => 2,
     }
-}
-
-/// The action trace of a violation and, for the Wumpus World, its counterexample world.
-fn plan_extra(v: &seecer::engine::Violation, size: Option<i64>) -> String {
-    let mut s = String::new();
-    if v.trace.is_empty() {
-        return s;
-    }
-    let (lines, rooms) = seecer::wumpus::trace_lines(&v.trace);
-    s.push_str("  trace:\n");
-    for l in &lines {
-        s.push_str(&format!("    {l}\n"));
-    }
-    if let Some(w) = size.and_then(|n| seecer::wumpus::World::from_counterexample(&v.counterexample, n)) {
-        s.push_str("  world:\n");
-        for l in seecer::wumpus::draw(&w, &rooms).lines() {
-            s.push_str(&format!("    {l}\n"));
-        }
-    }
-    s
 }
 
 fn parse_sizes(s: &str) -> Option<Vec<u32>> {

@@ -1,21 +1,127 @@
 //! Renders a [`RunResult`] for people (text) and for tools (the JSON schema of README.md).
-//! Pure functions: the binaries decide where the text goes.
+//! Pure functions: the binaries decide where the text goes. How a violation's action trace
+//! reads is the one thing a case study adds; it comes in through [`Presenter`], so this module
+//! knows no case study (the Wumpus World's presenter lives in `wumpus`).
 
-use crate::engine::{RunResult, Violation};
+use crate::engine::state::TraceEvent;
+use crate::engine::value::Value as LispValue;
+use crate::engine::{RunResult, StackEntry, Violation};
 use crate::ipvl::Program;
+use crate::term::Const;
+use num::{Signed, ToPrimitive};
 use serde_json::{json, Map, Value};
 
-pub fn violation_json(prog: &Program, v: &Violation) -> Value {
+/// One traced call as a report shows it.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Step {
+    /// What the call did (`turn right`, `(perform :a) → 2`).
+    pub action: String,
+    /// The call's result in Lisp syntax; `None` if it was still running at the violation.
+    pub result: Option<String>,
+    /// The agent's room after the step, when the case study tracks one.
+    pub position: Option<(i64, i64)>,
+    /// The agent's heading after the step (`north`, …), when the case study tracks one.
+    pub heading: Option<&'static str>,
+    /// The step moved or turned the agent: the text shows where it is now.
+    pub moved: bool,
+}
+
+/// How a case study shows a violation: its trace as steps, and lines after the trace (the
+/// Wumpus World draws its counterexample world). Chosen by the binary for the program.
+pub trait Presenter {
+    fn steps(&self, trace: &[TraceEvent]) -> Vec<Step>;
+    /// Text after the trace (lines indented like the report's, `  world:` …).
+    fn after_trace(&self, _v: &Violation, _steps: &[Step]) -> String {
+        String::new()
+    }
+}
+
+/// The presenter of any plan: each traced call as `(perform <args>) → <result>`, the values
+/// as they are, and no positions.
+pub struct Generic {
+    /// The traced function's source name.
+    pub function: String,
+}
+
+impl Default for Generic {
+    fn default() -> Self {
+        Generic { function: "perform".into() }
+    }
+}
+
+/// The longest value text a step shows; a trace is for reading, the JSON `condition` has more.
+const MAX_VALUE_CHARS: usize = 200;
+
+/// `v` in Lisp syntax, cut at [`MAX_VALUE_CHARS`] with `…`.
+pub fn value_text(v: &LispValue) -> String {
+    let s = v.to_string();
+    match s.char_indices().nth(MAX_VALUE_CHARS) {
+        Some((i, _)) => format!("{}…", &s[..i]),
+        None => s,
+    }
+}
+
+impl Presenter for Generic {
+    fn steps(&self, trace: &[TraceEvent]) -> Vec<Step> {
+        trace
+            .iter()
+            .map(|e| {
+                let mut call = format!("({}", self.function);
+                for a in e.args.iter() {
+                    call.push(' ');
+                    call.push_str(&value_text(a));
+                }
+                call.push(')');
+                let result = e.result.as_ref().map(value_text);
+                let action = format!("{call} → {}", result.as_deref().unwrap_or("…"));
+                Step { action, result, position: None, heading: None, moved: false }
+            })
+            .collect()
+    }
+}
+
+/// A counterexample value in JSON, exactly: integers as numbers (as strings of digits past
+/// 64 bits), Booleans, strings, and a non-integral real as a string in Lisp syntax (`"1/3"`),
+/// which `sym-real` replays; an integral real is its integer.
+pub fn const_json(c: &Const) -> Value {
+    match c {
+        Const::Real(r) if r.is_integer() => match r.to_integer().to_i64() {
+            Some(v) => Value::from(v),
+            None => Value::String(r.to_integer().to_string()),
+        },
+        Const::Real(r) => {
+            let sign = if r.is_negative() { "-" } else { "" };
+            Value::String(format!("{sign}{}/{}", r.numer().abs(), r.denom()))
+        }
+        c => c.to_json(),
+    }
+}
+
+fn step_json(i: usize, s: &Step) -> Value {
+    let mut o = Map::new();
+    o.insert("step".into(), json!(i + 1));
+    o.insert("action".into(), json!(s.action));
+    o.insert("result".into(), json!(s.result));
+    if let Some((x, y)) = s.position {
+        o.insert("position".into(), json!([x, y]));
+    }
+    if let Some(h) = s.heading {
+        o.insert("heading".into(), json!(h));
+    }
+    Value::Object(o)
+}
+
+pub fn violation_json(prog: &Program, v: &Violation, p: &dyn Presenter) -> Value {
     let mut cex = Map::new();
     for (k, c) in &v.counterexample {
-        cex.insert(k.clone(), c.to_json());
+        cex.insert(k.clone(), const_json(c));
     }
     let stack: Vec<Value> = v
         .stack
         .iter()
         .map(|e| json!({"function": e.function, "file": prog.file(e.loc), "line": e.loc.line, "column": e.loc.col}))
         .collect();
-    let (trace, _) = crate::wumpus::trace_lines(&v.trace);
+    let trace: Vec<Value> = p.steps(&v.trace).iter().enumerate().map(|(i, s)| step_json(i, s)).collect();
     json!({
         "trace": trace,
         "kind": v.kind.as_str(),
@@ -29,8 +135,13 @@ pub fn violation_json(prog: &Program, v: &Violation) -> Value {
     })
 }
 
-/// The one JSON object `--json` prints.
+/// The one JSON object `--json` prints, with the generic presenter.
 pub fn to_json(prog: &Program, r: &RunResult) -> Value {
+    to_json_with(prog, r, &Generic::default())
+}
+
+/// The one JSON object `--json` prints; `p` shapes the `trace` arrays.
+pub fn to_json_with(prog: &Program, r: &RunResult, p: &dyn Presenter) -> Value {
     let mut o = Map::new();
     o.insert("verdict".into(), json!(r.verdict.as_str()));
     o.insert("paths".into(), json!(r.paths));
@@ -39,7 +150,7 @@ pub fn to_json(prog: &Program, r: &RunResult) -> Value {
         o.insert("reason".into(), json!(reason.to_string()));
     }
     o.insert("vacuous".into(), json!(r.vacuous));
-    o.insert("violations".into(), Value::Array(r.violations.iter().map(|v| violation_json(prog, v)).collect()));
+    o.insert("violations".into(), Value::Array(r.violations.iter().map(|v| violation_json(prog, v, p)).collect()));
     o.insert(
         "stats".into(),
         json!({
@@ -62,16 +173,53 @@ pub fn cex_text(v: &Violation) -> String {
     v.counterexample.iter().map(|(k, c)| format!("{k} = {c}")).collect::<Vec<_>>().join(", ")
 }
 
-/// Human-readable report.
-pub fn to_text(prog: &Program, r: &RunResult) -> String {
-    to_text_with(prog, r, &|_| String::new())
+/// The innermost frame of `v`'s stack that lies in the file `plan` (the one named on the
+/// command line), when the violation itself lies in another file (a model it loads): the
+/// plan's own line on the failing path.
+pub fn plan_frame<'a>(prog: &Program, v: &'a Violation, plan: &str) -> Option<&'a StackEntry> {
+    let normal = crate::compile::normalize(std::path::Path::new(plan));
+    let in_plan = |f: &str| f == plan || f == normal;
+    if in_plan(prog.file(v.loc)) {
+        return None;
+    }
+    v.stack.iter().find(|e| in_plan(prog.file(e.loc)))
 }
 
-/// Human-readable report, with `extra(v)` printed after each violation (the trace and the
-/// counterexample world, for plans).
-pub fn to_text_with(prog: &Program, r: &RunResult, extra: &dyn Fn(&Violation) -> String) -> String {
+/// The trace as numbered lines: `2. walk → (1,0)   at (1,0) facing east`.
+pub fn step_lines(steps: &[Step]) -> Vec<String> {
+    steps
+        .iter()
+        .enumerate()
+        .map(|(i, s)| match (s.moved, s.position, s.heading) {
+            (true, Some((x, y)), Some(h)) => format!("{}. {}   at ({x},{y}) facing {h}", i + 1, s.action),
+            (true, Some((x, y)), None) => format!("{}. {}   at ({x},{y})", i + 1, s.action),
+            _ => format!("{}. {}", i + 1, s.action),
+        })
+        .collect()
+}
+
+/// Human-readable report with the generic presenter and no plan file.
+pub fn to_text(prog: &Program, r: &RunResult) -> String {
+    to_text_with(prog, r, &Generic::default(), None)
+}
+
+/// Human-readable report. Each violation leads with the line of `plan` on its path (see
+/// [`plan_frame`]), then its own `file:line:col: kind: message`, its counterexample, stack,
+/// trace (shaped by `p`) and what `p` adds.
+pub fn to_text_with(prog: &Program, r: &RunResult, p: &dyn Presenter, plan: Option<&str>) -> String {
     let mut s = String::new();
     for v in &r.violations {
+        if let Some(e) = plan.and_then(|plan| plan_frame(prog, v, plan)) {
+            let at = if e.function == "<top>" { "at top level".to_string() } else { format!("in {}", e.function) };
+            s.push_str(&format!(
+                "{}:{}:{}: {}: {} ({at})\n",
+                prog.file(e.loc),
+                e.loc.line,
+                e.loc.col,
+                v.kind.as_str(),
+                v.message
+            ));
+        }
         s.push_str(&format!("{}:{}:{}: {}: {}\n", prog.file(v.loc), v.loc.line, v.loc.col, v.kind.as_str(), v.message));
         s.push_str(&format!("  counterexample: {}\n", cex_text(v)));
         if v.stack.len() > 1 {
@@ -80,7 +228,14 @@ pub fn to_text_with(prog: &Program, r: &RunResult, extra: &dyn Fn(&Violation) ->
                 s.push_str(&format!("    in {} at {}:{}:{}\n", e.function, prog.file(e.loc), e.loc.line, e.loc.col));
             }
         }
-        s.push_str(&extra(v));
+        if !v.trace.is_empty() {
+            let steps = p.steps(&v.trace);
+            s.push_str("  trace:\n");
+            for l in step_lines(&steps) {
+                s.push_str(&format!("    {l}\n"));
+            }
+            s.push_str(&p.after_trace(v, &steps));
+        }
     }
     if r.vacuous {
         s.push_str("verdict: verified vacuously: every path was pruned by an assumption\n");

@@ -1,10 +1,13 @@
 //! The Wumpus World case study (paper §II-D, §IV): what is specific to it on the output side —
-//! the action trace and the counterexample world drawn as a grid — and Table I (the figures of
+//! its [`Presenter`] (the action trace with the agent's room and heading, and the
+//! counterexample world drawn as a grid) — and Table I (the figures of
 //! the paper, and formatting ours beside them). No I/O: the binary runs the cells.
 
 use crate::engine::state::TraceEvent;
 use crate::engine::value::Value;
-use crate::ipvl::{Expr, InstrKind, Operand, Program};
+use crate::engine::Violation;
+use crate::ipvl::{Expr, InstrKind, Name, Operand, Program};
+use crate::report::{value_text, Presenter, Step};
 use crate::term::Const;
 use num::ToPrimitive;
 use std::fmt::Write;
@@ -41,11 +44,29 @@ impl World {
     }
 }
 
+/// The IPVL name of the global whose Lisp name is `lisp` (`*world-size*`), found through the
+/// program's source names so the compiler's mangling (`g_world_size`) is not assumed here.
+fn global(prog: &Program, lisp: &str) -> Option<Name> {
+    prog.source_names.iter().find(|(_, s)| s.eq_ignore_ascii_case(lisp)).map(|(n, _)| *n)
+}
+
+/// The globals of the Wumpus World model (`examples/wumpus/wumpus-world.lisp`) whose presence
+/// says a program is that model; a plan with only its own `perform` has none of them.
+pub const MODEL_GLOBALS: &[&str] =
+    &["*world-size*", "*agent-x*", "*agent-y*", "*facing*", "*wumpus-x*", "*wumpus-y*", "*gold-x*", "*gold-y*"];
+
+/// Whether `prog` is (a plan over) the Wumpus World model: it defines every one of
+/// [`MODEL_GLOBALS`] and a function `perform`.
+pub fn is_wumpus(prog: &Program) -> bool {
+    MODEL_GLOBALS.iter().all(|g| global(prog, g).is_some())
+        && prog.functions.iter().any(|f| prog.source_name(f.name).eq_ignore_ascii_case("perform"))
+}
+
 /// The world size a compiled model starts with (`*world-size*`'s initial value).
 pub fn world_size(prog: &Program) -> Option<i64> {
-    let name = prog.names.iter().position(|n| &**n == "g_world_size")?;
+    let name = global(prog, "*world-size*")?;
     prog.top.iter().find_map(|i| match &i.kind {
-        InstrKind::Assign { dst, expr: Expr::Operand(Operand::Int(v)), .. } if dst.0 as usize == name => v.to_i64(),
+        InstrKind::Assign { dst, expr: Expr::Operand(Operand::Int(v)), .. } if *dst == name => v.to_i64(),
         _ => None,
     })
 }
@@ -60,57 +81,120 @@ fn prop<'a>(d: &'a Value, key: &str) -> Option<&'a Value> {
 fn word(v: Option<&Value>) -> String {
     match v {
         Some(Value::Symbol(s)) => s.trim_start_matches(':').to_lowercase(),
-        Some(v) => v.to_string(),
+        Some(v) => value_text(v),
         None => "?".into(),
     }
 }
 
-fn truth(v: &Option<Value>) -> &'static str {
-    match v {
-        None => "…",
-        Some(Value::Scalar(t)) if t.as_bool() == Some(false) => "nil",
-        Some(_) => "t",
-    }
+fn is_nil(v: &Value) -> bool {
+    matches!(v, Value::Scalar(t) if t.as_bool() == Some(false))
 }
 
-/// The action trace of a violating path, one line per `perform`, and the rooms the agent
-/// occupied (starting at (0, 0)), replaying walks and turns.
-pub fn trace_lines(trace: &[TraceEvent]) -> (Vec<String>, Vec<(i64, i64)>) {
-    let (mut x, mut y, mut facing) = (0i64, 0i64, 0i64);
-    let mut rooms = vec![(0, 0)];
-    let mut lines = Vec::new();
+const HEADINGS: [&str; 4] = ["north", "east", "south", "west"];
+
+/// The steps of a Wumpus World trace: each `perform` of an action designator, replaying
+/// walks and turns from the entrance (0, 0) facing north as the model does (`*facing*` 0
+/// north, 1 east; a walk that returns nil bumped into a wall). A call the model would not
+/// accept is shown as the generic `(perform …) → …`.
+pub fn steps(trace: &[TraceEvent]) -> Vec<Step> {
+    let (mut x, mut y, mut facing) = (0i64, 0i64, 0usize);
+    let mut out = Vec::new();
     for e in trace {
-        let Some(d) = e.args.first() else { continue };
-        let line = match word(prop(d, ":TYPE")).as_str() {
-            "turning" => {
+        let result = e.result.as_ref().map(value_text);
+        let res = result.clone().unwrap_or_else(|| "…".into());
+        let d = e.args.first().filter(|_| e.args.len() == 1);
+        let kind = d.map(|d| word(prop(d, ":TYPE"))).unwrap_or_default();
+        let mut moved = false;
+        let action = match (kind.as_str(), d) {
+            ("turning", Some(d)) => {
                 let dir = word(prop(d, ":DIRECTION"));
-                facing = (facing + if dir == "right" { 1 } else { 3 }) % 4;
+                match dir.as_str() {
+                    "right" => facing = (facing + 1) % 4,
+                    "left" => facing = (facing + 3) % 4,
+                    _ => {}
+                }
+                moved = true;
                 format!("turn {dir}")
             }
-            "walking" => {
-                let moved = truth(&e.result);
-                if moved == "t" || moved == "…" {
+            ("walking", Some(_)) => {
+                moved = true;
+                // Still running (no result): the violation is in the room it walked into.
+                if e.result.as_ref().is_some_and(is_nil) {
+                    "walk → bump".to_string()
+                } else {
                     match facing {
                         0 => y += 1,
                         1 => x += 1,
                         2 => y -= 1,
                         _ => x -= 1,
                     }
-                    rooms.push((x, y));
                     format!("walk → ({x},{y})")
-                } else {
-                    "walk → bump".to_string()
                 }
             }
-            "perceive" => format!("perceive {} → {}", word(prop(d, ":SIGNAL")), truth(&e.result)),
-            "grabbing" => format!("grab → {}", truth(&e.result)),
-            "shooting" => format!("shoot → {}", truth(&e.result)),
-            "climbing" => format!("climb → {}", truth(&e.result)),
-            _ => format!("perform {d} → {}", truth(&e.result)),
+            ("perceive", Some(d)) => format!("perceive {} → {res}", word(prop(d, ":SIGNAL"))),
+            ("grabbing", Some(_)) => format!("grab → {res}"),
+            ("shooting", Some(_)) => format!("shoot → {res}"),
+            ("climbing", Some(_)) => format!("climb → {res}"),
+            _ => {
+                let mut call = "(perform".to_string();
+                for a in e.args.iter() {
+                    call.push(' ');
+                    call.push_str(&value_text(a));
+                }
+                format!("{call}) → {res}")
+            }
         };
-        lines.push(line);
+        out.push(Step { action, result, position: Some((x, y)), heading: Some(HEADINGS[facing]), moved });
     }
-    (lines, rooms)
+    out
+}
+
+/// The action trace of a violating path, one line per `perform` (unnumbered), and the rooms
+/// the agent occupied (starting at (0, 0)).
+pub fn trace_lines(trace: &[TraceEvent]) -> (Vec<String>, Vec<(i64, i64)>) {
+    let steps = steps(trace);
+    (steps.iter().map(|s| s.action.clone()).collect(), rooms(&steps))
+}
+
+/// The rooms the agent occupied: the entrance, then each room a walk entered.
+fn rooms(steps: &[Step]) -> Vec<(i64, i64)> {
+    let mut rooms = vec![(0, 0)];
+    for s in steps {
+        if let Some(p) = s.position.filter(|p| rooms.last() != Some(p)) {
+            rooms.push(p);
+        }
+    }
+    rooms
+}
+
+/// The Wumpus World's [`Presenter`]: the replayed trace and the counterexample world drawn as
+/// a grid.
+pub struct WumpusPresenter {
+    /// The model's `*world-size*`, if it starts with a literal one.
+    pub size: Option<i64>,
+}
+
+impl WumpusPresenter {
+    pub fn new(prog: &Program) -> WumpusPresenter {
+        WumpusPresenter { size: world_size(prog) }
+    }
+}
+
+impl Presenter for WumpusPresenter {
+    fn steps(&self, trace: &[TraceEvent]) -> Vec<Step> {
+        steps(trace)
+    }
+
+    fn after_trace(&self, v: &Violation, steps: &[Step]) -> String {
+        let mut s = String::new();
+        if let Some(w) = self.size.and_then(|n| World::from_counterexample(&v.counterexample, n)) {
+            s.push_str("  world:\n");
+            for l in draw(&w, &rooms(steps)).lines() {
+                let _ = writeln!(s, "    {l}");
+            }
+        }
+        s
+    }
 }
 
 /// Draws `w` with the agent's path (`rooms`, the last one where the violation happened).

@@ -1,6 +1,8 @@
 //! The `seecer` binary end to end: the paper's listings, exit codes, JSON schema, bounds and
 //! bad input.
 
+mod common;
+
 use serde_json::Value;
 use std::process::{Command, Output};
 
@@ -193,4 +195,172 @@ fn strategy_bfs_gives_the_same_verdicts() {
         assert_eq!(out.status.code(), Some(code), "{f}");
     }
     assert_eq!(seecer(&["run", "examples/ipvl/listing3.ipvl", "--strategy", "astar"]).status.code(), Some(3));
+}
+
+/// The lines of README.md's table rows that start with `` | `NAME` | ``: the names listed.
+fn readme_table_names() -> Vec<String> {
+    let readme = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/README.md")).unwrap();
+    readme
+        .lines()
+        .filter_map(|l| l.strip_prefix("| `"))
+        .filter_map(|l| l.split_once("` |").map(|(n, _)| n.to_string()))
+        .collect()
+}
+
+#[test]
+fn readme_lists_every_violation_kind_and_incomplete_reason() {
+    use seecer::engine::{Incomplete, ViolationKind};
+    let listed = readme_table_names();
+    for k in ViolationKind::ALL {
+        assert!(listed.iter().any(|n| n == k.as_str()), "README.md's kind table lacks `{}`", k.as_str());
+    }
+    let reasons = [
+        Incomplete::Timeout(1.0),
+        Incomplete::MaxPaths(1),
+        Incomplete::MaxSteps(1),
+        Incomplete::MaxDepth(1),
+        Incomplete::MaxMemory(1 << 20),
+        Incomplete::MaxFrontier(1),
+        Incomplete::Cancelled,
+        Incomplete::SolverUnknown("timeout".into()),
+    ];
+    for (i, r) in reasons.iter().enumerate() {
+        // Exhaustive: a new reason does not compile until it is listed above.
+        let pos = match r {
+            Incomplete::Timeout(_) => 0,
+            Incomplete::MaxPaths(_) => 1,
+            Incomplete::MaxSteps(_) => 2,
+            Incomplete::MaxDepth(_) => 3,
+            Incomplete::MaxMemory(_) => 4,
+            Incomplete::MaxFrontier(_) => 5,
+            Incomplete::Cancelled => 6,
+            Incomplete::SolverUnknown(_) => 7,
+        };
+        assert_eq!(pos, i);
+        let text = r.to_string();
+        let word = text.split(':').next().unwrap();
+        assert!(listed.iter().any(|n| n == word), "README.md's reason table lacks `{word}` ({text})");
+    }
+}
+
+#[test]
+fn violation_in_a_loaded_file_leads_with_the_plans_line() {
+    let lib = write_temp("two-lib.lisp", "(defun check (x)\n  (assert (< x 3) () \"x is too big\"))\n");
+    let plan =
+        write_temp("two-plan.lisp", "(load \"two-lib.lisp\")\n(defun run (y)\n  (check y))\n(run (sym-int 'y 0 5))\n");
+    let out = seecer(&["verify", &plan]);
+    assert_eq!(out.status.code(), Some(1));
+    let s = String::from_utf8_lossy(&out.stdout);
+    let lines: Vec<&str> = s.lines().collect();
+    assert_eq!(lines[0], format!("{plan}:3:3: assert: x is too big (in run)"), "{s}");
+    assert_eq!(lines[1], format!("{lib}:2:3: assert: x is too big"), "{s}");
+    assert!(lines[2].starts_with("  counterexample: y = "), "{s}");
+
+    // An assertion in the plan itself: just its line.
+    let own = write_temp("two-own.lisp", "(load \"two-lib.lisp\")\n(assert (< (sym-int 'z 0 5) 2))\n");
+    let out = seecer(&["verify", &own]);
+    let s = String::from_utf8_lossy(&out.stdout);
+    assert!(s.starts_with(&format!("{own}:2:1: assert: ")), "{s}");
+    assert!(s.lines().nth(1).unwrap().starts_with("  counterexample: z = "), "{s}");
+}
+
+#[test]
+fn a_plans_own_perform_is_traced_as_it_is() {
+    let f = write_temp(
+        "own-perform.lisp",
+        "(defun perform (x) (cond ((eq x :a) 2) ((eq x :b) :left) (t :cup)))
+(let ((r (sym-int 'r)))
+  (perform :a)
+  (perform :b)
+  (perform (list 1 \"s\"))
+  (let ((v (perform :c)))
+    (assert (not (and (eq v :cup) (> r 3))) () \"cup with big r\")))
+",
+    );
+    let out = seecer(&["verify", &f]);
+    let s = String::from_utf8_lossy(&out.stdout);
+    assert!(
+        s.contains(
+            "  trace:\n    1. (perform :a) → 2\n    2. (perform :b) → :left\n    3. (perform (1 \"s\")) → :cup\n    4. (perform :c) → :cup\nverdict: violated\n"
+        ),
+        "{s}"
+    );
+    for bad in ["walk", "turn", " at (", "world:"] {
+        assert!(!s.contains(bad), "{bad:?} in\n{s}");
+    }
+    let j = json_of(&seecer(&["verify", &f, "--json"]));
+    let t = j["violations"][0]["trace"].as_array().unwrap();
+    assert_eq!(t.len(), 4);
+    assert_eq!(t[0]["step"], 1);
+    assert_eq!(t[0]["result"], "2");
+    assert_eq!(t[3]["result"], ":cup");
+    assert_eq!(t[3]["action"], "(perform :c) → :cup");
+    assert!(t.iter().all(|e| e.get("position").is_none() && e.get("heading").is_none()), "{t:?}");
+}
+
+#[test]
+fn only_a_perform_is_traced() {
+    // A plan without `perform`: no trace (its other functions are not recorded).
+    let f = write_temp("no-perform.lisp", "(defun act (x) x)\n(act 1)\n(assert (< (sym-int 'n 0 3) 2))\n");
+    let j = json_of(&seecer(&["verify", &f, "--json"]));
+    assert_eq!(j["violations"][0]["trace"], serde_json::json!([]));
+    let s = String::from_utf8_lossy(&seecer(&["verify", &f]).stdout).to_string();
+    assert!(!s.contains("trace:"), "{s}");
+}
+
+#[test]
+fn vacuous_verification_warns_on_stderr_and_in_json() {
+    let f = write_temp("vacuous.lisp", "(let ((x (sym-int 'x 5 1)))\n  (assert (= x 0)))\n");
+    let out = seecer(&["verify", &f]);
+    assert_eq!(out.status.code(), Some(0));
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        err.contains(&format!("{f}:1:1: warning: verified vacuously: every path was pruned by an assumption\n")),
+        "{err}"
+    );
+    assert!(String::from_utf8_lossy(&out.stdout).contains("verdict: verified vacuously"));
+    let out = seecer(&["verify", &f, "--json"]);
+    assert_eq!(json_of(&out)["vacuous"], true);
+    // Not vacuous: no warning.
+    let g = write_temp("not-vacuous.lisp", "(assert (< (sym-int 'x 0 3) 9))\n");
+    let out = seecer(&["verify", &g]);
+    assert_eq!(out.status.code(), Some(0));
+    assert!(!String::from_utf8_lossy(&out.stderr).contains("vacuously"));
+    assert_eq!(json_of(&seecer(&["verify", &g, "--json"]))["vacuous"], false);
+}
+
+/// A counterexample value of `--json` as the Lisp text the SBCL prelude replays.
+fn lisp_of_json(v: &Value) -> String {
+    match v {
+        Value::Bool(true) => "t".into(),
+        Value::Bool(false) => "nil".into(),
+        Value::Number(n) => n.to_string(),
+        Value::String(s) => s.clone(),
+        other => panic!("unexpected counterexample value {other}"),
+    }
+}
+
+#[test]
+fn json_reals_are_exact_and_replay_in_sbcl() {
+    let cases = [
+        // The nearest float, 0.333…, would not replay: it is not 1/3.
+        ("(let ((r (sym-real 'r)))\n  (assert (/= r (/ 1 3))))\n", "r", "1/3"),
+        ("(let ((r (sym-real 'r)))\n  (assert (/= (* 3 r) 1)))\n", "r", "1/3"),
+        ("(let ((r (sym-real 'r)))\n  (assert (/= (* 2 r) -5)))\n", "r", "-5/2"),
+        ("(let ((r (sym-real 'r)) (b (sym-bool 'b)))\n  (assert (or (not b) (/= r 7))))\n", "r", "7"),
+    ];
+    for (i, (text, name, want)) in cases.iter().enumerate() {
+        let f = write_temp(&format!("real-{i}.lisp"), text);
+        let j = json_of(&seecer(&["verify", &f, "--json"]));
+        let v = &j["violations"][0];
+        let cex = v["counterexample"].as_object().unwrap();
+        assert_eq!(lisp_of_json(&cex[*name]), *want, "{v}");
+        let assignment: Vec<String> = cex.iter().map(|(k, v)| format!("{k}={}", lisp_of_json(v))).collect();
+        let runs = common::sbcl::replay(&f, &[], &[assignment.join(" ")]);
+        assert_eq!(runs.len(), 1, "{runs:?}");
+        assert!(
+            matches!(&runs[0], common::sbcl::Run::Violation(k, _) if k == "assert"),
+            "{f}: {assignment:?} does not replay: {runs:?}"
+        );
+    }
 }

@@ -7,10 +7,13 @@ mod common;
 use common::sbcl::differential;
 use seecer::cancel::CancelToken;
 use seecer::compile::{Compiler, Options};
+use seecer::engine::state::TraceEvent;
+use seecer::engine::value::{Designator, Value};
 use seecer::engine::{self, Verdict};
-use seecer::wumpus::{draw, trace_lines, World};
+use seecer::wumpus::{draw, is_wumpus, steps, trace_lines, world_size, World};
 use std::path::Path;
 use std::process::Command;
+use std::sync::Arc;
 
 const PLANS: [&str; 4] = ["slalom", "slalom-faulty", "column-wise", "column-wise-faulty"];
 
@@ -18,14 +21,17 @@ fn plan_path(p: &str) -> String {
     format!("{}/examples/wumpus/{p}.lisp", env!("CARGO_MANIFEST_DIR"))
 }
 
-fn verify(plan: &str, size: u32, pits: u32, first: bool) -> engine::RunResult {
-    let path = plan_path(plan);
+fn compile_at(path: &str, size: u32, pits: u32) -> seecer::ipvl::Program {
     let opts = Options {
         root: None,
         set: vec![("world-size".into(), size.to_string()), ("pit-count".into(), pits.to_string())],
     };
-    let out = seecer::loader::compile(&mut Compiler::new(), &seecer::loader::DiskSource, &path, &opts);
-    let prog = out.program.unwrap_or_else(|| panic!("{plan}: {:?}", out.diagnostics));
+    let out = seecer::loader::compile(&mut Compiler::new(), &seecer::loader::DiskSource, path, &opts);
+    out.program.unwrap_or_else(|| panic!("{path}: {:?}", out.diagnostics))
+}
+
+fn verify(plan: &str, size: u32, pits: u32, first: bool) -> engine::RunResult {
+    let prog = compile_at(&plan_path(plan), size, pits);
     let opts = engine::Options { first, trace: Some("perform".into()), ..engine::Options::default() };
     engine::run(&prog, opts, &CancelToken::new())
 }
@@ -146,10 +152,20 @@ fn cli_verify_prints_trace_and_world_and_table_runs() {
         .unwrap();
     assert_eq!(out.status.code(), Some(1));
     let s = String::from_utf8_lossy(&out.stdout);
+    // The plan's own line on the failing path first, then the model's assertion.
+    let lines: Vec<&str> = s.lines().collect();
+    let plan = plan_path("slalom-faulty");
+    assert!(lines[0].starts_with(&format!("{plan}:")) && lines[0].contains(": assert: the agent walked into"), "{s}");
+    assert!(lines[0].ends_with("(in go-home)"), "{s}");
+    let model = plan_path("wumpus-world");
+    assert!(lines[1].starts_with(&format!("{model}:")) && lines[1].contains(": assert: the agent walked into"), "{s}");
+    assert!(lines[2].starts_with("  counterexample: "), "{s}");
     for want in [
         "the agent walked into",
-        "  trace:\n    perceive glitter → nil\n",
+        "  trace:\n    1. perceive glitter → nil\n",
         "walk → (0,1)",
+        "4. walk → (0,1)   at (0,1) facing north\n",
+        "17. turn right   at (0,3) facing east\n",
         "  world:\n",
         "legend: A entrance",
         "verdict: violated",
@@ -167,7 +183,22 @@ fn cli_verify_prints_trace_and_world_and_table_runs() {
     for k in ["wumpus-x", "wumpus-y", "gold-x", "gold-y", "pit-1-x", "pit-1-y"] {
         assert!(v["counterexample"][k].is_i64(), "{k}: {v}");
     }
-    assert!(v["trace"].as_array().unwrap().len() > 3);
+    let trace = v["trace"].as_array().unwrap();
+    assert!(trace.len() > 3);
+    for (i, e) in trace.iter().enumerate() {
+        assert_eq!(e["step"], i + 1, "{e}");
+        assert!(e["position"].as_array().is_some_and(|p| p.len() == 2) && e["heading"].is_string(), "{e}");
+    }
+    // The violation (walking into the Wumpus or a pit) is in the room of the last step.
+    let last = trace.last().unwrap();
+    let at = |k: &str| v["counterexample"][k].as_i64().unwrap();
+    let room = [last["position"][0].as_i64().unwrap(), last["position"][1].as_i64().unwrap()];
+    let msg = v["message"].as_str().unwrap();
+    if msg.contains("Wumpus") {
+        assert_eq!(room, [at("wumpus-x"), at("wumpus-y")], "{v}");
+    } else {
+        assert!(msg.contains("pit") && room == [at("pit-1-x"), at("pit-1-y")], "{v}");
+    }
 
     let dir = std::env::temp_dir().join(format!("seecer-table-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
@@ -207,4 +238,76 @@ fn table_exits_1_when_a_plan_does_not_behave_as_named() {
         .output()
         .unwrap();
     assert_eq!(out.status.code(), Some(1), "{}", String::from_utf8_lossy(&out.stderr));
+}
+
+fn action(props: &[(&str, &str)]) -> Value {
+    Value::Desig(Arc::new(Designator {
+        kind: Arc::from("ACTION"),
+        props: props.iter().map(|(k, v)| (Arc::from(*k), Value::Symbol(Arc::from(*v)))).collect(),
+    }))
+}
+
+fn event(a: Value, result: Option<bool>) -> TraceEvent {
+    TraceEvent { args: Arc::from(vec![a]), result: result.map(Value::bool) }
+}
+
+#[test]
+fn steps_replay_position_and_heading() {
+    let turn = |d| action(&[(":TYPE", "TURNING"), (":DIRECTION", d)]);
+    let walk = || action(&[(":TYPE", "WALKING")]);
+    let trace = vec![
+        event(turn("RIGHT"), Some(true)),
+        event(walk(), Some(true)),
+        event(walk(), Some(false)),
+        event(turn("LEFT"), Some(true)),
+        event(turn("LEFT"), Some(true)),
+        event(action(&[(":TYPE", "PERCEIVE"), (":SIGNAL", "BREEZE")]), Some(false)),
+        event(walk(), Some(true)),
+        event(turn("LEFT"), Some(true)),
+        event(walk(), None),
+    ];
+    let got: Vec<(String, (i64, i64), &str, bool)> =
+        steps(&trace).into_iter().map(|s| (s.action, s.position.unwrap(), s.heading.unwrap(), s.moved)).collect();
+    let want = [
+        ("turn right", (0, 0), "east", true),
+        ("walk → (1,0)", (1, 0), "east", true),
+        ("walk → bump", (1, 0), "east", true),
+        ("turn left", (1, 0), "north", true),
+        ("turn left", (1, 0), "west", true),
+        ("perceive breeze → nil", (1, 0), "west", false),
+        ("walk → (0,0)", (0, 0), "west", true),
+        ("turn left", (0, 0), "south", true),
+        // Still running (the violation is inside it): the agent is in the room it entered.
+        ("walk → (0,-1)", (0, -1), "south", true),
+    ];
+    let want: Vec<(String, (i64, i64), &str, bool)> =
+        want.iter().map(|(a, p, h, m)| (a.to_string(), *p, *h, *m)).collect();
+    assert_eq!(got, want);
+    let lines = seecer::report::step_lines(&steps(&trace));
+    assert_eq!(lines[1], "2. walk → (1,0)   at (1,0) facing east");
+    assert_eq!(lines[5], "6. perceive breeze → nil");
+    // Something the model does not perform reads as the call it is.
+    let odd = steps(&[TraceEvent { args: Arc::from(vec![Value::Symbol(Arc::from(":CUP"))]), result: None }]);
+    assert_eq!(odd[0].action, "(perform :cup) → …");
+}
+
+#[test]
+fn the_model_is_recognised_by_its_lisp_globals() {
+    for n in [3, 5] {
+        let prog = compile_at(&plan_path("slalom"), n, 1);
+        assert!(is_wumpus(&prog));
+        assert_eq!(world_size(&prog), Some(n as i64));
+    }
+    let dir = std::env::temp_dir().join(format!("seecer-not-wumpus-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    // A plan with its own `perform` and a `*world-size*`, but not the model's other globals.
+    let f = dir.join("own.lisp");
+    std::fs::write(
+        &f,
+        "(defparameter *world-size* 3)\n(defparameter *pit-count* 0)\n(defun perform (x) x)\n(perform :walk)\n",
+    )
+    .unwrap();
+    let prog = compile_at(&f.to_string_lossy(), 3, 0);
+    assert!(!is_wumpus(&prog));
+    assert_eq!(world_size(&prog), Some(3));
 }
