@@ -14,8 +14,12 @@ use serde_json::{json, Map, Value};
 /// One traced call as a report shows it.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Step {
-    /// What the call did (`turn right`, `(perform :a) → 2`).
+    /// The action's short name (`walk`, `turn`; `perform` for a generic call).
     pub action: String,
+    /// The call's arguments in Lisp syntax.
+    pub args: Vec<String>,
+    /// What the call did, as the text report shows it (`turn right`, `(perform :a) → 2`).
+    pub text: String,
     /// The call's result in Lisp syntax; `None` if it was still running at the violation.
     pub result: Option<String>,
     /// The agent's room after the step, when the case study tracks one.
@@ -61,20 +65,25 @@ pub fn value_text(v: &LispValue) -> String {
     }
 }
 
+/// `(f a b) → result` (`…` for a call still running).
+pub fn call_text(function: &str, args: &[String], result: Option<&str>) -> String {
+    let mut call = format!("({function}");
+    for a in args {
+        call.push(' ');
+        call.push_str(a);
+    }
+    format!("{call}) → {}", result.unwrap_or("…"))
+}
+
 impl Presenter for Generic {
     fn steps(&self, trace: &[TraceEvent]) -> Vec<Step> {
         trace
             .iter()
             .map(|e| {
-                let mut call = format!("({}", self.function);
-                for a in e.args.iter() {
-                    call.push(' ');
-                    call.push_str(&value_text(a));
-                }
-                call.push(')');
+                let args: Vec<String> = e.args.iter().map(value_text).collect();
                 let result = e.result.as_ref().map(value_text);
-                let action = format!("{call} → {}", result.as_deref().unwrap_or("…"));
-                Step { action, result, position: None, heading: None, moved: false }
+                let text = call_text(&self.function, &args, result.as_deref());
+                Step { action: self.function.clone(), args, text, result, position: None, heading: None, moved: false }
             })
             .collect()
     }
@@ -101,13 +110,11 @@ fn step_json(i: usize, s: &Step) -> Value {
     let mut o = Map::new();
     o.insert("step".into(), json!(i + 1));
     o.insert("action".into(), json!(s.action));
+    o.insert("args".into(), json!(s.args));
     o.insert("result".into(), json!(s.result));
-    if let Some((x, y)) = s.position {
-        o.insert("position".into(), json!([x, y]));
-    }
-    if let Some(h) = s.heading {
-        o.insert("heading".into(), json!(h));
-    }
+    o.insert("text".into(), json!(s.text));
+    o.insert("position".into(), json!(s.position.map(|(x, y)| [x, y])));
+    o.insert("heading".into(), json!(s.heading));
     Value::Object(o)
 }
 
@@ -185,15 +192,16 @@ pub fn plan_frame<'a>(prog: &Program, v: &'a Violation, plan: &str) -> Option<&'
     v.stack.iter().find(|e| in_plan(prog.file(e.loc)))
 }
 
-/// The trace as numbered lines: `2. walk → (1,0)   at (1,0) facing east`.
+/// The trace as numbered lines: `2. walk → (1,0)   at (1,0) facing east` (the position only
+/// after a step that moved or turned the agent).
 pub fn step_lines(steps: &[Step]) -> Vec<String> {
     steps
         .iter()
         .enumerate()
         .map(|(i, s)| match (s.moved, s.position, s.heading) {
-            (true, Some((x, y)), Some(h)) => format!("{}. {}   at ({x},{y}) facing {h}", i + 1, s.action),
-            (true, Some((x, y)), None) => format!("{}. {}   at ({x},{y})", i + 1, s.action),
-            _ => format!("{}. {}", i + 1, s.action),
+            (true, Some((x, y)), Some(h)) => format!("{}. {}   at ({x},{y}) facing {h}", i + 1, s.text),
+            (true, Some((x, y)), None) => format!("{}. {}   at ({x},{y})", i + 1, s.text),
+            _ => format!("{}. {}", i + 1, s.text),
         })
         .collect()
 }

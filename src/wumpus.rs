@@ -7,7 +7,7 @@ use crate::engine::state::TraceEvent;
 use crate::engine::value::Value;
 use crate::engine::Violation;
 use crate::ipvl::{Expr, InstrKind, Name, Operand, Program};
-use crate::report::{value_text, Presenter, Step};
+use crate::report::{call_text, value_text, Presenter, Step};
 use crate::term::Const;
 use num::ToPrimitive;
 use std::fmt::Write;
@@ -104,8 +104,9 @@ pub fn steps(trace: &[TraceEvent]) -> Vec<Step> {
         let res = result.clone().unwrap_or_else(|| "…".into());
         let d = e.args.first().filter(|_| e.args.len() == 1);
         let kind = d.map(|d| word(prop(d, ":TYPE"))).unwrap_or_default();
+        let args: Vec<String> = e.args.iter().map(value_text).collect();
         let mut moved = false;
-        let action = match (kind.as_str(), d) {
+        let text = match (kind.as_str(), d) {
             ("turning", Some(d)) => {
                 let dir = word(prop(d, ":DIRECTION"));
                 match dir.as_str() {
@@ -135,16 +136,13 @@ pub fn steps(trace: &[TraceEvent]) -> Vec<Step> {
             ("grabbing", Some(_)) => format!("grab → {res}"),
             ("shooting", Some(_)) => format!("shoot → {res}"),
             ("climbing", Some(_)) => format!("climb → {res}"),
-            _ => {
-                let mut call = "(perform".to_string();
-                for a in e.args.iter() {
-                    call.push(' ');
-                    call.push_str(&value_text(a));
-                }
-                format!("{call}) → {res}")
-            }
+            _ => call_text("perform", &args, result.as_deref()),
         };
-        out.push(Step { action, result, position: Some((x, y)), heading: Some(HEADINGS[facing]), moved });
+        let action = match text.split_once(' ') {
+            Some((w, _)) if !w.starts_with('(') => w.to_string(),
+            _ => "perform".to_string(),
+        };
+        out.push(Step { action, args, text, result, position: Some((x, y)), heading: Some(HEADINGS[facing]), moved });
     }
     out
 }
@@ -153,7 +151,7 @@ pub fn steps(trace: &[TraceEvent]) -> Vec<Step> {
 /// the agent occupied (starting at (0, 0)).
 pub fn trace_lines(trace: &[TraceEvent]) -> (Vec<String>, Vec<(i64, i64)>) {
     let steps = steps(trace);
-    (steps.iter().map(|s| s.action.clone()).collect(), rooms(&steps))
+    (steps.iter().map(|s| s.text.clone()).collect(), rooms(&steps))
 }
 
 /// The rooms the agent occupied: the entrance, then each room a walk entered.

@@ -294,8 +294,10 @@ fn a_plans_own_perform_is_traced_as_it_is() {
     assert_eq!(t[0]["step"], 1);
     assert_eq!(t[0]["result"], "2");
     assert_eq!(t[3]["result"], ":cup");
-    assert_eq!(t[3]["action"], "(perform :c) → :cup");
-    assert!(t.iter().all(|e| e.get("position").is_none() && e.get("heading").is_none()), "{t:?}");
+    assert_eq!(t[3]["text"], "(perform :c) → :cup");
+    assert_eq!(t[3]["action"], "perform");
+    assert_eq!(t[2]["args"], serde_json::json!(["(1 \"s\")"]));
+    assert!(t.iter().all(|e| e["position"].is_null() && e["heading"].is_null()), "{t:?}");
 }
 
 #[test]

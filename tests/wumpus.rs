@@ -188,6 +188,7 @@ fn cli_verify_prints_trace_and_world_and_table_runs() {
     for (i, e) in trace.iter().enumerate() {
         assert_eq!(e["step"], i + 1, "{e}");
         assert!(e["position"].as_array().is_some_and(|p| p.len() == 2) && e["heading"].is_string(), "{e}");
+        assert!(e["text"].is_string() && e["action"].is_string() && e["args"].is_array(), "{e}");
     }
     // The violation (walking into the Wumpus or a pit) is in the room of the last step.
     let last = trace.last().unwrap();
@@ -267,7 +268,7 @@ fn steps_replay_position_and_heading() {
         event(walk(), None),
     ];
     let got: Vec<(String, (i64, i64), &str, bool)> =
-        steps(&trace).into_iter().map(|s| (s.action, s.position.unwrap(), s.heading.unwrap(), s.moved)).collect();
+        steps(&trace).into_iter().map(|s| (s.text, s.position.unwrap(), s.heading.unwrap(), s.moved)).collect();
     let want = [
         ("turn right", (0, 0), "east", true),
         ("walk → (1,0)", (1, 0), "east", true),
@@ -288,7 +289,9 @@ fn steps_replay_position_and_heading() {
     assert_eq!(lines[5], "6. perceive breeze → nil");
     // Something the model does not perform reads as the call it is.
     let odd = steps(&[TraceEvent { args: Arc::from(vec![Value::Symbol(Arc::from(":CUP"))]), result: None }]);
-    assert_eq!(odd[0].action, "(perform :cup) → …");
+    assert_eq!((odd[0].action.as_str(), odd[0].text.as_str()), ("perform", "(perform :cup) → …"));
+    assert_eq!(steps(&trace)[1].action, "walk");
+    assert_eq!(steps(&trace)[5].args, vec!["(a action (type perceive) (signal breeze))".to_string()]);
 }
 
 #[test]
