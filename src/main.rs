@@ -299,11 +299,7 @@ fn verify(prog: &seecer::ipvl::Program, args: &RunArgs, plan: &str) -> u8 {
     if show && r.time.as_secs_f64() >= 1.0 {
         eprint!("\r\x1b[2K");
     }
-    let presenter: Box<dyn seecer::report::Presenter> = if seecer::wumpus::is_wumpus(prog) {
-        Box::new(seecer::wumpus::WumpusPresenter::new(prog))
-    } else {
-        Box::new(seecer::report::Generic::default())
-    };
+    let presenter = seecer::wumpus::presenter_for(prog);
     if r.vacuous {
         eprintln!("{plan}:1:1: warning: verified vacuously: every path was pruned by an assumption");
     }

@@ -165,6 +165,16 @@ fn rooms(steps: &[Step]) -> Vec<(i64, i64)> {
     rooms
 }
 
+/// The presenter for `prog`: the Wumpus World's when the program is that model, else the
+/// generic one (the CLI and the language server choose alike).
+pub fn presenter_for(prog: &Program) -> Box<dyn Presenter> {
+    if is_wumpus(prog) {
+        Box::new(WumpusPresenter::new(prog))
+    } else {
+        Box::new(crate::report::Generic::default())
+    }
+}
+
 /// The Wumpus World's [`Presenter`]: the replayed trace and the counterexample world drawn as
 /// a grid.
 pub struct WumpusPresenter {

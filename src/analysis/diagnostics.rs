@@ -226,7 +226,8 @@ pub fn redefinitions(root: &str, texts: &[(String, Arc<str>)]) -> Vec<(String, u
 }
 
 pub fn violation_json(prog: &Program, v: &Violation, texts: Option<&BTreeMap<String, Text>>, enc: Encoding) -> Value {
-    let mut o = crate::report::violation_json(prog, v);
+    let presenter = crate::wumpus::presenter_for(prog);
+    let mut o = crate::report::violation_json(prog, v, presenter.as_ref());
     o["path"] = json!(file_of(prog, v.loc));
     if let Some(t) = texts {
         let r = loc_range(t, prog, v.loc, enc);
