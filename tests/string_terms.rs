@@ -103,3 +103,18 @@ fn string_constants_round_trip_through_z3() {
         assert!(matches!(z.check(&pc, &Term::not(&len), None), SatResult::Unsat), "{text:?}");
     }
 }
+
+/// A string Z3 cannot represent (a character past U+2FFFF) and an operator over sorts Z3 has
+/// no meaning for are never answered `Unsat` (a stand-in `false` would hide violations).
+#[test]
+fn untranslatable_terms_are_unknown_not_unsat() {
+    let mut z = Z3Solver::new(&CancelToken::new());
+    let x = Term::var("x", Sort::Str);
+    let wide = Term::eq(&x, &s("\u{E0041}"));
+    assert!(matches!(z.check(&PathCond::new(), &wide, None), SatResult::Unknown(_)));
+    // The same solver still answers ordinary queries afterwards.
+    assert!(matches!(z.check(&PathCond::new(), &Term::eq(&x, &s("a")), None), SatResult::Sat(_)));
+    // A constraint on the path that cannot be translated poisons the query too.
+    let pc = PathCond::new().and(wide);
+    assert!(matches!(z.check(&pc, &Term::eq(&x, &s("a")), None), SatResult::Unknown(_)));
+}

@@ -347,13 +347,13 @@ impl<'a> Executor<'a> {
         let Some(f) = c.target else {
             let name = prog.name(c.func);
             return match self.builtin(st, name, &args) {
-                // A built-in whose argument check failed has reported its violation.
-                None if super::BUILTINS.contains(&name) => Flow::End,
+                // Not a built-in (`builtin` answers `Some` for every name in `BUILTINS`).
                 None => {
                     let shown = prog.source_name(c.func);
                     self.error(st, ViolationKind::UnknownFunction, format!("call of unknown function `{shown}`"));
                     Flow::End
                 }
+                // A built-in whose argument check failed has reported its violation.
                 Some(None) => Flow::End,
                 Some(Some(v)) => {
                     if let InstrKind::Assign { dst, is_let, .. } = &prog.body(st.func)[st.ip].kind {

@@ -12,7 +12,7 @@ use super::{PathCond, SatResult, Solver, SolverStats};
 use crate::cancel::CancelToken;
 use crate::term::{Const, Kind, Model, Op, Sort, Term};
 use num::{BigInt, BigRational};
-use rustc_hash::FxHashMap;
+use rustc_hash::{FxHashMap, FxHashSet};
 use std::ffi::CStr;
 use std::ptr::NonNull;
 use std::sync::Arc;
@@ -46,6 +46,11 @@ pub struct Z3Solver {
     cache: FxHashMap<u64, (Term, Z)>,
     /// Every variable Z3 has seen, by name: the model reports a value for each.
     vars: FxHashMap<Arc<str>, Z>,
+    /// Ids of terms that have no faithful translation (an operator applied to sorts Z3 has no
+    /// meaning for, or a string character past Z3's range), and of every term above one. A
+    /// query that involves one is answered `Unknown`: a stand-in `false` could make a real
+    /// violation look unsatisfiable.
+    poisoned: FxHashSet<u64>,
     /// Term ids of the constraints asserted, one per push level.
     stack: Vec<u64>,
     cancel: CancelToken,
@@ -63,6 +68,7 @@ impl Z3Solver {
             ctx,
             cache: FxHashMap::default(),
             vars: FxHashMap::default(),
+            poisoned: FxHashSet::default(),
             stack: Vec::new(),
             cancel: cancel.clone(),
             slot,
@@ -84,7 +90,13 @@ impl Z3Solver {
                     Const::Bool(b) => Z::B(Bool::from_bool(*b)),
                     Const::Int(i) => Z::I(Int::from_big_int(i)),
                     Const::Real(r) => Z::R(Real::from_big_rational(r)),
-                    Const::Str(s) => Z::S(z3_string(s)),
+                    Const::Str(s) => match z3_string(s) {
+                        Some(z) => Z::S(z),
+                        None => {
+                            self.poisoned.insert(x.id());
+                            Z::S(ZStr::from(""))
+                        }
+                    },
                 },
                 Kind::Var(name) => {
                     let z = match x.sort() {
@@ -103,7 +115,14 @@ impl Z3Solver {
                         continue;
                     }
                     let a: Vec<Z> = args.iter().filter_map(|a| self.cache.get(&a.id()).map(|e| e.1.clone())).collect();
-                    app(*op, &a)
+                    let bad_arg = args.iter().any(|a| self.poisoned.contains(&a.id()));
+                    match app(*op, &a) {
+                        Some(z) if !bad_arg => z,
+                        z => {
+                            self.poisoned.insert(x.id());
+                            z.unwrap_or_else(|| Z::B(Bool::from_bool(false)))
+                        }
+                    }
                 }
             };
             self.cache.insert(x.id(), (x.clone(), z));
@@ -118,7 +137,10 @@ impl Z3Solver {
     fn tr_bool(&mut self, t: &Term) -> Bool {
         match self.tr(t) {
             Z::B(b) => b,
-            _ => Bool::from_bool(false),
+            _ => {
+                self.poisoned.insert(t.id());
+                Bool::from_bool(false)
+            }
         }
     }
 
@@ -178,10 +200,11 @@ fn parse_rational(s: &str) -> Option<BigRational> {
     }
 }
 
-fn app(op: Op, a: &[Z]) -> Z {
+/// The Z3 term of `op` over translated arguments; `None` where Z3 has no meaning for it (the
+/// caller then refuses to answer queries that involve it).
+fn app(op: Op, a: &[Z]) -> Option<Z> {
     use Z::*;
-    let fallback = || B(Bool::from_bool(false));
-    match (op, a) {
+    Some(match (op, a) {
         (Op::Not, [B(x)]) => B(x.not()),
         (Op::And, [B(x), B(y)]) => B(Bool::and(&[x.clone(), y.clone()])),
         (Op::Or, [B(x), B(y)]) => B(Bool::or(&[x.clone(), y.clone()])),
@@ -190,14 +213,14 @@ fn app(op: Op, a: &[Z]) -> Z {
             (I(t), I(e)) => I(c.ite(t, e)),
             (R(t), R(e)) => R(c.ite(t, e)),
             (S(t), S(e)) => S(c.ite(t, e)),
-            _ => fallback(),
+            _ => return None,
         },
         (Op::Eq, [x, y]) => B(match (x, y) {
             (B(x), B(y)) => x.eq(y),
             (I(x), I(y)) => x.eq(y),
             (R(x), R(y)) => x.eq(y),
             (S(x), S(y)) => x.eq(y),
-            _ => Bool::from_bool(false),
+            _ => return None,
         }),
         (Op::Lt, [I(x), I(y)]) => B(x.lt(y)),
         (Op::Lt, [R(x), R(y)]) => B(x.lt(y)),
@@ -223,11 +246,11 @@ fn app(op: Op, a: &[Z]) -> Z {
         (Op::StrConcat, parts) => {
             let mut ss = Vec::with_capacity(parts.len());
             for p in parts {
-                let S(p) = p else { return fallback() };
+                let S(p) = p else { return None };
                 ss.push(p.clone());
             }
             match ss.len() {
-                0 => S(z3_string("")),
+                0 => S(ZStr::from("")),
                 1 => S(ss[0].clone()),
                 _ => S(ZStr::concat(&ss)),
             }
@@ -239,11 +262,11 @@ fn app(op: Op, a: &[Z]) -> Z {
             // `int.to.str` is the empty string for negatives: print |n| after a `-`.
             let zero = Int::from_i64(0);
             let neg = n.lt(&zero);
-            let minus = ZStr::concat(&[z3_string("-"), int_to_str(&n.unary_minus())]);
+            let minus = ZStr::concat(&[ZStr::from("-"), int_to_str(&n.unary_minus())]);
             S(neg.ite(&minus, &int_to_str(n)))
         }
-        _ => fallback(),
-    }
+        _ => return None,
+    })
 }
 
 /// `int.to.str` (the crate has no wrapper for it).
@@ -255,25 +278,32 @@ fn int_to_str(n: &Int) -> ZStr {
         let raw = ctx.get_z3_context();
         match z3_sys::Z3_mk_int_to_str(raw, n.get_z3_ast()) {
             Some(a) => ZStr::wrap(&ctx, a),
-            None => z3_string(""),
+            None => ZStr::from(""),
         }
     }
 }
 
 /// A Z3 string constant with exactly the characters of `s`. `Z3_mk_string` reads escape
 /// sequences (`\u{…}`), so every character outside printable ASCII, and `\` itself, is
-/// passed escaped; this also keeps NUL out of the C string.
-fn z3_string(s: &str) -> ZStr {
+/// passed escaped; this also keeps NUL out of the C string. `None` for a character past
+/// Z3's range (U+2FFFF in 4.8.12; the crate panics on one).
+fn z3_string(s: &str) -> Option<ZStr> {
     let mut e = String::with_capacity(s.len());
     for c in s.chars() {
+        if c as u32 > Z3_MAX_CHAR {
+            return None;
+        }
         if (' '..='~').contains(&c) && c != '\\' {
             e.push(c);
         } else {
             e.push_str(&format!("\\u{{{:x}}}", c as u32));
         }
     }
-    ZStr::from(e.as_str())
+    Some(ZStr::from(e.as_str()))
 }
+
+/// The largest character Z3 4.8.12's string theory represents.
+const Z3_MAX_CHAR: u32 = 0x2FFFF;
 
 /// The value of string `s` in `m`. Z3 4.8.12 prints non-ASCII characters as `\\u{…}` but a
 /// backslash as itself, so the printed text is ambiguous: each reading is checked against the
@@ -286,7 +316,9 @@ fn model_string(m: &z3::Model, s: &ZStr) -> Option<String> {
             candidates.insert(0, u);
         }
     }
-    candidates.into_iter().find(|c| m.eval(&s.eq(z3_string(c)), true).and_then(|b| b.as_bool()) == Some(true))
+    candidates
+        .into_iter()
+        .find(|c| z3_string(c).is_some_and(|z| m.eval(&s.eq(z), true).and_then(|b| b.as_bool()) == Some(true)))
 }
 
 /// The characters of a string Z3 printed with escapes (`Z3_get_string` escapes every
@@ -335,6 +367,11 @@ impl Solver for Z3Solver {
             self.stack.push(c.id());
         }
         let zq = self.tr_bool(q);
+        if !self.poisoned.is_empty()
+            && (self.poisoned.contains(&q.id()) || cs.iter().any(|c| self.poisoned.contains(&c.id())))
+        {
+            return SatResult::Unknown("a term the Z3 backend cannot translate faithfully".into());
+        }
         let start = Instant::now();
         let r = self.solver.check_assumptions(&[zq]);
         self.stats.z3_checks += 1;
