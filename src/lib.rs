@@ -2,8 +2,9 @@
 //!
 //! The pipeline flows one way: [`ipvl`] (the intermediate language: syntax tree, parser,
 //! printer) → [`engine`] (symbolic execution over [`term`]s, with [`solver`] at the edge) →
-//! [`engine::RunResult`] (verdict, paths, violations with counterexamples). Only
-//! [`loader::DiskSource`] reads files; the binary (`src/main.rs`) prints.
+//! [`engine::RunResult`] (verdict, paths, violations with counterexamples). The compiler
+//! and the analysis core read no files: [`loader`] brings them in (its `DiskSource` for the
+//! CLI, an overlay of open buffers for the server); the binaries print.
 
 pub mod analysis;
 pub mod cancel;
