@@ -9,18 +9,21 @@
 //! carry the file, line, column and byte range of the Lisp form they came from.
 
 mod dispatch;
+mod forms;
 mod lower;
 pub mod names;
 mod set;
 pub mod subset;
 
-pub use lower::{head_name, Globals, Signature};
+pub use crate::syntax::ast::head_name;
+pub use lower::{Globals, Signature};
 pub use set::parse_set;
 
 use crate::diag::{Diagnostic, LineIndex};
 use crate::ipvl::{Call, Expr, Function, Instr, InstrKind, Loc, Name, Operand, Program};
 use crate::loader::ReadError;
-use crate::syntax::{self, Form, FormKind, SyntaxKind};
+use crate::syntax::ast::{AstForm, DefGlobal, Defun, Load};
+use crate::syntax::{self, Form, SyntaxKind};
 use lower::{lambda_list, Frag, Lower};
 use rustc_hash::{FxHashMap, FxHasher};
 use std::collections::BTreeMap;
@@ -252,31 +255,28 @@ impl Compiler {
             if !f.is_list() {
                 continue;
             }
-            let items = f.items();
-            match head_name(f).as_deref() {
-                Some(h) if lower::VARIABLE_DEFINERS.contains(&h) => {
-                    if let Some(s) = items.get(1).and_then(|v| v.as_symbol()) {
-                        g.specials.insert(s.name);
-                    }
+            if let Some(d) = DefGlobal::cast(f.clone()) {
+                if let Some(s) = d.name_symbol() {
+                    g.specials.insert(s.name);
                 }
-                Some(h) if lower::FUNCTION_DEFINERS.contains(&h) => {
-                    if let (Some(s), Some(params)) = (items.get(1).and_then(|v| v.as_symbol()), items.get(2)) {
-                        if let Ok(ll) = lambda_list(params) {
-                            let sig = ll.signature(names::function(&s.name));
-                            if g.functions.get(&s.name).is_some_and(|old| *old != sig) {
-                                // Callers are compiled against one argument layout.
-                                let (start, end) = (u32::from(f.range().start()), u32::from(f.range().end()));
-                                let msg = format!(
-                                    "`{}` is defined again with a different lambda list: redefining a function with other parameters is not in the verifiable subset yet",
-                                    s.name.to_lowercase()
-                                );
-                                diags.push((it.file, start, end, msg));
-                            }
-                            g.functions.insert(s.name.clone(), sig);
+            } else if let Some(d) =
+                Defun::cast(f.clone()).filter(|_| head_class(f) == Some(forms::Class::DefineFunction))
+            {
+                if let (Some(s), Some(params)) = (d.name_symbol(), d.lambda_list()) {
+                    if let Ok(ll) = lambda_list(&params) {
+                        let sig = ll.signature(names::function(&s.name));
+                        if g.functions.get(&s.name).is_some_and(|old| *old != sig) {
+                            // Callers are compiled against one argument layout.
+                            let (start, end) = (u32::from(f.range().start()), u32::from(f.range().end()));
+                            let msg = format!(
+                                "`{}` is defined again with a different lambda list: redefining a function with other parameters is not in the verifiable subset yet",
+                                s.name.to_lowercase()
+                            );
+                            diags.push((it.file, start, end, msg));
                         }
+                        g.functions.insert(s.name.clone(), sig);
                     }
                 }
-                _ => {}
             }
         }
         for (file, start, end, msg) in diags {
@@ -376,10 +376,10 @@ impl Compiler {
                 st.items.push(Item { file: id, form: f, broken: true });
                 continue;
             }
-            if f.is_list() && head_name(&f).as_deref() == Some("LOAD") {
-                let items = f.items();
-                let target = match items.get(1).map(|t| t.kind()) {
-                    Some(FormKind::Str(s)) if items.len() == 2 => s,
+            if head_class(&f) == Some(forms::Class::Load) {
+                let load = Load::cast(f.clone());
+                let target = match load.as_ref().and_then(|l| l.path().filter(|_| f.items().len() == 2)) {
+                    Some(s) => s,
                     _ => {
                         st.diag(id, start, end, Severity::Error, "`load` takes one literal file name".into());
                         continue;
@@ -444,6 +444,11 @@ impl Compiler {
     }
 }
 
+/// The [`forms`] class of a list form's head.
+fn head_class(f: &Form) -> Option<forms::Class> {
+    head_name(f).and_then(|h| forms::class(&h))
+}
+
 fn within(path: &str, root: &str) -> bool {
     if root == "." {
         return !path.starts_with("../") && !path.starts_with('/');
@@ -464,7 +469,7 @@ fn form_key(file: &str, f: &Form, g: &Globals) -> u64 {
     let text = f.text();
     text.hash(&mut h);
     let mut syms: Vec<String> = Vec::new();
-    if let rowan::NodeOrToken::Node(n) = &f.0 {
+    if let rowan::NodeOrToken::Node(n) = f.syntax() {
         for t in n.descendants_with_tokens().filter_map(|e| e.into_token()) {
             if t.kind() == SyntaxKind::ATOM {
                 if let Some(syntax::Atom::Symbol(s)) = syntax::classify(t.text()) {
@@ -487,7 +492,7 @@ fn form_key(file: &str, f: &Form, g: &Globals) -> u64 {
 
 /// Whether `f` contains the symbol `name` (in any package).
 fn mentions(f: &Form, name: &str) -> bool {
-    let rowan::NodeOrToken::Node(n) = &f.0 else { return false };
+    let rowan::NodeOrToken::Node(n) = f.syntax() else { return false };
     n.descendants_with_tokens().filter_map(|e| e.into_token()).any(|t| {
         t.kind() == SyntaxKind::ATOM
             && matches!(syntax::classify(t.text()), Some(syntax::Atom::Symbol(s)) if s.name == name)

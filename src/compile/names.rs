@@ -48,7 +48,7 @@ pub fn global(lisp: &str) -> String {
 /// The IPVL name of a user function; built-in names are avoided with an `f_` prefix.
 pub fn function(lisp: &str) -> String {
     let m = mangle(lisp);
-    if crate::engine::BUILTINS.contains(&m.as_str()) || m.starts_with("g_") || m.starts_with('_') {
+    if crate::ipvl::builtins::BUILTINS.contains(&m.as_str()) || m.starts_with("g_") || m.starts_with('_') {
         format!("f_{m}")
     } else {
         m

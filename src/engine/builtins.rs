@@ -11,40 +11,8 @@ use crate::term::{Const, Sort, Term};
 use num::{ToPrimitive, Zero};
 use std::sync::Arc;
 
-/// Names of the built-ins, for documentation and for the compiler.
-pub const BUILTINS: &[&str] = &[
-    "truthy",
-    "null",
-    "list",
-    "cons",
-    "car",
-    "cdr",
-    "nth",
-    "length",
-    "append",
-    "reverse",
-    "equal",
-    "symbol",
-    "designator",
-    "desig_prop",
-    "abs",
-    "min",
-    "max",
-    "truncate",
-    "rem",
-    "format",
-    "error",
-    "set_nth",
-    "listp",
-    "numberp",
-    "symbolp",
-    "stringp",
-    "type_error",
-    "check_number",
-    "check_integer",
-    "typep",
-    "eql",
-];
+/// The names live in IPVL (the compiler must not reach into the engine for them).
+pub use crate::ipvl::builtins::BUILTINS;
 
 /// A built-in's result: `None` if the path ended (exactly one violation was reported).
 type R = Option<Value>;

@@ -3,6 +3,7 @@
 //! instructions `sym`, `assume` and `assert`. This module holds its syntax tree, the parser
 //! (text → [`Program`]) and the printer ([`Program`] → text). It knows nothing of execution.
 
+pub mod builtins;
 mod lexer;
 mod parser;
 mod print;

@@ -62,7 +62,7 @@ pub const FEATURES: &[&str] =
 
 /// A form: any element of the tree that is not trivia.
 #[derive(Clone, Debug, PartialEq, Eq, Hash)]
-pub struct Form(pub SyntaxElement);
+pub struct Form(pub(crate) SyntaxElement);
 
 /// What a form is.
 #[derive(Clone, Debug, PartialEq)]
@@ -102,6 +102,11 @@ pub struct Symbol {
 }
 
 impl Form {
+    /// The rowan element (for walks over its tokens, such as a form's cache key).
+    pub fn syntax(&self) -> &SyntaxElement {
+        &self.0
+    }
+
     pub fn range(&self) -> TextRange {
         self.0.text_range()
     }

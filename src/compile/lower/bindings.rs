@@ -1,0 +1,144 @@
+//! Bindings and assignment: `let`/`let*`, `setq`/`setf` of variables and list places.
+
+use super::*;
+use crate::syntax::ast::{AstForm, Let};
+
+impl Lower<'_> {
+    /// Binds `lisp` to the value in `v` in the current scope (lexical or dynamic).
+    pub(super) fn bind(&mut self, lisp: &str, v: Operand) {
+        if self.g.specials.contains(lisp) {
+            let g = self.global_name(lisp);
+            if self.body.in_fn {
+                let saved = self.tmp();
+                self.assign(saved, Expr::Operand(Operand::Var(g)));
+                self.assign(g, Expr::Operand(v));
+                self.body.cleanups.push(Cleanup::Restore { global: g, saved });
+            } else {
+                // At top level a `let` binding of the global shadows it for callees too.
+                self.emit(InstrKind::Assign { dst: g, expr: Expr::Operand(v), is_let: true });
+                self.body.cleanups.push(Cleanup::Unlet(g));
+            }
+            self.body.scopes.push((lisp.to_string(), Binding::Special));
+        } else {
+            let n = self.local_var(lisp);
+            self.assign(n, Expr::Operand(v));
+            if !self.body.in_fn {
+                self.body.cleanups.push(Cleanup::Unlet(n));
+            }
+            self.body.scopes.push((lisp.to_string(), Binding::Lexical(n)));
+        }
+    }
+
+    pub(super) fn let_form(&mut self, f: &Form) -> R<Val> {
+        let Some(l) = Let::cast(f.clone()) else { return self.err(f, "expected a `let`") };
+        let star = l.is_star();
+        let Some(bindings) = l.binding_list() else { return self.err(f, "`let` needs a binding list") };
+        if !bindings.is_list() && bindings.as_symbol().is_none_or(|s| s.name != "NIL") {
+            return self.err(&bindings, "expected a list of bindings");
+        }
+        let list = l.bindings();
+        let body = l.body();
+        self.scoped(|me| {
+            let mut pending = Vec::new();
+            for b in &list {
+                let Some(var) = b.var.as_ref().and_then(|v| v.as_symbol()).filter(|s| !s.keyword) else {
+                    return me.err(&b.form, "expected a variable name");
+                };
+                let v = match &b.init {
+                    Some(i) => me.expr(i)?,
+                    None => Val::nil(),
+                };
+                if star {
+                    me.bind(&var.name, v.op);
+                } else {
+                    // `let`: all initial values first, then the bindings.
+                    let v = me.spill_var(v);
+                    pending.push((var.name, v.op));
+                }
+            }
+            for (name, op) in pending {
+                me.bind(&name, op);
+            }
+            let mut body = &body[..];
+            while body.first().is_some_and(|b| b.is_list() && head_name(b).as_deref() == Some("DECLARE")) {
+                body = &body[1..];
+            }
+            // The result must survive the `unlet`s.
+            let v = me.progn(body)?;
+            Ok(me.spill_var(v))
+        })
+    }
+
+    pub(super) fn setq(&mut self, f: &Form, args: &[Form]) -> R<Val> {
+        if !args.len().is_multiple_of(2) {
+            return self.err(f, "`setq`/`setf` need place/value pairs");
+        }
+        let mut last = Val::nil();
+        for pair in args.chunks(2) {
+            let v = self.expr(&pair[1])?;
+            let v = self.spill_var(v);
+            self.store(&pair[0], v.op.clone())?;
+            last = v;
+        }
+        Ok(last)
+    }
+
+    /// Assigns `v` to a place: a variable, or `(car x)`, `(first x)`, `(nth i x)` of one.
+    pub(super) fn store(&mut self, place: &Form, v: Operand) -> R<()> {
+        if let Some(s) = place.as_symbol() {
+            if s.keyword || s.name == "T" || s.name == "NIL" {
+                return self.err(place, "cannot assign to a constant");
+            }
+            let dst = match self.lookup(&s.name) {
+                Some(Binding::Lexical(n)) => n,
+                Some(Binding::Captured(_)) => {
+                    return self.err(place, format!("assigning `{}`, a variable of an enclosing function, from a local function is not in the verifiable subset yet", s.name.to_lowercase()));
+                }
+                Some(Binding::Special) => self.global_name(&s.name),
+                None if self.g.specials.contains(&s.name) => self.global_name(&s.name),
+                None => {
+                    self.write_undeclared(&s.name, v);
+                    return Ok(());
+                }
+            };
+            self.assign(dst, Expr::Operand(v));
+            return Ok(());
+        }
+        if place.is_list() {
+            let head = head_name(place).unwrap_or_default();
+            let items = place.items();
+            let (index, target) = match (head.as_str(), items.len()) {
+                ("CAR" | "FIRST", 2) => (Operand::Int(0.into()), &items[1]),
+                ("SECOND", 2) => (Operand::Int(1.into()), &items[1]),
+                ("THIRD", 2) => (Operand::Int(2.into()), &items[1]),
+                ("NTH", 3) => {
+                    let i = self.expr(&items[1])?;
+                    (i.op, &items[2])
+                }
+                _ => return self.err(place, "only variables and `(car x)`, `(nth i x)` of a variable can be assigned"),
+            };
+            if target.as_symbol().is_none() {
+                return self.err(target, "the list of a `setf` place must be a variable");
+            }
+            let cur = self.expr(target)?;
+            let new = self.call_builtin("set_nth", vec![index, cur.op, v]);
+            return self.store(target, new);
+        }
+        self.err(place, "this place cannot be assigned")
+    }
+
+    pub(super) fn var_operand(&mut self, lisp: &str) -> Operand {
+        match self.lookup(lisp) {
+            Some(Binding::Lexical(n) | Binding::Captured(n)) => Operand::Var(n),
+            _ => Operand::Var(self.global_name(lisp)),
+        }
+    }
+
+    pub(super) fn store_var(&mut self, lisp: &str, v: Operand) {
+        let dst = match self.lookup(lisp) {
+            Some(Binding::Lexical(n)) => n,
+            _ => self.global_name(lisp),
+        };
+        self.assign(dst, Expr::Operand(v));
+    }
+}

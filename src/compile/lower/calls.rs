@@ -1,0 +1,122 @@
+//! Calls of user functions and of `flet`/`labels` local functions (lifted to IPVL
+//! functions that take the captured variables as extra arguments).
+
+use super::*;
+
+impl Lower<'_> {
+    pub(super) fn flet(&mut self, f: &Form, labels: bool, args: &[Form]) -> R<Val> {
+        let Some((defs, body)) = args.split_first() else { return self.err(f, "expected function definitions") };
+        let defs = defs.items();
+        let fn_depth = self.local_fns.len();
+        // Lexical variables visible here are captured by value.
+        let mut captured: Vec<(String, Name)> = Vec::new();
+        for (lisp, b) in &self.body.scopes {
+            if let Binding::Lexical(n) = b {
+                captured.retain(|(l, _)| l != lisp);
+                captured.push((lisp.clone(), *n));
+            }
+        }
+        let mut compiled = Vec::new();
+        let mut pending = Vec::new();
+        for d in &defs {
+            let it = d.items();
+            let (Some(name), Some(params)) = (it.first().and_then(|n| n.as_symbol()), it.get(1)) else {
+                return self.err(d, "expected `(name (params…) body…)`");
+            };
+            let ll = match lambda_list(params) {
+                Ok(ll) => ll,
+                Err((at, m)) => return self.err(&at, m),
+            };
+            self.counter += 1;
+            let ipvl = format!("{}__{}_{}", self.fn_name, names::mangle(&name.name), self.counter);
+            let sig = ll.signature(ipvl.clone());
+            pending.push((name.name.clone(), sig, ll, it[2..].to_vec(), d.clone()));
+        }
+        let register = |me: &mut Self, pending: &[(String, Signature, LambdaList, Vec<Form>, Form)]| {
+            for (lisp, sig, _, _, _) in pending {
+                me.local_fns.push(LocalFn {
+                    lisp: lisp.clone(),
+                    sig: sig.clone(),
+                    captured: captured.iter().map(|c| c.1).collect(),
+                });
+            }
+        };
+        if labels {
+            register(self, &pending);
+        }
+        for (lisp, sig, ll, fbody, d) in &pending {
+            let loc = Loc { file: self.file, line: 0, col: 0, start: self.rel(d).0, end: self.rel(d).1 };
+            let cap: Vec<(String, Name)> = captured.iter().map(|(l, n)| (l.clone(), *n)).collect();
+            let func = self.function_body(&sig.ipvl, ll, &cap, fbody, lisp, loc)?;
+            compiled.push(func);
+        }
+        if !labels {
+            register(self, &pending);
+        }
+        self.functions.extend(compiled);
+        let v = self.progn(body);
+        self.local_fns.truncate(fn_depth);
+        v
+    }
+
+    pub(super) fn local_call(&mut self, f: &Form, i: usize, args: &[Form]) -> R<Val> {
+        let sig = self.local_fns[i].sig.clone();
+        let captured = self.local_fns[i].captured.clone();
+        let lisp = self.local_fns[i].lisp.clone();
+        let ops = match self.call_args(f, &sig, args)? {
+            CallArgs::Ok(mut ops) => {
+                ops.extend(captured.into_iter().map(Operand::Var));
+                ops
+            }
+            CallArgs::Mismatch(ops) => mismatched(ops, sig.ipvl_arity() + captured.len()),
+        };
+        Ok(self.call_user(&sig.ipvl, &lisp, ops))
+    }
+
+    /// A call of a user function `ipvl` (the plan's `lisp`), its value in a temporary.
+    pub(super) fn call_user(&mut self, ipvl: &str, lisp: &str, ops: Vec<Operand>) -> Val {
+        let t = self.tmp();
+        let func = self.name(ipvl);
+        self.source(func, lisp);
+        self.assign(t, Expr::Call(Call { func, target: None, args: ops }));
+        self.after_call();
+        Val::of(Operand::Var(t))
+    }
+
+    pub(super) fn call_named(&mut self, f: &Form, name: &str, args: &[Form]) -> R<Val> {
+        if let Some(i) = self.local_fns.iter().rposition(|l| l.lisp == name) {
+            return self.local_call(f, i, args);
+        }
+        if let Some(v) = self.list_builtin(f, name, args) {
+            return v;
+        }
+        match self.g.functions.get(name).cloned() {
+            Some(sig) => {
+                let ops = match self.call_args(f, &sig, args)? {
+                    CallArgs::Ok(ops) => ops,
+                    CallArgs::Mismatch(ops) => mismatched(ops, sig.ipvl_arity()),
+                };
+                Ok(self.call_user(&sig.ipvl, name, ops))
+            }
+            None => {
+                // A Common Lisp operator the compiler did not handle: outside the subset.
+                if let Some(m) = subset::not_in_subset(name) {
+                    return self.err(f, m);
+                }
+                let r = self.rel(f);
+                self.diag(Severity::Warning, r, format!("undefined function `{}`", name.to_lowercase()));
+                let vals = self.args(args)?;
+                Ok(self.call_user(&names::function(name), name, vals.into_iter().map(|v| v.op).collect()))
+            }
+        }
+    }
+}
+
+/// The arguments of a call that cannot match its callee's lambda list, made sure not to match
+/// its IPVL arity either, so that the call is an `arity` violation when it runs.
+pub(super) fn mismatched(mut ops: Vec<Operand>, ipvl_arity: usize) -> Vec<Operand> {
+    if ops.len() == ipvl_arity {
+        ops.push(Operand::Bool(false));
+    }
+    ops
+}

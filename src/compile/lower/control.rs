@@ -1,0 +1,306 @@
+//! Conditionals and non-local exits: `if`, `cond`, `case`, `and`/`or` (eagerly as one
+//! Boolean term where no operand can fail), `block`/`return-from`.
+
+use super::*;
+
+impl Lower<'_> {
+    pub(super) fn binop_unary_not(&mut self, c: Operand) -> Operand {
+        let t = self.tmp();
+        self.assign(t, Expr::Unary(UnOp::Not, c));
+        Operand::Var(t)
+    }
+
+    pub(super) fn if_form(&mut self, f: &Form, args: &[Form]) -> R<Val> {
+        if args.len() < 2 || args.len() > 3 {
+            return self.err(f, format!("`if` takes 2 or 3 arguments, got {}", args.len()));
+        }
+        let cv = self.expr(&args[0])?;
+        let c = self.truth(cv);
+        let result = self.tmp();
+        let then = self.label("then");
+        let end = self.label("endif");
+        self.if_goto(c, then);
+        let e = match args.get(2) {
+            Some(e) => self.expr(e)?,
+            None => Val::nil(),
+        };
+        self.assign(result, Expr::Operand(e.op.clone()));
+        self.goto(end);
+        self.place_label(then);
+        let t = self.expr(&args[1])?;
+        self.assign(result, Expr::Operand(t.op.clone()));
+        self.place_label(end);
+        Ok(Val { op: Operand::Var(result), boolean: t.boolean && e.boolean })
+    }
+
+    pub(super) fn cond(&mut self, _f: &Form, clauses: &[Form]) -> R<Val> {
+        let result = self.tmp();
+        self.assign(result, Expr::Operand(Operand::Bool(false)));
+        let end = self.label("endcond");
+        for cl in clauses {
+            if !cl.is_list() || cl.items().is_empty() {
+                return self.err(cl, "a `cond` clause must be a list `(test form…)`");
+            }
+            let items = cl.items();
+            let tv = self.expr(&items[0])?;
+            let tv = if items.len() == 1 { self.spill(tv) } else { tv };
+            let c = self.truth(tv.clone());
+            let next = self.label("nextclause");
+            let nc = self.binop_unary_not(c);
+            self.if_goto(nc, next);
+            let v = if items.len() == 1 { tv } else { self.progn(&items[1..])? };
+            self.assign(result, Expr::Operand(v.op));
+            self.goto(end);
+            self.place_label(next);
+        }
+        self.place_label(end);
+        Ok(Val::of(Operand::Var(result)))
+    }
+
+    /// A pure Boolean combination of comparisons (see [`pure_bool`]) evaluated without
+    /// branching, as one Boolean term: a path forks once on the whole condition instead of once
+    /// per operand. The result equals the short-circuit one whenever no operand can signal an
+    /// error; the only operands that could (ordering comparisons and arithmetic of a variable
+    /// that is not a number) are checked first (types are concrete, so the check never forks),
+    /// and if one is not a number the short-circuit code `lazy` runs instead.
+    pub(super) fn eager_bool(&mut self, f: &Form, lazy: impl FnOnce(&mut Self) -> R<Val>) -> R<Val> {
+        let mut guarded = Vec::new();
+        numeric_vars(f, false, &mut guarded);
+        guarded.sort_by_key(|g| g.range().start());
+        guarded.dedup_by(|a, b| a.text() == b.text());
+        if guarded.is_empty() {
+            let op = self.eager(f)?;
+            return Ok(Val::bool(op));
+        }
+        let mut ok: Option<Operand> = None;
+        for g in &guarded {
+            let v = self.expr(g)?;
+            let c = self.call_builtin("numberp", vec![v.op]);
+            ok = Some(match ok {
+                None => c,
+                Some(o) => self.binop(BinOp::And, o, c),
+            });
+        }
+        let result = self.tmp();
+        let fast = self.label("eager");
+        let end = self.label("endeager");
+        self.if_goto(ok.unwrap_or(Operand::Bool(true)), fast);
+        let v = lazy(self)?;
+        let t = self.truth(v);
+        self.assign(result, Expr::Operand(t));
+        self.goto(end);
+        self.place_label(fast);
+        let e = self.eager(f)?;
+        self.assign(result, Expr::Operand(e));
+        self.place_label(end);
+        Ok(Val::bool(Operand::Var(result)))
+    }
+
+    pub(super) fn eager(&mut self, f: &Form) -> R<Operand> {
+        if let Some(s) = f.as_symbol() {
+            return Ok(Operand::Bool(s.name == "T"));
+        }
+        let items = f.items();
+        match head_name(f).as_deref() {
+            Some(h @ ("AND" | "OR")) => {
+                let op = if h == "AND" { BinOp::And } else { BinOp::Or };
+                let mut acc = Operand::Bool(h == "AND");
+                for (i, a) in items[1..].iter().enumerate() {
+                    let x = self.eager(a)?;
+                    acc = if i == 0 { x } else { self.binop(op, acc, x) };
+                }
+                Ok(acc)
+            }
+            Some("NOT" | "NULL") => {
+                let x = self.eager(&items[1])?;
+                Ok(self.binop_unary_not(x))
+            }
+            _ => Ok(self.expr(f)?.op),
+        }
+    }
+
+    pub(super) fn and_or(&mut self, name: &str, args: &[Form]) -> R<Val> {
+        if args.is_empty() {
+            return Ok(Val::of(Operand::Bool(name == "AND")));
+        }
+        let result = self.tmp();
+        let end = self.label(if name == "AND" { "endand" } else { "endor" });
+        let mut all_bool = true;
+        for (i, a) in args.iter().enumerate() {
+            let v = self.expr(a)?;
+            all_bool &= v.boolean;
+            self.assign(result, Expr::Operand(v.op.clone()));
+            if i + 1 < args.len() {
+                let c = self.truth(Val { op: Operand::Var(result), boolean: v.boolean });
+                if name == "AND" {
+                    let nc = self.binop_unary_not(c);
+                    self.if_goto(nc, end);
+                } else {
+                    self.if_goto(c, end);
+                }
+            }
+        }
+        self.place_label(end);
+        Ok(Val { op: Operand::Var(result), boolean: all_bool })
+    }
+
+    pub(super) fn case(&mut self, f: &Form, name: &str, args: &[Form]) -> R<Val> {
+        let Some((key, clauses)) = args.split_first() else { return self.err(f, "`case` needs a key form") };
+        let k = self.expr(key)?;
+        let k = self.spill(k);
+        let result = self.tmp();
+        self.assign(result, Expr::Operand(Operand::Bool(false)));
+        let end = self.label("endcase");
+        let mut has_default = false;
+        for cl in clauses {
+            let items = cl.items();
+            if !cl.is_list() || items.is_empty() {
+                return self.err(cl, "a `case` clause must be a list `(keys form…)`");
+            }
+            let keys = &items[0];
+            let next = self.label("nextcase");
+            let is_default = keys.as_symbol().is_some_and(|s| !s.keyword && (s.name == "OTHERWISE" || s.name == "T"));
+            if is_default {
+                has_default = true;
+            } else {
+                let key_forms = if keys.is_list() { keys.items() } else { vec![keys.clone()] };
+                let hit = self.label("casehit");
+                for kf in &key_forms {
+                    let kv = self.quoted(kf)?;
+                    let c = self.binop(BinOp::Eq, k.op.clone(), kv.op);
+                    self.if_goto(c, hit);
+                }
+                self.goto(next);
+                self.place_label(hit);
+            }
+            let v = self.progn(&items[1..])?;
+            self.assign(result, Expr::Operand(v.op));
+            self.goto(end);
+            self.place_label(next);
+            if is_default {
+                break;
+            }
+        }
+        if name == "ECASE" && !has_default {
+            let func = self.name("type_error");
+            let t = self.tmp();
+            self.assign(
+                t,
+                Expr::Call(Call {
+                    func,
+                    target: None,
+                    args: vec![Operand::Str(Arc::from("ecase: no clause matches the key ~a")), k.op],
+                }),
+            );
+        }
+        self.place_label(end);
+        Ok(Val::of(Operand::Var(result)))
+    }
+
+    pub(super) fn block(&mut self, name: &str, body: impl FnOnce(&mut Self) -> R<Val>) -> R<Val> {
+        let result = self.tmp();
+        self.assign(result, Expr::Operand(Operand::Bool(false)));
+        let end = self.label("endblock");
+        self.body.blocks.push(Block { name: name.to_string(), end, result, cleanup_depth: self.body.cleanups.len() });
+        let v = body(self);
+        self.body.blocks.pop();
+        let v = v?;
+        self.assign(result, Expr::Operand(v.op));
+        self.place_label(end);
+        Ok(Val::of(Operand::Var(result)))
+    }
+
+    pub(super) fn return_from(&mut self, f: &Form, name: &str, value: Option<&Form>) -> R<Val> {
+        let Some(bi) = self.body.blocks.iter().rposition(|b| b.name == name) else {
+            return self.err(f, format!("no enclosing block named `{}`", name.to_lowercase()));
+        };
+        let v = match value {
+            Some(x) => self.expr(x)?,
+            None => Val::nil(),
+        };
+        let (result, end, depth) = {
+            let b = &self.body.blocks[bi];
+            (b.result, b.end, b.cleanup_depth)
+        };
+        self.assign(result, Expr::Operand(v.op));
+        // Undo the bindings made inside the block, innermost first, without popping them:
+        // the code after this jump still needs them for the other paths.
+        let pending: Vec<Cleanup> = self.body.cleanups[depth..].to_vec();
+        for (i, c) in pending.iter().enumerate().rev() {
+            // An `unwind-protect`'s cleanup forms run with only the cleanups outside it.
+            let kept = self.body.cleanups.split_off(depth + i);
+            self.emit_cleanup(c);
+            self.body.cleanups.extend(kept);
+        }
+        self.goto(end);
+        Ok(Val::nil())
+    }
+}
+
+/// A Boolean combination that can be evaluated without branching: `and`, `or`, `not`, `null`
+/// over comparisons (`= /= < > <= >= eq eql equal`) of variables, literals and `+ - * 1+ 1-`
+/// of those, and `t`/`nil`.
+pub(super) fn pure_bool(f: &Form) -> bool {
+    if let Some(s) = f.as_symbol() {
+        return !s.keyword && (s.name == "T" || s.name == "NIL");
+    }
+    if !f.is_list() || f.is_unclosed() {
+        return false;
+    }
+    let items = f.items();
+    let args = &items[1..];
+    match head_name(f).as_deref() {
+        Some("AND" | "OR") => args.iter().all(pure_bool),
+        Some("NOT" | "NULL") => args.len() == 1 && pure_bool(&args[0]),
+        Some("=" | "/=" | "<" | ">" | "<=" | ">=") => !args.is_empty() && args.iter().all(pure_num),
+        Some("EQ" | "EQL" | "EQUAL") => args.len() == 2 && args.iter().all(|a| pure_num(a) || pure_const(a)),
+        _ => false,
+    }
+}
+
+pub(super) fn pure_num(f: &Form) -> bool {
+    match f.kind() {
+        FormKind::Atom(Atom::Int(_) | Atom::Ratio(_) | Atom::Float(_)) => true,
+        FormKind::Atom(Atom::Symbol(s)) => !s.keyword && s.name != "T" && s.name != "NIL",
+        FormKind::List => {
+            let items = f.items();
+            matches!(head_name(f).as_deref(), Some("+" | "-" | "*" | "1+" | "1-"))
+                && items.len() > 1
+                && items[1..].iter().all(pure_num)
+                && !f.is_unclosed()
+        }
+        _ => false,
+    }
+}
+
+pub(super) fn pure_const(f: &Form) -> bool {
+    match f.kind() {
+        FormKind::Atom(Atom::Symbol(s)) => s.keyword || s.name == "T" || s.name == "NIL",
+        FormKind::Str(_) => true,
+        FormKind::Prefixed(SyntaxKind::QUOTE) => f.items().first().is_some_and(|q| q.as_symbol().is_some()),
+        _ => false,
+    }
+}
+
+/// The variables of a pure Boolean form that appear where a non-number would be an error:
+/// operands of ordering comparisons and of arithmetic.
+pub(super) fn numeric_vars(f: &Form, numeric: bool, out: &mut Vec<Form>) {
+    if let Some(s) = f.as_symbol() {
+        if numeric && !s.keyword && s.name != "T" && s.name != "NIL" {
+            out.push(f.clone());
+        }
+        return;
+    }
+    if !f.is_list() {
+        return;
+    }
+    let items = f.items();
+    let child_numeric = match head_name(f).as_deref() {
+        // `=` and `/=` check their operands are numbers too (see `Lower::numbers`).
+        Some("<" | ">" | "<=" | ">=" | "+" | "-" | "*" | "1+" | "1-" | "=" | "/=") => true,
+        _ => false,
+    };
+    for a in &items[1..] {
+        numeric_vars(a, child_numeric, out);
+    }
+}

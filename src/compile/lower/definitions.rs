@@ -1,0 +1,182 @@
+//! Top-level definitions (`defun`, `defvar` and kin) and function bodies: the frame a
+//! function's code runs in (its implicit block, its prologue of locals, its cleanups).
+
+use super::*;
+use crate::syntax::ast::{AstForm, DefGlobal, Defun};
+
+impl Lower<'_> {
+    /// Compiles a top-level form (other than `load`, handled by the caller).
+    pub fn top_form(&mut self, f: &Form) -> R<()> {
+        self.span = self.rel(f);
+        let class = head_name(f).and_then(|h| forms::class(&h));
+        match class {
+            Some(forms::Class::DefineFunction) => match Defun::cast(f.clone()) {
+                Some(d) => self.defun(&d),
+                None => self.err(f, "expected a function definition"),
+            },
+            Some(forms::Class::DefineVariable) => {
+                self.init_throw_state();
+                match DefGlobal::cast(f.clone()) {
+                    Some(d) => self.defvar(&d),
+                    None => self.err(f, "expected a variable definition"),
+                }
+            }
+            Some(forms::Class::IgnoredAtTop) => Ok(()),
+            _ => {
+                self.init_throw_state();
+                self.expr(f)?;
+                Ok(())
+            }
+        }
+    }
+
+    pub(super) fn defvar(&mut self, d: &DefGlobal) -> R<()> {
+        let f = d.form();
+        let Some(var) = d.name_symbol() else {
+            return self.err(f, "expected a variable name");
+        };
+        let g = self.global_name(&var.name);
+        let value = if let Some(text) = self.g.overrides.get(&var.name) {
+            let p = crate::syntax::parse(text);
+            match p.forms().first() {
+                Some(vf) if p.errors.is_empty() => {
+                    let vf = vf.clone();
+                    // The override's text is not in the file: give its code the form's span.
+                    let saved = (self.base, self.span);
+                    self.base = 0;
+                    let v = self.expr_in(&vf, Some(saved.1));
+                    (self.base, self.span) = saved;
+                    v?
+                }
+                _ => return self.err(f, format!("--set value `{text}` does not read as a Lisp value")),
+            }
+        } else {
+            match d.value() {
+                Some(init) => self.expr(&init)?,
+                None => Val::nil(),
+            }
+        };
+        self.assign(g, Expr::Operand(value.op));
+        Ok(())
+    }
+
+    /// Compiles `f` (text that is not in the file, such as a `--set` value) with every
+    /// instruction attributed to `span`.
+    pub(super) fn expr_in(&mut self, f: &Form, span: Option<(u32, u32)>) -> R<Val> {
+        let start = self.body.code.len();
+        let v = self.expr(f);
+        if let Some(s) = span {
+            for i in &mut self.body.code[start..] {
+                i.loc.start = s.0;
+                i.loc.end = s.1;
+            }
+        }
+        v
+    }
+
+    pub(super) fn defun(&mut self, d: &Defun) -> R<()> {
+        let f = d.form();
+        let Some(name) = d.name_symbol() else {
+            return self.err(f, "expected a function name");
+        };
+        let Some(params) = d.lambda_list() else {
+            return self.err(f, "expected a parameter list");
+        };
+        let ll = match lambda_list(&params) {
+            Ok(ll) => ll,
+            Err((at, m)) => return self.err(&at, m),
+        };
+        let ipvl = names::function(&name.name);
+        // The docstring (a string followed by more forms) is left out; declarations are skipped.
+        let body = d.body();
+        let loc = Loc { file: self.file, line: 0, col: 0, start: self.span.0, end: self.span.1 };
+        let func = self.function_body(&ipvl, &ll, &[], &body, &name.name, loc)?;
+        self.defun = Some(self.functions.len());
+        self.functions.push(func);
+        Ok(())
+    }
+
+    /// Compiles a function body into an IPVL function. `captured` are lexical variables of an
+    /// enclosing scope (for lifted local functions), passed after the regular parameters.
+    pub(super) fn function_body(
+        &mut self,
+        ipvl: &str,
+        ll: &LambdaList,
+        captured: &[(String, Name)],
+        body: &[Form],
+        block: &str,
+        loc: Loc,
+    ) -> R<(Function, usize)> {
+        let saved_body = std::mem::replace(&mut self.body, Body { in_fn: true, ..Body::default() });
+        let saved_fn = std::mem::replace(&mut self.fn_name, ipvl.to_string());
+        let r = self.function_body_inner(ipvl, ll, captured, body, block, loc);
+        self.body = saved_body;
+        self.fn_name = saved_fn;
+        r
+    }
+
+    pub(super) fn function_body_inner(
+        &mut self,
+        ipvl: &str,
+        ll: &LambdaList,
+        captured: &[(String, Name)],
+        body: &[Form],
+        block: &str,
+        loc: Loc,
+    ) -> R<(Function, usize)> {
+        let params = self.bind_params(ll, captured)?;
+        // The function is an implicit block named after it.
+        let result = self.tmp();
+        let end = self.label("return");
+        self.body.blocks.push(Block { name: block.to_string(), end, result, cleanup_depth: 0 });
+        let v = self.progn(body)?;
+        self.assign(result, Expr::Operand(v.op));
+        self.place_label(end);
+        self.body.blocks.pop();
+        self.run_cleanups(0);
+        self.emit(InstrKind::Return(Operand::Var(result)));
+        // Prologue: declare every local in this frame (so that no assignment falls back to a
+        // top-level binding of the same name).
+        let mut code = Vec::new();
+        let mut seen = FxHashSet::default();
+        for n in std::mem::take(&mut self.body.locals) {
+            if seen.insert(n) && !params.contains(&n) {
+                code.push(Instr {
+                    kind: InstrKind::Assign { dst: n, expr: Expr::Operand(Operand::Bool(false)), is_let: true },
+                    loc,
+                });
+            }
+        }
+        let prologue = code.len();
+        code.append(&mut self.body.code);
+        if resolve_labels(&mut code).is_err() {
+            self.diag(Severity::Error, self.span, "internal: unresolved label".into());
+            return Err(());
+        }
+        let fname = self.name(ipvl);
+        self.source(fname, block);
+        let display = Some(Arc::from(block.to_lowercase().as_str()));
+        Ok((Function { name: fname, display, params, body: code, loc }, prologue))
+    }
+
+    pub(super) fn run_cleanups(&mut self, depth: usize) {
+        while self.body.cleanups.len() > depth {
+            match self.body.cleanups.pop() {
+                Some(c) => self.emit_cleanup(&c),
+                None => break,
+            }
+        }
+    }
+
+    pub(super) fn emit_cleanup(&mut self, c: &Cleanup) {
+        match c {
+            Cleanup::Unlet(n) => self.emit(InstrKind::Unlet(*n)),
+            Cleanup::Restore { global, saved } => self.assign(*global, Expr::Operand(Operand::Var(*saved))),
+            Cleanup::Forms { forms, scope_depth, block_depth, handler_depth } => {
+                self.emit_cleanup_forms(forms, *scope_depth, *block_depth, *handler_depth)
+            }
+        }
+    }
+
+    // ----- expressions -----
+}

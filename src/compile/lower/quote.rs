@@ -1,0 +1,95 @@
+//! Quoted and backquoted data (`'x`, `` `(a ,b) ``): literals built from the form's text.
+
+use super::*;
+
+impl Lower<'_> {
+    pub(super) fn quoted(&mut self, q: &Form) -> R<Val> {
+        match q.kind() {
+            FormKind::Atom(Atom::Symbol(s)) => {
+                if s.name == "NIL" && !s.keyword {
+                    return Ok(Val::nil());
+                }
+                if s.name == "T" && !s.keyword {
+                    return Ok(Val::of(Operand::Bool(true)));
+                }
+                let text = if s.keyword { format!(":{}", s.name) } else { s.name.clone() };
+                Ok(Val::of(self.symbol_value(&text)))
+            }
+            FormKind::List => {
+                let items = q.items();
+                if items.iter().any(|i| i.kind() == FormKind::Atom(Atom::Dot)) {
+                    return self.err(q, "dotted lists are not in the verifiable subset yet");
+                }
+                let mut ops = Vec::new();
+                for i in &items {
+                    ops.push(self.quoted(i)?.op);
+                }
+                if ops.is_empty() {
+                    return Ok(Val::nil());
+                }
+                Ok(Val::of(self.call_builtin("list", ops)))
+            }
+            FormKind::Prefixed(SyntaxKind::QUOTE) => {
+                let inner = q.items().into_iter().next();
+                match inner {
+                    Some(x) => {
+                        let quote = self.symbol_value("QUOTE");
+                        let v = self.quoted(&x)?;
+                        Ok(Val::of(self.call_builtin("list", vec![quote, v.op])))
+                    }
+                    None => self.err(q, "expected a form"),
+                }
+            }
+            _ => self.expr(q),
+        }
+    }
+
+    /// Backquote: `(a ,b ,@c)` builds a list; unquoted parts are evaluated.
+    pub(super) fn quasi(&mut self, q: &Form) -> R<Val> {
+        match q.kind() {
+            FormKind::List => {
+                let mut parts: Vec<Operand> = Vec::new(); // lists to append
+                let mut run: Vec<Operand> = Vec::new();
+                for i in q.items() {
+                    match i.kind() {
+                        FormKind::Prefixed(SyntaxKind::UNQUOTE) => {
+                            let inner = i.items().into_iter().next();
+                            let Some(x) = inner else { return self.err(&i, "expected a form after `,`") };
+                            let v = self.expr(&x)?;
+                            let v = self.spill(v);
+                            run.push(v.op);
+                        }
+                        FormKind::Prefixed(SyntaxKind::UNQUOTE_SPLICING) => {
+                            let inner = i.items().into_iter().next();
+                            let Some(x) = inner else { return self.err(&i, "expected a form after `,@`") };
+                            if !run.is_empty() {
+                                let l = self.call_builtin("list", std::mem::take(&mut run));
+                                parts.push(l);
+                            }
+                            let v = self.expr(&x)?;
+                            let v = self.spill(v);
+                            parts.push(v.op);
+                        }
+                        FormKind::Atom(Atom::Dot) => {
+                            return self.err(&i, "dotted lists are not in the verifiable subset yet")
+                        }
+                        _ => {
+                            let v = self.quasi(&i)?;
+                            run.push(v.op);
+                        }
+                    }
+                }
+                if !run.is_empty() {
+                    let l = self.call_builtin("list", run);
+                    parts.push(l);
+                }
+                Ok(Val::of(match parts.len() {
+                    0 => Operand::Bool(false),
+                    1 => parts.remove(0),
+                    _ => self.call_builtin("append", parts),
+                }))
+            }
+            _ => self.quoted(q),
+        }
+    }
+}
