@@ -124,9 +124,16 @@
            (cl:format nil "assertion ~a failed"
                       (string-downcase (let ((*print-pretty* nil)) (prin1-to-string test))))))))
 
-(defmacro defvar (name &optional (value nil) doc)
+(defmacro defvar (name &optional (value nil value-p) doc)
+  ;; Common Lisp's defvar: it assigns only an unbound variable (the value form is then not
+  ;; evaluated) and without a value leaves it unbound; a --set value counts as the value.
+  ;; reset-plan-state unbinds the plan's variables before every run.
   (declare (ignore doc))
-  `(cl:defparameter ,name (seecer-prelude::initial ',name (lambda () ,value))))
+  `(progn
+     (declaim (special ,name))
+     (unless (boundp ',name)
+       (seecer-prelude::initial-defvar ',name ,value-p (lambda () ,value)))
+     ',name))
 
 (defmacro defparameter (name value &optional doc)
   (declare (ignore doc))
@@ -189,6 +196,12 @@
 (defun initial (name thunk)
   (let ((o (assoc (symbol-name name) *overrides* :test #'string-equal)))
     (if o (cdr o) (funcall thunk))))
+
+(defun initial-defvar (name value-p thunk)
+  "Binds the unbound NAME to its --set value, else to THUNK's value if the defvar has one."
+  (let ((o (assoc (symbol-name name) *overrides* :test #'string-equal)))
+    (cond (o (setf (symbol-value name) (cdr o)))
+          (value-p (setf (symbol-value name) (funcall thunk))))))
 
 (defun read-value (text)
   (let ((*package* (find-package :seecer-user))

@@ -172,7 +172,7 @@ fn options(args: &RunArgs) -> Result<Options, String> {
 /// Compiles a plan, reading the files it loads from disk. Prints diagnostics (errors and
 /// warnings) to stderr; `Err(3)` if it does not compile.
 fn compile_plan(p: &PlanArgs) -> Result<seecer::ipvl::Program, u8> {
-    use seecer::compile::{Compiler, Options, Severity};
+    use seecer::compile::{Compiler, Options};
     let mut set = Vec::new();
     for s in &p.set {
         match seecer::compile::parse_set(s) {
@@ -185,7 +185,8 @@ fn compile_plan(p: &PlanArgs) -> Result<seecer::ipvl::Program, u8> {
     }
     let opts = Options { root: p.root.clone(), set };
     let out = seecer::loader::compile(&mut Compiler::new(), &seecer::loader::DiskSource, &p.plan, &opts);
-    for d in out.diagnostics.iter().filter(|d| d.severity != Severity::Hint) {
+    // Hints too: the `par` hint says which interleaving was verified (docs/cpl.md).
+    for d in &out.diagnostics {
         eprintln!("{d}");
     }
     out.program.ok_or(3)

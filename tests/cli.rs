@@ -194,3 +194,15 @@ fn strategy_bfs_gives_the_same_verdicts() {
     }
     assert_eq!(seecer(&["run", "examples/ipvl/listing3.ipvl", "--strategy", "astar"]).status.code(), Some(3));
 }
+
+/// Every `par` gets the hint that only one interleaving is verified, printed by `verify`.
+#[test]
+fn par_gets_a_hint_on_stderr() {
+    let plan = write_temp("par-hint.lisp", "(let ((x 0))\n  (cpl:par (setq x 1) (setq x 2))\n  (par x))\n");
+    let out = seecer(&["verify", &plan]);
+    let err = String::from_utf8_lossy(&out.stderr);
+    let hints: Vec<&str> = err.lines().filter(|l| l.contains(": hint: ") && l.contains("one interleaving")).collect();
+    assert_eq!(hints.len(), 2, "{err}");
+    assert!(hints[0].ends_with("one interleaving") && hints[0].contains("par-hint.lisp:2:3: hint: "), "{err}");
+    assert!(hints[1].contains("par-hint.lisp:3:3: hint: "), "{err}");
+}

@@ -7,6 +7,7 @@
 
 mod annotations;
 mod arith;
+mod arity;
 mod bindings;
 mod calls;
 mod control;
@@ -49,6 +50,11 @@ type R<T> = Result<T, ()>;
 pub struct Globals {
     /// Special (global) variables: `defvar`, `defparameter`, `defconstant`.
     pub specials: FxHashSet<String>,
+    /// Globals some `defvar` defines: whether one is bound is tracked at run time (a
+    /// `defvar` assigns only an unbound variable; `(defvar x)` leaves it unbound).
+    pub defvars: FxHashSet<String>,
+    /// `defconstant`s: assigning or binding one is a compile error, as in SBCL.
+    pub constants: FxHashSet<String>,
     pub functions: FxHashMap<String, Signature>,
     /// `--set` overrides: Lisp name (`*WORLD-SIZE*`) → value form text.
     pub overrides: FxHashMap<String, String>,
@@ -219,7 +225,7 @@ impl<'g> Lower<'g> {
 
     pub fn finish(mut self, failed: bool) -> Frag {
         let mut top = std::mem::take(&mut self.body.code);
-        if resolve_labels(&mut top).is_err() {
+        if resolve_labels(&mut top).is_err() && !failed {
             self.diag(Severity::Error, self.span, "internal: unresolved label".into());
         }
         let failed = failed || self.diags.iter().any(|d| d.severity == Severity::Error);
@@ -466,6 +472,10 @@ impl<'g> Lower<'g> {
                             self.diag(Severity::Warning, r, format!("undefined variable `{}`", s.name.to_lowercase()));
                             return Ok(self.read_undeclared(&s.name));
                         }
+                        if self.g.defvars.contains(&s.name) {
+                            // Bound only once a `defvar` (or an assignment) gave it a value.
+                            return Ok(self.read_undeclared(&s.name));
+                        }
                         let g = self.global_name(&s.name);
                         Ok(Val::of(Operand::Var(g)))
                     }
@@ -550,6 +560,9 @@ impl<'g> Lower<'g> {
         // Local functions shadow everything.
         if let Some(i) = self.local_fns.iter().rposition(|l| l.lisp == name) {
             return self.local_call(f, i, args);
+        }
+        if let Some(v) = self.wrong_builtin_arity(f, &name, args) {
+            return v;
         }
         if let Some(h) = special::handler(&name) {
             return h(self, f, &name, args);

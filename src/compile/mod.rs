@@ -22,7 +22,7 @@ pub use set::parse_set;
 use crate::diag::{Diagnostic, LineIndex};
 use crate::ipvl::{Call, Expr, Function, Instr, InstrKind, Loc, Name, Operand, Program};
 use crate::loader::ReadError;
-use crate::syntax::ast::{AstForm, DefGlobal, Defun, Load};
+use crate::syntax::ast::{AstForm, DefGlobal, Defun, GlobalKind, Load};
 use crate::syntax::{self, Form, SyntaxKind};
 use lower::{lambda_list, Frag, Lower};
 use rustc_hash::{FxHashMap, FxHasher};
@@ -257,6 +257,11 @@ impl Compiler {
             }
             if let Some(d) = DefGlobal::cast(f.clone()) {
                 if let Some(s) = d.name_symbol() {
+                    match d.kind() {
+                        GlobalKind::Defvar => g.defvars.insert(s.name.clone()),
+                        GlobalKind::Defconstant => g.constants.insert(s.name.clone()),
+                        GlobalKind::Defparameter => false,
+                    };
                     g.specials.insert(s.name);
                 }
             } else if let Some(d) =
@@ -484,6 +489,8 @@ fn form_key(file: &str, f: &Form, g: &Globals) -> u64 {
     for s in &syms {
         s.hash(&mut h);
         g.specials.contains(s).hash(&mut h);
+        g.defvars.contains(s).hash(&mut h);
+        g.constants.contains(s).hash(&mut h);
         g.functions.get(s).hash(&mut h);
         g.overrides.get(s).hash(&mut h);
     }

@@ -101,6 +101,20 @@ impl Executor<'_> {
                 }
             }
             "typep" => Value::Scalar(self.typep(st, args)?),
+            // A call the compiler found to have the wrong number of arguments (SBCL warns and
+            // signals a program-error when it runs): the plan's function name and the count.
+            "wrong_arity" => {
+                let shown = match args.first().and_then(|a| a.scalar()).and_then(|t| t.as_const()) {
+                    Some(Const::Str(s)) => s.to_string(),
+                    _ => "a function".to_string(),
+                };
+                let n = args.len().saturating_sub(1);
+                return self.fail(
+                    st,
+                    ViolationKind::Arity,
+                    format!("`{shown}` was called with {n} argument{}", if n == 1 { "" } else { "s" }),
+                );
+            }
             "list" => Value::list(args.to_vec()),
             "cons" => {
                 let [a, b] = self.arity(st, name, args)?;
@@ -132,14 +146,26 @@ impl Executor<'_> {
                 items.get(i).cloned().unwrap_or_else(Value::nil)
             }
             "set_nth" => {
+                // An optional fourth argument names the place as the plan wrote it (`car`, `nth`).
+                let (args, place) = match args {
+                    [_, _, _, p] => match p.scalar().and_then(|t| t.as_const()) {
+                        Some(Const::Str(s)) => (&args[..3], s.to_string()),
+                        _ => (&args[..3], "nth".to_string()),
+                    },
+                    _ => (args, "nth".to_string()),
+                };
                 let [i, l, x] = self.arity(st, name, args)?;
                 let i = self.index_arg(st, name, i)?;
                 let mut items = self.list_arg(st, name, l)?.to_vec();
                 if i >= items.len() {
+                    // Lisp sets the car of the `i`th tail, which is nil: a type error.
                     return self.fail(
                         st,
-                        ViolationKind::Error,
-                        format!("index {i} is past the end of a list of length {}", items.len()),
+                        ViolationKind::TypeError,
+                        format!(
+                            "`(setf {place})`: index {i} is past the end of a list of length {}: the value nil is not a cons",
+                            items.len()
+                        ),
                     );
                 }
                 items[i] = x.clone();

@@ -35,4 +35,5 @@ pub const BUILTINS: &[&str] = &[
     "check_integer",
     "typep",
     "eql",
+    "wrong_arity",
 ];

@@ -8,15 +8,20 @@ impl Lower<'_> {
     pub(super) fn bind(&mut self, lisp: &str, v: Operand) {
         if self.g.specials.contains(lisp) {
             let g = self.global_name(lisp);
-            if self.body.in_fn {
-                let saved = self.tmp();
-                self.assign(saved, Expr::Operand(Operand::Var(g)));
-                self.assign(g, Expr::Operand(v));
-                self.body.cleanups.push(Cleanup::Restore { global: g, saved });
-            } else {
-                // At top level a `let` binding of the global shadows it for callees too.
-                self.emit(InstrKind::Assign { dst: g, expr: Expr::Operand(v), is_let: true });
-                self.body.cleanups.push(Cleanup::Unlet(g));
+            // A tracked global is bound inside the binding, and as before after it.
+            let flag = self.bound_flag(lisp);
+            for (n, v) in [(Some(g), v)].into_iter().chain([(flag, Operand::Bool(true))]) {
+                let Some(n) = n else { continue };
+                if self.body.in_fn {
+                    let saved = self.tmp();
+                    self.assign(saved, Expr::Operand(Operand::Var(n)));
+                    self.assign(n, Expr::Operand(v));
+                    self.body.cleanups.push(Cleanup::Restore { global: n, saved });
+                } else {
+                    // At top level a `let` binding of the global shadows it for callees too.
+                    self.emit(InstrKind::Assign { dst: n, expr: Expr::Operand(v), is_let: true });
+                    self.body.cleanups.push(Cleanup::Unlet(n));
+                }
             }
             self.body.scopes.push((lisp.to_string(), Binding::Special));
         } else {
@@ -41,9 +46,18 @@ impl Lower<'_> {
         self.scoped(|me| {
             let mut pending = Vec::new();
             for b in &list {
+                if b.form.is_list() && b.form.items().len() > 2 {
+                    return me.err(&b.form, "a `let` binding is `(variable value)`: this one has more forms");
+                }
                 let Some(var) = b.var.as_ref().and_then(|v| v.as_symbol()).filter(|s| !s.keyword) else {
                     return me.err(&b.form, "expected a variable name");
                 };
+                if me.g.constants.contains(&var.name) {
+                    return me.err(
+                        &b.form,
+                        format!("cannot bind `{}`: it is a constant (`defconstant`)", var.name.to_lowercase()),
+                    );
+                }
                 let v = match &b.init {
                     Some(i) => me.expr(i)?,
                     None => Val::nil(),
@@ -89,6 +103,12 @@ impl Lower<'_> {
             if s.keyword || s.name == "T" || s.name == "NIL" {
                 return self.err(place, "cannot assign to a constant");
             }
+            if self.g.constants.contains(&s.name) && self.lookup(&s.name).is_none() {
+                return self.err(
+                    place,
+                    format!("cannot assign `{}`: it is a constant (`defconstant`)", s.name.to_lowercase()),
+                );
+            }
             let dst = match self.lookup(&s.name) {
                 Some(Binding::Lexical(n)) => n,
                 Some(Binding::Captured(_)) => {
@@ -102,6 +122,11 @@ impl Lower<'_> {
                 }
             };
             self.assign(dst, Expr::Operand(v));
+            if !matches!(self.lookup(&s.name), Some(Binding::Lexical(_))) {
+                if let Some(flag) = self.bound_flag(&s.name) {
+                    self.assign(flag, Expr::Operand(Operand::Bool(true)));
+                }
+            }
             return Ok(());
         }
         if place.is_list() {
@@ -121,7 +146,8 @@ impl Lower<'_> {
                 return self.err(target, "the list of a `setf` place must be a variable");
             }
             let cur = self.expr(target)?;
-            let new = self.call_builtin("set_nth", vec![index, cur.op, v]);
+            let shown = Operand::Str(Arc::from(head.to_lowercase().as_str()));
+            let new = self.call_builtin("set_nth", vec![index, cur.op, v, shown]);
             return self.store(target, new);
         }
         self.err(place, "this place cannot be assigned")

@@ -87,6 +87,15 @@ impl Lower<'_> {
         if let Some(i) = self.local_fns.iter().rposition(|l| l.lisp == name) {
             return self.local_call(f, i, args);
         }
+        self.call_global(f, name, args)
+    }
+
+    /// A call of the global function `name`: a built-in or a user function, never an
+    /// `flet`/`labels` one (`(funcall 'f)` calls the global `f`, as `symbol-function` does).
+    pub(super) fn call_global(&mut self, f: &Form, name: &str, args: &[Form]) -> R<Val> {
+        if let Some(v) = self.wrong_builtin_arity(f, name, args) {
+            return v;
+        }
         if let Some(v) = self.list_builtin(f, name, args) {
             return v;
         }

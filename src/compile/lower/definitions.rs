@@ -2,7 +2,7 @@
 //! function's code runs in (its implicit block, its prologue of locals, its cleanups).
 
 use super::*;
-use crate::syntax::ast::{AstForm, DefGlobal, Defun};
+use crate::syntax::ast::{AstForm, DefGlobal, Defun, GlobalKind};
 
 impl Lower<'_> {
     /// Compiles a top-level form (other than `load`, handled by the caller).
@@ -36,7 +36,19 @@ impl Lower<'_> {
             return self.err(f, "expected a variable name");
         };
         let g = self.global_name(&var.name);
-        let value = if let Some(text) = self.g.overrides.get(&var.name) {
+        let override_text = self.g.overrides.get(&var.name);
+        // `defvar` assigns only an unbound variable (its value form is then not evaluated);
+        // without a value (and no `--set`) it leaves the variable as it is.
+        let flag = self.bound_flag(&var.name);
+        let only_if_unbound = d.kind() == GlobalKind::Defvar;
+        if only_if_unbound && d.value().is_none() && override_text.is_none() {
+            return Ok(());
+        }
+        let skip = self.label("bound");
+        if let (Some(flag), true) = (flag, only_if_unbound) {
+            self.if_goto(Operand::Var(flag), skip);
+        }
+        let value = if let Some(text) = override_text {
             let p = crate::syntax::parse(text);
             match p.forms().first() {
                 Some(vf) if p.errors.is_empty() => {
@@ -57,6 +69,10 @@ impl Lower<'_> {
             }
         };
         self.assign(g, Expr::Operand(value.op));
+        if let Some(flag) = flag {
+            self.assign(flag, Expr::Operand(Operand::Bool(true)));
+        }
+        self.place_label(skip);
         Ok(())
     }
 

@@ -369,10 +369,14 @@ impl Lower<'_> {
     fn bind_param(&mut self, lisp: &str, n: Name) {
         if self.g.specials.contains(lisp) {
             let g = self.global_name(lisp);
-            let saved = self.tmp();
-            self.assign(saved, Expr::Operand(Operand::Var(g)));
-            self.assign(g, Expr::Operand(Operand::Var(n)));
-            self.body.cleanups.push(Cleanup::Restore { global: g, saved });
+            let flag = self.bound_flag(lisp);
+            for (m, v) in [(Some(g), Operand::Var(n))].into_iter().chain([(flag, Operand::Bool(true))]) {
+                let Some(m) = m else { continue };
+                let saved = self.tmp();
+                self.assign(saved, Expr::Operand(Operand::Var(m)));
+                self.assign(m, Expr::Operand(v));
+                self.body.cleanups.push(Cleanup::Restore { global: m, saved });
+            }
             self.body.scopes.push((lisp.to_string(), Binding::Special));
         } else {
             self.body.scopes.push((lisp.to_string(), Binding::Lexical(n)));

@@ -16,7 +16,19 @@ impl Lower<'_> {
             "REVERSE" => ("reverse", Some(1), false),
             "EQ" | "EQL" => ("eql", Some(2), true),
             "EQUAL" => ("equal", Some(2), true),
-            "LISTP" | "CONSP" => ("listp", Some(1), true),
+            "LISTP" => ("listp", Some(1), true),
+            "CONSP" => {
+                return Some((|| {
+                    // A cons is a non-empty list: `(consp nil)` is false.
+                    let [x] = self.n_args::<1>(f, args)?;
+                    let v = self.expr(&x)?;
+                    let v = self.spill(v);
+                    let l = self.call_builtin("listp", vec![v.op.clone()]);
+                    let e = self.call_builtin("null", vec![v.op]);
+                    let ne = self.binop_unary_not(e);
+                    Ok(Val::bool(self.binop(BinOp::And, l, ne)))
+                })());
+            }
             "NUMBERP" => ("numberp", Some(1), true),
             "SYMBOLP" => ("symbolp", Some(1), true),
             "STRINGP" => ("stringp", Some(1), true),

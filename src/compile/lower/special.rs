@@ -213,16 +213,32 @@ impl Lower<'_> {
 
     fn funcall(&mut self, f: &Form, _: &str, args: &[Form]) -> R<Val> {
         let Some((fun, rest)) = args.split_first() else { return self.err(f, "`funcall` needs a function") };
-        let target = match fun.kind() {
-            FormKind::Prefixed(SyntaxKind::FUNCTION) | FormKind::Prefixed(SyntaxKind::QUOTE) => {
-                fun.items().into_iter().next().and_then(|s| s.as_symbol())
+        let (target, global) = match fun.kind() {
+            FormKind::Prefixed(k @ (SyntaxKind::FUNCTION | SyntaxKind::QUOTE)) => {
+                (fun.items().into_iter().next().and_then(|s| s.as_symbol()), k == SyntaxKind::QUOTE)
             }
-            _ => None,
+            _ => (None, false),
         };
-        let Some(target) = target else {
+        let Some(target) = target.filter(|s| !s.keyword) else {
             return self.err(fun, "`funcall` of a computed function is not in the verifiable subset yet; use `#'name`");
         };
-        self.call_named(f, &target.name, rest)
+        // `#'f` sees local functions; `'f` names the global function (its symbol-function).
+        let name = target.name;
+        if !global {
+            if let Some(i) = self.local_fns.iter().rposition(|l| l.lisp == name) {
+                return self.local_call(f, i, rest);
+            }
+        }
+        if let Some(v) = self.wrong_builtin_arity(f, &name, rest) {
+            return v;
+        }
+        // A built-in operator compiled inline (`#'+`, `#'max`, …).
+        if special::handler(&name).is_none() && forms::class(&name).is_none() {
+            if let Some(v) = self.arith(f, &name, rest) {
+                return v;
+            }
+        }
+        self.call_global(f, &name, rest)
     }
 
     fn format_form(&mut self, f: &Form, _: &str, args: &[Form]) -> R<Val> {

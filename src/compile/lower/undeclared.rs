@@ -9,13 +9,18 @@ use crate::ipvl::{Expr, Name, Operand};
 
 impl Lower<'_> {
     /// The value and assigned-flag globals of the undeclared variable `lisp`.
-    fn undeclared(&mut self, lisp: &str) -> (Name, Name) {
+    pub(super) fn undeclared(&mut self, lisp: &str) -> (Name, Name) {
         let g = self.global_name(lisp);
         let flag = self.name(&format!("_G_{}", super::names::mangle(lisp)));
         if !self.undeclared.contains(&(g, flag)) {
             self.undeclared.push((g, flag));
         }
         (g, flag)
+    }
+
+    /// The bound-flag of global `lisp` if it is one whose boundness is tracked (a `defvar`).
+    pub(super) fn bound_flag(&mut self, lisp: &str) -> Option<Name> {
+        self.g.defvars.contains(lisp).then(|| self.undeclared(lisp).1)
     }
 
     /// Reads the undeclared variable `lisp`.

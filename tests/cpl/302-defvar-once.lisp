@@ -1,0 +1,16 @@
+; expect: verified
+; defvar assigns only an unbound variable, and then does not evaluate its value form.
+(defvar *count* 0)
+(defvar *v* (progn (incf *count*) 1))
+(defvar *v* (progn (incf *count*) 2))
+(defparameter *p* 1)
+(defparameter *p* 2)
+(defun set-w (x) (setq *w* x))
+(defvar *w*)
+(defvar *a* (sym-int 'a 0 2))
+(set-w *a*)
+(defvar *w* 99)
+(assert (= *w* *a*) () "defvar after an assignment keeps it")
+(assert (= *v* 1) () "first defvar wins")
+(assert (= *count* 1) () "second value form not evaluated")
+(assert (= *p* 2) () "defparameter assigns each time")
