@@ -17,6 +17,7 @@
 use super::{Cleanup, Lower, Val, R};
 use crate::ipvl::{BinOp, Expr, InstrKind, Name, Operand, UnOp};
 use crate::syntax::Form;
+use std::sync::Arc;
 
 /// A place a throw in flight jumps to: a `catch` or `unwind-protect` of the current body.
 pub(super) struct Handler {
@@ -76,6 +77,41 @@ impl Lower<'_> {
                 let _ = self.call_builtin("error", vec![msg, Operand::Var(tag)]);
             }
         }
+    }
+
+    /// Starts a throw of `value` to `tag` (evaluated operands) and jumps to the innermost
+    /// handler.
+    pub(super) fn throw_to(&mut self, tag: Operand, value: Operand) {
+        let (tn, vn, fl) = (self.name(TAG), self.name(VALUE), self.name(THROWING));
+        self.assign(tn, Expr::Operand(tag));
+        self.assign(vn, Expr::Operand(value));
+        self.assign(fl, Expr::Operand(Operand::Bool(true)));
+        self.propagate();
+    }
+
+    /// Makes the next throw in this body land at a new label (for a block with a tag); the
+    /// caller pops the handler after the block's body and places the landing with
+    /// [`Lower::block_landing`].
+    pub(super) fn push_block_handler(&mut self) -> Name {
+        let land = self.label("blockthrow");
+        self.body.handlers.push(Handler { label: land, cleanup_depth: self.body.cleanups.len() });
+        land
+    }
+
+    /// The landing of a block's handler: a throw to the block's `tag` ends the throw with its
+    /// value in `result` (falling through to the block's end, placed next); any other throw
+    /// passes on.
+    pub(super) fn block_landing(&mut self, land: Name, tag: &Arc<str>, result: Name) {
+        self.place_label(land);
+        let tn = self.name(TAG);
+        let hit = self.binop(BinOp::Eq, Operand::Str(tag.clone()), Operand::Var(tn));
+        let take = self.label("blockcaught");
+        self.if_goto(hit, take);
+        self.propagate();
+        self.place_label(take);
+        let (vn, fl) = (self.name(VALUE), self.name(THROWING));
+        self.assign(fl, Expr::Operand(Operand::Bool(false)));
+        self.assign(result, Expr::Operand(Operand::Var(vn)));
     }
 
     /// `(throw tag value)`.

@@ -121,6 +121,9 @@ struct Block {
     end: Name,
     result: Name,
     cleanup_depth: usize,
+    /// The throw tag a local function's `return-from` to this block throws (only blocks
+    /// around an `flet`/`labels` have one; see `lower/control.rs`).
+    tag: Option<Arc<str>>,
 }
 
 #[derive(Clone)]
@@ -197,6 +200,9 @@ pub struct Lower<'g> {
     sources: FxHashMap<Name, Arc<str>>,
     undeclared: Vec<(Name, Name)>,
     defun: Option<usize>,
+    /// Blocks of the enclosing bodies, visible to the local function being compiled:
+    /// (name, throw tag), innermost last.
+    outer_blocks: Vec<(String, Arc<str>)>,
 }
 
 impl<'g> Lower<'g> {
@@ -220,6 +226,7 @@ impl<'g> Lower<'g> {
             sources: FxHashMap::default(),
             undeclared: Vec::new(),
             defun: None,
+            outer_blocks: Vec::new(),
         }
     }
 

@@ -251,7 +251,11 @@ impl Compiler {
         let mut diags = Vec::new();
         for it in &st.items {
             let f = &it.form;
-            g.throws |= mentions(f, "THROW");
+            // A `return-from`/`return` from a local function to a block around it is a throw to
+            // that block (see `lower/control.rs`).
+            g.throws |= mentions(f, "THROW")
+                || ((mentions(f, "FLET") || mentions(f, "LABELS"))
+                    && (mentions(f, "RETURN-FROM") || mentions(f, "RETURN")));
             if !f.is_list() {
                 continue;
             }
@@ -498,7 +502,7 @@ fn form_key(file: &str, f: &Form, g: &Globals) -> u64 {
 }
 
 /// Whether `f` contains the symbol `name` (in any package).
-fn mentions(f: &Form, name: &str) -> bool {
+pub(crate) fn mentions(f: &Form, name: &str) -> bool {
     let rowan::NodeOrToken::Node(n) = f.syntax() else { return false };
     n.descendants_with_tokens().filter_map(|e| e.into_token()).any(|t| {
         t.kind() == SyntaxKind::ATOM

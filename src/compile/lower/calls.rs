@@ -8,10 +8,11 @@ impl Lower<'_> {
         let Some((defs, body)) = args.split_first() else { return self.err(f, "expected function definitions") };
         let defs = defs.items();
         let fn_depth = self.local_fns.len();
-        // Lexical variables visible here are captured by value.
+        // Lexical variables visible here (also those this function captured itself) are
+        // captured by value.
         let mut captured: Vec<(String, Name)> = Vec::new();
         for (lisp, b) in &self.body.scopes {
-            if let Binding::Lexical(n) = b {
+            if let Binding::Lexical(n) | Binding::Captured(n) = b {
                 captured.retain(|(l, _)| l != lisp);
                 captured.push((lisp.clone(), *n));
             }
@@ -44,12 +45,24 @@ impl Lower<'_> {
         if labels {
             register(self, &pending);
         }
+        // The local functions see the blocks around the `flet` (as throw targets).
+        let outer = self.outer_blocks.len();
+        let visible: Vec<(String, Arc<str>)> =
+            self.body.blocks.iter().filter_map(|b| b.tag.clone().map(|t| (b.name.clone(), t))).collect();
+        self.outer_blocks.extend(visible);
         for (lisp, sig, ll, fbody, d) in &pending {
             let loc = Loc { file: self.file, line: 0, col: 0, start: self.rel(d).0, end: self.rel(d).1 };
             let cap: Vec<(String, Name)> = captured.iter().map(|(l, n)| (l.clone(), *n)).collect();
-            let func = self.function_body(&sig.ipvl, ll, &cap, fbody, lisp, loc)?;
-            compiled.push(func);
+            let func = self.function_body(&sig.ipvl, ll, &cap, fbody, lisp, loc);
+            match func {
+                Ok(func) => compiled.push(func),
+                Err(()) => {
+                    self.outer_blocks.truncate(outer);
+                    return Err(());
+                }
+            }
         }
+        self.outer_blocks.truncate(outer);
         if !labels {
             register(self, &pending);
         }

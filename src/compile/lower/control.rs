@@ -197,21 +197,53 @@ impl Lower<'_> {
         Ok(Val::of(Operand::Var(result)))
     }
 
-    pub(super) fn block(&mut self, name: &str, body: impl FnOnce(&mut Self) -> R<Val>) -> R<Val> {
+    /// A block named `name` around `body`; `forms` are its body forms as written (a block
+    /// around an `flet`/`labels` is also a catch for `return-from` in the local functions).
+    pub(super) fn block(&mut self, name: &str, forms: &[Form], body: impl FnOnce(&mut Self) -> R<Val>) -> R<Val> {
         let result = self.tmp();
         self.assign(result, Expr::Operand(Operand::Bool(false)));
         let end = self.label("endblock");
-        self.body.blocks.push(Block { name: name.to_string(), end, result, cleanup_depth: self.body.cleanups.len() });
+        let tag = self.escape_tag(forms);
+        let cleanup_depth = self.body.cleanups.len();
+        self.body.blocks.push(Block { name: name.to_string(), end, result, cleanup_depth, tag: tag.clone() });
+        let land = tag.as_ref().map(|_| self.push_block_handler());
         let v = body(self);
+        if land.is_some() {
+            self.body.handlers.pop();
+        }
         self.body.blocks.pop();
         let v = v?;
         self.assign(result, Expr::Operand(v.op));
+        if let (Some(land), Some(tag)) = (land, &tag) {
+            self.goto(end);
+            self.block_landing(land, tag, result);
+        }
         self.place_label(end);
         Ok(Val::of(Operand::Var(result)))
     }
 
+    /// The throw tag of a block whose body has local functions (which may `return-from` it
+    /// from their own IPVL function), in programs compiled with throws; unique per block.
+    pub(super) fn escape_tag(&mut self, forms: &[Form]) -> Option<Arc<str>> {
+        let local = forms.iter().any(|f| crate::compile::mentions(f, "FLET") || crate::compile::mentions(f, "LABELS"));
+        if !(self.g.throws && local) {
+            return None;
+        }
+        self.counter += 1;
+        Some(Arc::from(format!("%block {} {}", self.fn_name, self.counter).as_str()))
+    }
+
     pub(super) fn return_from(&mut self, f: &Form, name: &str, value: Option<&Form>) -> R<Val> {
         let Some(bi) = self.body.blocks.iter().rposition(|b| b.name == name) else {
+            // A block of an enclosing function body: leave this local function by a throw.
+            if let Some((_, tag)) = self.outer_blocks.iter().rev().find(|(n, _)| n == name).cloned() {
+                let v = match value {
+                    Some(x) => self.expr(x)?,
+                    None => Val::nil(),
+                };
+                self.throw_to(Operand::Str(tag), v.op);
+                return Ok(Val::nil());
+            }
             return self.err(f, format!("no enclosing block named `{}`", name.to_lowercase()));
         };
         let v = match value {

@@ -144,9 +144,19 @@ impl Lower<'_> {
         // The function is an implicit block named after it.
         let result = self.tmp();
         let end = self.label("return");
-        self.body.blocks.push(Block { name: block.to_string(), end, result, cleanup_depth: 0 });
-        let v = self.progn(body)?;
+        let tag = self.escape_tag(body);
+        self.body.blocks.push(Block { name: block.to_string(), end, result, cleanup_depth: 0, tag: tag.clone() });
+        let land = tag.as_ref().map(|_| self.push_block_handler());
+        let v = self.progn(body);
+        if land.is_some() {
+            self.body.handlers.pop();
+        }
+        let v = v?;
         self.assign(result, Expr::Operand(v.op));
+        if let (Some(land), Some(tag)) = (land, &tag) {
+            self.goto(end);
+            self.block_landing(land, tag, result);
+        }
         self.place_label(end);
         self.body.blocks.pop();
         self.run_cleanups(0);

@@ -11,7 +11,7 @@ impl Lower<'_> {
         };
         let n = self.expr(count)?;
         let n = self.spill(n);
-        self.block("NIL", |me| {
+        self.block("NIL", body, |me| {
             me.scoped(|me| {
                 me.bind(&var.name, Operand::Int(0.into()));
                 let i = me.var_operand(&var.name);
@@ -40,7 +40,7 @@ impl Lower<'_> {
         let l = self.expr(list)?;
         let rest = self.tmp();
         self.assign(rest, Expr::Operand(l.op));
-        self.block("NIL", |me| {
+        self.block("NIL", body, |me| {
             me.scoped(|me| {
                 me.bind(&var.name, Operand::Bool(false));
                 let head = me.label("dolist");
@@ -67,7 +67,7 @@ impl Lower<'_> {
     pub(super) fn loop_form(&mut self, f: &Form, args: &[Form]) -> R<Val> {
         let is_kw = |x: &Form, names: &[&str]| x.as_symbol().is_some_and(|s| names.contains(&s.name.as_str()));
         let simple = args.iter().all(|a| a.is_list());
-        self.block("NIL", |me| {
+        self.block("NIL", args, |me| {
             me.scoped(|me| {
                 let head = me.label("loop");
                 let done = me.label("endloop");

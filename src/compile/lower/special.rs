@@ -208,7 +208,7 @@ impl Lower<'_> {
     fn block_form(&mut self, f: &Form, _: &str, args: &[Form]) -> R<Val> {
         let Some((bname, body)) = args.split_first() else { return self.err(f, "`block` needs a name") };
         let Some(b) = bname.as_symbol() else { return self.err(bname, "a block name must be a symbol") };
-        self.block(&b.name, |me| me.progn(body))
+        self.block(&b.name, body, |me| me.progn(body))
     }
 
     fn funcall(&mut self, f: &Form, _: &str, args: &[Form]) -> R<Val> {
