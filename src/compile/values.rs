@@ -88,18 +88,14 @@ impl Lower<'_> {
                 self.each(&args[..args.len() - 1], false)?;
                 self.all_values(who, &args[args.len() - 1])
             }
-            Some(op @ ("FLOOR" | "TRUNCATE")) if (1..=2).contains(&args.len()) => {
+            Some(op @ ("FLOOR" | "TRUNCATE" | "CEILING" | "ROUND")) if (1..=2).contains(&args.len()) => {
                 let vals = self.args(args)?;
                 let a = self.spill_var(vals[0].clone()).op;
                 let b = match vals.get(1) {
                     Some(b) => self.spill_var(b.clone()).op,
                     None => Operand::Int(1.into()),
                 };
-                let q = if op == "FLOOR" {
-                    self.binop(BinOp::IntDiv, a.clone(), b.clone())
-                } else {
-                    self.call_builtin("truncate", vec![a.clone(), b.clone()])
-                };
+                let q = self.quotient(op, a.clone(), b.clone());
                 let qb = self.binop(BinOp::Mul, q.clone(), b);
                 let r = self.binop(BinOp::Sub, a, qb);
                 Ok(vec![Val::of(q), Val::of(r)])

@@ -101,6 +101,15 @@ impl Executor<'_> {
                 }
             }
             "typep" => Value::Scalar(self.typep(st, args)?),
+            // An operation outside what seecer models, found at run time (`expt` with a
+            // non-integer exponent): the message says which.
+            "unsupported" => {
+                let msg = match args.first().and_then(|a| a.scalar()).and_then(|t| t.as_const()) {
+                    Some(Const::Str(s)) => s.to_string(),
+                    _ => "an operation seecer does not model".to_string(),
+                };
+                return self.fail(st, ViolationKind::Unsupported, msg);
+            }
             // A call the compiler found to have the wrong number of arguments (SBCL warns and
             // signals a program-error when it runs): the plan's function name and the count.
             "wrong_arity" => {

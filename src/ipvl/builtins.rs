@@ -36,4 +36,5 @@ pub const BUILTINS: &[&str] = &[
     "typep",
     "eql",
     "wrong_arity",
+    "unsupported",
 ];

@@ -59,10 +59,22 @@ impl Lower<'_> {
                 };
                 Ok(Val::of(match name {
                     "MOD" => self.binop(BinOp::Mod, a, b),
-                    "FLOOR" => self.binop(BinOp::IntDiv, a, b),
                     "REM" => self.call_builtin("rem", vec![a, b]),
-                    _ => self.call_builtin("truncate", vec![a, b]),
+                    _ => self.quotient(name, a, b),
                 }))
+            })(),
+            "CEILING" | "ROUND" => (|| {
+                let vals = self.args(args)?;
+                let (a, b) = match vals.len() {
+                    2 => (vals[0].op.clone(), vals[1].op.clone()),
+                    _ => (vals[0].op.clone(), Operand::Int(1.into())),
+                };
+                Ok(Val::of(self.quotient(name, a, b)))
+            })(),
+            "EXPT" => (|| {
+                let [base, power] = self.n_args::<2>(f, args)?;
+                let vals = self.args(&[base, power])?;
+                Ok(Val::of(self.expt(vals[0].op.clone(), vals[1].op.clone())))
             })(),
             "MIN" | "MAX" | "ABS" => (|| {
                 let vals = self.args(args)?;
@@ -132,6 +144,98 @@ impl Lower<'_> {
             _ => return None,
         };
         Some(r)
+    }
+
+    /// The quotient of `floor`, `truncate`, `ceiling` or `round` (`name`) of `a` by `b`; the
+    /// remainder (second value) is `a - q*b` for all four.
+    pub(super) fn quotient(&mut self, name: &str, a: Operand, b: Operand) -> Operand {
+        // The type errors name the function the plan called, not the operations below.
+        let (a, b) = if matches!(name, "CEILING" | "ROUND") {
+            let shown = Operand::Str(Arc::from(name.to_lowercase().as_str()));
+            let a = self.call_builtin("check_number", vec![a, shown.clone()]);
+            let a = self.spill_var(Val::of(a)).op;
+            (a, self.call_builtin("check_number", vec![b, shown]))
+        } else {
+            (a, b)
+        };
+        match name {
+            "FLOOR" => self.binop(BinOp::IntDiv, a, b),
+            "TRUNCATE" => self.call_builtin("truncate", vec![a, b]),
+            // ceiling(a/b) = -floor(-a/b).
+            "CEILING" => {
+                let na = self.binop(BinOp::Sub, Operand::Int(0.into()), a);
+                let q = self.binop(BinOp::IntDiv, na, b);
+                self.binop(BinOp::Sub, Operand::Int(0.into()), q)
+            }
+            // Round to the nearest integer, halves to the even one (CLHS `round`).
+            _ => {
+                let x = self.binop(BinOp::Div, a, b);
+                let x = self.spill_var(Val::of(x)).op;
+                let fl = self.binop(BinOp::IntDiv, x.clone(), Operand::Int(1.into()));
+                let fl = self.spill_var(Val::of(fl)).op;
+                let frac = self.binop(BinOp::Sub, x, fl.clone());
+                let frac = self.spill_var(Val::of(frac)).op;
+                let half = self.real_operand(&BigRational::new(1.into(), 2.into()));
+                let q = self.tmp();
+                self.assign(q, Expr::Operand(fl.clone()));
+                let up = self.label("roundup");
+                let done = self.label("rounddone");
+                let above = self.binop(BinOp::Gt, frac.clone(), half.clone());
+                self.if_goto(above, up);
+                let at = self.binop(BinOp::Eq, frac, half);
+                let m = self.binop(BinOp::Mod, fl.clone(), Operand::Int(2.into()));
+                let odd = self.binop(BinOp::Eq, m, Operand::Int(1.into()));
+                let tie_up = self.binop(BinOp::And, at, odd);
+                self.if_goto(tie_up, up);
+                self.goto(done);
+                self.place_label(up);
+                let next = self.binop(BinOp::Add, fl, Operand::Int(1.into()));
+                self.assign(q, Expr::Operand(next));
+                self.place_label(done);
+                Operand::Var(q)
+            }
+        }
+    }
+
+    /// `(expt base power)` for an integer `power` ≥ 0, by repeated multiplication (exact);
+    /// another exponent is an `unsupported` violation (Lisp gives a float or a ratio).
+    pub(super) fn expt(&mut self, base: Operand, power: Operand) -> Operand {
+        let base = self.call_builtin("check_number", vec![base, Operand::Str(Arc::from("expt"))]);
+        let base = self.spill_var(Val::of(base)).op;
+        let power = self.spill_var(Val::of(power)).op;
+        let int = self.call_builtin("typep", vec![power.clone(), Operand::Str(Arc::from("INTEGER"))]);
+        let ok = self.label("exptint");
+        self.if_goto(int, ok);
+        self.call_builtin(
+            "unsupported",
+            vec![Operand::Str(Arc::from("`expt` with an exponent that is not an integer ≥ 0 is not modelled"))],
+        );
+        self.place_label(ok);
+        let neg = self.binop(BinOp::Lt, power.clone(), Operand::Int(0.into()));
+        let fine = self.label("exptnonneg");
+        let nn = self.binop_unary_not(neg);
+        self.if_goto(nn, fine);
+        self.call_builtin(
+            "unsupported",
+            vec![Operand::Str(Arc::from("`expt` with an exponent that is not an integer ≥ 0 is not modelled"))],
+        );
+        self.place_label(fine);
+        let acc = self.tmp();
+        self.assign(acc, Expr::Operand(Operand::Int(1.into())));
+        let i = self.tmp();
+        self.assign(i, Expr::Operand(Operand::Int(0.into())));
+        let head = self.label("expt");
+        let done = self.label("endexpt");
+        self.place_label(head);
+        let stop = self.binop(BinOp::Ge, Operand::Var(i), power);
+        self.if_goto(stop, done);
+        let m = self.binop(BinOp::Mul, Operand::Var(acc), base);
+        self.assign(acc, Expr::Operand(m));
+        let n = self.binop(BinOp::Add, Operand::Var(i), Operand::Int(1.into()));
+        self.assign(i, Expr::Operand(n));
+        self.goto(head);
+        self.place_label(done);
+        Operand::Var(acc)
     }
 
     /// `vals`, each checked to be a number (IPVL's `=` is structural; Lisp's `=` and `zerop`

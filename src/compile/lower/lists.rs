@@ -32,6 +32,17 @@ impl Lower<'_> {
             "NUMBERP" => ("numberp", Some(1), true),
             "SYMBOLP" => ("symbolp", Some(1), true),
             "STRINGP" => ("stringp", Some(1), true),
+            "INTEGERP" | "RATIONALP" | "REALP" => {
+                // As `(typep x 'integer)` etc. (see `types.rs`): `rationalp` of a non-integer
+                // real is `unsupported` (seecer's exact reals do not tell a ratio from a float).
+                let ty = &name[..name.len() - 1];
+                return Some((|| {
+                    let [x] = self.n_args::<1>(f, args)?;
+                    let v = self.expr(&x)?;
+                    let t = self.call_builtin("typep", vec![v.op, Operand::Str(Arc::from(ty))]);
+                    Ok(Val::bool(t))
+                })());
+            }
             "SECOND" | "THIRD" => {
                 let idx = if name == "SECOND" { 1 } else { 2 };
                 return Some((|| {
