@@ -21,3 +21,7 @@
   (assert (equal (nthcdr 2 l) (list 2 b)) () "nthcdr")
   (assert (equal (nthcdr a l) (case a (0 l) (1 (list a 2 b)) (2 (list 2 b)) (t (list b)))) () "nthcdr symbolic")
   (assert (null (nthcdr 9 l)) () "nthcdr past the end"))
+(let ((b (sym-bool 'c)))
+  (assert (eql #\Space #\Space) () "eql of characters")
+  (assert (eq (eql (if b #\a #\b) #\a) b) () "eql of a character")
+  (assert (not (eql #\a #\b)) () "different characters"))

@@ -14,6 +14,9 @@ impl Lower<'_> {
             "LENGTH" => ("length", Some(1), false),
             "APPEND" => ("append", None, false),
             "REVERSE" => ("reverse", Some(1), false),
+            // Characters are compiled as one-character strings but are immediate objects in
+            // Lisp: `eql` to a character literal compares by value.
+            "EQ" | "EQL" if args.iter().any(|a| matches!(a.kind(), FormKind::Char(_))) => ("equal", Some(2), true),
             "EQ" | "EQL" => ("eql", Some(2), true),
             "EQUAL" => ("equal", Some(2), true),
             "LISTP" => ("listp", Some(1), true),
