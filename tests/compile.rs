@@ -251,7 +251,6 @@ fn errors_have_messages_and_spans() {
         ),
         ("(push 1)", "`push` takes 2 arguments, got 1", 1, 1),
         ("(the fixnum)", "`the` takes 2 arguments, got 1", 1, 1),
-        ("(member 1)", "`member` takes 2 arguments, got 1", 1, 1),
         ("`(a ,)", "expected a form after this", 1, 5),
         ("(if 1 2 3 4)", "`if` takes 2 or 3 arguments, got 4", 1, 1),
         ("(defun f (x &body b) b)", "`&body` is only allowed in macro lambda lists", 1, 13),
@@ -389,6 +388,8 @@ fn run_time_messages_use_the_plans_names() {
         ("(second)", "`second` was called with 0 arguments"),
         ("(funcall #'max)", "`max` was called with 0 arguments"),
         ("(desig-prop-value 1)", "`desig-prop-value` was called with 1 argument"),
+        ("(member 1)", "`member` was called with 1 argument"),
+        ("(assoc 1)", "`assoc` was called with 1 argument"),
         (
             "(defconstant +k+ 1)\n(let ((x (list 1))) (setf (nth 3 x) 1))",
             "`(setf nth)`: index 3 is past the end of a list of length 1: the value nil is not a cons",
