@@ -79,6 +79,17 @@ impl Executor<'_> {
                 self.number_arg(st, &op, x)?;
                 x.clone()
             }
+            // A list argument of a function the compiler inlines (`endp`): its value if it is
+            // a list, else a type error naming that function.
+            "check_list" => {
+                let [x, op] = self.arity(st, name, args)?;
+                let op = match op.scalar().and_then(|t| t.as_const()) {
+                    Some(Const::Str(s)) => s.to_string(),
+                    _ => "endp".to_string(),
+                };
+                self.list_arg(st, &op, x)?;
+                x.clone()
+            }
             // `evenp`/`oddp` take integers only.
             "check_integer" => {
                 let [x, op] = self.arity(st, name, args)?;

@@ -37,4 +37,5 @@ pub const BUILTINS: &[&str] = &[
     "eql",
     "wrong_arity",
     "unsupported",
+    "check_list",
 ];

@@ -143,9 +143,13 @@ impl Lower<'_> {
         }
     }
 
-    fn not_form(&mut self, f: &Form, _: &str, args: &[Form]) -> R<Val> {
+    fn not_form(&mut self, f: &Form, name: &str, args: &[Form]) -> R<Val> {
         let [x] = self.n_args::<1>(f, args)?;
-        let v = self.expr(&x)?;
+        let mut v = self.expr(&x)?;
+        if name == "ENDP" {
+            // `endp` takes a list: `(endp 5)` is a type error (`null` of anything is fine).
+            v = Val::of(self.call_builtin("check_list", vec![v.op, Operand::Str(Arc::from("endp"))]));
+        }
         if v.boolean {
             let t = self.tmp();
             self.assign(t, Expr::Unary(UnOp::Not, v.op));
