@@ -12,48 +12,8 @@ use crate::term::{Const, Model, Sort, Term};
 use num::{ToPrimitive, Zero};
 use std::sync::Arc;
 
-/// Names of the built-ins, for documentation and for the compiler.
-pub const BUILTINS: &[&str] = &[
-    "truthy",
-    "null",
-    "list",
-    "cons",
-    "car",
-    "cdr",
-    "nth",
-    "length",
-    "append",
-    "reverse",
-    "equal",
-    "symbol",
-    "designator",
-    "desig_prop",
-    "abs",
-    "min",
-    "max",
-    "truncate",
-    "rem",
-    "format",
-    "error",
-    "set_nth",
-    "listp",
-    "numberp",
-    "symbolp",
-    "stringp",
-    "type_error",
-    "check_number",
-    "check_integer",
-    "typep",
-    "eql",
-    "string_eq",
-    "string_lt",
-    "string_mismatch",
-    "string",
-    "string_upcase",
-    "string_downcase",
-    "string_capitalize",
-    "concatenate_string",
-];
+/// The names live in IPVL (the compiler must not reach into the engine for them).
+pub use crate::ipvl::builtins::BUILTINS;
 
 /// A built-in's result: `None` if the path ended (exactly one violation was reported).
 pub(super) type R = Option<Value>;
@@ -120,6 +80,17 @@ impl Executor<'_> {
                 self.number_arg(st, &op, x)?;
                 x.clone()
             }
+            // A list argument of a function the compiler inlines (`endp`): its value if it is
+            // a list, else a type error naming that function.
+            "check_list" => {
+                let [x, op] = self.arity(st, name, args)?;
+                let op = match op.scalar().and_then(|t| t.as_const()) {
+                    Some(Const::Str(s)) => s.to_string(),
+                    _ => "endp".to_string(),
+                };
+                self.list_arg(st, &op, x)?;
+                x.clone()
+            }
             // `evenp`/`oddp` take integers only.
             "check_integer" => {
                 let [x, op] = self.arity(st, name, args)?;
@@ -142,6 +113,29 @@ impl Executor<'_> {
                 }
             }
             "typep" => Value::Scalar(self.typep(st, args)?),
+            // An operation outside what seecer models, found at run time (`expt` with a
+            // non-integer exponent): the message says which.
+            "unsupported" => {
+                let msg = match args.first().and_then(|a| a.scalar()).and_then(|t| t.as_const()) {
+                    Some(Const::Str(s)) => s.to_string(),
+                    _ => "an operation seecer does not model".to_string(),
+                };
+                return self.fail(st, ViolationKind::Unsupported, msg);
+            }
+            // A call the compiler found to have the wrong number of arguments (SBCL warns and
+            // signals a program-error when it runs): the plan's function name and the count.
+            "wrong_arity" => {
+                let shown = match args.first().and_then(|a| a.scalar()).and_then(|t| t.as_const()) {
+                    Some(Const::Str(s)) => s.to_string(),
+                    _ => "a function".to_string(),
+                };
+                let n = args.len().saturating_sub(1);
+                return self.fail(
+                    st,
+                    ViolationKind::Arity,
+                    format!("`{shown}` was called with {n} argument{}", if n == 1 { "" } else { "s" }),
+                );
+            }
             "list" => Value::list(args.to_vec()),
             "cons" => {
                 let [a, b] = self.arity(st, name, args)?;
@@ -173,14 +167,26 @@ impl Executor<'_> {
                 items.get(i).cloned().unwrap_or_else(Value::nil)
             }
             "set_nth" => {
+                // An optional fourth argument names the place as the plan wrote it (`car`, `nth`).
+                let (args, place) = match args {
+                    [_, _, _, p] => match p.scalar().and_then(|t| t.as_const()) {
+                        Some(Const::Str(s)) => (&args[..3], s.to_string()),
+                        _ => (&args[..3], "nth".to_string()),
+                    },
+                    _ => (args, "nth".to_string()),
+                };
                 let [i, l, x] = self.arity(st, name, args)?;
                 let i = self.index_arg(st, name, i)?;
                 let mut items = self.list_arg(st, name, l)?.to_vec();
                 if i >= items.len() {
+                    // Lisp sets the car of the `i`th tail, which is nil: a type error.
                     return self.fail(
                         st,
-                        ViolationKind::Error,
-                        format!("index {i} is past the end of a list of length {}", items.len()),
+                        ViolationKind::TypeError,
+                        format!(
+                            "`(setf {place})`: index {i} is past the end of a list of length {}: the value nil is not a cons",
+                            items.len()
+                        ),
                     );
                 }
                 items[i] = x.clone();
