@@ -323,6 +323,8 @@ fn errors_have_messages_and_spans() {
         ("(typecase 1 ((integer a) 1))", "an integer type bound must be an integer or `*`", 1, 23),
         ("(etypecase 1 (otherwise 1))", "the type `otherwise` is not in the verifiable subset yet", 1, 15),
         ("(typecase)", "`typecase` needs a key form", 1, 1),
+        ("(error 'my-error :x 1)", "`error` with a condition type is not in the verifiable subset yet", 1, 8),
+        ("(error (quote simple-error))", "`error` with a condition type is not in the verifiable subset yet", 1, 8),
         ("(catch)", "`catch` needs a tag", 1, 1),
         ("(print 1 s)", "`print` takes an object and an optional stream `t` or `nil`", 1, 1),
         ("(terpri 1 2)", "`terpri` takes an optional stream `t` or `nil`", 1, 1),

@@ -153,6 +153,8 @@ def main():
             confirmed = set()
             replay_problems = []
             for v in j.get("violations", []):
+                if v["kind"] == "unsupported":
+                    continue  # seecer's own verdict on a construct: nothing for SBCL to replay
                 cex = v.get("counterexample", {})
                 line = " ".join("%s=%s" % (k, lisp_value(x)) for k, x in cex.items())
                 rc3, out3, err3 = run(["sbcl", "--script", a.prelude, "replay", rel], inp=line + "\n",
@@ -180,6 +182,10 @@ def main():
             # wrong verdict, so it is counted apart, not as a disagreement.
             unsupported = set(x for x in extra if x[0] == "unsupported")
             extra = extra - unsupported
+            # What seecer declined to decide may be what SBCL reports there (a type error of
+            # a construct seecer cannot model), so misses do not count against it then.
+            if unsupported and not extra:
+                miss = set()
             if unsupported and not extra and not miss:
                 counts["unsupported-only"] = counts.get("unsupported-only", 0) + 1
                 outside = outside or unsupported

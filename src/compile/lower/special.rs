@@ -258,6 +258,19 @@ impl Lower<'_> {
     }
 
     fn error_form(&mut self, _: &Form, _: &str, args: &[Form]) -> R<Val> {
+        // `(error 'condition-type :initarg v …)` signals a condition object, whose message
+        // seecer cannot build (it would print the type's name): outside the subset.
+        if let Some(first) = args.first() {
+            let quoted = match first.kind() {
+                FormKind::Prefixed(SyntaxKind::QUOTE) => first.items().first().cloned(),
+                _ if crate::syntax::ast::head_name(first).as_deref() == Some("QUOTE") => first.items().get(1).cloned(),
+                _ => None,
+            };
+            let quoted_symbol = quoted.is_some_and(|s| s.as_symbol().is_some());
+            if quoted_symbol {
+                return self.err(first, "`error` with a condition type is not in the verifiable subset yet");
+            }
+        }
         let vals = self.args(args)?;
         let t = self.tmp();
         let func = self.name("error");
