@@ -63,6 +63,28 @@ fn faulty_slalom_diagnostics_hover_counterexample_then_fix_then_break_the_agent(
     assert_eq!(h["contents"]["kind"], "plaintext");
     assert!(hv.contains("walked into a pit") && hv.contains("counterexample") && hv.contains("wumpus-x ="), "{hv}");
     assert!(!hv.contains("**"), "plaintext has no markdown: {hv}");
+    // … the failing path's condition, and the paths reaching the form with their conditions
+    // over the world's syms.
+    assert!(hv.contains("on the path where:"), "{hv}");
+    let reached = hv.split("reached on ").nth(1).unwrap_or_else(|| panic!("no coverage in {hv}"));
+    let n: u64 = reached.split(' ').next().unwrap().parse().unwrap();
+    assert!(n >= 1, "{hv}");
+    assert!(reached.contains("pit-") || reached.contains("wumpus-") || reached.contains("gold-"), "{hv}");
+    // A form before any branch on the world: reached on every explored path (each fork
+    // adds one to the first; the CLI counts the forks).
+    let cli = std::process::Command::new(env!("CARGO_BIN_EXE_seecer"))
+        .args(["verify", plan.to_str().unwrap(), "--json", "--set", "world-size=4", "--set", "pit-count=1"])
+        .output()
+        .unwrap();
+    let cli: Value = serde_json::from_slice(&cli.stdout).unwrap();
+    let all = cli["stats"]["forks"].as_u64().unwrap() + 1;
+    let h =
+        c.request("textDocument/hover", json!({"textDocument": {"uri": pu}, "position": {"line": 16, "character": 3}}));
+    let hv = h["contents"]["value"].as_str().unwrap();
+    assert!(
+        hv.contains(&format!("reached on {all} explored paths, under:\n\n(and (not (and (= gold-x pit-1-x)")),
+        "{hv}"
+    );
     // Hover over a symbol: its signature and docstring, from the file that defines it.
     let h =
         c.request("textDocument/hover", json!({"textDocument": {"uri": pu}, "position": {"line": 10, "character": 6}}));

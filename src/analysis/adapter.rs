@@ -3,6 +3,7 @@
 //! change under it with a small edit here.
 
 use super::config::Settings;
+use super::coverage::CoverageObserver;
 use crate::cancel::CancelToken;
 use crate::compile::{self, Compiler, FileSet};
 use crate::engine::{self, Progress, RunResult, Strategy};
@@ -93,8 +94,11 @@ pub struct SpanCoverage {
     pub start: u32,
     pub end: u32,
     pub paths: u64,
+    /// Each shown condition without the constraints common to all kept ones.
     pub conditions: Vec<String>,
-    /// Distinct conditions beyond those kept.
+    /// The constraints common to every kept condition, when more than one was kept.
+    pub common: Option<String>,
+    /// Paths under conditions not shown.
     pub more: usize,
 }
 
@@ -116,29 +120,30 @@ impl Coverage {
     }
 }
 
-/// Runs the engine on the calling thread (which must have a large stack; Z3 lives here).
-/// The coverage is `None` until the engine's observer (`engine::run_observed` with a
-/// `RecordingObserver`, on the `engine` branch) is merged: then this is the one place to
-/// fill it, printing each condition with `Term::to_lisp`.
+/// Runs the engine on the calling thread (Z3 lives here), recording with a
+/// [`CoverageObserver`] which paths reach each source span, for the hover.
 pub fn verify(
     prog: &Program,
     settings: &Settings,
     cancel: &CancelToken,
     progress: Box<dyn FnMut(u64) + Send>,
 ) -> (RunResult, Option<Coverage>) {
-    (run(prog, settings, cancel, progress), None)
+    let mut obs = CoverageObserver::new();
+    let mut solver = crate::solver::default_solver(cancel);
+    let r = engine::run_observed(prog, options(settings, progress), cancel, &mut solver, Some(&mut obs));
+    (r, Some(obs.finish()))
 }
 
-fn run(prog: &Program, settings: &Settings, cancel: &CancelToken, progress: Box<dyn FnMut(u64) + Send>) -> RunResult {
+/// The engine options the server runs with.
+fn options(settings: &Settings, progress: Box<dyn FnMut(u64) + Send>) -> engine::Options {
     let mut progress = progress;
-    let opts = engine::Options::default()
+    engine::Options::default()
         .max_paths(settings.max_paths)
         .max_steps(settings.max_steps)
         .timeout(Some(settings.timeout))
         .strategy(Strategy::Dfs)
         .progress(Some(Box::new(move |p: &Progress| progress(p.paths))))
-        .trace(Some("perform".to_string()));
-    engine::run(prog, opts, cancel)
+        .trace(Some("perform".to_string()))
 }
 
 /// True if the run stopped because it was cancelled (not a bound or the timeout).

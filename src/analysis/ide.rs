@@ -283,6 +283,8 @@ pub fn hover(
                 parts.push(HoverPart::Text(what));
                 parts.push(HoverPart::Text("counterexample:".into()));
                 parts.push(HoverPart::Code(crate::report::cex_text(v).replace(", ", "\n")));
+                parts.push(HoverPart::Text("on the path where:".into()));
+                parts.push(HoverPart::Code(v.condition.to_lisp(FAILING_CONDITION_CHARS)));
                 if range.is_none() {
                     let loc = if own {
                         v.loc
@@ -303,7 +305,10 @@ pub fn hover(
             let file = r.program.files.iter().position(|f| compile::normalize(Path::new(f)) == path);
             if let Some(file) = file {
                 let off32 = u32::try_from(off).unwrap_or(u32::MAX);
-                parts.extend(coverage_parts(cov.at(file as u32, off32)));
+                // Only over code (not comments, blanks or names in a definition's header).
+                if let Some(span) = cov.at(file as u32, off32) {
+                    parts.extend(coverage_parts(Some(span)));
+                }
             }
         }
     }
@@ -312,6 +317,9 @@ pub fn hover(
     }
     Some((range.unwrap_or_else(|| t.range(off, off, enc)), parts))
 }
+
+/// Characters of the failing path's condition in a hover.
+const FAILING_CONDITION_CHARS: usize = 800;
 
 /// The hover lines for a span's coverage: on how many explored paths it is reached, and the
 /// disjunction of their conditions, cut to [`super::adapter::MAX_CONDITIONS`] disjuncts.
@@ -331,6 +339,10 @@ pub fn coverage_parts(s: Option<&super::adapter::SpanCoverage>) -> Vec<HoverPart
     if s.more > 0 {
         out.push(HoverPart::Text(format!("… and {} more path{}", s.more, if s.more == 1 { "" } else { "s" })));
     }
+    if let Some(c) = &s.common {
+        out.push(HoverPart::Text("and, on every path shown:".into()));
+        out.push(HoverPart::Code(c.clone()));
+    }
     out
 }
 
@@ -347,6 +359,7 @@ mod tests {
             end,
             paths,
             conditions: (0..n).map(|i| format!("(= wumpus-x {i})")).collect(),
+            common: None,
             more,
         };
         let cov = Coverage { spans: vec![span(0, 100, 45, 4, 40), span(10, 20, 1, 1, 0)] };

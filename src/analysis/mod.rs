@@ -13,6 +13,7 @@
 pub mod adapter;
 mod cex;
 pub mod config;
+mod coverage;
 mod diagnostics;
 mod ide;
 #[cfg(test)]
@@ -55,6 +56,10 @@ use std::collections::{BTreeMap, HashMap};
 use std::path::Path;
 use std::sync::Arc;
 use std::time::{Duration, Instant};
+
+/// A verification thread's stack: the engine's term walks are iterative, so what the CLI's
+/// worker has (`WORKER_STACK` in main.rs).
+const VERIFY_STACK: usize = 16 << 20;
 
 /// Files larger than this are kept as buffers but not compiled.
 pub const MAX_COMPILED_BYTES: usize = 4 << 20;
@@ -540,7 +545,7 @@ impl Analysis {
             let settings = self.settings.clone();
             let entry = root.clone();
             let spawned =
-                std::thread::Builder::new().name("seecer-verify".into()).stack_size(1 << 30).spawn(move || {
+                std::thread::Builder::new().name("seecer-verify".into()).stack_size(VERIFY_STACK).spawn(move || {
                     let n2 = notify.clone();
                     let e2 = entry.clone();
                     let progress = Box::new(move |paths| n2(Event::Progress { entry: e2.clone(), job: id, paths }));

@@ -153,6 +153,9 @@ fn hover_shows_signatures_docstrings_and_violations() {
     assert_eq!(parts[1], HoverPart::Text("Checks N against the limit.".into()));
     assert!(parts.iter().any(|p| matches!(p, HoverPart::Text(t) if t.contains("on the failing path of **assert**"))));
     assert!(parts.contains(&HoverPart::Code("x = 4".into())));
+    // The failing path's condition, and the paths reaching the call with their conditions.
+    assert!(parts.contains(&HoverPart::Text("on the path where:".into())), "{parts:?}");
+    assert!(parts.iter().any(|p| matches!(p, HoverPart::Text(t) if t.starts_with("reached on "))), "{parts:?}");
     assert!(a.hover("w/plan.lisp", Pos { line: 1, character: 0 }).is_none());
     assert!(a.hover("w/nope.lisp", Pos { line: 0, character: 0 }).is_none());
     // Symbols and definitions across the loaded file.

@@ -38,6 +38,12 @@ impl PathCond {
         self.0.as_ref().map_or(0, |n| n.len)
     }
 
+    /// The identity of this condition's newest node (0 for the empty one): conditions with
+    /// equal ids are equal (used by the server's coverage to count distinct conditions).
+    pub fn node_id(&self) -> usize {
+        self.0.as_ref().map_or(0, |n| Arc::as_ptr(n) as usize)
+    }
+
     pub fn is_empty(&self) -> bool {
         self.0.is_none()
     }
