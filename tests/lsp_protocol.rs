@@ -286,3 +286,44 @@ fn progress_tokens_and_status_notifications_accompany_a_verification() {
     assert!(st["params"]["message"].as_str().unwrap().starts_with("p.lisp: verified, "));
     assert!(c.shutdown().success());
 }
+
+#[test]
+fn a_new_max_paths_applies_and_let_files_are_entries_and_vacuity_warns() {
+    let dir = tmp("config");
+    let mut c = Client::spawn();
+    c.initialize(&dir, json!({"seecer": {"debounceMs": 0}}), json!({}));
+    // A file whose only non-definition is a top-level `let` (the tests/cpl shape) is an entry.
+    let path = dir.join("l.lisp");
+    let text = "(defun f (x) (* 2 x))\n(let ((a (sym-int 'a 0 3)) (b (sym-int 'b 0 3)))\n  (if (< a b) (assert (< (f a) 8)) (assert (<= b 3))))\n";
+    let u = c.open(&path, text);
+    let r = c.result(&u);
+    assert_eq!(r["verdict"], "verified", "{r}");
+    let all = r["paths"].as_u64().unwrap();
+    assert!(all >= 2, "{r}");
+    // `maxPaths` sent later applies: the next result is cut at one path.
+    c.notify("workspace/didChangeConfiguration", json!({"settings": {"seecer": {"maxPaths": 1, "debounceMs": 0}}}));
+    c.settle(Duration::from_millis(200));
+    let r = c.result(&u);
+    assert_eq!(r["verdict"], "unknown", "{r}");
+    assert_eq!(r["paths"], 1, "{r}");
+    // Settings not sent stay as they were; `null` clears the bound.
+    c.notify("workspace/didChangeConfiguration", json!({"settings": {"seecer": {"maxPaths": null}}}));
+    c.settle(Duration::from_millis(200));
+    let r = c.result(&u);
+    assert_eq!(r["verdict"], "verified", "{r}");
+    assert_eq!(r["paths"].as_u64(), Some(all), "{r}");
+    // Every path pruned by an assumption: verified vacuously, a Warning on the first form.
+    let vpath = dir.join("v.lisp");
+    let vu = c.open(&vpath, "\n(defvar *x* (sym-int 'x 0 3))\n(assume (> *x* 5))\n(assert nil)\n");
+    let r = c.result(&vu);
+    assert_eq!(r["verdict"], "verified", "{r}");
+    assert_eq!(r["vacuous"], true, "{r}");
+    let d = c.latest_diags(&vu);
+    let w = d.iter().find(|x| x["message"].as_str().unwrap().contains("verified vacuously")).cloned();
+    let w = w.unwrap_or_else(|| panic!("no vacuity warning in {d:?}"));
+    assert_eq!(w["severity"], 2);
+    assert_eq!(w["range"]["start"]["line"], 1);
+    // Not for a plan verified with paths that finish.
+    assert!(!c.latest_diags(&u).iter().any(|x| x["message"].as_str().unwrap().contains("vacuously")));
+    assert!(c.shutdown().success());
+}

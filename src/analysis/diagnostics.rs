@@ -145,6 +145,19 @@ pub fn violations(
                 data: None,
             });
         }
+        if r.run.vacuous {
+            // A "verified" no path reached the end of: the assumptions exclude every world.
+            let range =
+                texts.get(root).and_then(|t| first_form(t).map(|(s, e)| t.range(s, e, enc))).unwrap_or_default();
+            out.push(Diagnostic {
+                range,
+                severity: Severity::Warning,
+                code: Some("vacuous".into()),
+                message: format!("verified vacuously: every path was pruned by an assumption{suffix}"),
+                related: Vec::new(),
+                data: None,
+            });
+        }
     }
 }
 

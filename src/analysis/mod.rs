@@ -462,12 +462,13 @@ impl Analysis {
                 || old.diagnostics != compiled.diagnostics
                 || old.program.is_none() != compiled.program.is_none()
         });
-        if changed || c.compiled.is_none() {
+        let fp = compiled.program.as_ref().map(|p| adapter::fingerprint(p, &settings));
+        // New settings (in the fingerprint) are a new input too: older results become stale.
+        if changed || c.compiled.is_none() || (fp.is_some() && c.fingerprint != fp) {
             c.gen += 1;
         }
         c.texts = compiled.texts.iter().map(|(p, t)| (p.clone(), Text::new(t))).collect();
         c.lints = if too_big { Vec::new() } else { diagnostics::redefinitions(root, &compiled.texts) };
-        let fp = compiled.program.as_ref().map(|p| adapter::fingerprint(p, &settings));
         c.fingerprint = fp;
         let prog = compiled.program.clone();
         c.compiled = Some(compiled);
