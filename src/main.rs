@@ -145,8 +145,7 @@ const WORKER_STACK: usize = 16 << 20;
 /// root): its `[set]` values come before the command line's `--set`s (so those win), its
 /// `max-paths` and `timeout` apply when the options are not given.
 fn apply_seecer_toml(cmd: &mut Cmd) -> Result<(), String> {
-    let Ok(text) = std::fs::read_to_string("seecer.toml") else { return Ok(()) };
-    let cfg = seecer::analysis::config::parse_toml(&text)?;
+    let Some(cfg) = seecer::analysis::config::read_toml("seecer.toml")? else { return Ok(()) };
     let (plan, args) = match cmd {
         Cmd::Verify { plan, args } => (Some(plan), Some(args)),
         Cmd::Compile { plan, .. } => (Some(plan), None),

@@ -25,5 +25,12 @@ fn the_cli_reads_seecer_toml_and_its_flags_win() {
     let o = run(&[]);
     assert_eq!(o.status.code(), Some(3));
     assert!(String::from_utf8_lossy(&o.stderr).starts_with("seecer.toml:1:1: error:"));
+    // A FIFO (or anything not a regular file) is an error, never a hang.
+    std::fs::remove_file(d.join("seecer.toml")).unwrap();
+    assert!(Command::new("mkfifo").arg(d.join("seecer.toml")).status().unwrap().success());
+    let o = run(&[]);
+    assert_eq!(o.status.code(), Some(3));
+    let e = String::from_utf8_lossy(&o.stderr).to_string();
+    assert!(e.starts_with("seecer.toml:1:1: error:") && e.contains("FIFO"), "{e}");
     std::fs::remove_dir_all(&d).unwrap();
 }

@@ -83,6 +83,17 @@ pub fn parse_toml(text: &str) -> Result<FileConfig, String> {
     Ok(c)
 }
 
+/// Reads and parses the `seecer.toml` at `path` as the loader reads plans (a regular file of
+/// at most 64 MiB: a FIFO is an error, never a hang); `Ok(None)` if there is none.
+pub fn read_toml(path: &str) -> Result<Option<FileConfig>, String> {
+    use crate::loader::{FileSource, ReadError};
+    match crate::loader::DiskSource.read(path, None) {
+        Ok(t) => parse_toml(&t).map(Some),
+        Err(ReadError::NotFound) => Ok(None),
+        Err(e) => Err(format!("{path}: cannot read: {e}")),
+    }
+}
+
 /// The client's settings: the `seecer` object of `initializationOptions` or of
 /// `didChangeConfiguration`'s `settings` (either `{"seecer": {…}}` or the object itself).
 pub fn from_client(base: &Settings, v: &Value) -> Settings {
