@@ -3,14 +3,14 @@
 //! verification starts). The budget is 50 ms.
 
 use criterion::{criterion_group, criterion_main, Criterion};
-use seecer::analysis::{Analysis, Edit, FileSource, Pos, Range};
+use seecer::analysis::{Analysis, Edit, Pos, Range};
 use std::sync::Arc;
 use std::time::Instant;
 
 struct NoDisk;
-impl FileSource for NoDisk {
-    fn read(&self, _: &str) -> Option<String> {
-        None
+impl seecer::loader::FileSource for NoDisk {
+    fn read(&self, _: &str, _: Option<&str>) -> Result<Arc<str>, seecer::loader::ReadError> {
+        Err(seecer::loader::ReadError::NotFound)
     }
 }
 

@@ -327,3 +327,26 @@ fn a_new_max_paths_applies_and_let_files_are_entries_and_vacuity_warns() {
     assert!(!c.latest_diags(&u).iter().any(|x| x["message"].as_str().unwrap().contains("vacuously")));
     assert!(c.shutdown().success());
 }
+
+#[test]
+fn load_is_confined_as_the_cli_confines_it() {
+    let dir = tmp("confine");
+    let out = tmp("confine-outside");
+    std::fs::write(out.join("x.lisp"), "(defun g () 1)\n").unwrap();
+    let link = dir.join("link.lisp");
+    let _ = std::fs::remove_file(&link);
+    std::os::unix::fs::symlink(out.join("x.lisp"), &link).unwrap();
+    let mut c = Client::spawn();
+    c.initialize(&dir, json!({"seecer": {"debounceMs": 0}}), json!({}));
+    let u = c.open(&dir.join("p.lisp"), "(load \"link.lisp\")\n(assert (= (g) 1))\n");
+    let r = c.result(&u);
+    assert_eq!(r["verdict"], "error", "{r}");
+    let d = c.latest_diags(&u);
+    assert!(
+        d.iter().any(|x| x["severity"] == 1
+            && x["range"]["start"]["line"] == 0
+            && x["message"].as_str().unwrap().contains("outside the project root")),
+        "{d:?}"
+    );
+    assert!(c.shutdown().success());
+}

@@ -5,16 +5,42 @@
 use super::config::Settings;
 use super::coverage::CoverageObserver;
 use crate::cancel::CancelToken;
-use crate::compile::{self, Compiler, FileSet};
+use crate::compile::{self, Compiler};
 use crate::engine::{self, Progress, RunResult, Strategy};
 use crate::ipvl::{Loc, Program};
+use crate::loader;
+use parking_lot::Mutex;
 use rustc_hash::{FxHashMap, FxHasher};
 use std::hash::{Hash, Hasher};
 use std::sync::Arc;
 
-/// Reads a file the open buffers do not have (the LSP layer reads the disk; tests a map).
-pub trait FileSource: Send + Sync {
-    fn read(&self, path: &str) -> Option<String>;
+/// Reads a file the open buffers do not have: the loader's source (the LSP layer uses
+/// [`crate::loader::DiskSource`], with its confinement and caps; tests a map), shareable
+/// with the verification threads.
+pub trait FileSource: loader::FileSource + Send + Sync {}
+impl<T: loader::FileSource + Send + Sync> FileSource for T {}
+
+/// A `&dyn FileSource` as the base of a [`loader::OverlaySource`].
+struct Base<'a>(&'a dyn FileSource);
+
+impl loader::FileSource for Base<'_> {
+    fn read(&self, path: &str, root: Option<&str>) -> Result<Arc<str>, loader::ReadError> {
+        self.0.read(path, root)
+    }
+}
+
+/// Records every text read (the context's files, for diagnostics and positions).
+struct Recording<'a> {
+    inner: loader::OverlaySource<Base<'a>>,
+    read: Mutex<Vec<(String, Arc<str>)>>,
+}
+
+impl loader::FileSource for Recording<'_> {
+    fn read(&self, path: &str, root: Option<&str>) -> Result<Arc<str>, loader::ReadError> {
+        let t = self.inner.read(path, root)?;
+        self.read.lock().push((compile::normalize(std::path::Path::new(path)), t.clone()));
+        Ok(t)
+    }
 }
 
 /// A compiled context: the program (if it compiled), diagnostics, and every file's text.
@@ -27,50 +53,32 @@ pub struct Compiled {
     pub reused_forms: usize,
 }
 
-/// Compiles `plan`, reading files first from `overlay`, then from `source`, until nothing
-/// `load`ed is missing (bounded by the number of distinct files asked for).
-pub fn compile_context(
+/// Compiles `plan` with the loader (the CLI's `load` resolution, root confinement, file
+/// caps), over the open `buffers` (path, text) on top of `source`.
+pub fn compile_context<'b>(
     compiler: &mut Compiler,
     plan: &str,
-    overlay: &dyn Fn(&str) -> Option<Arc<str>>,
+    buffers: impl Iterator<Item = (&'b str, &'b str)>,
     source: &dyn FileSource,
     root: Option<String>,
     settings: &Settings,
 ) -> Compiled {
     let opts = compile::Options { root, set: settings.set.clone() };
-    let mut files = FileSet::new();
-    let mut texts: Vec<(String, Arc<str>)> = Vec::new();
-    let read = |p: &str, files: &mut FileSet, texts: &mut Vec<(String, Arc<str>)>| -> bool {
-        let t = overlay(p).or_else(|| source.read(p).map(Arc::from));
-        match t {
-            Some(t) => {
-                files.insert(p, &t);
-                texts.push((compile::normalize(std::path::Path::new(p)), t));
-                true
-            }
-            None => false,
-        }
-    };
-    read(plan, &mut files, &mut texts);
-    let mut tried = std::collections::HashSet::new();
-    loop {
-        let out = compiler.compile(&files, plan, &opts);
-        let mut more = false;
-        for m in &out.missing {
-            if tried.insert(m.clone()) && read(m, &mut files, &mut texts) {
-                more = true;
-            }
-        }
-        if more && tried.len() < 10_000 {
-            continue;
-        }
-        return Compiled {
-            program: out.program.map(Arc::new),
-            diagnostics: out.diagnostics,
-            texts,
-            compiled_forms: out.compiled_forms,
-            reused_forms: out.reused_forms,
-        };
+    let mut inner = loader::OverlaySource::new(Base(source));
+    for (p, t) in buffers {
+        inner.open(p, t);
+    }
+    let src = Recording { inner, read: Mutex::new(Vec::new()) };
+    let out = loader::compile(compiler, &src, plan, &opts);
+    let mut texts = src.read.into_inner();
+    let mut seen = std::collections::HashSet::new();
+    texts.retain(|(p, _)| seen.insert(p.clone()));
+    Compiled {
+        program: out.program.map(Arc::new),
+        diagnostics: out.diagnostics,
+        texts,
+        compiled_forms: out.compiled_forms,
+        reused_forms: out.reused_forms,
     }
 }
 

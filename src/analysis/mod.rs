@@ -220,11 +220,13 @@ impl Analysis {
         self.file_config = config::FileConfig::default();
         self.config_error = None;
         if let Some(r) = &self.root {
-            if let Some(t) = self.source.read(&format!("{r}/seecer.toml")) {
-                match config::parse_toml(&t) {
+            match self.source.read(&format!("{r}/seecer.toml"), None) {
+                Ok(t) => match config::parse_toml(&t) {
                     Ok(c) => self.file_config = c,
                     Err(e) => self.config_error = Some(e),
-                }
+                },
+                Err(crate::loader::ReadError::NotFound) => {}
+                Err(e) => self.config_error = Some(format!("seecer.toml: cannot read: {e}")),
             }
         }
         self.apply_settings();
@@ -455,7 +457,8 @@ impl Analysis {
                 reused_forms: 0,
             }
         } else {
-            adapter::compile_context(&mut c.compiler, root, &overlay, &*self.source, load_root, &settings)
+            let buffers = docs.iter().map(|(p, d)| (p.as_str(), &*d.snapshot));
+            adapter::compile_context(&mut c.compiler, root, buffers, &*self.source, load_root, &settings)
         };
         let changed = c.compiled.as_ref().is_none_or(|old| {
             old.texts != compiled.texts

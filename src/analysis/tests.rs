@@ -5,9 +5,9 @@ use std::sync::mpsc::{channel, Receiver};
 
 struct Mem(HashMap<String, String>);
 
-impl FileSource for Mem {
-    fn read(&self, path: &str) -> Option<String> {
-        self.0.get(path).cloned()
+impl crate::loader::FileSource for Mem {
+    fn read(&self, path: &str, _root: Option<&str>) -> Result<Arc<str>, crate::loader::ReadError> {
+        self.0.get(path).map(|t| Arc::from(t.as_str())).ok_or(crate::loader::ReadError::NotFound)
     }
 }
 

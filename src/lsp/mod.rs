@@ -9,7 +9,7 @@ mod framing;
 pub mod log;
 mod ordered;
 
-use crate::analysis::{Analysis, Encoding, FileSource, HoverPart, SymbolKind, TOKEN_TYPES};
+use crate::analysis::{Analysis, Encoding, HoverPart, SymbolKind, TOKEN_TYPES};
 use driver::{Msg, Out};
 use serde_json::{json, Value};
 use std::sync::atomic::{AtomicBool, Ordering};
@@ -18,22 +18,6 @@ use std::sync::Arc;
 use tower_lsp_server::jsonrpc::{Error, Result};
 use tower_lsp_server::ls_types as ls;
 use tower_lsp_server::{Client, LanguageServer, LspService, Server};
-
-/// Files read from disk are capped (a `load` of a huge file gives "cannot load").
-const MAX_FILE_BYTES: u64 = 16 << 20;
-
-/// The disk, for files that are not open.
-pub struct DiskSource;
-
-impl FileSource for DiskSource {
-    fn read(&self, path: &str) -> Option<String> {
-        let m = std::fs::metadata(path).ok()?;
-        if !m.is_file() || m.len() > MAX_FILE_BYTES {
-            return None;
-        }
-        std::fs::read_to_string(path).ok()
-    }
-}
 
 struct Shared {
     shutdown: AtomicBool,
@@ -379,7 +363,7 @@ pub fn run_stdio() -> i32 {
     };
     rt.block_on(async {
         let (out_tx, out_rx) = tokio::sync::mpsc::unbounded_channel::<Out>();
-        let tx = driver::spawn(Arc::new(DiskSource), out_tx);
+        let tx = driver::spawn(Arc::new(crate::loader::DiskSource), out_tx);
         let shared = Arc::new(Shared { shutdown: AtomicBool::new(false), markdown: AtomicBool::new(false) });
         let sh = shared.clone();
         let tx2 = tx.clone();
