@@ -112,6 +112,15 @@ fn faulty_slalom_diagnostics_hover_counterexample_then_fix_then_break_the_agent(
     assert!(trace.iter().any(|t| t["action"] == "walk" && t["position"] == json!([0, 1])), "{trace:?}");
     let last = w["wumpus"]["rooms"].as_array().unwrap().last().unwrap().clone();
     assert!(w["wumpus"]["pits"].as_array().unwrap().contains(&last), "the path ends in a pit: {w}");
+    // The globals at the violation: the agent stands in that pit, facing as the trace says.
+    let st = &w["state"];
+    assert_eq!(st["*agent-x*"], json!(last[0].to_string()), "{st}");
+    assert_eq!(st["*agent-y*"], json!(last[1].to_string()), "{st}");
+    let heading = trace.last().unwrap()["heading"].as_str().unwrap().to_string();
+    // (`*facing*`: 0 north, 1 east, 2 south, 3 west)
+    let facing = ["north", "east", "south", "west"].iter().position(|h| *h == heading).unwrap();
+    assert_eq!(st["*facing*"], json!(facing.to_string()), "{st}");
+    assert_eq!(st["*wumpus-x*"], json!(w["wumpus"]["wumpus"][0].to_string()), "{st}");
     let cmd = acts[1]["command"].clone();
     let t = c.request("workspace/executeCommand", json!({"command": cmd["command"], "arguments": cmd["arguments"]}));
     let tt = t["text"].as_str().unwrap();

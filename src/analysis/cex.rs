@@ -46,6 +46,11 @@ fn text(prog: &Program, v: &Violation, size: Option<i64>) -> String {
     s
 }
 
+/// The global variables at the violation by their Lisp names, printed as Lisp prints them.
+pub fn state(prog: &Program, v: &Violation) -> Map<String, Value> {
+    v.globals.iter().map(|(n, x)| (prog.source_name(*n).to_string(), Value::String(x.to_string()))).collect()
+}
+
 /// `seecer.showCounterexample`'s answer (see notes/lsp-contract.md).
 pub fn show(prog: &Program, v: &Violation, texts: &BTreeMap<String, Text>, enc: Encoding) -> Value {
     let size = wumpus::world_size(prog);
@@ -77,6 +82,7 @@ pub fn show(prog: &Program, v: &Violation, texts: &BTreeMap<String, Text>, enc: 
         "world": world_map,
         "trace": trace,
         "kind": if world.is_some() { "wumpus" } else { "generic" },
+        "state": state(prog, v),
         "violation": {"kind": v.kind.as_str(), "message": v.message, "path": file, "range": range},
     });
     if let Some(w) = &world {

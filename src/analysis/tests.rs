@@ -121,6 +121,9 @@ fn the_counterexample_pins_a_replayable_world() {
     let show = a.show_counterexample("w/plan.lisp", 0).unwrap();
     assert_eq!(show["world"]["x"], 4);
     assert_eq!(show["kind"], "generic");
+    // The globals at the violation, and the same as the concrete replay has them there.
+    assert_eq!(show["state"], json!({"*limit*": "3", "*x*": "4"}));
+    assert_eq!(Value::Object(cex::state(&prog, &r.violations[0])), show["state"]);
     assert!(show["text"].as_str().unwrap().contains("model.lisp:6:3: assert: n is over the limit"));
 }
 

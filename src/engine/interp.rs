@@ -599,7 +599,15 @@ impl<'a> Executor<'a> {
             e.args = e.args.iter().map(|a| concretize(a, model)).collect();
             e.result = e.result.as_ref().map(|r| concretize(r, model));
         }
-        self.violations.push(Violation { kind, loc, message, counterexample: cex, stack, trace, condition });
+        // The global variables (the compiler names them `g_…`) under the counterexample.
+        let mut globals: Vec<(crate::ipvl::Name, Value)> = st
+            .globals
+            .bindings()
+            .filter(|(n, _)| prog.name(*n).starts_with("g_"))
+            .map(|(n, v)| (n, concretize(v, model)))
+            .collect();
+        globals.sort_by(|a, b| prog.source_name(a.0).cmp(prog.source_name(b.0)));
+        self.violations.push(Violation { kind, loc, message, counterexample: cex, stack, trace, condition, globals });
         if self.first {
             self.stop = true;
         }

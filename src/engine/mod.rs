@@ -78,6 +78,9 @@ pub struct Violation {
     /// instruction, conjoined with the failure (`not ok` for an assertion). Print it with
     /// [`Term::to_lisp`], which bounds its size.
     pub condition: Term,
+    /// The global variables at the failing instruction with their values under the
+    /// counterexample (sorted by Lisp name; print names with `Program::source_name`).
+    pub globals: Vec<(crate::ipvl::Name, value::Value)>,
 }
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]

@@ -38,6 +38,10 @@ impl Binding {
 pub struct Env(PMap<Name, Binding>);
 
 impl Env {
+    /// Every variable with its innermost value (in no particular order).
+    pub fn bindings(&self) -> impl Iterator<Item = (Name, &Value)> {
+        self.0.iter().map(|(n, b)| (*n, b.value()))
+    }
     pub fn get(&self, n: Name) -> Option<&Value> {
         self.0.get(&n).map(|b| b.value())
     }
