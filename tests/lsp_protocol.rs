@@ -350,3 +350,24 @@ fn load_is_confined_as_the_cli_confines_it() {
     );
     assert!(c.shutdown().success());
 }
+
+#[test]
+fn every_plan_of_the_sbcl_suite_is_an_entry() {
+    let dir = repo("tests/cpl");
+    let mut c = Client::spawn();
+    c.initialize(&dir, json!({"seecer": {"debounceMs": 0, "timeoutSeconds": 30}}), json!({}));
+    let mut plans: Vec<_> = std::fs::read_dir(&dir)
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .filter(|p| p.extension().is_some_and(|x| x == "lisp") && !p.to_string_lossy().ends_with("_helper.lisp"))
+        .collect();
+    plans.sort();
+    assert!(plans.len() > 50);
+    for p in &plans {
+        let u = c.open(p, &std::fs::read_to_string(p).unwrap());
+        let r = c.result(&u);
+        assert_ne!(r["verdict"], "off", "{}: {r}", p.display());
+        c.notify("textDocument/didClose", json!({"textDocument": {"uri": u}}));
+    }
+    assert!(c.shutdown().success());
+}
