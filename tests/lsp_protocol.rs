@@ -286,3 +286,88 @@ fn progress_tokens_and_status_notifications_accompany_a_verification() {
     assert!(st["params"]["message"].as_str().unwrap().starts_with("p.lisp: verified, "));
     assert!(c.shutdown().success());
 }
+
+#[test]
+fn a_new_max_paths_applies_and_let_files_are_entries_and_vacuity_warns() {
+    let dir = tmp("config");
+    let mut c = Client::spawn();
+    c.initialize(&dir, json!({"seecer": {"debounceMs": 0}}), json!({}));
+    // A file whose only non-definition is a top-level `let` (the tests/cpl shape) is an entry.
+    let path = dir.join("l.lisp");
+    let text = "(defun f (x) (* 2 x))\n(let ((a (sym-int 'a 0 3)) (b (sym-int 'b 0 3)))\n  (if (< a b) (assert (< (f a) 8)) (assert (<= b 3))))\n";
+    let u = c.open(&path, text);
+    let r = c.result(&u);
+    assert_eq!(r["verdict"], "verified", "{r}");
+    let all = r["paths"].as_u64().unwrap();
+    assert!(all >= 2, "{r}");
+    // `maxPaths` sent later applies: the next result is cut at one path.
+    c.notify("workspace/didChangeConfiguration", json!({"settings": {"seecer": {"maxPaths": 1, "debounceMs": 0}}}));
+    c.settle(Duration::from_millis(200));
+    let r = c.result(&u);
+    assert_eq!(r["verdict"], "unknown", "{r}");
+    assert_eq!(r["paths"], 1, "{r}");
+    // Settings not sent stay as they were; `null` clears the bound.
+    c.notify("workspace/didChangeConfiguration", json!({"settings": {"seecer": {"maxPaths": null}}}));
+    c.settle(Duration::from_millis(200));
+    let r = c.result(&u);
+    assert_eq!(r["verdict"], "verified", "{r}");
+    assert_eq!(r["paths"].as_u64(), Some(all), "{r}");
+    // Every path pruned by an assumption: verified vacuously, a Warning on the first form.
+    let vpath = dir.join("v.lisp");
+    let vu = c.open(&vpath, "\n(defvar *x* (sym-int 'x 0 3))\n(assume (> *x* 5))\n(assert nil)\n");
+    let r = c.result(&vu);
+    assert_eq!(r["verdict"], "verified", "{r}");
+    assert_eq!(r["vacuous"], true, "{r}");
+    let d = c.latest_diags(&vu);
+    let w = d.iter().find(|x| x["message"].as_str().unwrap().contains("verified vacuously")).cloned();
+    let w = w.unwrap_or_else(|| panic!("no vacuity warning in {d:?}"));
+    assert_eq!(w["severity"], 2);
+    assert_eq!(w["range"]["start"]["line"], 1);
+    // Not for a plan verified with paths that finish.
+    assert!(!c.latest_diags(&u).iter().any(|x| x["message"].as_str().unwrap().contains("vacuously")));
+    assert!(c.shutdown().success());
+}
+
+#[test]
+fn load_is_confined_as_the_cli_confines_it() {
+    let dir = tmp("confine");
+    let out = tmp("confine-outside");
+    std::fs::write(out.join("x.lisp"), "(defun g () 1)\n").unwrap();
+    let link = dir.join("link.lisp");
+    let _ = std::fs::remove_file(&link);
+    std::os::unix::fs::symlink(out.join("x.lisp"), &link).unwrap();
+    let mut c = Client::spawn();
+    c.initialize(&dir, json!({"seecer": {"debounceMs": 0}}), json!({}));
+    let u = c.open(&dir.join("p.lisp"), "(load \"link.lisp\")\n(assert (= (g) 1))\n");
+    let r = c.result(&u);
+    assert_eq!(r["verdict"], "error", "{r}");
+    let d = c.latest_diags(&u);
+    assert!(
+        d.iter().any(|x| x["severity"] == 1
+            && x["range"]["start"]["line"] == 0
+            && x["message"].as_str().unwrap().contains("outside the project root")),
+        "{d:?}"
+    );
+    assert!(c.shutdown().success());
+}
+
+#[test]
+fn every_plan_of_the_sbcl_suite_is_an_entry() {
+    let dir = repo("tests/cpl");
+    let mut c = Client::spawn();
+    c.initialize(&dir, json!({"seecer": {"debounceMs": 0, "timeoutSeconds": 30}}), json!({}));
+    let mut plans: Vec<_> = std::fs::read_dir(&dir)
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .filter(|p| p.extension().is_some_and(|x| x == "lisp") && !p.to_string_lossy().ends_with("_helper.lisp"))
+        .collect();
+    plans.sort();
+    assert!(plans.len() > 50);
+    for p in &plans {
+        let u = c.open(p, &std::fs::read_to_string(p).unwrap());
+        let r = c.result(&u);
+        assert_ne!(r["verdict"], "off", "{}: {r}", p.display());
+        c.notify("textDocument/didClose", json!({"textDocument": {"uri": u}}));
+    }
+    assert!(c.shutdown().success());
+}

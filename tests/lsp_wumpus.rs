@@ -63,6 +63,28 @@ fn faulty_slalom_diagnostics_hover_counterexample_then_fix_then_break_the_agent(
     assert_eq!(h["contents"]["kind"], "plaintext");
     assert!(hv.contains("walked into a pit") && hv.contains("counterexample") && hv.contains("wumpus-x ="), "{hv}");
     assert!(!hv.contains("**"), "plaintext has no markdown: {hv}");
+    // … the failing path's condition, and the paths reaching the form with their conditions
+    // over the world's syms.
+    assert!(hv.contains("on the path where:"), "{hv}");
+    let reached = hv.split("reached on ").nth(1).unwrap_or_else(|| panic!("no coverage in {hv}"));
+    let n: u64 = reached.split(' ').next().unwrap().parse().unwrap();
+    assert!(n >= 1, "{hv}");
+    assert!(reached.contains("pit-") || reached.contains("wumpus-") || reached.contains("gold-"), "{hv}");
+    // A form before any branch on the world: reached on every explored path (each fork
+    // adds one to the first; the CLI counts the forks).
+    let cli = std::process::Command::new(env!("CARGO_BIN_EXE_seecer"))
+        .args(["verify", plan.to_str().unwrap(), "--json", "--set", "world-size=4", "--set", "pit-count=1"])
+        .output()
+        .unwrap();
+    let cli: Value = serde_json::from_slice(&cli.stdout).unwrap();
+    let all = cli["stats"]["forks"].as_u64().unwrap() + 1;
+    let h =
+        c.request("textDocument/hover", json!({"textDocument": {"uri": pu}, "position": {"line": 16, "character": 3}}));
+    let hv = h["contents"]["value"].as_str().unwrap();
+    assert!(
+        hv.contains(&format!("reached on {all} explored paths, under:\n\n(and (not (and (= gold-x pit-1-x)")),
+        "{hv}"
+    );
     // Hover over a symbol: its signature and docstring, from the file that defines it.
     let h =
         c.request("textDocument/hover", json!({"textDocument": {"uri": pu}, "position": {"line": 10, "character": 6}}));
@@ -90,6 +112,15 @@ fn faulty_slalom_diagnostics_hover_counterexample_then_fix_then_break_the_agent(
     assert!(trace.iter().any(|t| t["action"] == "walk" && t["position"] == json!([0, 1])), "{trace:?}");
     let last = w["wumpus"]["rooms"].as_array().unwrap().last().unwrap().clone();
     assert!(w["wumpus"]["pits"].as_array().unwrap().contains(&last), "the path ends in a pit: {w}");
+    // The globals at the violation: the agent stands in that pit, facing as the trace says.
+    let st = &w["state"];
+    assert_eq!(st["*agent-x*"], json!(last[0].to_string()), "{st}");
+    assert_eq!(st["*agent-y*"], json!(last[1].to_string()), "{st}");
+    let heading = trace.last().unwrap()["heading"].as_str().unwrap().to_string();
+    // (`*facing*`: 0 north, 1 east, 2 south, 3 west)
+    let facing = ["north", "east", "south", "west"].iter().position(|h| *h == heading).unwrap();
+    assert_eq!(st["*facing*"], json!(facing.to_string()), "{st}");
+    assert_eq!(st["*wumpus-x*"], json!(w["wumpus"]["wumpus"][0].to_string()), "{st}");
     let cmd = acts[1]["command"].clone();
     let t = c.request("workspace/executeCommand", json!({"command": cmd["command"], "arguments": cmd["arguments"]}));
     let tt = t["text"].as_str().unwrap();

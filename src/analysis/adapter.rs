@@ -3,17 +3,44 @@
 //! change under it with a small edit here.
 
 use super::config::Settings;
+use super::coverage::CoverageObserver;
 use crate::cancel::CancelToken;
-use crate::compile::{self, Compiler, FileSet};
+use crate::compile::{self, Compiler};
 use crate::engine::{self, Progress, RunResult, Strategy};
 use crate::ipvl::{Loc, Program};
+use crate::loader;
+use parking_lot::Mutex;
 use rustc_hash::{FxHashMap, FxHasher};
 use std::hash::{Hash, Hasher};
 use std::sync::Arc;
 
-/// Reads a file the open buffers do not have (the LSP layer reads the disk; tests a map).
-pub trait FileSource: Send + Sync {
-    fn read(&self, path: &str) -> Option<String>;
+/// Reads a file the open buffers do not have: the loader's source (the LSP layer uses
+/// [`crate::loader::DiskSource`], with its confinement and caps; tests a map), shareable
+/// with the verification threads.
+pub trait FileSource: loader::FileSource + Send + Sync {}
+impl<T: loader::FileSource + Send + Sync> FileSource for T {}
+
+/// A `&dyn FileSource` as the base of a [`loader::OverlaySource`].
+struct Base<'a>(&'a dyn FileSource);
+
+impl loader::FileSource for Base<'_> {
+    fn read(&self, path: &str, root: Option<&str>) -> Result<Arc<str>, loader::ReadError> {
+        self.0.read(path, root)
+    }
+}
+
+/// Records every text read (the context's files, for diagnostics and positions).
+struct Recording<'a> {
+    inner: loader::OverlaySource<Base<'a>>,
+    read: Mutex<Vec<(String, Arc<str>)>>,
+}
+
+impl loader::FileSource for Recording<'_> {
+    fn read(&self, path: &str, root: Option<&str>) -> Result<Arc<str>, loader::ReadError> {
+        let t = self.inner.read(path, root)?;
+        self.read.lock().push((compile::normalize(std::path::Path::new(path)), t.clone()));
+        Ok(t)
+    }
 }
 
 /// A compiled context: the program (if it compiled), diagnostics, and every file's text.
@@ -26,50 +53,32 @@ pub struct Compiled {
     pub reused_forms: usize,
 }
 
-/// Compiles `plan`, reading files first from `overlay`, then from `source`, until nothing
-/// `load`ed is missing (bounded by the number of distinct files asked for).
-pub fn compile_context(
+/// Compiles `plan` with the loader (the CLI's `load` resolution, root confinement, file
+/// caps), over the open `buffers` (path, text) on top of `source`.
+pub fn compile_context<'b>(
     compiler: &mut Compiler,
     plan: &str,
-    overlay: &dyn Fn(&str) -> Option<Arc<str>>,
+    buffers: impl Iterator<Item = (&'b str, &'b str)>,
     source: &dyn FileSource,
     root: Option<String>,
     settings: &Settings,
 ) -> Compiled {
     let opts = compile::Options { root, set: settings.set.clone() };
-    let mut files = FileSet::new();
-    let mut texts: Vec<(String, Arc<str>)> = Vec::new();
-    let read = |p: &str, files: &mut FileSet, texts: &mut Vec<(String, Arc<str>)>| -> bool {
-        let t = overlay(p).or_else(|| source.read(p).map(Arc::from));
-        match t {
-            Some(t) => {
-                files.insert(p, &t);
-                texts.push((compile::normalize(std::path::Path::new(p)), t));
-                true
-            }
-            None => false,
-        }
-    };
-    read(plan, &mut files, &mut texts);
-    let mut tried = std::collections::HashSet::new();
-    loop {
-        let out = compiler.compile(&files, plan, &opts);
-        let mut more = false;
-        for m in &out.missing {
-            if tried.insert(m.clone()) && read(m, &mut files, &mut texts) {
-                more = true;
-            }
-        }
-        if more && tried.len() < 10_000 {
-            continue;
-        }
-        return Compiled {
-            program: out.program.map(Arc::new),
-            diagnostics: out.diagnostics,
-            texts,
-            compiled_forms: out.compiled_forms,
-            reused_forms: out.reused_forms,
-        };
+    let mut inner = loader::OverlaySource::new(Base(source));
+    for (p, t) in buffers {
+        inner.open(p, t);
+    }
+    let src = Recording { inner, read: Mutex::new(Vec::new()) };
+    let out = loader::compile(compiler, &src, plan, &opts);
+    let mut texts = src.read.into_inner();
+    let mut seen = std::collections::HashSet::new();
+    texts.retain(|(p, _)| seen.insert(p.clone()));
+    Compiled {
+        program: out.program.map(Arc::new),
+        diagnostics: out.diagnostics,
+        texts,
+        compiled_forms: out.compiled_forms,
+        reused_forms: out.reused_forms,
     }
 }
 
@@ -93,8 +102,11 @@ pub struct SpanCoverage {
     pub start: u32,
     pub end: u32,
     pub paths: u64,
+    /// Each shown condition without the constraints common to all kept ones.
     pub conditions: Vec<String>,
-    /// Distinct conditions beyond those kept.
+    /// The constraints common to every kept condition, when more than one was kept.
+    pub common: Option<String>,
+    /// Paths under conditions not shown.
     pub more: usize,
 }
 
@@ -116,29 +128,30 @@ impl Coverage {
     }
 }
 
-/// Runs the engine on the calling thread (which must have a large stack; Z3 lives here).
-/// The coverage is `None` until the engine's observer (`engine::run_observed` with a
-/// `RecordingObserver`, on the `engine` branch) is merged: then this is the one place to
-/// fill it, printing each condition with `Term::to_lisp`.
+/// Runs the engine on the calling thread (Z3 lives here), recording with a
+/// [`CoverageObserver`] which paths reach each source span, for the hover.
 pub fn verify(
     prog: &Program,
     settings: &Settings,
     cancel: &CancelToken,
     progress: Box<dyn FnMut(u64) + Send>,
 ) -> (RunResult, Option<Coverage>) {
-    (run(prog, settings, cancel, progress), None)
+    let mut obs = CoverageObserver::new();
+    let mut solver = crate::solver::default_solver(cancel);
+    let r = engine::run_observed(prog, options(settings, progress), cancel, &mut solver, Some(&mut obs));
+    (r, Some(obs.finish()))
 }
 
-fn run(prog: &Program, settings: &Settings, cancel: &CancelToken, progress: Box<dyn FnMut(u64) + Send>) -> RunResult {
+/// The engine options the server runs with.
+fn options(settings: &Settings, progress: Box<dyn FnMut(u64) + Send>) -> engine::Options {
     let mut progress = progress;
-    let opts = engine::Options::default()
+    engine::Options::default()
         .max_paths(settings.max_paths)
         .max_steps(settings.max_steps)
         .timeout(Some(settings.timeout))
         .strategy(Strategy::Dfs)
         .progress(Some(Box::new(move |p: &Progress| progress(p.paths))))
-        .trace(Some("perform".to_string()));
-    engine::run(prog, opts, cancel)
+        .trace(Some("perform".to_string()))
 }
 
 /// True if the run stopped because it was cancelled (not a bound or the timeout).

@@ -13,6 +13,7 @@
 pub mod adapter;
 mod cex;
 pub mod config;
+mod coverage;
 mod diagnostics;
 mod ide;
 #[cfg(test)]
@@ -55,6 +56,10 @@ use std::collections::{BTreeMap, HashMap};
 use std::path::Path;
 use std::sync::Arc;
 use std::time::{Duration, Instant};
+
+/// A verification thread's stack: the engine's term walks are iterative, so what the CLI's
+/// worker has (`WORKER_STACK` in main.rs).
+const VERIFY_STACK: usize = 16 << 20;
 
 /// Files larger than this are kept as buffers but not compiled.
 pub const MAX_COMPILED_BYTES: usize = 4 << 20;
@@ -215,11 +220,13 @@ impl Analysis {
         self.file_config = config::FileConfig::default();
         self.config_error = None;
         if let Some(r) = &self.root {
-            if let Some(t) = self.source.read(&format!("{r}/seecer.toml")) {
-                match config::parse_toml(&t) {
+            match self.source.read(&format!("{r}/seecer.toml"), None) {
+                Ok(t) => match config::parse_toml(&t) {
                     Ok(c) => self.file_config = c,
                     Err(e) => self.config_error = Some(e),
-                }
+                },
+                Err(crate::loader::ReadError::NotFound) => {}
+                Err(e) => self.config_error = Some(format!("seecer.toml: cannot read: {e}")),
             }
         }
         self.apply_settings();
@@ -450,19 +457,21 @@ impl Analysis {
                 reused_forms: 0,
             }
         } else {
-            adapter::compile_context(&mut c.compiler, root, &overlay, &*self.source, load_root, &settings)
+            let buffers = docs.iter().map(|(p, d)| (p.as_str(), &*d.snapshot));
+            adapter::compile_context(&mut c.compiler, root, buffers, &*self.source, load_root, &settings)
         };
         let changed = c.compiled.as_ref().is_none_or(|old| {
             old.texts != compiled.texts
                 || old.diagnostics != compiled.diagnostics
                 || old.program.is_none() != compiled.program.is_none()
         });
-        if changed || c.compiled.is_none() {
+        let fp = compiled.program.as_ref().map(|p| adapter::fingerprint(p, &settings));
+        // New settings (in the fingerprint) are a new input too: older results become stale.
+        if changed || c.compiled.is_none() || (fp.is_some() && c.fingerprint != fp) {
             c.gen += 1;
         }
         c.texts = compiled.texts.iter().map(|(p, t)| (p.clone(), Text::new(t))).collect();
         c.lints = if too_big { Vec::new() } else { diagnostics::redefinitions(root, &compiled.texts) };
-        let fp = compiled.program.as_ref().map(|p| adapter::fingerprint(p, &settings));
         c.fingerprint = fp;
         let prog = compiled.program.clone();
         c.compiled = Some(compiled);
@@ -540,7 +549,7 @@ impl Analysis {
             let settings = self.settings.clone();
             let entry = root.clone();
             let spawned =
-                std::thread::Builder::new().name("seecer-verify".into()).stack_size(1 << 30).spawn(move || {
+                std::thread::Builder::new().name("seecer-verify".into()).stack_size(VERIFY_STACK).spawn(move || {
                     let n2 = notify.clone();
                     let e2 = entry.clone();
                     let progress = Box::new(move |paths| n2(Event::Progress { entry: e2.clone(), job: id, paths }));

@@ -5,9 +5,9 @@ use std::sync::mpsc::{channel, Receiver};
 
 struct Mem(HashMap<String, String>);
 
-impl FileSource for Mem {
-    fn read(&self, path: &str) -> Option<String> {
-        self.0.get(path).cloned()
+impl crate::loader::FileSource for Mem {
+    fn read(&self, path: &str, _root: Option<&str>) -> Result<Arc<str>, crate::loader::ReadError> {
+        self.0.get(path).map(|t| Arc::from(t.as_str())).ok_or(crate::loader::ReadError::NotFound)
     }
 }
 
@@ -121,6 +121,9 @@ fn the_counterexample_pins_a_replayable_world() {
     let show = a.show_counterexample("w/plan.lisp", 0).unwrap();
     assert_eq!(show["world"]["x"], 4);
     assert_eq!(show["kind"], "generic");
+    // The globals at the violation, and the same as the concrete replay has them there.
+    assert_eq!(show["state"], json!({"*limit*": "3", "*x*": "4"}));
+    assert_eq!(Value::Object(cex::state(&prog, &r.violations[0])), show["state"]);
     assert!(show["text"].as_str().unwrap().contains("model.lisp:6:3: assert: n is over the limit"));
 }
 
@@ -153,6 +156,9 @@ fn hover_shows_signatures_docstrings_and_violations() {
     assert_eq!(parts[1], HoverPart::Text("Checks N against the limit.".into()));
     assert!(parts.iter().any(|p| matches!(p, HoverPart::Text(t) if t.contains("on the failing path of **assert**"))));
     assert!(parts.contains(&HoverPart::Code("x = 4".into())));
+    // The failing path's condition, and the paths reaching the call with their conditions.
+    assert!(parts.contains(&HoverPart::Text("on the path where:".into())), "{parts:?}");
+    assert!(parts.iter().any(|p| matches!(p, HoverPart::Text(t) if t.starts_with("reached on "))), "{parts:?}");
     assert!(a.hover("w/plan.lisp", Pos { line: 1, character: 0 }).is_none());
     assert!(a.hover("w/nope.lisp", Pos { line: 0, character: 0 }).is_none());
     // Symbols and definitions across the loaded file.
