@@ -140,8 +140,12 @@
   `(cl:defparameter ,name (seecer-prelude::initial ',name (lambda () ,value))))
 
 (defun format (dest control &rest args)
-  ;; Output is not part of a plan's meaning: (format t …) prints nothing.
-  (if (null dest) (apply #'cl:format nil control args) nil))
+  ;; Output is not part of a plan's meaning: (format t …) prints nothing, but its control
+  ;; string is still run (to a string), so that it signals what the real call would.
+  (let ((s (handler-case (apply #'cl:format nil control args)
+             (sb-format:format-error ()
+               (cl:error "format error in control string: ~a" control)))))
+    (if (null dest) s nil)))
 
 (defun load (file)
   (let* ((path (merge-pathnames file seecer-prelude::*dir*))

@@ -572,6 +572,16 @@ fn identity_comparisons_are_unsupported_not_guessed() {
         ("(assert (not (eql (list 1) (list 2))))", false),
         ("(assert (not (eql \"a\" 'a)))", false),
         ("(assert (member (list 1) (list (list 1)) :test #'equal))", false),
+        // A real may be a float (never eql an int) or an integer ratio (eql it).
+        ("(eql 1 1.0)", true),
+        ("(eql 2 (/ 4 2))", true),
+        ("(eql 1.5 1.5)", true),
+        ("(assert (not (eql 1 1.5)))", false),
+        ("(assert (eql 1 1))", false),
+        ("(catch (list 1) (throw (list 1) 2))", true),
+        ("(catch (format nil \"x\") (throw (format nil \"x\") 1))", true),
+        ("(catch 1.0 (throw 1 5))", true),
+        ("(defvar *l* (list 1)) (assert (= (catch *l* (throw *l* 3)) 3))", false),
     ] {
         let r = verify(src);
         let kinds: Vec<&str> = r.violations.iter().map(|v| v.kind.as_str()).collect();
@@ -581,4 +591,27 @@ fn identity_comparisons_are_unsupported_not_guessed() {
             assert!(kinds.is_empty() && r.verdict == Verdict::Verified, "{src}: {kinds:?}");
         }
     }
+}
+
+/// Cleanup forms are lowered once, however many exits pass through them: cleanups nested
+/// 30 deep (each an `unwind-protect` with a `return-from` and a throw through it) compile
+/// and verify at once, where re-lowering them at every exit was exponential.
+#[test]
+fn nested_unwind_protect_cleanups_compile_linearly() {
+    let mut cleanup = String::from("(incf *n*)");
+    for i in 0..30 {
+        cleanup = format!("(unwind-protect (when (= a {i}) (throw 'k {i})) {cleanup})");
+    }
+    let src = format!(
+        "(defvar *n* 0)\n(defun f (a) (block b (unwind-protect (if (= a 99) (return-from b 1) 2) {cleanup})))\n\
+         (let ((a (sym-int 'a 98 99))) (assert (= (catch 'k (f a)) (if (= a 99) 1 2))) (assert (= *n* 1)))\n"
+    );
+    let start = std::time::Instant::now();
+    let out = compile(&src);
+    let prog = out.program.unwrap_or_else(|| panic!("{:?}", out.diagnostics));
+    let size = prog.top.len() + prog.functions.iter().map(|f| f.body.len()).sum::<usize>();
+    assert!(size < 5_000, "{size} IPVL instructions");
+    let r = engine::run(&prog, engine::Options::default(), &CancelToken::new());
+    assert_eq!(r.verdict, Verdict::Verified, "{:?}", r.violations);
+    assert!(start.elapsed().as_secs() < 10, "took {:?}", start.elapsed());
 }

@@ -11,8 +11,9 @@
 //! (`Globals::throws`), so other plans pay nothing.
 //!
 //! `return-from`/`return` through an `unwind-protect` run its cleanup forms too (a
-//! `Cleanup::Forms` on the cleanup stack). A violation ends its path at once: no cleanup runs
-//! after it, which cannot hide a violation (the path is already violated).
+//! `Cleanup::Forms` on the cleanup stack names its one cleanup block and exit selector). A
+//! violation ends its path at once: no cleanup runs after it, which cannot hide a violation
+//! (the path is already violated).
 
 use super::{Cleanup, Lower, Val, R};
 use crate::ipvl::{BinOp, Expr, InstrKind, Name, Operand, UnOp};
@@ -104,7 +105,8 @@ impl Lower<'_> {
     pub(super) fn block_landing(&mut self, land: Name, tag: &Arc<str>, result: Name) {
         self.place_label(land);
         let tn = self.name(TAG);
-        let hit = self.binop(BinOp::Eq, Operand::Str(tag.clone()), Operand::Var(tn));
+        let own = self.block_tag(tag);
+        let hit = self.call_builtin("eql", vec![own, Operand::Var(tn)]);
         let take = self.label("blockcaught");
         self.if_goto(hit, take);
         self.propagate();
@@ -112,6 +114,12 @@ impl Lower<'_> {
         let (vn, fl) = (self.name(VALUE), self.name(THROWING));
         self.assign(fl, Expr::Operand(Operand::Bool(false)));
         self.assign(result, Expr::Operand(Operand::Var(vn)));
+    }
+
+    /// A block's throw tag as a symbol no plan spells, so that `eql` against a plan's own
+    /// tags (lists, strings) is a plain `false`, never an identity question.
+    pub(super) fn block_tag(&mut self, tag: &Arc<str>) -> Operand {
+        self.call_builtin("symbol", vec![Operand::Str(tag.clone())])
     }
 
     /// `(throw tag value)`.
@@ -128,8 +136,9 @@ impl Lower<'_> {
         Ok(Val::nil())
     }
 
-    /// `(catch tag body…)`: the tag is evaluated; a throw to a tag `eql` to it (compared as
-    /// values: symbols and numbers as in Lisp) ends the body with the thrown value.
+    /// `(catch tag body…)`: the tag is evaluated; a throw to a tag `eql` to it (the `eql`
+    /// built-in: lists and strings by identity, an `unsupported` violation where seecer cannot
+    /// tell) ends the body with the thrown value.
     pub(super) fn catch_form(&mut self, f: &Form, args: &[Form]) -> R<Val> {
         let Some((tag, body)) = args.split_first() else { return self.err(f, "`catch` needs a tag") };
         let t = self.expr(tag)?;
@@ -144,8 +153,9 @@ impl Lower<'_> {
         self.assign(result, Expr::Operand(v.op));
         self.goto(end);
         self.place_label(land);
+        // Tags are compared as by `eql` (identity; lists and strings only by identity).
         let tn = self.name(TAG);
-        let hit = self.binop(BinOp::Eq, t.op, Operand::Var(tn));
+        let hit = self.call_builtin("eql", vec![t.op, Operand::Var(tn)]);
         let take = self.label("caught");
         self.if_goto(hit, take);
         self.propagate();
@@ -158,26 +168,28 @@ impl Lower<'_> {
     }
 
     /// `(unwind-protect protected cleanup…)`: the cleanup forms run when the protected form
-    /// ends normally, by `return-from`/`return`, or by a `throw` through it.
+    /// ends normally, by `return-from`/`return`, or by a `throw` through it. They are lowered
+    /// once, as a block every exit reaches by a jump after storing in a selector which exit it
+    /// is (0 normal, 1 a throw, `k + 2` the `k`-th block left by `return-from`); a dispatch
+    /// after them continues that exit. Code size is thus linear in the nesting.
     pub(super) fn unwind_protect(&mut self, f: &Form, args: &[Form]) -> R<Val> {
         let Some((protected, cleanup)) = args.split_first() else {
             return self.err(f, "`unwind-protect` needs a form");
         };
         let land = self.label("unwind");
+        let label = self.label("cleanup");
         let end = self.label("endunwind");
-        self.body.cleanups.push(Cleanup::Forms {
-            forms: cleanup.to_vec(),
-            scope_depth: self.body.scopes.len(),
-            block_depth: self.body.blocks.len(),
-            handler_depth: self.body.handlers.len(),
-        });
+        let selector = self.tmp();
+        let slot = self.body.unwind_exits.len();
+        self.body.unwind_exits.push(Vec::new());
+        self.body.cleanups.push(Cleanup::Forms { label, selector, slot });
         self.body.handlers.push(Handler { label: land, cleanup_depth: self.body.cleanups.len() });
         let v = self.expr(protected);
         self.body.handlers.pop();
         self.body.cleanups.pop();
-        let v = self.spill(v?);
-        self.progn(cleanup)?;
-        self.goto(end);
+        let v = self.spill_var(v?);
+        self.assign(selector, Expr::Operand(Operand::Int(0.into())));
+        self.goto(label);
         // A throw in flight: run the cleanup with the throw suspended, then pass it on.
         self.place_label(land);
         let (tn, vn, fl) = (self.name(TAG), self.name(VALUE), self.name(THROWING));
@@ -185,31 +197,30 @@ impl Lower<'_> {
         self.assign(st, Expr::Operand(Operand::Var(tn)));
         self.assign(sv, Expr::Operand(Operand::Var(vn)));
         self.assign(fl, Expr::Operand(Operand::Bool(false)));
+        self.assign(selector, Expr::Operand(Operand::Int(1.into())));
+        self.place_label(label);
         self.progn(cleanup)?;
+        let exits = std::mem::take(&mut self.body.unwind_exits[slot]);
+        let normal = self.binop(BinOp::Eq, Operand::Var(selector), Operand::Int(0.into()));
+        self.if_goto(normal, end);
+        let mut targets = Vec::with_capacity(exits.len());
+        for k in 0..exits.len() {
+            let go = self.label("unwindexit");
+            let hit = self.binop(BinOp::Eq, Operand::Var(selector), Operand::Int((k + 2).into()));
+            self.if_goto(hit, go);
+            targets.push(go);
+        }
         self.assign(tn, Expr::Operand(Operand::Var(st)));
         self.assign(vn, Expr::Operand(Operand::Var(sv)));
         self.assign(fl, Expr::Operand(Operand::Bool(true)));
         self.propagate();
+        // The `return-from`s through it continue outward from here.
+        let top = self.body.cleanups.len();
+        for (go, bi) in targets.into_iter().zip(exits) {
+            self.place_label(go);
+            self.leave_to_block(bi, top);
+        }
         self.place_label(end);
         Ok(v)
-    }
-
-    /// Emits the cleanup forms of an `unwind-protect` at an exit through it (`return-from`),
-    /// in the lexical context of the `unwind-protect` itself.
-    pub(super) fn emit_cleanup_forms(
-        &mut self,
-        forms: &[Form],
-        scope_depth: usize,
-        block_depth: usize,
-        handler_depth: usize,
-    ) {
-        let scopes = self.body.scopes.split_off(scope_depth.min(self.body.scopes.len()));
-        let blocks = self.body.blocks.split_off(block_depth.min(self.body.blocks.len()));
-        let handlers = self.body.handlers.split_off(handler_depth.min(self.body.handlers.len()));
-        // Errors are already recorded as diagnostics (the fragment fails).
-        let _ = self.progn(forms);
-        self.body.scopes.extend(scopes);
-        self.body.blocks.extend(blocks);
-        self.body.handlers.extend(handlers);
     }
 }

@@ -133,13 +133,13 @@ enum Cleanup {
         global: Name,
         saved: Name,
     },
-    /// The cleanup forms of an `unwind-protect`, run on a `return-from` through it (see
-    /// `control_flow`), with the lexical context depths they were written in.
+    /// An `unwind-protect`: its cleanup forms are lowered once, at `label`; an exit through
+    /// it stores which exit it is in `selector` and jumps there (see `control_flow`). `slot`
+    /// indexes `Body::unwind_exits`, the `return-from`s through it.
     Forms {
-        forms: Vec<Form>,
-        scope_depth: usize,
-        block_depth: usize,
-        handler_depth: usize,
+        label: Name,
+        selector: Name,
+        slot: usize,
     },
 }
 
@@ -180,6 +180,9 @@ struct Body {
     cleanups: Vec<Cleanup>,
     locals: Vec<Name>,
     handlers: Vec<control_flow::Handler>,
+    /// For each `unwind-protect` of the body, the blocks (indices in `blocks`) that a
+    /// `return-from` through it leaves to; its selector value for entry `k` is `k + 2`.
+    unwind_exits: Vec<Vec<usize>>,
 }
 
 pub struct Lower<'g> {

@@ -222,6 +222,19 @@ impl Executor<'_> {
                     _ => false,
                 };
                 let e = equal(a, b);
+                // Numbers: an int is never `eql` to a float, but is to an integer-valued ratio
+                // (`(/ 4 2)`), and a float is never `eql` to a ratio; seecer's exact reals do
+                // not record which they are, so a real that may equal the other number is
+                // an identity question too.
+                let real = |v: &Value| v.sort() == Some(Sort::Real);
+                let number = |v: &Value| matches!(v.sort(), Some(Sort::Int | Sort::Real));
+                if (real(a) || real(b)) && number(a) && number(b) && e.as_bool() != Some(false) {
+                    return self.fail(
+                        st,
+                        ViolationKind::Unsupported,
+                        "`eql` of a real and a number it may equal: seecer does not model whether a real is a float or a ratio".into(),
+                    );
+                }
                 if object(a) && object(b) && !same && e.as_bool() != Some(false) {
                     return self.fail(
                         st,
@@ -333,6 +346,9 @@ impl Executor<'_> {
                     return self.fail(st, ViolationKind::Arity, "`format` needs a format string".into());
                 };
                 let f = self.string_arg(st, name, f)?;
+                if let Some((kind, msg)) = format_problem(&f, rest.len()) {
+                    return self.fail(st, kind, msg);
+                }
                 Value::Scalar(Term::string(&format_string(&f, rest)))
             }
             // A type error with a message (the compiler's `ecase` fall-through, as in Lisp).
@@ -566,6 +582,30 @@ fn promote(a: &Term, b: &Term) -> (Term, Term) {
 
 /// Common Lisp `format` for the directives plans use in messages and names: `~a`, `~d`, `~s`
 /// (the next argument), `~%` (newline), `~~`. Symbolic arguments print as their term.
+/// What is wrong with running control string `f` on `n` arguments, if anything: a missing
+/// argument or a `~` at the end is SBCL's `format-error` (an `error` here, and in the SBCL
+/// prelude); a directive [`format_string`] does not model is `unsupported`, never printed
+/// as text (it could be an error, or consume arguments, in Lisp).
+fn format_problem(f: &str, n: usize) -> Option<(ViolationKind, String)> {
+    let bad = || Some((ViolationKind::Error, format!("format error in control string: {f}")));
+    let mut used = 0;
+    let mut chars = f.chars();
+    while let Some(c) = chars.next() {
+        if c != '~' {
+            continue;
+        }
+        match chars.next().map(|d| d.to_ascii_lowercase()) {
+            Some('a' | 'd' | 's') if used < n => used += 1,
+            Some('a' | 'd' | 's') | None => return bad(),
+            Some('%' | '~') => {}
+            Some(d) => {
+                return Some((ViolationKind::Unsupported, format!("the `format` directive `~{d}` is not modelled")));
+            }
+        }
+    }
+    None
+}
+
 pub fn format_string(f: &str, args: &[Value]) -> String {
     let mut out = String::new();
     let mut it = args.iter();

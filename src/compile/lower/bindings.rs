@@ -3,6 +3,17 @@
 use super::*;
 use crate::syntax::ast::{AstForm, Let};
 
+/// A place whose subforms are evaluated (see [`Lower::place`]).
+pub(super) enum Place {
+    Var(Form),
+    /// Element `index` (evaluated) of the list in variable `target`; `head` the accessor.
+    Elem {
+        index: Operand,
+        head: String,
+        target: Form,
+    },
+}
+
 impl Lower<'_> {
     /// Binds `lisp` to the value in `v` in the current scope (lexical or dynamic).
     pub(super) fn bind(&mut self, lisp: &str, v: Operand) {
@@ -89,15 +100,80 @@ impl Lower<'_> {
         }
         let mut last = Val::nil();
         for pair in args.chunks(2) {
+            // The place's subforms first, then the value (CLHS 5.1.1.1).
+            let p = self.place(&pair[0])?;
             let v = self.expr(&pair[1])?;
             let v = self.spill_var(v);
-            self.store(&pair[0], v.op.clone())?;
+            self.write_place(&p, v.op.clone())?;
             last = v;
         }
         Ok(last)
     }
 
-    /// Assigns `v` to a place: a variable, or `(car x)`, `(first x)`, `(nth i x)` of one.
+    /// Evaluates the subforms of a place once, left to right (CLHS 5.1.1.1), so that its read
+    /// and its write use the same values: a variable, or `(car x)`, `(first x)`, `(second x)`,
+    /// `(third x)`, `(nth i x)` of a variable `x`.
+    pub(super) fn place(&mut self, place: &Form) -> R<Place> {
+        if place.as_symbol().is_some() {
+            return Ok(Place::Var(place.clone()));
+        }
+        if place.is_list() {
+            let head = head_name(place).unwrap_or_default();
+            let items = place.items();
+            let (index, target) = match (head.as_str(), items.len()) {
+                ("CAR" | "FIRST", 2) => (Operand::Int(0.into()), &items[1]),
+                ("SECOND", 2) => (Operand::Int(1.into()), &items[1]),
+                ("THIRD", 2) => (Operand::Int(2.into()), &items[1]),
+                ("NTH", 3) => {
+                    if items[2].as_symbol().is_none() {
+                        return self.err(&items[2], "the list of a `setf` place must be a variable");
+                    }
+                    let i = self.expr(&items[1])?;
+                    (self.spill_var(i).op, &items[2])
+                }
+                _ => return self.err(place, "only variables and `(car x)`, `(nth i x)` of a variable can be assigned"),
+            };
+            if target.as_symbol().is_none() {
+                return self.err(target, "the list of a `setf` place must be a variable");
+            }
+            return Ok(Place::Elem { index, head, target: target.clone() });
+        }
+        self.err(place, "this place cannot be assigned")
+    }
+
+    /// The current value of an evaluated place, safe from later assignments.
+    pub(super) fn read_place(&mut self, p: &Place) -> R<Val> {
+        match p {
+            Place::Var(v) => {
+                let v = self.expr(v)?;
+                Ok(self.spill_var(v))
+            }
+            Place::Elem { index, head, target } => {
+                let cur = self.expr(target)?;
+                let v = if matches!(head.as_str(), "CAR" | "FIRST") {
+                    self.call_builtin("car", vec![cur.op])
+                } else {
+                    self.call_builtin("nth", vec![index.clone(), cur.op])
+                };
+                Ok(Val::of(v))
+            }
+        }
+    }
+
+    /// Assigns `v` to an evaluated place.
+    pub(super) fn write_place(&mut self, p: &Place, v: Operand) -> R<()> {
+        match p {
+            Place::Var(f) => self.store(f, v),
+            Place::Elem { index, head, target } => {
+                let cur = self.expr(target)?;
+                let shown = Operand::Str(Arc::from(head.to_lowercase().as_str()));
+                let new = self.call_builtin("set_nth", vec![index.clone(), cur.op, v, shown]);
+                self.store(target, new)
+            }
+        }
+    }
+
+    /// Assigns `v` to a place (its subforms evaluated here).
     pub(super) fn store(&mut self, place: &Form, v: Operand) -> R<()> {
         if let Some(s) = place.as_symbol() {
             if s.keyword || s.name == "T" || s.name == "NIL" {
@@ -129,28 +205,8 @@ impl Lower<'_> {
             }
             return Ok(());
         }
-        if place.is_list() {
-            let head = head_name(place).unwrap_or_default();
-            let items = place.items();
-            let (index, target) = match (head.as_str(), items.len()) {
-                ("CAR" | "FIRST", 2) => (Operand::Int(0.into()), &items[1]),
-                ("SECOND", 2) => (Operand::Int(1.into()), &items[1]),
-                ("THIRD", 2) => (Operand::Int(2.into()), &items[1]),
-                ("NTH", 3) => {
-                    let i = self.expr(&items[1])?;
-                    (i.op, &items[2])
-                }
-                _ => return self.err(place, "only variables and `(car x)`, `(nth i x)` of a variable can be assigned"),
-            };
-            if target.as_symbol().is_none() {
-                return self.err(target, "the list of a `setf` place must be a variable");
-            }
-            let cur = self.expr(target)?;
-            let shown = Operand::Str(Arc::from(head.to_lowercase().as_str()));
-            let new = self.call_builtin("set_nth", vec![index, cur.op, v, shown]);
-            return self.store(target, new);
-        }
-        self.err(place, "this place cannot be assigned")
+        let p = self.place(place)?;
+        self.write_place(&p, v)
     }
 
     pub(super) fn var_operand(&mut self, lisp: &str) -> Operand {

@@ -241,7 +241,8 @@ impl Lower<'_> {
                     Some(x) => self.expr(x)?,
                     None => Val::nil(),
                 };
-                self.throw_to(Operand::Str(tag), v.op);
+                let t = self.block_tag(&tag);
+                self.throw_to(t, v.op);
                 return Ok(Val::nil());
             }
             return self.err(f, format!("no enclosing block named `{}`", name.to_lowercase()));
@@ -250,22 +251,38 @@ impl Lower<'_> {
             Some(x) => self.expr(x)?,
             None => Val::nil(),
         };
-        let (result, end, depth) = {
-            let b = &self.body.blocks[bi];
-            (b.result, b.end, b.cleanup_depth)
-        };
+        let result = self.body.blocks[bi].result;
         self.assign(result, Expr::Operand(v.op));
-        // Undo the bindings made inside the block, innermost first, without popping them:
-        // the code after this jump still needs them for the other paths.
-        let pending: Vec<Cleanup> = self.body.cleanups[depth..].to_vec();
-        for (i, c) in pending.iter().enumerate().rev() {
-            // An `unwind-protect`'s cleanup forms run with only the cleanups outside it.
-            let kept = self.body.cleanups.split_off(depth + i);
-            self.emit_cleanup(c);
-            self.body.cleanups.extend(kept);
+        let top = self.body.cleanups.len();
+        self.leave_to_block(bi, top);
+        Ok(Val::nil())
+    }
+
+    /// Leaves for the end of block `bi` from cleanup depth `top`: undoes the bindings made
+    /// inside the block, innermost first, without popping them (the code after this jump
+    /// still needs them for the other paths). At an `unwind-protect` it records the exit with
+    /// it and jumps to its cleanup block, which continues the exit after the cleanup forms.
+    pub(super) fn leave_to_block(&mut self, bi: usize, top: usize) {
+        let (end, depth) = {
+            let b = &self.body.blocks[bi];
+            (b.end, b.cleanup_depth)
+        };
+        for i in (depth..top.min(self.body.cleanups.len())).rev() {
+            match self.body.cleanups[i].clone() {
+                Cleanup::Forms { label, selector, slot } => {
+                    let exits = &mut self.body.unwind_exits[slot];
+                    let k = exits.iter().position(|&b| b == bi).unwrap_or_else(|| {
+                        exits.push(bi);
+                        exits.len() - 1
+                    });
+                    self.assign(selector, Expr::Operand(Operand::Int((k + 2).into())));
+                    self.goto(label);
+                    return;
+                }
+                c => self.emit_cleanup(&c),
+            }
         }
         self.goto(end);
-        Ok(Val::nil())
     }
 }
 

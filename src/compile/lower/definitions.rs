@@ -198,9 +198,10 @@ impl Lower<'_> {
         match c {
             Cleanup::Unlet(n) => self.emit(InstrKind::Unlet(*n)),
             Cleanup::Restore { global, saved } => self.assign(*global, Expr::Operand(Operand::Var(*saved))),
-            Cleanup::Forms { forms, scope_depth, block_depth, handler_depth } => {
-                self.emit_cleanup_forms(forms, *scope_depth, *block_depth, *handler_depth)
-            }
+            // Never reached: an `unwind-protect` pops its own entry, and exits through one
+            // go to its cleanup block (`Lower::leave_to_block`); propagation stops at its
+            // handler, which is above it.
+            Cleanup::Forms { .. } => {}
         }
     }
 

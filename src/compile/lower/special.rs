@@ -173,35 +173,47 @@ impl Lower<'_> {
         Ok(v.into_iter().next().unwrap_or_else(Val::nil))
     }
 
+    /// `incf`/`decf`/`push`/`pop` evaluate the place's subforms once, first (after `push`'s
+    /// item); `incf`/`decf` then evaluate the delta and only then read the place, as SBCL's
+    /// expansion `(setq x (+ delta x))` does; then the write.
     fn incf_decf(&mut self, f: &Form, name: &str, args: &[Form]) -> R<Val> {
         let Some(place) = args.first() else { return self.err(f, "expected a place") };
+        if args.len() > 2 {
+            return self.err(f, format!("`{}` takes a place and an optional delta", name.to_lowercase()));
+        }
+        let p = self.place(place)?;
         let delta = match args.get(1) {
-            Some(d) => self.expr(d)?.op,
+            Some(d) => {
+                let d = self.expr(d)?;
+                self.spill_var(d).op
+            }
             None => Operand::Int(1.into()),
         };
-        let cur = self.expr(place)?;
+        let cur = self.read_place(&p)?;
         let op = if name == "INCF" { BinOp::Add } else { BinOp::Sub };
         let new = self.binop(op, cur.op, delta);
-        self.store(place, new.clone())?;
+        self.write_place(&p, new.clone())?;
         Ok(Val::of(new))
     }
 
     fn push_form(&mut self, f: &Form, _: &str, args: &[Form]) -> R<Val> {
         let [x, place] = self.n_args::<2>(f, args)?;
         let v = self.expr(&x)?;
-        let v = self.spill(v);
-        let cur = self.expr(&place)?;
+        let v = self.spill_var(v);
+        let p = self.place(&place)?;
+        let cur = self.read_place(&p)?;
         let new = self.call_builtin("cons", vec![v.op, cur.op]);
-        self.store(&place, new.clone())?;
+        self.write_place(&p, new.clone())?;
         Ok(Val::of(new))
     }
 
     fn pop_form(&mut self, f: &Form, _: &str, args: &[Form]) -> R<Val> {
         let [place] = self.n_args::<1>(f, args)?;
-        let cur = self.expr(&place)?;
+        let p = self.place(&place)?;
+        let cur = self.read_place(&p)?;
         let head = self.call_builtin("car", vec![cur.op.clone()]);
         let rest = self.call_builtin("cdr", vec![cur.op]);
-        self.store(&place, rest)?;
+        self.write_place(&p, rest)?;
         Ok(Val::of(head))
     }
 
@@ -244,12 +256,25 @@ impl Lower<'_> {
     fn format_form(&mut self, f: &Form, _: &str, args: &[Form]) -> R<Val> {
         let Some((dest, rest)) = args.split_first() else { return self.err(f, "`format` needs a destination") };
         let d = self.expr(dest)?;
+        let d = self.spill(d);
         let vals = self.args(rest)?;
-        if matches!(d.op, Operand::Bool(false)) {
-            Ok(Val::of(self.call_builtin("format", vals.into_iter().map(|v| v.op).collect())))
-        } else {
-            // Output is not modelled: the value is nil.
-            Ok(Val::nil())
+        // The control string is checked (and the string made) whatever the destination:
+        // output is not modelled, but a malformed control or missing argument is an error.
+        let s = self.call_builtin("format", vals.into_iter().map(|v| v.op).collect());
+        match d.op {
+            Operand::Bool(false) => Ok(Val::of(s)),
+            Operand::Var(_) => {
+                // A destination known only at run time: the string for nil, else nil.
+                let Operand::Var(r) = s else { return Ok(Val::of(s)) };
+                let to_string = self.truth(d);
+                let done = self.label("formatnil");
+                let n = self.binop_unary_not(to_string);
+                self.if_goto(n, done);
+                self.assign(r, Expr::Operand(Operand::Bool(false)));
+                self.place_label(done);
+                Ok(Val::of(Operand::Var(r)))
+            }
+            _ => Ok(Val::nil()),
         }
     }
 
