@@ -581,6 +581,9 @@ fn identity_comparisons_are_unsupported_not_guessed() {
         ("(catch (list 1) (throw (list 1) 2))", true),
         ("(catch (format nil \"x\") (throw (format nil \"x\") 1))", true),
         ("(catch 1.0 (throw 1 5))", true),
+        // The value form assigns the place's list variable: SBCL changes the old list only.
+        ("(let ((l (list 1 2))) (setf (nth 0 l) (progn (setq l (list 9 9)) 1)))", true),
+        ("(let ((l (list 1 2))) (setf (nth 0 l) 5) (assert (equal l '(5 2))))", false),
         ("(defvar *l* (list 1)) (assert (= (catch *l* (throw *l* 3)) 3))", false),
     ] {
         let r = verify(src);

@@ -6,11 +6,13 @@ use crate::syntax::ast::{AstForm, Let};
 /// A place whose subforms are evaluated (see [`Lower::place`]).
 pub(super) enum Place {
     Var(Form),
-    /// Element `index` (evaluated) of the list in variable `target`; `head` the accessor.
+    /// Element `index` (evaluated) of the list in variable `target`, whose value (read after
+    /// the index, as SBCL does) is in `list`; `head` the accessor.
     Elem {
         index: Operand,
         head: String,
         target: Form,
+        list: Operand,
     },
 }
 
@@ -136,7 +138,9 @@ impl Lower<'_> {
             if target.as_symbol().is_none() {
                 return self.err(target, "the list of a `setf` place must be a variable");
             }
-            return Ok(Place::Elem { index, head, target: target.clone() });
+            let list = self.expr(target)?;
+            let list = self.spill_var(list).op;
+            return Ok(Place::Elem { index, head, target: target.clone(), list });
         }
         self.err(place, "this place cannot be assigned")
     }
@@ -148,12 +152,11 @@ impl Lower<'_> {
                 let v = self.expr(v)?;
                 Ok(self.spill_var(v))
             }
-            Place::Elem { index, head, target } => {
-                let cur = self.expr(target)?;
+            Place::Elem { index, head, list, .. } => {
                 let v = if matches!(head.as_str(), "CAR" | "FIRST") {
-                    self.call_builtin("car", vec![cur.op])
+                    self.call_builtin("car", vec![list.clone()])
                 } else {
-                    self.call_builtin("nth", vec![index.clone(), cur.op])
+                    self.call_builtin("nth", vec![index.clone(), list.clone()])
                 };
                 Ok(Val::of(v))
             }
@@ -164,10 +167,19 @@ impl Lower<'_> {
     pub(super) fn write_place(&mut self, p: &Place, v: Operand) -> R<()> {
         match p {
             Place::Var(f) => self.store(f, v),
-            Place::Elem { index, head, target } => {
+            Place::Elem { index, head, target, list } => {
+                // Lisp changes the cons it read; seecer's lists are values, written back to
+                // the variable. If the value form assigned the variable meanwhile, Lisp
+                // changes the old list only, which seecer cannot model: `unsupported`.
                 let cur = self.expr(target)?;
+                let same = self.call_builtin("eql", vec![list.clone(), cur.op]);
+                let ok = self.label("placekept");
+                self.if_goto(same, ok);
+                let msg = "the list variable of a place was assigned while the place was updated";
+                self.call_builtin("unsupported", vec![Operand::Str(Arc::from(msg))]);
+                self.place_label(ok);
                 let shown = Operand::Str(Arc::from(head.to_lowercase().as_str()));
-                let new = self.call_builtin("set_nth", vec![index.clone(), cur.op, v, shown]);
+                let new = self.call_builtin("set_nth", vec![index.clone(), list.clone(), v, shown]);
                 self.store(target, new)
             }
         }
