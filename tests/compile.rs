@@ -618,3 +618,28 @@ fn nested_unwind_protect_cleanups_compile_linearly() {
     assert_eq!(r.verdict, Verdict::Verified, "{:?}", r.violations);
     assert!(start.elapsed().as_secs() < 10, "took {:?}", start.elapsed());
 }
+
+/// `format` runs its control string whatever the destination: a missing argument or a
+/// trailing `~` is an `error` (SBCL's `format-error`), a directive seecer does not model is
+/// `unsupported`, never printed as text; `(format t …)` is `nil`.
+#[test]
+fn format_checks_its_control_for_every_destination() {
+    for (src, kind) in [
+        ("(format t \"~a ~a~%\" 1)", Some("error")),
+        ("(format nil \"~s\")", Some("error")),
+        ("(defvar *o* t) (format *o* \"x~\")", Some("error")),
+        ("(format t \"~q\" 1)", Some("unsupported")),
+        ("(format nil \"~5d\" 1)", Some("unsupported")),
+        ("(format t \"~[a~;b~]\" 0)", Some("unsupported")),
+        ("(assert (null (format t \"~a ~a~%\" 1 2)))", None),
+        ("(assert (equal (format nil \"~A~~~%\" 1) \"1~\n\"))", None),
+        ("(let ((d nil)) (assert (equal (format d \"~d\" 4) \"4\")))", None),
+    ] {
+        let r = verify(src);
+        let kinds: Vec<&str> = r.violations.iter().map(|v| v.kind.as_str()).collect();
+        match kind {
+            Some(k) => assert_eq!(kinds, [k], "{src}"),
+            None => assert!(kinds.is_empty() && r.verdict == Verdict::Verified, "{src}: {kinds:?}"),
+        }
+    }
+}
