@@ -575,6 +575,19 @@ fn identity_comparisons_are_unsupported_not_guessed() {
         ("(assert (not (eql (list 1) (list 2))))", false),
         ("(assert (not (eql \"a\" 'a)))", false),
         ("(assert (member (list 1) (list (list 1)) :test #'equal))", false),
+        // A real may be a float (never eql an int) or an integer ratio (eql it).
+        ("(eql 1 1.0)", true),
+        ("(eql 2 (/ 4 2))", true),
+        ("(eql 1.5 1.5)", true),
+        ("(assert (not (eql 1 1.5)))", false),
+        ("(assert (eql 1 1))", false),
+        ("(catch (list 1) (throw (list 1) 2))", true),
+        ("(catch (format nil \"x\") (throw (format nil \"x\") 1))", true),
+        ("(catch 1.0 (throw 1 5))", true),
+        // The value form assigns the place's list variable: SBCL changes the old list only.
+        ("(let ((l (list 1 2))) (setf (nth 0 l) (progn (setq l (list 9 9)) 1)))", true),
+        ("(let ((l (list 1 2))) (setf (nth 0 l) 5) (assert (equal l '(5 2))))", false),
+        ("(defvar *l* (list 1)) (assert (= (catch *l* (throw *l* 3)) 3))", false),
     ] {
         let r = verify(src);
         let kinds: Vec<&str> = r.violations.iter().map(|v| v.kind.as_str()).collect();
@@ -582,6 +595,54 @@ fn identity_comparisons_are_unsupported_not_guessed() {
             assert_eq!(kinds, ["unsupported"], "{src}");
         } else {
             assert!(kinds.is_empty() && r.verdict == Verdict::Verified, "{src}: {kinds:?}");
+        }
+    }
+}
+
+/// Cleanup forms are lowered once, however many exits pass through them: cleanups nested
+/// 30 deep (each an `unwind-protect` with a `return-from` and a throw through it) compile
+/// and verify at once, where re-lowering them at every exit was exponential.
+#[test]
+fn nested_unwind_protect_cleanups_compile_linearly() {
+    let mut cleanup = String::from("(incf *n*)");
+    for i in 0..30 {
+        cleanup = format!("(unwind-protect (when (= a {i}) (throw 'k {i})) {cleanup})");
+    }
+    let src = format!(
+        "(defvar *n* 0)\n(defun f (a) (block b (unwind-protect (if (= a 99) (return-from b 1) 2) {cleanup})))\n\
+         (let ((a (sym-int 'a 98 99))) (assert (= (catch 'k (f a)) (if (= a 99) 1 2))) (assert (= *n* 1)))\n"
+    );
+    let start = std::time::Instant::now();
+    let out = compile(&src);
+    let prog = out.program.unwrap_or_else(|| panic!("{:?}", out.diagnostics));
+    let size = prog.top.len() + prog.functions.iter().map(|f| f.body.len()).sum::<usize>();
+    assert!(size < 5_000, "{size} IPVL instructions");
+    let r = engine::run(&prog, engine::Options::default(), &CancelToken::new());
+    assert_eq!(r.verdict, Verdict::Verified, "{:?}", r.violations);
+    assert!(start.elapsed().as_secs() < 10, "took {:?}", start.elapsed());
+}
+
+/// `format` runs its control string whatever the destination: a missing argument or a
+/// trailing `~` is an `error` (SBCL's `format-error`), a directive seecer does not model is
+/// `unsupported`, never printed as text; `(format t …)` is `nil`.
+#[test]
+fn format_checks_its_control_for_every_destination() {
+    for (src, kind) in [
+        ("(format t \"~a ~a~%\" 1)", Some("error")),
+        ("(format nil \"~s\")", Some("error")),
+        ("(defvar *o* t) (format *o* \"x~\")", Some("error")),
+        ("(format t \"~q\" 1)", Some("unsupported")),
+        ("(format nil \"~5d\" 1)", Some("unsupported")),
+        ("(format t \"~[a~;b~]\" 0)", Some("unsupported")),
+        ("(assert (null (format t \"~a ~a~%\" 1 2)))", None),
+        ("(assert (equal (format nil \"~A~~~%\" 1) \"1~\n\"))", None),
+        ("(let ((d nil)) (assert (equal (format d \"~d\" 4) \"4\")))", None),
+    ] {
+        let r = verify(src);
+        let kinds: Vec<&str> = r.violations.iter().map(|v| v.kind.as_str()).collect();
+        match kind {
+            Some(k) => assert_eq!(kinds, [k], "{src}"),
+            None => assert!(kinds.is_empty() && r.verdict == Verdict::Verified, "{src}: {kinds:?}"),
         }
     }
 }

@@ -237,6 +237,19 @@ impl Executor<'_> {
                     _ => false,
                 };
                 let e = equal(a, b);
+                // Numbers: an int is never `eql` to a float, but is to an integer-valued ratio
+                // (`(/ 4 2)`), and a float is never `eql` to a ratio; seecer's exact reals do
+                // not record which they are, so a real that may equal the other number is
+                // an identity question too.
+                let real = |v: &Value| v.sort() == Some(Sort::Real);
+                let number = |v: &Value| matches!(v.sort(), Some(Sort::Int | Sort::Real));
+                if (real(a) || real(b)) && number(a) && number(b) && e.as_bool() != Some(false) {
+                    return self.fail(
+                        st,
+                        ViolationKind::Unsupported,
+                        "`eql` of a real and a number it may equal: seecer does not model whether a real is a float or a ratio".into(),
+                    );
+                }
                 if object(a) && object(b) && !same && e.as_bool() != Some(false) {
                     return self.fail(
                         st,
@@ -359,7 +372,10 @@ impl Executor<'_> {
                     Err(FormatError::Unsupported(what)) => {
                         return self.fail(st, ViolationKind::Unsupported, format!("`format`: {what}"))
                     }
-                    Err(FormatError::Error(m)) => return self.fail(st, ViolationKind::Error, m),
+                    // SBCL's `format-error`; the message is the SBCL prelude's too.
+                    Err(FormatError::Error(_)) => {
+                        return self.fail(st, ViolationKind::Error, format!("format error in control string: {f}"))
+                    }
                 }
             }
             // A type error with a message (the compiler's `ecase` fall-through, as in Lisp).
