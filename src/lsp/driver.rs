@@ -85,7 +85,13 @@ pub fn spawn(source: Arc<dyn FileSource>, out: tokio::sync::mpsc::UnboundedSende
         dirty: false,
         touched: Vec::new(),
     };
-    let _ = std::thread::Builder::new().name("seecer-analysis".into()).stack_size(64 << 20).spawn(move || d.run(rx));
+    if let Err(e) =
+        std::thread::Builder::new().name("seecer-analysis".into()).stack_size(64 << 20).spawn(move || d.run(rx))
+    {
+        // Without the thread every request would wait forever: say so and stop.
+        eprintln!("seecer-lsp: cannot start the analysis thread: {e}");
+        std::process::exit(1);
+    }
     tx
 }
 
@@ -104,12 +110,12 @@ impl Driver {
                 },
             };
             if let Some(m) = msg {
-                self.handle(m);
+                self.guarded(m);
                 // Take what else is queued before publishing (a burst of edits costs one
                 // recompile), in order.
                 let mut n = 0;
                 while let Ok(m) = rx.try_recv() {
-                    self.handle(m);
+                    self.guarded(m);
                     n += 1;
                     if n > 10_000 {
                         break;
@@ -122,6 +128,16 @@ impl Driver {
                 self.begin(&e);
             }
             self.answer_waiters();
+        }
+    }
+
+    /// Handles one message; a panic in the analysis (a bug) is logged and the message dropped
+    /// (its request, if any, gets an error when its reply channel closes), so the server keeps
+    /// serving instead of leaving every later request waiting.
+    fn guarded(&mut self, m: Msg) {
+        let r = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| self.handle(m)));
+        if r.is_err() {
+            eprintln!("seecer-lsp: internal error while handling a message (dropped)");
         }
     }
 
