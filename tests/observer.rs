@@ -125,3 +125,26 @@ fn recording_observer_on_a_plan() {
     let (_, info) = rec.at(file, offset_of(text, "(assert") + 1).into_iter().next().unwrap();
     assert_eq!(info.paths, 2);
 }
+
+/// Memory is bounded: a span reached under more than `MAX_CONDITIONS` distinct conditions
+/// keeps that many and counts every path.
+#[test]
+fn recording_observer_keeps_a_bounded_number_of_conditions() {
+    use seecer::engine::observer::MAX_CONDITIONS;
+    // 7 independent Boolean syms, then one instruction every path reaches: 128 paths, each
+    // under a distinct condition.
+    let mut text = String::new();
+    for i in 0..7 {
+        text.push_str(&format!("sym b{i} bool;\nif b{i} goto l{i};\nl{i}:\n"));
+    }
+    text.push_str("x := 1;\n");
+    let prog = seecer::ipvl::parse("m.ipvl", &text).unwrap();
+    let mut rec = RecordingObserver::new();
+    let mut solver = seecer::solver::default_solver(&CancelToken::new());
+    let r = engine::run_observed(&prog, Options::default(), &CancelToken::new(), &mut solver, Some(&mut rec));
+    assert_eq!(r.verdict, Verdict::Verified);
+    let last = prog.top.last().unwrap().loc;
+    let (_, info) = rec.at(last.file, last.start).into_iter().next().unwrap();
+    assert_eq!(info.paths, 128);
+    assert_eq!(info.conditions.len(), MAX_CONDITIONS);
+}

@@ -54,8 +54,11 @@ impl Span {
     }
 }
 
+/// The most distinct path conditions kept per span (a hover shows a few; the count covers all).
+pub const MAX_CONDITIONS: usize = 50;
+
 /// What is known about one span: how many paths reached it, and the distinct path conditions
-/// they had on first reaching it (oldest first).
+/// they had on first reaching it (oldest first, at most [`MAX_CONDITIONS`]).
 #[derive(Clone, Debug, Default)]
 pub struct SpanInfo {
     pub paths: u64,
@@ -97,7 +100,9 @@ impl RecordingObserver {
         for (span, c) in live.reached.iter() {
             let e = done.entry(*span).or_default();
             e.0 += 1;
-            if e.2.insert(c.clone()) {
+            // Memory stays bounded by spans × MAX_CONDITIONS: past the cap a path is counted
+            // but its condition is not kept.
+            if e.1.len() < MAX_CONDITIONS && e.2.insert(c.clone()) {
                 e.1.push(c.clone());
             }
         }
