@@ -274,10 +274,12 @@ fn cmd_run(file: &str, args: &RunArgs) -> u8 {
         Ok(t) => t,
         Err(c) => return c,
     };
-    let prog = match seecer::ipvl::parse(file, &text) {
+    let prog = match seecer::ipvl::parse_all(file, &text) {
         Ok(p) => p,
-        Err(d) => {
-            eprintln!("{d}");
+        Err(ds) => {
+            for d in ds {
+                eprintln!("{d}");
+            }
             return 3;
         }
     };

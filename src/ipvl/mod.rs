@@ -8,7 +8,7 @@ mod lexer;
 mod parser;
 mod print;
 
-pub use parser::parse;
+pub use parser::{parse, parse_all};
 
 use num::{BigInt, BigRational};
 use std::sync::Arc;

@@ -11,14 +11,30 @@ const RESERVED: &[&str] = &[
     "not", "true", "false",
 ];
 
-/// Parses IPVL `text` read from `file`. The first error is returned as a diagnostic.
+/// At most this many errors are reported for one file (the rest would mostly follow from them).
+const MAX_ERRORS: usize = 100;
+
+/// Parses IPVL `text` read from `file`; the first error as a diagnostic.
 pub fn parse(file: &str, text: &str) -> Result<Program, Diagnostic> {
+    parse_all(file, text).map_err(|mut errors| {
+        if errors.is_empty() {
+            Diagnostic { file: file.to_string(), line: 1, col: 1, message: "does not parse".into() }
+        } else {
+            errors.swap_remove(0)
+        }
+    })
+}
+
+/// Parses IPVL `text` read from `file`, reporting every error it can recover from (at most
+/// [`MAX_ERRORS`]): a bad statement is skipped to its `;`, a bad function header to its
+/// `end defun;`, and every undefined label is named.
+pub fn parse_all(file: &str, text: &str) -> Result<Program, Vec<Diagnostic>> {
     let index = LineIndex::new(text);
     let err = |at: usize, message: String| {
         let (line, col) = index.line_col(text, at);
         Diagnostic { file: file.to_string(), line, col, message }
     };
-    let (toks, comments) = lex(text).map_err(|(at, m)| err(at, m))?;
+    let (toks, comments) = lex(text).map_err(|(at, m)| vec![err(at, m)])?;
     let mut loc_comments = FxHashMap::default();
     let mut sources: Vec<(String, String)> = Vec::new();
     for (at, c) in comments {
@@ -40,86 +56,138 @@ pub fn parse(file: &str, text: &str) -> Result<Program, Diagnostic> {
     let mut calls: Vec<(bool, usize, usize, usize)> = Vec::new(); // (in fn, fn index, instr, at)
     let mut fn_names: FxHashMap<Name, (FuncId, usize)> = FxHashMap::default();
     let mut top_labels = Labels::default();
-    loop {
+    let mut errors: Vec<Diagnostic> = Vec::new();
+    while errors.len() < MAX_ERRORS {
         match p.peek() {
             Tok::Eof => break,
             Tok::Ident(s) if s == "defun" => {
-                let at = p.at();
-                p.bump();
-                let (name, name_at) = p.ident("a function name")?;
-                p.expect(Tok::LParen)?;
-                let mut params: Vec<Name> = Vec::new();
-                if *p.peek() != Tok::RParen {
-                    loop {
-                        let (param, pat) = p.ident("a parameter name")?;
-                        if params.contains(&param) {
-                            return Err(p.err(pat, format!("duplicate parameter `{}`", p.prog.name(param))));
-                        }
-                        params.push(param);
-                        if *p.peek() == Tok::Comma {
-                            p.bump();
-                        } else {
-                            break;
-                        }
-                    }
+                if let Err(e) = defun(&mut p, &mut calls, &mut fn_names, &mut errors) {
+                    errors.push(e);
+                    p.skip_function();
                 }
-                p.expect(Tok::RParen)?;
-                let fid = p.prog.functions.len();
-                if let Some(&(_, prev)) = fn_names.get(&name) {
-                    let (l, _) = index.line_col(text, prev);
-                    return Err(
-                        p.err(name_at, format!("function `{}` is already defined on line {l}", p.prog.name(name)))
-                    );
-                }
-                fn_names.insert(name, (fid, name_at));
-                let loc = p.loc(at);
-                let mut body = Vec::new();
-                let mut labels = Labels::default();
-                loop {
-                    match p.peek() {
-                        Tok::Ident(s) if s == "end" => {
-                            p.bump();
-                            match p.peek() {
-                                Tok::Ident(s) if s == "defun" => p.bump(),
-                                _ => return Err(p.unexpected("`defun` after `end`")),
-                            }
-                            p.expect(Tok::Semi)?;
-                            break;
-                        }
-                        Tok::Eof => {
-                            return Err(p.err(at, format!("`defun {}` has no `end defun;`", p.prog.name(name))));
-                        }
-                        Tok::Ident(s) if s == "defun" => {
-                            return Err(p.err(p.at(), "functions cannot be nested: missing `end defun;`".into()));
-                        }
-                        _ => {
-                            let (instr, call_at) = p.stmt(&mut labels, body.len())?;
-                            if let Some(c) = call_at {
-                                calls.push((true, fid, body.len(), c));
-                            }
-                            body.push(instr);
-                        }
-                    }
-                }
-                labels.resolve(&mut body).map_err(|(at, m)| p.err(at, m))?;
-                p.prog.functions.push(Function { name, display: None, params, body, loc });
             }
             Tok::Ident(s) if s == "end" => {
-                return Err(p.err(p.at(), "`end defun` without a matching `defun`".into()));
+                errors.push(p.err(p.at(), "`end defun` without a matching `defun`".into()));
+                p.skip_past_semi();
             }
             _ => {
                 let idx = p.prog.top.len();
-                let (instr, call_at) = p.stmt(&mut top_labels, idx)?;
-                if let Some(c) = call_at {
-                    calls.push((false, 0, idx, c));
+                match p.stmt(&mut top_labels, idx) {
+                    Ok((instr, call_at)) => {
+                        if let Some(c) = call_at {
+                            calls.push((false, 0, idx, c));
+                        }
+                        p.prog.top.push(instr);
+                    }
+                    Err(e) => {
+                        errors.push(e);
+                        p.skip_past_semi();
+                    }
                 }
-                p.prog.top.push(instr);
             }
         }
     }
     let mut top = std::mem::take(&mut p.prog.top);
-    top_labels.resolve(&mut top).map_err(|(at, m)| p.err(at, m))?;
+    for (at, m) in top_labels.resolve(&mut top) {
+        errors.push(p.err(at, m));
+    }
     p.prog.top = top;
+    if !errors.is_empty() {
+        errors.truncate(MAX_ERRORS);
+        return Err(errors);
+    }
+    finish(p, calls, fn_names, sources)
+}
+
+type Calls = Vec<(bool, usize, usize, usize)>;
+
+/// `defun NAME(PARAMS) … end defun;`. A bad statement in the body is recorded in `errors` and
+/// skipped; an error in the header or the structure is returned (the caller skips the function).
+fn defun(
+    p: &mut Parser,
+    calls: &mut Calls,
+    fn_names: &mut FxHashMap<Name, (FuncId, usize)>,
+    errors: &mut Vec<Diagnostic>,
+) -> Result<(), Diagnostic> {
+    let index = p.index;
+    let text = p.text;
+    let at = p.at();
+    p.bump();
+    let (name, name_at) = p.ident("a function name")?;
+    p.expect(Tok::LParen)?;
+    let mut params: Vec<Name> = Vec::new();
+    if *p.peek() != Tok::RParen {
+        loop {
+            let (param, pat) = p.ident("a parameter name")?;
+            if params.contains(&param) {
+                return Err(p.err(pat, format!("duplicate parameter `{}`", p.prog.name(param))));
+            }
+            params.push(param);
+            if *p.peek() == Tok::Comma {
+                p.bump();
+            } else {
+                break;
+            }
+        }
+    }
+    p.expect(Tok::RParen)?;
+    let fid = p.prog.functions.len();
+    if let Some(&(_, prev)) = fn_names.get(&name) {
+        let (l, _) = index.line_col(text, prev);
+        return Err(p.err(name_at, format!("function `{}` is already defined on line {l}", p.prog.name(name))));
+    }
+    fn_names.insert(name, (fid, name_at));
+    let loc = p.loc(at);
+    let mut body = Vec::new();
+    let mut labels = Labels::default();
+    loop {
+        match p.peek() {
+            Tok::Ident(s) if s == "end" => {
+                p.bump();
+                match p.peek() {
+                    Tok::Ident(s) if s == "defun" => p.bump(),
+                    _ => return Err(p.unexpected("`defun` after `end`")),
+                }
+                p.expect(Tok::Semi)?;
+                break;
+            }
+            Tok::Eof => {
+                return Err(p.err(at, format!("`defun {}` has no `end defun;`", p.prog.name(name))));
+            }
+            Tok::Ident(s) if s == "defun" => {
+                return Err(p.err(p.at(), "functions cannot be nested: missing `end defun;`".into()));
+            }
+            _ => match p.stmt(&mut labels, body.len()) {
+                Ok((instr, call_at)) => {
+                    if let Some(c) = call_at {
+                        calls.push((true, fid, body.len(), c));
+                    }
+                    body.push(instr);
+                }
+                Err(e) => {
+                    errors.push(e);
+                    if errors.len() >= MAX_ERRORS {
+                        return Ok(());
+                    }
+                    p.skip_past_semi();
+                }
+            },
+        }
+    }
+    for (at, m) in labels.resolve(&mut body) {
+        errors.push(p.err(at, m));
+    }
+    p.prog.functions.push(Function { name, display: None, params, body, loc });
+    Ok(())
+}
+
+/// Resolves call targets and source names of a program that parsed without errors.
+fn finish(
+    mut p: Parser,
+    calls: Calls,
+    fn_names: FxHashMap<Name, (FuncId, usize)>,
+    sources: Vec<(String, String)>,
+) -> Result<Program, Vec<Diagnostic>> {
     // Resolve call targets now that every function is known.
     for (in_fn, fid, i, _at) in calls {
         let instr = if in_fn { &mut p.prog.functions[fid].body[i] } else { &mut p.prog.top[i] };
@@ -161,18 +229,22 @@ struct Labels {
 }
 
 impl Labels {
-    fn resolve(self, body: &mut [Instr]) -> Result<(), (usize, String)> {
+    /// Sets jump targets; the undefined labels used, each with its position.
+    fn resolve(self, body: &mut [Instr]) -> Vec<(usize, String)> {
+        let mut errors = Vec::new();
         for (i, label, at) in self.uses {
             let Some(&(target, _)) = self.defs.get(&label) else {
                 let n = self.names.get(&label).cloned().unwrap_or_default();
-                return Err((at, format!("undefined label `{n}`")));
+                errors.push((at, format!("undefined label `{n}`")));
+                continue;
             };
-            match &mut body[i].kind {
-                InstrKind::If { target: t, .. } | InstrKind::Goto { target: t, .. } => *t = target,
-                _ => {}
+            if let Some(InstrKind::If { target: t, .. } | InstrKind::Goto { target: t, .. }) =
+                body.get_mut(i).map(|x| &mut x.kind)
+            {
+                *t = target;
             }
         }
-        Ok(())
+        errors
     }
 }
 
@@ -213,6 +285,30 @@ impl Parser<'_> {
     fn bump(&mut self) {
         if self.pos < self.toks.len() - 1 {
             self.pos += 1;
+        }
+    }
+    /// Error recovery: past the next `;` (or to the end).
+    fn skip_past_semi(&mut self) {
+        while !matches!(self.peek(), Tok::Semi | Tok::Eof) {
+            self.bump();
+        }
+        self.bump();
+    }
+    /// Error recovery in a function: past its `end defun;` (or to the end).
+    fn skip_function(&mut self) {
+        loop {
+            match self.peek() {
+                Tok::Eof => return,
+                Tok::Ident(s) if s == "end" && matches!(self.peek2(), Tok::Ident(d) if d == "defun") => {
+                    self.bump();
+                    self.bump();
+                    if *self.peek() == Tok::Semi {
+                        self.bump();
+                    }
+                    return;
+                }
+                _ => self.bump(),
+            }
         }
     }
     fn loc(&mut self, at: usize) -> Loc {
