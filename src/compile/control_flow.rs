@@ -104,10 +104,17 @@ impl Lower<'_> {
     /// passes on.
     pub(super) fn block_landing(&mut self, land: Name, tag: &Arc<str>, result: Name) {
         self.place_label(land);
-        let tn = self.name(TAG);
         let own = self.block_tag(tag);
+        self.take_throw_to(own, result, "blockcaught");
+    }
+
+    /// At a handler's landing: if the throw in flight is to `own` (compared as by `eql`:
+    /// identity; lists and strings only by identity), end it with its value in `result`;
+    /// otherwise pass it on.
+    fn take_throw_to(&mut self, own: Operand, result: Name, hint: &str) {
+        let tn = self.name(TAG);
         let hit = self.call_builtin("eql", vec![own, Operand::Var(tn)]);
-        let take = self.label("blockcaught");
+        let take = self.label(hint);
         self.if_goto(hit, take);
         self.propagate();
         self.place_label(take);
@@ -153,16 +160,7 @@ impl Lower<'_> {
         self.assign(result, Expr::Operand(v.op));
         self.goto(end);
         self.place_label(land);
-        // Tags are compared as by `eql` (identity; lists and strings only by identity).
-        let tn = self.name(TAG);
-        let hit = self.call_builtin("eql", vec![t.op, Operand::Var(tn)]);
-        let take = self.label("caught");
-        self.if_goto(hit, take);
-        self.propagate();
-        self.place_label(take);
-        let (vn, fl) = (self.name(VALUE), self.name(THROWING));
-        self.assign(fl, Expr::Operand(Operand::Bool(false)));
-        self.assign(result, Expr::Operand(Operand::Var(vn)));
+        self.take_throw_to(t.op, result, "caught");
         self.place_label(end);
         Ok(Val::of(Operand::Var(result)))
     }
