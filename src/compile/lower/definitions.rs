@@ -141,26 +141,11 @@ impl Lower<'_> {
         loc: Loc,
     ) -> R<(Function, usize)> {
         let params = self.bind_params(ll, captured)?;
-        // The function is an implicit block named after it.
-        let result = self.tmp();
-        let end = self.label("return");
-        let tag = self.escape_tag(body);
-        self.body.blocks.push(Block { name: block.to_string(), end, result, cleanup_depth: 0, tag: tag.clone() });
-        let land = tag.as_ref().map(|_| self.push_block_handler());
-        let v = self.progn(body);
-        if land.is_some() {
-            self.body.handlers.pop();
-        }
-        let v = v?;
-        self.assign(result, Expr::Operand(v.op));
-        if let (Some(land), Some(tag)) = (land, &tag) {
-            self.goto(end);
-            self.block_landing(land, tag, result);
-        }
-        self.place_label(end);
-        self.body.blocks.pop();
+        // The function is an implicit block named after it (the parameters' bindings are
+        // undone once, below, on every way out).
+        let v = self.block(block, body, |me| me.progn(body))?;
         self.run_cleanups(0);
-        self.emit(InstrKind::Return(Operand::Var(result)));
+        self.emit(InstrKind::Return(v.op));
         // Prologue: declare every local in this frame (so that no assignment falls back to a
         // top-level binding of the same name).
         let mut code = Vec::new();
