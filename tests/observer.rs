@@ -148,3 +148,43 @@ fn recording_observer_keeps_a_bounded_number_of_conditions() {
     assert_eq!(info.paths, 128);
     assert_eq!(info.conditions.len(), MAX_CONDITIONS);
 }
+
+/// The observer skips an instruction in the span of the same path's previous one: with paths
+/// interleaved (breadth first) every span still counts every path that reached it, with the
+/// same conditions as depth first.
+#[test]
+fn recording_observer_is_independent_of_the_search_order() {
+    use seecer::engine::Strategy;
+    let mut text = String::new();
+    for i in 0..4 {
+        text.push_str(&format!("sym b{i} bool;\nx := 0;\nif b{i} goto l{i};\nx := 1;\nl{i}:\ny := x;\n"));
+    }
+    let prog = seecer::ipvl::parse("o.ipvl", &text).unwrap();
+    let record = |s: Strategy| {
+        let mut rec = RecordingObserver::new();
+        let mut solver = seecer::solver::default_solver(&CancelToken::new());
+        let r = engine::run_observed(
+            &prog,
+            Options::default().strategy(s),
+            &CancelToken::new(),
+            &mut solver,
+            Some(&mut rec),
+        );
+        assert_eq!(r.paths, 16);
+        let mut v: Vec<_> = rec
+            .spans()
+            .into_iter()
+            .map(|(s, i)| {
+                let mut c: Vec<String> = i.conditions.iter().map(|c| c.to_lisp(1000)).collect();
+                c.sort();
+                (s, i.paths, c)
+            })
+            .collect();
+        v.sort();
+        v
+    };
+    let dfs = record(Strategy::Dfs);
+    assert_eq!(dfs, record(Strategy::Bfs));
+    // The last instruction is reached by all 16 paths under 16 distinct conditions.
+    assert!(dfs.iter().any(|(_, n, c)| *n == 16 && c.len() == 16), "{dfs:?}");
+}

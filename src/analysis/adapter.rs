@@ -3,7 +3,6 @@
 //! change under it with a small edit here.
 
 use super::config::Settings;
-use super::coverage::CoverageObserver;
 use crate::cancel::CancelToken;
 use crate::compile::{self, Compiler};
 use crate::engine::{self, Progress, RunResult, Strategy};
@@ -129,17 +128,17 @@ impl Coverage {
 }
 
 /// Runs the engine on the calling thread (Z3 lives here), recording with a
-/// [`CoverageObserver`] which paths reach each source span, for the hover.
+/// [`engine::RecordingObserver`] which paths reach each source span, for the hover.
 pub fn verify(
     prog: &Program,
     settings: &Settings,
     cancel: &CancelToken,
     progress: Box<dyn FnMut(u64) + Send>,
 ) -> (RunResult, Option<Coverage>) {
-    let mut obs = CoverageObserver::new();
+    let mut obs = engine::RecordingObserver::new();
     let mut solver = crate::solver::default_solver(cancel);
     let r = engine::run_observed(prog, options(settings, progress), cancel, &mut solver, Some(&mut obs));
-    (r, Some(obs.finish()))
+    (r, Some(super::coverage::finish(obs)))
 }
 
 /// The engine options the server runs with.

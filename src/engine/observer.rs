@@ -58,37 +58,62 @@ impl Span {
 pub const MAX_CONDITIONS: usize = 50;
 
 /// What is known about one span: how many paths reached it, and the distinct path conditions
-/// they had on first reaching it (oldest first, at most [`MAX_CONDITIONS`]).
+/// they had on first reaching it (oldest first, at most [`MAX_CONDITIONS`]), each as one
+/// conjunction.
 #[derive(Clone, Debug, Default)]
 pub struct SpanInfo {
     pub paths: u64,
     pub conditions: Vec<Term>,
 }
 
-type FxBuild = std::hash::BuildHasherDefault<rustc_hash::FxHasher>;
-type PMap<K, V> = imbl::GenericHashMap<K, V, FxBuild, imbl::shared_ptr::DefaultSharedPtr>;
-
-/// A running path: the spans it reached, each with its condition then, and the conjunction
-/// of its path condition as far as it has been built (the condition only ever grows).
-#[derive(Clone)]
-struct Live {
-    reached: PMap<Span, Term>,
-    pc_len: usize,
-    pc: Term,
+/// One span's tally as recorded: the paths reaching it, and the distinct path conditions
+/// they had there (by node identity, shared with the paths, so keeping one costs a pointer)
+/// with how many paths had each, oldest first.
+#[derive(Clone, Default)]
+pub struct Tally {
+    pub paths: u64,
+    pub kept: Vec<(PathCond, u64)>,
+    index: FxHashMap<usize, usize>,
 }
 
-impl Default for Live {
-    fn default() -> Self {
-        Live { reached: PMap::default(), pc_len: 0, pc: Term::bool(true) }
+impl Tally {
+    fn add(&mut self, c: &PathCond) {
+        self.paths += 1;
+        if let Some(&i) = self.index.get(&c.node_id()) {
+            self.kept[i].1 += 1;
+        } else if self.kept.len() < MAX_CONDITIONS {
+            // Memory stays bounded by spans × MAX_CONDITIONS: past the cap a path is counted
+            // but its condition is not kept.
+            self.index.insert(c.node_id(), self.kept.len());
+            self.kept.push((c.clone(), 1));
+        }
     }
 }
 
-/// Collects, per span, the number of paths reaching it and their path conditions. A fork's
-/// new half inherits what its parent reached, so a span before a branch counts both paths.
+type FxBuild = std::hash::BuildHasherDefault<rustc_hash::FxHasher>;
+type PMap<K, V> = imbl::GenericHashMap<K, V, FxBuild, imbl::shared_ptr::DefaultSharedPtr>;
+
+/// A running path: the spans it reached, each with its path condition then (a persistent
+/// map of shared lists: a fork copies it in O(1)), and the span of its last instruction.
+#[derive(Clone, Default)]
+struct Live {
+    reached: PMap<Span, PathCond>,
+    last: Option<Span>,
+}
+
+/// Collects, per span, the number of paths reaching it and their path conditions (the
+/// language server's hover: "reached on N explored paths, under: …"). A fork's new half
+/// inherits what its parent reached, so a span before a branch counts both paths.
+///
+/// Cheap per instruction: consecutive instructions of one form share a span (a form
+/// compiles to many instructions), so an instruction in the span of the one before it on
+/// the same path costs two comparisons; a new span, one lookup in the path's map.
 #[derive(Default)]
 pub struct RecordingObserver {
     live: FxHashMap<PathId, Live>,
-    done: FxHashMap<Span, (u64, Vec<Term>, FxHashSet<Term>)>,
+    done: FxHashMap<Span, Tally>,
+    /// The path and span of the last event (most events repeat both).
+    last: Option<(PathId, Span)>,
 }
 
 impl RecordingObserver {
@@ -96,26 +121,48 @@ impl RecordingObserver {
         Self::default()
     }
 
-    fn add(done: &mut FxHashMap<Span, (u64, Vec<Term>, FxHashSet<Term>)>, live: &Live) {
+    fn add(done: &mut FxHashMap<Span, Tally>, live: &Live) {
         for (span, c) in live.reached.iter() {
-            let e = done.entry(*span).or_default();
-            e.0 += 1;
-            // Memory stays bounded by spans × MAX_CONDITIONS: past the cap a path is counted
-            // but its condition is not kept.
-            if e.1.len() < MAX_CONDITIONS && e.2.insert(c.clone()) {
-                e.1.push(c.clone());
-            }
+            done.entry(*span).or_default().add(c);
         }
     }
 
-    /// Every span reached, by paths that ended and paths still running (or left waiting when
-    /// the run stopped).
-    pub fn spans(&self) -> FxHashMap<Span, SpanInfo> {
+    /// Per span, the tally over every path: paths that ended and paths still running (or
+    /// left waiting when the run stopped).
+    pub fn tallies(&self) -> FxHashMap<Span, Tally> {
         let mut all = self.done.clone();
         for l in self.live.values() {
             Self::add(&mut all, l);
         }
-        all.into_iter().map(|(s, (paths, conditions, _))| (s, SpanInfo { paths, conditions })).collect()
+        all
+    }
+
+    /// [`Self::tallies`], consuming the observer (no copy of what ended).
+    pub fn into_tallies(mut self) -> FxHashMap<Span, Tally> {
+        let live: Vec<Live> = self.live.drain().map(|(_, l)| l).collect();
+        for l in &live {
+            Self::add(&mut self.done, l);
+        }
+        self.done
+    }
+
+    /// Every span reached, each distinct condition as one conjunction (equal conjunctions
+    /// reached through different paths are one).
+    pub fn spans(&self) -> FxHashMap<Span, SpanInfo> {
+        self.tallies()
+            .into_iter()
+            .map(|(s, t)| {
+                let mut conditions: Vec<Term> = Vec::new();
+                let mut seen: FxHashSet<Term> = FxHashSet::default();
+                for (c, _) in &t.kept {
+                    let c = c.conjunction();
+                    if seen.insert(c.clone()) {
+                        conditions.push(c);
+                    }
+                }
+                (s, SpanInfo { paths: t.paths, conditions })
+            })
+            .collect()
     }
 
     /// The spans containing byte `offset` of file `file`, innermost (shortest) first.
@@ -129,19 +176,18 @@ impl RecordingObserver {
 impl Observer for RecordingObserver {
     fn on_instr(&mut self, path: PathId, loc: &Loc, pc: &PathCond) {
         let span = Span::of(loc);
-        let live = self.live.entry(path).or_default();
-        if live.reached.contains_key(&span) {
+        if self.last == Some((path, span)) {
             return;
         }
-        if pc.len() > live.pc_len {
-            let mut new: Vec<&Term> = pc.iter().take(pc.len() - live.pc_len).collect();
-            new.reverse();
-            for c in new {
-                live.pc = Term::and(&live.pc, c);
-            }
-            live.pc_len = pc.len();
+        self.last = Some((path, span));
+        let live = self.live.entry(path).or_default();
+        if live.last == Some(span) {
+            return;
         }
-        live.reached.insert(span, live.pc.clone());
+        live.last = Some(span);
+        if !live.reached.contains_key(&span) {
+            live.reached.insert(span, pc.clone());
+        }
     }
 
     fn on_fork(&mut self, parent: PathId, child: PathId) {
@@ -150,6 +196,9 @@ impl Observer for RecordingObserver {
     }
 
     fn on_path_end(&mut self, path: PathId, _end: PathEnd) {
+        if self.last.is_some_and(|(p, _)| p == path) {
+            self.last = None;
+        }
         if let Some(l) = self.live.remove(&path) {
             Self::add(&mut self.done, &l);
         }
