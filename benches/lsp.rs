@@ -1,9 +1,13 @@
 //! Latency of the language server's fast path: an edit of one form of a 1 000-line file, then
 //! reparse, incremental recompile and the file's diagnostics (what is published before any
-//! verification starts). The budget is 50 ms.
+//! verification starts). The budget is 50 ms. And what the hover's recording costs
+//! a verification: the Slalom plan with and without the engine's `RecordingObserver`
+//! (`cargo bench --bench lsp -- hover_recording`). Figures in docs/benchmarks.md.
 
 use criterion::{criterion_group, criterion_main, Criterion};
-use seecer::analysis::{Analysis, Edit, Pos, Range};
+use seecer::analysis::{Analysis, Edit, Pos, Range, Settings, VerifyMode};
+use seecer::cancel::CancelToken;
+use seecer::engine;
 use std::sync::Arc;
 use std::time::Instant;
 
@@ -29,7 +33,7 @@ fn bench(c: &mut Criterion) {
     let text = thousand_lines();
     assert!(text.lines().count() >= 996);
     let mut a = Analysis::new(Arc::new(NoDisk), Arc::new(|_| {}));
-    a.set_client_settings(&serde_json::json!({"seecer": {"verify": "off"}}));
+    a.set_client_settings(Settings { verify: VerifyMode::Off, ..Settings::default() });
     a.open("/bench/plan.lisp", &text, 1);
     a.update(Instant::now());
     let mut version = 1;
@@ -49,7 +53,7 @@ fn bench(c: &mut Criterion) {
     c.bench_function("lsp open 1000 lines → diagnostics (cold compiler)", |b| {
         b.iter(|| {
             let mut a = Analysis::new(Arc::new(NoDisk), Arc::new(|_| {}));
-            a.set_client_settings(&serde_json::json!({"seecer": {"verify": "off"}}));
+            a.set_client_settings(Settings { verify: VerifyMode::Off, ..Settings::default() });
             a.open("/bench/plan.lisp", &text, 1);
             a.update(Instant::now());
             a.diagnostics("/bench/plan.lisp")
@@ -57,5 +61,51 @@ fn bench(c: &mut Criterion) {
     });
 }
 
-criterion_group!(benches, bench);
+/// The Slalom plan of the case study on an `n`×`n` world with `pits` pits, as `seecer table`
+/// runs it (as benches/engine.rs builds it).
+fn slalom(n: u32, pits: u32) -> seecer::ipvl::Program {
+    use seecer::compile::{Compiler, FileSet, Options};
+    let dir = concat!(env!("CARGO_MANIFEST_DIR"), "/examples/wumpus");
+    let mut files = FileSet::new();
+    for e in std::fs::read_dir(dir).unwrap() {
+        let f = e.unwrap().path();
+        if f.extension().is_some_and(|x| x == "lisp") {
+            files.insert(&f.to_string_lossy(), &std::fs::read_to_string(&f).unwrap());
+        }
+    }
+    let opts =
+        Options { root: None, set: vec![("world-size".into(), n.to_string()), ("pit-count".into(), pits.to_string())] };
+    Compiler::new().compile(&files, &format!("{dir}/slalom.lisp"), &opts).program.expect("slalom compiles")
+}
+
+/// One verification: `none` without observer, `recording` with the server's observer and the
+/// hover's coverage printed from it at the end (what `analysis` runs).
+fn verify(p: &seecer::ipvl::Program, record: bool) -> (engine::Verdict, usize) {
+    let cancel = CancelToken::new();
+    let mut solver = seecer::solver::default_solver(&cancel);
+    let opts = engine::Options::default().max_steps(10_000_000);
+    if record {
+        let mut obs = engine::RecordingObserver::new();
+        let r = engine::run_observed(p, opts, &cancel, &mut solver, Some(&mut obs));
+        (r.verdict, seecer::analysis::coverage::finish(obs).spans.len())
+    } else {
+        (engine::run_observed(p, opts, &cancel, &mut solver, None).verdict, 0)
+    }
+}
+
+fn hover_recording(c: &mut Criterion) {
+    let mut g = c.benchmark_group("hover_recording");
+    g.sample_size(10);
+    for (n, pits) in [(4, 1), (6, 0)] {
+        let prog = slalom(n, pits);
+        let want = verify(&prog, false).0;
+        assert!(verify(&prog, true).1 > 0, "the observer recorded spans");
+        for (name, record) in [("none", false), ("recording", true)] {
+            g.bench_function(format!("slalom{n}x{n}/{name}"), |b| b.iter(|| assert_eq!(verify(&prog, record).0, want)));
+        }
+    }
+    g.finish();
+}
+
+criterion_group!(benches, bench, hover_recording);
 criterion_main!(benches);

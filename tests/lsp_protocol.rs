@@ -306,12 +306,36 @@ fn a_new_max_paths_applies_and_let_files_are_entries_and_vacuity_warns() {
     let r = c.result(&u);
     assert_eq!(r["verdict"], "unknown", "{r}");
     assert_eq!(r["paths"], 1, "{r}");
-    // Settings not sent stay as they were; `null` clears the bound.
-    c.notify("workspace/didChangeConfiguration", json!({"settings": {"seecer": {"maxPaths": null}}}));
+    // A configuration without a seecer section (eglot's `{}`) changes nothing.
+    c.notify("workspace/didChangeConfiguration", json!({"settings": {}}));
+    c.settle(Duration::from_millis(200));
+    assert_eq!(c.result(&u)["paths"], 1);
+    // Each configuration is the client's whole: `maxPaths` left out is the default again
+    // (no bound), not the 1 sent before.
+    c.notify("workspace/didChangeConfiguration", json!({"settings": {"seecer": {"debounceMs": 0}}}));
     c.settle(Duration::from_millis(200));
     let r = c.result(&u);
     assert_eq!(r["verdict"], "verified", "{r}");
     assert_eq!(r["paths"].as_u64(), Some(all), "{r}");
+    // `seecer.toml` takes precedence over the client's settings, whichever they are.
+    std::fs::write(
+        dir.join("seecer.toml"),
+        "max-paths = 1
+",
+    )
+    .unwrap();
+    let toml_uri = lsp_client::uri(&dir.join("seecer.toml"));
+    c.notify("workspace/didChangeWatchedFiles", json!({"changes": [{"uri": toml_uri, "type": 2}]}));
+    c.settle(Duration::from_millis(200));
+    assert_eq!(c.result(&u)["paths"], 1, "seecer.toml's max-paths");
+    c.notify("workspace/didChangeConfiguration", json!({"settings": {"seecer": {"maxPaths": 5, "debounceMs": 0}}}));
+    c.settle(Duration::from_millis(200));
+    assert_eq!(c.result(&u)["paths"], 1, "seecer.toml's max-paths over the client's");
+    std::fs::remove_file(dir.join("seecer.toml")).unwrap();
+    c.notify("workspace/didChangeWatchedFiles", json!({"changes": [{"uri": toml_uri, "type": 3}]}));
+    c.notify("workspace/didChangeConfiguration", json!({"settings": {"seecer": {"maxPaths": null, "debounceMs": 0}}}));
+    c.settle(Duration::from_millis(200));
+    assert_eq!(c.result(&u)["paths"].as_u64(), Some(all));
     // Every path pruned by an assumption: verified vacuously, a Warning on the first form.
     let vpath = dir.join("v.lisp");
     let vu = c.open(&vpath, "\n(defvar *x* (sym-int 'x 0 3))\n(assume (> *x* 5))\n(assert nil)\n");

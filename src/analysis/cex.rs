@@ -1,15 +1,12 @@
 //! A violation's counterexample for the editor: the world as `seecer verify` draws it, the
 //! action trace step by step, and `--set` values that pin the world for a replay.
 
-use super::diagnostics::range_json;
-use super::settings_set_args;
-use super::text::{Encoding, Text};
+use super::text::{Encoding, Range, Text};
 use crate::engine::Violation;
 use crate::ipvl::Program;
 use crate::syntax::{self, FormKind};
 use crate::term::Const;
 use crate::wumpus;
-use serde_json::{json, Map, Value};
 use std::collections::BTreeMap;
 use std::path::Path;
 use std::sync::Arc;
@@ -47,14 +44,57 @@ fn text(prog: &Program, v: &Violation, size: Option<i64>) -> String {
 }
 
 /// The global variables at the violation by their Lisp names, printed as Lisp prints them.
-pub fn state(prog: &Program, v: &Violation) -> Map<String, Value> {
-    v.globals.iter().map(|(n, x)| (prog.source_name(*n).to_string(), Value::String(x.to_string()))).collect()
+pub fn state(prog: &Program, v: &Violation) -> Vec<(String, String)> {
+    v.globals.iter().map(|(n, x)| (prog.source_name(*n).to_string(), x.to_string())).collect()
+}
+
+/// One step of the action trace.
+#[derive(Clone, Debug, PartialEq)]
+pub struct TraceStep {
+    /// From 1.
+    pub step: usize,
+    pub action: String,
+    pub args: Vec<String>,
+    pub result: Option<String>,
+    /// As `seecer verify` prints it (`walk → (0,1)`).
+    pub text: String,
+    /// The agent's room and heading after the step (Wumpus World only).
+    pub position: Option<(i64, i64)>,
+    pub heading: Option<&'static str>,
+}
+
+/// The Wumpus World of a counterexample, for drawing it.
+#[derive(Clone, Debug, PartialEq)]
+pub struct WumpusView {
+    pub size: i64,
+    pub wumpus: (i64, i64),
+    pub gold: (i64, i64),
+    pub pits: Vec<(i64, i64)>,
+    /// The agent's path.
+    pub rooms: Vec<(i64, i64)>,
 }
 
 /// `seecer.showCounterexample`'s answer (see notes/lsp-contract.md).
-pub fn show(prog: &Program, v: &Violation, texts: &BTreeMap<String, Text>, enc: Encoding) -> Value {
+#[derive(Clone, Debug, PartialEq)]
+pub struct CounterexampleView {
+    /// What `seecer verify` prints for the violation.
+    pub text: String,
+    /// The counterexample's values.
+    pub world: Vec<(String, Const)>,
+    pub trace: Vec<TraceStep>,
+    /// `Some` when the program is a Wumpus World whose world the counterexample fixes.
+    pub wumpus: Option<WumpusView>,
+    /// The globals at the violation ([`state`]).
+    pub state: Vec<(String, String)>,
+    pub kind: &'static str,
+    pub message: String,
+    /// The violated form: its file and range there (if the context read it).
+    pub path: String,
+    pub range: Option<Range>,
+}
+
+pub fn show(prog: &Program, v: &Violation, texts: &BTreeMap<String, Text>, enc: Encoding) -> CounterexampleView {
     let size = wumpus::world_size(prog);
-    let world_map: Map<String, Value> = v.counterexample.iter().map(|(k, c)| (k.clone(), c.to_json())).collect();
     let (lines, _) = wumpus::trace_lines(&v.trace);
     let world = size.and_then(|n| wumpus::World::from_counterexample(&v.counterexample, n));
     let mut facing = 0i64;
@@ -65,38 +105,36 @@ pub fn show(prog: &Program, v: &Violation, texts: &BTreeMap<String, Text>, enc: 
             facing += if dir == "right" { 1 } else { 3 };
         }
         let pos = rooms.last().copied();
-        trace.push(json!({
-            "step": i + 1,
-            "action": line.split_whitespace().next().unwrap_or(""),
-            "args": e.args.iter().map(|a| a.to_string()).collect::<Vec<_>>(),
-            "result": e.result.as_ref().map(|r| r.to_string()),
-            "text": line,
-            "position": world.as_ref().and(pos).map(|(x, y)| json!([x, y])),
-            "heading": world.as_ref().map(|_| heading(facing)),
-        }));
-    }
-    let file = super::compile::normalize(Path::new(prog.file(v.loc)));
-    let range = texts.get(&file).map(|t| range_json(t.range(v.loc.start as usize, v.loc.end as usize, enc)));
-    let mut o = json!({
-        "text": text(prog, v, size),
-        "world": world_map,
-        "trace": trace,
-        "kind": if world.is_some() { "wumpus" } else { "generic" },
-        "state": state(prog, v),
-        "violation": {"kind": v.kind.as_str(), "message": v.message, "path": file, "range": range},
-    });
-    if let Some(w) = &world {
-        let (_, rooms) = wumpus::trace_lines(&v.trace);
-        o["wumpus"] = json!({
-            "size": w.size,
-            "wumpus": [w.wumpus.0, w.wumpus.1],
-            "gold": [w.gold.0, w.gold.1],
-            "pits": w.pits.iter().map(|(x, y)| json!([x, y])).collect::<Vec<_>>(),
-            "entrance": [0, 0],
-            "rooms": rooms.iter().map(|(x, y)| json!([x, y])).collect::<Vec<_>>(),
+        trace.push(TraceStep {
+            step: i + 1,
+            action: line.split_whitespace().next().unwrap_or("").to_string(),
+            args: e.args.iter().map(|a| a.to_string()).collect(),
+            result: e.result.as_ref().map(|r| r.to_string()),
+            text: line.clone(),
+            position: world.as_ref().and(pos),
+            heading: world.as_ref().map(|_| heading(facing)),
         });
     }
-    o
+    let file = super::compile::normalize(Path::new(prog.file(v.loc)));
+    let range = texts.get(&file).map(|t| t.range(v.loc.start as usize, v.loc.end as usize, enc));
+    let wumpus = world.map(|w| WumpusView {
+        size: w.size,
+        wumpus: w.wumpus,
+        gold: w.gold,
+        pits: w.pits.clone(),
+        rooms: wumpus::trace_lines(&v.trace).1,
+    });
+    CounterexampleView {
+        text: text(prog, v, size),
+        world: v.counterexample.clone(),
+        trace,
+        wumpus,
+        state: state(prog, v),
+        kind: v.kind.as_str(),
+        message: v.message.clone(),
+        path: file,
+        range,
+    }
 }
 
 fn lisp_value(c: &Const) -> String {
@@ -144,7 +182,7 @@ pub fn as_test(
     settings: &super::Settings,
 ) -> String {
     let globals = sym_globals(texts);
-    let mut set: Vec<(String, String)> = settings_set_args(settings);
+    let mut set: Vec<(String, String)> = settings.set.clone();
     let mut unpinned = Vec::new();
     let put = |set: &mut Vec<(String, String)>, k: &str, v: String| {
         set.retain(|(n, _)| n != k);

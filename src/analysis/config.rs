@@ -1,7 +1,6 @@
-//! Settings: the client's (`initializationOptions`, `workspace/didChangeConfiguration`) and a
-//! `seecer.toml` at the workspace root, which takes precedence. The CLI reads the same file.
-
-use serde_json::Value;
+//! Settings: the client's (`initializationOptions`, `workspace/didChangeConfiguration`, parsed
+//! by the LSP layer) and a `seecer.toml` at the workspace root, which takes precedence. The
+//! CLI reads the same file.
 
 /// When verifications run.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
@@ -94,44 +93,6 @@ pub fn read_toml(path: &str) -> Result<Option<FileConfig>, String> {
     }
 }
 
-/// The client's settings: the `seecer` object of `initializationOptions` or of
-/// `didChangeConfiguration`'s `settings` (either `{"seecer": {…}}` or the object itself).
-pub fn from_client(base: &Settings, v: &Value) -> Settings {
-    let mut s = base.clone();
-    let o = v.get("seecer").unwrap_or(v);
-    if let Some(n) = o.get("maxPaths") {
-        s.max_paths = n.as_u64().filter(|n| *n > 0);
-    }
-    if let Some(t) = o.get("timeoutSeconds").and_then(Value::as_f64).filter(|t| t.is_finite() && *t > 0.0) {
-        s.timeout = t;
-    }
-    if let Some(m) = o.get("set").and_then(Value::as_object) {
-        s.set = m
-            .iter()
-            .filter_map(|(k, v)| {
-                let v = match v {
-                    Value::String(x) => x.clone(),
-                    Value::Number(n) => n.to_string(),
-                    Value::Bool(b) => if *b { "t" } else { "nil" }.to_string(),
-                    _ => return None,
-                };
-                Some((k.clone(), v))
-            })
-            .collect();
-    }
-    if let Some(m) = o.get("verify").and_then(Value::as_str) {
-        s.verify = match m {
-            "onSave" => VerifyMode::OnSave,
-            "off" => VerifyMode::Off,
-            _ => VerifyMode::OnChange,
-        };
-    }
-    if let Some(d) = o.get("debounceMs").and_then(Value::as_u64) {
-        s.debounce_ms = d.min(60_000);
-    }
-    s
-}
-
 /// `seecer.toml` over the client's settings.
 pub fn merge(client: &Settings, file: &FileConfig) -> Settings {
     let mut s = client.clone();
@@ -167,18 +128,22 @@ mod tests {
         )
         .unwrap();
         assert_eq!(f.set, vec![("pit-count".into(), "1".into()), ("world-size".into(), "4".into())]);
-        let client = from_client(
-            &Settings::default(),
-            &serde_json::json!({"seecer": {"maxPaths": 7, "timeoutSeconds": 3, "set": {"world-size": "5", "x": 1}, "verify": "onSave"}}),
-        );
-        assert_eq!(client.max_paths, Some(7));
-        assert_eq!(client.verify, VerifyMode::OnSave);
+        let client = Settings {
+            max_paths: Some(7),
+            timeout: 3.0,
+            set: vec![("world-size".into(), "5".into()), ("x".into(), "1".into())],
+            verify: VerifyMode::OnSave,
+            ..Settings::default()
+        };
         let s = merge(&client, &f);
         assert_eq!(s.max_paths, Some(50));
         assert_eq!(s.timeout, 2.5);
         assert!(s.set.contains(&("world-size".into(), "4".into())));
         assert!(s.set.contains(&("x".into(), "1".into())));
         assert_eq!(s.entries, Some(vec!["a.lisp".to_string()]));
+        assert_eq!(s.verify, VerifyMode::OnSave, "the file has no say");
+        // Without the file, the client's settings as they are.
+        assert_eq!(merge(&client, &FileConfig::default()), client);
         assert!(parse_toml("bogus = 1").is_err());
         assert!(parse_toml("[set\n").is_err());
     }

@@ -5,10 +5,8 @@
 use super::text::{Encoding, Range, Text};
 use super::VerifyResult;
 use crate::compile;
-use crate::engine::Violation;
 use crate::ipvl::{Loc, Program};
 use crate::syntax;
-use serde_json::{json, Value};
 use std::collections::BTreeMap;
 use std::path::Path;
 use std::sync::Arc;
@@ -37,8 +35,19 @@ pub struct Diagnostic {
     pub code: Option<String>,
     pub message: String,
     pub related: Vec<Related>,
-    /// `{"violation": index, "path": entry}`, for code actions.
-    pub data: Option<Value>,
+    /// The violation this diagnostic reports, for code actions.
+    pub data: Option<ViolationRef>,
+}
+
+/// Which violation of which entry's result a diagnostic reports (its `data` on the wire).
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct ViolationRef {
+    /// Its index in the entry's result.
+    pub violation: usize,
+    /// The entry (path).
+    pub entry: String,
+    /// The entry's document version the result is of.
+    pub version: Option<i32>,
 }
 
 impl Diagnostic {
@@ -85,7 +94,7 @@ pub fn violations(
     let suffix = if stale { " (stale)" } else { "" };
     for (i, v) in r.run.violations.iter().enumerate() {
         let vfile = file_of(prog, v.loc);
-        let data = json!({"violation": i, "path": root, "version": r.version});
+        let data = ViolationRef { violation: i, entry: root.to_string(), version: r.version };
         let related: Vec<Related> = v
             .stack
             .iter()
@@ -236,42 +245,4 @@ pub fn redefinitions(root: &str, texts: &[(String, Arc<str>)]) -> Vec<(String, u
         }
     }
     out
-}
-
-pub fn violation_json(prog: &Program, v: &Violation, texts: Option<&BTreeMap<String, Text>>, enc: Encoding) -> Value {
-    let presenter = crate::wumpus::presenter_for(prog);
-    let mut o = crate::report::violation_json(prog, v, presenter.as_ref());
-    o["path"] = json!(file_of(prog, v.loc));
-    if let Some(t) = texts {
-        let r = loc_range(t, prog, v.loc, enc);
-        o["range"] = range_json(r);
-    }
-    o
-}
-
-pub fn range_json(r: Range) -> Value {
-    json!({"start": {"line": r.start.line, "character": r.start.character},
-           "end": {"line": r.end.line, "character": r.end.character}})
-}
-
-/// The answer of `seecer/verificationResult`.
-pub fn result_json(
-    root: &str,
-    version: Option<i32>,
-    r: &VerifyResult,
-    texts: &BTreeMap<String, Text>,
-    enc: Encoding,
-) -> Value {
-    let run = &r.run;
-    json!({
-        "path": root,
-        "version": version,
-        "verdict": run.verdict.as_str(),
-        "paths": run.paths,
-        "timeMs": run.time.as_secs_f64() * 1000.0,
-        "reused": r.reused,
-        "reason": run.reason.as_ref().map(|r| r.to_string()),
-        "vacuous": run.vacuous,
-        "violations": run.violations.iter().map(|v| violation_json(&r.program, v, Some(texts), enc)).collect::<Vec<_>>(),
-    })
 }

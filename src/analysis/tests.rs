@@ -1,7 +1,9 @@
 //! In-process tests of the analysis core, without LSP: files come from a map.
 
 use super::*;
+use crate::term::Const;
 use std::sync::mpsc::{channel, Receiver};
+use std::time::Duration;
 
 struct Mem(HashMap<String, String>);
 
@@ -22,7 +24,7 @@ fn setup(files: &[(&str, &str)]) -> (Analysis, Receiver<Event>) {
         let _ = tx.lock().send(e);
     });
     let mut a = Analysis::new(Arc::new(Mem(m)), notify);
-    a.set_client_settings(&json!({"seecer": {"debounceMs": 0}}));
+    a.set_client_settings(Settings { debounce_ms: 0, ..Settings::default() });
     (a, rx)
 }
 
@@ -46,8 +48,12 @@ fn a_violation_in_a_loaded_model_lands_in_both_files_and_goes_stale_on_edit() {
     a.open("w/plan.lisp", PLAN, 1);
     settle(&mut a, &rx);
     let r = a.verification_result("w/plan.lisp").expect("done");
-    assert_eq!(r["verdict"], "violated");
-    assert_eq!(r["violations"][0]["counterexample"]["x"], 4);
+    assert_eq!(r.verdict, Verdict::Violated);
+    assert_eq!(r.violations[0].violation().counterexample, vec![("x".to_string(), Const::Int(4.into()))]);
+    assert_eq!(
+        (r.violations[0].path.as_str(), r.violations[0].range.start),
+        ("w/model.lisp", Pos { line: 5, character: 2 })
+    );
     let m = errors(&a, "w/model.lisp");
     assert_eq!(m.len(), 1);
     assert_eq!(m[0].message, "assert: n is over the limit");
@@ -64,8 +70,8 @@ fn a_violation_in_a_loaded_model_lands_in_both_files_and_goes_stale_on_edit() {
     assert!(errors(&a, "w/model.lisp")[0].message.ends_with(" (stale)"));
     settle(&mut a, &rx);
     let r = a.verification_result("w/plan.lisp").expect("done");
-    assert_eq!(r["version"], 2);
-    assert_eq!(r["reused"], false);
+    assert_eq!(r.version, Some(2));
+    assert!(!r.reused);
     assert!(!errors(&a, "w/model.lisp")[0].message.ends_with(" (stale)"));
     // The model is not an entry and, loaded by the open plan, no context of its own.
     a.open("w/model.lisp", MODEL, 1);
@@ -75,7 +81,7 @@ fn a_violation_in_a_loaded_model_lands_in_both_files_and_goes_stale_on_edit() {
     // Fix the model in its buffer: the plan verifies.
     a.change("w/model.lisp", 2, &[Edit { range: None, text: MODEL.replace("*limit* 3", "*limit* 5") }]);
     settle(&mut a, &rx);
-    assert_eq!(a.verification_result("w/plan.lisp").unwrap()["verdict"], "verified");
+    assert_eq!(a.verification_result("w/plan.lisp").unwrap().verdict, Verdict::Verified);
     assert!(errors(&a, "w/model.lisp").is_empty() && errors(&a, "w/plan.lisp").is_empty());
 }
 
@@ -88,8 +94,8 @@ fn whitespace_and_comments_reuse_the_result_at_the_new_positions() {
     a.update(Instant::now());
     assert!(a.next_deadline().is_none(), "nothing to verify");
     let r = a.verification_result("w/plan.lisp").expect("no wait");
-    assert_eq!(r["reused"], true);
-    assert_eq!(r["version"], 2);
+    assert!(r.reused);
+    assert_eq!(r.version, Some(2));
     let p = errors(&a, "w/plan.lisp");
     assert_eq!(p[0].range.start, Pos { line: 5, character: 2 }, "moved down two lines");
     assert!(!p[0].message.ends_with("(stale)"));
@@ -101,7 +107,7 @@ fn the_counterexample_pins_a_replayable_world() {
     a.open("w/plan.lisp", PLAN, 1);
     settle(&mut a, &rx);
     let t = a.counterexample_as_test("w/plan.lisp", 0).unwrap();
-    let t = t["text"].as_str().unwrap();
+    let t = t.as_str();
     assert!(t.contains(";; set: x=4"), "{t}");
     // Replay: the pinned program has no symbolic input left and fails at the same place.
     let sets: Vec<(String, String)> = t
@@ -119,12 +125,14 @@ fn the_counterexample_pins_a_replayable_world() {
     assert_eq!(r.violations[0].loc.line, 6);
     assert!(r.violations[0].counterexample.is_empty());
     let show = a.show_counterexample("w/plan.lisp", 0).unwrap();
-    assert_eq!(show["world"]["x"], 4);
-    assert_eq!(show["kind"], "generic");
+    assert_eq!(show.world, vec![("x".to_string(), Const::Int(4.into()))]);
+    assert!(show.wumpus.is_none(), "a generic world");
     // The globals at the violation, and the same as the concrete replay has them there.
-    assert_eq!(show["state"], json!({"*limit*": "3", "*x*": "4"}));
-    assert_eq!(Value::Object(cex::state(&prog, &r.violations[0])), show["state"]);
-    assert!(show["text"].as_str().unwrap().contains("model.lisp:6:3: assert: n is over the limit"));
+    let mut state = show.state.clone();
+    state.sort();
+    assert_eq!(state, vec![("*limit*".to_string(), "3".to_string()), ("*x*".to_string(), "4".to_string())]);
+    assert_eq!(cex::state(&prog, &r.violations[0]), show.state);
+    assert!(show.text.contains("model.lisp:6:3: assert: n is over the limit"));
 }
 
 #[test]
@@ -178,41 +186,41 @@ fn hover_shows_signatures_docstrings_and_violations() {
 #[test]
 fn verify_off_and_bounds_are_reported() {
     let (mut a, rx) = setup(&[("w/model.lisp", MODEL)]);
-    a.set_client_settings(&json!({"seecer": {"maxPaths": 1}}));
+    a.set_client_settings(Settings { max_paths: Some(1), debounce_ms: 0, ..Settings::default() });
     let plan = "(defvar *y* (sym-int 'y 0 9))\n(if (> *y* 4) (assert (> *y* 0)) (assert (>= *y* 0)))\n";
     a.open("w/p.lisp", plan, 1);
     settle(&mut a, &rx);
     let r = a.verification_result("w/p.lisp").unwrap();
-    assert_eq!(r["verdict"], "unknown");
+    assert_eq!(r.verdict, Verdict::Unknown);
     let info: Vec<Diagnostic> =
         a.diagnostics("w/p.lisp").into_iter().filter(|d| d.severity == Severity::Information).collect();
     assert_eq!(info.len(), 1);
     assert!(info[0].message.starts_with("verification incomplete: max-paths"), "{}", info[0].message);
     assert!(info[0].message.ends_with("1 paths explored"));
     assert_eq!(info[0].range.start, Pos { line: 0, character: 0 });
-    a.set_client_settings(&json!({"seecer": {"verify": "off"}}));
+    a.set_client_settings(Settings { max_paths: Some(1), verify: VerifyMode::Off, ..Settings::default() });
     a.update(Instant::now());
-    assert_eq!(a.verification_result("w/p.lisp").unwrap()["verdict"], "off");
+    assert_eq!(a.verification_result("w/p.lisp").unwrap().verdict, Verdict::Off);
 }
 
 #[test]
 fn on_save_mode_verifies_only_on_save() {
     let (mut a, rx) = setup(&[("w/model.lisp", MODEL)]);
-    a.set_client_settings(&json!({"seecer": {"verify": "onSave"}}));
+    a.set_client_settings(Settings { verify: VerifyMode::OnSave, debounce_ms: 0, ..Settings::default() });
     a.open("w/plan.lisp", PLAN, 1);
     a.update(Instant::now());
     assert!(a.next_deadline().is_none());
-    assert_eq!(a.verification_result("w/plan.lisp").unwrap()["verdict"], "unknown");
+    assert_eq!(a.verification_result("w/plan.lisp").unwrap().verdict, Verdict::Unknown);
     a.save("w/plan.lisp", Instant::now());
     assert!(a.next_deadline().is_some());
     settle(&mut a, &rx);
-    assert_eq!(a.verification_result("w/plan.lisp").unwrap()["verdict"], "violated");
+    assert_eq!(a.verification_result("w/plan.lisp").unwrap().verdict, Verdict::Violated);
     // An edit does not verify; the result is shown stale until the next save.
     a.change("w/plan.lisp", 2, &[Edit { range: None, text: PLAN.replace("(run)\n", "(run)\n(run)\n") }]);
     a.update(Instant::now());
     assert!(a.next_deadline().is_none());
     let r = a.verification_result("w/plan.lisp").unwrap();
-    assert_eq!(r["stale"], true);
+    assert!(r.stale);
     assert!(errors(&a, "w/plan.lisp")[0].message.ends_with("(stale)"));
 }
 
@@ -224,10 +232,9 @@ fn a_model_that_runs_code_is_an_entry_only_while_no_open_plan_loads_it() {
     a.open("w/plan.lisp", PLAN, 1);
     settle(&mut a, &rx);
     assert_eq!(a.entries(), vec!["w/plan.lisp".to_string()]);
-    assert_eq!(a.verification_result("w/model.lisp").unwrap()["uri"], serde_json::Value::Null);
-    assert_eq!(a.verification_result("w/model.lisp").unwrap()["path"], "w/plan.lisp");
+    assert_eq!(a.verification_result("w/model.lisp").unwrap().path, "w/plan.lisp");
     a.close("w/plan.lisp");
     settle(&mut a, &rx);
     assert_eq!(a.entries(), vec!["w/model.lisp".to_string()]);
-    assert_eq!(a.verification_result("w/model.lisp").unwrap()["verdict"], "verified");
+    assert_eq!(a.verification_result("w/model.lisp").unwrap().verdict, Verdict::Verified);
 }

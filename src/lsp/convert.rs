@@ -1,7 +1,6 @@
 //! Conversions between LSP types and the analysis's: URIs ↔ paths, ranges, diagnostics.
 
 use crate::analysis::{self, Diagnostic as ADiag, Severity};
-use serde_json::Value;
 use tower_lsp_server::ls_types as ls;
 
 /// The analysis's name for a document: its file path, or the URI itself if it is no file.
@@ -56,10 +55,6 @@ pub fn diagnostic(d: &ADiag) -> ls::Diagnostic {
             })
         })
         .collect();
-    let mut data = d.data.clone();
-    if let Some(v) = data.as_mut() {
-        paths_to_uris(v);
-    }
     ls::Diagnostic {
         range: range(d.range),
         severity: Some(severity),
@@ -67,24 +62,7 @@ pub fn diagnostic(d: &ADiag) -> ls::Diagnostic {
         source: Some("seecer".into()),
         message: d.message.clone(),
         related_information: (!related.is_empty()).then_some(related),
-        data,
+        data: d.data.as_ref().map(super::wire::violation_ref),
         ..Default::default()
-    }
-}
-
-/// Renames every `"path"` key of `v` to `"uri"`, converting its value (the analysis speaks
-/// paths, the client URIs).
-pub fn paths_to_uris(v: &mut Value) {
-    match v {
-        Value::Object(m) => {
-            if let Some(Value::String(p)) = m.remove("path") {
-                m.insert("uri".into(), Value::String(uri_string(&p)));
-            }
-            for x in m.values_mut() {
-                paths_to_uris(x);
-            }
-        }
-        Value::Array(a) => a.iter_mut().for_each(paths_to_uris),
-        _ => {}
     }
 }

@@ -3,7 +3,7 @@
 //! outgoing queue, in order. Debounced verifications start from its `recv_timeout`.
 
 use super::convert;
-use crate::analysis::{Analysis, Diagnostic, Edit, Encoding, Event, FileSource};
+use crate::analysis::{catch_panic, Analysis, Diagnostic, Edit, Encoding, Event, FileSource, State};
 use serde_json::{json, Value};
 use std::collections::HashMap;
 use std::sync::mpsc::{Receiver, RecvTimeoutError, Sender};
@@ -95,6 +95,20 @@ pub fn spawn(source: Arc<dyn FileSource>, out: tokio::sync::mpsc::UnboundedSende
     tx
 }
 
+/// Runs one step of the analysis thread; a panic in it (a bug) is logged and the step's work
+/// dropped, and the thread goes on serving instead of leaving every later request waiting.
+/// A request being handled gets an error response: its reply channel closes unanswered, which
+/// `Backend::query` answers with -32603. False if `f` panicked.
+fn guard(what: &str, f: impl FnOnce()) -> bool {
+    match catch_panic(f) {
+        Ok(()) => true,
+        Err(m) => {
+            super::log::log(&format!("internal error while {what} (dropped): {m}"));
+            false
+        }
+    }
+}
+
 impl Driver {
     fn run(&mut self, rx: Receiver<Msg>) {
         loop {
@@ -110,34 +124,25 @@ impl Driver {
                 },
             };
             if let Some(m) = msg {
-                self.guarded(m);
+                guard("handling a message", || self.handle(m));
                 // Take what else is queued before publishing (a burst of edits costs one
                 // recompile), in order.
                 let mut n = 0;
                 while let Ok(m) = rx.try_recv() {
-                    self.guarded(m);
+                    guard("handling a message", || self.handle(m));
                     n += 1;
                     if n > 10_000 {
                         break;
                     }
                 }
             }
-            self.flush();
-            let now = Instant::now();
-            for e in self.a.start_due(now) {
-                self.begin(&e);
-            }
+            guard("publishing diagnostics", || self.flush());
+            guard("starting verifications", || {
+                for e in self.a.start_due(Instant::now()) {
+                    self.begin(&e);
+                }
+            });
             self.answer_waiters();
-        }
-    }
-
-    /// Handles one message; a panic in the analysis (a bug) is logged and the message dropped
-    /// (its request, if any, gets an error when its reply channel closes), so the server keeps
-    /// serving instead of leaving every later request waiting.
-    fn guarded(&mut self, m: Msg) {
-        let r = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| self.handle(m)));
-        if r.is_err() {
-            eprintln!("seecer-lsp: internal error while handling a message (dropped)");
         }
     }
 
@@ -154,8 +159,8 @@ impl Driver {
             Msg::Init { root, encoding, options, progress } => {
                 self.a.encoding = encoding;
                 self.progress = progress;
-                if let Some(o) = options {
-                    self.a.set_client_settings(&o);
+                if let Some(s) = options.as_ref().and_then(super::settings::from_client) {
+                    self.a.set_client_settings(s);
                 }
                 self.a.set_root(root);
                 self.dirty = true;
@@ -179,8 +184,10 @@ impl Driver {
                 self.a.save(&path, Instant::now());
             }
             Msg::Config(v) => {
-                self.a.set_client_settings(&v);
-                self.dirty = true;
+                if let Some(s) = super::settings::from_client(&v) {
+                    self.a.set_client_settings(s);
+                    self.dirty = true;
+                }
             }
             Msg::Disk(path) => {
                 if path.ends_with("seecer.toml") {
@@ -197,9 +204,8 @@ impl Driver {
                     super::log::log(&format!(
                         "cancelled the verification of {entry}: stopped {ms:.1} ms after the cancel"
                     ));
-                    let mut v = json!({"path": entry, "state": "cancelled", "cancelMs": ms,
+                    let v = json!({"uri": convert::uri_string(&entry), "state": "cancelled", "cancelMs": ms,
                         "message": format!("verification cancelled ({ms:.0} ms)")});
-                    convert::paths_to_uris(&mut v);
                     let _ = self.out.send(Out::Status(v));
                 }
                 for e in o.status {
@@ -218,19 +224,16 @@ impl Driver {
     }
 
     fn status(&mut self, entry: &str, progress: bool) {
-        let Some(mut s) = self.a.status(entry) else { return };
-        let state = s["state"].as_str().unwrap_or("").to_string();
-        let message = s["message"].as_str().unwrap_or("").to_string();
+        let Some(s) = self.a.status(entry) else { return };
         if let Some(t) = self.tokens.get(entry).cloned() {
             if progress {
-                let _ = self.out.send(Out::Report { token: t, message: message.clone() });
-            } else if state != "verifying" {
+                let _ = self.out.send(Out::Report { token: t, message: s.message.clone() });
+            } else if s.state != State::Verifying {
                 self.tokens.remove(entry);
-                let _ = self.out.send(Out::End { token: t, message: message.clone() });
+                let _ = self.out.send(Out::End { token: t, message: s.message.clone() });
             }
         }
-        convert::paths_to_uris(&mut s);
-        let _ = self.out.send(Out::Status(s));
+        let _ = self.out.send(Out::Status(super::wire::status(&s)));
     }
 
     fn begin(&mut self, entry: &str) {
@@ -287,13 +290,68 @@ impl Driver {
             if reply.is_closed() {
                 continue;
             }
-            match self.a.verification_result(&p) {
-                Some(mut v) => {
-                    convert::paths_to_uris(&mut v);
-                    let _ = reply.send(v);
+            let mut answer = None;
+            // A panic drops this reply (the request gets an error), not the other waiters.
+            if !guard("answering seecer/verificationResult", || answer = Some(self.a.verification_result(&p))) {
+                continue;
+            }
+            match answer.flatten() {
+                Some(r) => {
+                    let _ = reply.send(super::wire::verification_result(&r));
                 }
                 None => self.waiters.push((p, reply)),
             }
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    struct NoFiles;
+    impl crate::loader::FileSource for NoFiles {
+        fn read(&self, _: &str, _: Option<&str>) -> Result<Arc<str>, crate::loader::ReadError> {
+            Err(crate::loader::ReadError::NotFound)
+        }
+    }
+
+    #[test]
+    fn guard_reports_a_panic_and_returns() {
+        let mut ran = false;
+        assert!(guard("testing", || ran = true));
+        assert!(ran);
+        assert!(!guard("testing", || panic!("a bug")));
+    }
+
+    /// A request whose handling panics gets an error (its reply is dropped unanswered), the
+    /// panic is logged, and the analysis thread serves the next request. Without the guard
+    /// the thread dies and the second request cannot even be queued.
+    #[test]
+    fn a_panicking_request_is_answered_with_an_error_and_the_next_is_served() {
+        let log = std::env::temp_dir().join(format!("seecer-guard-{}.log", std::process::id()));
+        super::super::log::set_file(std::fs::File::create(&log).unwrap());
+        let (out, _keep) = tokio::sync::mpsc::unbounded_channel();
+        let tx = spawn(Arc::new(NoFiles), out);
+        let (reply, answer) = tokio::sync::oneshot::channel::<usize>();
+        let doomed = Msg::Query(Box::new(move |_| {
+            let _reply = reply;
+            panic!("a bug in a query");
+        }));
+        tx.send(doomed).unwrap();
+        assert!(answer.blocking_recv().is_err(), "no answer: Backend::query responds -32603");
+        for i in 0..3 {
+            let (reply, answer) = tokio::sync::oneshot::channel();
+            let open = Msg::Open { path: format!("/w/p{i}.lisp"), text: "(defun f () 1)".into(), version: 1 };
+            tx.send(open).expect("the analysis thread is alive");
+            tx.send(Msg::Query(Box::new(move |a| {
+                let _ = reply.send(a.is_open(&format!("/w/p{i}.lisp")));
+            })))
+            .expect("the analysis thread is alive");
+            assert_eq!(answer.blocking_recv(), Ok(true));
+        }
+        let logged = std::fs::read_to_string(&log).unwrap();
+        assert!(logged.contains("internal error while handling a message (dropped): a bug in a query"), "{logged}");
+        let _ = std::fs::remove_file(&log);
     }
 }

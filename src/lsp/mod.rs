@@ -8,6 +8,8 @@ mod driver;
 mod framing;
 pub mod log;
 mod ordered;
+pub mod settings;
+mod wire;
 
 use crate::analysis::{Analysis, Encoding, HoverPart, SymbolKind, TOKEN_TYPES};
 use driver::{Msg, Out};
@@ -335,19 +337,13 @@ impl LanguageServer for Backend {
                 let entry = entry.or_else(|| a.entry_for(&doc))?;
                 let i = index?;
                 if cmd == "seecer.showCounterexample" {
-                    a.show_counterexample(&entry, i)
+                    a.show_counterexample(&entry, i).map(|c| wire::counterexample(&c))
                 } else {
-                    a.counterexample_as_test(&entry, i)
+                    a.counterexample_as_test(&entry, i).map(wire::counterexample_test)
                 }
             })
             .await?;
-        match r {
-            Some(mut v) => {
-                convert::paths_to_uris(&mut v);
-                Ok(Some(v))
-            }
-            None => Err(Error::invalid_params("no such violation (the result may have changed)")),
-        }
+        r.map(Some).ok_or_else(|| Error::invalid_params("no such violation (the result may have changed)"))
     }
 }
 
