@@ -5,7 +5,7 @@
 //! (`cargo bench --bench lsp -- hover_recording`). Figures in docs/benchmarks.md.
 
 use criterion::{criterion_group, criterion_main, Criterion};
-use seecer::analysis::{Analysis, Edit, Pos, Range, Settings, VerifyMode};
+use seecer::analysis::{coverage, Analysis, Edit, Pos, Range, Settings, VerifyMode};
 use seecer::cancel::CancelToken;
 use seecer::engine;
 use std::sync::Arc;
@@ -78,19 +78,33 @@ fn slalom(n: u32, pits: u32) -> seecer::ipvl::Program {
     Compiler::new().compile(&files, &format!("{dir}/slalom.lisp"), &opts).program.expect("slalom compiles")
 }
 
-/// One verification: `none` without observer, `recording` with the server's observer and the
-/// hover's coverage printed from it at the end (what `analysis` runs).
-fn verify(p: &seecer::ipvl::Program, record: bool) -> (engine::Verdict, usize) {
+/// What a verification records for the hover.
+#[derive(Clone, Copy, PartialEq)]
+enum Record {
+    /// No observer.
+    None,
+    /// The server's observer and its tallies (a hover prints the span it shows).
+    Recording,
+    /// The same, then every span printed (what the server did before: the cost of printing
+    /// conditions nobody hovers over).
+    PrintAll,
+}
+
+fn verify(p: &seecer::ipvl::Program, record: Record) -> (engine::Verdict, usize) {
     let cancel = CancelToken::new();
     let mut solver = seecer::solver::default_solver(&cancel);
     let opts = engine::Options::default().max_steps(10_000_000);
-    if record {
-        let mut obs = engine::RecordingObserver::new();
-        let r = engine::run_observed(p, opts, &cancel, &mut solver, Some(&mut obs));
-        (r.verdict, seecer::analysis::coverage::finish(obs).spans.len())
-    } else {
-        (engine::run_observed(p, opts, &cancel, &mut solver, None).verdict, 0)
+    if record == Record::None {
+        return (engine::run_observed(p, opts, &cancel, &mut solver, None).verdict, 0);
     }
+    let mut obs = engine::RecordingObserver::new();
+    let r = engine::run_observed(p, opts, &cancel, &mut solver, Some(&mut obs));
+    let cov = coverage::finish(obs);
+    if record == Record::PrintAll {
+        let printed: usize = cov.spans.iter().map(|s| coverage::render(&s.tally).conditions.len()).sum();
+        assert!(printed > 0);
+    }
+    (r.verdict, cov.spans.len())
 }
 
 fn hover_recording(c: &mut Criterion) {
@@ -98,9 +112,11 @@ fn hover_recording(c: &mut Criterion) {
     g.sample_size(10);
     for (n, pits) in [(4, 1), (6, 0)] {
         let prog = slalom(n, pits);
-        let want = verify(&prog, false).0;
-        assert!(verify(&prog, true).1 > 0, "the observer recorded spans");
-        for (name, record) in [("none", false), ("recording", true)] {
+        let want = verify(&prog, Record::None).0;
+        assert!(verify(&prog, Record::Recording).1 > 0, "the observer recorded spans");
+        for (name, record) in
+            [("none", Record::None), ("recording", Record::Recording), ("print-all", Record::PrintAll)]
+        {
             g.bench_function(format!("slalom{n}x{n}/{name}"), |b| b.iter(|| assert_eq!(verify(&prog, record).0, want)));
         }
     }

@@ -93,40 +93,6 @@ pub fn fingerprint(prog: &Program, settings: &Settings) -> u64 {
     h.finish()
 }
 
-/// What the engine's observer saw of one source span: how many explored paths reached it, and
-/// their path conditions on reaching it, printed in Lisp syntax (at most [`MAX_CONDITIONS`]).
-#[derive(Clone, Debug, Default, PartialEq)]
-pub struct SpanCoverage {
-    pub file: u32,
-    pub start: u32,
-    pub end: u32,
-    pub paths: u64,
-    /// Each shown condition without the constraints common to all kept ones.
-    pub conditions: Vec<String>,
-    /// The constraints common to every kept condition, when more than one was kept.
-    pub common: Option<String>,
-    /// Paths under conditions not shown.
-    pub more: usize,
-}
-
-pub const MAX_CONDITIONS: usize = 4;
-
-/// Per source span, the paths reaching it (for hover).
-#[derive(Clone, Debug, Default)]
-pub struct Coverage {
-    pub spans: Vec<SpanCoverage>,
-}
-
-impl Coverage {
-    /// The innermost span of `file` containing byte `off`.
-    pub fn at(&self, file: u32, off: u32) -> Option<&SpanCoverage> {
-        self.spans
-            .iter()
-            .filter(|s| s.file == file && s.start <= off && off < s.end.max(s.start + 1))
-            .min_by_key(|s| s.end - s.start)
-    }
-}
-
 /// Runs the engine on the calling thread (Z3 lives here), recording with a
 /// [`engine::RecordingObserver`] which paths reach each source span, for the hover.
 pub fn verify(
@@ -134,7 +100,7 @@ pub fn verify(
     settings: &Settings,
     cancel: &CancelToken,
     progress: Box<dyn FnMut(u64) + Send>,
-) -> (RunResult, Option<Coverage>) {
+) -> (RunResult, Option<super::coverage::Coverage>) {
     let mut obs = engine::RecordingObserver::new();
     let mut solver = crate::solver::default_solver(cancel);
     let r = engine::run_observed(prog, options(settings, progress), cancel, &mut solver, Some(&mut obs));

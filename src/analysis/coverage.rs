@@ -1,19 +1,66 @@
 //! The hover's "reached on N explored paths, under: …": the engine's [`RecordingObserver`]
 //! records, per source span, how many paths reach it and the distinct path conditions they
-//! had there (at most [`observer::MAX_CONDITIONS`] per span, every path counted); this
-//! prints them in Lisp syntax for the hover, once, when the run ends.
+//! had there (at most [`observer::MAX_CONDITIONS`] per span, every path counted). A run keeps
+//! those tallies (shared lists, a pointer per condition) and a hover prints the one span it
+//! shows, in Lisp syntax: printing every span at the end of every run would cost more than
+//! the recording itself (docs/benchmarks.md).
 
-use super::adapter::{Coverage, SpanCoverage, MAX_CONDITIONS};
-use crate::engine::observer::{self, RecordingObserver, Span, Tally};
+use crate::engine::observer::{self, RecordingObserver, Tally};
 use crate::term::Term;
 use rustc_hash::FxHashSet;
+
+/// Conditions a hover shows (the others are counted as "… and N more paths").
+pub const MAX_CONDITIONS: usize = 4;
 
 /// Characters of one printed condition.
 const CONDITION_CHARS: usize = 400;
 
+/// One source span of a run: where it is (file index into `Program::files`, byte range) and
+/// the paths reaching it.
+#[derive(Clone, Default)]
+pub struct CoveredSpan {
+    pub file: u32,
+    pub start: u32,
+    pub end: u32,
+    pub tally: Tally,
+}
+
+/// Per source span, the paths reaching it (for hover).
+#[derive(Clone, Default)]
+pub struct Coverage {
+    pub spans: Vec<CoveredSpan>,
+}
+
+impl Coverage {
+    /// The innermost span of `file` containing byte `off`.
+    pub fn at(&self, file: u32, off: u32) -> Option<&CoveredSpan> {
+        self.spans
+            .iter()
+            .filter(|s| s.file == file && s.start <= off && off < s.end.max(s.start + 1))
+            .min_by_key(|s| s.end - s.start)
+    }
+}
+
+/// A span's coverage as a hover prints it: how many explored paths reached it, and their path
+/// conditions on reaching it in Lisp syntax (at most [`MAX_CONDITIONS`]).
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct SpanCoverage {
+    pub paths: u64,
+    /// Each shown condition without the constraints common to all kept ones.
+    pub conditions: Vec<String>,
+    /// The constraints common to every kept condition, when more than one was kept.
+    pub common: Option<String>,
+    /// Paths under conditions not shown.
+    pub more: usize,
+}
+
 /// The coverage of every path of a finished run, ended or still waiting when it stopped.
 pub fn finish(obs: RecordingObserver) -> Coverage {
-    let mut spans: Vec<SpanCoverage> = obs.into_tallies().into_iter().map(|(s, t)| render(s, &t)).collect();
+    let mut spans: Vec<CoveredSpan> = obs
+        .into_tallies()
+        .into_iter()
+        .map(|(s, tally)| CoveredSpan { file: s.file, start: s.start, end: s.end, tally })
+        .collect();
     spans.sort_by_key(|s| (s.file, s.start, s.end));
     Coverage { spans }
 }
@@ -22,10 +69,10 @@ fn conj(cs: &[&Term]) -> Term {
     cs.iter().fold(Term::bool(true), |acc, c| Term::and(&acc, c))
 }
 
-/// Per span, the constraints common to its kept conditions are printed once (`common`), and
+/// Prints a span's tally: the constraints common to its kept conditions once (`common`), and
 /// the first [`MAX_CONDITIONS`] conditions without them (`more` counts the paths under the
 /// others).
-fn render(s: Span, t: &Tally) -> SpanCoverage {
+pub fn render(t: &Tally) -> SpanCoverage {
     let lists: Vec<Vec<Term>> = t.kept.iter().map(|(c, _)| c.to_vec()).collect();
     let mut common: FxHashSet<u64> = lists.first().map(|l| l.iter().map(Term::id).collect()).unwrap_or_default();
     for l in lists.iter().skip(1) {
@@ -47,15 +94,7 @@ fn render(s: Span, t: &Tally) -> SpanCoverage {
     } else {
         None
     };
-    SpanCoverage {
-        file: s.file,
-        start: s.start,
-        end: s.end,
-        paths: t.paths,
-        conditions,
-        common,
-        more: usize::try_from(t.paths - covered).unwrap_or(usize::MAX),
-    }
+    SpanCoverage { paths: t.paths, conditions, common, more: usize::try_from(t.paths - covered).unwrap_or(usize::MAX) }
 }
 
 const _: () = assert!(MAX_CONDITIONS <= observer::MAX_CONDITIONS);

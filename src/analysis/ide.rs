@@ -307,7 +307,7 @@ pub fn hover(
                 let off32 = u32::try_from(off).unwrap_or(u32::MAX);
                 // Only over code (not comments, blanks or names in a definition's header).
                 if let Some(span) = cov.at(file as u32, off32) {
-                    parts.extend(coverage_parts(Some(span)));
+                    parts.extend(coverage_parts(Some(&super::coverage::render(&span.tally))));
                 }
             }
         }
@@ -322,8 +322,8 @@ pub fn hover(
 const FAILING_CONDITION_CHARS: usize = 800;
 
 /// The hover lines for a span's coverage: on how many explored paths it is reached, and the
-/// disjunction of their conditions, cut to [`super::adapter::MAX_CONDITIONS`] disjuncts.
-pub fn coverage_parts(s: Option<&super::adapter::SpanCoverage>) -> Vec<HoverPart> {
+/// disjunction of their conditions, cut to [`super::coverage::MAX_CONDITIONS`] disjuncts.
+pub fn coverage_parts(s: Option<&super::coverage::SpanCoverage>) -> Vec<HoverPart> {
     let Some(s) = s else { return vec![HoverPart::Text("not reached on any explored path".into())] };
     let mut out = vec![HoverPart::Text(format!(
         "reached on {} explored path{}, under:",
@@ -349,24 +349,26 @@ pub fn coverage_parts(s: Option<&super::adapter::SpanCoverage>) -> Vec<HoverPart
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::analysis::adapter::{Coverage, SpanCoverage};
+    use crate::analysis::coverage::{Coverage, CoveredSpan, SpanCoverage};
 
     #[test]
     fn coverage_is_shown_innermost_and_cut() {
-        let span = |start, end, paths, n: usize, more| SpanCoverage {
-            file: 0,
-            start,
-            end,
+        let covered = |start, end, paths| {
+            let mut s = CoveredSpan { file: 0, start, end, ..CoveredSpan::default() };
+            s.tally.paths = paths;
+            s
+        };
+        let cov = Coverage { spans: vec![covered(0, 100, 45), covered(10, 20, 1)] };
+        assert_eq!(cov.at(0, 15).unwrap().tally.paths, 1);
+        assert_eq!(cov.at(0, 50).unwrap().tally.paths, 45);
+        assert!(cov.at(1, 15).is_none());
+        let span = |paths, n: usize, more| SpanCoverage {
             paths,
             conditions: (0..n).map(|i| format!("(= wumpus-x {i})")).collect(),
             common: None,
             more,
         };
-        let cov = Coverage { spans: vec![span(0, 100, 45, 4, 40), span(10, 20, 1, 1, 0)] };
-        assert_eq!(cov.at(0, 15).unwrap().paths, 1);
-        assert_eq!(cov.at(0, 50).unwrap().paths, 45);
-        assert!(cov.at(1, 15).is_none());
-        let p = coverage_parts(cov.at(0, 15));
+        let p = coverage_parts(Some(&span(1, 1, 0)));
         assert_eq!(
             p,
             vec![
@@ -374,7 +376,7 @@ mod tests {
                 HoverPart::Code("(= wumpus-x 0)".into())
             ]
         );
-        let p = coverage_parts(cov.at(0, 50));
+        let p = coverage_parts(Some(&span(45, 4, 40)));
         assert_eq!(p.len(), 3);
         assert!(
             matches!(&p[1], HoverPart::Code(c) if c.starts_with("(or \n    (= wumpus-x 0)") && c.ends_with("(= wumpus-x 3))"))

@@ -24,7 +24,7 @@ pub enum Event {
         entry: String,
         job: u64,
         result: Box<RunResult>,
-        coverage: Option<adapter::Coverage>,
+        coverage: Option<super::coverage::Coverage>,
     },
     /// The worker panicked (a bug): the entry shows an error instead of waiting forever.
     Failed {

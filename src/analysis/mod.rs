@@ -81,7 +81,7 @@ pub struct VerifyResult {
     pub reused: bool,
     pub fingerprint: u64,
     /// Per span, the paths reaching it (`None` without the engine's observer).
-    pub coverage: Option<Arc<adapter::Coverage>>,
+    pub coverage: Option<Arc<coverage::Coverage>>,
 }
 
 /// A file compiled as a program, with its verification.
