@@ -98,3 +98,35 @@ pub fn render(t: &Tally) -> SpanCoverage {
 }
 
 const _: () = assert!(MAX_CONDITIONS <= observer::MAX_CONDITIONS);
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::cancel::CancelToken;
+    use crate::engine;
+
+    /// 7 independent Boolean syms, then one instruction every path reaches: 128 paths, each
+    /// under its own condition. Depth first, the 50 kept ones share the first sym's side.
+    #[test]
+    fn a_span_prints_four_conditions_their_common_part_once_and_counts_the_rest() {
+        let mut text = String::new();
+        for i in 0..7 {
+            text.push_str(&format!("sym b{i} bool;\nif b{i} goto l{i};\nl{i}:\n"));
+        }
+        text.push_str("x := 1;\n");
+        let prog = crate::ipvl::parse("m.ipvl", &text).unwrap();
+        let mut obs = RecordingObserver::new();
+        let mut solver = crate::solver::default_solver(&CancelToken::new());
+        engine::run_observed(&prog, engine::Options::default(), &CancelToken::new(), &mut solver, Some(&mut obs));
+        let cov = finish(obs);
+        let last = prog.top.last().unwrap().loc;
+        let s = render(&cov.at(last.file, last.start).unwrap().tally);
+        assert_eq!((s.paths, s.conditions.len(), s.more), (128, MAX_CONDITIONS, 128 - MAX_CONDITIONS));
+        let common = s.common.expect("the kept conditions share b0's side");
+        assert!(common == "b0" || common == "(not b0)", "{common}");
+        assert!(s.conditions.iter().all(|c| !c.contains("b0")), "{:?}", s.conditions);
+        // The first instruction: every path, under no condition.
+        let first = render(&cov.at(0, 0).unwrap().tally);
+        assert_eq!((first.paths, first.conditions.as_slice(), first.more), (128, &["t".to_string()][..], 0));
+    }
+}
