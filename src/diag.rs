@@ -1,25 +1,245 @@
-//! Diagnostics and positions shared by every front end.
+//! Diagnostics and positions shared by every front end: the one [`Diagnostic`] type (syntax,
+//! compiler, IPVL parser and the engine's violations all report through it), [`FileId`] (a
+//! file's stable identity) and [`LineIndex`] (byte offsets ↔ lines and columns).
 
 use std::fmt;
+use std::path::{Component, Path, PathBuf};
+use std::sync::Arc;
 
-/// A bad-input error at a source position: printed as `file:line:col: error: message`.
+pub use rowan::{TextRange, TextSize};
+
+/// A file's identity: its path as the [`crate::compile::FileSet`] stores it (normalised, relative
+/// to the working directory or absolute). Two loads of the same file get equal ids whatever
+/// the order files were read in; cloning is a reference-count increment.
+#[derive(Clone, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub struct FileId(Arc<str>);
+
+impl FileId {
+    /// The id of `path` exactly as given (the file set normalises before it makes ids).
+    pub fn new(path: &str) -> FileId {
+        FileId(Arc::from(path))
+    }
+    /// The id of `path` after lexical normalisation ([`normalize`]), as the file set makes it.
+    pub fn normalized(path: &str) -> FileId {
+        FileId(Arc::from(normalize(Path::new(path)).as_str()))
+    }
+    /// The id of a text that is no file (a `--set` value, a text read on its own): whoever
+    /// reads such a text re-attributes what it reports.
+    pub fn untitled() -> FileId {
+        FileId(Arc::from("<text>"))
+    }
+    pub fn as_str(&self) -> &str {
+        &self.0
+    }
+}
+
+impl std::ops::Deref for FileId {
+    type Target = str;
+    fn deref(&self) -> &str {
+        &self.0
+    }
+}
+
+impl AsRef<str> for FileId {
+    fn as_ref(&self) -> &str {
+        &self.0
+    }
+}
+
+impl AsRef<std::ffi::OsStr> for FileId {
+    fn as_ref(&self) -> &std::ffi::OsStr {
+        std::ffi::OsStr::new(&*self.0)
+    }
+}
+
+impl AsRef<Path> for FileId {
+    fn as_ref(&self) -> &Path {
+        Path::new(&*self.0)
+    }
+}
+
+impl std::borrow::Borrow<str> for FileId {
+    fn borrow(&self) -> &str {
+        &self.0
+    }
+}
+
+impl fmt::Display for FileId {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(&self.0)
+    }
+}
+
+impl fmt::Debug for FileId {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        fmt::Debug::fmt(&*self.0, f)
+    }
+}
+
+impl PartialEq<str> for FileId {
+    fn eq(&self, other: &str) -> bool {
+        *self.0 == *other
+    }
+}
+
+impl PartialEq<&str> for FileId {
+    fn eq(&self, other: &&str) -> bool {
+        *self.0 == **other
+    }
+}
+
+/// Lexical normalisation (`a/./b/../c` → `a/c`); no file system access.
+pub fn normalize(p: &Path) -> String {
+    let mut out = PathBuf::new();
+    let mut ups = 0usize;
+    for c in p.components() {
+        match c {
+            Component::CurDir => {}
+            Component::ParentDir => {
+                if !out.pop() {
+                    ups += 1;
+                }
+            }
+            Component::Normal(x) => out.push(x),
+            Component::RootDir => {
+                out.push("/");
+            }
+            Component::Prefix(x) => out.push(x.as_os_str()),
+        }
+    }
+    let mut s = "../".repeat(ups);
+    s.push_str(&out.to_string_lossy());
+    if s.is_empty() {
+        s.push('.');
+    }
+    s
+}
+
+/// How bad a diagnostic is (LSP's four levels).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub enum Severity {
+    Error,
+    Warning,
+    Information,
+    Hint,
+}
+
+impl Severity {
+    /// As the CLI prints it: `file:line:col: error: …`.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            Severity::Error => "error",
+            Severity::Warning => "warning",
+            Severity::Information => "info",
+            Severity::Hint => "hint",
+        }
+    }
+}
+
+/// A place related to a diagnostic (a violation's call stack entry, say) and what it is.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct Related {
+    pub file: FileId,
+    /// Byte range in `file`.
+    pub range: TextRange,
+    pub message: String,
+}
+
+/// The one diagnostic type: a message about a byte range of a file, with a severity and
+/// related places. The CLI prints it as `file:line:col: severity: message`; the language
+/// server converts the byte range to its positions with the file's [`LineIndex`].
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub struct Diagnostic {
-    pub file: String,
-    /// 1-based line.
-    pub line: u32,
-    /// 1-based column, counted in characters.
-    pub col: u32,
+    pub file: FileId,
+    /// Byte range in `file`.
+    pub range: TextRange,
+    pub severity: Severity,
     pub message: String,
+    pub related: Vec<Related>,
+    /// 1-based line of `range`'s start, resolved when the diagnostic was made (so that it
+    /// prints without the file's text).
+    pub line: u32,
+    /// 1-based column of `range`'s start, counted in characters.
+    pub col: u32,
+}
+
+impl Diagnostic {
+    /// A diagnostic at `range` of `file`'s `text` (its line index `index`).
+    pub fn in_text(
+        file: FileId,
+        text: &str,
+        index: &LineIndex,
+        range: TextRange,
+        severity: Severity,
+        message: String,
+    ) -> Diagnostic {
+        let (line, col) = index.line_col(text, usize::from(range.start()));
+        Diagnostic { file, range, severity, message, related: Vec::new(), line, col }
+    }
+
+    /// A diagnostic whose line and column are already known (an instruction's `ipvl::Loc`).
+    pub fn at(file: FileId, range: TextRange, line: u32, col: u32, severity: Severity, message: String) -> Diagnostic {
+        Diagnostic { file, range, severity, message, related: Vec::new(), line, col }
+    }
+
+    /// A diagnostic about `file` as a whole (it cannot be read, a setting it is run with):
+    /// at its start, 1:1.
+    pub fn whole_file(file: FileId, severity: Severity, message: String) -> Diagnostic {
+        Diagnostic::at(file, TextRange::default(), 1, 1, severity, message)
+    }
+
+    pub fn with_related(mut self, related: Vec<Related>) -> Diagnostic {
+        self.related = related;
+        self
+    }
+
+    pub fn is_error(&self) -> bool {
+        self.severity == Severity::Error
+    }
+
+    /// The byte range as `usize`s (to slice the file's text).
+    pub fn span(&self) -> std::ops::Range<usize> {
+        usize::from(self.range.start())..usize::from(self.range.end())
+    }
 }
 
 impl fmt::Display for Diagnostic {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        write!(f, "{}:{}:{}: error: {}", self.file, self.line, self.col, self.message)
+        write!(f, "{}:{}:{}: {}: {}", self.file, self.line, self.col, self.severity.as_str(), self.message)
     }
 }
 
 impl std::error::Error for Diagnostic {}
+
+/// A file's text with its line index, as the file set keeps it.
+#[derive(Debug)]
+pub struct SourceFile {
+    pub id: FileId,
+    pub text: Arc<str>,
+    pub lines: LineIndex,
+}
+
+impl SourceFile {
+    pub fn new(id: FileId, text: Arc<str>) -> SourceFile {
+        let lines = LineIndex::new(&text);
+        SourceFile { id, text, lines }
+    }
+
+    /// A diagnostic at byte range `range` of this file.
+    pub fn diagnostic(&self, range: TextRange, severity: Severity, message: String) -> Diagnostic {
+        Diagnostic::in_text(self.id.clone(), &self.text, &self.lines, range, severity, message)
+    }
+
+    /// 1-based line and character column of byte `offset`.
+    pub fn line_col(&self, offset: usize) -> (u32, u32) {
+        self.lines.line_col(&self.text, offset)
+    }
+}
+
+/// The byte range `start..end` (an empty range at `start` if `end < start`).
+pub fn range(start: u32, end: u32) -> TextRange {
+    TextRange::new(TextSize::from(start), TextSize::from(end.max(start)))
+}
 
 /// How a column counts: LSP clients speak UTF-16 code units unless they offer UTF-8; the CLI
 /// counts characters.
@@ -210,5 +430,49 @@ mod tests {
         assert_eq!(ix.offset(t, LineCol { line: 0, col: 99 }, Encoding::Utf16), 2);
         assert_eq!(ix.offset(t, LineCol { line: 7, col: 0 }, Encoding::Utf16), t.len());
         assert_eq!(ix.position(t, 999, Encoding::Utf16), LineCol { line: 1, col: 2 });
+    }
+}
+
+#[cfg(test)]
+mod diagnostic_tests {
+    use super::*;
+
+    #[test]
+    fn file_ids_are_paths_compared_by_value() {
+        let a = FileId::normalized("p/./lib/../a.lisp");
+        assert_eq!(a, FileId::new("p/a.lisp"));
+        assert_eq!(a, "p/a.lisp");
+        assert_eq!(a.as_str(), "p/a.lisp");
+        assert_eq!(format!("{a} {a:?}"), "p/a.lisp \"p/a.lisp\"");
+        let mut m = std::collections::BTreeMap::new();
+        m.insert(a.clone(), 1);
+        assert_eq!(m.get("p/a.lisp"), Some(&1));
+        assert_ne!(a, FileId::new("p/b.lisp"));
+    }
+
+    #[test]
+    fn diagnostics_print_as_the_cli_does() {
+        let text = "(a)\n  ;ü\n  (bad)\n";
+        let f = SourceFile::new(FileId::new("dir/plan.lisp"), Arc::from(text));
+        let at = text.find("(bad)").unwrap() as u32;
+        let d = f.diagnostic(range(at, at + 5), Severity::Error, "no good".into());
+        assert_eq!((d.line, d.col), (3, 3));
+        assert_eq!(&text[d.span()], "(bad)");
+        assert_eq!(d.to_string(), "dir/plan.lisp:3:3: error: no good");
+        assert!(d.is_error());
+        let w = Diagnostic::whole_file(FileId::new("x.lisp"), Severity::Warning, "careful".into());
+        assert_eq!(w.to_string(), "x.lisp:1:1: warning: careful");
+        assert_eq!(w.range, TextRange::default());
+        // Columns count characters: after "ü" (two bytes) the column is one less than bytes.
+        let after = text.find('ü').unwrap() as u32 + 2;
+        let d = f.diagnostic(range(after, after), Severity::Hint, "h".into());
+        assert_eq!(d.to_string(), "dir/plan.lisp:2:5: hint: h");
+        let r = Related { file: f.id.clone(), range: range(0, 3), message: "in f".into() };
+        assert_eq!(d.clone().with_related(vec![r.clone()]).related, vec![r]);
+    }
+
+    #[test]
+    fn a_reversed_range_is_empty_at_its_start() {
+        assert_eq!(range(5, 2), TextRange::empty(TextSize::from(5)));
     }
 }

@@ -346,7 +346,7 @@ fn errors_have_messages_and_spans() {
             Some(e) if (e.line, e.col) != (*line, *col) => {
                 failures.push(format!("{src:?}: at {}:{}, not {line}:{col}: {e}", e.line, e.col))
             }
-            Some(e) => assert!(e.end >= e.start),
+            Some(e) => assert!(e.span().end <= src.len(), "{src:?}: {e} at {:?}", e.range),
         }
     }
     assert!(failures.is_empty(), "{}", failures.join("\n"));

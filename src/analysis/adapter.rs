@@ -46,7 +46,7 @@ impl loader::FileSource for Recording<'_> {
 /// A compiled context: the program (if it compiled), diagnostics, and every file's text.
 pub struct Compiled {
     pub program: Option<Arc<Program>>,
-    pub diagnostics: Vec<compile::Diag>,
+    pub diagnostics: Vec<crate::diag::Diagnostic>,
     /// Every file the compilation read, with the text it read.
     pub texts: Vec<(String, Arc<str>)>,
     pub compiled_forms: usize,

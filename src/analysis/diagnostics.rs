@@ -5,6 +5,7 @@
 use super::text::{Encoding, Range, Text};
 use super::VerifyResult;
 use crate::compile;
+use crate::diag;
 use crate::engine::Violation;
 use crate::ipvl::{Loc, Program};
 use crate::syntax;
@@ -47,13 +48,16 @@ impl Diagnostic {
     }
 }
 
-pub fn compile_diag(d: &compile::Diag, text: &Text, enc: Encoding) -> Diagnostic {
+/// A compile diagnostic (in the file of `text`) in the server's positions.
+pub fn compile_diag(d: &diag::Diagnostic, text: &Text, enc: Encoding) -> Diagnostic {
     let severity = match d.severity {
-        compile::Severity::Error => Severity::Error,
-        compile::Severity::Warning => Severity::Warning,
-        compile::Severity::Hint => Severity::Hint,
+        diag::Severity::Error => Severity::Error,
+        diag::Severity::Warning => Severity::Warning,
+        diag::Severity::Information => Severity::Information,
+        diag::Severity::Hint => Severity::Hint,
     };
-    Diagnostic::new(text.range(d.start as usize, d.end as usize, enc), severity, d.message.clone())
+    let span = d.span();
+    Diagnostic::new(text.range(span.start, span.end, enc), severity, d.message.clone())
 }
 
 fn file_of(prog: &Program, loc: Loc) -> String {

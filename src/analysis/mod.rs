@@ -443,15 +443,11 @@ impl Analysis {
         let compiled = if too_big {
             adapter::Compiled {
                 program: None,
-                diagnostics: vec![compile::Diag {
-                    file: root.to_string(),
-                    line: 1,
-                    col: 1,
-                    start: 0,
-                    end: 0,
-                    severity: compile::Severity::Warning,
-                    message: format!("file larger than {} MiB: not analysed", MAX_COMPILED_BYTES >> 20),
-                }],
+                diagnostics: vec![crate::diag::Diagnostic::whole_file(
+                    crate::diag::FileId::new(root),
+                    crate::diag::Severity::Warning,
+                    format!("file larger than {} MiB: not analysed", MAX_COMPILED_BYTES >> 20),
+                )],
                 texts: vec![(root.to_string(), overlay(root).unwrap_or_else(|| Arc::from("")))],
                 compiled_forms: 0,
                 reused_forms: 0,

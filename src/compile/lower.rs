@@ -25,7 +25,8 @@ use control::pure_bool;
 use super::forms;
 use super::names;
 use super::subset;
-use super::{CDiag, Severity};
+use super::Severity;
+use crate::diag::TextRange;
 use crate::ipvl::{BinOp, Call, Expr, Function, Instr, InstrKind, Loc, Name, Operand, SymType, UnOp};
 pub use crate::syntax::ast::head_name;
 use crate::syntax::{Atom, Form, FormKind, SyntaxKind};
@@ -85,6 +86,30 @@ impl Signature {
     }
 }
 
+/// A byte range relative to the start of the top-level form being compiled. Fragments hold
+/// these, not absolute positions, so that a form that only moved in its file is reused from
+/// the cache; assembly makes them absolute ([`crate::ipvl::Loc`], [`crate::diag::Diagnostic`]).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
+pub struct FormSpan {
+    pub start: u32,
+    pub end: u32,
+}
+
+impl FormSpan {
+    /// The byte range in the file of a form starting at `base`.
+    pub fn absolute(self, base: u32) -> TextRange {
+        crate::diag::range(base + self.start, base + self.end)
+    }
+}
+
+/// A diagnostic of a fragment, at a span of its form; assembly makes it a `Diagnostic`.
+#[derive(Clone, Debug, PartialEq)]
+pub struct FragDiag {
+    pub span: FormSpan,
+    pub severity: Severity,
+    pub message: String,
+}
+
 /// A compiled top-level form. Names index `names`; `Loc`s carry the file and the byte range
 /// relative to the form's start (line and column are filled in when the program is assembled,
 /// so the fragment stays valid when the form moves in its file).
@@ -96,7 +121,7 @@ pub struct Frag {
     /// For each function, how many instructions at its start are the prologue declaring its
     /// locals (assembly drops those a top-level binding cannot shadow).
     pub prologues: Vec<usize>,
-    pub diags: Vec<CDiag>,
+    pub diags: Vec<FragDiag>,
     pub failed: bool,
     /// The index in `functions` of the function a top-level `defun` defines.
     pub defun: Option<usize>,
@@ -198,7 +223,7 @@ pub struct Lower<'g> {
     span: (u32, u32),
     local_fns: Vec<LocalFn>,
     functions: Vec<(Function, usize)>,
-    diags: Vec<CDiag>,
+    diags: Vec<FragDiag>,
     /// The IPVL name of the function being compiled (for lifted local functions).
     fn_name: String,
     sources: FxHashMap<Name, Arc<str>>,
@@ -280,7 +305,7 @@ impl<'g> Lower<'g> {
 
     /// Records a diagnostic; its range is relative to the form's start, like `Loc`s.
     fn diag(&mut self, severity: Severity, range: (u32, u32), message: String) {
-        self.diags.push(CDiag { file: self.file, start: range.0, end: range.1, severity, message });
+        self.diags.push(FragDiag { span: FormSpan { start: range.0, end: range.1 }, severity, message });
     }
 
     fn err<T>(&mut self, f: &Form, msg: impl Into<String>) -> R<T> {

@@ -19,7 +19,9 @@ pub use crate::syntax::ast::head_name;
 pub use lower::{Globals, Signature};
 pub use set::parse_set;
 
-use crate::diag::{Diagnostic, LineIndex};
+pub use crate::diag::{normalize, Diagnostic, Severity};
+
+use crate::diag::{range, FileId, SourceFile, TextRange};
 use crate::ipvl::{Call, Expr, Function, Instr, InstrKind, Loc, Name, Operand, Program};
 use crate::loader::ReadError;
 use crate::syntax::ast::{AstForm, DefGlobal, Defun, GlobalKind, Load};
@@ -28,113 +30,49 @@ use lower::{lambda_list, Frag, Lower};
 use rustc_hash::{FxHashMap, FxHasher};
 use std::collections::BTreeMap;
 use std::hash::{Hash, Hasher};
-use std::path::{Component, Path, PathBuf};
+use std::path::Path;
 use std::sync::Arc;
 
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
-pub enum Severity {
-    Error,
-    Warning,
-    Hint,
-}
-
-impl Severity {
-    pub fn as_str(self) -> &'static str {
-        match self {
-            Severity::Error => "error",
-            Severity::Warning => "warning",
-            Severity::Hint => "hint",
-        }
-    }
-}
-
-/// A diagnostic inside a fragment: byte range relative to the form's start.
-#[derive(Clone, Debug, PartialEq)]
-pub struct CDiag {
-    pub file: u32,
-    pub start: u32,
-    pub end: u32,
-    pub severity: Severity,
-    pub message: String,
-}
-
-/// A compile diagnostic with its position resolved.
-#[derive(Clone, Debug, PartialEq)]
-pub struct Diag {
-    pub file: String,
-    pub line: u32,
-    pub col: u32,
-    pub start: u32,
-    pub end: u32,
-    pub severity: Severity,
-    pub message: String,
-}
-
-impl Diag {
-    pub fn to_diagnostic(&self) -> Diagnostic {
-        Diagnostic { file: self.file.clone(), line: self.line, col: self.col, message: self.message.clone() }
-    }
-}
-
-impl std::fmt::Display for Diag {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        write!(f, "{}:{}:{}: {}: {}", self.file, self.line, self.col, self.severity.as_str(), self.message)
-    }
-}
-
-/// The files a compilation may read, by path (as the plan names them, normalised), and the
-/// files that could not be read, with why (reported at the `load` that names them).
+/// The files a compilation may read, by [`FileId`] (the path as the plan names it,
+/// normalised), each with its text and line index, and the files that could not be read,
+/// with why (reported at the `load` that names them).
 #[derive(Clone, Debug, Default)]
 pub struct FileSet {
-    files: BTreeMap<String, Result<Arc<str>, ReadError>>,
+    files: BTreeMap<FileId, Result<Arc<SourceFile>, ReadError>>,
 }
 
 impl FileSet {
     pub fn new() -> FileSet {
         FileSet::default()
     }
-    pub fn insert(&mut self, path: &str, text: &str) {
-        self.files.insert(normalize(Path::new(path)), Ok(Arc::from(text)));
+    pub fn insert(&mut self, path: &str, text: &str) -> FileId {
+        self.insert_read(path, Ok(Arc::from(text)))
     }
-    /// Records the outcome of reading `path` (see [`crate::loader`]).
-    pub fn insert_read(&mut self, path: &str, read: Result<Arc<str>, ReadError>) {
-        self.files.insert(normalize(Path::new(path)), read);
+    /// Records the outcome of reading `path` (see [`crate::loader`]); its id.
+    pub fn insert_read(&mut self, path: &str, read: Result<Arc<str>, ReadError>) -> FileId {
+        let id = FileId::normalized(path);
+        self.files.insert(id.clone(), read.map(|t| Arc::new(SourceFile::new(id.clone(), t))));
+        id
+    }
+    /// The id `path` has in this set, if it was tried.
+    pub fn id(&self, path: &str) -> Option<FileId> {
+        self.files.get_key_value(normalize(Path::new(path)).as_str()).map(|(k, _)| k.clone())
     }
     /// The text of `path`, if it was read.
     pub fn get(&self, path: &str) -> Option<&Arc<str>> {
-        self.files.get(&normalize(Path::new(path))).and_then(|r| r.as_ref().ok())
+        self.source_of(path).map(|s| &s.text)
+    }
+    /// The text and line index of the file `id`, if it was read.
+    pub fn source(&self, id: &FileId) -> Option<&Arc<SourceFile>> {
+        self.files.get(id).and_then(|r| r.as_ref().ok())
+    }
+    fn source_of(&self, path: &str) -> Option<&Arc<SourceFile>> {
+        self.files.get(normalize(Path::new(path)).as_str()).and_then(|r| r.as_ref().ok())
     }
     /// The outcome of reading `path`, if it was tried.
-    pub fn read_result(&self, path: &str) -> Option<&Result<Arc<str>, ReadError>> {
-        self.files.get(&normalize(Path::new(path)))
+    pub fn read_result(&self, path: &str) -> Option<Result<&Arc<SourceFile>, &ReadError>> {
+        self.files.get(normalize(Path::new(path)).as_str()).map(|r| r.as_ref())
     }
-}
-
-/// Lexical normalisation (`a/./b/../c` → `a/c`); no file system access.
-pub fn normalize(p: &Path) -> String {
-    let mut out = PathBuf::new();
-    let mut ups = 0usize;
-    for c in p.components() {
-        match c {
-            Component::CurDir => {}
-            Component::ParentDir => {
-                if !out.pop() {
-                    ups += 1;
-                }
-            }
-            Component::Normal(x) => out.push(x),
-            Component::RootDir => {
-                out.push("/");
-            }
-            Component::Prefix(x) => out.push(x.as_os_str()),
-        }
-    }
-    let mut s = "../".repeat(ups);
-    s.push_str(&out.to_string_lossy());
-    if s.is_empty() {
-        s.push('.');
-    }
-    s
 }
 
 /// The path `load` resolves `target` to, relative to the loading file's directory.
@@ -168,7 +106,7 @@ pub struct Options {
 pub struct Output {
     /// `None` if there were errors.
     pub program: Option<Program>,
-    pub diagnostics: Vec<Diag>,
+    pub diagnostics: Vec<Diagnostic>,
     /// Files a `load` asked for that the [`FileSet`] does not have.
     pub missing: Vec<String>,
     /// Top-level forms compiled this time (the rest came from the cache).
@@ -177,7 +115,7 @@ pub struct Output {
 }
 
 impl Output {
-    pub fn errors(&self) -> impl Iterator<Item = &Diag> {
+    pub fn errors(&self) -> impl Iterator<Item = &Diagnostic> {
         self.diagnostics.iter().filter(|d| d.severity == Severity::Error)
     }
 }
@@ -185,7 +123,7 @@ impl Output {
 /// A compiler with a cache of compiled forms; keep one per editor session or CLI run.
 #[derive(Default)]
 pub struct Compiler {
-    parses: FxHashMap<String, (u64, Arc<syntax::Parse>)>,
+    parses: FxHashMap<FileId, (u64, Arc<syntax::Parse>)>,
     cache: FxHashMap<u64, Arc<Frag>>,
 }
 
@@ -203,15 +141,15 @@ impl Compiler {
         Compiler::default()
     }
 
-    fn parse(&mut self, path: &str, text: &str) -> Arc<syntax::Parse> {
-        let h = hash_of(&text);
-        if let Some((hh, p)) = self.parses.get(path) {
+    fn parse(&mut self, file: &SourceFile) -> Arc<syntax::Parse> {
+        let h = hash_of(&*file.text);
+        if let Some((hh, p)) = self.parses.get(&file.id) {
             if *hh == h {
                 return p.clone();
             }
         }
-        let p = Arc::new(syntax::parse(text));
-        self.parses.insert(path.to_string(), (h, p.clone()));
+        let p = Arc::new(syntax::parse_file(&file.id, &file.text));
+        self.parses.insert(file.id.clone(), (h, p.clone()));
         p
     }
 
@@ -222,21 +160,19 @@ impl Compiler {
         let mut st = Assembly {
             files: Vec::new(),
             ids: FxHashMap::default(),
-            texts: Vec::new(),
             diags: Vec::new(),
             missing: Vec::new(),
             items: Vec::new(),
         };
-        let text = match files.read_result(&plan) {
+        let source = match files.read_result(&plan) {
             Some(Ok(t)) => t.clone(),
             other => {
-                st.files.push(plan.clone());
-                st.texts.push(Arc::from(""));
                 let why = match other {
                     Some(Err(e)) => format!(": {e}"),
                     _ => String::new(),
                 };
-                st.diag(0, 0, 0, Severity::Error, format!("cannot read `{plan}`{why}"));
+                let msg = format!("cannot read `{plan}`{why}");
+                st.diags.push(Diagnostic::whole_file(FileId::new(&plan), Severity::Error, msg));
                 if other.is_none() {
                     st.missing.push(plan);
                 }
@@ -244,7 +180,7 @@ impl Compiler {
             }
         };
         let mut stack = Vec::new();
-        self.expand(files, &plan, text, &root, &mut stack, &mut st);
+        self.expand(files, source, &root, &mut stack, &mut st);
 
         // What the program defines.
         let mut g = Globals::default();
@@ -276,28 +212,27 @@ impl Compiler {
                         let sig = ll.signature(names::function(&s.name));
                         if g.functions.get(&s.name).is_some_and(|old| *old != sig) {
                             // Callers are compiled against one argument layout.
-                            let (start, end) = (u32::from(f.range().start()), u32::from(f.range().end()));
                             let msg = format!(
                                 "`{}` is defined again with a different lambda list: redefining a function with other parameters is not in the verifiable subset yet",
                                 s.name.to_lowercase()
                             );
-                            diags.push((it.file, start, end, msg));
+                            diags.push((it.file, f.range(), msg));
                         }
                         g.functions.insert(s.name.clone(), sig);
                     }
                 }
             }
         }
-        for (file, start, end, msg) in diags {
-            st.diag(file, start, end, Severity::Error, msg);
+        for (file, range, msg) in diags {
+            st.diag(file, range, Severity::Error, msg);
         }
         for (name, value) in &opts.set {
             let lisp = format!("*{}*", name.trim_matches('*').to_uppercase());
             if !g.specials.contains(&lisp) {
+                // About the plan as a whole (file 0): at its start.
                 st.diag(
                     0,
-                    0,
-                    0,
+                    TextRange::default(),
                     Severity::Error,
                     format!("--set {name}: the plan defines no `{}`", lisp.to_lowercase()),
                 );
@@ -309,7 +244,7 @@ impl Compiler {
         let mut frags = Vec::new();
         let (mut compiled, mut reused) = (0, 0);
         let items = std::mem::take(&mut st.items);
-        let keys: Vec<u64> = items.iter().map(|it| form_key(&st.files[it.file as usize], &it.form, &g)).collect();
+        let keys: Vec<u64> = items.iter().map(|it| form_key(&st.files[it.file as usize].id, &it.form, &g)).collect();
         for (it, &key) in items.iter().zip(&keys) {
             if it.broken {
                 continue;
@@ -339,10 +274,10 @@ impl Compiler {
         for (file, base, frag) in &frags {
             failed |= frag.failed;
             for d in &frag.diags {
-                st.diag(*file, base + d.start, base + d.end, d.severity, d.message.clone());
+                st.diag(*file, d.span.absolute(*base), d.severity, d.message.clone());
             }
         }
-        if st.diags.iter().any(|d| d.3 == Severity::Error) {
+        if st.diags.iter().any(Diagnostic::is_error) {
             failed = true;
         }
         let program = if failed {
@@ -353,7 +288,7 @@ impl Compiler {
                 let msg = format!(
                     "`{name}` is called here before its `defun` runs: an `unknown-function` violation if this call is reached"
                 );
-                st.diag(loc.file, loc.start, loc.end, Severity::Warning, msg);
+                st.diag(loc.file, range(loc.start, loc.end), Severity::Warning, msg);
             }
             Some(prog)
         };
@@ -364,22 +299,21 @@ impl Compiler {
     fn expand(
         &mut self,
         files: &FileSet,
-        path: &str,
-        text: Arc<str>,
+        file: Arc<SourceFile>,
         root: &str,
         stack: &mut Vec<String>,
         st: &mut Assembly,
     ) {
-        let id = st.file_id(path, &text);
-        let parse = self.parse(path, &text);
-        for e in &parse.errors {
-            st.diag(id, e.range.start().into(), e.range.end().into(), Severity::Error, e.message.clone());
-        }
+        let parse = self.parse(&file);
+        let path = file.id.as_str();
+        let id = st.file_id(&file);
+        st.diags.extend(parse.errors.iter().cloned());
         stack.push(path.to_string());
         let mut error_starts: Vec<u32> = parse.errors.iter().map(|e| e.range.start().into()).collect();
         error_starts.sort_unstable();
         for f in parse.forms() {
             let (start, end) = (u32::from(f.range().start()), u32::from(f.range().end()));
+            let at = f.range();
             let first_after = error_starts.partition_point(|&s| s < start);
             if error_starts.get(first_after).is_some_and(|&s| s < end) {
                 st.items.push(Item { file: id, form: f, broken: true });
@@ -390,59 +324,35 @@ impl Compiler {
                 let target = match load.as_ref().and_then(|l| l.path().filter(|_| f.items().len() == 2)) {
                     Some(s) => s,
                     _ => {
-                        st.diag(id, start, end, Severity::Error, "`load` takes one literal file name".into());
+                        st.diag(id, at, Severity::Error, "`load` takes one literal file name".into());
                         continue;
                     }
                 };
                 let resolved = resolve_load(path, &target);
                 if !within(&resolved, root) {
-                    st.diag(
-                        id,
-                        start,
-                        end,
-                        Severity::Error,
-                        format!("`{target}` is outside the project root `{root}`"),
-                    );
+                    st.diag(id, at, Severity::Error, format!("`{target}` is outside the project root `{root}`"));
                     continue;
                 }
                 if stack.len() >= MAX_LOAD_DEPTH {
-                    st.diag(
-                        id,
-                        start,
-                        end,
-                        Severity::Error,
-                        format!("`load`s nested deeper than {MAX_LOAD_DEPTH} files"),
-                    );
+                    st.diag(id, at, Severity::Error, format!("`load`s nested deeper than {MAX_LOAD_DEPTH} files"));
                     continue;
                 }
                 if stack.contains(&resolved) {
-                    st.diag(
-                        id,
-                        start,
-                        end,
-                        Severity::Error,
-                        format!("load cycle: `{resolved}` is already being loaded"),
-                    );
+                    st.diag(id, at, Severity::Error, format!("load cycle: `{resolved}` is already being loaded"));
                     continue;
                 }
                 let outside = format!("`{target}` is outside the project root `{root}`");
-                match files.read_result(&resolved).cloned() {
-                    Some(Ok(t)) => self.expand(files, &resolved, t, root, stack, st),
-                    Some(Err(ReadError::OutsideRoot)) => st.diag(id, start, end, Severity::Error, outside),
+                match files.read_result(&resolved) {
+                    Some(Ok(t)) => self.expand(files, t.clone(), root, stack, st),
+                    Some(Err(ReadError::OutsideRoot)) => st.diag(id, at, Severity::Error, outside),
                     Some(Err(ReadError::NotFound)) | None => {
-                        st.diag(
-                            id,
-                            start,
-                            end,
-                            Severity::Error,
-                            format!("cannot load `{target}`: no such file `{resolved}`"),
-                        );
+                        st.diag(id, at, Severity::Error, format!("cannot load `{target}`: no such file `{resolved}`"));
                         if files.read_result(&resolved).is_none() {
                             st.missing.push(resolved);
                         }
                     }
                     Some(Err(e)) => {
-                        st.diag(id, start, end, Severity::Error, format!("cannot load `{target}` (`{resolved}`): {e}"))
+                        st.diag(id, at, Severity::Error, format!("cannot load `{target}` (`{resolved}`): {e}"))
                     }
                 }
                 continue;
@@ -511,60 +421,46 @@ pub(crate) fn mentions(f: &Form, name: &str) -> bool {
 }
 
 struct Assembly {
-    files: Vec<String>,
-    ids: FxHashMap<String, u32>,
-    texts: Vec<Arc<str>>,
-    diags: Vec<(u32, u32, u32, Severity, String)>,
+    /// The files read, in the order met; an instruction's `Loc::file` indexes this (and
+    /// `Program::files`, which holds their ids).
+    files: Vec<Arc<SourceFile>>,
+    ids: FxHashMap<FileId, u32>,
+    diags: Vec<Diagnostic>,
     missing: Vec<String>,
     items: Vec<Item>,
 }
 
 impl Assembly {
-    fn file_id(&mut self, path: &str, text: &Arc<str>) -> u32 {
-        if let Some(&i) = self.ids.get(path) {
+    fn file_id(&mut self, file: &Arc<SourceFile>) -> u32 {
+        if let Some(&i) = self.ids.get(&file.id) {
             return i;
         }
         let i = self.files.len() as u32;
-        self.ids.insert(path.to_string(), i);
-        self.files.push(path.to_string());
-        self.texts.push(text.clone());
+        self.ids.insert(file.id.clone(), i);
+        self.files.push(file.clone());
         i
     }
 
-    fn diag(&mut self, file: u32, start: u32, end: u32, sev: Severity, msg: String) {
-        self.diags.push((file, start, end, sev, msg));
+    /// A diagnostic at byte range `range` of the file `file` (an index into `files`).
+    fn diag(&mut self, file: u32, range: TextRange, sev: Severity, msg: String) {
+        let d = self.files[file as usize].diagnostic(range, sev, msg);
+        self.diags.push(d);
     }
 
     fn output(self, program: Option<Program>, compiled: usize, reused: usize) -> Output {
-        let indexes: Vec<LineIndex> = self.texts.iter().map(|t| LineIndex::new(t)).collect();
-        let diagnostics = self
-            .diags
-            .iter()
-            .map(|(file, start, end, severity, message)| {
-                let (line, col) = indexes
-                    .get(*file as usize)
-                    .zip(self.texts.get(*file as usize))
-                    .map(|(ix, t)| ix.line_col(t, *start as usize))
-                    .unwrap_or((1, 1));
-                Diag {
-                    file: self.files.get(*file as usize).cloned().unwrap_or_default(),
-                    line,
-                    col,
-                    start: *start,
-                    end: *end,
-                    severity: *severity,
-                    message: message.clone(),
-                }
-            })
-            .collect();
-        Output { program, diagnostics, missing: self.missing, compiled_forms: compiled, reused_forms: reused }
+        Output {
+            program,
+            diagnostics: self.diags,
+            missing: self.missing,
+            compiled_forms: compiled,
+            reused_forms: reused,
+        }
     }
 
     /// Concatenates fragments into a program.
     /// Also returns the top-level calls that run before any definition of their function.
     fn assemble(&self, frags: &[(u32, u32, Arc<Frag>)]) -> (Program, Vec<(Loc, String)>) {
-        let indexes: Vec<LineIndex> = self.texts.iter().map(|t| LineIndex::new(t)).collect();
-        let mut prog = Program { files: self.files.clone(), ..Program::default() };
+        let mut prog = Program { files: self.files.iter().map(|f| f.id.clone()).collect(), ..Program::default() };
         let mut names = dispatch::Interner::default();
         let mut origins = dispatch::Origins::default();
         let mut prologues: Vec<usize> = Vec::new();
@@ -595,7 +491,7 @@ impl Assembly {
             let fix_loc = |loc: &mut Loc| {
                 let start = base + loc.start;
                 let end = base + loc.end;
-                let (line, col) = indexes[*file as usize].line_col(&self.texts[*file as usize], start as usize);
+                let (line, col) = self.files[*file as usize].line_col(start as usize);
                 *loc = Loc { file: *file, line, col, start, end };
             };
             // Function names already taken by an earlier fragment: each definition is its own

@@ -10,6 +10,7 @@ mod print;
 
 pub use parser::{parse, parse_all};
 
+use crate::diag::FileId;
 use num::{BigInt, BigRational};
 use std::sync::Arc;
 
@@ -36,7 +37,8 @@ pub struct Loc {
 /// A whole IPVL program: top-level statements plus function definitions.
 #[derive(Clone, Debug, Default)]
 pub struct Program {
-    pub files: Vec<String>,
+    /// The files instructions come from; a [`Loc::file`] indexes this list.
+    pub files: Vec<FileId>,
     pub names: Vec<Arc<str>>,
     /// Top-level code; execution starts at its first instruction.
     pub top: Vec<Instr>,
@@ -195,7 +197,12 @@ impl Program {
     }
 
     pub fn file(&self, loc: Loc) -> &str {
-        self.files.get(loc.file as usize).map(|s| &**s).unwrap_or("?")
+        self.files.get(loc.file as usize).map(|s| s.as_str()).unwrap_or("?")
+    }
+
+    /// The id of the file `loc` is in.
+    pub fn file_id(&self, loc: Loc) -> Option<&FileId> {
+        self.files.get(loc.file as usize)
     }
 
     /// The body of `f`, or the top-level code for `None`.

@@ -3,7 +3,7 @@
 
 use super::lexer::{lex, Tok, Token};
 use super::*;
-use crate::diag::{Diagnostic, LineIndex};
+use crate::diag::{range, Diagnostic, FileId, LineIndex, Severity};
 use rustc_hash::FxHashMap;
 
 const RESERVED: &[&str] = &[
@@ -18,7 +18,7 @@ const MAX_ERRORS: usize = 100;
 pub fn parse(file: &str, text: &str) -> Result<Program, Diagnostic> {
     parse_all(file, text).map_err(|mut errors| {
         if errors.is_empty() {
-            Diagnostic { file: file.to_string(), line: 1, col: 1, message: "does not parse".into() }
+            Diagnostic::whole_file(FileId::new(file), Severity::Error, "does not parse".into())
         } else {
             errors.swap_remove(0)
         }
@@ -30,9 +30,9 @@ pub fn parse(file: &str, text: &str) -> Result<Program, Diagnostic> {
 /// `end defun;`, and every undefined label is named.
 pub fn parse_all(file: &str, text: &str) -> Result<Program, Vec<Diagnostic>> {
     let index = LineIndex::new(text);
+    let id = FileId::new(file);
     let err = |at: usize, message: String| {
-        let (line, col) = index.line_col(text, at);
-        Diagnostic { file: file.to_string(), line, col, message }
+        Diagnostic::in_text(id.clone(), text, &index, range(at as u32, at as u32), Severity::Error, message)
     };
     let (toks, comments) = lex(text).map_err(|(at, m)| vec![err(at, m)])?;
     let mut loc_comments = FxHashMap::default();
@@ -48,7 +48,7 @@ pub fn parse_all(file: &str, text: &str) -> Result<Program, Vec<Diagnostic>> {
         loc_comments,
         toks,
         pos: 0,
-        prog: Program { files: vec![file.to_string()], ..Program::default() },
+        prog: Program { files: vec![id.clone()], ..Program::default() },
         names: FxHashMap::default(),
         index: &index,
         text,
@@ -314,10 +314,10 @@ impl Parser<'_> {
     fn loc(&mut self, at: usize) -> Loc {
         let (line, col) = self.index.line_col(self.text, at);
         if let Some((file, l, c)) = self.loc_comments.get(&line).cloned() {
-            let idx = match self.prog.files.iter().position(|f| *f == file) {
+            let idx = match self.prog.files.iter().position(|f| *f == *file) {
                 Some(i) => i,
                 None => {
-                    self.prog.files.push(file);
+                    self.prog.files.push(FileId::new(&file));
                     self.prog.files.len() - 1
                 }
             };
@@ -332,9 +332,14 @@ impl Parser<'_> {
             None => 0,
         }
     }
+    /// An error at the token starting at byte `at` (its whole range), or at `at`.
     fn err(&self, at: usize, message: String) -> Diagnostic {
-        let (line, col) = self.index.line_col(self.text, at);
-        Diagnostic { file: self.prog.files[0].clone(), line, col, message }
+        let len = match self.toks.binary_search_by_key(&at, |t| t.at) {
+            Ok(i) => self.toks[i].len,
+            Err(_) => 0,
+        };
+        let r = range(at as u32, (at + len) as u32);
+        Diagnostic::in_text(self.prog.files[0].clone(), self.text, self.index, r, Severity::Error, message)
     }
     fn unexpected(&self, wanted: &str) -> Diagnostic {
         self.err(self.at(), format!("expected {wanted}, found {}", self.peek().describe()))

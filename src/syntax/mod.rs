@@ -17,25 +17,35 @@ pub use kind::{Lang, SyntaxElement, SyntaxKind, SyntaxNode, SyntaxToken};
 pub use parser::MAX_NESTING;
 pub use rowan::{TextRange, TextSize};
 
+use crate::diag::{Diagnostic, FileId, LineIndex, Severity};
 use num::{BigInt, BigRational, One, Zero};
 use rowan::{GreenNode, NodeOrToken};
-
-#[derive(Clone, Debug, PartialEq, Eq)]
-pub struct SyntaxError {
-    pub range: TextRange,
-    pub message: String,
-}
 
 /// The result of reading a file: the tree and the errors found on the way.
 #[derive(Clone, Debug)]
 pub struct Parse {
     green: GreenNode,
-    pub errors: Vec<SyntaxError>,
+    /// Every reader error, in the file the text was read as.
+    pub errors: Vec<Diagnostic>,
 }
 
-/// Reads `text`. Never fails.
+/// Reads `text`, a text that is no file (its errors are in [`FileId::untitled`]). Never fails.
 pub fn parse(text: &str) -> Parse {
+    parse_file(&FileId::untitled(), text)
+}
+
+/// Reads `text`, the contents of `file`. Never fails.
+pub fn parse_file(file: &FileId, text: &str) -> Parse {
     let (green, errors) = parser::parse(text);
+    let errors = if errors.is_empty() {
+        Vec::new()
+    } else {
+        let index = LineIndex::new(text);
+        errors
+            .into_iter()
+            .map(|(range, message)| Diagnostic::in_text(file.clone(), text, &index, range, Severity::Error, message))
+            .collect()
+    };
     Parse { green, errors }
 }
 

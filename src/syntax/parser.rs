@@ -12,7 +12,6 @@
 //! rehashes whole subtrees and made deep input quadratic.
 
 use super::kind::SyntaxKind::{self, *};
-use super::SyntaxError;
 use rowan::{GreenNode, GreenToken, NodeOrToken, TextRange, TextSize};
 use rustc_hash::FxHashMap;
 
@@ -25,7 +24,8 @@ struct P<'t> {
     toks: Vec<(SyntaxKind, usize, usize)>, // kind, start, len
     pos: usize,
     b: Builder<'t>,
-    errors: Vec<SyntaxError>,
+    /// (range, message): made diagnostics of the file by `syntax::parse_file`.
+    errors: Vec<(TextRange, String)>,
     /// An error already reported (an unterminated string or comment, nesting too deep) ran
     /// to the end of the file: the top-level form's "unclosed" would be the same problem.
     swallowed: bool,
@@ -66,7 +66,7 @@ impl<'t> Builder<'t> {
     }
 }
 
-pub fn parse(text: &str) -> (GreenNode, Vec<SyntaxError>) {
+pub fn parse(text: &str) -> (GreenNode, Vec<(TextRange, String)>) {
     let mut start = 0;
     let toks = super::lexer::lex(text)
         .into_iter()
@@ -126,7 +126,7 @@ impl P<'_> {
         }
     }
     fn error_at(&mut self, range: TextRange, msg: &str) {
-        self.errors.push(SyntaxError { range, message: msg.to_string() });
+        self.errors.push((range, msg.to_string()));
     }
     fn error_here(&mut self, msg: &str) {
         let r = if self.pos < self.toks.len() {
