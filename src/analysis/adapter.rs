@@ -161,7 +161,7 @@ pub fn was_cancelled(r: &RunResult) -> bool {
 
 /// Maps the locations of `old` onto those of `new`, two programs with the same fingerprint
 /// (instruction for instruction the same, at other positions).
-pub fn loc_map(old: &Program, new: &Program) -> impl Fn(Loc) -> Loc {
+pub fn loc_map(old: &Program, new: &Program) -> LocMap {
     let mut m: FxHashMap<(u32, u32, u32), Loc> = FxHashMap::default();
     let pairs = old.top.iter().zip(&new.top).map(|(a, b)| (a.loc, b.loc));
     let fpairs = old.functions.iter().zip(&new.functions).flat_map(|(f, g)| {
@@ -170,5 +170,19 @@ pub fn loc_map(old: &Program, new: &Program) -> impl Fn(Loc) -> Loc {
     for (a, b) in pairs.chain(fpairs) {
         m.entry((a.file, a.start, a.end)).or_insert(b);
     }
-    move |l| m.get(&(l.file, l.start, l.end)).copied().unwrap_or(l)
+    LocMap(m)
+}
+
+/// Old locations → new ones, by (file index, byte range).
+pub struct LocMap(FxHashMap<(u32, u32, u32), Loc>);
+
+impl LocMap {
+    /// The new location of `l` (itself if no instruction was there).
+    pub fn loc(&self, l: Loc) -> Loc {
+        self.0.get(&(l.file, l.start, l.end)).copied().unwrap_or(l)
+    }
+    /// The new byte range of the span `start..end` of file `file` (itself if unknown).
+    pub fn span(&self, file: u32, start: u32, end: u32) -> (u32, u32) {
+        self.0.get(&(file, start, end)).map_or((start, end), |l| (l.start, l.end))
+    }
 }

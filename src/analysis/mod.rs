@@ -865,17 +865,16 @@ fn remap(r: &mut VerifyResult, prog: &Arc<Program>) {
     let f = adapter::loc_map(&r.program, prog);
     let mut run = (*r.run).clone();
     for v in &mut run.violations {
-        v.loc = f(v.loc);
+        v.loc = f.loc(v.loc);
         for s in &mut v.stack {
-            s.loc = f(s.loc);
+            s.loc = f.loc(s.loc);
         }
     }
     r.run = Arc::new(run);
     if let Some(c) = &r.coverage {
         let mut c = (**c).clone();
         for s in &mut c.spans {
-            let l = f(crate::ipvl::Loc { file: s.file, line: 0, col: 0, start: s.start, end: s.end });
-            (s.start, s.end) = (l.start, l.end);
+            (s.start, s.end) = f.span(s.file, s.start, s.end);
         }
         r.coverage = Some(Arc::new(c));
     }

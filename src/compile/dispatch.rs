@@ -141,7 +141,7 @@ pub(super) fn resolve(prog: &mut Program, o: &Origins, names: &mut Interner) -> 
     // Each dispatched name's number of the definition in force: 0 at the start, then set
     // where each `defun` runs.
     let mut inserts: Vec<(usize, Vec<Instr>)> = Vec::new();
-    let loc0 = crate::ipvl::Loc { line: 1, col: 1, ..Default::default() };
+    let loc0 = crate::ipvl::Loc::start_of(0);
     let set = |flag: Name, i: usize, loc| Instr {
         kind: InstrKind::Assign { dst: flag, expr: Expr::Operand(Operand::Int(i.into())), is_let: false },
         loc,

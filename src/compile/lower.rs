@@ -27,7 +27,7 @@ use super::names;
 use super::subset;
 use super::Severity;
 use crate::diag::TextRange;
-use crate::ipvl::{BinOp, Call, Expr, Function, Instr, InstrKind, Loc, Name, Operand, SymType, UnOp};
+use crate::ipvl::{BinOp, Call, Expr, Function, Instr, InstrKind, Name, Operand, SymType, UnOp};
 pub use crate::syntax::ast::head_name;
 use crate::syntax::{Atom, Form, FormKind, SyntaxKind};
 use lambda::CallArgs;
@@ -110,14 +110,14 @@ pub struct FragDiag {
     pub message: String,
 }
 
-/// A compiled top-level form. Names index `names`; `Loc`s carry the file and the byte range
-/// relative to the form's start (line and column are filled in when the program is assembled,
-/// so the fragment stays valid when the form moves in its file).
+/// A compiled top-level form. Names index `names`; positions are [`FormSpan`]s, relative to
+/// the form's start (assembly makes them `Loc`s with file, line and column), so the fragment
+/// stays valid when the form moves in its file.
 #[derive(Debug, Default)]
 pub struct Frag {
     pub names: Vec<Arc<str>>,
-    pub top: Vec<Instr>,
-    pub functions: Vec<Function>,
+    pub top: Vec<Instr<FormSpan>>,
+    pub functions: Vec<Function<FormSpan>>,
     /// For each function, how many instructions at its start are the prologue declaring its
     /// locals (assembly drops those a top-level binding cannot shadow).
     pub prologues: Vec<usize>,
@@ -199,7 +199,7 @@ impl Val {
 /// The state of one body (top level or a function) being emitted.
 #[derive(Default)]
 struct Body {
-    code: Vec<Instr>,
+    code: Vec<Instr<FormSpan>>,
     in_fn: bool,
     scopes: Vec<(String, Binding)>,
     blocks: Vec<Block>,
@@ -213,7 +213,6 @@ struct Body {
 
 pub struct Lower<'g> {
     g: &'g Globals,
-    file: u32,
     base: u32,
     names: Vec<Arc<str>>,
     name_map: FxHashMap<String, Name>,
@@ -222,7 +221,7 @@ pub struct Lower<'g> {
     counter: usize,
     span: (u32, u32),
     local_fns: Vec<LocalFn>,
-    functions: Vec<(Function, usize)>,
+    functions: Vec<(Function<FormSpan>, usize)>,
     diags: Vec<FragDiag>,
     /// The IPVL name of the function being compiled (for lifted local functions).
     fn_name: String,
@@ -237,10 +236,9 @@ pub struct Lower<'g> {
 impl<'g> Lower<'g> {
     /// `base` is the form's start offset; `prefix` names the top level in the names of
     /// lifted local functions (stable for the form's text, so fragments stay cacheable).
-    pub fn new(g: &'g Globals, file: u32, base: u32, prefix: &str) -> Self {
+    pub fn new(g: &'g Globals, base: u32, prefix: &str) -> Self {
         Lower {
             g,
-            file,
             base,
             names: Vec::new(),
             name_map: FxHashMap::default(),
@@ -314,8 +312,13 @@ impl<'g> Lower<'g> {
         Err(())
     }
 
+    /// The span of the form being compiled.
+    fn form_span(&self) -> FormSpan {
+        FormSpan { start: self.span.0, end: self.span.1 }
+    }
+
     fn emit(&mut self, kind: InstrKind) {
-        let loc = Loc { file: self.file, line: 0, col: 0, start: self.span.0, end: self.span.1 };
+        let loc = self.form_span();
         self.body.code.push(Instr { kind, loc });
     }
 
@@ -627,7 +630,7 @@ impl<'g> Lower<'g> {
 }
 
 /// Resolves `If`/`Goto` targets to the index of their label in `code`.
-pub fn resolve_labels(code: &mut [Instr]) -> Result<(), ()> {
+pub fn resolve_labels(code: &mut [Instr<FormSpan>]) -> Result<(), ()> {
     let mut at = FxHashMap::default();
     for (i, ins) in code.iter().enumerate() {
         if let InstrKind::Label(l) = ins.kind {

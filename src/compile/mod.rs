@@ -26,6 +26,7 @@ use crate::ipvl::{Call, Expr, Function, Instr, InstrKind, Loc, Name, Operand, Pr
 use crate::loader::ReadError;
 use crate::syntax::ast::{AstForm, DefGlobal, Defun, GlobalKind, Load};
 use crate::syntax::{self, Form, SyntaxKind};
+pub(crate) use lower::FormSpan;
 use lower::{lambda_list, Frag, Lower};
 use rustc_hash::{FxHashMap, FxHasher};
 use std::collections::BTreeMap;
@@ -257,7 +258,7 @@ impl Compiler {
                 None => {
                     compiled += 1;
                     let base = u32::from(it.form.range().start());
-                    let mut lw = Lower::new(&g, it.file, base, &format!("top_{:08x}", key as u32));
+                    let mut lw = Lower::new(&g, base, &format!("top_{:08x}", key as u32));
                     let ok = lw.top_form(&it.form).is_ok();
                     let f = Arc::new(lw.finish(!ok));
                     self.cache.insert(key, f.clone());
@@ -475,7 +476,7 @@ impl Assembly {
                     for n in [g, flag] {
                         let kind =
                             InstrKind::Assign { dst: n, expr: Expr::Operand(Operand::Bool(false)), is_let: false };
-                        prog.top.push(Instr { kind, loc: Loc { line: 1, col: 1, ..Loc::default() } });
+                        prog.top.push(Instr { kind, loc: Loc::start_of(0) });
                     }
                 }
             }
@@ -488,11 +489,11 @@ impl Assembly {
             // Top-level labels share one scope: give each fragment's its own prefix.
             let label_map: Vec<Name> =
                 frag.names.iter().map(|s| names.intern(&mut prog, &format!("f{k}_{s}"))).collect();
-            let fix_loc = |loc: &mut Loc| {
-                let start = base + loc.start;
-                let end = base + loc.end;
-                let (line, col) = self.files[*file as usize].line_col(start as usize);
-                *loc = Loc { file: *file, line, col, start, end };
+            // Positions relative to the form become absolute.
+            let at = |s: FormSpan| {
+                let r = s.absolute(*base);
+                let (line, col) = self.files[*file as usize].line_col(usize::from(r.start()));
+                Loc { file: *file, line, col, start: r.start().into(), end: r.end().into() }
             };
             // Function names already taken by an earlier fragment: each definition is its own
             // IPVL function (see `dispatch.rs`), and lifted local functions keep unique names.
@@ -520,24 +521,21 @@ impl Assembly {
             origins.top_start.push(prog.top.len());
             let offset = prog.top.len();
             for ins in &frag.top {
-                let mut i = ins.clone();
+                let mut i = Instr { kind: ins.kind.clone(), loc: at(ins.loc) };
                 remap(&mut i, &map, Some(&label_map), offset);
                 local_rename(&mut i);
-                fix_loc(&mut i.loc);
                 prog.top.push(i);
             }
             for (fi, func) in frag.functions.iter().enumerate() {
                 let prologue = frag.prologues.get(fi).copied().unwrap_or(0);
                 let mut body = Vec::with_capacity(func.body.len());
                 for ins in &func.body {
-                    let mut i = ins.clone();
+                    let mut i = Instr { kind: ins.kind.clone(), loc: at(ins.loc) };
                     remap(&mut i, &map, None, 0);
                     local_rename(&mut i);
-                    fix_loc(&mut i.loc);
                     body.push(i);
                 }
-                let mut loc = func.loc;
-                fix_loc(&mut loc);
+                let loc = at(func.loc);
                 let name = map[func.name.0 as usize];
                 let f = Function {
                     name: rename.get(&name).copied().unwrap_or(name),

@@ -21,17 +21,28 @@ pub struct Name(pub u32);
 /// Index into [`Program::functions`].
 pub type FuncId = usize;
 
-/// Where an instruction came from: a file of [`Program::files`], a 1-based line and column,
-/// and the byte range `start..end` in that file. For parsed IPVL this is the IPVL statement;
-/// for compiled plans it is the Lisp form (or the location a `# file:line:col` comment names,
-/// with an empty byte range).
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Default)]
+/// Where an instruction came from, an absolute position: a file of [`Program::files`] (by
+/// index: the program's own compact handle for the [`FileId`] there), a 1-based line and
+/// column, and the byte range `start..end` in that file. For parsed IPVL this is the IPVL
+/// statement; for compiled plans it is the Lisp form (or the location a `# file:line:col`
+/// comment names, whose byte range the comment does not give: empty at 0). The compiler's
+/// fragments hold positions relative to their form instead (`compile::FormSpan`, see
+/// [`Instr`]'s parameter) and turn them into `Loc`s when the program is assembled.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 pub struct Loc {
     pub file: u32,
     pub line: u32,
     pub col: u32,
     pub start: u32,
     pub end: u32,
+}
+
+impl Loc {
+    /// The start of file `file` (1:1, an empty range): where code is attributed that the
+    /// compiler adds and no form wrote (bindings at the start of the program).
+    pub fn start_of(file: u32) -> Loc {
+        Loc { file, line: 1, col: 1, start: 0, end: 0 }
+    }
 }
 
 /// A whole IPVL program: top-level statements plus function definitions.
@@ -48,20 +59,23 @@ pub struct Program {
     pub source_names: std::collections::BTreeMap<Name, Arc<str>>,
 }
 
+/// A function; `L` is the type of its positions (absolute [`Loc`]s in a program).
 #[derive(Clone, Debug)]
-pub struct Function {
+pub struct Function<L = Loc> {
     pub name: Name,
     /// The name in the source language (a Lisp `defun`'s), shown in call stacks.
     pub display: Option<Arc<str>>,
     pub params: Vec<Name>,
-    pub body: Vec<Instr>,
-    pub loc: Loc,
+    pub body: Vec<Instr<L>>,
+    pub loc: L,
 }
 
+/// An instruction and where it came from: an absolute [`Loc`] in a program; in a compiler
+/// fragment, a position relative to its form.
 #[derive(Clone, Debug)]
-pub struct Instr {
+pub struct Instr<L = Loc> {
     pub kind: InstrKind,
-    pub loc: Loc,
+    pub loc: L,
 }
 
 /// The type of a `sym` instruction.

@@ -51,7 +51,8 @@ impl Lower<'_> {
             self.body.blocks.iter().filter_map(|b| b.tag.clone().map(|t| (b.name.clone(), t))).collect();
         self.outer_blocks.extend(visible);
         for (lisp, sig, ll, fbody, d) in &pending {
-            let loc = Loc { file: self.file, line: 0, col: 0, start: self.rel(d).0, end: self.rel(d).1 };
+            let (start, end) = self.rel(d);
+            let loc = FormSpan { start, end };
             let cap: Vec<(String, Name)> = captured.iter().map(|(l, n)| (l.clone(), *n)).collect();
             let func = self.function_body(&sig.ipvl, ll, &cap, fbody, lisp, loc);
             match func {

@@ -105,7 +105,7 @@ impl Lower<'_> {
         let ipvl = names::function(&name.name);
         // The docstring (a string followed by more forms) is left out; declarations are skipped.
         let body = d.body();
-        let loc = Loc { file: self.file, line: 0, col: 0, start: self.span.0, end: self.span.1 };
+        let loc = self.form_span();
         let func = self.function_body(&ipvl, &ll, &[], &body, &name.name, loc)?;
         self.defun = Some(self.functions.len());
         self.functions.push(func);
@@ -121,8 +121,8 @@ impl Lower<'_> {
         captured: &[(String, Name)],
         body: &[Form],
         block: &str,
-        loc: Loc,
-    ) -> R<(Function, usize)> {
+        loc: FormSpan,
+    ) -> R<(Function<FormSpan>, usize)> {
         let saved_body = std::mem::replace(&mut self.body, Body { in_fn: true, ..Body::default() });
         let saved_fn = std::mem::replace(&mut self.fn_name, ipvl.to_string());
         let r = self.function_body_inner(ipvl, ll, captured, body, block, loc);
@@ -138,8 +138,8 @@ impl Lower<'_> {
         captured: &[(String, Name)],
         body: &[Form],
         block: &str,
-        loc: Loc,
-    ) -> R<(Function, usize)> {
+        loc: FormSpan,
+    ) -> R<(Function<FormSpan>, usize)> {
         let params = self.bind_params(ll, captured)?;
         // The function is an implicit block named after it (the parameters' bindings are
         // undone once, below, on every way out).

@@ -1,0 +1,127 @@
+//! Positions and file identities: every instruction of a compiled plan has an absolute
+//! position consistent with its file's text (no placeholder `0:0` left from the relative
+//! positions of the compiler's fragments), and a file's `FileId` is its path, whatever the
+//! order in which files are loaded.
+
+use seecer::compile::{Compiler, FileSet, Options};
+use seecer::diag::{FileId, LineIndex};
+use seecer::ipvl::{Loc, Program};
+
+fn plans() -> Vec<String> {
+    let mut v = Vec::new();
+    for dir in ["tests/cpl", "examples/cpl", "examples/wumpus"] {
+        for e in std::fs::read_dir(dir).unwrap() {
+            let p = e.unwrap().path();
+            if p.extension().is_some_and(|x| x == "lisp") {
+                v.push(p.to_string_lossy().into_owned());
+            }
+        }
+    }
+    v.sort();
+    v
+}
+
+/// Checks `loc` against the text of its file: a 1-based line and column that are where its
+/// byte range starts, and a range inside the file.
+fn check(
+    prog: &Program,
+    loc: Loc,
+    texts: &mut std::collections::HashMap<String, (String, LineIndex)>,
+) -> Result<(), String> {
+    let Some(id) = prog.file_id(loc) else { return Err(format!("{loc:?}: no such file index")) };
+    let (text, index) = texts.entry(id.to_string()).or_insert_with(|| {
+        let t = std::fs::read_to_string(id.as_str()).unwrap();
+        let ix = LineIndex::new(&t);
+        (t, ix)
+    });
+    if loc.line == 0 || loc.col == 0 {
+        return Err(format!("{id}: {loc:?}: a placeholder position"));
+    }
+    if loc.start > loc.end || loc.end as usize > text.len() {
+        return Err(format!("{id}: {loc:?}: range outside the file"));
+    }
+    if index.line_col(text, loc.start as usize) != (loc.line, loc.col) {
+        return Err(format!("{id}: {loc:?}: line and column are not where the range starts"));
+    }
+    Ok(())
+}
+
+#[test]
+fn every_compiled_instruction_has_an_absolute_position_in_its_file() {
+    let mut checked = 0;
+    let mut failures = Vec::new();
+    let mut texts = Default::default();
+    for plan in plans() {
+        let out =
+            seecer::loader::compile(&mut Compiler::new(), &seecer::loader::DiskSource, &plan, &Options::default());
+        let Some(prog) = out.program else { continue };
+        let locs = prog
+            .top
+            .iter()
+            .map(|i| i.loc)
+            .chain(prog.functions.iter().flat_map(|f| std::iter::once(f.loc).chain(f.body.iter().map(|i| i.loc))));
+        for loc in locs {
+            checked += 1;
+            if let Err(e) = check(&prog, loc, &mut texts) {
+                failures.push(format!("{plan}: {e}"));
+            }
+        }
+        // Compile diagnostics (warnings, hints) are where their range is, too.
+        for d in &out.diagnostics {
+            let text = std::fs::read_to_string(d.file.as_str()).unwrap();
+            let at = LineIndex::new(&text).line_col(&text, d.span().start);
+            if at != (d.line, d.col) || d.span().end > text.len() {
+                failures.push(format!("{plan}: {d}: range {:?} is at {at:?}", d.range));
+            }
+        }
+    }
+    assert!(checked > 10_000, "only {checked} instructions checked");
+    failures.truncate(20);
+    assert!(failures.is_empty(), "{}", failures.join("\n"));
+}
+
+const A: &str = "(defun fa () 1)\n";
+const B: &str = ";; b\n(defun fb () (+ (fa) 1))\n";
+const B_BAD: &str = ";; b\n(defun fb () (throw 'a))\n";
+
+/// A plan loading `a.lisp` and `b.lisp` in the given order, the files inserted in that order.
+fn compile_in_order(first: &str, b: &str) -> (FileSet, seecer::compile::Output) {
+    let (x, y) = if first == "a" { ("a", "b") } else { ("b", "a") };
+    let plan = format!("(load \"lib/{x}.lisp\")\n(load \"lib/{y}.lisp\")\n(assert (= (fb) 2))\n");
+    let mut fs = FileSet::new();
+    let text = |n: &str| if n == "a" { A } else { b };
+    fs.insert(&format!("p/./lib/{x}.lisp"), text(x));
+    fs.insert(&format!("p/lib/../lib/{y}.lisp"), text(y));
+    fs.insert("p/plan.lisp", &plan);
+    let out = Compiler::new().compile(&fs, "p/plan.lisp", &Options::default());
+    (fs, out)
+}
+
+#[test]
+fn file_ids_do_not_depend_on_load_order() {
+    let b = FileId::new("p/lib/b.lisp");
+    for first in ["a", "b"] {
+        let (fs, out) = compile_in_order(first, B_BAD);
+        assert_eq!(fs.id("p/lib/./b.lisp"), Some(b.clone()));
+        let e: Vec<_> = out.errors().collect();
+        assert_eq!(e.len(), 1, "{e:?}");
+        assert_eq!(e[0].file, b, "loading {first} first");
+        // The id resolves to the right file's text, and the range to the offending form.
+        let src = fs.source(&e[0].file).unwrap();
+        assert_eq!(&src.text[e[0].span()], "(throw 'a)");
+        assert_eq!((e[0].line, e[0].col), (2, 14));
+
+        let (fs, out) = compile_in_order(first, B);
+        let prog = out.program.unwrap_or_else(|| panic!("{:?}", out.diagnostics));
+        let mut ids: Vec<&FileId> = prog.files.iter().collect();
+        ids.sort();
+        assert_eq!(ids, vec!["p/lib/a.lisp", "p/lib/b.lisp", "p/plan.lisp"]);
+        for f in &prog.functions {
+            let id = prog.file_id(f.loc).unwrap();
+            let text = &fs.source(id).unwrap().text;
+            let def = &text[f.loc.start as usize..f.loc.end as usize];
+            let name = f.display.as_deref().unwrap_or("?");
+            assert!(def.starts_with(&format!("(defun {name} ")), "{name} at {id}: {def:?}");
+        }
+    }
+}
