@@ -125,3 +125,41 @@ fn file_ids_do_not_depend_on_load_order() {
         }
     }
 }
+
+/// A violation as a `Diagnostic`: at the violated form of its file, `kind: message`, with the
+/// call stack as related places at the calls, each in its own file.
+#[test]
+fn a_violation_is_a_diagnostic_with_its_stack() {
+    let lib = ";; lib\n(defun check (x)\n  (assert (> x 0)))\n";
+    let plan = "(load \"lib.lisp\")\n(defun go (y) (check y))\n(go (sym-int \"n\"))\n";
+    let mut fs = FileSet::new();
+    fs.insert("p/lib.lisp", lib);
+    fs.insert("p/plan.lisp", plan);
+    let out = Compiler::new().compile(&fs, "p/plan.lisp", &Options::default());
+    let prog = out.program.unwrap_or_else(|| panic!("{:?}", out.diagnostics));
+    let r = seecer::engine::run(&prog, seecer::engine::Options::default(), &seecer::cancel::CancelToken::new());
+    assert_eq!(r.violations.len(), 1);
+    let v = &r.violations[0];
+    let d = v.diagnostic(&prog);
+    assert_eq!(d.file, "p/lib.lisp");
+    assert_eq!(&lib[d.span()], "(assert (> x 0))");
+    assert_eq!((d.line, d.col), (v.loc.line, v.loc.col));
+    assert_eq!(d.to_string(), format!("p/lib.lisp:3:3: error: assert: {}", v.message));
+    let related: Vec<(String, &str, &str)> = d
+        .related
+        .iter()
+        .map(|r| {
+            let text = fs.source(&r.file).unwrap().text.clone();
+            let at = text[usize::from(r.range.start())..usize::from(r.range.end())].to_string();
+            (at, r.file.as_str(), r.message.as_str())
+        })
+        .collect();
+    assert_eq!(
+        related,
+        vec![
+            ("(assert (> x 0))".to_string(), "p/lib.lisp", "in check"),
+            ("(check y)".to_string(), "p/plan.lisp", "in go"),
+            ("(go (sym-int \"n\"))".to_string(), "p/plan.lisp", "in <top>"),
+        ]
+    );
+}

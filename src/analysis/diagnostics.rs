@@ -88,23 +88,25 @@ pub fn violations(
     let prog = &r.program;
     let suffix = if stale { " (stale)" } else { "" };
     for (i, v) in r.run.violations.iter().enumerate() {
-        let vfile = file_of(prog, v.loc);
+        let d = v.diagnostic(prog);
+        let vfile = compile::normalize(Path::new(&d.file));
         let data = json!({"violation": i, "path": root, "version": r.version});
-        let related: Vec<Related> = v
-            .stack
+        let related: Vec<Related> = d
+            .related
             .iter()
-            .map(|e| Related {
-                path: file_of(prog, e.loc),
-                range: loc_range(texts, prog, e.loc, enc),
-                message: format!("in {}", e.function),
+            .map(|e| {
+                let path = compile::normalize(Path::new(&e.file));
+                let range = texts.get(&path).map(|t| t.range(e.range.start().into(), e.range.end().into(), enc));
+                Related { path, range: range.unwrap_or_default(), message: e.message.clone() }
             })
             .collect();
         if vfile == path {
+            let range = texts.get(&vfile).map(|t| t.range(d.span().start, d.span().end, enc));
             out.push(Diagnostic {
-                range: loc_range(texts, prog, v.loc, enc),
+                range: range.unwrap_or_default(),
                 severity: Severity::Error,
                 code: Some(v.kind.as_str().to_string()),
-                message: format!("{}: {}{suffix}", v.kind.as_str(), v.message),
+                message: format!("{}{suffix}", d.message),
                 related: related.clone(),
                 data: Some(data.clone()),
             });

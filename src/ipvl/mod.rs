@@ -43,6 +43,11 @@ impl Loc {
     pub fn start_of(file: u32) -> Loc {
         Loc { file, line: 1, col: 1, start: 0, end: 0 }
     }
+
+    /// The byte range `start..end`.
+    pub fn range(&self) -> crate::diag::TextRange {
+        crate::diag::range(self.start, self.end)
+    }
 }
 
 /// A whole IPVL program: top-level statements plus function definitions.
