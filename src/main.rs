@@ -3,6 +3,7 @@
 
 use clap::{Parser, Subcommand};
 use seecer::cancel::CancelToken;
+use seecer::diag::{Diagnostic, FileId, Severity};
 use seecer::engine::{self, Options, Progress, ProgressFn, Strategy, Verdict};
 use std::io::{IsTerminal, Write};
 use std::process::ExitCode;
@@ -116,7 +117,7 @@ fn main() -> ExitCode {
     };
     let mut cli = cli;
     if let Err(e) = apply_seecer_toml(&mut cli.cmd) {
-        eprintln!("seecer.toml:1:1: error: {e}");
+        eprintln!("{}", whole_file("seecer.toml", Severity::Error, e.to_string()));
         return ExitCode::from(3);
     }
     // Term walks are iterative; the stack is for the compiler's recursion over nested forms.
@@ -164,13 +165,18 @@ fn apply_seecer_toml(cmd: &mut Cmd) -> Result<(), String> {
     Ok(())
 }
 
+/// A diagnostic about the file `path` as a whole (`path:1:1: severity: message`).
+fn whole_file(path: &str, severity: Severity, message: String) -> Diagnostic {
+    Diagnostic::whole_file(FileId::new(path), severity, message)
+}
+
 /// Reads a file named on the command line (only a regular file of at most 64 MiB).
 fn read(file: &str) -> Result<String, u8> {
     use seecer::loader::FileSource;
     match seecer::loader::DiskSource.read(file, None) {
         Ok(t) => Ok(t.to_string()),
         Err(e) => {
-            eprintln!("{file}:1:1: error: cannot read file: {e}");
+            eprintln!("{}", whole_file(file, Severity::Error, format!("cannot read file: {e}")));
             Err(3)
         }
     }
@@ -252,7 +258,7 @@ fn cmd_compile(p: &PlanArgs, out: Option<&str>) -> u8 {
     match out {
         Some(path) => {
             if let Err(e) = std::fs::write(path, text) {
-                eprintln!("{path}:1:1: error: cannot write file: {e}");
+                eprintln!("{}", whole_file(path, Severity::Error, format!("cannot write file: {e}")));
                 return 3;
             }
         }
@@ -303,7 +309,8 @@ fn verify(prog: &seecer::ipvl::Program, args: &RunArgs, plan: &str) -> u8 {
     }
     let presenter = seecer::wumpus::presenter_for(prog);
     if r.vacuous {
-        eprintln!("{plan}:1:1: warning: verified vacuously: every path was pruned by an assumption");
+        let msg = "verified vacuously: every path was pruned by an assumption".to_string();
+        eprintln!("{}", whole_file(plan, Severity::Warning, msg));
     }
     if args.json {
         println!("{}", seecer::report::to_json_with(prog, &r, presenter.as_ref()));
@@ -395,7 +402,7 @@ fn cmd_table(
     }
     if let Some(path) = svg {
         if let Err(e) = std::fs::write(path, seecer::wumpus::svg(&cells)) {
-            eprintln!("{path}:1:1: error: cannot write file: {e}");
+            eprintln!("{}", whole_file(path, Severity::Error, format!("cannot write file: {e}")));
             return 3;
         }
     }
