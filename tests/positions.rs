@@ -163,3 +163,21 @@ fn a_violation_is_a_diagnostic_with_its_stack() {
         ]
     );
 }
+
+/// IPVL parse errors are diagnostics of the file, each at the offending token's range.
+#[test]
+fn ipvl_errors_are_diagnostics_at_the_offending_token() {
+    let text = "x := 1;\ny := := 2;\ngoto nowhere;\nz := 3 +;\n";
+    let errs = seecer::ipvl::parse_all("dir/bad.ipvl", text).err().unwrap();
+    let got: Vec<(String, u32, u32, &str)> =
+        errs.iter().map(|d| (d.to_string(), d.line, d.col, &text[d.span()])).collect();
+    assert_eq!(got.len(), 3, "{got:?}");
+    for ((shown, line, col, _), d) in got.iter().zip(&errs) {
+        assert!(shown.starts_with(&format!("dir/bad.ipvl:{line}:{col}: error: ")), "{shown}");
+        assert_eq!(d.file, "dir/bad.ipvl");
+    }
+    let at: Vec<(u32, &str)> = got.iter().map(|g| (g.1, g.3)).collect();
+    assert!(at.contains(&(2, ":=")), "{got:?}");
+    assert!(at.contains(&(3, "nowhere")), "{got:?}");
+    assert!(at.contains(&(4, ";")), "{got:?}");
+}
