@@ -3,7 +3,7 @@
 //! verification scheduled (after the debounce) or its result kept when the IPVL is the same.
 
 use super::{adapter, diagnostics, Analysis, Context, Text, VerifyMode, VerifyResult, MAX_COMPILED_BYTES};
-use crate::compile::{self, Compiler};
+use crate::compile::Compiler;
 use crate::ipvl::Program;
 use std::collections::{BTreeMap, HashMap};
 use std::sync::Arc;
@@ -73,15 +73,11 @@ impl Analysis {
         let compiled = if too_big {
             adapter::Compiled {
                 program: None,
-                diagnostics: vec![compile::Diag {
-                    file: root.to_string(),
-                    line: 1,
-                    col: 1,
-                    start: 0,
-                    end: 0,
-                    severity: compile::Severity::Warning,
-                    message: format!("file larger than {} MiB: not analysed", MAX_COMPILED_BYTES >> 20),
-                }],
+                diagnostics: vec![crate::diag::Diagnostic::whole_file(
+                    crate::diag::FileId::new(root),
+                    crate::diag::Severity::Warning,
+                    format!("file larger than {} MiB: not analysed", MAX_COMPILED_BYTES >> 20),
+                )],
                 texts: vec![(root.to_string(), overlay(root).unwrap_or_else(|| Arc::from("")))],
                 compiled_forms: 0,
                 reused_forms: 0,
@@ -148,17 +144,16 @@ pub(super) fn remap(r: &mut VerifyResult, prog: &Arc<Program>) {
     let f = adapter::loc_map(&r.program, prog);
     let mut run = (*r.run).clone();
     for v in &mut run.violations {
-        v.loc = f(v.loc);
+        v.loc = f.loc(v.loc);
         for s in &mut v.stack {
-            s.loc = f(s.loc);
+            s.loc = f.loc(s.loc);
         }
     }
     r.run = Arc::new(run);
     if let Some(c) = &r.coverage {
         let mut c = (**c).clone();
         for s in &mut c.spans {
-            let l = f(crate::ipvl::Loc { file: s.file, line: 0, col: 0, start: s.start, end: s.end });
-            (s.start, s.end) = (l.start, l.end);
+            (s.start, s.end) = f.span(s.file, s.start, s.end);
         }
         r.coverage = Some(Arc::new(c));
     }

@@ -25,8 +25,9 @@ use control::pure_bool;
 use super::forms;
 use super::names;
 use super::subset;
-use super::{CDiag, Severity};
-use crate::ipvl::{BinOp, Call, Expr, Function, Instr, InstrKind, Loc, Name, Operand, SymType, UnOp};
+use super::Severity;
+use crate::diag::TextRange;
+use crate::ipvl::{BinOp, Call, Expr, Function, Instr, InstrKind, Name, Operand, SymType, UnOp};
 pub use crate::syntax::ast::head_name;
 use crate::syntax::{Atom, Form, FormKind, SyntaxKind};
 use lambda::CallArgs;
@@ -85,18 +86,42 @@ impl Signature {
     }
 }
 
-/// A compiled top-level form. Names index `names`; `Loc`s carry the file and the byte range
-/// relative to the form's start (line and column are filled in when the program is assembled,
-/// so the fragment stays valid when the form moves in its file).
+/// A byte range relative to the start of the top-level form being compiled. Fragments hold
+/// these, not absolute positions, so that a form that only moved in its file is reused from
+/// the cache; assembly makes them absolute ([`crate::ipvl::Loc`], [`crate::diag::Diagnostic`]).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
+pub struct FormSpan {
+    pub start: u32,
+    pub end: u32,
+}
+
+impl FormSpan {
+    /// The byte range in the file of a form starting at `base`.
+    pub fn absolute(self, base: u32) -> TextRange {
+        crate::diag::range(base + self.start, base + self.end)
+    }
+}
+
+/// A diagnostic of a fragment, at a span of its form; assembly makes it a `Diagnostic`.
+#[derive(Clone, Debug, PartialEq)]
+pub struct FragDiag {
+    pub span: FormSpan,
+    pub severity: Severity,
+    pub message: String,
+}
+
+/// A compiled top-level form. Names index `names`; positions are [`FormSpan`]s, relative to
+/// the form's start (assembly makes them `Loc`s with file, line and column), so the fragment
+/// stays valid when the form moves in its file.
 #[derive(Debug, Default)]
 pub struct Frag {
     pub names: Vec<Arc<str>>,
-    pub top: Vec<Instr>,
-    pub functions: Vec<Function>,
+    pub top: Vec<Instr<FormSpan>>,
+    pub functions: Vec<Function<FormSpan>>,
     /// For each function, how many instructions at its start are the prologue declaring its
     /// locals (assembly drops those a top-level binding cannot shadow).
     pub prologues: Vec<usize>,
-    pub diags: Vec<CDiag>,
+    pub diags: Vec<FragDiag>,
     pub failed: bool,
     /// The index in `functions` of the function a top-level `defun` defines.
     pub defun: Option<usize>,
@@ -174,7 +199,7 @@ impl Val {
 /// The state of one body (top level or a function) being emitted.
 #[derive(Default)]
 struct Body {
-    code: Vec<Instr>,
+    code: Vec<Instr<FormSpan>>,
     in_fn: bool,
     scopes: Vec<(String, Binding)>,
     blocks: Vec<Block>,
@@ -188,7 +213,6 @@ struct Body {
 
 pub struct Lower<'g> {
     g: &'g Globals,
-    file: u32,
     base: u32,
     names: Vec<Arc<str>>,
     name_map: FxHashMap<String, Name>,
@@ -197,8 +221,8 @@ pub struct Lower<'g> {
     counter: usize,
     span: (u32, u32),
     local_fns: Vec<LocalFn>,
-    functions: Vec<(Function, usize)>,
-    diags: Vec<CDiag>,
+    functions: Vec<(Function<FormSpan>, usize)>,
+    diags: Vec<FragDiag>,
     /// The IPVL name of the function being compiled (for lifted local functions).
     fn_name: String,
     sources: FxHashMap<Name, Arc<str>>,
@@ -212,10 +236,9 @@ pub struct Lower<'g> {
 impl<'g> Lower<'g> {
     /// `base` is the form's start offset; `prefix` names the top level in the names of
     /// lifted local functions (stable for the form's text, so fragments stay cacheable).
-    pub fn new(g: &'g Globals, file: u32, base: u32, prefix: &str) -> Self {
+    pub fn new(g: &'g Globals, base: u32, prefix: &str) -> Self {
         Lower {
             g,
-            file,
             base,
             names: Vec::new(),
             name_map: FxHashMap::default(),
@@ -280,7 +303,7 @@ impl<'g> Lower<'g> {
 
     /// Records a diagnostic; its range is relative to the form's start, like `Loc`s.
     fn diag(&mut self, severity: Severity, range: (u32, u32), message: String) {
-        self.diags.push(CDiag { file: self.file, start: range.0, end: range.1, severity, message });
+        self.diags.push(FragDiag { span: FormSpan { start: range.0, end: range.1 }, severity, message });
     }
 
     fn err<T>(&mut self, f: &Form, msg: impl Into<String>) -> R<T> {
@@ -289,8 +312,13 @@ impl<'g> Lower<'g> {
         Err(())
     }
 
+    /// The span of the form being compiled.
+    fn form_span(&self) -> FormSpan {
+        FormSpan { start: self.span.0, end: self.span.1 }
+    }
+
     fn emit(&mut self, kind: InstrKind) {
-        let loc = Loc { file: self.file, line: 0, col: 0, start: self.span.0, end: self.span.1 };
+        let loc = self.form_span();
         self.body.code.push(Instr { kind, loc });
     }
 
@@ -602,7 +630,7 @@ impl<'g> Lower<'g> {
 }
 
 /// Resolves `If`/`Goto` targets to the index of their label in `code`.
-pub fn resolve_labels(code: &mut [Instr]) -> Result<(), ()> {
+pub fn resolve_labels(code: &mut [Instr<FormSpan>]) -> Result<(), ()> {
     let mut at = FxHashMap::default();
     for (i, ins) in code.iter().enumerate() {
         if let InstrKind::Label(l) = ins.kind {
