@@ -3,8 +3,9 @@
 //! `or`, `not`. Types are checked on the value's run-time representation (see
 //! `engine::builtins` `typep` for what each type means, in particular for exact reals).
 
+use super::control::ClauseShape;
 use super::{head_name, Lower, Val, R};
-use crate::ipvl::{BinOp, Call, Expr, Operand, UnOp};
+use crate::ipvl::{BinOp, Expr, Operand, UnOp};
 use crate::syntax::{Atom, Form, FormKind, SyntaxKind};
 use std::sync::Arc;
 
@@ -90,47 +91,19 @@ impl Lower<'_> {
         let Some((key, clauses)) = args.split_first() else {
             return self.err(f, format!("`{}` needs a key form", name.to_lowercase()));
         };
-        let k = self.expr(key)?;
-        let k = self.spill(k);
-        let result = self.tmp();
-        self.assign(result, Expr::Operand(Operand::Bool(false)));
-        let end = self.label("endtypecase");
-        let mut has_default = false;
-        for cl in clauses {
-            let items = cl.items();
-            if !cl.is_list() || items.is_empty() {
-                return self.err(cl, "a `typecase` clause must be a list `(type form…)`");
-            }
-            let ty = &items[0];
-            let is_default = name == "TYPECASE"
-                && ty.as_symbol().is_some_and(|s| !s.keyword && (s.name == "OTHERWISE" || s.name == "T"));
-            let next = self.label("nexttype");
-            if is_default {
-                has_default = true;
-            } else {
-                let c = self.type_test(k.op.clone(), ty)?;
-                let nc = self.tmp();
-                self.assign(nc, Expr::Unary(UnOp::Not, c));
-                self.if_goto(Operand::Var(nc), next);
-            }
-            let v = self.progn(&items[1..])?;
-            self.assign(result, Expr::Operand(v.op));
-            self.goto(end);
-            self.place_label(next);
-            if is_default {
-                break;
-            }
-        }
-        if name != "TYPECASE" && !has_default {
-            let func = self.name("type_error");
-            let t = self.tmp();
-            let msg = format!("{}: the value ~a is of none of the types", name.to_lowercase());
-            self.assign(
-                t,
-                Expr::Call(Call { func, target: None, args: vec![Operand::Str(Arc::from(msg.as_str())), k.op] }),
-            );
-        }
-        self.place_label(end);
-        Ok(Val::of(Operand::Var(result)))
+        let shape = ClauseShape {
+            labels: ("endtypecase", "nexttype"),
+            bad_clause: "a `typecase` clause must be a list `(type form…)`",
+            default_allowed: name == "TYPECASE",
+            no_match: (name != "TYPECASE")
+                .then(|| format!("{}: the value ~a is of none of the types", name.to_lowercase())),
+        };
+        self.clauses(key, clauses, &shape, |this, k, ty, next| {
+            let c = this.type_test(k.clone(), ty)?;
+            let nc = this.tmp();
+            this.assign(nc, Expr::Unary(UnOp::Not, c));
+            this.if_goto(Operand::Var(nc), next);
+            Ok(())
+        })
     }
 }

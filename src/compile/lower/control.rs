@@ -3,6 +3,18 @@
 
 use super::*;
 
+/// What distinguishes `case`-like forms in their shared clause loop ([`Lower::clauses`]).
+pub(super) struct ClauseShape {
+    /// Hints for the end label and each clause's next label.
+    pub(super) labels: (&'static str, &'static str),
+    /// The error for a clause that is no list.
+    pub(super) bad_clause: &'static str,
+    /// Whether a `t`/`otherwise` head is the default clause.
+    pub(super) default_allowed: bool,
+    /// The `type-error` message (with `~a` for the key) when no clause applies, or none.
+    pub(super) no_match: Option<String>,
+}
+
 impl Lower<'_> {
     pub(super) fn binop_unary_not(&mut self, c: Operand) -> Operand {
         let t = self.tmp();
@@ -146,32 +158,56 @@ impl Lower<'_> {
 
     pub(super) fn case(&mut self, f: &Form, name: &str, args: &[Form]) -> R<Val> {
         let Some((key, clauses)) = args.split_first() else { return self.err(f, "`case` needs a key form") };
+        let shape = ClauseShape {
+            labels: ("endcase", "nextcase"),
+            bad_clause: "a `case` clause must be a list `(keys form…)`",
+            default_allowed: true,
+            no_match: (name == "ECASE").then(|| "ecase: no clause matches the key ~a".to_string()),
+        };
+        self.clauses(key, clauses, &shape, |this, k, keys, next| {
+            let key_forms = if keys.is_list() { keys.items() } else { vec![keys.clone()] };
+            let hit = this.label("casehit");
+            for kf in &key_forms {
+                let kv = this.quoted(kf)?;
+                let c = this.binop(BinOp::Eq, k.clone(), kv.op);
+                this.if_goto(c, hit);
+            }
+            this.goto(next);
+            this.place_label(hit);
+            Ok(())
+        })
+    }
+
+    /// The clause loop `case` and `typecase` share: the key is evaluated once; each clause's
+    /// `test` jumps to its `next` label unless the clause applies; the first clause that applies
+    /// gives the value (`nil` when none does, or a `type-error` when `shape.no_match` says so).
+    /// A `t`/`otherwise` head, where allowed, is the default and ends the clauses.
+    pub(super) fn clauses(
+        &mut self,
+        key: &Form,
+        clauses: &[Form],
+        shape: &ClauseShape,
+        mut test: impl FnMut(&mut Self, &Operand, &Form, Name) -> R<()>,
+    ) -> R<Val> {
         let k = self.expr(key)?;
         let k = self.spill(k);
         let result = self.tmp();
         self.assign(result, Expr::Operand(Operand::Bool(false)));
-        let end = self.label("endcase");
+        let end = self.label(shape.labels.0);
         let mut has_default = false;
         for cl in clauses {
             let items = cl.items();
             if !cl.is_list() || items.is_empty() {
-                return self.err(cl, "a `case` clause must be a list `(keys form…)`");
+                return self.err(cl, shape.bad_clause);
             }
-            let keys = &items[0];
-            let next = self.label("nextcase");
-            let is_default = keys.as_symbol().is_some_and(|s| !s.keyword && (s.name == "OTHERWISE" || s.name == "T"));
+            let head = &items[0];
+            let next = self.label(shape.labels.1);
+            let is_default = shape.default_allowed
+                && head.as_symbol().is_some_and(|s| !s.keyword && (s.name == "OTHERWISE" || s.name == "T"));
             if is_default {
                 has_default = true;
             } else {
-                let key_forms = if keys.is_list() { keys.items() } else { vec![keys.clone()] };
-                let hit = self.label("casehit");
-                for kf in &key_forms {
-                    let kv = self.quoted(kf)?;
-                    let c = self.binop(BinOp::Eq, k.op.clone(), kv.op);
-                    self.if_goto(c, hit);
-                }
-                self.goto(next);
-                self.place_label(hit);
+                test(self, &k.op, head, next)?;
             }
             let v = self.progn(&items[1..])?;
             self.assign(result, Expr::Operand(v.op));
@@ -181,16 +217,12 @@ impl Lower<'_> {
                 break;
             }
         }
-        if name == "ECASE" && !has_default {
+        if let (Some(msg), false) = (&shape.no_match, has_default) {
             let func = self.name("type_error");
             let t = self.tmp();
             self.assign(
                 t,
-                Expr::Call(Call {
-                    func,
-                    target: None,
-                    args: vec![Operand::Str(Arc::from("ecase: no clause matches the key ~a")), k.op],
-                }),
+                Expr::Call(Call { func, target: None, args: vec![Operand::Str(Arc::from(msg.as_str())), k.op] }),
             );
         }
         self.place_label(end);
