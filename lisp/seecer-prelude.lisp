@@ -8,6 +8,11 @@
 ;;;;   sbcl --script lisp/seecer-prelude.lisp replay PLAN.lisp [NAME=VALUE ...] < CEXS
 ;;;;       runs PLAN once per line of CEXS (`name=value name=value …`, the sym values) and
 ;;;;       prints one line per run.
+;;;;   sbcl --script lisp/seecer-prelude.lisp brute PLAN.lisp [NAME=VALUE ...]
+;;;;       the brute-force baseline of `seecer table --baseline sbcl`: like enumerate, but the
+;;;;       plan (with the files it loads at top level) is read and compiled once, each run
+;;;;       calls the compiled code, and one summary line is printed at the end:
+;;;;       `RUNS n OK a PRUNED b VIOLATIONS c MS t` (t: the runs' time in milliseconds).
 ;;;; NAME=VALUE arguments are --set overrides of *NAME*.
 ;;;;
 ;;;; A run's line is `OK`, `PRUNED` (an assume failed) or `VIOLATION<TAB>kind<TAB>message`
@@ -298,8 +303,70 @@ as a fresh `sbcl --script PLAN` would (a call before the plan's defun stays unde
                  while line
                  do (setf *given* (parse-assignment line))
                     (run-once plan)))
+          ((string= mode "brute")
+           (setf *mode* :enumerate)
+           (setf (fill-pointer *trail*) 0)
+           (brute plan))
           (t (error "unknown mode ~a" mode)))))
 
+;;; ---------------------------------------------------------------- brute force
+
+(defun read-forms (path)
+  "The top-level forms of PATH, with each top-level (load \"FILE\") replaced by FILE's forms
+(read relative to PATH's directory, at most 100 files deep)."
+  (labels ((walk (path depth)
+             (when (> depth 100) (error "load nesting deeper than 100 files"))
+             (let ((dir (make-pathname :name nil :type nil :defaults path))
+                   (*package* (find-package :seecer-user))
+                   (*read-eval* nil)
+                   (out nil))
+               (with-open-file (in path)
+                 (loop for form = (read in nil in)
+                       until (eq form in)
+                       do (if (and (consp form) (string= (symbol-name (car form)) "LOAD")
+                                   (stringp (second form)) (null (cddr form)))
+                              (setf out (revappend (walk (merge-pathnames (second form) dir) (1+ depth)) out))
+                              (push form out))))
+               (nreverse out))))
+    (walk (merge-pathnames path) 0)))
+
+(defun brute (plan)
+  "Every assignment of PLAN's syms, running PLAN compiled once; prints the summary line."
+  (let* ((forms (read-forms plan))
+         (out *standard-output*)
+         (ok 0) (pruned 0) (violations 0) (runs 0)
+         (plan-syms (remove-if (lambda (s) (member s *baseline*)) (plan-symbols))))
+    ;; Globals are special before the body is compiled, as the top-level defvars would make
+    ;; them for the forms after them.
+    (dolist (f forms)
+      (when (and (consp f) (member (symbol-name (car f)) '("DEFVAR" "DEFPARAMETER") :test #'string=))
+        (proclaim `(special ,(second f)))))
+    (let* ((*dir* (make-pathname :name nil :type nil :defaults (merge-pathnames plan)))
+           (body (let ((*error-output* (make-broadcast-stream)))
+                   (compile nil `(lambda () ,@forms))))
+           (start (get-internal-real-time)))
+      (loop
+        ;; The plan's symbols are all read by now: unbind them without walking the package.
+        (dolist (s plan-syms)
+          (when (and (boundp s) (not (constantp s))) (makunbound s)))
+        (setf *pos* 0 *counts* nil)
+        (incf runs)
+        (let ((kind (catch 'prune
+                      (handler-case
+                          (let ((*standard-output* (make-broadcast-stream))
+                                (*package* (find-package :seecer-user)))
+                            (funcall body)
+                            :ok)
+                        (error () :violation)))))
+          (case kind
+            (:ok (incf ok))
+            (:pruned (incf pruned))
+            (t (incf violations))))
+        (unless (advance) (return)))
+      (cl:format out "RUNS ~d OK ~d PRUNED ~d VIOLATIONS ~d MS ~d~%" runs ok pruned violations
+                 (round (* 1000 (- (get-internal-real-time) start)) internal-time-units-per-second))
+      (finish-output out))))
+
 (let ((args (cdr sb-ext:*posix-argv*)))
-  (when (and args (member (first args) '("enumerate" "replay") :test #'string=))
+  (when (and args (member (first args) '("enumerate" "replay" "brute") :test #'string=))
     (main args)))

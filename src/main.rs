@@ -43,6 +43,10 @@ struct RunArgs {
     /// Search strategy.
     #[arg(long, value_parser = ["dfs", "bfs"], default_value = "dfs")]
     strategy: String,
+    /// Solver layers in front of Z3: `all`, `none`, or a list such as `all,-cex-cache`
+    /// (domain, independence, query-cache, cex-cache, cores).
+    #[arg(long, value_name = "LIST")]
+    solver_layers: Option<String>,
 }
 
 #[derive(clap::Args, Clone)]
@@ -55,6 +59,43 @@ struct PlanArgs {
     /// Files outside this directory cannot be loaded (default: the plan's directory).
     #[arg(long, value_name = "DIR")]
     root: Option<String>,
+}
+
+#[derive(clap::Args, Clone)]
+struct TableArgs {
+    /// Plans (files `DIR/PLAN.lisp`), comma-separated.
+    #[arg(long, value_delimiter = ',', default_value = "slalom,column-wise,slalom-faulty,column-wise-faulty")]
+    plans: Vec<String>,
+    /// World sizes: `A..B` or a comma-separated list.
+    #[arg(long, default_value = "3..10")]
+    sizes: String,
+    /// Pit counts, comma-separated.
+    #[arg(long, value_delimiter = ',', default_value = "0,1,5")]
+    pits: Vec<u32>,
+    /// Per-cell timeout in seconds.
+    #[arg(long, default_value_t = 600.0)]
+    timeout: f64,
+    #[arg(long, value_parser = ["md", "csv", "json"], default_value = "md")]
+    format: String,
+    /// Also draw time against world size (log scale), ours and the paper's, as SVG.
+    #[arg(long, value_name = "FILE")]
+    svg: Option<String>,
+    /// Where the plans are.
+    #[arg(long, default_value = "examples/wumpus")]
+    dir: String,
+    /// Also run each cell's plan under SBCL on every assignment of the world (brute force) and
+    /// print its time and the ratio to ours.
+    #[arg(long, value_parser = ["sbcl"])]
+    baseline: Option<String>,
+    /// Skip the baseline in cells with more assignments than this.
+    #[arg(long, value_name = "N", default_value_t = 2_000_000)]
+    baseline_bound: u64,
+    /// The SBCL prelude (`sbcl --script PRELUDE brute PLAN`).
+    #[arg(long, value_name = "FILE", default_value = "lisp/seecer-prelude.lisp")]
+    prelude: String,
+    /// Solver layers (as for `verify`).
+    #[arg(long, value_name = "LIST")]
+    solver_layers: Option<String>,
 }
 
 #[derive(Subcommand)]
@@ -81,28 +122,7 @@ enum Cmd {
         args: RunArgs,
     },
     /// Reproduce the paper's Table I on the Wumpus World plans.
-    Table {
-        /// Plans (files `DIR/PLAN.lisp`), comma-separated.
-        #[arg(long, value_delimiter = ',', default_value = "slalom,column-wise,slalom-faulty,column-wise-faulty")]
-        plans: Vec<String>,
-        /// World sizes: `A..B` or a comma-separated list.
-        #[arg(long, default_value = "3..10")]
-        sizes: String,
-        /// Pit counts, comma-separated.
-        #[arg(long, value_delimiter = ',', default_value = "0,1,5")]
-        pits: Vec<u32>,
-        /// Per-cell timeout in seconds.
-        #[arg(long, default_value_t = 600.0)]
-        timeout: f64,
-        #[arg(long, value_parser = ["md", "csv", "json"], default_value = "md")]
-        format: String,
-        /// Also draw time against world size (log scale), ours and the paper's, as SVG.
-        #[arg(long, value_name = "FILE")]
-        svg: Option<String>,
-        /// Where the plans are.
-        #[arg(long, default_value = "examples/wumpus")]
-        dir: String,
-    },
+    Table(TableArgs),
 }
 
 fn main() -> ExitCode {
@@ -124,9 +144,7 @@ fn main() -> ExitCode {
         Cmd::Run { file, args } => cmd_run(&file, &args),
         Cmd::Compile { plan, out } => cmd_compile(&plan, out.as_deref()),
         Cmd::Verify { plan, args } => cmd_verify(&plan, &args),
-        Cmd::Table { plans, sizes, pits, timeout, format, svg, dir } => {
-            cmd_table(&plans, &sizes, &pits, timeout, &format, svg.as_deref(), &dir)
-        }
+        Cmd::Table(t) => cmd_table(&t),
     });
     match worker.map(|h| h.join()) {
         Ok(Ok(code)) => ExitCode::from(code),
@@ -182,6 +200,10 @@ fn options(args: &RunArgs) -> Result<Options, String> {
             return Err(format!("--timeout must be a positive number of seconds, got {t}"));
         }
     }
+    let layers = match &args.solver_layers {
+        Some(l) => seecer::solver::Layers::parse(l).map_err(|e| format!("--solver-layers: {e}"))?,
+        None => seecer::solver::Layers::default(),
+    };
     let show = !args.json && std::io::stderr().is_terminal();
     let progress: Option<ProgressFn> = if show {
         Some(Box::new(|p: &Progress| {
@@ -208,6 +230,7 @@ fn options(args: &RunArgs) -> Result<Options, String> {
         .timeout(args.timeout)
         .first(args.first)
         .strategy(if args.strategy == "bfs" { Strategy::Bfs } else { Strategy::Dfs })
+        .solver_layers(layers)
         .progress(progress))
 }
 
@@ -325,16 +348,18 @@ fn parse_sizes(s: &str) -> Option<Vec<u32>> {
     s.split(',').map(|x| x.trim().parse().ok()).collect()
 }
 
-fn cmd_table(
-    plans: &[String],
-    sizes: &str,
-    pits: &[u32],
-    timeout: f64,
-    format: &str,
-    svg: Option<&str>,
-    dir: &str,
-) -> u8 {
+fn cmd_table(t: &TableArgs) -> u8 {
     use seecer::wumpus::Cell;
+    let (plans, sizes, pits, timeout, format, svg, dir) =
+        (&t.plans, t.sizes.as_str(), &t.pits, t.timeout, t.format.as_str(), t.svg.as_deref(), t.dir.as_str());
+    let layers = match t.solver_layers.as_deref().map(seecer::solver::Layers::parse) {
+        Some(Ok(l)) => l,
+        Some(Err(e)) => {
+            eprintln!("seecer: error: --solver-layers: {e}");
+            return 3;
+        }
+        None => seecer::solver::Layers::default(),
+    };
     let Some(sizes) = parse_sizes(sizes).filter(|s| !s.is_empty() && s.iter().all(|n| *n >= 1)) else {
         eprintln!("seecer: error: --sizes needs A..B or a list of sizes, got `{sizes}`");
         return 3;
@@ -369,10 +394,27 @@ fn cmd_table(
                     Ok(prog) => prog,
                     Err(c) => return c,
                 };
-                let opts =
-                    Options::default().max_steps(10_000_000).timeout(Some(timeout)).first(plan.ends_with("-faulty"));
+                let opts = Options::default()
+                    .max_steps(10_000_000)
+                    .timeout(Some(timeout))
+                    .first(plan.ends_with("-faulty"))
+                    .solver_layers(layers);
+                let measured = engine::reset_peak();
                 let r = engine::run(&prog, opts, &CancelToken::new());
+                let peak_bytes = if measured { engine::peak_bytes() } else { None };
                 let timed_out = matches!(r.reason, Some(engine::Incomplete::Timeout(_)));
+                let baseline = match &t.baseline {
+                    Some(_) if seecer::wumpus::assignments(n, k).is_some_and(|a| a <= t.baseline_bound) => {
+                        match seecer::wumpus::run_sbcl(&t.prelude, &p.plan, n, k) {
+                            Ok(b) => Some(b),
+                            Err(e) => {
+                                eprintln!("{}:1:1: error: the SBCL baseline failed: {e}", p.plan);
+                                return 3;
+                            }
+                        }
+                    }
+                    _ => None,
+                };
                 cells.push(Cell {
                     plan: plan.clone(),
                     size: n,
@@ -380,6 +422,8 @@ fn cmd_table(
                     time: (!timed_out).then_some(r.time.as_secs_f64()),
                     paths: r.paths,
                     verdict: r.verdict.as_str().to_string(),
+                    peak_bytes,
+                    baseline,
                 });
                 done += 1;
             }

@@ -167,6 +167,14 @@ pub fn to_json_with(prog: &Program, r: &RunResult, p: &dyn Presenter) -> Value {
             "model_hits": r.stats.solver.model_hits,
             "z3_checks": r.stats.solver.z3_checks,
             "z3_ms": r.stats.solver.z3_time.as_secs_f64() * 1000.0,
+            "without_z3": r.stats.solver.without_z3(),
+            "domain_unsat": r.stats.solver.domain_unsat,
+            "domain_sat": r.stats.solver.domain_sat,
+            "sliced": r.stats.solver.sliced,
+            "dropped_constraints": r.stats.solver.dropped,
+            "query_cache_hits": r.stats.solver.query_cache_hits,
+            "cex_unsat_hits": r.stats.solver.cex_unsat_hits,
+            "cex_sat_hits": r.stats.solver.cex_sat_hits,
         }),
     );
     Value::Object(o)
@@ -254,11 +262,12 @@ pub fn to_text_with(prog: &Program, r: &RunResult, p: &dyn Presenter, plan: Opti
         s.push_str(&format!("reason: {reason}\n"));
     }
     s.push_str(&format!(
-        "paths: {}, time: {:.1} ms, solver: {} queries ({} answered from models, {} Z3 checks)\n",
+        "paths: {}, time: {:.1} ms, solver: {} queries ({} answered from models, {} without Z3, {} Z3 checks)\n",
         r.paths,
         r.time.as_secs_f64() * 1000.0,
         r.stats.solver.queries,
         r.stats.solver.model_hits,
+        r.stats.solver.without_z3(),
         r.stats.solver.z3_checks
     ));
     s

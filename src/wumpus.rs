@@ -344,6 +344,56 @@ pub struct Cell {
     pub time: Option<f64>,
     pub paths: u64,
     pub verdict: String,
+    /// The process's peak resident memory during the cell, in bytes (where Linux tells).
+    pub peak_bytes: Option<u64>,
+    /// The SBCL brute-force baseline, if it was run.
+    pub baseline: Option<Baseline>,
+}
+
+/// Running the plan under SBCL on every assignment of the world's symbols.
+#[derive(Clone, Debug)]
+pub struct Baseline {
+    /// Assignments run, and how many were valid worlds (not pruned by an `assume`).
+    pub runs: u64,
+    pub worlds: u64,
+    /// Worlds where the plan violated a property.
+    pub violations: u64,
+    /// Wall time of the whole SBCL process (reading and compiling the plan included).
+    pub time: f64,
+}
+
+/// Runs `plan` under SBCL with `prelude`'s `brute` mode on a `size`×`size` world with `pits`
+/// pits, and reads its summary line.
+pub fn run_sbcl(prelude: &str, plan: &str, size: u32, pits: u32) -> Result<Baseline, String> {
+    let start = std::time::Instant::now();
+    let out = std::process::Command::new("sbcl")
+        .arg("--script")
+        .arg(prelude)
+        .arg("brute")
+        .arg(plan)
+        .arg(format!("world-size={size}"))
+        .arg(format!("pit-count={pits}"))
+        .stdin(std::process::Stdio::null())
+        .output()
+        .map_err(|e| format!("cannot run sbcl: {e}"))?;
+    let time = start.elapsed().as_secs_f64();
+    let text = String::from_utf8_lossy(&out.stdout);
+    let line = text.lines().find(|l| l.starts_with("RUNS ")).ok_or_else(|| {
+        format!("sbcl printed no summary ({}): {}", out.status, String::from_utf8_lossy(&out.stderr).trim())
+    })?;
+    let words: Vec<&str> = line.split_whitespace().collect();
+    let field = |name: &str| -> Result<u64, String> {
+        let i = words.iter().position(|w| *w == name).ok_or_else(|| format!("no {name} in `{line}`"))?;
+        words.get(i + 1).and_then(|v| v.parse().ok()).ok_or_else(|| format!("bad {name} in `{line}`"))
+    };
+    let (runs, ok, violations) = (field("RUNS")?, field("OK")?, field("VIOLATIONS")?);
+    Ok(Baseline { runs, worlds: ok + violations, violations, time })
+}
+
+/// The number of assignments the brute force runs through: every sym (Wumpus, gold, each
+/// pit; x and y) over the `size` rooms of a row.
+pub fn assignments(size: u32, pits: u32) -> Option<u64> {
+    (size as u64).checked_pow(2 * (pits + 2))
 }
 
 /// Human-readable seconds as the paper writes them (`1s`, `2m`, `3h49m`), but more precise
@@ -418,6 +468,31 @@ pub fn markdown(cells: &[Cell], timeout: f64) -> String {
                     let _ = write!(s, " {ours} ({theirs}) |");
                 }
             }
+            if mine.iter().any(|c| c.baseline.is_some()) {
+                let _ = write!(s, "\n| | SBCL |");
+                for n in &sizes {
+                    let cell = match get(*n) {
+                        Some(Cell { baseline: Some(b), time, .. }) => match time {
+                            Some(t) if *t > 0.0 => {
+                                format!("{} ({} worlds, {:.1}×)", fmt_time(b.time), b.worlds, b.time / t)
+                            }
+                            _ => format!("{} ({} worlds)", fmt_time(b.time), b.worlds),
+                        },
+                        _ => "—".into(),
+                    };
+                    let _ = write!(s, " {cell} |");
+                }
+            }
+            if mine.iter().any(|c| c.peak_bytes.is_some()) {
+                let _ = write!(s, "\n| | MiB |");
+                for n in &sizes {
+                    let cell = match get(*n).and_then(|c| c.peak_bytes) {
+                        Some(b) => format!("{}", b >> 20),
+                        None => "—".into(),
+                    };
+                    let _ = write!(s, " {cell} |");
+                }
+            }
             let _ = write!(s, "\n| | #P |");
             for n in &sizes {
                 let ours = match get(*n) {
@@ -440,11 +515,18 @@ pub fn markdown(cells: &[Cell], timeout: f64) -> String {
         s.push('\n');
     }
     s.push_str("Ours, with the paper's figure in parentheses (T: time, #P: paths; TO: timeout).\n");
+    if cells.iter().any(|c| c.baseline.is_some()) {
+        s.push_str(
+            "SBCL: the plan run under SBCL on every assignment of the world's symbols (valid worlds counted), \
+             and that time over ours (above 1: seecer is faster). MiB: peak resident memory.\n",
+        );
+    }
     s
 }
 
 pub fn csv(cells: &[Cell]) -> String {
-    let mut s = String::from("plan,size,pits,verdict,time_s,paths,paper_time_s,paper_paths\n");
+    let mut s =
+        String::from("plan,size,pits,verdict,time_s,paths,paper_time_s,paper_paths,peak_mib,sbcl_time_s,sbcl_worlds\n");
     for c in cells {
         let (pt, pp) = match paper(&c.plan, c.pits, c.size) {
             Some(Some((t, p))) => (t.to_string(), p.to_string()),
@@ -452,7 +534,16 @@ pub fn csv(cells: &[Cell]) -> String {
             None => (String::new(), String::new()),
         };
         let t = c.time.map(|t| format!("{t:.3}")).unwrap_or_else(|| "TO".into());
-        let _ = writeln!(s, "{},{},{},{},{},{},{},{}", c.plan, c.size, c.pits, c.verdict, t, c.paths, pt, pp);
+        let mem = c.peak_bytes.map(|b| (b >> 20).to_string()).unwrap_or_default();
+        let (bt, bw) = match &c.baseline {
+            Some(b) => (format!("{:.3}", b.time), b.worlds.to_string()),
+            None => (String::new(), String::new()),
+        };
+        let _ = writeln!(
+            s,
+            "{},{},{},{},{},{},{},{},{},{},{}",
+            c.plan, c.size, c.pits, c.verdict, t, c.paths, pt, pp, mem, bt, bw
+        );
     }
     s
 }
@@ -467,6 +558,10 @@ pub fn json(cells: &[Cell]) -> serde_json::Value {
                     "plan": c.plan, "size": c.size, "pits": c.pits, "verdict": c.verdict,
                     "time_s": c.time, "paths": c.paths,
                     "paper_time_s": paper.map(|p| p.0), "paper_paths": paper.map(|p| p.1),
+                    "peak_bytes": c.peak_bytes,
+                    "sbcl": c.baseline.as_ref().map(|b| serde_json::json!({
+                        "time_s": b.time, "runs": b.runs, "worlds": b.worlds, "violations": b.violations,
+                    })),
                 })
             })
             .collect(),

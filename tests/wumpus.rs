@@ -221,7 +221,10 @@ fn cli_verify_prints_trace_and_world_and_table_runs() {
         .output()
         .unwrap();
     let s = String::from_utf8_lossy(&out.stdout);
-    assert!(s.starts_with("plan,size,pits,verdict,time_s,paths,paper_time_s,paper_paths\nslalom,3,0,verified,"), "{s}");
+    assert!(
+        s.starts_with("plan,size,pits,verdict,time_s,paths,paper_time_s,paper_paths,peak_mib,sbcl_time_s,sbcl_worlds\nslalom,3,0,verified,"),
+        "{s}"
+    );
 }
 
 #[test]

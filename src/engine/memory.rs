@@ -14,6 +14,20 @@ pub fn resident_bytes() -> Option<u64> {
     Some(pages * page_size())
 }
 
+/// Resets the process's peak resident set size (`VmHWM`), so that [`peak_bytes`] measures
+/// from now on; false where the kernel does not support it.
+pub fn reset_peak() -> bool {
+    std::fs::write("/proc/self/clear_refs", "5").is_ok()
+}
+
+/// The peak resident set size in bytes since the process started or the last [`reset_peak`].
+pub fn peak_bytes() -> Option<u64> {
+    let status = std::fs::read_to_string("/proc/self/status").ok()?;
+    let kib: u64 =
+        status.lines().find_map(|l| l.strip_prefix("VmHWM:"))?.trim().trim_end_matches("kB").trim().parse().ok()?;
+    Some(kib * 1024)
+}
+
 /// The page size, learnt once by comparing `statm` (pages) with `VmRSS` of
 /// `/proc/self/status` (KiB); 4 KiB if that fails.
 fn page_size() -> u64 {

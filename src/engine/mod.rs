@@ -10,6 +10,7 @@ pub mod format;
 pub use builtins::{format_string, BUILTINS};
 mod interp;
 mod memory;
+pub use memory::{peak_bytes, reset_peak};
 pub mod observer;
 pub mod searcher;
 pub mod state;
@@ -231,6 +232,8 @@ pub struct Options {
     pub progress: Option<ProgressFn>,
     /// A function whose calls are recorded for violation traces (for plans: `perform`).
     pub trace: Option<String>,
+    /// The solver layers [`run`] stacks in front of Z3.
+    pub solver_layers: crate::solver::Layers,
 }
 
 /// Default bounds: generous for real plans, and together well under the machine's memory.
@@ -252,6 +255,7 @@ impl Default for Options {
             strategy: Strategy::Dfs,
             progress: None,
             trace: None,
+            solver_layers: crate::solver::Layers::default(),
         }
     }
 }
@@ -297,11 +301,15 @@ impl Options {
         self.trace = f;
         self
     }
+    pub fn solver_layers(mut self, l: crate::solver::Layers) -> Self {
+        self.solver_layers = l;
+        self
+    }
 }
 
 /// Explores every path of `prog` with the default solver stack.
 pub fn run(prog: &Program, opts: Options, cancel: &CancelToken) -> RunResult {
-    let mut solver = crate::solver::default_solver(cancel);
+    let mut solver = crate::solver::stack(opts.solver_layers, cancel);
     run_with(prog, opts, cancel, &mut solver)
 }
 

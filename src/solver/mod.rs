@@ -1,11 +1,22 @@
 //! The solver stack: path conditions, the query interface the engine sees, and the backends
 //! behind it. The engine asks one question, "is `pc ∧ q` satisfiable, and if so give me a
-//! model", through [`Solver`]; the layers answer it as cheaply as they can:
-//! [`ModelReuse`] (is the candidate model already a witness?), then [`Z3Solver`] (incremental:
-//! it keeps the current path's constraints asserted and only pushes and pops the difference).
+//! model", through [`Solver`]; the layers answer it as cheaply as they can, each one a
+//! [`Solver`] wrapping the next (KLEE's solver chain), each one switchable ([`Layers`]):
+//! [`ModelReuse`] (is the candidate model already a witness?), [`Domain`] (enumeration over a
+//! few bounded variables), [`Independence`] (only the constraints sharing variables with the
+//! query), [`Caches`] (query cache and counterexample cache), then [`Z3Solver`] (incremental:
+//! it keeps the current path's constraints asserted and only pushes and pops the difference;
+//! optionally it names each constraint so that an `unsat` answer comes with a core).
 
+mod cache;
+mod domain;
+mod independence;
+mod vars;
 mod z3backend;
 
+pub use cache::Caches;
+pub use domain::Domain;
+pub use independence::Independence;
 pub use z3backend::Z3Solver;
 
 use crate::term::{eval_bool, Model, Term};
@@ -108,6 +119,23 @@ pub struct SolverStats {
     /// Calls to Z3's `check`.
     pub z3_checks: u64,
     pub z3_time: std::time::Duration,
+    /// Queries the domain layer answered `unsat` / `sat`.
+    pub domain_unsat: u64,
+    pub domain_sat: u64,
+    /// Queries independence sent on with fewer constraints, and the constraints it dropped.
+    pub sliced: u64,
+    pub dropped: u64,
+    /// Queries answered by the query cache, and by the counterexample cache.
+    pub query_cache_hits: u64,
+    pub cex_unsat_hits: u64,
+    pub cex_sat_hits: u64,
+}
+
+impl SolverStats {
+    /// Queries some layer answered before Z3.
+    pub fn without_z3(&self) -> u64 {
+        self.queries.saturating_sub(self.z3_checks)
+    }
 }
 
 /// A satisfiability oracle for `pc ∧ q`.
@@ -115,6 +143,107 @@ pub trait Solver {
     /// Is `pc ∧ q` satisfiable? `hint` is a model known to satisfy `pc` (or `None`).
     fn check(&mut self, pc: &PathCond, q: &Term, hint: Option<&Arc<Model>>) -> SatResult;
     fn stats(&self) -> SolverStats;
+    /// After an `Unsat` answer: term ids of constraints (and possibly `q`) that are already
+    /// unsatisfiable together, if this solver knows such a core. Taken once.
+    fn take_core(&mut self) -> Option<Vec<u64>> {
+        None
+    }
+}
+
+impl<S: Solver + ?Sized> Solver for Box<S> {
+    fn check(&mut self, pc: &PathCond, q: &Term, hint: Option<&Arc<Model>>) -> SatResult {
+        (**self).check(pc, q, hint)
+    }
+    fn stats(&self) -> SolverStats {
+        (**self).stats()
+    }
+    fn take_core(&mut self) -> Option<Vec<u64>> {
+        (**self).take_core()
+    }
+}
+
+/// Which layers of the stack are on. Every layer answers only what it can prove, so each
+/// combination gives the same verdicts; they differ in how many queries reach Z3.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Layers {
+    pub domain: bool,
+    pub independence: bool,
+    pub query_cache: bool,
+    pub cex_cache: bool,
+    /// Z3 names each path constraint so that `unsat` comes with a core (for the cex cache).
+    pub cores: bool,
+}
+
+impl Layers {
+    pub const NAMES: [&'static str; 5] = ["domain", "independence", "query-cache", "cex-cache", "cores"];
+
+    pub fn all() -> Layers {
+        Layers { domain: true, independence: true, query_cache: true, cex_cache: true, cores: true }
+    }
+    pub fn none() -> Layers {
+        Layers { domain: false, independence: false, query_cache: false, cex_cache: false, cores: false }
+    }
+
+    fn flag(&mut self, name: &str) -> Option<&mut bool> {
+        Some(match name {
+            "domain" => &mut self.domain,
+            "independence" => &mut self.independence,
+            "query-cache" => &mut self.query_cache,
+            "cex-cache" => &mut self.cex_cache,
+            "cores" => &mut self.cores,
+            _ => return None,
+        })
+    }
+
+    /// `all`, `none`, or a comma-separated list of layer names, each optionally prefixed with
+    /// `-` to turn it off (`all,-cex-cache`); items apply left to right, from `none`.
+    pub fn parse(s: &str) -> Result<Layers, String> {
+        let mut l = Layers::none();
+        for item in s.split(',').map(str::trim).filter(|i| !i.is_empty()) {
+            match item {
+                "all" => l = Layers::all(),
+                "none" => l = Layers::none(),
+                _ => {
+                    let (on, name) = match item.strip_prefix('-') {
+                        Some(n) => (false, n),
+                        None => (true, item),
+                    };
+                    match l.flag(name) {
+                        Some(f) => *f = on,
+                        None => {
+                            return Err(format!(
+                                "unknown solver layer `{name}` (known: all, none, {})",
+                                Layers::NAMES.join(", ")
+                            ))
+                        }
+                    }
+                }
+            }
+        }
+        Ok(l)
+    }
+
+    /// The names of the layers that are on, comma-separated (`none` if none).
+    pub fn describe(&self) -> String {
+        let mut c = *self;
+        let on: Vec<&str> = Layers::NAMES.iter().copied().filter(|n| c.flag(n).is_some_and(|f| *f)).collect();
+        if on.is_empty() {
+            "none".into()
+        } else {
+            on.join(",")
+        }
+    }
+}
+
+impl Default for Layers {
+    /// Every layer, unless the environment variable `SEECER_SOLVER_LAYERS` says otherwise (in
+    /// [`Layers::parse`]'s syntax): that is how the differential suites run with layers off.
+    fn default() -> Layers {
+        match std::env::var("SEECER_SOLVER_LAYERS") {
+            Ok(s) => Layers::parse(&s).unwrap_or_else(|e| panic!("SEECER_SOLVER_LAYERS: {e}")),
+            Err(_) => Layers::all(),
+        }
+    }
 }
 
 /// Answers a query from the caller's model when that model already satisfies `q`: the model
@@ -162,7 +291,22 @@ impl<S: Solver> Solver for ModelReuse<S> {
     }
 }
 
-/// The default stack: model reuse in front of incremental Z3.
-pub fn default_solver(cancel: &crate::cancel::CancelToken) -> ModelReuse<Z3Solver> {
-    ModelReuse::new(Z3Solver::new(cancel))
+/// The stack with the given layers on: model reuse, domain, independence, caches, Z3.
+pub fn stack(layers: Layers, cancel: &crate::cancel::CancelToken) -> ModelReuse<Box<dyn Solver>> {
+    let mut s: Box<dyn Solver> = Box::new(Z3Solver::with_cores(cancel, layers.cores && layers.cex_cache));
+    if layers.query_cache || layers.cex_cache {
+        s = Box::new(Caches::new(s, layers.query_cache, layers.cex_cache));
+    }
+    if layers.independence {
+        s = Box::new(Independence::new(s));
+    }
+    if layers.domain {
+        s = Box::new(Domain::new(s));
+    }
+    ModelReuse::new(s)
+}
+
+/// The default stack ([`Layers::default`]).
+pub fn default_solver(cancel: &crate::cancel::CancelToken) -> ModelReuse<Box<dyn Solver>> {
+    stack(Layers::default(), cancel)
 }

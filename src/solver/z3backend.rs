@@ -53,6 +53,11 @@ pub struct Z3Solver {
     poisoned: FxHashSet<u64>,
     /// Term ids of the constraints asserted, one per push level.
     stack: Vec<u64>,
+    /// With cores: each level's constraint is asserted as `lit ⇒ c` and `lit` is passed as an
+    /// assumption, so an `unsat` answer names the constraints it needed.
+    cores: bool,
+    lits: Vec<Bool>,
+    core: Option<Vec<u64>>,
     cancel: CancelToken,
     slot: usize,
     stats: SolverStats,
@@ -60,6 +65,11 @@ pub struct Z3Solver {
 
 impl Z3Solver {
     pub fn new(cancel: &CancelToken) -> Z3Solver {
+        Z3Solver::with_cores(cancel, false)
+    }
+
+    /// `cores`: track constraints so that [`Solver::take_core`] answers after `unsat`.
+    pub fn with_cores(cancel: &CancelToken, cores: bool) -> Z3Solver {
         let ctx = z3::Context::thread_local();
         let raw = SendCtx(ctx.get_z3_context());
         let slot = cancel.register(Box::new(move || raw.interrupt()));
@@ -70,6 +80,9 @@ impl Z3Solver {
             vars: FxHashMap::default(),
             poisoned: FxHashSet::default(),
             stack: Vec::new(),
+            cores,
+            lits: Vec::new(),
+            core: None,
             cancel: cancel.clone(),
             slot,
             stats: SolverStats::default(),
@@ -351,6 +364,7 @@ fn floor_div(a: &Int, b: &Int) -> Int {
 
 impl Solver for Z3Solver {
     fn check(&mut self, pc: &PathCond, q: &Term, _hint: Option<&Arc<Model>>) -> SatResult {
+        self.core = None;
         if self.cancel.is_cancelled() {
             return SatResult::Unknown("cancelled".into());
         }
@@ -359,11 +373,18 @@ impl Solver for Z3Solver {
         if self.stack.len() > common {
             self.solver.pop((self.stack.len() - common) as u32);
             self.stack.truncate(common);
+            self.lits.truncate(common.min(self.lits.len()));
         }
         for c in &cs[common..] {
             self.solver.push();
             let z = self.tr_bool(c);
-            self.solver.assert(&z);
+            if self.cores {
+                let lit = Bool::fresh_const("seecer-track");
+                self.solver.assert(lit.implies(&z));
+                self.lits.push(lit);
+            } else {
+                self.solver.assert(&z);
+            }
             self.stack.push(c.id());
         }
         let zq = self.tr_bool(q);
@@ -373,7 +394,13 @@ impl Solver for Z3Solver {
             return SatResult::Unknown("a term the Z3 backend cannot translate faithfully".into());
         }
         let start = Instant::now();
-        let r = self.solver.check_assumptions(&[zq]);
+        let r = if self.cores {
+            let mut a = self.lits.clone();
+            a.push(zq.clone());
+            self.solver.check_assumptions(&a)
+        } else {
+            self.solver.check_assumptions(std::slice::from_ref(&zq))
+        };
         self.stats.z3_checks += 1;
         self.stats.z3_time += start.elapsed();
         match r {
@@ -383,7 +410,21 @@ impl Solver for Z3Solver {
                     "the solver's model has a value seecer cannot represent (an irrational number?)".into(),
                 ),
             },
-            z3::SatResult::Unsat => SatResult::Unsat,
+            z3::SatResult::Unsat => {
+                if self.cores {
+                    let raw: Vec<_> = self.solver.get_unsat_core().iter().map(|b| b.get_z3_ast()).collect();
+                    let mut core = Vec::with_capacity(raw.len());
+                    for a in raw {
+                        if a == zq.get_z3_ast() {
+                            core.push(q.id());
+                        } else if let Some(i) = self.lits.iter().position(|l| l.get_z3_ast() == a) {
+                            core.push(self.stack[i]);
+                        }
+                    }
+                    self.core = Some(core);
+                }
+                SatResult::Unsat
+            }
             z3::SatResult::Unknown => {
                 SatResult::Unknown(self.solver.get_reason_unknown().unwrap_or_else(|| "unknown".into()))
             }
@@ -392,6 +433,10 @@ impl Solver for Z3Solver {
 
     fn stats(&self) -> SolverStats {
         self.stats.clone()
+    }
+
+    fn take_core(&mut self) -> Option<Vec<u64>> {
+        self.core.take()
     }
 }
 
