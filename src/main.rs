@@ -47,6 +47,9 @@ struct RunArgs {
     /// (domain, independence, query-cache, cex-cache, cores).
     #[arg(long, value_name = "LIST")]
     solver_layers: Option<String>,
+    /// Worker threads (default: the machine's cores; depth-first search only).
+    #[arg(long, value_name = "N")]
+    jobs: Option<usize>,
 }
 
 #[derive(clap::Args, Clone)]
@@ -96,6 +99,9 @@ struct TableArgs {
     /// Solver layers (as for `verify`).
     #[arg(long, value_name = "LIST")]
     solver_layers: Option<String>,
+    /// Worker threads per cell (as for `verify`).
+    #[arg(long, value_name = "N")]
+    jobs: Option<usize>,
 }
 
 #[derive(Subcommand)]
@@ -231,6 +237,7 @@ fn options(args: &RunArgs) -> Result<Options, String> {
         .first(args.first)
         .strategy(if args.strategy == "bfs" { Strategy::Bfs } else { Strategy::Dfs })
         .solver_layers(layers)
+        .jobs(args.jobs.unwrap_or_else(engine::default_jobs))
         .progress(progress))
 }
 
@@ -398,7 +405,8 @@ fn cmd_table(t: &TableArgs) -> u8 {
                     .max_steps(10_000_000)
                     .timeout(Some(timeout))
                     .first(plan.ends_with("-faulty"))
-                    .solver_layers(layers);
+                    .solver_layers(layers)
+                    .jobs(t.jobs.unwrap_or_else(engine::default_jobs));
                 let measured = engine::reset_peak();
                 let r = engine::run(&prog, opts, &CancelToken::new());
                 let peak_bytes = if measured { engine::peak_bytes() } else { None };

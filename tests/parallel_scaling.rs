@@ -29,9 +29,30 @@ fn cpu() -> f64 {
     ticks / 100.0
 }
 
+/// CPU-bound work that shares nothing: the machine's own two-thread scaling, to compare with.
+fn spin() -> u64 {
+    let mut x: u64 = 1;
+    for i in 0..150_000_000u64 {
+        x = x.wrapping_mul(6364136223846793005).wrapping_add(i);
+    }
+    std::hint::black_box(x)
+}
+
 #[test]
 #[ignore]
 fn one_against_two_threads() {
+    for round in 0..2 {
+        let w0 = Instant::now();
+        spin();
+        let one = w0.elapsed().as_secs_f64();
+        let w0 = Instant::now();
+        let hs: Vec<_> = (0..2).map(|_| std::thread::spawn(spin)).collect();
+        for h in hs {
+            h.join().unwrap();
+        }
+        let two = w0.elapsed().as_secs_f64();
+        println!("control {round}: one {one:.3} s, two {two:.3} s wall (ratio {:.2})", two / one);
+    }
     let n: u32 = std::env::var("SIZE").ok().and_then(|s| s.parse().ok()).unwrap_or(5);
     let prog = std::sync::Arc::new(slalom(n, 0));
     let run = |p: &seecer::ipvl::Program| engine::run(p, Options::default(), &CancelToken::new()).verdict;

@@ -48,6 +48,8 @@ pub struct Executor<'a> {
     solver: &'a mut dyn Solver,
     syms: Vec<(Arc<str>, SymType)>,
     reported: FxHashSet<(ViolationKind, Loc)>,
+    /// With `--jobs`: what the workers share (violations reported, the stop flag).
+    shared: Option<&'a super::parallel::Shared>,
     pub violations: Vec<Violation>,
     pub paths: u64,
     ended: u64,
@@ -84,6 +86,7 @@ impl<'a> Executor<'a> {
             solver,
             syms: prog.syms(),
             reported: FxHashSet::default(),
+            shared: None,
             violations: Vec::new(),
             paths: 0,
             ended: 0,
@@ -99,7 +102,36 @@ impl<'a> Executor<'a> {
     }
 
     pub fn stopped(&self) -> bool {
-        self.stop || self.cancel.is_cancelled()
+        self.stop || self.cancel.is_cancelled() || self.shared.is_some_and(|s| s.stopped())
+    }
+
+    /// Makes this executor one of several workers of a run (see `parallel`).
+    pub(super) fn share(&mut self, shared: &'a super::parallel::Shared) {
+        self.shared = Some(shared);
+    }
+
+    /// Has any worker reported a violation of `kind` at `loc`?
+    fn was_reported(&self, key: &(ViolationKind, Loc)) -> bool {
+        match self.shared {
+            Some(s) => s.was_reported(key),
+            None => self.reported.contains(key),
+        }
+    }
+
+    /// Claims the report of `kind` at `loc`; false if it was reported already.
+    fn claim_report(&mut self, key: (ViolationKind, Loc)) -> bool {
+        match self.shared {
+            Some(s) => s.claim_report(key),
+            None => self.reported.insert(key),
+        }
+    }
+
+    /// Stops this run (every worker of it).
+    fn stop_run(&mut self) {
+        self.stop = true;
+        if let Some(s) = self.shared {
+            s.stop();
+        }
     }
 
     /// Records that exploration is incomplete; the first reason wins.
@@ -150,7 +182,7 @@ impl<'a> Executor<'a> {
     fn run_until_exit(&mut self, st: &mut State) -> Exit {
         self.end = None;
         loop {
-            if self.stop {
+            if self.stop || self.shared.is_some_and(|s| s.stopped()) {
                 return Exit::End;
             }
             if self.cancel.is_cancelled() {
@@ -204,7 +236,7 @@ impl<'a> Executor<'a> {
         match super::memory::resident_bytes() {
             Some(b) if b > self.max_memory => {
                 self.incomplete(Incomplete::MaxMemory(self.max_memory));
-                self.stop = true;
+                self.stop_run();
                 true
             }
             _ => false,
@@ -459,13 +491,15 @@ impl<'a> Executor<'a> {
             return true;
         }
         let loc = self.prog.body(st.func)[st.ip].loc;
-        if !self.reported.contains(&(kind, loc)) {
+        if !self.was_reported(&(kind, loc)) {
             match self.solver.check(&st.pc, &Term::not(&ok), Some(&st.model)) {
                 SatResult::Sat(m) => {
                     let cond = st.pc.and(Term::not(&ok)).conjunction();
-                    self.report(st, kind, message.to_string(), &m, cond);
-                    // The violating half ends here; this state goes on under `ok`.
-                    self.paths += 1;
+                    // The violating half ends here (unless another worker just reported the
+                    // same violation); this state goes on under `ok`.
+                    if self.report(st, kind, message.to_string(), &m, cond) {
+                        self.paths += 1;
+                    }
                     if self.stop {
                         self.end = Some(PathEnd::Violated);
                         return false;
@@ -554,16 +588,19 @@ impl<'a> Executor<'a> {
     pub(super) fn error(&mut self, st: &State, kind: ViolationKind, message: String) {
         let model = st.model.clone();
         let loc = self.prog.body(st.func)[st.ip].loc;
-        if !self.reported.contains(&(kind, loc)) {
+        if !self.was_reported(&(kind, loc)) {
             self.report(st, kind, message, &model, st.pc.conjunction());
         }
         self.end_path(PathEnd::Violated);
     }
 
-    fn report(&mut self, st: &State, kind: ViolationKind, message: String, model: &Model, condition: Term) {
+    /// Records a violation; false if it had been reported already (by another worker).
+    fn report(&mut self, st: &State, kind: ViolationKind, message: String, model: &Model, condition: Term) -> bool {
         let prog = self.prog;
         let loc = prog.body(st.func)[st.ip].loc;
-        self.reported.insert((kind, loc));
+        if !self.claim_report((kind, loc)) {
+            return false;
+        }
         let fname = |f: Option<FuncId>| match f {
             None => "<top>".to_string(),
             Some(i) => prog.functions[i].display.as_deref().unwrap_or(prog.name(prog.functions[i].name)).to_string(),
@@ -609,8 +646,9 @@ impl<'a> Executor<'a> {
         globals.sort_by(|a, b| prog.source_name(a.0).cmp(prog.source_name(b.0)));
         self.violations.push(Violation { kind, loc, message, counterexample: cex, stack, trace, condition, globals });
         if self.first {
-            self.stop = true;
+            self.stop_run();
         }
+        true
     }
 
     // ----- expressions -----

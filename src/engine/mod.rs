@@ -12,6 +12,7 @@ mod interp;
 mod memory;
 pub use memory::{peak_bytes, reset_peak};
 pub mod observer;
+mod parallel;
 pub mod searcher;
 pub mod state;
 mod strings;
@@ -234,6 +235,18 @@ pub struct Options {
     pub trace: Option<String>,
     /// The solver layers [`run`] stacks in front of Z3.
     pub solver_layers: crate::solver::Layers,
+    /// Worker threads [`run`] explores with (depth-first only; 1 explores sequentially).
+    pub jobs: usize,
+}
+
+/// The default number of workers: `SEECER_JOBS` if set (how the differential suites run with
+/// one and with several), else the machine's cores.
+pub fn default_jobs() -> usize {
+    std::env::var("SEECER_JOBS")
+        .ok()
+        .and_then(|s| s.parse().ok())
+        .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()))
+        .max(1)
 }
 
 /// Default bounds: generous for real plans, and together well under the machine's memory.
@@ -256,6 +269,7 @@ impl Default for Options {
             progress: None,
             trace: None,
             solver_layers: crate::solver::Layers::default(),
+            jobs: default_jobs(),
         }
     }
 }
@@ -305,10 +319,23 @@ impl Options {
         self.solver_layers = l;
         self
     }
+    pub fn jobs(mut self, n: usize) -> Self {
+        self.jobs = n.max(1);
+        self
+    }
 }
 
-/// Explores every path of `prog` with the default solver stack.
-pub fn run(prog: &Program, opts: Options, cancel: &CancelToken) -> RunResult {
+/// Explores every path of `prog` with the options' solver stack, on `opts.jobs` workers.
+pub fn run(prog: &Program, mut opts: Options, cancel: &CancelToken) -> RunResult {
+    if opts.jobs > 1 && opts.strategy == Strategy::Dfs {
+        let start = Instant::now();
+        if let Some(t) = opts.timeout {
+            cancel.stop_after(t);
+        }
+        let progress = opts.progress.take();
+        let finished = parallel::run(prog, &opts, cancel, opts.jobs, progress, start);
+        return conclude(finished, &opts, cancel, start);
+    }
     let mut solver = crate::solver::stack(opts.solver_layers, cancel);
     run_with(prog, opts, cancel, &mut solver)
 }
@@ -372,14 +399,18 @@ pub fn run_observed(
             }
         }
     }
-    if cancel.is_cancelled() && ex.reason.is_none() {
-        ex.incomplete(match cancel.reason() {
+    drop(searcher);
+    conclude(ex.finish(), &opts, cancel, start)
+}
+
+/// The run's result from what the executor (or the workers) found.
+fn conclude(mut finished: interp::Finished, opts: &Options, cancel: &CancelToken, start: Instant) -> RunResult {
+    if cancel.is_cancelled() && finished.reason.is_none() {
+        finished.reason = Some(match cancel.reason() {
             Some(StopReason::Timeout) => Incomplete::Timeout(opts.timeout.unwrap_or(0.0)),
             _ => Incomplete::Cancelled,
         });
     }
-    drop(searcher);
-    let finished = ex.finish();
     let verdict = if !finished.violations.is_empty() {
         Verdict::Violated
     } else if finished.reason.is_some() {

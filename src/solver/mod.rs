@@ -132,6 +132,21 @@ pub struct SolverStats {
 }
 
 impl SolverStats {
+    /// Adds another solver's counts (the workers of a parallel run).
+    pub fn add(&mut self, o: &SolverStats) {
+        self.queries += o.queries;
+        self.model_hits += o.model_hits;
+        self.z3_checks += o.z3_checks;
+        self.z3_time += o.z3_time;
+        self.domain_unsat += o.domain_unsat;
+        self.domain_sat += o.domain_sat;
+        self.sliced += o.sliced;
+        self.dropped += o.dropped;
+        self.query_cache_hits += o.query_cache_hits;
+        self.cex_unsat_hits += o.cex_unsat_hits;
+        self.cex_sat_hits += o.cex_sat_hits;
+    }
+
     /// Queries some layer answered before Z3.
     pub fn without_z3(&self) -> u64 {
         self.queries.saturating_sub(self.z3_checks)

@@ -1,0 +1,215 @@
+//! `--jobs N`: N workers explore one program's paths, each with its own executor and solver
+//! stack (Z3 contexts are per thread), sharing the frontier by work stealing: a worker pushes
+//! and pops its own states depth-first, and when it has none takes the oldest state of
+//! another worker (the shallowest, so the largest piece of work).
+//!
+//! What must not depend on the number of workers: the verdict and the set of violations.
+//! Workers share the set of violations reported (so one site is reported once, by whichever
+//! worker gets there first) and a stop flag (`--first`, `--max-paths`, memory); the path
+//! count is the same because a reported site is counted once either way.
+
+use super::interp::{Executor, Exit, Finished};
+use super::state::State;
+use super::{Incomplete, Options, Progress, ViolationKind};
+use crate::cancel::CancelToken;
+use crate::ipvl::{Loc, Program};
+use parking_lot::Mutex;
+use rustc_hash::FxHashSet;
+use std::collections::VecDeque;
+use std::sync::atomic::{AtomicBool, AtomicU64, AtomicUsize, Ordering};
+use std::time::{Duration, Instant};
+
+/// What the workers of one run share besides the frontier.
+#[derive(Default)]
+pub struct Shared {
+    reported: Mutex<FxHashSet<(ViolationKind, Loc)>>,
+    stop: AtomicBool,
+}
+
+impl Shared {
+    pub fn was_reported(&self, key: &(ViolationKind, Loc)) -> bool {
+        self.reported.lock().contains(key)
+    }
+    pub fn claim_report(&self, key: (ViolationKind, Loc)) -> bool {
+        self.reported.lock().insert(key)
+    }
+    pub fn stop(&self) {
+        self.stop.store(true, Ordering::Relaxed)
+    }
+    pub fn stopped(&self) -> bool {
+        self.stop.load(Ordering::Relaxed)
+    }
+}
+
+/// One deque per worker. `pending` counts states waiting or being run: the run is over when
+/// it reaches zero (a state being run may still fork).
+struct Frontier {
+    queues: Vec<Mutex<VecDeque<State>>>,
+    pending: AtomicUsize,
+    waiting: AtomicUsize,
+}
+
+impl Frontier {
+    fn push(&self, w: usize, s: State) {
+        self.waiting.fetch_add(1, Ordering::Relaxed);
+        self.queues[w].lock().push_back(s);
+    }
+
+    fn pop(&self, w: usize) -> Option<State> {
+        let n = self.queues.len();
+        let own = self.queues[w].lock().pop_back();
+        let s = own.or_else(|| (1..n).find_map(|k| self.queues[(w + k) % n].lock().pop_front()))?;
+        self.waiting.fetch_sub(1, Ordering::Relaxed);
+        Some(s)
+    }
+}
+
+/// Explores `prog` with `jobs` workers; the caller has set up the timeout.
+pub(super) fn run(
+    prog: &Program,
+    opts: &Options,
+    cancel: &CancelToken,
+    jobs: usize,
+    mut progress: Option<super::ProgressFn>,
+    start: Instant,
+) -> Finished {
+    let shared = Shared::default();
+    let frontier = Frontier {
+        queues: (0..jobs).map(|_| Mutex::new(VecDeque::new())).collect(),
+        pending: AtomicUsize::new(1),
+        waiting: AtomicUsize::new(0),
+    };
+    frontier.push(0, State::initial());
+    let paths = AtomicU64::new(0);
+    let violations = AtomicUsize::new(0);
+    let results: Vec<Finished> = std::thread::scope(|scope| {
+        let (shared, frontier, paths, violations) = (&shared, &frontier, &paths, &violations);
+        let handles: Vec<_> = (1..jobs)
+            .map(|w| {
+                let o = copy(opts);
+                scope.spawn(move || worker(w, prog, &o, cancel, shared, frontier, paths, violations, None))
+            })
+            .collect();
+        let p = progress.as_mut().map(|p| (p, start));
+        let mut out = vec![worker(0, prog, opts, cancel, shared, frontier, paths, violations, p)];
+        for h in handles {
+            match h.join() {
+                Ok(f) => out.push(f),
+                Err(e) => std::panic::resume_unwind(e),
+            }
+        }
+        out
+    });
+    merge(results)
+}
+
+/// A worker's own copy of the options (they hold the progress callback, which stays with the
+/// calling thread).
+fn copy(o: &Options) -> Options {
+    Options {
+        max_paths: o.max_paths,
+        max_steps: o.max_steps,
+        max_depth: o.max_depth,
+        max_frontier: o.max_frontier,
+        max_memory: o.max_memory,
+        timeout: o.timeout,
+        first: o.first,
+        strategy: o.strategy,
+        progress: None,
+        trace: o.trace.clone(),
+        solver_layers: o.solver_layers,
+        jobs: 1,
+    }
+}
+
+#[allow(clippy::too_many_arguments)]
+fn worker(
+    w: usize,
+    prog: &Program,
+    opts: &Options,
+    cancel: &CancelToken,
+    shared: &Shared,
+    frontier: &Frontier,
+    paths: &AtomicU64,
+    violations: &AtomicUsize,
+    mut progress: Option<(&mut super::ProgressFn, Instant)>,
+) -> Finished {
+    let mut solver = crate::solver::stack(opts.solver_layers, cancel);
+    let mut ex = Executor::new(prog, opts, cancel, &mut solver, None);
+    ex.share(shared);
+    let mut last_progress = Instant::now();
+    let mut idle = 0u32;
+    loop {
+        if ex.stopped() {
+            break;
+        }
+        let Some(mut st) = frontier.pop(w) else {
+            if frontier.pending.load(Ordering::Acquire) == 0 {
+                break;
+            }
+            // Another worker is running a state that may fork: wait a little for it.
+            idle = (idle + 1).min(10);
+            std::thread::sleep(Duration::from_micros(20 << idle.min(5)));
+            continue;
+        };
+        idle = 0;
+        if let Some(m) = opts.max_paths {
+            if paths.load(Ordering::Relaxed) >= m {
+                ex.incomplete(Incomplete::MaxPaths(m));
+                shared.stop();
+                break;
+            }
+        }
+        let (before, vbefore) = (ex.paths, ex.violations.len());
+        match ex.run_path(&mut st) {
+            Exit::Fork(other) => {
+                if frontier.waiting.load(Ordering::Relaxed) + 2 > opts.max_frontier {
+                    ex.incomplete(Incomplete::MaxFrontier(opts.max_frontier));
+                    shared.stop();
+                    break;
+                }
+                frontier.pending.fetch_add(1, Ordering::AcqRel);
+                frontier.push(w, *other);
+                frontier.push(w, st);
+            }
+            Exit::End => {
+                frontier.pending.fetch_sub(1, Ordering::AcqRel);
+            }
+        }
+        paths.fetch_add(ex.paths - before, Ordering::Relaxed);
+        violations.fetch_add(ex.violations.len() - vbefore, Ordering::Relaxed);
+        if let Some((p, start)) = progress.as_mut() {
+            if last_progress.elapsed() >= Duration::from_millis(200) {
+                last_progress = Instant::now();
+                p(&Progress {
+                    paths: paths.load(Ordering::Relaxed),
+                    waiting: frontier.waiting.load(Ordering::Relaxed),
+                    elapsed: start.elapsed(),
+                    violations: violations.load(Ordering::Relaxed),
+                });
+            }
+        }
+    }
+    ex.finish()
+}
+
+/// One result from the workers': sums, the first reason (by worker), violations by location.
+fn merge(results: Vec<Finished>) -> Finished {
+    let mut it = results.into_iter();
+    let Some(mut acc) = it.next() else { unreachable!("at least one worker") };
+    for f in it {
+        acc.paths += f.paths;
+        acc.ended += f.ended;
+        acc.pruned += f.pruned;
+        if acc.reason.is_none() {
+            acc.reason = f.reason;
+        }
+        acc.violations.extend(f.violations);
+        acc.stats.instructions += f.stats.instructions;
+        acc.stats.forks += f.stats.forks;
+        acc.stats.solver.add(&f.stats.solver);
+    }
+    // Discovery order depends on scheduling; source order does not.
+    acc.violations.sort_by_key(|v| (v.loc.file, v.loc.line, v.loc.col, v.loc.start, v.kind));
+    acc
+}
