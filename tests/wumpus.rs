@@ -146,8 +146,10 @@ fn trace_replays_the_agents_rooms() {
 
 #[test]
 fn cli_verify_prints_trace_and_world_and_table_runs() {
+    // One worker: which of the violating paths a site is reported from (and so the trace
+    // below) depends on scheduling with several.
     let out = Command::new(env!("CARGO_BIN_EXE_seecer"))
-        .args(["verify", &plan_path("slalom-faulty"), "--set", "world-size=4", "--set", "pit-count=1"])
+        .args(["verify", &plan_path("slalom-faulty"), "--set", "world-size=4", "--set", "pit-count=1", "--jobs", "1"])
         .output()
         .unwrap();
     assert_eq!(out.status.code(), Some(1));
