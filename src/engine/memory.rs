@@ -15,8 +15,20 @@ pub fn resident_bytes() -> Option<u64> {
 }
 
 /// Resets the process's peak resident set size (`VmHWM`), so that [`peak_bytes`] measures
-/// from now on; false where the kernel does not support it.
+/// from now on; false where the kernel does not support it. Freed heap is returned to the
+/// system first (glibc keeps it otherwise), so that an earlier run's peak does not linger in
+/// the resident set the new peak starts from.
 pub fn reset_peak() -> bool {
+    #[cfg(all(target_os = "linux", target_env = "gnu"))]
+    {
+        extern "C" {
+            fn malloc_trim(pad: usize) -> i32;
+        }
+        // SAFETY: glibc's malloc_trim only releases free memory of the allocator's arenas.
+        unsafe {
+            malloc_trim(0);
+        }
+    }
     std::fs::write("/proc/self/clear_refs", "5").is_ok()
 }
 

@@ -33,13 +33,15 @@ pub struct Domain<S> {
     inner: S,
     vars: VarCache,
     conj: FxHashMap<u64, (Term, Arc<[Term]>)>,
+    /// The last query was answered here (so there is no core to pass on).
+    own_answer: bool,
     unsat: u64,
     sat: u64,
 }
 
 impl<S: Solver> Domain<S> {
     pub fn new(inner: S) -> Self {
-        Domain { inner, vars: VarCache::default(), conj: FxHashMap::default(), unsat: 0, sat: 0 }
+        Domain { inner, vars: VarCache::default(), conj: FxHashMap::default(), own_answer: false, unsat: 0, sat: 0 }
     }
 
     /// The conjuncts of a path constraint (`a ∧ b`, `¬(a ∨ b)` split), cached by term id.
@@ -277,11 +279,14 @@ fn interval(v: &Term, unary: &[&Term]) -> Option<(i64, i64)> {
 
 impl<S: Solver> Solver for Domain<S> {
     fn check(&mut self, pc: &PathCond, q: &Term, hint: Option<&Arc<Model>>) -> SatResult {
+        // A core is only ever the inner solver's, for a query it answered.
+        self.own_answer = true;
         if let Some(h) = hint {
             if let Some(r) = self.decide(pc, q, h) {
                 return r;
             }
         }
+        self.own_answer = false;
         self.inner.check(pc, q, hint)
     }
 
@@ -293,6 +298,9 @@ impl<S: Solver> Solver for Domain<S> {
     }
 
     fn take_core(&mut self) -> Option<Vec<u64>> {
+        if self.own_answer {
+            return None;
+        }
         self.inner.take_core()
     }
 }

@@ -2,9 +2,9 @@
 //! behind it. The engine asks one question, "is `pc ∧ q` satisfiable, and if so give me a
 //! model", through [`Solver`]; the layers answer it as cheaply as they can, each one a
 //! [`Solver`] wrapping the next (KLEE's solver chain), each one switchable ([`Layers`]):
-//! [`ModelReuse`] (is the candidate model already a witness?), [`Domain`] (enumeration over a
-//! few bounded variables), [`Independence`] (only the constraints sharing variables with the
-//! query), [`Caches`] (query cache and counterexample cache), then [`Z3Solver`] (incremental:
+//! [`ModelReuse`] (is the candidate model already a witness?), [`Independence`] (only the
+//! constraints sharing variables with the query), [`Caches`] (query cache and counterexample
+//! cache), [`Domain`] (enumeration over a few bounded variables), then [`Z3Solver`] (incremental:
 //! it keeps the current path's constraints asserted and only pushes and pops the difference;
 //! optionally it names each constraint so that an `unsat` answer comes with a core).
 
@@ -306,17 +306,19 @@ impl<S: Solver> Solver for ModelReuse<S> {
     }
 }
 
-/// The stack with the given layers on: model reuse, domain, independence, caches, Z3.
+/// The stack with the given layers on: model reuse, independence, caches, domain, Z3. The
+/// caches sit above the domain layer because a cache hit is cheaper than an enumeration, and
+/// below independence so that the sets they key on are small and recur.
 pub fn stack(layers: Layers, cancel: &crate::cancel::CancelToken) -> ModelReuse<Box<dyn Solver>> {
     let mut s: Box<dyn Solver> = Box::new(Z3Solver::with_cores(cancel, layers.cores && layers.cex_cache));
+    if layers.domain {
+        s = Box::new(Domain::new(s));
+    }
     if layers.query_cache || layers.cex_cache {
         s = Box::new(Caches::new(s, layers.query_cache, layers.cex_cache));
     }
     if layers.independence {
         s = Box::new(Independence::new(s));
-    }
-    if layers.domain {
-        s = Box::new(Domain::new(s));
     }
     ModelReuse::new(s)
 }
