@@ -102,6 +102,10 @@ struct TableArgs {
     /// Worker threads per cell (as for `verify`).
     #[arg(long, value_name = "N")]
     jobs: Option<usize>,
+    /// Instead of the table: run each cell with every solver layer on, with each one off, with
+    /// none, and with one worker against `--jobs`, and print the times and their ratios.
+    #[arg(long)]
+    ablation: bool,
 }
 
 #[derive(Subcommand)]
@@ -375,6 +379,9 @@ fn cmd_table(t: &TableArgs) -> u8 {
         eprintln!("seecer: error: --timeout must be a positive number of seconds");
         return 3;
     }
+    if t.ablation {
+        return cmd_ablation(t, &sizes);
+    }
     let total = plans.len() * sizes.len() * pits.len();
     let show = std::io::stderr().is_terminal();
     let mut cells = Vec::new();
@@ -461,4 +468,57 @@ fn cmd_table(t: &TableArgs) -> u8 {
     } else {
         0
     }
+}
+
+/// `seecer table --ablation`: every technique off and on, in one run, per cell.
+fn cmd_ablation(t: &TableArgs, sizes: &[u32]) -> u8 {
+    use seecer::solver::Layers;
+    let jobs = t.jobs.unwrap_or_else(engine::default_jobs).max(2);
+    let mut configs: Vec<(String, Layers, usize)> = vec![("all layers, --jobs 1".into(), Layers::all(), 1)];
+    for name in Layers::NAMES {
+        let l = Layers::parse(&format!("all,-{name}")).unwrap_or_else(|_| Layers::all());
+        configs.push((format!("without {name}"), l, 1));
+    }
+    configs.push(("no layers".into(), Layers::none(), 1));
+    configs.push((format!("all layers, --jobs {jobs}"), Layers::all(), jobs));
+    println!("| cell | configuration | verdict | time | paths | Z3 checks | without Z3 | time / all |");
+    println!("|---|---|---|---|---|---|---|---|");
+    for plan in &t.plans {
+        for &k in &t.pits {
+            for &n in sizes {
+                let p = PlanArgs {
+                    plan: format!("{}/{plan}.lisp", t.dir),
+                    set: vec![format!("world-size={n}"), format!("pit-count={k}")],
+                    root: None,
+                };
+                let prog = match compile_plan(&p) {
+                    Ok(prog) => prog,
+                    Err(c) => return c,
+                };
+                let mut base = None;
+                for (label, layers, j) in &configs {
+                    let opts = Options::default()
+                        .max_steps(10_000_000)
+                        .timeout(Some(t.timeout))
+                        .first(plan.ends_with("-faulty"))
+                        .solver_layers(*layers)
+                        .jobs(*j);
+                    let r = engine::run(&prog, opts, &CancelToken::new());
+                    let secs = r.time.as_secs_f64();
+                    let timed_out = matches!(r.reason, Some(engine::Incomplete::Timeout(_)));
+                    let b = *base.get_or_insert(secs);
+                    let time = if timed_out { format!("TO ({}s)", t.timeout) } else { seecer::wumpus::fmt_time(secs) };
+                    println!(
+                        "| {plan} {n}×{n}, {k} pits | {label} | {} | {time} | {} | {} | {} | {:.2} |",
+                        r.verdict.as_str(),
+                        r.paths,
+                        r.stats.solver.z3_checks,
+                        r.stats.solver.without_z3(),
+                        secs / b.max(1e-9)
+                    );
+                }
+            }
+        }
+    }
+    0
 }

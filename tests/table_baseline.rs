@@ -61,3 +61,26 @@ fn cells_above_the_bound_skip_the_baseline() {
     let v: serde_json::Value = serde_json::from_slice(&out.stdout).expect("JSON");
     assert!(v[0]["sbcl"].is_null(), "{v}");
 }
+
+#[test]
+fn ablation_runs_every_configuration_with_the_same_verdict() {
+    let root = env!("CARGO_MANIFEST_DIR");
+    let out = Command::new(env!("CARGO_BIN_EXE_seecer"))
+        .args(["table", "--plans", "column-wise,slalom-faulty", "--sizes", "3", "--pits", "1", "--ablation"])
+        .args(["--timeout", "60", "--jobs", "2"])
+        .current_dir(root)
+        .output()
+        .expect("seecer runs");
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let s = String::from_utf8_lossy(&out.stdout);
+    for plan in ["column-wise 3×3, 1 pits", "slalom-faulty 3×3, 1 pits"] {
+        let rows: Vec<&str> = s.lines().filter(|l| l.contains(plan)).collect();
+        assert_eq!(rows.len(), 8, "{s}");
+        let want = if plan.starts_with("slalom-faulty") { "| violated |" } else { "| verified |" };
+        assert!(rows.iter().all(|r| r.contains(want)), "{s}");
+        for label in ["without domain", "without independence", "without query-cache", "without cex-cache"] {
+            assert!(rows.iter().any(|r| r.contains(label)), "{label} missing:\n{s}");
+        }
+        assert!(rows.iter().any(|r| r.contains("no layers")) && rows.iter().any(|r| r.contains("--jobs 2")), "{s}");
+    }
+}
