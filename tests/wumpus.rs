@@ -146,8 +146,10 @@ fn trace_replays_the_agents_rooms() {
 
 #[test]
 fn cli_verify_prints_trace_and_world_and_table_runs() {
+    // One worker: which of the violating paths a site is reported from (and so the trace
+    // below) depends on scheduling with several.
     let out = Command::new(env!("CARGO_BIN_EXE_seecer"))
-        .args(["verify", &plan_path("slalom-faulty"), "--set", "world-size=4", "--set", "pit-count=1"])
+        .args(["verify", &plan_path("slalom-faulty"), "--set", "world-size=4", "--set", "pit-count=1", "--jobs", "1"])
         .output()
         .unwrap();
     assert_eq!(out.status.code(), Some(1));
@@ -221,7 +223,10 @@ fn cli_verify_prints_trace_and_world_and_table_runs() {
         .output()
         .unwrap();
     let s = String::from_utf8_lossy(&out.stdout);
-    assert!(s.starts_with("plan,size,pits,verdict,time_s,paths,paper_time_s,paper_paths\nslalom,3,0,verified,"), "{s}");
+    assert!(
+        s.starts_with("plan,size,pits,verdict,time_s,paths,paper_time_s,paper_paths,peak_mib,sbcl_time_s,sbcl_worlds\nslalom,3,0,verified,"),
+        "{s}"
+    );
 }
 
 #[test]
