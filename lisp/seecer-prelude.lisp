@@ -12,7 +12,7 @@
 ;;;;
 ;;;; A run's line is `OK`, `PRUNED` (an assume failed) or `VIOLATION<TAB>kind<TAB>message`
 ;;;; for the first violation: kind is assert, error, division-by-zero, type-error,
-;;;; undefined-variable, unknown-function or arity, as in seecer's JSON.
+;;;; undefined-variable, unknown-function, arity or unhandled-failure, as in seecer's JSON.
 
 (defpackage :seecer-prelude
   (:use :cl)
@@ -21,7 +21,10 @@
 (defpackage :cram-language
   (:nicknames :cpl)
   (:use :cl)
-  (:export #:par #:seq #:top-level #:def-cram-function #:def-top-level-cram-function))
+  (:export #:par #:seq #:top-level #:def-cram-function #:def-top-level-cram-function
+           #:plan-failure #:simple-plan-failure #:composite-failure #:composite-failures
+           #:fail #:with-failure-handling #:retry #:with-retry-counters #:do-retry
+           #:get-counter #:reset-counter #:try-in-order))
 
 (defpackage :cram-designators
   (:nicknames :desig)
@@ -35,7 +38,7 @@
 
 (defpackage :seecer-user
   (:use :cl :cpl :desig :exe)
-  (:shadow #:assert #:load #:defvar #:defparameter #:format))
+  (:shadow #:assert #:load #:defvar #:defparameter #:format #:define-condition))
 
 (pushnew :seecer *features*)
 
@@ -43,12 +46,10 @@
 
 ;;; ---------------------------------------------------------------- violations and pruning
 
-(define-condition violation (error)
-  ((kind :initarg :kind :reader violation-kind)
-   (message :initarg :message :reader violation-message)))
-
+;; A violation is thrown, not signalled: a plan's own handlers (`with-failure-handling` with
+;; an `error` or `condition` clause) must not catch it.
 (defun violate (kind message)
-  (error 'violation :kind kind :message message))
+  (throw 'violation (values kind message)))
 
 (defun prune ()
   (throw 'prune :pruned))
@@ -147,6 +148,11 @@
                (cl:error "format error in control string: ~a" control)))))
     (if (null dest) s nil)))
 
+(defmacro define-condition (name parents slots &rest options)
+  `(progn
+     ,@(when (assoc :report options) `((setf (gethash ',name cpl::*reported*) t)))
+     (cl:define-condition ,name ,parents ,slots ,@options)))
+
 (defun load (file)
   (let* ((path (merge-pathnames file seecer-prelude::*dir*))
          (seecer-prelude::*dir* (make-pathname :name nil :type nil :defaults path)))
@@ -161,6 +167,74 @@
 (defmacro top-level (&body body) `(progn ,@body))
 (defmacro def-cram-function (name lambda-list &body body) `(defun ,name ,lambda-list ,@body))
 (defmacro def-top-level-cram-function (name lambda-list &body body) `(defun ,name ,lambda-list ,@body))
+
+;;; Failure handling, as cram-language's failures.lisp defines it (without tasks, logging and
+;;; the Lisp-error envelope): plan-failure is a serious-condition, not an error, so an `error`
+;;; clause does not catch it. A failure no handler takes is an unhandled-failure violation
+;;; where it was signalled (CRAM's top level would re-signal it).
+
+(define-condition plan-failure (serious-condition) ())
+(define-condition simple-plan-failure (simple-condition plan-failure) ())
+(define-condition composite-failure (plan-failure)
+  ((failures :initform nil :initarg :failures :reader composite-failures)))
+
+(defvar *reported* (make-hash-table)
+  "The plan's condition types with a :report (seecer-user's define-condition records them).")
+
+(defun signal-failure (c)
+  (signal c)
+  ;; A condition without a report prints as `Condition PKG::TYPE was signalled.`, naming the
+  ;; plan's package: seecer's message is then the type alone.
+  (seecer-prelude::violate "unhandled-failure"
+                           (if (or (typep c 'simple-condition) (gethash (type-of c) *reported*))
+                               (cl:format nil "unhandled failure ~a: ~a" (type-of c) c)
+                               (cl:format nil "unhandled failure ~a" (type-of c)))))
+
+(defun fail (&rest args)
+  (signal-failure
+   (cond ((null args) (make-condition 'simple-plan-failure :format-control "Plan failure."
+                                                           :format-arguments nil))
+         ((stringp (car args)) (make-condition 'simple-plan-failure :format-control (car args)
+                                                                    :format-arguments (cdr args)))
+         (t (apply #'make-condition args)))))
+
+(defmacro with-failure-handling (clauses &body body)
+  (let ((tag (gensym "WFH"))
+        (clauses (loop for clause in clauses
+                       if (and (listp (car clause)) (eql (caar clause) 'or))
+                         append (loop for type in (rest (car clause)) collect (cons type (cdr clause)))
+                       else collect clause)))
+    `(block nil
+       (tagbody ,tag
+          (flet ((retry () (go ,tag)))
+            (declare (ignorable (function retry)))
+            (handler-bind
+                ,(loop for (type lambda-list . clause-body) in clauses
+                       collect `(,type (lambda ,lambda-list ,@clause-body)))
+              (return (progn ,@body))))))))
+
+(defmacro with-retry-counters (counter-definitions &body body)
+  (let ((counters (mapcar (lambda (d) (cons (car d) (gensym (symbol-name (car d)))))
+                          counter-definitions)))
+    `(let ,(mapcar (lambda (c) (list (cdr c) (second (assoc (car c) counter-definitions)))) counters)
+       (macrolet ((do-retry (counter &body body)
+                    (let ((name (cdr (assoc counter ',counters))))
+                      `(when (> ,name 0) (decf ,name) ,@body)))
+                  (get-counter (counter) (cdr (assoc counter ',counters)))
+                  (reset-counter (counter)
+                    `(setf ,(cdr (assoc counter ',counters))
+                           ,(second (assoc counter ',counter-definitions)))))
+         ,@body))))
+
+(defmacro try-in-order (&body forms)
+  (let ((failures (gensym "FAILURES")))
+    `(block nil
+       (let ((,failures (list)))
+         ,@(mapcar (lambda (form)
+                     `(handler-case (return ,form)
+                        (plan-failure (err) (push err ,failures))))
+                   forms)
+         (signal-failure (make-condition 'composite-failure :failures (reverse ,failures)))))))
 
 (in-package :cram-designators)
 
@@ -214,7 +288,6 @@
 
 (defun classify (e)
   (typecase e
-    (violation (values (violation-kind e) (violation-message e)))
     (division-by-zero (values "division-by-zero" ""))
     (unbound-variable (values "undefined-variable" ""))
     (undefined-function (values "unknown-function" ""))
@@ -253,6 +326,7 @@ as a fresh `sbcl --script PLAN` would (a call before the plan's defun stays unde
   (let ((out *standard-output*))
     (multiple-value-bind (kind message)
         (catch 'prune
+         (catch 'violation
           (handler-case
               (let ((*standard-output* (make-broadcast-stream))
                     (*error-output* (make-broadcast-stream))
@@ -262,7 +336,7 @@ as a fresh `sbcl --script PLAN` would (a call before the plan's defun stays unde
                     (*dir* (make-pathname :name nil :type nil :defaults (merge-pathnames plan))))
                 (cl:load plan)
                 :ok)
-            (error (e) (classify e))))
+            (error (e) (classify e)))))
       (cond ((eq kind :ok) (write-line "OK" out))
             ((eq kind :pruned) (write-line "PRUNED" out))
             (t (cl:format out "VIOLATION~c~a~c~a~%" #\Tab kind #\Tab

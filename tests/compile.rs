@@ -152,9 +152,9 @@ fn errors_have_messages_and_spans() {
     let cases: &[(&str, &str, u32, u32)] = &[
         ("(pursue (a) (b))", "`pursue` is not in the verifiable subset yet", 1, 1),
         ("(progn\n  (try-all (x)))", "`try-all` is not in the verifiable subset yet", 2, 3),
-        ("(try-in-order (x))", "`try-in-order` is not in the verifiable subset yet", 1, 1),
-        ("(with-failure-handling () (x))", "`with-failure-handling` is not in the verifiable subset yet", 1, 1),
-        ("(fail \"x\")", "`fail` is not in the verifiable subset yet", 1, 1),
+        ("(try-each-in-order (x '(1)) (x))", "`try-each-in-order` is not in the verifiable subset yet", 1, 1),
+        ("(cpl:retry)", "`retry` outside `with-failure-handling`", 1, 1),
+        ("(cpl:fail 'undefined-type)", "unknown condition type `undefined-type`", 1, 1),
         ("(make-fluent :value 1)", "`make-fluent` is not in the verifiable subset yet", 1, 1),
         ("(wait-for x)", "`wait-for` is not in the verifiable subset yet", 1, 1),
         ("(whenever (x) (y))", "`whenever` is not in the verifiable subset yet", 1, 1),

@@ -42,6 +42,7 @@ impl Lower<'_> {
                 self.assign(t, Expr::Operand(Operand::Bool(false)));
             }
         }
+        self.init_failure_state();
     }
 
     /// After a call of a plan function: if a throw is in flight, continue it here.
@@ -60,7 +61,7 @@ impl Lower<'_> {
 
     /// Jumps to the innermost handler, undoing the bindings between here and there; with no
     /// handler, leaves the function (or, at top level, reports the uncaught throw).
-    fn propagate(&mut self) {
+    pub(super) fn propagate(&mut self) {
         let depth = self.body.handlers.last().map_or(0, |h| h.cleanup_depth);
         let pending: Vec<Cleanup> = self.body.cleanups[depth.min(self.body.cleanups.len())..].to_vec();
         for c in pending.iter().rev() {

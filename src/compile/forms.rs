@@ -17,6 +17,8 @@ pub enum Class {
     IgnoredAtTop,
     /// `load`: expanded at top level by the assembler.
     Load,
+    /// `define-condition`: read by the Globals pre-pass, no code (`conditions.rs`).
+    DefineCondition,
     /// Definitions and macro forms outside the subset, wherever they appear.
     Unsupported,
 }
@@ -36,7 +38,6 @@ const UNSUPPORTED_DEFINERS: &[&str] = &[
     "DEFCLASS",
     "DEFMETHOD",
     "DEFGENERIC",
-    "DEFINE-CONDITION",
     "DEFTYPE",
     "DEFSETF",
     "DEFINE-SETF-EXPANDER",
@@ -52,6 +53,7 @@ pub fn class(head: &str) -> Option<Class> {
     match head {
         "DEFVAR" | "DEFPARAMETER" | "DEFCONSTANT" => Some(Class::DefineVariable),
         "LOAD" => Some(Class::Load),
+        "DEFINE-CONDITION" => Some(Class::DefineCondition),
         h if IGNORED_AT_TOP.contains(&h) => Some(Class::IgnoredAtTop),
         h if UNSUPPORTED_DEFINERS.contains(&h) => Some(Class::Unsupported),
         _ => None,
@@ -62,7 +64,7 @@ pub fn class(head: &str) -> Option<Class> {
 pub fn nested_error(c: Class, head: &str) -> String {
     let h = head.to_lowercase();
     match c {
-        Class::DefineFunction | Class::DefineVariable | Class::IgnoredAtTop => format!(
+        Class::DefineFunction | Class::DefineVariable | Class::IgnoredAtTop | Class::DefineCondition => format!(
             "`{h}` inside another form is not in the verifiable subset yet: seecer compiles definitions at top level only"
         ),
         Class::Load => "`load` is only supported at top level".into(),
@@ -85,6 +87,7 @@ mod tests {
         assert_eq!(class("DEFMACRO"), Some(Class::Unsupported));
         assert_eq!(class("IN-PACKAGE"), Some(Class::IgnoredAtTop));
         assert_eq!(class("LOAD"), Some(Class::Load));
+        assert_eq!(class("DEFINE-CONDITION"), Some(Class::DefineCondition));
         assert_eq!(class("CAR"), None);
     }
 }

@@ -12,6 +12,7 @@ mod bindings;
 mod calls;
 mod control;
 mod definitions;
+mod failures;
 mod lambda;
 mod lists;
 mod loops;
@@ -61,6 +62,11 @@ pub struct Globals {
     pub overrides: FxHashMap<String, String>,
     /// Whether any form mentions `throw` (then calls test for a throw in flight).
     pub throws: bool,
+    /// Whether any form establishes a failure handler (`with-failure-handling`,
+    /// `try-in-order`, `try-all`): then `fail` and `error` throw when one is active.
+    pub handles: bool,
+    /// The plan's `define-condition`s.
+    pub conditions: super::conditions::Conditions,
 }
 
 /// How a function is called: what a caller must know to pass arguments.
@@ -207,6 +213,8 @@ pub struct Lower<'g> {
     /// Blocks of the enclosing bodies, visible to the local function being compiled:
     /// (name, throw tag), innermost last.
     outer_blocks: Vec<(String, Arc<str>)>,
+    /// The count forms of the retry counters in scope (`reset-counter` evaluates them again).
+    counter_inits: Vec<(String, Form)>,
 }
 
 impl<'g> Lower<'g> {
@@ -231,6 +239,7 @@ impl<'g> Lower<'g> {
             undeclared: Vec::new(),
             defun: None,
             outer_blocks: Vec::new(),
+            counter_inits: Vec::new(),
         }
     }
 
@@ -585,6 +594,9 @@ impl<'g> Lower<'g> {
             return self.err(f, format!("`{}` is not in the verifiable subset yet", name.to_lowercase()));
         }
         if let Some(v) = self.arith(f, &name, args) {
+            return v;
+        }
+        if let Some(v) = self.condition_reader(f, &name, args) {
             return v;
         }
         self.call_named(f, &name, args)

@@ -8,6 +8,7 @@
 //! then concatenates fragments in execution order into one [`Program`] whose instructions
 //! carry the file, line, column and byte range of the Lisp form they came from.
 
+mod conditions;
 mod dispatch;
 mod forms;
 mod lower;
@@ -256,7 +257,15 @@ impl Compiler {
             g.throws |= mentions(f, "THROW")
                 || ((mentions(f, "FLET") || mentions(f, "LABELS"))
                     && (mentions(f, "RETURN-FROM") || mentions(f, "RETURN")));
+            // A failure handler makes `fail` (and `error`) throw to it (`lower/failures.rs`).
+            g.handles |= conditions::HANDLER_FORMS.iter().any(|h| mentions(f, h));
             if !f.is_list() {
+                continue;
+            }
+            if head_class(f) == Some(forms::Class::DefineCondition) {
+                if let Ok(d) = conditions::parse(f) {
+                    g.conditions.insert(d.name.clone(), d);
+                }
                 continue;
             }
             if let Some(d) = DefGlobal::cast(f.clone()) {
@@ -288,6 +297,7 @@ impl Compiler {
                 }
             }
         }
+        g.throws |= g.handles;
         for (file, start, end, msg) in diags {
             st.diag(file, start, end, Severity::Error, msg);
         }
@@ -490,7 +500,11 @@ fn form_key(file: &str, f: &Form, g: &Globals) -> u64 {
     syms.sort();
     syms.dedup();
     g.throws.hash(&mut h);
+    g.handles.hash(&mut h);
     for s in &syms {
+        g.conditions.get(s).hash(&mut h);
+        conditions::ancestors(&g.conditions, s).hash(&mut h);
+        conditions::reader(&g.conditions, s).hash(&mut h);
         s.hash(&mut h);
         g.specials.contains(s).hash(&mut h);
         g.defvars.contains(s).hash(&mut h);

@@ -13,10 +13,7 @@
 pub const UNSUPPORTED_CPL: &[&str] = &[
     "PURSUE",
     "TRY-ALL",
-    "TRY-IN-ORDER",
     "TRY-EACH-IN-ORDER",
-    "WITH-FAILURE-HANDLING",
-    "FAIL",
     "MAKE-FLUENT",
     "VALUE",
     "WAIT-FOR",
@@ -28,9 +25,6 @@ pub const UNSUPPORTED_CPL: &[&str] = &[
     "FL-FUNCALL",
     "WITH-TASK-SUSPENDED",
     "PARTIAL-ORDER",
-    "RETRY",
-    "WITH-RETRY-COUNTERS",
-    "DO-RETRY",
     "ON-EVENT",
     "WITH-POLICY",
 ];

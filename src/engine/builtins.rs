@@ -387,6 +387,27 @@ impl Executor<'_> {
                 let msg = if args.is_empty() { "error".to_string() } else { message(args, &st.model) };
                 return self.fail(st, ViolationKind::Error, msg);
             }
+            // A CRAM failure no handler took (the compiler's `fail`, see `lower/failures.rs`).
+            "unhandled_failure" => {
+                let msg = if args.is_empty() { "unhandled failure".to_string() } else { message(args, &st.model) };
+                return self.fail(st, ViolationKind::UnhandledFailure, msg);
+            }
+            // Whether two lists of symbols share one: the active handlers' condition types
+            // against a condition's types (both built by the compiler, always concrete).
+            "fh_active" => {
+                let [a, b] = self.arity(st, name, args)?;
+                let syms = |v: &Value| -> Vec<Arc<str>> {
+                    match v {
+                        Value::List(xs) => xs
+                            .iter()
+                            .filter_map(|x| if let Value::Symbol(s) = x { Some(s.clone()) } else { None })
+                            .collect(),
+                        _ => Vec::new(),
+                    }
+                };
+                let (a, b) = (syms(a), syms(b));
+                Value::bool(a.iter().any(|x| b.contains(x)))
+            }
             _ => return self.string_builtin(st, name, args),
         };
         Some(v)

@@ -79,6 +79,21 @@ pub fn print(v: &Value, escape: bool, base: u32) -> Res<Term> {
             parts.push(Term::string(")"));
             Term::str_concat(&parts)
         }
+        // A condition object (the compiler's `fail`, `lower/failures.rs`): `princ` prints its
+        // report; `prin1` prints `#<TYPE {address}>` in SBCL, which seecer cannot know.
+        Value::Desig(d) if d.props.first().is_some_and(|(k, _)| &**k == CONDITION_KEY) => {
+            let msg = d.props.iter().find(|(k, _)| &**k == ":%MESSAGE").map(|(_, v)| v);
+            match msg {
+                Some(m) if !escape => print(m, false, base)?,
+                Some(_) => return unsupported(format!("`~s` of the condition {}", no_colon(&d.kind))),
+                None => {
+                    return unsupported(format!(
+                        "printing the condition {}: it has no `:report`, and SBCL's default names the plan's package",
+                        no_colon(&d.kind)
+                    ))
+                }
+            }
+        }
         // As CRAM's `print-object` for designators: quantifier and class, then one
         // `(KEY VALUE)` per line, keywords without their colon.
         Value::Desig(d) => {
@@ -96,6 +111,9 @@ pub fn print(v: &Value, escape: bool, base: u32) -> Res<Term> {
         }
     })
 }
+
+/// The first property of a condition object, which tells it from a designator.
+pub const CONDITION_KEY: &str = ":%TYPE";
 
 fn no_colon(s: &str) -> &str {
     s.strip_prefix(':').unwrap_or(s)

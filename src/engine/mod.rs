@@ -39,12 +39,15 @@ pub enum ViolationKind {
     Error,
     /// An operation seecer cannot model on this path (e.g. a symbolic list index).
     Unsupported,
+    /// A CRAM plan failure (`fail`, `try-in-order`'s `composite-failure`) that no handler
+    /// took: `unhandled_failure(…)` in IPVL.
+    UnhandledFailure,
 }
 
 impl ViolationKind {
     /// Every kind, in declaration order (for documentation checks and tools). The exhaustive
     /// `match` in `as_str`'s unit test fails to compile when a kind is added and not listed.
-    pub const ALL: [ViolationKind; 8] = [
+    pub const ALL: [ViolationKind; 9] = [
         ViolationKind::Assert,
         ViolationKind::DivisionByZero,
         ViolationKind::TypeError,
@@ -53,6 +56,7 @@ impl ViolationKind {
         ViolationKind::Arity,
         ViolationKind::Error,
         ViolationKind::Unsupported,
+        ViolationKind::UnhandledFailure,
     ];
 
     pub fn as_str(self) -> &'static str {
@@ -65,6 +69,7 @@ impl ViolationKind {
             ViolationKind::Arity => "arity",
             ViolationKind::Error => "error",
             ViolationKind::Unsupported => "unsupported",
+            ViolationKind::UnhandledFailure => "unhandled-failure",
         }
     }
 }
@@ -86,6 +91,7 @@ mod kind_tests {
                 ViolationKind::Arity => 5,
                 ViolationKind::Error => 6,
                 ViolationKind::Unsupported => 7,
+                ViolationKind::UnhandledFailure => 8,
             };
             assert_eq!(pos, i, "{k:?}");
         }

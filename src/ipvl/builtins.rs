@@ -46,4 +46,6 @@ pub const BUILTINS: &[&str] = &[
     "string_downcase",
     "string_capitalize",
     "concatenate_string",
+    "fh_active",
+    "unhandled_failure",
 ];

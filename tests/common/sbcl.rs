@@ -78,7 +78,7 @@ pub fn violations(runs: &[Run]) -> BTreeSet<(String, String)> {
 }
 
 pub fn key(kind: &str, msg: &str) -> (String, String) {
-    let m = if kind == "assert" || kind == "error" { msg.to_string() } else { String::new() };
+    let m = if matches!(kind, "assert" | "error" | "unhandled-failure") { msg.to_string() } else { String::new() };
     (kind.to_string(), m)
 }
 

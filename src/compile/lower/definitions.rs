@@ -22,6 +22,7 @@ impl Lower<'_> {
                 }
             }
             Some(forms::Class::IgnoredAtTop) => Ok(()),
+            Some(forms::Class::DefineCondition) => self.define_condition(f),
             _ => {
                 self.init_throw_state();
                 self.expr(f)?;

@@ -70,6 +70,14 @@ const SPECIAL_FORMS: &[(&str, Handler)] = &[
     ("FUNCALL", |me, f, n, a| me.funcall(f, n, a)),
     ("FORMAT", |me, f, n, a| me.format_form(f, n, a)),
     ("ERROR", |me, f, n, a| me.error_form(f, n, a)),
+    ("FAIL", |me, f, n, a| me.fail_form(f, n, a)),
+    ("WITH-FAILURE-HANDLING", |me, f, n, a| me.with_failure_handling(f, n, a)),
+    ("RETRY", |me, f, n, a| me.retry_form(f, n, a)),
+    ("WITH-RETRY-COUNTERS", |me, f, n, a| me.with_retry_counters(f, n, a)),
+    ("DO-RETRY", |me, f, n, a| me.do_retry(f, n, a)),
+    ("GET-COUNTER", |me, f, n, a| me.counter_access(f, n, a)),
+    ("RESET-COUNTER", |me, f, n, a| me.counter_access(f, n, a)),
+    ("TRY-IN-ORDER", |me, f, n, a| me.try_in_order(f, n, a)),
     ("ASSERT", |me, f, _, a| me.assert_form(f, a)),
     ("ASSUME", |me, f, n, a| me.assume_form(f, n, a)),
     ("SYM-INT", |me, f, n, a| me.sym_form(f, n, a)),
@@ -297,6 +305,10 @@ impl Lower<'_> {
             }
         }
         let vals = self.args(args)?;
+        if self.g.handles && !vals.is_empty() {
+            self.error_with_handlers(vals);
+            return Ok(Val::nil());
+        }
         let t = self.tmp();
         let func = self.name("error");
         self.assign(t, Expr::Call(Call { func, target: None, args: vals.into_iter().map(|v| v.op).collect() }));

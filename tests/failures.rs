@@ -1,0 +1,111 @@
+//! CRAM failure handling beyond what the SBCL differential (`tests/cpl/500-…`–`509-…`) can
+//! show: an unbounded retry ends at the engine's bounds as `unknown`, never a hang; an
+//! unhandled failure is reported with the stack where it was signalled; compile errors.
+
+use seecer::cancel::CancelToken;
+use seecer::compile::{Compiler, Options};
+use seecer::engine::{self, Incomplete, Verdict, ViolationKind};
+use std::time::{Duration, Instant};
+
+fn compile(text: &str) -> Result<seecer::ipvl::Program, String> {
+    let dir = std::env::temp_dir().join(format!("seecer-failures-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let n = text.len() ^ (text.bytes().map(u64::from).sum::<u64>() as usize);
+    let p = dir.join(format!("plan-{n}.lisp"));
+    std::fs::write(&p, text).unwrap();
+    let out = seecer::loader::compile(
+        &mut Compiler::new(),
+        &seecer::loader::DiskSource,
+        &p.to_string_lossy(),
+        &Options { root: None, set: vec![] },
+    );
+    out.program.ok_or_else(|| format!("{:?}", out.diagnostics))
+}
+
+#[test]
+fn unbounded_retry_is_incomplete_not_a_hang() {
+    let prog = compile(
+        "(let ((n 0))
+           (cpl:with-failure-handling ((cpl:plan-failure (e) (cpl:retry)))
+             (incf n)
+             (when (sym-bool 'slips) (cpl:fail \"slipped\"))
+             n))",
+    )
+    .unwrap();
+    let start = Instant::now();
+    let r = engine::run(&prog, engine::Options::default().max_steps(20_000), &CancelToken::new());
+    assert!(start.elapsed() < Duration::from_secs(20));
+    assert_eq!(r.verdict, Verdict::Unknown);
+    assert!(matches!(r.reason, Some(Incomplete::MaxSteps(_))), "{:?}", r.reason);
+    assert!(r.violations.is_empty());
+}
+
+#[test]
+fn unbounded_retry_through_recursion_hits_a_bound() {
+    // The retry re-enters a function that recurses: either bound ends it.
+    let prog = compile(
+        "(defun again (k)
+           (cpl:with-failure-handling ((cpl:plan-failure (e) (return (again (+ k 1)))))
+             (cpl:fail \"no ~a\" k)))
+         (again 0)",
+    )
+    .unwrap();
+    let r = engine::run(&prog, engine::Options::default().max_steps(50_000), &CancelToken::new());
+    assert_eq!(r.verdict, Verdict::Unknown);
+    assert!(matches!(r.reason, Some(Incomplete::MaxSteps(_) | Incomplete::MaxDepth(_))), "{:?}", r.reason);
+}
+
+#[test]
+fn unhandled_failure_has_the_signalling_stack() {
+    let prog = compile(
+        "(defun grasp (slips) (when slips (cpl:fail \"the ~a slipped\" 'cup)) :held)
+         (defun fetch (slips) (grasp slips))
+         (fetch (sym-bool 'slips))",
+    )
+    .unwrap();
+    let r = engine::run(&prog, engine::Options::default(), &CancelToken::new());
+    assert_eq!(r.verdict, Verdict::Violated);
+    let v = &r.violations[0];
+    assert_eq!(v.kind, ViolationKind::UnhandledFailure);
+    assert_eq!(v.message, "unhandled failure SIMPLE-PLAN-FAILURE: the CUP slipped");
+    assert_eq!(v.loc.line, 1, "reported at the `fail`");
+    let names: Vec<&str> = v.stack.iter().map(|s| s.function.as_str()).collect();
+    assert_eq!(names, ["grasp", "fetch", "<top>"], "{:?}", v.stack);
+}
+
+#[test]
+fn handled_failures_leave_no_violation_and_no_throw_behind() {
+    // After a handled failure, code after the handler runs normally (no throw in flight),
+    // also when the handler is in a function that returns normally.
+    let prog = compile(
+        "(defun safe (b) (cpl:with-failure-handling ((cpl:plan-failure (e) (return :recovered)))
+                           (when b (cpl:fail)) :fine))
+         (defun caller (b) (list (safe b) (safe (not b))))
+         (let ((b (sym-bool 'b)))
+           (assert (equal (caller b) (if b '(:recovered :fine) '(:fine :recovered)))))",
+    )
+    .unwrap();
+    let r = engine::run(&prog, engine::Options::default(), &CancelToken::new());
+    assert_eq!(r.verdict, Verdict::Verified, "{:?}", r.violations);
+}
+
+#[test]
+fn malformed_failure_forms_are_compile_errors() {
+    for (plan, msg) in [
+        ("(cpl:retry)", "`retry` outside `with-failure-handling`"),
+        ("(cpl:do-retry tries 1)", "no retry counter named `tries`"),
+        ("(cpl:fail 'nothing-defined)", "unknown condition type `nothing-defined`"),
+        ("(cpl:with-failure-handling ((no-such-type (e) 1)) 2)", "unknown condition type `no-such-type`"),
+        ("(cpl:with-failure-handling ((cpl:plan-failure () 1)) 2)", "a clause's lambda list is `(var)`"),
+        ("(define-condition c (error) ()) (cpl:fail 'c)", "needs `cpl:plan-failure`"),
+        (
+            "(define-condition c (cpl:plan-failure) ((s :initarg :s))) (cpl:fail 'c :t 1)",
+            "has no slot with `:initarg :t`",
+        ),
+        ("(let ((x \"f\")) (cpl:fail x))", "`fail` takes a literal control string or a quoted condition type"),
+        ("(define-condition plan-failure (error) ())", "built-in condition type"),
+    ] {
+        let e = compile(plan).expect_err(plan);
+        assert!(e.contains(msg), "{plan}: {e}");
+    }
+}
