@@ -24,7 +24,7 @@
   (:export #:par #:seq #:top-level #:def-cram-function #:def-top-level-cram-function
            #:plan-failure #:simple-plan-failure #:composite-failure #:composite-failures
            #:fail #:with-failure-handling #:retry #:with-retry-counters #:do-retry
-           #:get-counter #:reset-counter #:try-in-order))
+           #:get-counter #:reset-counter #:try-in-order #:pursue #:try-all))
 
 (defpackage :cram-designators
   (:nicknames :desig)
@@ -162,7 +162,11 @@
 
 (in-package :cram-language)
 
-(defmacro par (&body body) `(progn ,@body))
+;; The concurrent forms in textual order (seecer's --par one): par runs every branch and
+;; returns the first one's value; pursue's first branch finishes first (the others never
+;; start); try-all tries its branches in order until one succeeds.
+(defmacro par (&body body) (when body `(prog1 ,@body)))
+(defmacro pursue (&body body) (first body))
 (defmacro seq (&body body) `(progn ,@body))
 (defmacro top-level (&body body) `(progn ,@body))
 (defmacro def-cram-function (name lambda-list &body body) `(defun ,name ,lambda-list ,@body))
@@ -232,6 +236,16 @@
        (let ((,failures (list)))
          ,@(mapcar (lambda (form)
                      `(handler-case (return ,form)
+                        (plan-failure (err) (push err ,failures))))
+                   forms)
+         (signal-failure (make-condition 'composite-failure :failures (reverse ,failures)))))))
+
+(defmacro try-all (&body forms)
+  (let ((failures (gensym "FAILURES")) (done (gensym "TRY-ALL")))
+    `(block ,done
+       (let ((,failures (list)))
+         ,@(mapcar (lambda (form)
+                     `(handler-case (return-from ,done ,form)
                         (plan-failure (err) (push err ,failures))))
                    forms)
          (signal-failure (make-condition 'composite-failure :failures (reverse ,failures)))))))

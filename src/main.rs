@@ -43,6 +43,10 @@ struct RunArgs {
     /// Search strategy.
     #[arg(long, value_parser = ["dfs", "bfs"], default_value = "dfs")]
     strategy: String,
+    /// Branches of `par`, `pursue`, `try-all`: every interleaving of their `perform` steps
+    /// (all) or textual order (one).
+    #[arg(long, value_parser = ["all", "one"], default_value = "all")]
+    par: String,
 }
 
 #[derive(clap::Args, Clone)]
@@ -208,6 +212,7 @@ fn options(args: &RunArgs) -> Result<Options, String> {
         .timeout(args.timeout)
         .first(args.first)
         .strategy(if args.strategy == "bfs" { Strategy::Bfs } else { Strategy::Dfs })
+        .par(if args.par == "one" { engine::sched::ParMode::One } else { engine::sched::ParMode::All })
         .progress(progress))
 }
 
@@ -266,6 +271,9 @@ fn cmd_verify(p: &PlanArgs, args: &RunArgs) -> u8 {
         Ok(prog) => prog,
         Err(c) => return c,
     };
+    if args.par == "one" && prog.names.iter().any(|n| &**n == "par_spawn") {
+        eprintln!("seecer: note: --par one: the branches of par, pursue and try-all run in textual order; one interleaving is verified");
+    }
     verify(&prog, args, &p.plan)
 }
 

@@ -367,14 +367,20 @@ fn json_reals_are_exact_and_replay_in_sbcl() {
     }
 }
 
-/// Every `par` gets the hint that only one interleaving is verified, printed by `verify`.
+/// Under `--par all` (the default) every interleaving of a `par` is explored: no hint; under
+/// `--par one` a note says that one interleaving is verified.
 #[test]
-fn par_gets_a_hint_on_stderr() {
-    let plan = write_temp("par-hint.lisp", "(let ((x 0))\n  (cpl:par (setq x 1) (setq x 2))\n  (par x))\n");
-    let out = seecer(&["verify", &plan]);
-    let err = String::from_utf8_lossy(&out.stderr);
-    let hints: Vec<&str> = err.lines().filter(|l| l.contains(": hint: ") && l.contains("one interleaving")).collect();
-    assert_eq!(hints.len(), 2, "{err}");
-    assert!(hints[0].ends_with("one interleaving") && hints[0].contains("par-hint.lisp:2:3: hint: "), "{err}");
-    assert!(hints[1].contains("par-hint.lisp:3:3: hint: "), "{err}");
+fn par_one_notes_the_single_interleaving() {
+    let plan = write_temp(
+        "par-hint.lisp",
+        "(defvar *x* 0)\n(defun perform (v) (setq *x* v))\n(cpl:par (perform 1) (perform 2))\n(assert (= *x* 2))\n",
+    );
+    let all = seecer(&["verify", &plan]);
+    let err = String::from_utf8_lossy(&all.stderr);
+    assert!(!err.contains("hint") && !err.contains("interleaving"), "{err}");
+    assert_eq!(all.status.code(), Some(1), "the order 2, 1 violates the assertion");
+    let one = seecer(&["verify", "--par", "one", &plan]);
+    let err = String::from_utf8_lossy(&one.stderr);
+    assert_eq!(err.lines().filter(|l| l.contains("one interleaving is verified")).count(), 1, "{err}");
+    assert_eq!(one.status.code(), Some(0));
 }

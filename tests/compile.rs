@@ -49,12 +49,9 @@ fn listings_2_and_8_compile_and_verify() {
         let r = engine::run(prog, engine::Options::default(), &CancelToken::new());
         assert_eq!(r.verdict, Verdict::Verified, "{f}: {:?}", r.violations);
     }
-    // `par` gets a hint saying it is one interleaving.
+    // Every interleaving of `par` is explored: no hint about a single one.
     let out = compile(&std::fs::read_to_string("examples/cpl/listing2.lisp").unwrap());
-    let hints: Vec<_> = out.diagnostics.iter().filter(|d| d.severity == Severity::Hint).collect();
-    assert_eq!(hints.len(), 1);
-    assert!(hints[0].message.contains("textual order"));
-    assert_eq!((hints[0].line, hints[0].col), (10, 3));
+    assert!(!out.diagnostics.iter().any(|d| d.severity == Severity::Hint), "{:?}", out.diagnostics);
 }
 
 #[test]
@@ -150,8 +147,12 @@ fn set_replaces_initial_values() {
 #[test]
 fn errors_have_messages_and_spans() {
     let cases: &[(&str, &str, u32, u32)] = &[
-        ("(pursue (a) (b))", "`pursue` is not in the verifiable subset yet", 1, 1),
-        ("(progn\n  (try-all (x)))", "`try-all` is not in the verifiable subset yet", 2, 3),
+        (
+            "(progn\n  (try-each-in-order (x '(1)) (x)))",
+            "`try-each-in-order` is not in the verifiable subset yet",
+            2,
+            3,
+        ),
         ("(try-each-in-order (x '(1)) (x))", "`try-each-in-order` is not in the verifiable subset yet", 1, 1),
         ("(cpl:retry)", "`retry` outside `with-failure-handling`", 1, 1),
         ("(cpl:fail 'undefined-type)", "unknown condition type `undefined-type`", 1, 1),
@@ -538,12 +539,15 @@ fn cli_compile_and_verify() {
     assert_eq!(j["violations"][0]["line"], 2);
 
     // Errors: one line each, exit 3.
-    std::fs::write(dir.join("broken.lisp"), "(defun f ()\n  (pursue (x)))\n").unwrap();
+    std::fs::write(dir.join("broken.lisp"), "(defun f ()\n  (try-each-in-order (x '(1)) (x)))\n").unwrap();
     let broken = dir.join("broken.lisp").to_string_lossy().to_string();
     let out = seecer(&["verify", &broken]);
     assert_eq!(out.status.code(), Some(3));
     let err = String::from_utf8_lossy(&out.stderr);
-    assert!(err.starts_with(&format!("{broken}:2:3: error: `pursue` is not in the verifiable subset yet")), "{err}");
+    assert!(
+        err.starts_with(&format!("{broken}:2:3: error: `try-each-in-order` is not in the verifiable subset yet")),
+        "{err}"
+    );
     let out = seecer(&["compile", "/no/such/plan.lisp"]);
     assert_eq!(out.status.code(), Some(3));
     let out = seecer(&["verify", &plan, "--set", "bogus"]);

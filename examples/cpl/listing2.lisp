@@ -16,5 +16,10 @@
 (let ((pose (sym-int 'pose 0 10)))
   (place-object pose 'left)
   (assert (= (length *performed*) 2) () "both branches of par were performed")
-  (assert (= (desig-prop-value (desig-prop-value (first *performed*) :target) :pose) pose)
-          () "the placing target is the requested pose"))
+  ;; The branches of `par` run in either order: find the placing action wherever it is.
+  (let ((placing (if (eq (desig-prop-value (first *performed*) :type) :placing)
+                     (first *performed*)
+                     (second *performed*))))
+    (assert (eq (desig-prop-value placing :type) :placing) () "a placing action was performed")
+    (assert (= (desig-prop-value (desig-prop-value placing :target) :pose) pose)
+            () "the placing target is the requested pose")))

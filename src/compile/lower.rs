@@ -16,6 +16,7 @@ mod failures;
 mod lambda;
 mod lists;
 mod loops;
+mod par;
 mod quote;
 mod special;
 mod strings;

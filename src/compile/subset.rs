@@ -11,8 +11,6 @@
 
 /// CRAM plan-language forms (not in `COMMON-LISP`) that are not compiled yet.
 pub const UNSUPPORTED_CPL: &[&str] = &[
-    "PURSUE",
-    "TRY-ALL",
     "TRY-EACH-IN-ORDER",
     "MAKE-FLUENT",
     "VALUE",
@@ -827,7 +825,7 @@ mod tests {
         assert_eq!(kind("TAGBODY"), Some("special operator"));
         assert_eq!(kind("DEFSTRUCT"), Some("macro"));
         assert_eq!(kind("MAPCAR"), Some("function"));
-        assert_eq!(kind("PURSUE"), Some("CRAM form"));
+        assert_eq!(kind("TRY-EACH-IN-ORDER"), Some("CRAM form"));
         assert_eq!(kind("MY-FUNCTION"), None);
     }
 }

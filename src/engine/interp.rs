@@ -60,6 +60,12 @@ pub struct Executor<'a> {
     trace_fn: Option<FuncId>,
     observer: Option<&'a mut dyn Observer>,
     next_path: PathId,
+    /// Scheduling of concurrent forms (`sched.rs`): the mode, the plan's `perform` (each call
+    /// is a step), and the compiler's throw flag, tag and value (a branch ending with a throw
+    /// in flight fails).
+    par: super::sched::ParMode,
+    perform_fn: Option<FuncId>,
+    throw_names: Option<[crate::ipvl::Name; 3]>,
 }
 
 /// Resident memory is polled once per this many instructions (a read of `/proc/self/statm`
@@ -95,6 +101,15 @@ impl<'a> Executor<'a> {
             trace_fn: opts.trace.as_deref().and_then(|t| prog.functions.iter().position(|f| prog.name(f.name) == t)),
             observer,
             next_path: 1,
+            par: opts.par,
+            perform_fn: prog.functions.iter().position(|f| prog.name(f.name) == "perform"),
+            throw_names: {
+                let find = |s: &str| prog.names.iter().position(|n| &**n == s).map(|i| crate::ipvl::Name(i as u32));
+                match (find("_throwing"), find("_throw_tag"), find("_throw_val")) {
+                    (Some(a), Some(b), Some(c)) => Some([a, b, c]),
+                    _ => None,
+                }
+            },
         }
     }
 
@@ -346,6 +361,9 @@ impl<'a> Executor<'a> {
         }
         let Some(f) = c.target else {
             let name = prog.name(c.func);
+            if name == "par_spawn" || name == "par_join" {
+                return self.par_builtin(st, name, &args);
+            }
             return match self.builtin(st, name, &args) {
                 // Not a built-in (`builtin` answers `Some` for every name in `BUILTINS`).
                 None => {
@@ -367,6 +385,12 @@ impl<'a> Executor<'a> {
                 }
             };
         };
+        if st.sched.is_some() {
+            let act = super::sched::at_call(st, Some(f) == self.perform_fn, self.par);
+            if let Some(flow) = self.sched_flow(st, act) {
+                return flow;
+            }
+        }
         let func = &prog.functions[f];
         if func.params.len() != args.len() {
             // A compiled function's IPVL parameters (supplied flags, captured variables) are not
@@ -414,6 +438,9 @@ impl<'a> Executor<'a> {
         st.env = frame.env;
         st.ip = frame.call_ip;
         st.depth -= 1;
+        if st.sched.as_ref().is_some_and(|s| s.base_depth == st.depth) {
+            return self.task_end(st, v);
+        }
         if let InstrKind::Assign { dst, is_let, .. } = &self.prog.body(st.func)[st.ip].kind {
             if *is_let {
                 st.bind(*dst, v)
@@ -423,6 +450,74 @@ impl<'a> Executor<'a> {
         }
         st.ip += 1;
         Flow::Stay
+    }
+
+    // ----- concurrent forms (the scheduling is `sched.rs`) -----
+
+    /// `par_spawn(kind, k)`; `par_join()` is never executed (the scheduler resumes after it).
+    fn par_builtin(&mut self, st: &mut State, name: &str, args: &[Value]) -> Flow {
+        use super::sched::{self, Kind};
+        let parsed = match args {
+            [Value::Scalar(k), Value::Scalar(n)] if name == "par_spawn" => match (k.as_const(), n.as_const()) {
+                (Some(Const::Int(k)), Some(Const::Int(n))) => {
+                    use num::ToPrimitive;
+                    k.to_i64().and_then(Kind::from_code).zip(n.to_usize())
+                }
+                _ => None,
+            },
+            _ => None,
+        };
+        let Some((kind, k)) = parsed else {
+            self.error(st, ViolationKind::TypeError, format!("`{name}` is the compiler's: bad arguments"));
+            return Flow::End;
+        };
+        if st.ip + k + 1 >= self.prog.body(st.func).len() {
+            self.error(st, ViolationKind::TypeError, "`par_spawn` needs its branch calls and join after it".into());
+            return Flow::End;
+        }
+        let act = sched::spawn(st, kind, k, self.par);
+        self.sched_flow(st, act).unwrap_or(Flow::Stay)
+    }
+
+    /// The flow for a scheduler's action; `None` to go on with the instruction.
+    fn sched_flow(&mut self, st: &mut State, act: super::sched::Act) -> Option<Flow> {
+        use super::sched::Act;
+        match act {
+            Act::Proceed => None,
+            Act::Switched => Some(Flow::Stay),
+            Act::Fork(b) => Some(Flow::Fork(b)),
+            Act::Unsupported(m) => {
+                self.error(st, ViolationKind::Unsupported, m.to_string());
+                Some(Flow::End)
+            }
+        }
+    }
+
+    /// A task's branch function returned `v` (the frame is popped, `st` is at its call).
+    fn task_end(&mut self, st: &mut State, v: Value) -> Flow {
+        use super::sched::Outcome;
+        let mut outcome = Outcome::Value(v);
+        if let Some([fl, tag, val]) = self.throw_names {
+            if st.globals.get(fl).and_then(|x| x.scalar()).and_then(|t| t.as_bool()) == Some(true) {
+                let get = |n| st.globals.get(n).cloned().unwrap_or_else(Value::nil);
+                outcome = Outcome::Thrown(get(tag), get(val));
+                st.globals.set(fl, Value::bool(false));
+            }
+        }
+        let (act, joined) = super::sched::task_end(st, outcome, self.par);
+        if let Some(r) = joined {
+            // The parent is back at the join: its destination gets the result.
+            if let InstrKind::Assign { dst, is_let, .. } = &self.prog.body(st.func)[st.ip].kind {
+                if *is_let {
+                    st.bind(*dst, r)
+                } else {
+                    st.assign(*dst, r)
+                }
+            }
+            st.ip += 1;
+            return Flow::Stay;
+        }
+        self.sched_flow(st, act).unwrap_or(Flow::Stay)
     }
 
     // ----- verification primitives -----

@@ -11,6 +11,7 @@ pub use builtins::{format_string, BUILTINS};
 mod interp;
 mod memory;
 pub mod observer;
+pub mod sched;
 pub mod searcher;
 pub mod state;
 mod strings;
@@ -237,6 +238,8 @@ pub struct Options {
     pub progress: Option<ProgressFn>,
     /// A function whose calls are recorded for violation traces (for plans: `perform`).
     pub trace: Option<String>,
+    /// How `par`, `pursue` and `try-all` branches are scheduled (`--par all|one`).
+    pub par: sched::ParMode,
 }
 
 /// Default bounds: generous for real plans, and together well under the machine's memory.
@@ -258,11 +261,16 @@ impl Default for Options {
             strategy: Strategy::Dfs,
             progress: None,
             trace: None,
+            par: sched::ParMode::All,
         }
     }
 }
 
 impl Options {
+    pub fn par(mut self, mode: sched::ParMode) -> Self {
+        self.par = mode;
+        self
+    }
     pub fn max_paths(mut self, n: Option<u64>) -> Self {
         self.max_paths = n;
         self

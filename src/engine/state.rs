@@ -182,6 +182,8 @@ pub struct State {
     /// Conditions known to hold on this path (implied by `pc`, or in it): a condition found
     /// here again needs no solver call.
     pub known: PSet<crate::term::Term>,
+    /// The scheduler of the `par`/`pursue`/`try-all` running, if any (`sched.rs`).
+    pub sched: Option<Arc<super::sched::Sched>>,
 }
 
 impl State {
@@ -200,6 +202,7 @@ impl State {
             sym_counts: PMap::default(),
             trace: Trace::default(),
             known: PSet::default(),
+            sched: None,
         }
     }
 

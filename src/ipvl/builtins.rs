@@ -48,4 +48,6 @@ pub const BUILTINS: &[&str] = &[
     "concatenate_string",
     "fh_active",
     "unhandled_failure",
+    "par_spawn",
+    "par_join",
 ];

@@ -110,7 +110,8 @@ pub fn differential(path: &Path, sets: &[String]) -> Result<Verdict, String> {
     let Some(prog) = out.program else {
         return Err(format!("{plan}: does not compile: {:?}", out.diagnostics));
     };
-    let r = engine::run(&prog, engine::Options::default(), &CancelToken::new());
+    // SBCL runs `par`, `pursue` and `try-all` branches in textual order: compare that schedule.
+    let r = engine::run(&prog, engine::Options::default().par(engine::sched::ParMode::One), &CancelToken::new());
     if r.reason.is_some() {
         return Err(format!("{plan}: incomplete: {:?}", r.reason));
     }

@@ -94,7 +94,8 @@ def main():
         if any(k == "lisp-error" for k, _ in skinds):
             sverdict = "cannot-run(lisp-error)"
         # --- seecer
-        rc2, out2, err2 = run([seecer, "verify", rel, "--json", "--timeout", str(a.timeout)],
+        # SBCL's prelude runs par branches in textual order: compare seecer's same schedule.
+        rc2, out2, err2 = run([seecer, "verify", rel, "--json", "--par", "one", "--timeout", str(a.timeout)],
                               timeout=a.timeout + 30)
         problems = []
         j = None

@@ -572,6 +572,11 @@ impl Lower<'_> {
         })
     }
 
+    /// While a `try-all` runs, plan failures of its branches are thrown to it.
+    pub(super) fn push_try_all_handler(&mut self) {
+        self.push_handlers(&["PLAN-FAILURE".to_string()]);
+    }
+
     /// Signals a `composite-failure` holding the list `failures`.
     pub(super) fn composite_failure(&mut self, failures: Operand) {
         let c = self.make_condition("COMPOSITE-FAILURE", None, vec![("FAILURES".into(), failures)]);

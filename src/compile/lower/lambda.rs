@@ -8,6 +8,7 @@ use crate::compile::Severity;
 use crate::ipvl::{Expr, Name, Operand};
 use crate::syntax::{Atom, Form, FormKind};
 
+#[derive(Default)]
 /// The lambda list of a `defun`: the parts a caller needs ([`Signature`]) plus the parameter
 /// forms the callee needs.
 pub struct LambdaList {

@@ -18,7 +18,9 @@ const SPECIAL_FORMS: &[(&str, Handler)] = &[
     ("SEQ", |me, _, _, a| me.progn(a)),
     ("TOP-LEVEL", |me, _, _, a| me.progn(a)),
     ("WITH-TAGS", |me, _, _, a| me.progn(a)),
-    ("PAR", |me, f, n, a| me.par(f, n, a)),
+    ("PAR", |me, f, n, a| me.concurrent(f, n, a)),
+    ("PURSUE", |me, f, n, a| me.concurrent(f, n, a)),
+    ("TRY-ALL", |me, f, n, a| me.concurrent(f, n, a)),
     ("PROG1", |me, f, n, a| me.prog1(f, n, a)),
     ("IF", |me, f, _, a| me.if_form(f, a)),
     ("WHEN", |me, f, n, a| me.when_unless(f, n, a)),
@@ -105,17 +107,6 @@ pub(super) fn handler(name: &str) -> Option<Handler> {
 }
 
 impl Lower<'_> {
-    fn par(&mut self, f: &Form, _: &str, args: &[Form]) -> R<Val> {
-        let r = self.rel(f);
-        self.diag(
-            Severity::Hint,
-            r,
-            "`par` runs its branches one after the other, in textual order: seecer verifies this one interleaving"
-                .into(),
-        );
-        self.progn(args)
-    }
-
     fn prog1(&mut self, f: &Form, _: &str, args: &[Form]) -> R<Val> {
         let Some((first, rest)) = args.split_first() else { return self.err(f, "`prog1` needs a form") };
         let v = self.expr(first)?;

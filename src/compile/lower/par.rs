@@ -1,0 +1,93 @@
+//! `par`, `pursue` and `try-all`: each branch is lifted into a function (the lexical
+//! variables in scope are passed by value, as to a local function, so a branch cannot assign
+//! them), then `par_spawn(kind, k)`, one call per branch and `par_join()` hand them to the
+//! engine's scheduler (`engine/sched.rs`), which runs the calls as tasks interleaved at each
+//! `perform` and resumes after the join with `(nil value nil)`, `(t tag value)` (a branch's
+//! throw, re-raised here: a failure propagates) or, for `try-all`, `(:all failures)` (all
+//! failed: a `composite-failure`).
+
+use super::*;
+
+const BRANCH_BLOCK: &str = "\u{1}BRANCH";
+
+impl Lower<'_> {
+    pub(super) fn concurrent(&mut self, f: &Form, name: &str, args: &[Form]) -> R<Val> {
+        let kind: i64 = match name {
+            "PAR" => 0,
+            "PURSUE" => 1,
+            _ => 2,
+        };
+        if args.is_empty() {
+            return Ok(Val::nil());
+        }
+        let mut captured: Vec<(String, Name)> = Vec::new();
+        for (lisp, b) in &self.body.scopes {
+            if let Binding::Lexical(n) | Binding::Captured(n) = b {
+                captured.retain(|(l, _)| l != lisp);
+                captured.push((lisp.clone(), *n));
+            }
+        }
+        let mut branches = Vec::new();
+        let mut ok = true;
+        for b in args {
+            self.counter += 1;
+            let ipvl = format!("{}__branch_{}", self.fn_name, self.counter);
+            let r = self.rel(b);
+            let loc = Loc { file: self.file, line: 0, col: 0, start: r.0, end: r.1 };
+            let ll = LambdaList::default();
+            match self.function_body(&ipvl, &ll, &captured, std::slice::from_ref(b), BRANCH_BLOCK, loc) {
+                Ok(func) => {
+                    self.functions.push(func);
+                    branches.push(ipvl);
+                }
+                Err(()) => ok = false,
+            }
+        }
+        if !ok {
+            return Err(());
+        }
+        let caps: Vec<Operand> = captured.iter().map(|(_, n)| Operand::Var(*n)).collect();
+        let spawn_and_join = |me: &mut Self| {
+            let k = Operand::Int(branches.len().into());
+            let _ = me.call_builtin("par_spawn", vec![Operand::Int(kind.into()), k]);
+            // Exactly one instruction per branch: the scheduler starts task `i` at the `i`-th.
+            for ipvl in &branches {
+                let t = me.tmp();
+                let func = me.name(ipvl);
+                me.source(func, &format!("{} branch", name.to_lowercase()));
+                me.assign(t, Expr::Call(Call { func, target: None, args: caps.clone() }));
+            }
+            me.call_builtin("par_join", vec![])
+        };
+        let r = if kind == 2 {
+            // try-all takes its branches' plan failures (it waits for a success).
+            self.scoped(|me| {
+                me.push_try_all_handler();
+                let r = spawn_and_join(me);
+                Ok(me.spill_var(Val::of(r)))
+            })?
+            .op
+        } else {
+            spawn_and_join(self)
+        };
+        let _ = f;
+        let status = self.call_builtin("car", vec![r.clone()]);
+        let value = self.call_builtin("nth", vec![Operand::Int(1.into()), r.clone()]);
+        let done = self.label("joined");
+        let thrown = self.label("branchthrew");
+        let all = self.label("allfailed");
+        let all_sym = self.symbol_value(":ALL");
+        let is_all = self.call_builtin("eql", vec![status.clone(), all_sym]);
+        self.if_goto(is_all, all);
+        let st = self.truth(Val::of(status));
+        self.if_goto(st, thrown);
+        self.goto(done);
+        self.place_label(thrown);
+        let tv = self.call_builtin("nth", vec![Operand::Int(2.into()), r]);
+        self.throw_to(value.clone(), tv);
+        self.place_label(all);
+        self.composite_failure(value.clone());
+        self.place_label(done);
+        Ok(Val::of(value))
+    }
+}

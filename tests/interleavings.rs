@@ -1,0 +1,228 @@
+//! `par`, `pursue` and `try-all` under `--par all`: the paths explored are exactly the
+//! interleavings of the branches' plan-interface steps (each `perform` atomic, the code up
+//! to the next one with it), counted against a brute-force enumeration of all schedules;
+//! every order of `perform`s a schedule allows is reached and no other; "first to finish"
+//! ranges over every branch; failures stop `par`/`pursue`; `--par one` is textual order.
+
+use seecer::cancel::CancelToken;
+use seecer::compile::{Compiler, Options};
+use seecer::engine::{self, sched::ParMode, Verdict};
+use std::collections::BTreeSet;
+
+fn compile(text: &str) -> seecer::ipvl::Program {
+    let dir = std::env::temp_dir().join(format!("seecer-interleavings-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let h = text.bytes().fold(0u64, |h, b| h.wrapping_mul(31).wrapping_add(u64::from(b)));
+    let p = dir.join(format!("plan-{h:x}.lisp"));
+    std::fs::write(&p, text).unwrap();
+    let out = seecer::loader::compile(
+        &mut Compiler::new(),
+        &seecer::loader::DiskSource,
+        &p.to_string_lossy(),
+        &Options { root: None, set: vec![] },
+    );
+    out.program.unwrap_or_else(|| panic!("{text}: {:?}", out.diagnostics))
+}
+
+fn run(text: &str, mode: ParMode) -> engine::RunResult {
+    engine::run(&compile(text), engine::Options::default().par(mode), &CancelToken::new())
+}
+
+#[derive(Clone, Copy, PartialEq)]
+enum Kind {
+    Par,
+    Pursue,
+    TryAll,
+}
+
+/// A branch: how many `perform`s it makes, and whether it then fails.
+#[derive(Clone, Copy)]
+struct Branch {
+    performs: usize,
+    fails: bool,
+}
+
+/// Brute force: every schedule of the branches' steps (a branch with `p` performs has `p + 1`
+/// steps: before the first, and each perform with what follows), until the form is done.
+/// Returns the number of schedules and the set of `perform` orders (branch numbers).
+fn schedules(kind: Kind, bs: &[Branch]) -> (u64, BTreeSet<Vec<usize>>) {
+    fn go(
+        kind: Kind,
+        bs: &[Branch],
+        done: &mut Vec<usize>,
+        log: &mut Vec<usize>,
+        out: &mut (u64, BTreeSet<Vec<usize>>),
+    ) {
+        let finished = |i: usize, d: &Vec<usize>| d[i] == bs[i].performs + 1;
+        // Is the form complete?
+        let all = (0..bs.len()).all(|i| finished(i, done));
+        let any_fail = (0..bs.len()).any(|i| finished(i, done) && bs[i].fails);
+        let any_ok = (0..bs.len()).any(|i| finished(i, done) && !bs[i].fails);
+        let complete = match kind {
+            Kind::Par => all || any_fail,
+            Kind::Pursue => any_ok || any_fail,
+            Kind::TryAll => any_ok || all,
+        };
+        if complete {
+            out.0 += 1;
+            out.1.insert(log.clone());
+            return;
+        }
+        for i in 0..bs.len() {
+            if finished(i, done) {
+                continue;
+            }
+            // Step `done[i]` of branch i: step 0 reaches the first perform; step k ≥ 1 is
+            // perform k.
+            let performs = usize::from(done[i] >= 1);
+            if performs == 1 {
+                log.push(i);
+            }
+            done[i] += 1;
+            go(kind, bs, done, log, out);
+            done[i] -= 1;
+            if performs == 1 {
+                log.pop();
+            }
+        }
+    }
+    let mut out = (0, BTreeSet::new());
+    go(kind, bs, &mut vec![0; bs.len()], &mut Vec::new(), &mut out);
+    out
+}
+
+fn plan(kind: Kind, bs: &[Branch], tail: &str) -> String {
+    let form = match kind {
+        Kind::Par => "cpl:par",
+        Kind::Pursue => "cpl:pursue",
+        Kind::TryAll => "cpl:try-all",
+    };
+    let mut branches = String::new();
+    for (i, b) in bs.iter().enumerate() {
+        branches.push_str("(progn");
+        for _ in 0..b.performs {
+            branches.push_str(&format!(" (perform {i})"));
+        }
+        if b.fails {
+            branches.push_str(" (cpl:fail \"branch failed\")");
+        }
+        branches.push_str(&format!(" :b{i}) "));
+    }
+    let wrap = if bs.iter().any(|b| b.fails) {
+        format!("(cpl:with-failure-handling ((cpl:plan-failure (e) (return :failed))) ({form} {branches}))")
+    } else {
+        format!("({form} {branches})")
+    };
+    format!(
+        "(defvar *log* nil)
+         (defun perform (x) (push x *log*) x)
+         (let ((v {wrap}))
+           {tail})"
+    )
+}
+
+fn cases() -> Vec<(Kind, Vec<Branch>)> {
+    let b = |performs, fails| Branch { performs, fails };
+    vec![
+        (Kind::Par, vec![b(1, false), b(1, false)]),
+        (Kind::Par, vec![b(2, false), b(1, false)]),
+        (Kind::Par, vec![b(2, false), b(2, false)]),
+        (Kind::Par, vec![b(1, false), b(0, false), b(2, false)]),
+        (Kind::Par, vec![b(1, false), b(1, true)]),
+        (Kind::Par, vec![b(2, true), b(1, false), b(1, false)]),
+        (Kind::Pursue, vec![b(2, false), b(1, false)]),
+        (Kind::Pursue, vec![b(1, false), b(1, false), b(1, false)]),
+        (Kind::Pursue, vec![b(1, true), b(2, false)]),
+        (Kind::TryAll, vec![b(1, true), b(1, false)]),
+        (Kind::TryAll, vec![b(1, true), b(2, true)]),
+        (Kind::TryAll, vec![b(2, false), b(1, false), b(0, true)]),
+    ]
+}
+
+#[test]
+fn paths_are_exactly_the_schedules() {
+    for (kind, bs) in cases() {
+        let (n, _) = schedules(kind, &bs);
+        let p = plan(kind, &bs, "v");
+        let r = run(&p, ParMode::All);
+        assert_eq!(r.verdict, Verdict::Verified, "{p}");
+        assert_eq!(r.paths, n, "{p}: {} paths, {n} schedules", r.paths);
+        // Textual order is one schedule.
+        let one = run(&p, ParMode::One);
+        assert_eq!(one.paths, 1, "{p}");
+    }
+}
+
+#[test]
+fn every_possible_perform_order_is_reached_and_no_other() {
+    for (kind, bs) in cases() {
+        let (_, orders) = schedules(kind, &bs);
+        let quoted: Vec<String> = orders
+            .iter()
+            .map(|o| format!("'({})", o.iter().map(|i| i.to_string()).collect::<Vec<_>>().join(" ")))
+            .collect();
+        // No other order happens.
+        let any = format!(
+            "(assert (or {}))",
+            quoted.iter().map(|q| format!("(equal (reverse *log*) {q})")).collect::<Vec<_>>().join(" ")
+        );
+        let p = plan(kind, &bs, &any);
+        assert_eq!(run(&p, ParMode::All).verdict, Verdict::Verified, "{p}");
+        // Each of them does.
+        for q in &quoted {
+            let p = plan(kind, &bs, &format!("(assert (not (equal (reverse *log*) {q})))"));
+            assert_eq!(run(&p, ParMode::All).verdict, Verdict::Violated, "{p}");
+        }
+    }
+}
+
+#[test]
+fn values_range_over_the_schedules() {
+    let b = |performs, fails| Branch { performs, fails };
+    // par: the first branch's value, whatever the order.
+    let p = plan(Kind::Par, &[b(1, false), b(2, false)], "(assert (eq v :b0))");
+    assert_eq!(run(&p, ParMode::All).verdict, Verdict::Verified);
+    // pursue: each branch can finish first.
+    for i in 0..3 {
+        let p = plan(Kind::Pursue, &[b(1, false), b(2, false), b(1, false)], &format!("(assert (not (eq v :b{i})))"));
+        assert_eq!(run(&p, ParMode::All).verdict, Verdict::Violated, "{p}");
+    }
+    // pursue whose first finisher fails: the failure propagates (caught around it).
+    let p = plan(Kind::Pursue, &[b(1, true), b(2, false)], "(assert (not (eq v :failed)))");
+    assert_eq!(run(&p, ParMode::All).verdict, Verdict::Violated, "{p}");
+    // try-all: the first success; all failing is a failure.
+    let p = plan(Kind::TryAll, &[b(1, true), b(1, false), b(1, false)], "(assert (member v '(:b1 :b2)))");
+    assert_eq!(run(&p, ParMode::All).verdict, Verdict::Verified, "{p}");
+    let p = plan(Kind::TryAll, &[b(1, false), b(1, false)], "(assert (not (eq v :b1)))");
+    assert_eq!(run(&p, ParMode::All).verdict, Verdict::Violated, "{p}");
+    let p = plan(Kind::TryAll, &[b(1, true), b(0, true)], "(assert (eq v :failed))");
+    assert_eq!(run(&p, ParMode::All).verdict, Verdict::Verified, "{p}");
+    // par: a failing branch stops the others: some schedule has the other not finished.
+    let p = plan(Kind::Par, &[b(0, true), b(2, false)], "(assert (= (length *log*) 2))");
+    assert_eq!(run(&p, ParMode::All).verdict, Verdict::Violated, "{p}");
+}
+
+#[test]
+fn an_interleaving_bug_is_found_only_under_all() {
+    // The tester's cpl03: passing the door may run before opening it.
+    let p = "(defparameter *door* :closed)
+             (defun perform (a) (if (eq a :open) (setq *door* :open) (assert (eq *door* :open) () \"door closed\")))
+             (cpl:par (perform :open) (perform :pass))";
+    assert_eq!(run(p, ParMode::All).verdict, Verdict::Violated);
+    assert_eq!(run(p, ParMode::One).verdict, Verdict::Verified);
+}
+
+#[test]
+fn failures_and_syms_inside_branches() {
+    // A sym in a branch forks inside a task; an unhandled failure in a branch is reported.
+    let p = "(defvar *n* 0)
+             (defun perform (x) (incf *n* x))
+             (cpl:par (when (sym-bool 'slip) (cpl:fail \"slipped\")) (perform 1))";
+    let r = run(p, ParMode::All);
+    assert_eq!(r.verdict, Verdict::Violated);
+    assert_eq!(r.violations[0].kind.as_str(), "unhandled-failure");
+    // Nested concurrent forms are declined, not guessed.
+    let p = "(defun perform (x) x) (cpl:par (cpl:par (perform 1) (perform 2)) (perform 3))";
+    let r = run(p, ParMode::All);
+    assert_eq!(r.violations[0].kind.as_str(), "unsupported");
+}
