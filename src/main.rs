@@ -3,6 +3,7 @@
 
 use clap::{Parser, Subcommand};
 use seecer::cancel::CancelToken;
+use seecer::diag::{Diagnostic, FileId, Severity};
 use seecer::engine::{self, Options, Progress, ProgressFn, Strategy, Verdict};
 use std::io::{IsTerminal, Write};
 use std::process::ExitCode;
@@ -45,7 +46,8 @@ struct RunArgs {
     strategy: String,
     /// Branches of `par`, `pursue`, `try-all`: every interleaving of their `perform` steps
     /// (all) or textual order (one).
-    #[arg(long, value_parser = ["all", "one"], default_value = "all")]
+    /// (all-unreduced: every interleaving, without merging equal states; to measure).
+    #[arg(long, value_parser = ["all", "one", "all-unreduced"], default_value = "all")]
     par: String,
 }
 
@@ -106,6 +108,10 @@ enum Cmd {
         /// Where the plans are.
         #[arg(long, default_value = "examples/wumpus")]
         dir: String,
+        /// The case study: the Wumpus World (the paper's Table I) or the household
+        /// (`examples/household`, objects 1-4 × retry bound 1-3; docs/household.md).
+        #[arg(long = "case", value_parser = ["wumpus", "household"], default_value = "wumpus")]
+        case: String,
     },
 }
 
@@ -120,7 +126,7 @@ fn main() -> ExitCode {
     };
     let mut cli = cli;
     if let Err(e) = apply_seecer_toml(&mut cli.cmd) {
-        eprintln!("seecer.toml:1:1: error: {e}");
+        eprintln!("{}", whole_file("seecer.toml", Severity::Error, e.to_string()));
         return ExitCode::from(3);
     }
     // Term walks are iterative; the stack is for the compiler's recursion over nested forms.
@@ -128,7 +134,8 @@ fn main() -> ExitCode {
         Cmd::Run { file, args } => cmd_run(&file, &args),
         Cmd::Compile { plan, out } => cmd_compile(&plan, out.as_deref()),
         Cmd::Verify { plan, args } => cmd_verify(&plan, &args),
-        Cmd::Table { plans, sizes, pits, timeout, format, svg, dir } => {
+        Cmd::Table { case, timeout, .. } if case == "household" => cmd_household_table(timeout),
+        Cmd::Table { plans, sizes, pits, timeout, format, svg, dir, .. } => {
             cmd_table(&plans, &sizes, &pits, timeout, &format, svg.as_deref(), &dir)
         }
     });
@@ -168,13 +175,18 @@ fn apply_seecer_toml(cmd: &mut Cmd) -> Result<(), String> {
     Ok(())
 }
 
+/// A diagnostic about the file `path` as a whole (`path:1:1: severity: message`).
+fn whole_file(path: &str, severity: Severity, message: String) -> Diagnostic {
+    Diagnostic::whole_file(FileId::new(path), severity, message)
+}
+
 /// Reads a file named on the command line (only a regular file of at most 64 MiB).
 fn read(file: &str) -> Result<String, u8> {
     use seecer::loader::FileSource;
     match seecer::loader::DiskSource.read(file, None) {
         Ok(t) => Ok(t.to_string()),
         Err(e) => {
-            eprintln!("{file}:1:1: error: cannot read file: {e}");
+            eprintln!("{}", whole_file(file, Severity::Error, format!("cannot read file: {e}")));
             Err(3)
         }
     }
@@ -212,7 +224,11 @@ fn options(args: &RunArgs) -> Result<Options, String> {
         .timeout(args.timeout)
         .first(args.first)
         .strategy(if args.strategy == "bfs" { Strategy::Bfs } else { Strategy::Dfs })
-        .par(if args.par == "one" { engine::sched::ParMode::One } else { engine::sched::ParMode::All })
+        .par(match args.par.as_str() {
+            "one" => engine::sched::ParMode::One,
+            "all-unreduced" => engine::sched::ParMode::Unreduced,
+            _ => engine::sched::ParMode::All,
+        })
         .progress(progress))
 }
 
@@ -257,7 +273,7 @@ fn cmd_compile(p: &PlanArgs, out: Option<&str>) -> u8 {
     match out {
         Some(path) => {
             if let Err(e) = std::fs::write(path, text) {
-                eprintln!("{path}:1:1: error: cannot write file: {e}");
+                eprintln!("{}", whole_file(path, Severity::Error, format!("cannot write file: {e}")));
                 return 3;
             }
         }
@@ -311,7 +327,8 @@ fn verify(prog: &seecer::ipvl::Program, args: &RunArgs, plan: &str) -> u8 {
     }
     let presenter = seecer::wumpus::presenter_for(prog);
     if r.vacuous {
-        eprintln!("{plan}:1:1: warning: verified vacuously: every path was pruned by an assumption");
+        let msg = "verified vacuously: every path was pruned by an assumption".to_string();
+        eprintln!("{}", whole_file(plan, Severity::Warning, msg));
     }
     if args.json {
         println!("{}", seecer::report::to_json_with(prog, &r, presenter.as_ref()));
@@ -331,6 +348,51 @@ fn parse_sizes(s: &str) -> Option<Vec<u32>> {
         return (a <= b).then(|| (a..=b).collect());
     }
     s.split(',').map(|x| x.trim().parse().ok()).collect()
+}
+
+/// `seecer table --case household`: both household plans over objects 1-4 and retry bound
+/// 1-3 (the kitchen fails as often as the plan retries), with every interleaving of `par`
+/// explored (`--par all`) and without the reduction: verdict, paths, time, interleavings
+/// pruned, and the paths without the reduction. A markdown table on stdout.
+fn cmd_household_table(timeout: f64) -> u8 {
+    if !(timeout.is_finite() && timeout > 0.0) {
+        eprintln!("seecer: error: --timeout must be a positive number of seconds");
+        return 3;
+    }
+    println!("| plan | objects | retries | verdict | paths | time (s) | interleavings pruned | paths unreduced | time unreduced (s) |");
+    println!("|---|---|---|---|---|---|---|---|---|");
+    for plan in ["set-table", "set-table-faulty"] {
+        for n in 1..=4u32 {
+            for r in 1..=3u32 {
+                let p = PlanArgs {
+                    plan: format!("examples/household/{plan}.lisp"),
+                    set: vec![format!("objects={n}"), format!("retries={r}"), format!("max-failures={r}")],
+                    root: None,
+                };
+                let prog = match compile_plan(&p) {
+                    Ok(prog) => prog,
+                    Err(c) => return c,
+                };
+                let cell = |mode| {
+                    let opts = Options::default().max_steps(10_000_000).timeout(Some(timeout)).par(mode);
+                    let r = engine::run(&prog, opts, &CancelToken::new());
+                    let timed_out = matches!(r.reason, Some(engine::Incomplete::Timeout(_)));
+                    let time = if timed_out { format!("> {timeout}") } else { format!("{:.3}", r.time.as_secs_f64()) };
+                    (r, time)
+                };
+                let (a, ta) = cell(engine::sched::ParMode::All);
+                let (u, tu) = cell(engine::sched::ParMode::Unreduced);
+                println!(
+                    "| {plan} | {n} | {r} | {} | {} | {ta} | {} | {} | {tu} |",
+                    a.verdict.as_str(),
+                    a.paths,
+                    a.stats.interleavings_pruned,
+                    u.paths
+                );
+            }
+        }
+    }
+    0
 }
 
 fn cmd_table(
@@ -403,7 +465,7 @@ fn cmd_table(
     }
     if let Some(path) = svg {
         if let Err(e) = std::fs::write(path, seecer::wumpus::svg(&cells)) {
-            eprintln!("{path}:1:1: error: cannot write file: {e}");
+            eprintln!("{}", whole_file(path, Severity::Error, format!("cannot write file: {e}")));
             return 3;
         }
     }

@@ -144,9 +144,13 @@ fn paths_are_exactly_the_schedules() {
     for (kind, bs) in cases() {
         let (n, _) = schedules(kind, &bs);
         let p = plan(kind, &bs, "v");
-        let r = run(&p, ParMode::All);
+        let r = run(&p, ParMode::Unreduced);
         assert_eq!(r.verdict, Verdict::Verified, "{p}");
         assert_eq!(r.paths, n, "{p}: {} paths, {n} schedules", r.paths);
+        // The reduction explores at most as many (equal states are merged).
+        let reduced = run(&p, ParMode::All);
+        assert_eq!(reduced.verdict, Verdict::Verified, "{p}");
+        assert!(reduced.paths >= 1 && reduced.paths <= n, "{p}");
         // Textual order is one schedule.
         let one = run(&p, ParMode::One);
         assert_eq!(one.paths, 1, "{p}");
@@ -174,6 +178,29 @@ fn every_possible_perform_order_is_reached_and_no_other() {
             assert_eq!(run(&p, ParMode::All).verdict, Verdict::Violated, "{p}");
         }
     }
+}
+
+/// Under the reduction (`--par all`) every order is still reached (the test above runs with
+/// it); branches on disjoint state are not interleaved: fewer paths, same verdicts.
+#[test]
+fn independent_branches_are_not_interleaved() {
+    let p = |tail: &str| {
+        format!(
+            "(defvar *a* 0) (defvar *b* 0)
+             (defun perform (x) (if (= x 0) (incf *a*) (incf *b*)))
+             (cpl:par (progn (perform 0) (perform 0) (perform 0)) (progn (perform 1) (perform 1) (perform 1)))
+             {tail}"
+        )
+    };
+    let ok = p("(assert (and (= *a* 3) (= *b* 3)))");
+    let full = run(&ok, ParMode::Unreduced);
+    let reduced = run(&ok, ParMode::All);
+    assert_eq!(full.paths, 70, "C(8, 4) schedules of 4 steps each");
+    assert_eq!((full.verdict, reduced.verdict), (Verdict::Verified, Verdict::Verified));
+    assert!(reduced.paths * 4 < full.paths, "{} vs {}", reduced.paths, full.paths);
+    // Dependent branches (a shared log) keep one path per distinct order at least.
+    let bad = p("(assert (< *a* 3))");
+    assert_eq!(run(&bad, ParMode::All).verdict, Verdict::Violated);
 }
 
 #[test]

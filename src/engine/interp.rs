@@ -66,6 +66,7 @@ pub struct Executor<'a> {
     par: super::sched::ParMode,
     perform_fn: Option<FuncId>,
     throw_names: Option<[crate::ipvl::Name; 3]>,
+    par_seen: super::sched::Seen,
 }
 
 /// Resident memory is polled once per this many instructions (a read of `/proc/self/statm`
@@ -102,6 +103,7 @@ impl<'a> Executor<'a> {
             observer,
             next_path: 1,
             par: opts.par,
+            par_seen: Default::default(),
             perform_fn: prog.functions.iter().position(|f| prog.name(f.name) == "perform"),
             throw_names: {
                 let find = |s: &str| prog.names.iter().position(|n| &**n == s).map(|i| crate::ipvl::Name(i as u32));
@@ -386,7 +388,7 @@ impl<'a> Executor<'a> {
             };
         };
         if st.sched.is_some() {
-            let act = super::sched::at_call(st, Some(f) == self.perform_fn, self.par);
+            let act = super::sched::at_call(st, Some(f) == self.perform_fn, self.par, &mut self.par_seen);
             if let Some(flow) = self.sched_flow(st, act) {
                 return flow;
             }
@@ -475,7 +477,7 @@ impl<'a> Executor<'a> {
             self.error(st, ViolationKind::TypeError, "`par_spawn` needs its branch calls and join after it".into());
             return Flow::End;
         }
-        let act = sched::spawn(st, kind, k, self.par);
+        let act = sched::spawn(st, kind, k, self.par, &mut self.par_seen);
         self.sched_flow(st, act).unwrap_or(Flow::Stay)
     }
 
@@ -488,6 +490,12 @@ impl<'a> Executor<'a> {
             Act::Fork(b) => Some(Flow::Fork(b)),
             Act::Unsupported(m) => {
                 self.error(st, ViolationKind::Unsupported, m.to_string());
+                Some(Flow::End)
+            }
+            // Not a path of its own: an equal state goes on elsewhere.
+            Act::Merged => {
+                self.stats.interleavings_pruned += 1;
+                self.end = Some(PathEnd::Cut);
                 Some(Flow::End)
             }
         }
@@ -504,7 +512,7 @@ impl<'a> Executor<'a> {
                 st.globals.set(fl, Value::bool(false));
             }
         }
-        let (act, joined) = super::sched::task_end(st, outcome, self.par);
+        let (act, joined) = super::sched::task_end(st, outcome, self.par, &mut self.par_seen);
         if let Some(r) = joined {
             // The parent is back at the join: its destination gets the result.
             if let InstrKind::Assign { dst, is_let, .. } = &self.prog.body(st.func)[st.ip].kind {

@@ -6,6 +6,7 @@
 //! does no I/O (progress goes to a callback).
 
 mod builtins;
+mod diagnostic;
 pub mod format;
 pub use builtins::{format_string, BUILTINS};
 mod interp;
@@ -202,6 +203,9 @@ impl fmt::Display for Incomplete {
 pub struct Stats {
     pub instructions: u64,
     pub forks: u64,
+    /// States at a `par`/`pursue`/`try-all` decision not explored because an equal one was
+    /// (`sched.rs`): the interleavings the reduction saved.
+    pub interleavings_pruned: u64,
     pub solver: SolverStats,
 }
 

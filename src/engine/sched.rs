@@ -15,7 +15,15 @@
 //! and its fork is positioned at the second with the first excluded and a "deciding" flag,
 //! so that when it runs it decides again among the rest.
 //!
-//! No partial-order reduction yet: every interleaving is explored (the number of paths is the
+//! Reduction ([`ParMode::All`]): at every fresh decision (after a spawn, a step, a task's end)
+//! the state's fingerprint is taken — position and frames of every task and of the parent,
+//! globals, the path condition's constraints (as a set), the `sym` counters — and a state
+//! whose fingerprint was met before is not explored again: its future is the other's. Two
+//! orders of steps that touch disjoint state reach the same state, so independent branches
+//! are not interleaved twice (the effect of a partial-order reduction, by state matching,
+//! not sleep sets). The fingerprint is 128 bits of two independent hashes of everything the
+//! rest of the path depends on (not the trace, step count or model, which only report).
+//! [`ParMode::Unreduced`] explores every interleaving (the number of paths is then the
 //! multinomial of the branches' step counts; `tests/interleavings.rs` checks it).
 //!
 //! A branch that ends with a throw in flight (a failure, `_throwing` set by the compiler's
@@ -31,9 +39,11 @@ use std::sync::Arc;
 /// How the branches of `par`, `pursue` and `try-all` are scheduled (`--par`).
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub enum ParMode {
-    /// Every interleaving of the branches' plan-interface steps.
+    /// Every interleaving of the branches' plan-interface steps, up to equal states.
     #[default]
     All,
+    /// Every interleaving, without the reduction (to measure it).
+    Unreduced,
     /// The branches one after the other, in textual order.
     One,
 }
@@ -127,6 +137,70 @@ pub enum Act {
     Fork(Box<State>),
     /// The state cannot go on: message of an `unsupported` violation.
     Unsupported(&'static str),
+    /// An equal state was met at a decision before: this one need not go on.
+    Merged,
+}
+
+/// Fingerprints of the states met at decisions.
+pub type Seen = rustc_hash::FxHashSet<(u64, u64)>;
+
+fn hash_pos(p: &Pos, h: &mut impl std::hash::Hasher) {
+    use std::hash::Hash;
+    (p.func, p.ip, p.depth).hash(h);
+    p.env.hash_into(h);
+    for f in p.frames.iter() {
+        (f.func, f.call_ip).hash(h);
+        f.env.hash_into(h);
+    }
+}
+
+fn hash_state(st: &State, h: &mut impl std::hash::Hasher) {
+    use super::value::hash_value;
+    use std::hash::Hash;
+    hash_pos(&Pos::of(st), h);
+    st.globals.hash_into(h);
+    let mut pc: Vec<u64> = st.pc.iter().map(|t| t.id()).collect();
+    pc.sort_unstable();
+    pc.dedup();
+    pc.hash(h);
+    let mut syms: Vec<(&str, u32)> = st.sym_counts.iter().map(|(k, v)| (&**k, v.0)).collect();
+    syms.sort_unstable();
+    syms.hash(h);
+    if let Some(s) = &st.sched {
+        (s.kind as u8, s.base_depth, s.current, s.tasks.len()).hash(h);
+        hash_pos(&s.parent, h);
+        for t in &s.tasks {
+            match t {
+                Task::Runnable(p) => {
+                    0u8.hash(h);
+                    hash_pos(p, h);
+                }
+                Task::Running => 1u8.hash(h),
+                Task::Done(Outcome::Value(v)) => {
+                    2u8.hash(h);
+                    hash_value(v, h);
+                }
+                Task::Done(Outcome::Thrown(t, v)) => {
+                    3u8.hash(h);
+                    hash_value(t, h);
+                    hash_value(v, h);
+                }
+            }
+        }
+    }
+}
+
+/// True if a state equal to `st` was met at a decision before (and records it).
+fn met_before(st: &State, mode: ParMode, seen: &mut Seen) -> bool {
+    if mode != ParMode::All {
+        return false;
+    }
+    let mut a = rustc_hash::FxHasher::default();
+    let mut b = std::collections::hash_map::DefaultHasher::new();
+    hash_state(st, &mut a);
+    hash_state(st, &mut b);
+    use std::hash::Hasher;
+    !seen.insert((a.finish(), b.finish()))
 }
 
 fn sched_mut(st: &mut State) -> &mut Sched {
@@ -135,7 +209,7 @@ fn sched_mut(st: &mut State) -> &mut Sched {
 
 /// `par_spawn(kind, k)` at `st.ip`: the next `k` instructions are the branches' calls, the
 /// one after them the join.
-pub fn spawn(st: &mut State, kind: Kind, k: usize, mode: ParMode) -> Act {
+pub fn spawn(st: &mut State, kind: Kind, k: usize, mode: ParMode, seen: &mut Seen) -> Act {
     if st.sched.is_some() {
         return Act::Unsupported("a `par`, `pursue` or `try-all` inside a branch of another is not supported yet");
     }
@@ -157,20 +231,26 @@ pub fn spawn(st: &mut State, kind: Kind, k: usize, mode: ParMode) -> Act {
         flag: Flag::Normal,
         finished: Vec::new(),
     }));
+    if met_before(st, mode, seen) {
+        return Act::Merged;
+    }
     decide(st, Vec::new(), mode)
 }
 
 /// Before a call of a plan function in a task: `perform` ends the task's step (a decision).
-pub fn at_call(st: &mut State, is_perform: bool, mode: ParMode) -> Act {
+pub fn at_call(st: &mut State, is_perform: bool, mode: ParMode, seen: &mut Seen) -> Act {
     let s = sched_mut(st);
     match std::mem::replace(&mut s.flag, Flag::Normal) {
         Flag::Resume => Act::Proceed,
         Flag::Deciding(ex) => decide(st, ex, mode),
-        Flag::Normal if is_perform && mode == ParMode::All => {
+        Flag::Normal if is_perform && mode != ParMode::One => {
             let pos = Pos::of(st);
             let s = sched_mut(st);
             let c = s.current;
             s.tasks[c] = Task::Runnable(pos);
+            if met_before(st, mode, seen) {
+                return Act::Merged;
+            }
             decide(st, Vec::new(), mode)
         }
         Flag::Normal => Act::Proceed,
@@ -232,7 +312,7 @@ enum JoinResult {
 /// A task's branch function returned `v` (with `thrown` the throw in flight, if any). Either
 /// the form is complete (the parent resumes after the join, whose destination gets the
 /// result: returned as `Some`), or the next task is chosen.
-pub fn task_end(st: &mut State, outcome: Outcome, mode: ParMode) -> (Act, Option<Value>) {
+pub fn task_end(st: &mut State, outcome: Outcome, mode: ParMode, seen: &mut Seen) -> (Act, Option<Value>) {
     let s = sched_mut(st);
     let c = s.current;
     s.tasks[c] = Task::Done(outcome.clone());
@@ -272,6 +352,7 @@ pub fn task_end(st: &mut State, outcome: Outcome, mode: ParMode) -> (Act, Option
             parent.restore(st);
             (Act::Switched, Some(join_value(&r)))
         }
+        None if met_before(st, mode, seen) => (Act::Merged, None),
         None => (decide(st, Vec::new(), mode), None),
     }
 }

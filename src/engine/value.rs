@@ -238,6 +238,30 @@ impl fmt::Display for Value {
     }
 }
 
+/// Feeds `v` to `h`: equal values (scalars by their hash-consed term) hash equally. Nested
+/// lists are walked with an explicit stack.
+pub fn hash_value(v: &Value, h: &mut impl std::hash::Hasher) {
+    use std::hash::Hash;
+    let mut todo = vec![v];
+    while let Some(v) = todo.pop() {
+        match v {
+            Value::Scalar(t) => (0u8, t.id()).hash(h),
+            Value::Symbol(s) => (1u8, &**s).hash(h),
+            Value::List(xs) => {
+                (2u8, xs.len()).hash(h);
+                todo.extend(xs.iter().rev());
+            }
+            Value::Desig(d) => {
+                (3u8, &*d.kind, d.props.len()).hash(h);
+                for (k, _) in &d.props {
+                    (**k).hash(h);
+                }
+                todo.extend(d.props.iter().rev().map(|(_, x)| x));
+            }
+        }
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -10,6 +10,7 @@ mod print;
 
 pub use parser::{parse, parse_all};
 
+use crate::diag::FileId;
 use num::{BigInt, BigRational};
 use std::sync::Arc;
 
@@ -20,11 +21,14 @@ pub struct Name(pub u32);
 /// Index into [`Program::functions`].
 pub type FuncId = usize;
 
-/// Where an instruction came from: a file of [`Program::files`], a 1-based line and column,
-/// and the byte range `start..end` in that file. For parsed IPVL this is the IPVL statement;
-/// for compiled plans it is the Lisp form (or the location a `# file:line:col` comment names,
-/// with an empty byte range).
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Default)]
+/// Where an instruction came from, an absolute position: a file of [`Program::files`] (by
+/// index: the program's own compact handle for the [`FileId`] there), a 1-based line and
+/// column, and the byte range `start..end` in that file. For parsed IPVL this is the IPVL
+/// statement; for compiled plans it is the Lisp form (or the location a `# file:line:col`
+/// comment names, whose byte range the comment does not give: empty at 0). The compiler's
+/// fragments hold positions relative to their form instead (`compile::FormSpan`, see
+/// [`Instr`]'s parameter) and turn them into `Loc`s when the program is assembled.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 pub struct Loc {
     pub file: u32,
     pub line: u32,
@@ -33,10 +37,24 @@ pub struct Loc {
     pub end: u32,
 }
 
+impl Loc {
+    /// The start of file `file` (1:1, an empty range): where code is attributed that the
+    /// compiler adds and no form wrote (bindings at the start of the program).
+    pub fn start_of(file: u32) -> Loc {
+        Loc { file, line: 1, col: 1, start: 0, end: 0 }
+    }
+
+    /// The byte range `start..end`.
+    pub fn range(&self) -> crate::diag::TextRange {
+        crate::diag::range(self.start, self.end)
+    }
+}
+
 /// A whole IPVL program: top-level statements plus function definitions.
 #[derive(Clone, Debug, Default)]
 pub struct Program {
-    pub files: Vec<String>,
+    /// The files instructions come from; a [`Loc::file`] indexes this list.
+    pub files: Vec<FileId>,
     pub names: Vec<Arc<str>>,
     /// Top-level code; execution starts at its first instruction.
     pub top: Vec<Instr>,
@@ -46,20 +64,23 @@ pub struct Program {
     pub source_names: std::collections::BTreeMap<Name, Arc<str>>,
 }
 
+/// A function; `L` is the type of its positions (absolute [`Loc`]s in a program).
 #[derive(Clone, Debug)]
-pub struct Function {
+pub struct Function<L = Loc> {
     pub name: Name,
     /// The name in the source language (a Lisp `defun`'s), shown in call stacks.
     pub display: Option<Arc<str>>,
     pub params: Vec<Name>,
-    pub body: Vec<Instr>,
-    pub loc: Loc,
+    pub body: Vec<Instr<L>>,
+    pub loc: L,
 }
 
+/// An instruction and where it came from: an absolute [`Loc`] in a program; in a compiler
+/// fragment, a position relative to its form.
 #[derive(Clone, Debug)]
-pub struct Instr {
+pub struct Instr<L = Loc> {
     pub kind: InstrKind,
-    pub loc: Loc,
+    pub loc: L,
 }
 
 /// The type of a `sym` instruction.
@@ -195,7 +216,12 @@ impl Program {
     }
 
     pub fn file(&self, loc: Loc) -> &str {
-        self.files.get(loc.file as usize).map(|s| &**s).unwrap_or("?")
+        self.files.get(loc.file as usize).map(|s| s.as_str()).unwrap_or("?")
+    }
+
+    /// The id of the file `loc` is in.
+    pub fn file_id(&self, loc: Loc) -> Option<&FileId> {
+        self.files.get(loc.file as usize)
     }
 
     /// The body of `f`, or the top-level code for `None`.

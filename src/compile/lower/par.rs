@@ -33,7 +33,7 @@ impl Lower<'_> {
             self.counter += 1;
             let ipvl = format!("{}__branch_{}", self.fn_name, self.counter);
             let r = self.rel(b);
-            let loc = Loc { file: self.file, line: 0, col: 0, start: r.0, end: r.1 };
+            let loc = FormSpan { start: r.0, end: r.1 };
             let ll = LambdaList::default();
             match self.function_body(&ipvl, &ll, &captured, std::slice::from_ref(b), BRANCH_BLOCK, loc) {
                 Ok(func) => {
