@@ -238,14 +238,20 @@ impl fmt::Display for Value {
     }
 }
 
-/// Feeds `v` to `h`: equal values (scalars by their hash-consed term) hash equally. Nested
-/// lists are walked with an explicit stack.
+/// Feeds `v` to `h`: equal values hash equally. A constant is hashed by its value (a term's id
+/// is not stable: the interner forgets a term nobody holds, and the same constant made again
+/// gets a new id), a symbolic term by its id (the state holds it, so it is stable while the
+/// state lives; an equal term with another id only hashes differently, which is safe for the
+/// scheduler's state matching). Nested lists are walked with an explicit stack.
 pub fn hash_value(v: &Value, h: &mut impl std::hash::Hasher) {
     use std::hash::Hash;
     let mut todo = vec![v];
     while let Some(v) = todo.pop() {
         match v {
-            Value::Scalar(t) => (0u8, t.id()).hash(h),
+            Value::Scalar(t) => match t.as_const() {
+                Some(c) => (0u8, c).hash(h),
+                None => (4u8, t.id()).hash(h),
+            },
             Value::Symbol(s) => (1u8, &**s).hash(h),
             Value::List(xs) => {
                 (2u8, xs.len()).hash(h);
