@@ -309,7 +309,7 @@ impl Lower<'_> {
         self.signal_condition(c);
     }
 
-    fn clauses(&mut self, list: &Form) -> R<Vec<Clause>> {
+    fn failure_clauses(&mut self, list: &Form) -> R<Vec<Clause>> {
         if list.as_symbol().is_some_and(|s| s.name == "NIL") {
             return Ok(Vec::new());
         }
@@ -362,7 +362,7 @@ impl Lower<'_> {
         let Some((cl, body)) = args.split_first() else {
             return self.err(f, "`with-failure-handling` needs a list of clauses");
         };
-        let clauses = self.clauses(cl)?;
+        let clauses = self.failure_clauses(cl)?;
         let mut all: Vec<String> = Vec::new();
         for c in &clauses {
             for t in &c.types {
