@@ -1,86 +1,78 @@
-//! The hover's "reached on N explored paths, under: …": an engine [`Observer`] recording, per
-//! source span, how many paths reach it and the distinct path conditions they had there.
-//!
-//! Unlike the engine's `RecordingObserver` (which keeps every distinct condition) this one
-//! is bounded for the server: at most [`KEEP_CONDITIONS`] distinct conditions per span are
-//! kept, the paths under any other are only counted, so a run of 100 000 paths costs
-//! memory in the number of spans, not of paths.
+//! The hover's "reached on N explored paths, under: …": the engine's [`RecordingObserver`]
+//! records, per source span, how many paths reach it and the distinct path conditions they
+//! had there (at most [`observer::MAX_CONDITIONS`] per span, every path counted). A run keeps
+//! those tallies (shared lists, a pointer per condition) and a hover prints the one span it
+//! shows, in Lisp syntax: printing every span at the end of every run would cost more than
+//! the recording itself (docs/benchmarks.md).
 
-use super::adapter::{Coverage, SpanCoverage, MAX_CONDITIONS};
-use crate::engine::observer::{Observer, PathEnd, PathId, Span};
-use crate::ipvl::Loc;
-use crate::solver::PathCond;
+use crate::engine::observer::{self, RecordingObserver, Tally};
 use crate::term::Term;
-use rustc_hash::{FxHashMap, FxHashSet};
+use rustc_hash::FxHashSet;
 
-/// Distinct conditions kept per span (the hover shows [`MAX_CONDITIONS`] of them).
-pub const KEEP_CONDITIONS: usize = 50;
+/// Conditions a hover shows (the others are counted as "… and N more paths").
+pub const MAX_CONDITIONS: usize = 4;
 
 /// Characters of one printed condition.
 const CONDITION_CHARS: usize = 400;
 
-type FxBuild = std::hash::BuildHasherDefault<rustc_hash::FxHasher>;
-type PMap<K, V> = imbl::GenericHashMap<K, V, FxBuild, imbl::shared_ptr::DefaultSharedPtr>;
-
-/// One span's tally: paths reaching it, the kept conditions (by node identity; shared with
-/// the paths) with their path counts.
-#[derive(Default)]
-struct Tally {
-    paths: u64,
-    kept: Vec<(PathCond, u64)>,
-    index: FxHashMap<usize, usize>,
+/// One source span of a run: where it is (file index into `Program::files`, byte range) and
+/// the paths reaching it.
+#[derive(Clone, Default)]
+pub struct CoveredSpan {
+    pub file: u32,
+    pub start: u32,
+    pub end: u32,
+    pub tally: Tally,
 }
 
-impl Tally {
-    fn add(&mut self, c: &PathCond) {
-        self.paths += 1;
-        if let Some(&i) = self.index.get(&c.node_id()) {
-            self.kept[i].1 += 1;
-        } else if self.kept.len() < KEEP_CONDITIONS {
-            self.index.insert(c.node_id(), self.kept.len());
-            self.kept.push((c.clone(), 1));
-        }
+/// Per source span, the paths reaching it (for hover).
+#[derive(Clone, Default)]
+pub struct Coverage {
+    pub spans: Vec<CoveredSpan>,
+}
+
+impl Coverage {
+    /// The innermost span of `file` containing byte `off`.
+    pub fn at(&self, file: u32, off: u32) -> Option<&CoveredSpan> {
+        self.spans
+            .iter()
+            .filter(|s| s.file == file && s.start <= off && off < s.end.max(s.start + 1))
+            .min_by_key(|s| s.end - s.start)
     }
 }
 
-/// Records coverage for the hover; [`CoverageObserver::finish`] prints it. A running path
-/// keeps, per span it reached, its path condition then (a shared persistent list: cheap).
-#[derive(Default)]
-pub struct CoverageObserver {
-    live: FxHashMap<PathId, PMap<Span, PathCond>>,
-    done: FxHashMap<Span, Tally>,
+/// A span's coverage as a hover prints it: how many explored paths reached it, and their path
+/// conditions on reaching it in Lisp syntax (at most [`MAX_CONDITIONS`]).
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct SpanCoverage {
+    pub paths: u64,
+    /// Each shown condition without the constraints common to all kept ones.
+    pub conditions: Vec<String>,
+    /// The constraints common to every kept condition, when more than one was kept.
+    pub common: Option<String>,
+    /// Paths under conditions not shown.
+    pub more: usize,
 }
 
-impl CoverageObserver {
-    pub fn new() -> Self {
-        Self::default()
-    }
-
-    fn end(&mut self, reached: &PMap<Span, PathCond>) {
-        for (span, c) in reached.iter() {
-            self.done.entry(*span).or_default().add(c);
-        }
-    }
-
-    /// The coverage of every path, ended or still waiting when the run stopped. Per span, the
-    /// constraints common to its kept conditions are printed once (`common`), and the first
-    /// [`MAX_CONDITIONS`] conditions without them (`more` counts the paths under the others).
-    pub fn finish(mut self) -> Coverage {
-        let live: Vec<_> = self.live.drain().map(|(_, l)| l).collect();
-        for l in &live {
-            self.end(l);
-        }
-        let mut spans: Vec<SpanCoverage> = self.done.into_iter().map(|(s, t)| render(s, &t)).collect();
-        spans.sort_by_key(|s| (s.file, s.start, s.end));
-        Coverage { spans }
-    }
+/// The coverage of every path of a finished run, ended or still waiting when it stopped.
+pub fn finish(obs: RecordingObserver) -> Coverage {
+    let mut spans: Vec<CoveredSpan> = obs
+        .into_tallies()
+        .into_iter()
+        .map(|(s, tally)| CoveredSpan { file: s.file, start: s.start, end: s.end, tally })
+        .collect();
+    spans.sort_by_key(|s| (s.file, s.start, s.end));
+    Coverage { spans }
 }
 
 fn conj(cs: &[&Term]) -> Term {
     cs.iter().fold(Term::bool(true), |acc, c| Term::and(&acc, c))
 }
 
-fn render(s: Span, t: &Tally) -> SpanCoverage {
+/// Prints a span's tally: the constraints common to its kept conditions once (`common`), and
+/// the first [`MAX_CONDITIONS`] conditions without them (`more` counts the paths under the
+/// others).
+pub fn render(t: &Tally) -> SpanCoverage {
     let lists: Vec<Vec<Term>> = t.kept.iter().map(|(c, _)| c.to_vec()).collect();
     let mut common: FxHashSet<u64> = lists.first().map(|l| l.iter().map(Term::id).collect()).unwrap_or_default();
     for l in lists.iter().skip(1) {
@@ -102,34 +94,39 @@ fn render(s: Span, t: &Tally) -> SpanCoverage {
     } else {
         None
     };
-    SpanCoverage {
-        file: s.file,
-        start: s.start,
-        end: s.end,
-        paths: t.paths,
-        conditions,
-        common,
-        more: usize::try_from(t.paths - covered).unwrap_or(usize::MAX),
-    }
+    SpanCoverage { paths: t.paths, conditions, common, more: usize::try_from(t.paths - covered).unwrap_or(usize::MAX) }
 }
 
-impl Observer for CoverageObserver {
-    fn on_instr(&mut self, path: PathId, loc: &Loc, pc: &PathCond) {
-        let span = Span::of(loc);
-        let reached = self.live.entry(path).or_default();
-        if !reached.contains_key(&span) {
-            reached.insert(span, pc.clone());
-        }
-    }
+const _: () = assert!(MAX_CONDITIONS <= observer::MAX_CONDITIONS);
 
-    fn on_fork(&mut self, parent: PathId, child: PathId) {
-        let l = self.live.get(&parent).cloned().unwrap_or_default();
-        self.live.insert(child, l);
-    }
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::cancel::CancelToken;
+    use crate::engine;
 
-    fn on_path_end(&mut self, path: PathId, _end: PathEnd) {
-        if let Some(l) = self.live.remove(&path) {
-            self.end(&l);
+    /// 7 independent Boolean syms, then one instruction every path reaches: 128 paths, each
+    /// under its own condition. Depth first, the 50 kept ones share the first sym's side.
+    #[test]
+    fn a_span_prints_four_conditions_their_common_part_once_and_counts_the_rest() {
+        let mut text = String::new();
+        for i in 0..7 {
+            text.push_str(&format!("sym b{i} bool;\nif b{i} goto l{i};\nl{i}:\n"));
         }
+        text.push_str("x := 1;\n");
+        let prog = crate::ipvl::parse("m.ipvl", &text).unwrap();
+        let mut obs = RecordingObserver::new();
+        let mut solver = crate::solver::default_solver(&CancelToken::new());
+        engine::run_observed(&prog, engine::Options::default(), &CancelToken::new(), &mut solver, Some(&mut obs));
+        let cov = finish(obs);
+        let last = prog.top.last().unwrap().loc;
+        let s = render(&cov.at(last.file, last.start).unwrap().tally);
+        assert_eq!((s.paths, s.conditions.len(), s.more), (128, MAX_CONDITIONS, 128 - MAX_CONDITIONS));
+        let common = s.common.expect("the kept conditions share b0's side");
+        assert!(common == "b0" || common == "(not b0)", "{common}");
+        assert!(s.conditions.iter().all(|c| !c.contains("b0")), "{:?}", s.conditions);
+        // The first instruction: every path, under no condition.
+        let first = render(&cov.at(0, 0).unwrap().tally);
+        assert_eq!((first.paths, first.conditions.as_slice(), first.more), (128, &["t".to_string()][..], 0));
     }
 }
