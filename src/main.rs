@@ -51,6 +51,11 @@ struct RunArgs {
     /// Worker threads (default: the machine's cores; depth-first search only).
     #[arg(long, value_name = "N")]
     jobs: Option<usize>,
+    /// Branches of `par`, `pursue`, `try-all`: every interleaving of their `perform` steps
+    /// (all) or textual order (one).
+    /// (all-unreduced: every interleaving, without merging equal states; to measure).
+    #[arg(long, value_parser = ["all", "one", "all-unreduced"], default_value = "all")]
+    par: String,
 }
 
 #[derive(clap::Args, Clone)]
@@ -107,6 +112,10 @@ struct TableArgs {
     /// none, and with one worker against `--jobs`, and print the times and their ratios.
     #[arg(long)]
     ablation: bool,
+    /// The case study: the Wumpus World (the paper's Table I) or the household
+    /// (`examples/household`, objects 1-4 × retry bound 1-3; docs/household.md).
+    #[arg(long = "case", value_parser = ["wumpus", "household"], default_value = "wumpus")]
+    case: String,
 }
 
 #[derive(Subcommand)]
@@ -155,6 +164,7 @@ fn main() -> ExitCode {
         Cmd::Run { file, args } => cmd_run(&file, &args),
         Cmd::Compile { plan, out } => cmd_compile(&plan, out.as_deref()),
         Cmd::Verify { plan, args } => cmd_verify(&plan, &args),
+        Cmd::Table(t) if t.case == "household" => cmd_household_table(t.timeout),
         Cmd::Table(t) => cmd_table(&t),
     });
     match worker.map(|h| h.join()) {
@@ -248,6 +258,11 @@ fn options(args: &RunArgs) -> Result<Options, String> {
         .strategy(if args.strategy == "bfs" { Strategy::Bfs } else { Strategy::Dfs })
         .solver_layers(layers)
         .jobs(args.jobs.unwrap_or_else(engine::default_jobs))
+        .par(match args.par.as_str() {
+            "one" => engine::sched::ParMode::One,
+            "all-unreduced" => engine::sched::ParMode::Unreduced,
+            _ => engine::sched::ParMode::All,
+        })
         .progress(progress))
 }
 
@@ -306,6 +321,9 @@ fn cmd_verify(p: &PlanArgs, args: &RunArgs) -> u8 {
         Ok(prog) => prog,
         Err(c) => return c,
     };
+    if args.par == "one" && prog.names.iter().any(|n| &**n == "par_spawn") {
+        eprintln!("seecer: note: --par one: the branches of par, pursue and try-all run in textual order; one interleaving is verified");
+    }
     verify(&prog, args, &p.plan)
 }
 
@@ -364,6 +382,51 @@ fn parse_sizes(s: &str) -> Option<Vec<u32>> {
         return (a <= b).then(|| (a..=b).collect());
     }
     s.split(',').map(|x| x.trim().parse().ok()).collect()
+}
+
+/// `seecer table --case household`: both household plans over objects 1-4 and retry bound
+/// 1-3 (the kitchen fails as often as the plan retries), with every interleaving of `par`
+/// explored (`--par all`) and without the reduction: verdict, paths, time, interleavings
+/// pruned, and the paths without the reduction. A markdown table on stdout.
+fn cmd_household_table(timeout: f64) -> u8 {
+    if !(timeout.is_finite() && timeout > 0.0) {
+        eprintln!("seecer: error: --timeout must be a positive number of seconds");
+        return 3;
+    }
+    println!("| plan | objects | retries | verdict | paths | time (s) | interleavings pruned | paths unreduced | time unreduced (s) |");
+    println!("|---|---|---|---|---|---|---|---|---|");
+    for plan in ["set-table", "set-table-faulty"] {
+        for n in 1..=4u32 {
+            for r in 1..=3u32 {
+                let p = PlanArgs {
+                    plan: format!("examples/household/{plan}.lisp"),
+                    set: vec![format!("objects={n}"), format!("retries={r}"), format!("max-failures={r}")],
+                    root: None,
+                };
+                let prog = match compile_plan(&p) {
+                    Ok(prog) => prog,
+                    Err(c) => return c,
+                };
+                let cell = |mode| {
+                    let opts = Options::default().max_steps(10_000_000).timeout(Some(timeout)).par(mode);
+                    let r = engine::run(&prog, opts, &CancelToken::new());
+                    let timed_out = matches!(r.reason, Some(engine::Incomplete::Timeout(_)));
+                    let time = if timed_out { format!("> {timeout}") } else { format!("{:.3}", r.time.as_secs_f64()) };
+                    (r, time)
+                };
+                let (a, ta) = cell(engine::sched::ParMode::All);
+                let (u, tu) = cell(engine::sched::ParMode::Unreduced);
+                println!(
+                    "| {plan} | {n} | {r} | {} | {} | {ta} | {} | {} | {tu} |",
+                    a.verdict.as_str(),
+                    a.paths,
+                    a.stats.interleavings_pruned,
+                    u.paths
+                );
+            }
+        }
+    }
+    0
 }
 
 fn cmd_table(t: &TableArgs) -> u8 {

@@ -11,12 +11,7 @@
 
 /// CRAM plan-language forms (not in `COMMON-LISP`) that are not compiled yet.
 pub const UNSUPPORTED_CPL: &[&str] = &[
-    "PURSUE",
-    "TRY-ALL",
-    "TRY-IN-ORDER",
     "TRY-EACH-IN-ORDER",
-    "WITH-FAILURE-HANDLING",
-    "FAIL",
     "MAKE-FLUENT",
     "VALUE",
     "WAIT-FOR",
@@ -28,9 +23,6 @@ pub const UNSUPPORTED_CPL: &[&str] = &[
     "FL-FUNCALL",
     "WITH-TASK-SUSPENDED",
     "PARTIAL-ORDER",
-    "RETRY",
-    "WITH-RETRY-COUNTERS",
-    "DO-RETRY",
     "ON-EVENT",
     "WITH-POLICY",
 ];
@@ -833,7 +825,7 @@ mod tests {
         assert_eq!(kind("TAGBODY"), Some("special operator"));
         assert_eq!(kind("DEFSTRUCT"), Some("macro"));
         assert_eq!(kind("MAPCAR"), Some("function"));
-        assert_eq!(kind("PURSUE"), Some("CRAM form"));
+        assert_eq!(kind("TRY-EACH-IN-ORDER"), Some("CRAM form"));
         assert_eq!(kind("MY-FUNCTION"), None);
     }
 }

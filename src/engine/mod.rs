@@ -14,6 +14,7 @@ mod memory;
 pub use memory::{peak_bytes, reset_peak};
 pub mod observer;
 mod parallel;
+pub mod sched;
 pub mod searcher;
 pub mod state;
 mod strings;
@@ -42,12 +43,15 @@ pub enum ViolationKind {
     Error,
     /// An operation seecer cannot model on this path (e.g. a symbolic list index).
     Unsupported,
+    /// A CRAM plan failure (`fail`, `try-in-order`'s `composite-failure`) that no handler
+    /// took: `unhandled_failure(…)` in IPVL.
+    UnhandledFailure,
 }
 
 impl ViolationKind {
     /// Every kind, in declaration order (for documentation checks and tools). The exhaustive
     /// `match` in `as_str`'s unit test fails to compile when a kind is added and not listed.
-    pub const ALL: [ViolationKind; 8] = [
+    pub const ALL: [ViolationKind; 9] = [
         ViolationKind::Assert,
         ViolationKind::DivisionByZero,
         ViolationKind::TypeError,
@@ -56,6 +60,7 @@ impl ViolationKind {
         ViolationKind::Arity,
         ViolationKind::Error,
         ViolationKind::Unsupported,
+        ViolationKind::UnhandledFailure,
     ];
 
     pub fn as_str(self) -> &'static str {
@@ -68,6 +73,7 @@ impl ViolationKind {
             ViolationKind::Arity => "arity",
             ViolationKind::Error => "error",
             ViolationKind::Unsupported => "unsupported",
+            ViolationKind::UnhandledFailure => "unhandled-failure",
         }
     }
 }
@@ -89,6 +95,7 @@ mod kind_tests {
                 ViolationKind::Arity => 5,
                 ViolationKind::Error => 6,
                 ViolationKind::Unsupported => 7,
+                ViolationKind::UnhandledFailure => 8,
             };
             assert_eq!(pos, i, "{k:?}");
         }
@@ -198,6 +205,9 @@ impl fmt::Display for Incomplete {
 pub struct Stats {
     pub instructions: u64,
     pub forks: u64,
+    /// States at a `par`/`pursue`/`try-all` decision not explored because an equal one was
+    /// (`sched.rs`): the interleavings the reduction saved.
+    pub interleavings_pruned: u64,
     pub solver: SolverStats,
 }
 
@@ -238,6 +248,8 @@ pub struct Options {
     pub solver_layers: crate::solver::Layers,
     /// Worker threads [`run`] explores with (depth-first only; 1 explores sequentially).
     pub jobs: usize,
+    /// How `par`, `pursue` and `try-all` branches are scheduled (`--par all|one`).
+    pub par: sched::ParMode,
 }
 
 /// The default number of workers: `SEECER_JOBS` if set (how the differential suites run with
@@ -271,11 +283,16 @@ impl Default for Options {
             trace: None,
             solver_layers: crate::solver::Layers::default(),
             jobs: default_jobs(),
+            par: sched::ParMode::All,
         }
     }
 }
 
 impl Options {
+    pub fn par(mut self, mode: sched::ParMode) -> Self {
+        self.par = mode;
+        self
+    }
     pub fn max_paths(mut self, n: Option<u64>) -> Self {
         self.max_paths = n;
         self

@@ -24,6 +24,8 @@ use std::time::{Duration, Instant};
 pub struct Shared {
     reported: Mutex<FxHashSet<(ViolationKind, Loc)>>,
     stop: AtomicBool,
+    /// The `par` reduction's fingerprints (`sched::Seen`), one set for every worker.
+    pub(super) par_seen: super::sched::Seen,
 }
 
 impl Shared {
@@ -119,6 +121,7 @@ fn copy(o: &Options) -> Options {
         trace: o.trace.clone(),
         solver_layers: o.solver_layers,
         jobs: 1,
+        par: o.par,
     }
 }
 

@@ -77,6 +77,25 @@ impl Env {
     }
 }
 
+impl Env {
+    /// Feeds every variable (sorted by name) with its whole binding stack to `h`: equal maps
+    /// hash equally (for the scheduler's state fingerprints, `sched.rs`).
+    pub fn hash_into(&self, h: &mut impl std::hash::Hasher) {
+        use std::hash::Hash;
+        let mut names: Vec<Name> = self.0.keys().copied().collect();
+        names.sort_by_key(|n| n.0);
+        for n in names {
+            n.0.hash(h);
+            let mut b = self.0.get(&n);
+            while let Some(x) = b {
+                super::value::hash_value(&x.0.value, h);
+                b = x.0.next.as_ref();
+            }
+            u32::MAX.hash(h);
+        }
+    }
+}
+
 /// A suspended caller: where to resume and its local variables.
 #[derive(Clone)]
 pub struct Frame {
@@ -182,6 +201,8 @@ pub struct State {
     /// Conditions known to hold on this path (implied by `pc`, or in it): a condition found
     /// here again needs no solver call.
     pub known: PSet<crate::term::Term>,
+    /// The scheduler of the `par`/`pursue`/`try-all` running, if any (`sched.rs`).
+    pub sched: Option<Arc<super::sched::Sched>>,
 }
 
 impl State {
@@ -200,6 +221,7 @@ impl State {
             sym_counts: PMap::default(),
             trace: Trace::default(),
             known: PSet::default(),
+            sched: None,
         }
     }
 

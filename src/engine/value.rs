@@ -238,6 +238,37 @@ impl fmt::Display for Value {
     }
 }
 
+/// Feeds `v` to `h`: equal values hash equally. A constant is hashed by its value (a term's id
+/// is not stable: the interner forgets a term nobody holds, and the same constant made again
+/// gets a new id), a symbolic term by its id (the state holds it, so it is stable while the
+/// state lives; an equal term with another id only hashes differently, which is safe for the
+/// scheduler's state matching). Nested lists are walked with an explicit stack.
+pub fn hash_value(v: &Value, h: &mut impl std::hash::Hasher) {
+    use std::hash::Hash;
+    let mut memo = rustc_hash::FxHashMap::default();
+    let mut todo = vec![v];
+    while let Some(v) = todo.pop() {
+        match v {
+            Value::Scalar(t) => match t.as_const() {
+                Some(c) => (0u8, c).hash(h),
+                None => (4u8, t.structural_hash(&mut memo)).hash(h),
+            },
+            Value::Symbol(s) => (1u8, &**s).hash(h),
+            Value::List(xs) => {
+                (2u8, xs.len()).hash(h);
+                todo.extend(xs.iter().rev());
+            }
+            Value::Desig(d) => {
+                (3u8, &*d.kind, d.props.len()).hash(h);
+                for (k, _) in &d.props {
+                    (**k).hash(h);
+                }
+                todo.extend(d.props.iter().rev().map(|(_, x)| x));
+            }
+        }
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

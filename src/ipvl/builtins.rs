@@ -46,4 +46,8 @@ pub const BUILTINS: &[&str] = &[
     "string_downcase",
     "string_capitalize",
     "concatenate_string",
+    "fh_active",
+    "unhandled_failure",
+    "par_spawn",
+    "par_join",
 ];

@@ -184,6 +184,38 @@ impl fmt::Debug for Term {
 }
 
 impl Term {
+    /// A hash of the term's structure (operators, constants, variable names), equal for equal
+    /// terms whatever their ids: an id is never reused, so a term the interner dropped and that
+    /// was built again has a new one. `memo` caches subterms by id across calls; the walk is
+    /// iterative (terms can be deep).
+    pub fn structural_hash(&self, memo: &mut rustc_hash::FxHashMap<u64, u64>) -> u64 {
+        let mut todo: Vec<(&Term, bool)> = vec![(self, false)];
+        while let Some((t, children_done)) = todo.pop() {
+            if memo.contains_key(&t.id()) {
+                continue;
+            }
+            let mut h = rustc_hash::FxHasher::default();
+            t.sort().hash(&mut h);
+            match t.kind() {
+                Kind::Const(c) => (0u8, c).hash(&mut h),
+                Kind::Var(n) => (1u8, &**n).hash(&mut h),
+                Kind::App(op, args) => {
+                    if !children_done {
+                        todo.push((t, true));
+                        todo.extend(args.iter().map(|a| (a, false)));
+                        continue;
+                    }
+                    (2u8, op, args.len()).hash(&mut h);
+                    for a in args.iter() {
+                        memo.get(&a.id()).copied().unwrap_or_default().hash(&mut h);
+                    }
+                }
+            }
+            memo.insert(t.id(), h.finish());
+        }
+        memo.get(&self.id()).copied().unwrap_or_default()
+    }
+
     /// Unique id of this term; never reused within a process.
     pub fn id(&self) -> u64 {
         self.0.id
