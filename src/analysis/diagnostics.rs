@@ -186,29 +186,56 @@ fn first_form(t: &Text) -> Option<(usize, usize)> {
 fn load_bringing(path: &str, target: &str, texts: &BTreeMap<String, Text>) -> Option<(usize, usize)> {
     let t = texts.get(path)?.to_text();
     let p = syntax::parse(&t);
+    let mut targets = LoadGraph::default();
     for f in p.forms() {
         if !(f.is_list() && compile::head_name(&f).as_deref() == Some("LOAD")) {
             continue;
         }
         let Some(syntax::FormKind::Str(name)) = f.items().get(1).map(|x| x.kind()) else { continue };
         let resolved = compile::resolve_load(path, &name);
-        if resolved == target || loads(&resolved, target, texts, 0) {
+        if resolved == target || targets.reaches(&resolved, target, texts) {
             return Some((f.range().start().into(), f.range().end().into()));
         }
     }
     None
 }
 
-fn loads(from: &str, target: &str, texts: &BTreeMap<String, Text>, depth: usize) -> bool {
-    if depth > 64 {
-        return false;
+/// The `load` targets of each file, parsed once: a breadth-first walk with a visited set,
+/// so that load cycles (which the compiler reports, but the texts still hold) cost one
+/// visit per file rather than one per path through the cycle.
+#[derive(Default)]
+struct LoadGraph {
+    targets: BTreeMap<String, Vec<String>>,
+}
+
+impl LoadGraph {
+    fn targets_of(&mut self, from: &str, texts: &BTreeMap<String, Text>) -> &[String] {
+        self.targets.entry(from.to_string()).or_insert_with(|| match texts.get(from) {
+            Some(t) => syntax::load_targets(&syntax::parse(&t.to_text()))
+                .iter()
+                .map(|n| compile::resolve_load(from, n))
+                .collect(),
+            None => Vec::new(),
+        })
     }
-    let Some(t) = texts.get(from) else { return false };
-    let p = syntax::parse(&t.to_text());
-    syntax::load_targets(&p).iter().any(|n| {
-        let r = compile::resolve_load(from, n);
-        r == target || loads(&r, target, texts, depth + 1)
-    })
+
+    /// Whether `from` loads `target`, directly or through other files of `texts`.
+    fn reaches(&mut self, from: &str, target: &str, texts: &BTreeMap<String, Text>) -> bool {
+        let mut seen: std::collections::BTreeSet<String> = std::collections::BTreeSet::new();
+        let mut queue = std::collections::VecDeque::from([from.to_string()]);
+        seen.insert(from.to_string());
+        while let Some(f) = queue.pop_front() {
+            for r in self.targets_of(&f, texts).to_vec() {
+                if r == target {
+                    return true;
+                }
+                if seen.insert(r.clone()) {
+                    queue.push_back(r);
+                }
+            }
+        }
+        false
+    }
 }
 
 /// Warnings where `root` redefines (`defvar`, `defparameter`, `defconstant`) a global that
@@ -251,4 +278,31 @@ pub fn redefinitions(root: &str, texts: &[(String, Arc<str>)]) -> Vec<(String, u
         }
     }
     out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn texts(files: &[(&str, &str)]) -> BTreeMap<String, Text> {
+        files.iter().map(|(p, t)| (p.to_string(), Text::new(t))).collect()
+    }
+
+    /// a loads b and c, both load a: one visit per file, not one per path through the cycle
+    /// (which, with a depth cap alone, was 2^64 visits).
+    #[test]
+    fn a_load_cycle_is_walked_once_per_file() {
+        let t = texts(&[
+            ("w/a.lisp", "(load \"b.lisp\")\n(load \"c.lisp\")\n(load \"d.lisp\")\n"),
+            ("w/b.lisp", "(load \"a.lisp\")\n"),
+            ("w/c.lisp", "(load \"a.lisp\")\n"),
+            ("w/d.lisp", "(f)\n"),
+        ]);
+        let started = std::time::Instant::now();
+        assert_eq!(load_bringing("w/b.lisp", "w/d.lisp", &t), Some((0, 15)));
+        assert_eq!(load_bringing("w/c.lisp", "w/z.lisp", &t), None);
+        assert_eq!(load_bringing("w/a.lisp", "w/d.lisp", &t), Some((0, 15)));
+        assert_eq!(load_bringing("w/d.lisp", "w/a.lisp", &t), None);
+        assert!(started.elapsed() < std::time::Duration::from_secs(5), "took {:?}", started.elapsed());
+    }
 }
