@@ -3,13 +3,15 @@
 //! file's stable identity) and [`LineIndex`] (byte offsets ↔ lines and columns).
 
 use std::fmt;
-use std::path::{Component, Path, PathBuf};
+use std::path::{Component, Path};
 use std::sync::Arc;
 
 pub use rowan::{TextRange, TextSize};
 
 /// A file's identity: its path as the [`crate::compile::FileSet`] stores it (normalised, relative
-/// to the working directory or absolute). Two loads of the same file get equal ids whatever
+/// to the working directory or absolute). `..` is resolved lexically ([`normalize`]): symbolic
+/// links are not followed, so `link/../a` is `a` even where the link points elsewhere (the
+/// loader resolves links separately when it confines `load` to the project root). Two loads of the same file get equal ids whatever
 /// the order files were read in; cloning is a reference-count increment.
 #[derive(Clone, PartialEq, Eq, Hash, PartialOrd, Ord)]
 pub struct FileId(Arc<str>);
@@ -88,27 +90,36 @@ impl PartialEq<&str> for FileId {
     }
 }
 
-/// Lexical normalisation (`a/./b/../c` → `a/c`); no file system access.
+/// Lexical normalisation (`a/./b/../c` → `a/c`); no file system access, so `..` removes the
+/// preceding name even where that name is a symbolic link (which the file system would
+/// follow first). `..` at a root stays there (`/../a` → `/a`); in a relative path, leading
+/// `..`s are kept (`a/../../b` → `../b`). The result is a fixed point: normalising it again
+/// gives it back. An empty result is `.`.
 pub fn normalize(p: &Path) -> String {
-    let mut out = PathBuf::new();
-    let mut ups = 0usize;
+    let mut root = String::new();
+    let mut rooted = false;
+    let mut parts: Vec<String> = Vec::new();
     for c in p.components() {
         match c {
             Component::CurDir => {}
-            Component::ParentDir => {
-                if !out.pop() {
-                    ups += 1;
+            Component::ParentDir => match parts.last().map(String::as_str) {
+                Some(last) if last != ".." => {
+                    parts.pop();
                 }
-            }
-            Component::Normal(x) => out.push(x),
+                // `..` of a root is the root itself.
+                _ if rooted => {}
+                _ => parts.push("..".to_string()),
+            },
+            Component::Normal(x) => parts.push(x.to_string_lossy().into_owned()),
             Component::RootDir => {
-                out.push("/");
+                rooted = true;
+                root.push('/');
             }
-            Component::Prefix(x) => out.push(x.as_os_str()),
+            Component::Prefix(x) => root.push_str(&x.as_os_str().to_string_lossy()),
         }
     }
-    let mut s = "../".repeat(ups);
-    s.push_str(&out.to_string_lossy());
+    let mut s = root;
+    s.push_str(&parts.join("/"));
     if s.is_empty() {
         s.push('.');
     }
@@ -469,6 +480,42 @@ mod diagnostic_tests {
         assert_eq!(d.to_string(), "dir/plan.lisp:2:5: hint: h");
         let r = Related { file: f.id.clone(), range: range(0, 3), message: "in f".into() };
         assert_eq!(d.clone().with_related(vec![r.clone()]).related, vec![r]);
+    }
+
+    #[test]
+    fn parent_dirs_at_a_root_or_beyond_the_start() {
+        let n = |p: &str| normalize(Path::new(p));
+        assert_eq!(n("/.."), "/");
+        assert_eq!(n("/../a"), "/a");
+        assert_eq!(n("/a/../../b"), "/b");
+        assert_eq!(n(".."), "..");
+        assert_eq!(n("a/../.."), "..");
+        assert_eq!(n("../a/.."), "..");
+        assert_eq!(n("a/.."), ".");
+        assert_eq!(n("../../a/./b/../c"), "../../a/c");
+        assert_eq!(n("./"), ".");
+        assert_eq!(n("/"), "/");
+        assert_eq!(n("a//b/"), "a/b");
+    }
+
+    proptest::proptest! {
+        /// Over random sequences of `.`, `..` and names, rooted or not: the result is a fixed
+        /// point, has no empty part or trailing slash, and keeps `..` only at the start of a
+        /// relative path.
+        #[test]
+        fn normalize_is_idempotent(rooted: bool, parts in proptest::collection::vec(0u8..5, 0..12)) {
+            let names = [".", "..", "a", "b", ".."];
+            let p = format!("{}{}", if rooted { "/" } else { "" },
+                parts.iter().map(|&i| names[i as usize]).collect::<Vec<_>>().join("/"));
+            let once = normalize(Path::new(&p));
+            proptest::prop_assert_eq!(&normalize(Path::new(&once)), &once, "of {:?}", p);
+            proptest::prop_assert!(!once.contains("//") && (once == "/" || !once.ends_with('/')), "{:?} → {:?}", p, once);
+            proptest::prop_assert_eq!(once.starts_with('/'), rooted);
+            let body = once.trim_start_matches('/');
+            let ups = body.split('/').take_while(|c| *c == "..").count();
+            proptest::prop_assert!(body.split('/').skip(ups).all(|c| c != ".." && c != "."  || body == "."), "{:?}", once);
+            proptest::prop_assert!(!rooted || ups == 0);
+        }
     }
 
     #[test]

@@ -369,11 +369,13 @@ fn head_class(f: &Form) -> Option<forms::Class> {
     head_name(f).and_then(|h| forms::class(&h))
 }
 
+/// Whether the normalised `path` is `root` or under it (`..` only leads a normalised path).
 fn within(path: &str, root: &str) -> bool {
+    let up = |p: &Path| p.components().next() == Some(std::path::Component::ParentDir);
     if root == "." {
-        return !path.starts_with("../") && !path.starts_with('/');
+        return !up(Path::new(path)) && !path.starts_with('/');
     }
-    path == root || path.starts_with(&format!("{}/", root.trim_end_matches('/')))
+    Path::new(path).strip_prefix(root).is_ok_and(|rest| !up(rest))
 }
 
 fn hash_of<T: Hash + ?Sized>(t: &T) -> u64 {

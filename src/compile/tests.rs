@@ -22,4 +22,13 @@ fn paths_normalize_lexically() {
     assert!(within("examples/w/a.lisp", "examples/w"));
     assert!(!within("examples/x.lisp", "examples/w"));
     assert!(!within("../x.lisp", "."));
+    // A load that climbs out by exactly the root's depth normalises to a bare `..`.
+    assert_eq!(resolve_load("a/plan.lisp", "../.."), "..");
+    assert!(!within("..", "."));
+    assert!(!within("/x.lisp", "."));
+    assert!(within("x/../y.lisp", ".") && within("y.lisp", "."));
+    assert!(!within("examples/wx/a.lisp", "examples/w"));
+    assert!(!within("../../x.lisp", ".."));
+    assert!(within("../x.lisp", ".."));
+    assert!(within("/r/a.lisp", "/r") && !within("/ra.lisp", "/r") && !within("/", "/r"));
 }
