@@ -12,30 +12,27 @@ use std::collections::BTreeMap;
 use std::path::Path;
 use std::sync::Arc;
 
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum Severity {
-    Error,
-    Warning,
-    Information,
-    Hint,
-}
+pub use crate::diag::Severity;
 
-/// Related information: a place (path, range) and what it is.
+/// Related information in the editor's positions: a place (path, range) and what it is.
 #[derive(Clone, Debug, PartialEq)]
-pub struct Related {
+pub struct EditorRelated {
     pub path: String,
     pub range: Range,
     pub message: String,
 }
 
+/// A [`diag::Diagnostic`] in the editor's positions (line and column in the client's
+/// encoding), with what only the editor shows: the violation kind as code and the violation
+/// it reports, for code actions. Made from a `diag::Diagnostic` by [`EditorDiagnostic::of`] only.
 #[derive(Clone, Debug, PartialEq)]
-pub struct Diagnostic {
+pub struct EditorDiagnostic {
     pub range: Range,
     pub severity: Severity,
     /// The violation kind (`assert`, `division-by-zero`, …), for violations.
     pub code: Option<String>,
     pub message: String,
-    pub related: Vec<Related>,
+    pub related: Vec<EditorRelated>,
     /// The violation this diagnostic reports, for code actions.
     pub data: Option<ViolationRef>,
 }
@@ -51,22 +48,52 @@ pub struct ViolationRef {
     pub version: Option<i32>,
 }
 
-impl Diagnostic {
-    pub fn new(range: Range, severity: Severity, message: String) -> Diagnostic {
-        Diagnostic { range, severity, code: None, message, related: Vec::new(), data: None }
+impl EditorDiagnostic {
+    /// A diagnostic only the editor shows (a broken `seecer.toml`, a failed run), already in
+    /// its positions.
+    pub fn new(range: Range, severity: Severity, message: String) -> EditorDiagnostic {
+        EditorDiagnostic { range, severity, code: None, message, related: Vec::new(), data: None }
+    }
+
+    /// `d` in the editor's positions: its range and its related places' ranges converted
+    /// with the texts of their files (a file not among `texts` gets the empty range at 0:0).
+    pub fn of(d: &diag::Diagnostic, texts: &BTreeMap<String, Text>, enc: Encoding) -> EditorDiagnostic {
+        let at = |file: &diag::FileId, r: diag::TextRange| {
+            texts.get(file.as_str()).map(|t| t.range(r.start().into(), r.end().into(), enc)).unwrap_or_default()
+        };
+        let related = d
+            .related
+            .iter()
+            .map(|e| EditorRelated {
+                path: e.file.to_string(),
+                range: at(&e.file, e.range),
+                message: e.message.clone(),
+            })
+            .collect();
+        EditorDiagnostic {
+            range: at(&d.file, d.range),
+            severity: d.severity,
+            code: None,
+            message: d.message.clone(),
+            related,
+            data: None,
+        }
     }
 }
 
-/// A compile diagnostic (in the file of `text`) in the server's positions.
-pub fn compile_diag(d: &diag::Diagnostic, text: &Text, enc: Encoding) -> Diagnostic {
-    let severity = match d.severity {
-        diag::Severity::Error => Severity::Error,
-        diag::Severity::Warning => Severity::Warning,
-        diag::Severity::Information => Severity::Information,
-        diag::Severity::Hint => Severity::Hint,
-    };
-    let span = d.span();
-    Diagnostic::new(text.range(span.start, span.end, enc), severity, d.message.clone())
+/// `d` with its file ids normalised as the analysis keys its texts.
+fn normalized(d: &diag::Diagnostic) -> diag::Diagnostic {
+    let mut d = d.clone();
+    d.file = diag::FileId::normalized(&d.file);
+    for r in &mut d.related {
+        r.file = diag::FileId::normalized(&r.file);
+    }
+    d
+}
+
+/// A compile diagnostic in the editor's positions (its related places too).
+pub fn compile_diag(d: &diag::Diagnostic, texts: &BTreeMap<String, Text>, enc: Encoding) -> EditorDiagnostic {
+    EditorDiagnostic::of(&normalized(d), texts, enc)
 }
 
 fn file_of(prog: &Program, loc: Loc) -> String {
@@ -92,32 +119,21 @@ pub fn violations(
     texts: &BTreeMap<String, Text>,
     stale: bool,
     enc: Encoding,
-    out: &mut Vec<Diagnostic>,
+    out: &mut Vec<EditorDiagnostic>,
 ) {
     let prog = &r.program;
     let suffix = if stale { " (stale)" } else { "" };
     for (i, v) in r.run.violations.iter().enumerate() {
-        let d = v.diagnostic(prog);
-        let vfile = compile::normalize(Path::new(&d.file));
+        let d = normalized(&v.diagnostic(prog));
+        let vfile = d.file.to_string();
         let data = ViolationRef { violation: i, entry: root.to_string(), version: r.version };
-        let related: Vec<Related> = d
-            .related
-            .iter()
-            .map(|e| {
-                let path = compile::normalize(Path::new(&e.file));
-                let range = texts.get(&path).map(|t| t.range(e.range.start().into(), e.range.end().into(), enc));
-                Related { path, range: range.unwrap_or_default(), message: e.message.clone() }
-            })
-            .collect();
+        let ed = EditorDiagnostic::of(&d, texts, enc);
         if vfile == path {
-            let range = texts.get(&vfile).map(|t| t.range(d.span().start, d.span().end, enc));
-            out.push(Diagnostic {
-                range: range.unwrap_or_default(),
-                severity: Severity::Error,
+            out.push(EditorDiagnostic {
                 code: Some(v.kind.as_str().to_string()),
                 message: format!("{}{suffix}", d.message),
-                related: related.clone(),
                 data: Some(data.clone()),
+                ..ed
             });
             continue;
         }
@@ -130,7 +146,7 @@ pub fn violations(
             Some(t.range(s, e, enc))
         });
         if let Some(range) = at {
-            out.push(Diagnostic {
+            out.push(EditorDiagnostic {
                 range,
                 severity: Severity::Error,
                 code: Some(v.kind.as_str().to_string()),
@@ -142,7 +158,7 @@ pub fn violations(
                     v.loc.col,
                     v.message
                 ),
-                related,
+                related: ed.related,
                 data: Some(data),
             });
         }
@@ -151,7 +167,7 @@ pub fn violations(
         if let Some(reason) = &r.run.reason {
             let range =
                 texts.get(root).and_then(|t| first_form(t).map(|(s, e)| t.range(s, e, enc))).unwrap_or_default();
-            out.push(Diagnostic {
+            out.push(EditorDiagnostic {
                 range,
                 severity: Severity::Information,
                 code: Some("incomplete".into()),
@@ -164,7 +180,7 @@ pub fn violations(
             // A "verified" no path reached the end of: the assumptions exclude every world.
             let range =
                 texts.get(root).and_then(|t| first_form(t).map(|(s, e)| t.range(s, e, enc))).unwrap_or_default();
-            out.push(Diagnostic {
+            out.push(EditorDiagnostic {
                 range,
                 severity: Severity::Warning,
                 code: Some("vacuous".into()),
@@ -239,9 +255,9 @@ impl LoadGraph {
 }
 
 /// Warnings where `root` redefines (`defvar`, `defparameter`, `defconstant`) a global that
-/// a file it loads defines: (file, start, end, message).
-pub fn redefinitions(root: &str, texts: &[(String, Arc<str>)]) -> Vec<(String, u32, u32, String)> {
-    let defs = |t: &str| -> Vec<(String, u32, u32, String)> {
+/// a file it loads defines.
+pub fn redefinitions(root: &str, texts: &[(String, Arc<str>)]) -> Vec<diag::Diagnostic> {
+    let defs = |t: &str| -> Vec<(String, diag::TextRange, String)> {
         let p = syntax::parse(t);
         p.forms()
             .iter()
@@ -252,14 +268,15 @@ pub fn redefinitions(root: &str, texts: &[(String, Arc<str>)]) -> Vec<(String, u
                     return None;
                 }
                 let name = f.items().get(1)?.as_symbol()?.name;
-                Some((name, u32::from(f.range().start()), u32::from(f.range().end()), head.to_lowercase()))
+                Some((name, f.range(), head.to_lowercase()))
             })
             .collect()
     };
     let Some((_, rt)) = texts.iter().find(|(p, _)| p == root) else { return Vec::new() };
+    let file = diag::SourceFile::new(diag::FileId::new(root), rt.clone());
     let mine = defs(rt);
     let mut out = Vec::new();
-    for (name, s, e, head) in mine {
+    for (name, at, head) in mine {
         for (p, t) in texts.iter().filter(|(p, _)| p != root) {
             if defs(t).iter().any(|(n, ..)| *n == name) {
                 let what = if head == "defvar" {
@@ -267,12 +284,9 @@ pub fn redefinitions(root: &str, texts: &[(String, Arc<str>)]) -> Vec<(String, u
                 } else {
                     "changes the value the loaded code sees".to_string()
                 };
-                out.push((
-                    root.to_string(),
-                    s,
-                    e,
-                    format!("`{}` is already defined in `{}`: this {head} {what}", name.to_lowercase(), short(p)),
-                ));
+                let message =
+                    format!("`{}` is already defined in `{}`: this {head} {what}", name.to_lowercase(), short(p));
+                out.push(file.diagnostic(at, Severity::Warning, message));
                 break;
             }
         }
@@ -290,6 +304,37 @@ mod tests {
 
     /// a loads b and c, both load a: one visit per file, not one per path through the cycle
     /// (which, with a depth cap alone, was 2^64 visits).
+    /// Related places of a compile diagnostic reach the editor, in its positions.
+    #[test]
+    fn compile_diagnostics_keep_their_related_places() {
+        let t = texts(&[("w/a.lisp", "(f)\n(g)\n"), ("w/b.lisp", "\n  (h)\n")]);
+        let d = diag::Diagnostic::at(
+            diag::FileId::new("w/./a.lisp"),
+            diag::range(4, 7),
+            2,
+            1,
+            Severity::Error,
+            "bad".into(),
+        )
+        .with_related(vec![diag::Related {
+            file: diag::FileId::new("w/b.lisp"),
+            range: diag::range(3, 6),
+            message: "in h".into(),
+        }]);
+        let e = compile_diag(&d, &t, Encoding::Utf16);
+        let pos = |line, character| super::super::Pos { line, character };
+        assert_eq!((e.range.start, e.range.end), (pos(1, 0), pos(1, 3)));
+        assert_eq!(e.severity, Severity::Error);
+        assert_eq!(
+            e.related,
+            vec![EditorRelated {
+                path: "w/b.lisp".into(),
+                range: Range { start: pos(1, 2), end: pos(1, 5) },
+                message: "in h".into()
+            }]
+        );
+    }
+
     #[test]
     fn a_load_cycle_is_walked_once_per_file() {
         let t = texts(&[

@@ -35,7 +35,7 @@ mod update;
 pub use adapter::FileSource;
 pub use cex::{CounterexampleView, TraceStep, WumpusView};
 pub use config::{Settings, VerifyMode};
-pub use diagnostics::{Diagnostic, Related, Severity, ViolationRef};
+pub use diagnostics::{EditorDiagnostic, EditorRelated, Severity, ViolationRef};
 pub use ide::{FoldRange, HoverPart, SemToken, Symbol, SymbolKind, TOKEN_TYPES};
 pub use jobs::{catch_panic, Event, Notify, Outcome};
 pub use results::{State, Status, Verdict, VerificationReport, ViolationReport};
@@ -100,7 +100,7 @@ struct Context {
     due: Option<Instant>,
     result: Option<VerifyResult>,
     /// Diagnostics of the plan found by analysis (e.g. redefined globals).
-    lints: Vec<(String, u32, u32, String)>,
+    lints: Vec<crate::diag::Diagnostic>,
     /// A verification of this generation that crashed, with its message.
     failure: Option<(u64, String)>,
 }

@@ -1,7 +1,7 @@
 //! The editor's queries over the analysed state: diagnostics per file, hover, symbols,
 //! definitions, folding, semantic tokens, and a violation's counterexample.
 
-use super::{cex, diagnostics, ide, Analysis, CounterexampleView, Diagnostic, FoldRange, HoverPart, Pos, Range};
+use super::{cex, diagnostics, ide, Analysis, CounterexampleView, EditorDiagnostic, FoldRange, HoverPart, Pos, Range};
 use super::{SemToken, Severity, Symbol, Text, VerifyResult};
 use crate::compile;
 use std::path::Path;
@@ -17,31 +17,26 @@ impl Analysis {
     }
 
     /// Every diagnostic for `path`, from every context that reads it.
-    pub fn diagnostics(&self, path: &str) -> Vec<Diagnostic> {
+    pub fn diagnostics(&self, path: &str) -> Vec<EditorDiagnostic> {
         let path = compile::normalize(Path::new(path));
-        let mut out: Vec<Diagnostic> = Vec::new();
+        let mut out: Vec<EditorDiagnostic> = Vec::new();
         for (root, c) in &self.contexts {
-            let Some(text) = c.texts.get(&path) else { continue };
-            let Some(compiled) = &c.compiled else { continue };
-            for d in compiled.diagnostics.iter().filter(|d| compile::normalize(Path::new(&d.file)) == path) {
-                out.push(diagnostics::compile_diag(d, text, self.encoding));
+            if !c.texts.contains_key(&path) {
+                continue;
             }
-            for (f, s, e, m) in &c.lints {
-                if *f == path {
-                    out.push(Diagnostic::new(
-                        text.range(*s as usize, *e as usize, self.encoding),
-                        Severity::Warning,
-                        m.clone(),
-                    ));
-                }
+            let Some(compiled) = &c.compiled else { continue };
+            for d in
+                compiled.diagnostics.iter().chain(&c.lints).filter(|d| compile::normalize(Path::new(&d.file)) == path)
+            {
+                out.push(diagnostics::compile_diag(d, &c.texts, self.encoding));
             }
             if let Some(cfg) = &self.config_error {
                 if *root == path {
-                    out.push(Diagnostic::new(Range::default(), Severity::Warning, cfg.clone()));
+                    out.push(EditorDiagnostic::new(Range::default(), Severity::Warning, cfg.clone()));
                 }
             }
             if let Some((_, m)) = c.failure.as_ref().filter(|(g, _)| *g == c.gen && *root == path) {
-                out.push(Diagnostic::new(Range::default(), Severity::Error, m.clone()));
+                out.push(EditorDiagnostic::new(Range::default(), Severity::Error, m.clone()));
             }
             if let Some(r) = &c.result {
                 let stale = r.gen != c.gen;

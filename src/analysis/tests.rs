@@ -38,7 +38,7 @@ fn settle(a: &mut Analysis, rx: &Receiver<Event>) {
     }
 }
 
-fn errors(a: &Analysis, p: &str) -> Vec<Diagnostic> {
+fn errors(a: &Analysis, p: &str) -> Vec<EditorDiagnostic> {
     a.diagnostics(p).into_iter().filter(|d| d.severity == Severity::Error).collect()
 }
 
@@ -140,7 +140,7 @@ fn closing_drops_results_and_redefinitions_warn() {
     let (mut a, rx) = setup(&[("w/model.lisp", MODEL)]);
     a.open("w/plan.lisp", &format!("{PLAN}(defparameter *limit* 10)\n"), 1);
     settle(&mut a, &rx);
-    let w: Vec<Diagnostic> =
+    let w: Vec<EditorDiagnostic> =
         a.diagnostics("w/plan.lisp").into_iter().filter(|d| d.severity == Severity::Warning).collect();
     assert_eq!(w.len(), 1, "{w:?}");
     assert!(w[0].message.contains("`*limit*` is already defined in `model.lisp`"));
@@ -192,7 +192,7 @@ fn verify_off_and_bounds_are_reported() {
     settle(&mut a, &rx);
     let r = a.verification_result("w/p.lisp").unwrap();
     assert_eq!(r.verdict, Verdict::Unknown);
-    let info: Vec<Diagnostic> =
+    let info: Vec<EditorDiagnostic> =
         a.diagnostics("w/p.lisp").into_iter().filter(|d| d.severity == Severity::Information).collect();
     assert_eq!(info.len(), 1);
     assert!(info[0].message.starts_with("verification incomplete: max-paths"), "{}", info[0].message);

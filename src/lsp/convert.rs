@@ -1,6 +1,6 @@
 //! Conversions between LSP types and the analysis's: URIs ↔ paths, ranges, diagnostics.
 
-use crate::analysis::{self, Diagnostic as ADiag, Severity};
+use crate::analysis::{self, EditorDiagnostic, Severity};
 use tower_lsp_server::ls_types as ls;
 
 /// The analysis's name for a document: its file path, or the URI itself if it is no file.
@@ -38,7 +38,7 @@ pub fn range(r: analysis::Range) -> ls::Range {
     }
 }
 
-pub fn diagnostic(d: &ADiag) -> ls::Diagnostic {
+pub fn diagnostic(d: &EditorDiagnostic) -> ls::Diagnostic {
     let severity = match d.severity {
         Severity::Error => ls::DiagnosticSeverity::ERROR,
         Severity::Warning => ls::DiagnosticSeverity::WARNING,

@@ -3,7 +3,7 @@
 //! outgoing queue, in order. Debounced verifications start from its `recv_timeout`.
 
 use super::convert;
-use crate::analysis::{catch_panic, Analysis, Diagnostic, Edit, Encoding, Event, FileSource, State};
+use crate::analysis::{catch_panic, Analysis, Edit, EditorDiagnostic, Encoding, Event, FileSource, State};
 use serde_json::{json, Value};
 use std::collections::HashMap;
 use std::sync::mpsc::{Receiver, RecvTimeoutError, Sender};
@@ -57,7 +57,7 @@ pub enum Out {
 struct Driver {
     a: Analysis,
     out: tokio::sync::mpsc::UnboundedSender<Out>,
-    published: HashMap<String, (Option<i32>, Vec<Diagnostic>)>,
+    published: HashMap<String, (Option<i32>, Vec<EditorDiagnostic>)>,
     waiters: Vec<(String, tokio::sync::oneshot::Sender<Value>)>,
     progress: bool,
     tokens: HashMap<String, String>,
