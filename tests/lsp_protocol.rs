@@ -223,6 +223,38 @@ fn syntax_and_compile_errors_are_published_with_the_version() {
     assert!(c.shutdown().success());
 }
 
+/// A code action carries the entry version its violation index is of; after an edit (a new
+/// result whose violation 0 is another one) the old action is refused, the new one answered.
+#[test]
+fn a_code_action_of_an_older_result_is_refused() {
+    let dir = tmp("stale-action");
+    let mut c = Client::spawn();
+    c.initialize(&dir, json!({"seecer": {"debounceMs": 0}}), json!({}));
+    let u = c.open(&dir.join("s.lisp"), "(defvar *x* (sym-int 'x 0 3))\n(assert (< *x* 3) () \"x is small\")\n");
+    assert_eq!(c.result(&u)["verdict"], "violated");
+    let action = |c: &mut Client, u: &str| {
+        let d = c.latest_diags(u).into_iter().find(|d| d["data"]["violation"] == 0).expect("a violation diagnostic");
+        let acts = c.request(
+            "textDocument/codeAction",
+            json!({"textDocument": {"uri": u}, "range": d["range"], "context": {"diagnostics": [d]}}),
+        );
+        acts[0]["command"].clone()
+    };
+    let old = action(&mut c, &u);
+    assert_eq!(old["arguments"][0]["version"], 1, "{old}");
+    c.change(&u, 2, None, "(defvar *y* (sym-int 'y 0 3))\n(assert (< *y* 2) () \"y is small\")\n");
+    assert_eq!(c.result(&u)["violations"][0]["message"], "y is small");
+    let id =
+        c.send_request("workspace/executeCommand", json!({"command": old["command"], "arguments": old["arguments"]}));
+    let e = c.response(id, Duration::from_secs(60));
+    assert_eq!(e["error"]["code"], -32602, "{e}");
+    assert!(e["error"]["message"].as_str().unwrap().contains("version 1"), "{e}");
+    let new = action(&mut c, &u);
+    let w = c.request("workspace/executeCommand", json!({"command": new["command"], "arguments": new["arguments"]}));
+    assert_eq!(w["violation"]["message"], "y is small", "{w}");
+    assert!(c.shutdown().success());
+}
+
 #[test]
 fn latency_of_diagnostics_and_hover_over_the_pipes() {
     let dir = tmp("latency");

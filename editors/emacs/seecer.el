@@ -269,11 +269,14 @@ came with it (the final diagnostics, `seecer/status') unread."
     (and (listp spec) (plist-get spec :data))))
 
 (defun seecer--violation-at-point ()
-  "The (:uri :violation) of the violation diagnostic at point.
-Else of one on this line, else of the buffer's first."
+  "The (:uri :violation :version) of the violation diagnostic at point.
+Else of one on this line, else of the buffer's first.  :version (the entry
+version the index is of, which the server checks) only when the data has one."
   (cl-flet ((violation (data) (and (numberp (plist-get data :violation))
-                                   (list :uri (or (plist-get data :uri) (seecer--buffer-uri))
-                                         :violation (plist-get data :violation)))))
+                                   (append (list :uri (or (plist-get data :uri) (seecer--buffer-uri))
+                                                 :violation (plist-get data :violation))
+                                           (and (numberp (plist-get data :version))
+                                                (list :version (plist-get data :version)))))))
     (if (seecer--eglot-server)
         (let* ((all (flymake-diagnostics (point-min) (point-max)))
                (near (append (flymake-diagnostics (point))

@@ -38,6 +38,7 @@ pub use config::{Settings, VerifyMode};
 pub use diagnostics::{EditorDiagnostic, EditorRelated, Severity, ViolationRef};
 pub use ide::{FoldRange, HoverPart, SemToken, Symbol, SymbolKind, TOKEN_TYPES};
 pub use jobs::{catch_panic, Event, Notify, Outcome};
+pub use queries::CexError;
 pub use results::{State, Status, Verdict, VerificationReport, ViolationReport};
 pub use text::{Edit, Encoding, Pos, Range, Text};
 

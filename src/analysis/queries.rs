@@ -113,31 +113,76 @@ impl Analysis {
         ide::semantic_tokens(&d.snapshot, &d.text, self.encoding)
     }
 
-    /// The violation `index` of the entry `entry`, with its program.
-    fn violation(&self, entry: &str, index: usize) -> Option<(&VerifyResult, &crate::engine::Violation)> {
-        let c = self.contexts.get(&compile::normalize(Path::new(entry)))?;
-        let r = c.result.as_ref()?;
-        Some((r, r.run.violations.get(index)?))
+    /// The violation `index` of the entry `entry`, with its program; `version`, if given, is
+    /// the entry version the caller's index is of (a diagnostic's `data`): the index is only
+    /// meaningful in the result of that version.
+    fn violation(
+        &self,
+        entry: &str,
+        index: usize,
+        version: Option<Option<i32>>,
+    ) -> Result<(&VerifyResult, &crate::engine::Violation), CexError> {
+        let r = self.contexts.get(entry).and_then(|c| c.result.as_ref()).ok_or(CexError::NoSuchViolation)?;
+        if let Some(asked) = version.filter(|v| *v != r.version) {
+            return Err(CexError::Stale { asked, now: r.version });
+        }
+        Ok((r, r.run.violations.get(index).ok_or(CexError::NoSuchViolation)?))
     }
 
     /// `seecer.showCounterexample`.
-    pub fn show_counterexample(&self, entry: &str, index: usize) -> Option<CounterexampleView> {
+    pub fn show_counterexample(
+        &self,
+        entry: &str,
+        index: usize,
+        version: Option<Option<i32>>,
+    ) -> Result<CounterexampleView, CexError> {
         let entry = compile::normalize(Path::new(entry));
-        let (r, v) = self.violation(&entry, index)?;
-        let c = self.contexts.get(&entry)?;
-        Some(cex::show(&r.program, v, &c.texts, self.encoding))
+        let (r, v) = self.violation(&entry, index, version)?;
+        let c = self.contexts.get(&entry).ok_or(CexError::NoSuchViolation)?;
+        Ok(cex::show(&r.program, v, &c.texts, self.encoding))
     }
 
     /// `seecer.copyCounterexampleAsTest`: the text of a test pinning the counterexample.
-    pub fn counterexample_as_test(&self, entry: &str, index: usize) -> Option<String> {
+    pub fn counterexample_as_test(
+        &self,
+        entry: &str,
+        index: usize,
+        version: Option<Option<i32>>,
+    ) -> Result<String, CexError> {
         let entry = compile::normalize(Path::new(entry));
-        let (r, v) = self.violation(&entry, index)?;
-        let texts = self.contexts.get(&entry)?.compiled.as_ref()?.texts.clone();
-        Some(cex::as_test(&entry, &r.program, v, &texts, &self.settings))
+        let (r, v) = self.violation(&entry, index, version)?;
+        let c = self.contexts.get(&entry).and_then(|c| c.compiled.as_ref()).ok_or(CexError::NoSuchViolation)?;
+        Ok(cex::as_test(&entry, &r.program, v, &c.texts, &self.settings))
     }
 
     /// The entry a violation diagnostic's `data` names, falling back to `path`'s context.
     pub fn entry_for(&self, path: &str) -> Option<String> {
         self.context_for(path).map(|(r, _)| r.clone())
+    }
+}
+
+/// Why a counterexample command has no answer.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub enum CexError {
+    NoSuchViolation,
+    /// The index is of the result of version `asked`; the entry's result is now of `now`.
+    Stale {
+        asked: Option<i32>,
+        now: Option<i32>,
+    },
+}
+
+impl std::fmt::Display for CexError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        let v = |v: &Option<i32>| v.map_or("unversioned".to_string(), |v| format!("version {v}"));
+        match self {
+            CexError::NoSuchViolation => f.write_str("no such violation (the result may have changed)"),
+            CexError::Stale { asked, now } => write!(
+                f,
+                "the violation is of {} of the entry, but its result is now of {}: ask again from a current diagnostic",
+                v(asked),
+                v(now)
+            ),
+        }
     }
 }

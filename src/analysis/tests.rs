@@ -106,7 +106,7 @@ fn the_counterexample_pins_a_replayable_world() {
     let (mut a, rx) = setup(&[("w/model.lisp", MODEL)]);
     a.open("w/plan.lisp", PLAN, 1);
     settle(&mut a, &rx);
-    let t = a.counterexample_as_test("w/plan.lisp", 0).unwrap();
+    let t = a.counterexample_as_test("w/plan.lisp", 0, None).unwrap();
     let t = t.as_str();
     assert!(t.contains(";; set: x=4"), "{t}");
     // Replay: the pinned program has no symbolic input left and fails at the same place.
@@ -124,7 +124,11 @@ fn the_counterexample_pins_a_replayable_world() {
     assert_eq!(r.verdict, crate::engine::Verdict::Violated);
     assert_eq!(r.violations[0].loc.line, 6);
     assert!(r.violations[0].counterexample.is_empty());
-    let show = a.show_counterexample("w/plan.lisp", 0).unwrap();
+    let show = a.show_counterexample("w/plan.lisp", 0, Some(Some(1))).unwrap();
+    // An index from the result of another version is refused, not answered with another violation.
+    let stale = a.show_counterexample("w/plan.lisp", 0, Some(Some(7)));
+    assert_eq!(stale.err(), Some(CexError::Stale { asked: Some(7), now: Some(1) }));
+    assert_eq!(a.counterexample_as_test("w/plan.lisp", 9, None).err(), Some(CexError::NoSuchViolation));
     assert_eq!(show.world, vec![("x".to_string(), Const::Int(4.into()))]);
     assert!(show.wumpus.is_none(), "a generic world");
     // The globals at the violation, and the same as the concrete replay has them there.

@@ -11,7 +11,7 @@ mod ordered;
 pub mod settings;
 mod wire;
 
-use crate::analysis::{Analysis, Encoding, HoverPart, SymbolKind, TOKEN_TYPES};
+use crate::analysis::{Analysis, CexError, Encoding, HoverPart, SymbolKind, TOKEN_TYPES};
 use driver::{Msg, Out};
 use serde_json::{json, Value};
 use std::sync::atomic::{AtomicBool, Ordering};
@@ -289,8 +289,7 @@ impl LanguageServer for Backend {
         for d in &p.context.diagnostics {
             let Some(data) = &d.data else { continue };
             let Some(i) = data.get("violation").and_then(Value::as_u64) else { continue };
-            let entry = data.get("uri").cloned().unwrap_or(Value::Null);
-            let args = vec![json!({"uri": doc, "entry": entry, "violation": i})];
+            let args = vec![wire::command_arguments(&doc, data.get("uri"), i, data.get("version"))];
             for (title, cmd) in [
                 ("Show counterexample world", "seecer.showCounterexample"),
                 ("Copy counterexample as a test", "seecer.copyCounterexampleAsTest"),
@@ -321,6 +320,8 @@ impl LanguageServer for Backend {
         let doc = uri_path("uri");
         let entry = uri_path("entry");
         let index = arg.get("violation").and_then(Value::as_u64).map(|i| i as usize);
+        // The entry version the index is of (absent: not checked; null: an unversioned entry).
+        let version: Option<Option<i32>> = arg.get("version").map(|v| v.as_i64().and_then(|v| i32::try_from(v).ok()));
         let cmd = p.command.clone();
         if !COMMANDS.contains(&cmd.as_str()) {
             return Err(Error::invalid_params(format!("unknown command `{cmd}`")));
@@ -332,18 +333,19 @@ impl LanguageServer for Backend {
             .query(move |a| {
                 if cmd == "seecer.verifyNow" {
                     a.verify_now(&doc, std::time::Instant::now());
-                    return Some(Value::Null);
+                    return Ok(Value::Null);
                 }
-                let entry = entry.or_else(|| a.entry_for(&doc))?;
-                let i = index?;
+                let none = CexError::NoSuchViolation;
+                let entry = entry.or_else(|| a.entry_for(&doc)).ok_or(none.clone())?;
+                let i = index.ok_or(none)?;
                 if cmd == "seecer.showCounterexample" {
-                    a.show_counterexample(&entry, i).map(|c| wire::counterexample(&c))
+                    a.show_counterexample(&entry, i, version).map(|c| wire::counterexample(&c))
                 } else {
-                    a.counterexample_as_test(&entry, i).map(wire::counterexample_test)
+                    a.counterexample_as_test(&entry, i, version).map(wire::counterexample_test)
                 }
             })
             .await?;
-        r.map(Some).ok_or_else(|| Error::invalid_params("no such violation (the result may have changed)"))
+        r.map(Some).map_err(|e| Error::invalid_params(e.to_string()))
     }
 }
 

@@ -19,6 +19,16 @@ pub fn violation_ref(d: &ViolationRef) -> Value {
     json!({"violation": d.violation, "uri": uri_string(&d.entry), "version": d.version})
 }
 
+/// The arguments of a code action's counterexample command (on document `doc`): the
+/// diagnostic's `data` (its entry URI, violation index and the entry version it is of).
+pub fn command_arguments(doc: &str, entry: Option<&Value>, violation: u64, version: Option<&Value>) -> Value {
+    let mut o = json!({"uri": doc, "entry": entry.cloned().unwrap_or(Value::Null), "violation": violation});
+    if let Some(v) = version {
+        o["version"] = v.clone();
+    }
+    o
+}
+
 /// A violation as `seecer verify --json` prints it, with its file's URI and range.
 fn violation(v: &ViolationReport) -> Value {
     let presenter = crate::wumpus::presenter_for(&v.program);

@@ -115,7 +115,7 @@ async function copyAsTest(result: { text?: unknown } | null): Promise<void> {
 }
 
 /** The seecer diagnostic at the cursor (or the file's first), and its violation index. */
-function violationAtCursor(editor: vscode.TextEditor): { uri: string; violation: number } | undefined {
+function violationAtCursor(editor: vscode.TextEditor): { uri: string; violation: number; version?: number } | undefined {
   const diags = vscode.languages
     .getDiagnostics(editor.document.uri)
     .filter((d) => d.source === "seecer" && typeof (d as { data?: { violation?: unknown } }).data?.violation === "number");
@@ -123,8 +123,14 @@ function violationAtCursor(editor: vscode.TextEditor): { uri: string; violation:
     diags.find((d) => d.range.start.line === editor.selection.active.line) ??
     diags[0];
   if (!here) return undefined;
-  const data = (here as unknown as { data: { violation: number; uri?: string } }).data;
-  return { uri: data.uri ?? editor.document.uri.toString(), violation: data.violation };
+  const data = (here as unknown as { data: { violation: number; uri?: string; version?: unknown } }).data;
+  const at: { uri: string; violation: number; version?: number } = {
+    uri: data.uri ?? editor.document.uri.toString(),
+    violation: data.violation,
+  };
+  // The entry version the index is of: the server refuses it once the result is newer.
+  if (typeof data.version === "number") at.version = data.version;
+  return at;
 }
 
 async function startClient(context: vscode.ExtensionContext): Promise<void> {

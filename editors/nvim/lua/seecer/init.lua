@@ -226,7 +226,12 @@ function M.violation_at_cursor(bufnr)
       local here = d.lnum == row and col >= d.col and (d.end_col == nil or col <= d.end_col)
       local rank = here and 0 or (d.lnum == row and 1 or 2)
       if not best or rank < best.rank or (rank == best.rank and d.lnum < best.lnum) then
-        best = { rank = rank, lnum = d.lnum, arg = { uri = data.uri or vim.uri_from_bufnr(bufnr), violation = data.violation } }
+        best = { rank = rank, lnum = d.lnum, arg = {
+          uri = data.uri or vim.uri_from_bufnr(bufnr),
+          violation = data.violation,
+          -- the entry version the index is of: the server refuses it once the result is newer
+          version = type(data.version) == "number" and data.version or nil,
+        } }
       end
     end
   end
