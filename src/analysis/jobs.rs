@@ -105,6 +105,24 @@ impl Analysis {
         started
     }
 
+    /// After a bug interrupted a step half way (a caught panic), any context may be half
+    /// updated: each is recompiled from scratch and re-verified, its running job cancelled and
+    /// dropped (its report is then ignored), so that `seecer/verificationResult` waiters are
+    /// answered by a fresh run rather than left waiting on state no step will finish.
+    pub fn recover(&mut self, now: Instant) {
+        for c in self.contexts.values_mut() {
+            if let Some(j) = c.job.take() {
+                j.cancel.cancel();
+                c.cancelling.insert(j.id, now);
+            }
+            c.compiler = crate::compile::Compiler::new();
+            c.compiled = None;
+            c.fingerprint = None;
+            c.due = None;
+            c.dirty = true;
+        }
+    }
+
     /// Takes a worker's report.
     pub fn on_event(&mut self, ev: Event, now: Instant) -> Outcome {
         let mut out = Outcome::default();

@@ -124,12 +124,12 @@ impl Driver {
                 },
             };
             if let Some(m) = msg {
-                guard("handling a message", || self.handle(m));
+                self.handle_guarded(m);
                 // Take what else is queued before publishing (a burst of edits costs one
                 // recompile), in order.
                 let mut n = 0;
                 while let Ok(m) = rx.try_recv() {
-                    guard("handling a message", || self.handle(m));
+                    self.handle_guarded(m);
                     n += 1;
                     if n > 10_000 {
                         break;
@@ -143,6 +143,15 @@ impl Driver {
                 }
             });
             self.answer_waiters();
+        }
+    }
+
+    /// Handles `m`; after a panic the analysis recompiles and re-verifies every context, so
+    /// that a half-done step leaves no waiter unanswered.
+    fn handle_guarded(&mut self, m: Msg) {
+        if !guard("handling a message", || self.handle(m)) {
+            self.a.recover(Instant::now());
+            self.dirty = true;
         }
     }
 
@@ -350,8 +359,20 @@ mod tests {
             .expect("the analysis thread is alive");
             assert_eq!(answer.blocking_recv(), Ok(true));
         }
+        // A step that panics half way (here: a document opened, the driver not yet told to
+        // recompile) leaves no waiter behind: the analysis recovers and verifies afresh.
+        let half_done = Msg::Query(Box::new(|a| {
+            a.open("/w/e.lisp", "(defvar *x* (sym-int 'x 0 3))\n(assert (< *x* 9))\n", 1);
+            panic!("a bug half way");
+        }));
+        tx.send(half_done).unwrap();
+        let (reply, answer) = tokio::sync::oneshot::channel();
+        tx.send(Msg::WaitResult { path: "/w/e.lisp".into(), reply }).unwrap();
+        let r = answer.blocking_recv().expect("the waiter is answered");
+        assert_eq!(r["verdict"], "verified", "{r}");
         let logged = std::fs::read_to_string(&log).unwrap();
         assert!(logged.contains("internal error while handling a message (dropped): a bug in a query"), "{logged}");
+        super::super::log::reset();
         let _ = std::fs::remove_file(&log);
     }
 }

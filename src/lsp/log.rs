@@ -9,6 +9,12 @@ pub fn set_file(f: std::fs::File) {
     *SINK.lock() = Some(f);
 }
 
+/// Back to stderr (a test that pointed the process-wide sink at a file puts it back).
+#[cfg(test)]
+pub fn reset() {
+    *SINK.lock() = None;
+}
+
 pub fn log(msg: &str) {
     let line = format!("seecer-lsp: {msg}\n");
     let mut g = SINK.lock();
