@@ -79,7 +79,6 @@ impl Analysis {
 }
 
 #[cfg(test)]
-#[cfg(test)]
 #[test]
 fn entries_are_files_that_run_something() {
     assert!(is_entry_text("(defun f () 1)\n(cpl:top-level (f))"));

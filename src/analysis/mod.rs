@@ -265,6 +265,6 @@ impl Analysis {
     }
 
     pub fn version(&self, path: &str) -> Option<i32> {
-        self.docs.get(path).map(|d| d.version)
+        self.docs.get(&compile::normalize(Path::new(path))).map(|d| d.version)
     }
 }

@@ -101,6 +101,16 @@ fn whitespace_and_comments_reuse_the_result_at_the_new_positions() {
     assert!(!p[0].message.ends_with("(stale)"));
 }
 
+/// Every method takes a path as the others do: `version` normalises it too.
+#[test]
+fn version_normalises_its_path() {
+    let (mut a, _rx) = setup(&[]);
+    a.open("w/plan.lisp", PLAN, 4);
+    assert_eq!(a.version("w/./lib/../plan.lisp"), Some(4));
+    assert_eq!(a.version("w/plan.lisp"), Some(4));
+    assert_eq!(a.version("w/other.lisp"), None);
+}
+
 #[test]
 fn the_counterexample_pins_a_replayable_world() {
     let (mut a, rx) = setup(&[("w/model.lisp", MODEL)]);
