@@ -168,7 +168,7 @@ pub struct Diagnostic {
     pub message: String,
     pub related: Vec<Related>,
     /// 1-based line of `range`'s start, resolved when the diagnostic was made (so that it
-    /// prints without the file's text).
+    /// prints without the file's text); see [`Diagnostic::position_only`] for the one exception.
     pub line: u32,
     /// 1-based column of `range`'s start, counted in characters.
     pub col: u32,
@@ -189,6 +189,9 @@ impl Diagnostic {
     }
 
     /// A diagnostic whose line and column are already known (an instruction's `ipvl::Loc`).
+    /// Line and column are `range`'s start, except for a position only a `# file:line:col`
+    /// comment names: its range is empty at 0 and line and column are what counts
+    /// ([`Diagnostic::position_only`]).
     pub fn at(file: FileId, range: TextRange, line: u32, col: u32, severity: Severity, message: String) -> Diagnostic {
         Diagnostic { file, range, severity, message, related: Vec::new(), line, col }
     }
@@ -202,6 +205,13 @@ impl Diagnostic {
     pub fn with_related(mut self, related: Vec<Related>) -> Diagnostic {
         self.related = related;
         self
+    }
+
+    /// True if only `line` and `col` place this diagnostic (a position an IPVL `# file:line:col`
+    /// comment names, with no byte range): whoever has the file's text converts them, rather
+    /// than the empty range at 0, to a position.
+    pub fn position_only(&self) -> bool {
+        position_only(self.range, self.line, self.col)
     }
 
     pub fn is_error(&self) -> bool {
@@ -221,6 +231,12 @@ impl fmt::Display for Diagnostic {
 }
 
 impl std::error::Error for Diagnostic {}
+
+/// Whether a byte range with its line and column is placed by line and column only: the range
+/// is empty at 0 but the position is not the file's start.
+pub fn position_only(range: TextRange, line: u32, col: u32) -> bool {
+    range.is_empty() && range.start() == TextSize::from(0) && (line, col) != (1, 1)
+}
 
 /// A file's text with its line index, as the file set keeps it.
 #[derive(Debug)]

@@ -167,7 +167,7 @@ fn apply_seecer_toml(cmd: &mut Cmd) -> Result<(), String> {
 
 /// A diagnostic about the file `path` as a whole (`path:1:1: severity: message`).
 fn whole_file(path: &str, severity: Severity, message: String) -> Diagnostic {
-    Diagnostic::whole_file(FileId::new(path), severity, message)
+    Diagnostic::whole_file(FileId::normalized(path), severity, message)
 }
 
 /// Reads a file named on the command line (only a regular file of at most 64 MiB).

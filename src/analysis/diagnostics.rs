@@ -61,6 +61,13 @@ impl EditorDiagnostic {
         let at = |file: &diag::FileId, r: diag::TextRange| {
             texts.get(file.as_str()).map(|t| t.range(r.start().into(), r.end().into(), enc)).unwrap_or_default()
         };
+        let range = match texts.get(d.file.as_str()) {
+            Some(t) if d.position_only() => {
+                let o = t.offset_of_line_col(d.line, d.col);
+                t.range(o, o, enc)
+            }
+            _ => at(&d.file, d.range),
+        };
         let related = d
             .related
             .iter()
@@ -70,14 +77,7 @@ impl EditorDiagnostic {
                 message: e.message.clone(),
             })
             .collect();
-        EditorDiagnostic {
-            range: at(&d.file, d.range),
-            severity: d.severity,
-            code: None,
-            message: d.message.clone(),
-            related,
-            data: None,
-        }
+        EditorDiagnostic { range, severity: d.severity, code: None, message: d.message.clone(), related, data: None }
     }
 }
 
@@ -102,6 +102,10 @@ fn file_of(prog: &Program, loc: Loc) -> String {
 
 fn loc_range(texts: &BTreeMap<String, Text>, prog: &Program, loc: Loc, enc: Encoding) -> Range {
     match texts.get(&file_of(prog, loc)) {
+        Some(t) if diag::position_only(diag::range(loc.start, loc.end), loc.line, loc.col) => {
+            let o = t.offset_of_line_col(loc.line, loc.col);
+            t.range(o, o, enc)
+        }
         Some(t) => t.range(loc.start as usize, loc.end as usize, enc),
         None => Range::default(),
     }
@@ -333,6 +337,28 @@ mod tests {
                 message: "in h".into()
             }]
         );
+    }
+
+    /// A position only a `# file:line:col` comment names (empty range at 0) lands at its line
+    /// and column, not at the file's start; one with a range at the range.
+    #[test]
+    fn a_position_named_by_a_comment_is_placed_by_line_and_column() {
+        let t = texts(&[("w/a.lisp", "(f)\n  ;ü\n  (g)\n")]);
+        let pos = |line, character| super::super::Pos { line, character };
+        let named =
+            diag::Diagnostic::at(diag::FileId::new("w/a.lisp"), diag::range(0, 0), 3, 3, Severity::Error, "x".into());
+        assert!(named.position_only());
+        let e = EditorDiagnostic::of(&named, &t, Encoding::Utf8);
+        assert_eq!((e.range.start, e.range.end), (pos(2, 2), pos(2, 2)));
+        // Columns count characters: after "ü" (two UTF-8 bytes) column 4 is byte 5.
+        let after =
+            diag::Diagnostic::at(diag::FileId::new("w/a.lisp"), diag::range(0, 0), 2, 5, Severity::Error, "y".into());
+        assert_eq!(EditorDiagnostic::of(&after, &t, Encoding::Utf8).range.start, pos(1, 5));
+        assert_eq!(EditorDiagnostic::of(&after, &t, Encoding::Utf16).range.start, pos(1, 4));
+        let ranged =
+            diag::Diagnostic::at(diag::FileId::new("w/a.lisp"), diag::range(0, 3), 1, 1, Severity::Error, "z".into());
+        assert!(!ranged.position_only());
+        assert_eq!(EditorDiagnostic::of(&ranged, &t, Encoding::Utf8).range.end, pos(0, 3));
     }
 
     #[test]

@@ -82,6 +82,18 @@ impl Text {
         self.rope.char_to_byte(self.rope.line_to_char(line) + ch)
     }
 
+    /// The byte offset of the 1-based `line` and character column `col` (as the CLI and a
+    /// `# file:line:col` comment count), clamped to the line and the text.
+    pub fn offset_of_line_col(&self, line: u32, col: u32) -> usize {
+        let line = line.saturating_sub(1) as usize;
+        if line >= self.rope.len_lines() {
+            return self.rope.len_bytes();
+        }
+        let slice = self.rope.line(line);
+        let ch = (col.saturating_sub(1) as usize).min(content_chars(slice));
+        self.rope.char_to_byte(self.rope.line_to_char(line) + ch)
+    }
+
     /// The position of byte `offset` (clamped; inside a character it means that character).
     pub fn pos(&self, offset: usize, enc: Encoding) -> Pos {
         let offset = offset.min(self.rope.len_bytes());

@@ -314,10 +314,11 @@ impl Parser<'_> {
     fn loc(&mut self, at: usize) -> Loc {
         let (line, col) = self.index.line_col(self.text, at);
         if let Some((file, l, c)) = self.loc_comments.get(&line).cloned() {
-            let idx = match self.prog.files.iter().position(|f| *f == *file) {
+            let id = FileId::normalized(&file);
+            let idx = match self.prog.files.iter().position(|f| *f == id) {
                 Some(i) => i,
                 None => {
-                    self.prog.files.push(FileId::new(&file));
+                    self.prog.files.push(id);
                     self.prog.files.len() - 1
                 }
             };
