@@ -164,6 +164,17 @@ fn a_violation_is_a_diagnostic_with_its_stack() {
     );
 }
 
+/// A lexer error is at the character the lexer cannot go on from, not an empty range.
+#[test]
+fn ipvl_lexer_errors_have_the_offending_character_as_range() {
+    for (text, at) in [("x := 1;\ny := @;\n", "@"), ("x := \"abc\n", "\""), ("y := ü;\n", "ü")] {
+        let errs = seecer::ipvl::parse_all("l.ipvl", text).err().unwrap();
+        assert_eq!(errs.len(), 1, "{errs:?}");
+        assert_eq!(&text[errs[0].span()], at, "{text:?}: {errs:?}");
+        assert_eq!(errs[0].line, text[..errs[0].span().start].matches('\n').count() as u32 + 1);
+    }
+}
+
 /// IPVL parse errors are diagnostics of the file, each at the offending token's range.
 #[test]
 fn ipvl_errors_are_diagnostics_at_the_offending_token() {

@@ -31,10 +31,13 @@ pub fn parse(file: &str, text: &str) -> Result<Program, Diagnostic> {
 pub fn parse_all(file: &str, text: &str) -> Result<Program, Vec<Diagnostic>> {
     let index = LineIndex::new(text);
     let id = FileId::new(file);
-    let err = |at: usize, message: String| {
-        Diagnostic::in_text(id.clone(), text, &index, range(at as u32, at as u32), Severity::Error, message)
+    // A lexer error is at the character it cannot go on from (an unexpected character, the
+    // opening quote of an unterminated string, …): that character's range.
+    let lex_err = |at: usize, message: String| {
+        let end = at + text.get(at..).and_then(|r| r.chars().next()).map_or(0, char::len_utf8);
+        Diagnostic::in_text(id.clone(), text, &index, range(at as u32, end as u32), Severity::Error, message)
     };
-    let (toks, comments) = lex(text).map_err(|(at, m)| vec![err(at, m)])?;
+    let (toks, comments) = lex(text).map_err(|(at, m)| vec![lex_err(at, m)])?;
     let mut loc_comments = FxHashMap::default();
     let mut sources: Vec<(String, String)> = Vec::new();
     for (at, c) in comments {

@@ -4,7 +4,7 @@
 
 use super::convert;
 use crate::analysis::{catch_panic, Analysis, Edit, EditorDiagnostic, Encoding, Event, FileSource, State};
-use serde_json::{json, Value};
+use serde_json::Value;
 use std::collections::HashMap;
 use std::sync::mpsc::{Receiver, RecvTimeoutError, Sender};
 use std::sync::Arc;
@@ -213,9 +213,7 @@ impl Driver {
                     super::log::log(&format!(
                         "cancelled the verification of {entry}: stopped {ms:.1} ms after the cancel"
                     ));
-                    let v = json!({"uri": convert::uri_string(&entry), "state": "cancelled", "cancelMs": ms,
-                        "message": format!("verification cancelled ({ms:.0} ms)")});
-                    let _ = self.out.send(Out::Status(v));
+                    let _ = self.out.send(Out::Status(super::wire::cancelled(&entry, ms)));
                 }
                 for e in o.status {
                     self.status(&e, progress);

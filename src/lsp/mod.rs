@@ -13,7 +13,7 @@ mod wire;
 
 use crate::analysis::{Analysis, CexError, Encoding, HoverPart, SymbolKind, TOKEN_TYPES};
 use driver::{Msg, Out};
-use serde_json::{json, Value};
+use serde_json::Value;
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::mpsc::Sender;
 use std::sync::Arc;
@@ -84,7 +84,7 @@ impl Backend {
         let path = convert::path_of(&p.text_document.uri);
         let r = self.query(move |a| a.document_text(&path)).await?;
         match r {
-            Some((version, text)) => Ok(json!({"version": version, "text": text})),
+            Some((version, text)) => Ok(wire::document_text(version, &text)),
             None => Err(Error::invalid_params("unknown document")),
         }
     }

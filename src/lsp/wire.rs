@@ -65,6 +65,17 @@ pub fn status(s: &Status) -> Value {
            "violations": s.violations, "message": s.message})
 }
 
+/// The `seecer/status` notification when an edit cancelled a run, `ms` after the cancel.
+pub fn cancelled(entry: &str, ms: f64) -> Value {
+    json!({"uri": uri_string(entry), "state": "cancelled", "cancelMs": ms,
+           "message": format!("verification cancelled ({ms:.0} ms)")})
+}
+
+/// The answer of `seecer/documentText`.
+pub fn document_text(version: i32, text: &str) -> Value {
+    json!({"version": version, "text": text})
+}
+
 /// The answer of `seecer.showCounterexample`.
 pub fn counterexample(c: &CounterexampleView) -> Value {
     let world: Map<String, Value> = c.world.iter().map(|(k, v)| (k.clone(), v.to_json())).collect();
