@@ -280,7 +280,7 @@ fn cmd_run(file: &str, args: &RunArgs) -> u8 {
         Ok(t) => t,
         Err(c) => return c,
     };
-    let prog = match seecer::ipvl::parse_all(file, &text) {
+    let prog = match seecer::ipvl::parse(file, &text) {
         Ok(p) => p,
         Err(ds) => {
             for d in ds {

@@ -5,7 +5,7 @@ use seecer::cancel::CancelToken;
 use seecer::engine::{self, Options, Verdict};
 
 fn run(text: &str) -> engine::RunResult {
-    let prog = seecer::ipvl::parse("t.ipvl", text).unwrap_or_else(|d| panic!("{d}"));
+    let prog = seecer::ipvl::parse("t.ipvl", text).unwrap_or_else(|d| panic!("{}", d[0]));
     engine::run(&prog, Options::default(), &CancelToken::new())
 }
 

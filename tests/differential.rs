@@ -65,7 +65,7 @@ fn check_one(seed: u64, strategy: Strategy, cov: &mut Coverage) {
     let mut rng = Rng::new(seed);
     let g = program(&mut rng);
     let prog = seecer::ipvl::parse("gen.ipvl", &g.text)
-        .unwrap_or_else(|d| panic!("seed {seed}: generated program does not parse: {d}\n{}", g.text));
+        .unwrap_or_else(|d| panic!("seed {seed}: generated program does not parse: {}\n{}", d[0], g.text));
 
     let mut expected: BTreeSet<(String, u32)> = BTreeSet::new();
     for input in inputs_of(&g.syms, &g.bool_syms) {

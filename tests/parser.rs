@@ -35,7 +35,7 @@ fn printer_round_trips_every_example() {
         let text = std::fs::read_to_string(&f).unwrap();
         let p = parse(&f, &text).unwrap();
         let printed = ipvl::print(&p, false);
-        let q = parse(&f, &printed).unwrap_or_else(|d| panic!("{d}\n{printed}"));
+        let q = parse(&f, &printed).unwrap_or_else(|d| panic!("{}\n{printed}", d[0]));
         assert_eq!(printed, ipvl::print(&q, false));
     }
 }
@@ -75,28 +75,30 @@ proptest! {
         ], 0..40)
     ) {
         let text = toks.join(" ");
-        if let Err(d) = parse("soup.ipvl", &text) {
+        if let Err(ds) = parse("soup.ipvl", &text) {
             let lines = text.split('\n').count() as u32;
-            prop_assert!(d.line >= 1 && d.line <= lines.max(1));
-            prop_assert!(d.col >= 1);
+            prop_assert!(!ds.is_empty() && ds.len() <= 100);
+            for d in ds {
+                prop_assert!(d.line >= 1 && d.line <= lines.max(1));
+                prop_assert!(d.col >= 1);
+            }
         }
     }
 }
 
-/// `parse_all` reports every error it can recover from: bad statements at top level and in
+/// `parse` reports every error it can recover from: bad statements at top level and in
 /// functions, a bad function header, and every undefined label, each at its position.
 #[test]
-fn parse_all_reports_every_recoverable_error() {
+fn parse_reports_every_recoverable_error() {
     let text = "x := ;\ny := 1;\ndefun f(a) \n  z := ) ;\n  return a;\nend defun;\ndefun (b)\n  return b;\nend defun;\ngoto nowhere;\ngoto elsewhere;\nw := 2 +;\n";
-    let errs = seecer::ipvl::parse_all("e.ipvl", text).unwrap_err();
+    let errs = seecer::ipvl::parse("e.ipvl", text).unwrap_err();
     let at: Vec<(u32, u32)> = errs.iter().map(|d| (d.line, d.col)).collect();
     assert_eq!(at, vec![(1, 6), (4, 8), (7, 7), (12, 9), (10, 6), (11, 6)], "{errs:?}");
     assert!(errs[4].message.contains("undefined label `nowhere`"), "{errs:?}");
     assert!(errs[5].message.contains("undefined label `elsewhere`"), "{errs:?}");
-    // `parse` gives the first of them; a good program parses with both.
-    assert_eq!(seecer::ipvl::parse("e.ipvl", text).unwrap_err(), errs[0]);
-    assert!(seecer::ipvl::parse_all("ok.ipvl", "x := 1;\n").is_ok());
+    // A good program parses.
+    assert!(seecer::ipvl::parse("ok.ipvl", "x := 1;\n").is_ok());
     // Bounded: a file of nothing but bad statements gives at most 100 errors.
     let many = "x := ;\n".repeat(10_000);
-    assert_eq!(seecer::ipvl::parse_all("m.ipvl", &many).unwrap_err().len(), 100);
+    assert_eq!(seecer::ipvl::parse("m.ipvl", &many).unwrap_err().len(), 100);
 }

@@ -168,7 +168,7 @@ fn a_violation_is_a_diagnostic_with_its_stack() {
 #[test]
 fn ipvl_lexer_errors_have_the_offending_character_as_range() {
     for (text, at) in [("x := 1;\ny := @;\n", "@"), ("x := \"abc\n", "\""), ("y := ü;\n", "ü")] {
-        let errs = seecer::ipvl::parse_all("l.ipvl", text).err().unwrap();
+        let errs = seecer::ipvl::parse("l.ipvl", text).err().unwrap();
         assert_eq!(errs.len(), 1, "{errs:?}");
         assert_eq!(&text[errs[0].span()], at, "{text:?}: {errs:?}");
         assert_eq!(errs[0].line, text[..errs[0].span().start].matches('\n').count() as u32 + 1);
@@ -179,7 +179,7 @@ fn ipvl_lexer_errors_have_the_offending_character_as_range() {
 #[test]
 fn ipvl_errors_are_diagnostics_at_the_offending_token() {
     let text = "x := 1;\ny := := 2;\ngoto nowhere;\nz := 3 +;\n";
-    let errs = seecer::ipvl::parse_all("dir/bad.ipvl", text).err().unwrap();
+    let errs = seecer::ipvl::parse("dir/bad.ipvl", text).err().unwrap();
     let got: Vec<(String, u32, u32, &str)> =
         errs.iter().map(|d| (d.to_string(), d.line, d.col, &text[d.span()])).collect();
     assert_eq!(got.len(), 3, "{got:?}");

@@ -8,7 +8,7 @@ mod lexer;
 mod parser;
 mod print;
 
-pub use parser::{parse, parse_all};
+pub use parser::parse;
 
 use crate::diag::FileId;
 use num::{BigInt, BigRational};

@@ -14,21 +14,10 @@ const RESERVED: &[&str] = &[
 /// At most this many errors are reported for one file (the rest would mostly follow from them).
 const MAX_ERRORS: usize = 100;
 
-/// Parses IPVL `text` read from `file`; the first error as a diagnostic.
-pub fn parse(file: &str, text: &str) -> Result<Program, Diagnostic> {
-    parse_all(file, text).map_err(|mut errors| {
-        if errors.is_empty() {
-            Diagnostic::whole_file(FileId::new(file), Severity::Error, "does not parse".into())
-        } else {
-            errors.swap_remove(0)
-        }
-    })
-}
-
 /// Parses IPVL `text` read from `file`, reporting every error it can recover from (at most
-/// [`MAX_ERRORS`]): a bad statement is skipped to its `;`, a bad function header to its
-/// `end defun;`, and every undefined label is named.
-pub fn parse_all(file: &str, text: &str) -> Result<Program, Vec<Diagnostic>> {
+/// [`MAX_ERRORS`], never none): a bad statement is skipped to its `;`, a bad function header
+/// to its `end defun;`, and every undefined label is named.
+pub fn parse(file: &str, text: &str) -> Result<Program, Vec<Diagnostic>> {
     let index = LineIndex::new(text);
     let id = FileId::new(file);
     // A lexer error is at the character it cannot go on from (an unexpected character, the
