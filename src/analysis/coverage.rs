@@ -10,7 +10,7 @@ use crate::term::Term;
 use rustc_hash::FxHashSet;
 
 /// Conditions a hover shows (the others are counted as "… and N more paths").
-pub const MAX_CONDITIONS: usize = 4;
+pub const SHOWN_CONDITIONS: usize = 4;
 
 /// Characters of one printed condition.
 const CONDITION_CHARS: usize = 400;
@@ -42,7 +42,7 @@ impl Coverage {
 }
 
 /// A span's coverage as a hover prints it: how many explored paths reached it, and their path
-/// conditions on reaching it in Lisp syntax (at most [`MAX_CONDITIONS`]).
+/// conditions on reaching it in Lisp syntax (at most [`SHOWN_CONDITIONS`]).
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct SpanCoverage {
     pub paths: u64,
@@ -70,7 +70,7 @@ fn conj(cs: &[&Term]) -> Term {
 }
 
 /// Prints a span's tally: the constraints common to its kept conditions once (`common`), and
-/// the first [`MAX_CONDITIONS`] conditions without them (`more` counts the paths under the
+/// the first [`SHOWN_CONDITIONS`] conditions without them (`more` counts the paths under the
 /// others).
 pub fn render(t: &Tally) -> SpanCoverage {
     let lists: Vec<Vec<Term>> = t.kept.iter().map(|(c, _)| c.to_vec()).collect();
@@ -79,7 +79,7 @@ pub fn render(t: &Tally) -> SpanCoverage {
         let ids: FxHashSet<u64> = l.iter().map(Term::id).collect();
         common.retain(|i| ids.contains(i));
     }
-    let shown = t.kept.len().min(MAX_CONDITIONS);
+    let shown = t.kept.len().min(SHOWN_CONDITIONS);
     let covered: u64 = t.kept[..shown].iter().map(|(_, n)| n).sum();
     let conditions = lists[..shown]
         .iter()
@@ -97,7 +97,7 @@ pub fn render(t: &Tally) -> SpanCoverage {
     SpanCoverage { paths: t.paths, conditions, common, more: usize::try_from(t.paths - covered).unwrap_or(usize::MAX) }
 }
 
-const _: () = assert!(MAX_CONDITIONS <= observer::MAX_CONDITIONS);
+const _: () = assert!(SHOWN_CONDITIONS <= observer::MAX_CONDITIONS);
 
 #[cfg(test)]
 mod tests {
@@ -121,7 +121,7 @@ mod tests {
         let cov = finish(obs);
         let last = prog.top.last().unwrap().loc;
         let s = render(&cov.at(last.file, last.start).unwrap().tally);
-        assert_eq!((s.paths, s.conditions.len(), s.more), (128, MAX_CONDITIONS, 128 - MAX_CONDITIONS));
+        assert_eq!((s.paths, s.conditions.len(), s.more), (128, SHOWN_CONDITIONS, 128 - SHOWN_CONDITIONS));
         let common = s.common.expect("the kept conditions share b0's side");
         assert!(common == "b0" || common == "(not b0)", "{common}");
         assert!(s.conditions.iter().all(|c| !c.contains("b0")), "{:?}", s.conditions);

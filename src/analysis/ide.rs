@@ -322,7 +322,7 @@ pub fn hover(
 const FAILING_CONDITION_CHARS: usize = 800;
 
 /// The hover lines for a span's coverage: on how many explored paths it is reached, and the
-/// disjunction of their conditions, cut to [`super::coverage::MAX_CONDITIONS`] disjuncts.
+/// disjunction of their conditions, cut to [`super::coverage::SHOWN_CONDITIONS`] disjuncts.
 pub fn coverage_parts(s: Option<&super::coverage::SpanCoverage>) -> Vec<HoverPart> {
     let Some(s) = s else { return vec![HoverPart::Text("not reached on any explored path".into())] };
     let mut out = vec![HoverPart::Text(format!(

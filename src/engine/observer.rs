@@ -73,19 +73,27 @@ pub struct SpanInfo {
 pub struct Tally {
     pub paths: u64,
     pub kept: Vec<(PathCond, u64)>,
+}
+
+/// A span's tally while recording, with the index of its kept conditions by node (needed
+/// only to count a condition seen again; finished results drop it).
+#[derive(Clone, Default)]
+struct Recording {
+    tally: Tally,
     index: FxHashMap<usize, usize>,
 }
 
-impl Tally {
+impl Recording {
     fn add(&mut self, c: &PathCond) {
-        self.paths += 1;
+        let t = &mut self.tally;
+        t.paths += 1;
         if let Some(&i) = self.index.get(&c.node_id()) {
-            self.kept[i].1 += 1;
-        } else if self.kept.len() < MAX_CONDITIONS {
+            t.kept[i].1 += 1;
+        } else if t.kept.len() < MAX_CONDITIONS {
             // Memory stays bounded by spans × MAX_CONDITIONS: past the cap a path is counted
             // but its condition is not kept.
-            self.index.insert(c.node_id(), self.kept.len());
-            self.kept.push((c.clone(), 1));
+            self.index.insert(c.node_id(), t.kept.len());
+            t.kept.push((c.clone(), 1));
         }
     }
 }
@@ -111,7 +119,7 @@ struct Live {
 #[derive(Default)]
 pub struct RecordingObserver {
     live: FxHashMap<PathId, Live>,
-    done: FxHashMap<Span, Tally>,
+    done: FxHashMap<Span, Recording>,
     /// The path and span of the last event (most events repeat both).
     last: Option<(PathId, Span)>,
 }
@@ -121,7 +129,7 @@ impl RecordingObserver {
         Self::default()
     }
 
-    fn add(done: &mut FxHashMap<Span, Tally>, live: &Live) {
+    fn add(done: &mut FxHashMap<Span, Recording>, live: &Live) {
         for (span, c) in live.reached.iter() {
             done.entry(*span).or_default().add(c);
         }
@@ -134,7 +142,7 @@ impl RecordingObserver {
         for l in self.live.values() {
             Self::add(&mut all, l);
         }
-        all
+        all.into_iter().map(|(s, r)| (s, r.tally)).collect()
     }
 
     /// [`Self::tallies`], consuming the observer (no copy of what ended).
@@ -143,7 +151,7 @@ impl RecordingObserver {
         for l in &live {
             Self::add(&mut self.done, l);
         }
-        self.done
+        self.done.into_iter().map(|(s, r)| (s, r.tally)).collect()
     }
 
     /// Every span reached, each distinct condition as one conjunction (equal conjunctions
