@@ -1,6 +1,7 @@
 //! The engine's observer hooks (issue 8): path identities, forks, path ends, and the
 //! `RecordingObserver` that the language server's hover reads.
 
+use seecer::analysis::coverage::finish;
 use seecer::cancel::CancelToken;
 use seecer::engine::{self, Observer, Options, PathEnd, PathId, RecordingObserver, Verdict};
 use seecer::ipvl::Loc;
@@ -22,26 +23,26 @@ fn recording_observer_counts_paths_and_conditions_per_span() {
     assert_eq!((r.verdict, r.paths), (Verdict::Verified, 2));
     let c = Term::var("c", Sort::Bool);
     // Inside `then`: one path, under `c`.
-    let then = rec.at(0, offset_of(BRANCH, "y := 1"));
-    let (_, info) = then.first().expect("the then-branch was reached");
-    assert_eq!(info.paths, 1);
-    assert_eq!(info.conditions, vec![c.clone()]);
+    let cov = finish(rec);
+    let info = cov.at(0, offset_of(BRANCH, "y := 1")).expect("the then-branch was reached");
+    assert_eq!(info.tally.paths, 1);
+    assert_eq!(info.conditions(), vec![c.clone()]);
     // Inside `else`: one path, under `not c`.
-    let (_, info) = rec.at(0, offset_of(BRANCH, "y := 2")).into_iter().next().unwrap();
-    assert_eq!((info.paths, info.conditions), (1, vec![Term::not(&c)]));
+    let info = cov.at(0, offset_of(BRANCH, "y := 2")).unwrap();
+    assert_eq!((info.tally.paths, info.conditions()), (1, vec![Term::not(&c)]));
     // Before the branch: both paths, with the same (trivial) condition once.
-    let (_, info) = rec.at(0, offset_of(BRANCH, "if c")).into_iter().next().unwrap();
-    assert_eq!((info.paths, info.conditions), (2, vec![Term::bool(true)]));
+    let info = cov.at(0, offset_of(BRANCH, "if c")).unwrap();
+    assert_eq!((info.tally.paths, info.conditions()), (2, vec![Term::bool(true)]));
     // After the join: both paths, with their two conditions.
-    let (_, info) = rec.at(0, offset_of(BRANCH, "z := y")).into_iter().next().unwrap();
-    assert_eq!(info.paths, 2);
-    let mut got: Vec<u64> = info.conditions.iter().map(Term::id).collect();
+    let info = cov.at(0, offset_of(BRANCH, "z := y")).unwrap();
+    assert_eq!(info.tally.paths, 2);
+    let mut got: Vec<u64> = info.conditions().iter().map(Term::id).collect();
     let mut want = vec![c.id(), Term::not(&c).id()];
     got.sort();
     want.sort();
     assert_eq!(got, want);
     // A position no instruction covers.
-    assert!(rec.at(0, BRANCH.len() as u32 + 10).is_empty());
+    assert!(cov.at(0, BRANCH.len() as u32 + 10).is_none());
 }
 
 /// Logs every event, to check the protocol.
@@ -114,16 +115,18 @@ fn recording_observer_on_a_plan() {
     let r = engine::run_observed(&prog, Options::default(), &CancelToken::new(), &mut solver, Some(&mut rec));
     assert_eq!(r.verdict, Verdict::Verified);
     let file = prog.files.iter().position(|f| f == "plan.lisp").unwrap() as u32;
-    let (span, info) = rec.at(file, offset_of(text, "(setq *y* 1)") + 1).into_iter().next().unwrap();
-    assert!(span.start >= offset_of(text, "(setq *y* 1)") && span.end <= offset_of(text, " (setq *y* 2)"), "{span:?}");
-    assert_eq!(info.paths, 1);
-    let conds: Vec<String> = info.conditions.iter().map(|c| c.to_lisp(100)).collect();
+    let cov = finish(rec);
+    let info = cov.at(file, offset_of(text, "(setq *y* 1)") + 1).unwrap();
+    let span = (info.start, info.end);
+    assert!(span.0 >= offset_of(text, "(setq *y* 1)") && span.1 <= offset_of(text, " (setq *y* 2)"), "{span:?}");
+    assert_eq!(info.tally.paths, 1);
+    let conds: Vec<String> = info.conditions().iter().map(|c| c.to_lisp(100)).collect();
     assert_eq!(conds, vec!["c"]);
-    let (_, info) = rec.at(file, offset_of(text, "(setq *y* 2)") + 1).into_iter().next().unwrap();
-    let conds: Vec<String> = info.conditions.iter().map(|c| c.to_lisp(100)).collect();
-    assert_eq!((info.paths, conds), (1, vec!["(not c)".to_string()]));
-    let (_, info) = rec.at(file, offset_of(text, "(assert") + 1).into_iter().next().unwrap();
-    assert_eq!(info.paths, 2);
+    let info = cov.at(file, offset_of(text, "(setq *y* 2)") + 1).unwrap();
+    let conds: Vec<String> = info.conditions().iter().map(|c| c.to_lisp(100)).collect();
+    assert_eq!((info.tally.paths, conds), (1, vec!["(not c)".to_string()]));
+    let info = cov.at(file, offset_of(text, "(assert") + 1).unwrap();
+    assert_eq!(info.tally.paths, 2);
 }
 
 /// Memory is bounded: a span reached under more than `MAX_CONDITIONS` distinct conditions
@@ -144,9 +147,10 @@ fn recording_observer_keeps_a_bounded_number_of_conditions() {
     let r = engine::run_observed(&prog, Options::default(), &CancelToken::new(), &mut solver, Some(&mut rec));
     assert_eq!(r.verdict, Verdict::Verified);
     let last = prog.top.last().unwrap().loc;
-    let (_, info) = rec.at(last.file, last.start).into_iter().next().unwrap();
-    assert_eq!(info.paths, 128);
-    assert_eq!(info.conditions.len(), MAX_CONDITIONS);
+    let cov = finish(rec);
+    let info = cov.at(last.file, last.start).unwrap();
+    assert_eq!(info.tally.paths, 128);
+    assert_eq!(info.conditions().len(), MAX_CONDITIONS);
 }
 
 /// The observer skips an instruction in the span of the same path's previous one: with paths
@@ -171,13 +175,13 @@ fn recording_observer_is_independent_of_the_search_order() {
             Some(&mut rec),
         );
         assert_eq!(r.paths, 16);
-        let mut v: Vec<_> = rec
-            .spans()
-            .into_iter()
-            .map(|(s, i)| {
-                let mut c: Vec<String> = i.conditions.iter().map(|c| c.to_lisp(1000)).collect();
+        let mut v: Vec<_> = finish(rec)
+            .spans
+            .iter()
+            .map(|i| {
+                let mut c: Vec<String> = i.conditions().iter().map(|c| c.to_lisp(1000)).collect();
                 c.sort();
-                (s, i.paths, c)
+                ((i.file, i.start, i.end), i.tally.paths, c)
             })
             .collect();
         v.sort();

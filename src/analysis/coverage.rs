@@ -25,7 +25,17 @@ pub struct CoveredSpan {
     pub tally: Tally,
 }
 
-/// Per source span, the paths reaching it (for hover).
+impl CoveredSpan {
+    /// Its distinct path conditions, each as one conjunction, oldest first (equal conjunctions
+    /// reached through different paths are one).
+    pub fn conditions(&self) -> Vec<Term> {
+        let mut seen: FxHashSet<Term> = FxHashSet::default();
+        self.tally.kept.iter().map(|(c, _)| c.conjunction()).filter(|c| seen.insert(c.clone())).collect()
+    }
+}
+
+/// Per source span, the paths reaching it (for hover): the one way to read what a
+/// [`RecordingObserver`] recorded.
 #[derive(Clone, Default)]
 pub struct Coverage {
     pub spans: Vec<CoveredSpan>,

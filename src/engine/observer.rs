@@ -6,8 +6,7 @@
 
 use crate::ipvl::Loc;
 use crate::solver::PathCond;
-use crate::term::Term;
-use rustc_hash::{FxHashMap, FxHashSet};
+use rustc_hash::FxHashMap;
 
 /// A path's identity. The initial state is path 0; at a fork the half that continues keeps
 /// its id and the other half gets a fresh one. (The violating half of an assertion that can
@@ -56,15 +55,6 @@ impl Span {
 
 /// The most distinct path conditions kept per span (a hover shows a few; the count covers all).
 pub const MAX_CONDITIONS: usize = 50;
-
-/// What is known about one span: how many paths reached it, and the distinct path conditions
-/// they had on first reaching it (oldest first, at most [`MAX_CONDITIONS`]), each as one
-/// conjunction.
-#[derive(Clone, Debug, Default)]
-pub struct SpanInfo {
-    pub paths: u64,
-    pub conditions: Vec<Term>,
-}
 
 /// One span's tally as recorded: the paths reaching it, and the distinct path conditions
 /// they had there (by node identity, shared with the paths, so keeping one costs a pointer)
@@ -152,32 +142,6 @@ impl RecordingObserver {
             Self::add(&mut self.done, l);
         }
         self.done.into_iter().map(|(s, r)| (s, r.tally)).collect()
-    }
-
-    /// Every span reached, each distinct condition as one conjunction (equal conjunctions
-    /// reached through different paths are one).
-    pub fn spans(&self) -> FxHashMap<Span, SpanInfo> {
-        self.tallies()
-            .into_iter()
-            .map(|(s, t)| {
-                let mut conditions: Vec<Term> = Vec::new();
-                let mut seen: FxHashSet<Term> = FxHashSet::default();
-                for (c, _) in &t.kept {
-                    let c = c.conjunction();
-                    if seen.insert(c.clone()) {
-                        conditions.push(c);
-                    }
-                }
-                (s, SpanInfo { paths: t.paths, conditions })
-            })
-            .collect()
-    }
-
-    /// The spans containing byte `offset` of file `file`, innermost (shortest) first.
-    pub fn at(&self, file: u32, offset: u32) -> Vec<(Span, SpanInfo)> {
-        let mut v: Vec<_> = self.spans().into_iter().filter(|(s, _)| s.contains(file, offset)).collect();
-        v.sort_by_key(|(s, _)| (s.end - s.start, s.start));
-        v
     }
 }
 
