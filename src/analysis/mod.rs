@@ -35,9 +35,10 @@ mod update;
 pub use adapter::FileSource;
 pub use cex::{CounterexampleView, TraceStep, WumpusView};
 pub use config::{Settings, VerifyMode};
-pub use diagnostics::{Diagnostic, Related, Severity, ViolationRef};
+pub use diagnostics::{EditorDiagnostic, EditorRelated, Severity, ViolationRef};
 pub use ide::{FoldRange, HoverPart, SemToken, Symbol, SymbolKind, TOKEN_TYPES};
 pub use jobs::{catch_panic, Event, Notify, Outcome};
+pub use queries::CexError;
 pub use results::{State, Status, Verdict, VerificationReport, ViolationReport};
 pub use text::{Edit, Encoding, Pos, Range, Text};
 
@@ -100,7 +101,7 @@ struct Context {
     due: Option<Instant>,
     result: Option<VerifyResult>,
     /// Diagnostics of the plan found by analysis (e.g. redefined globals).
-    lints: Vec<(String, u32, u32, String)>,
+    lints: Vec<crate::diag::Diagnostic>,
     /// A verification of this generation that crashed, with its message.
     failure: Option<(u64, String)>,
 }
@@ -264,6 +265,6 @@ impl Analysis {
     }
 
     pub fn version(&self, path: &str) -> Option<i32> {
-        self.docs.get(path).map(|d| d.version)
+        self.docs.get(&compile::normalize(Path::new(path))).map(|d| d.version)
     }
 }

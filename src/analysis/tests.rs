@@ -38,7 +38,7 @@ fn settle(a: &mut Analysis, rx: &Receiver<Event>) {
     }
 }
 
-fn errors(a: &Analysis, p: &str) -> Vec<Diagnostic> {
+fn errors(a: &Analysis, p: &str) -> Vec<EditorDiagnostic> {
     a.diagnostics(p).into_iter().filter(|d| d.severity == Severity::Error).collect()
 }
 
@@ -101,12 +101,22 @@ fn whitespace_and_comments_reuse_the_result_at_the_new_positions() {
     assert!(!p[0].message.ends_with("(stale)"));
 }
 
+/// Every method takes a path as the others do: `version` normalises it too.
+#[test]
+fn version_normalises_its_path() {
+    let (mut a, _rx) = setup(&[]);
+    a.open("w/plan.lisp", PLAN, 4);
+    assert_eq!(a.version("w/./lib/../plan.lisp"), Some(4));
+    assert_eq!(a.version("w/plan.lisp"), Some(4));
+    assert_eq!(a.version("w/other.lisp"), None);
+}
+
 #[test]
 fn the_counterexample_pins_a_replayable_world() {
     let (mut a, rx) = setup(&[("w/model.lisp", MODEL)]);
     a.open("w/plan.lisp", PLAN, 1);
     settle(&mut a, &rx);
-    let t = a.counterexample_as_test("w/plan.lisp", 0).unwrap();
+    let t = a.counterexample_as_test("w/plan.lisp", 0, None).unwrap();
     let t = t.as_str();
     assert!(t.contains(";; set: x=4"), "{t}");
     // Replay: the pinned program has no symbolic input left and fails at the same place.
@@ -124,7 +134,11 @@ fn the_counterexample_pins_a_replayable_world() {
     assert_eq!(r.verdict, crate::engine::Verdict::Violated);
     assert_eq!(r.violations[0].loc.line, 6);
     assert!(r.violations[0].counterexample.is_empty());
-    let show = a.show_counterexample("w/plan.lisp", 0).unwrap();
+    let show = a.show_counterexample("w/plan.lisp", 0, Some(Some(1))).unwrap();
+    // An index from the result of another version is refused, not answered with another violation.
+    let stale = a.show_counterexample("w/plan.lisp", 0, Some(Some(7)));
+    assert_eq!(stale.err(), Some(CexError::Stale { asked: Some(7), now: Some(1) }));
+    assert_eq!(a.counterexample_as_test("w/plan.lisp", 9, None).err(), Some(CexError::NoSuchViolation));
     assert_eq!(show.world, vec![("x".to_string(), Const::Int(4.into()))]);
     assert!(show.wumpus.is_none(), "a generic world");
     // The globals at the violation, and the same as the concrete replay has them there.
@@ -140,7 +154,7 @@ fn closing_drops_results_and_redefinitions_warn() {
     let (mut a, rx) = setup(&[("w/model.lisp", MODEL)]);
     a.open("w/plan.lisp", &format!("{PLAN}(defparameter *limit* 10)\n"), 1);
     settle(&mut a, &rx);
-    let w: Vec<Diagnostic> =
+    let w: Vec<EditorDiagnostic> =
         a.diagnostics("w/plan.lisp").into_iter().filter(|d| d.severity == Severity::Warning).collect();
     assert_eq!(w.len(), 1, "{w:?}");
     assert!(w[0].message.contains("`*limit*` is already defined in `model.lisp`"));
@@ -192,7 +206,7 @@ fn verify_off_and_bounds_are_reported() {
     settle(&mut a, &rx);
     let r = a.verification_result("w/p.lisp").unwrap();
     assert_eq!(r.verdict, Verdict::Unknown);
-    let info: Vec<Diagnostic> =
+    let info: Vec<EditorDiagnostic> =
         a.diagnostics("w/p.lisp").into_iter().filter(|d| d.severity == Severity::Information).collect();
     assert_eq!(info.len(), 1);
     assert!(info[0].message.starts_with("verification incomplete: max-paths"), "{}", info[0].message);

@@ -6,8 +6,7 @@
 
 use crate::ipvl::Loc;
 use crate::solver::PathCond;
-use crate::term::Term;
-use rustc_hash::{FxHashMap, FxHashSet};
+use rustc_hash::FxHashMap;
 
 /// A path's identity. The initial state is path 0; at a fork the half that continues keeps
 /// its id and the other half gets a fresh one. (The violating half of an assertion that can
@@ -57,15 +56,6 @@ impl Span {
 /// The most distinct path conditions kept per span (a hover shows a few; the count covers all).
 pub const MAX_CONDITIONS: usize = 50;
 
-/// What is known about one span: how many paths reached it, and the distinct path conditions
-/// they had on first reaching it (oldest first, at most [`MAX_CONDITIONS`]), each as one
-/// conjunction.
-#[derive(Clone, Debug, Default)]
-pub struct SpanInfo {
-    pub paths: u64,
-    pub conditions: Vec<Term>,
-}
-
 /// One span's tally as recorded: the paths reaching it, and the distinct path conditions
 /// they had there (by node identity, shared with the paths, so keeping one costs a pointer)
 /// with how many paths had each, oldest first.
@@ -73,19 +63,27 @@ pub struct SpanInfo {
 pub struct Tally {
     pub paths: u64,
     pub kept: Vec<(PathCond, u64)>,
+}
+
+/// A span's tally while recording, with the index of its kept conditions by node (needed
+/// only to count a condition seen again; finished results drop it).
+#[derive(Clone, Default)]
+struct Recording {
+    tally: Tally,
     index: FxHashMap<usize, usize>,
 }
 
-impl Tally {
+impl Recording {
     fn add(&mut self, c: &PathCond) {
-        self.paths += 1;
+        let t = &mut self.tally;
+        t.paths += 1;
         if let Some(&i) = self.index.get(&c.node_id()) {
-            self.kept[i].1 += 1;
-        } else if self.kept.len() < MAX_CONDITIONS {
+            t.kept[i].1 += 1;
+        } else if t.kept.len() < MAX_CONDITIONS {
             // Memory stays bounded by spans × MAX_CONDITIONS: past the cap a path is counted
             // but its condition is not kept.
-            self.index.insert(c.node_id(), self.kept.len());
-            self.kept.push((c.clone(), 1));
+            self.index.insert(c.node_id(), t.kept.len());
+            t.kept.push((c.clone(), 1));
         }
     }
 }
@@ -111,7 +109,7 @@ struct Live {
 #[derive(Default)]
 pub struct RecordingObserver {
     live: FxHashMap<PathId, Live>,
-    done: FxHashMap<Span, Tally>,
+    done: FxHashMap<Span, Recording>,
     /// The path and span of the last event (most events repeat both).
     last: Option<(PathId, Span)>,
 }
@@ -121,7 +119,7 @@ impl RecordingObserver {
         Self::default()
     }
 
-    fn add(done: &mut FxHashMap<Span, Tally>, live: &Live) {
+    fn add(done: &mut FxHashMap<Span, Recording>, live: &Live) {
         for (span, c) in live.reached.iter() {
             done.entry(*span).or_default().add(c);
         }
@@ -134,7 +132,7 @@ impl RecordingObserver {
         for l in self.live.values() {
             Self::add(&mut all, l);
         }
-        all
+        all.into_iter().map(|(s, r)| (s, r.tally)).collect()
     }
 
     /// [`Self::tallies`], consuming the observer (no copy of what ended).
@@ -143,33 +141,7 @@ impl RecordingObserver {
         for l in &live {
             Self::add(&mut self.done, l);
         }
-        self.done
-    }
-
-    /// Every span reached, each distinct condition as one conjunction (equal conjunctions
-    /// reached through different paths are one).
-    pub fn spans(&self) -> FxHashMap<Span, SpanInfo> {
-        self.tallies()
-            .into_iter()
-            .map(|(s, t)| {
-                let mut conditions: Vec<Term> = Vec::new();
-                let mut seen: FxHashSet<Term> = FxHashSet::default();
-                for (c, _) in &t.kept {
-                    let c = c.conjunction();
-                    if seen.insert(c.clone()) {
-                        conditions.push(c);
-                    }
-                }
-                (s, SpanInfo { paths: t.paths, conditions })
-            })
-            .collect()
-    }
-
-    /// The spans containing byte `offset` of file `file`, innermost (shortest) first.
-    pub fn at(&self, file: u32, offset: u32) -> Vec<(Span, SpanInfo)> {
-        let mut v: Vec<_> = self.spans().into_iter().filter(|(s, _)| s.contains(file, offset)).collect();
-        v.sort_by_key(|(s, _)| (s.end - s.start, s.start));
-        v
+        self.done.into_iter().map(|(s, r)| (s, r.tally)).collect()
     }
 }
 

@@ -14,27 +14,19 @@ const RESERVED: &[&str] = &[
 /// At most this many errors are reported for one file (the rest would mostly follow from them).
 const MAX_ERRORS: usize = 100;
 
-/// Parses IPVL `text` read from `file`; the first error as a diagnostic.
-pub fn parse(file: &str, text: &str) -> Result<Program, Diagnostic> {
-    parse_all(file, text).map_err(|mut errors| {
-        if errors.is_empty() {
-            Diagnostic::whole_file(FileId::new(file), Severity::Error, "does not parse".into())
-        } else {
-            errors.swap_remove(0)
-        }
-    })
-}
-
 /// Parses IPVL `text` read from `file`, reporting every error it can recover from (at most
-/// [`MAX_ERRORS`]): a bad statement is skipped to its `;`, a bad function header to its
-/// `end defun;`, and every undefined label is named.
-pub fn parse_all(file: &str, text: &str) -> Result<Program, Vec<Diagnostic>> {
+/// [`MAX_ERRORS`], never none): a bad statement is skipped to its `;`, a bad function header
+/// to its `end defun;`, and every undefined label is named.
+pub fn parse(file: &str, text: &str) -> Result<Program, Vec<Diagnostic>> {
     let index = LineIndex::new(text);
     let id = FileId::new(file);
-    let err = |at: usize, message: String| {
-        Diagnostic::in_text(id.clone(), text, &index, range(at as u32, at as u32), Severity::Error, message)
+    // A lexer error is at the character it cannot go on from (an unexpected character, the
+    // opening quote of an unterminated string, …): that character's range.
+    let lex_err = |at: usize, message: String| {
+        let end = at + text.get(at..).and_then(|r| r.chars().next()).map_or(0, char::len_utf8);
+        Diagnostic::in_text(id.clone(), text, &index, range(at as u32, end as u32), Severity::Error, message)
     };
-    let (toks, comments) = lex(text).map_err(|(at, m)| vec![err(at, m)])?;
+    let (toks, comments) = lex(text).map_err(|(at, m)| vec![lex_err(at, m)])?;
     let mut loc_comments = FxHashMap::default();
     let mut sources: Vec<(String, String)> = Vec::new();
     for (at, c) in comments {
@@ -314,10 +306,11 @@ impl Parser<'_> {
     fn loc(&mut self, at: usize) -> Loc {
         let (line, col) = self.index.line_col(self.text, at);
         if let Some((file, l, c)) = self.loc_comments.get(&line).cloned() {
-            let idx = match self.prog.files.iter().position(|f| *f == *file) {
+            let id = FileId::normalized(&file);
+            let idx = match self.prog.files.iter().position(|f| *f == id) {
                 Some(i) => i,
                 None => {
-                    self.prog.files.push(FileId::new(&file));
+                    self.prog.files.push(id);
                     self.prog.files.len() - 1
                 }
             };

@@ -3,8 +3,8 @@
 //! outgoing queue, in order. Debounced verifications start from its `recv_timeout`.
 
 use super::convert;
-use crate::analysis::{catch_panic, Analysis, Diagnostic, Edit, Encoding, Event, FileSource, State};
-use serde_json::{json, Value};
+use crate::analysis::{catch_panic, Analysis, Edit, EditorDiagnostic, Encoding, Event, FileSource, State};
+use serde_json::Value;
 use std::collections::HashMap;
 use std::sync::mpsc::{Receiver, RecvTimeoutError, Sender};
 use std::sync::Arc;
@@ -57,7 +57,7 @@ pub enum Out {
 struct Driver {
     a: Analysis,
     out: tokio::sync::mpsc::UnboundedSender<Out>,
-    published: HashMap<String, (Option<i32>, Vec<Diagnostic>)>,
+    published: HashMap<String, (Option<i32>, Vec<EditorDiagnostic>)>,
     waiters: Vec<(String, tokio::sync::oneshot::Sender<Value>)>,
     progress: bool,
     tokens: HashMap<String, String>,
@@ -124,12 +124,12 @@ impl Driver {
                 },
             };
             if let Some(m) = msg {
-                guard("handling a message", || self.handle(m));
+                self.handle_guarded(m);
                 // Take what else is queued before publishing (a burst of edits costs one
                 // recompile), in order.
                 let mut n = 0;
                 while let Ok(m) = rx.try_recv() {
-                    guard("handling a message", || self.handle(m));
+                    self.handle_guarded(m);
                     n += 1;
                     if n > 10_000 {
                         break;
@@ -143,6 +143,15 @@ impl Driver {
                 }
             });
             self.answer_waiters();
+        }
+    }
+
+    /// Handles `m`; after a panic the analysis recompiles and re-verifies every context, so
+    /// that a half-done step leaves no waiter unanswered.
+    fn handle_guarded(&mut self, m: Msg) {
+        if !guard("handling a message", || self.handle(m)) {
+            self.a.recover(Instant::now());
+            self.dirty = true;
         }
     }
 
@@ -204,9 +213,7 @@ impl Driver {
                     super::log::log(&format!(
                         "cancelled the verification of {entry}: stopped {ms:.1} ms after the cancel"
                     ));
-                    let v = json!({"uri": convert::uri_string(&entry), "state": "cancelled", "cancelMs": ms,
-                        "message": format!("verification cancelled ({ms:.0} ms)")});
-                    let _ = self.out.send(Out::Status(v));
+                    let _ = self.out.send(Out::Status(super::wire::cancelled(&entry, ms)));
                 }
                 for e in o.status {
                     self.status(&e, progress);
@@ -350,8 +357,20 @@ mod tests {
             .expect("the analysis thread is alive");
             assert_eq!(answer.blocking_recv(), Ok(true));
         }
+        // A step that panics half way (here: a document opened, the driver not yet told to
+        // recompile) leaves no waiter behind: the analysis recovers and verifies afresh.
+        let half_done = Msg::Query(Box::new(|a| {
+            a.open("/w/e.lisp", "(defvar *x* (sym-int 'x 0 3))\n(assert (< *x* 9))\n", 1);
+            panic!("a bug half way");
+        }));
+        tx.send(half_done).unwrap();
+        let (reply, answer) = tokio::sync::oneshot::channel();
+        tx.send(Msg::WaitResult { path: "/w/e.lisp".into(), reply }).unwrap();
+        let r = answer.blocking_recv().expect("the waiter is answered");
+        assert_eq!(r["verdict"], "verified", "{r}");
         let logged = std::fs::read_to_string(&log).unwrap();
         assert!(logged.contains("internal error while handling a message (dropped): a bug in a query"), "{logged}");
+        super::super::log::reset();
         let _ = std::fs::remove_file(&log);
     }
 }

@@ -19,6 +19,16 @@ pub fn violation_ref(d: &ViolationRef) -> Value {
     json!({"violation": d.violation, "uri": uri_string(&d.entry), "version": d.version})
 }
 
+/// The arguments of a code action's counterexample command (on document `doc`): the
+/// diagnostic's `data` (its entry URI, violation index and the entry version it is of).
+pub fn command_arguments(doc: &str, entry: Option<&Value>, violation: u64, version: Option<&Value>) -> Value {
+    let mut o = json!({"uri": doc, "entry": entry.cloned().unwrap_or(Value::Null), "violation": violation});
+    if let Some(v) = version {
+        o["version"] = v.clone();
+    }
+    o
+}
+
 /// A violation as `seecer verify --json` prints it, with its file's URI and range.
 fn violation(v: &ViolationReport) -> Value {
     let presenter = crate::wumpus::presenter_for(&v.program);
@@ -53,6 +63,17 @@ pub fn verification_result(r: &VerificationReport) -> Value {
 pub fn status(s: &Status) -> Value {
     json!({"uri": uri_string(&s.path), "version": s.version, "state": s.state.as_str(), "paths": s.paths,
            "violations": s.violations, "message": s.message})
+}
+
+/// The `seecer/status` notification when an edit cancelled a run, `ms` after the cancel.
+pub fn cancelled(entry: &str, ms: f64) -> Value {
+    json!({"uri": uri_string(entry), "state": "cancelled", "cancelMs": ms,
+           "message": format!("verification cancelled ({ms:.0} ms)")})
+}
+
+/// The answer of `seecer/documentText`.
+pub fn document_text(version: i32, text: &str) -> Value {
+    json!({"version": version, "text": text})
 }
 
 /// The answer of `seecer.showCounterexample`.
