@@ -97,7 +97,7 @@ fn ipvl_examples_give_the_same_results_on_any_number_of_workers() {
             continue;
         }
         let text = std::fs::read_to_string(&p).unwrap();
-        let Ok(prog) = seecer::ipvl::parse_all(&p.to_string_lossy(), &text) else { continue };
+        let Ok(prog) = seecer::ipvl::parse(&p.to_string_lossy(), &text) else { continue };
         compare(&p.display().to_string(), &prog, &mut failures);
         n += 1;
     }
