@@ -164,7 +164,8 @@
 
 ;; The concurrent forms in textual order (seecer's --par one): par runs every branch and
 ;; returns the first one's value; pursue's first branch finishes first (the others never
-;; start); try-all tries its branches in order until one succeeds.
+;; start); try-all tries its branches in order until one succeeds (its composite-failure
+;; lists the failures in reverse textual order, as CRAM's; try-in-order's in textual order).
 (defmacro par (&body body) (when body `(prog1 ,@body)))
 (defmacro pursue (&body body) (first body))
 (defmacro seq (&body body) `(progn ,@body))
@@ -248,7 +249,8 @@
                      `(handler-case (return-from ,done ,form)
                         (plan-failure (err) (push err ,failures))))
                    forms)
-         (signal-failure (make-condition 'composite-failure :failures (reverse ,failures)))))))
+         ;; CRAM lists them in reverse textual order (its child tasks are consed up).
+         (signal-failure (make-condition 'composite-failure :failures ,failures))))))
 
 (in-package :cram-designators)
 

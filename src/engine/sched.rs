@@ -291,8 +291,9 @@ fn decide(st: &mut State, excluded: Vec<usize>, mode: ParMode) -> Act {
 }
 
 /// The result the join receives: `(nil value nil)`, `(t tag value)` for a throw to re-raise,
-/// or `(:all failures)` when every branch of a `try-all` failed (the thrown values in textual
-/// order).
+/// or `(:all failures)` when every branch of a `try-all` failed (the thrown values in reverse
+/// textual order, as CRAM's: its child tasks are consed up in reverse and the failures are
+/// `(mapcar #'result failed-tasks)`, whatever order they failed in).
 fn join_value(r: &JoinResult) -> Value {
     let sym = |s: &str| Value::Symbol(Arc::from(s));
     let list = |v: Vec<Value>| if v.is_empty() { Value::nil() } else { Value::List(Arc::from(v)) };
@@ -342,7 +343,10 @@ pub fn task_end(st: &mut State, outcome: Outcome, mode: ParMode, seen: &mut Seen
                     _ => None,
                 })
                 .collect();
-            all.map(JoinResult::AllFailed)
+            all.map(|mut vs| {
+                vs.reverse();
+                JoinResult::AllFailed(vs)
+            })
         }
     };
     match result {
