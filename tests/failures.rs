@@ -109,3 +109,26 @@ fn malformed_failure_forms_are_compile_errors() {
         assert!(e.contains(msg), "{plan}: {e}");
     }
 }
+
+#[test]
+fn an_outer_retry_counter_inside_an_inner_with_retry_counters_is_a_compile_error() {
+    // CRAM's counters are a `macrolet` knowing only its own: an outer counter named inside an
+    // inner `with-retry-counters` is NIL there (`do-retry` a type error in CRAM). Never verify.
+    for use_ in ["(assert (eql (cpl:get-counter a) k))", "(cpl:do-retry a 1)", "(cpl:reset-counter a)"] {
+        let plan = format!(
+            "(let ((k (sym-int 'k 1 2)))
+               (cpl:with-retry-counters ((a k)) (cpl:with-retry-counters ((b 1)) {use_})))"
+        );
+        let e = compile(&plan).expect_err(&plan);
+        assert!(e.contains("belongs to an outer `with-retry-counters`"), "{plan}: {e}");
+    }
+    // Its own counters, and the outer one after the inner form ends, are fine.
+    let prog = compile(
+        "(cpl:with-retry-counters ((a 2))
+           (cpl:with-retry-counters ((b 1)) (assert (eql (cpl:get-counter b) 1)))
+           (assert (eql (cpl:get-counter a) 2)))",
+    )
+    .unwrap();
+    let r = engine::run(&prog, engine::Options::default(), &CancelToken::new());
+    assert_eq!(r.verdict, Verdict::Verified, "{:?}", r.violations);
+}

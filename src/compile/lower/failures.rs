@@ -463,6 +463,9 @@ impl Lower<'_> {
                 vals.push(me.spill_var(v).op);
             }
             let n_inits = me.counter_inits.len();
+            // CRAM's counters are a `macrolet` that knows only its own: this marks where the
+            // innermost group starts (an outer counter is not reachable inside).
+            me.counter_inits.push((String::new(), f.clone()));
             for ((name, init), v) in counters.iter().zip(vals) {
                 let key = format!("{COUNTER}{name}");
                 let var = me.local_var("retry_counter");
@@ -485,7 +488,17 @@ impl Lower<'_> {
             return self.err(f, "expected the name of a retry counter");
         };
         let key = format!("{COUNTER}{}", s.name);
+        let group = self.counter_inits.iter().rposition(|(k, _)| k.is_empty()).map_or(0, |i| i + 1);
+        let inner = self.counter_inits[group..].iter().any(|(k, _)| *k == key);
         match self.lookup(&key) {
+            Some(Binding::Lexical(_)) if !inner => self.err(
+                f,
+                format!(
+                    "retry counter `{}` belongs to an outer `with-retry-counters`: CRAM's inner one hides it \
+                     (`get-counter` is nil there, `do-retry` a type error)",
+                    s.name.to_lowercase()
+                ),
+            ),
             Some(Binding::Lexical(n)) => Ok((n, key)),
             Some(_) => self.err(f, "a retry counter cannot be changed from a local function"),
             None => {
