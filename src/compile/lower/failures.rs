@@ -32,6 +32,9 @@ const RETRY_BLOCK: &str = "\u{1}RETRY";
 /// `try-in-order`'s block: `nil`, as CRAM's expansion `(block nil … (return form) …)`, so a
 /// `return` in one of its forms leaves the `try-in-order`.
 const TRY_BLOCK: &str = "NIL";
+/// The value of a condition slot that was given no value (its reader signals an error).
+const UNBOUND: &str = ":%UNBOUND";
+
 /// Retry counters live in the lexical scope under this prefix, out of the plan's reach.
 const COUNTER: &str = "\u{1}COUNTER-";
 
@@ -280,10 +283,22 @@ impl Lower<'_> {
                     (self.base, self.span) = saved;
                     values.push((s.name.clone(), v?.op));
                 }
+            } else {
+                // No initarg given and no initform: the slot is unbound; its reader is an error.
+                values.push((s.name.clone(), self.symbol_value(UNBOUND)));
             }
         }
         let msg = report.map(|r| Operand::Str(Arc::from(r.as_str())));
         Ok(self.make_condition(ty, msg, values))
+    }
+
+    /// A Lisp error with the message `control` (no arguments): as `(error control)`.
+    fn lisp_error(&mut self, control: Operand) {
+        if self.g.handles {
+            self.error_with_handlers(vec![Val::of(control)]);
+        } else {
+            let _ = self.call_builtin("error", vec![control]);
+        }
     }
 
     /// `(error "control" args…)` in a program with handlers: thrown as a `simple-error` when
@@ -610,7 +625,18 @@ impl Lower<'_> {
             let [c] = self.n_args::<1>(f, args)?;
             let c = self.expr(&c)?;
             let k = self.symbol_value(&format!(":{slot}"));
-            Ok(Val::of(self.call_builtin("desig_prop", vec![c.op, k])))
+            let v = self.call_builtin("desig_prop", vec![c.op, k]);
+            let v = self.spill_var(Val::of(v));
+            // CL: reading an unbound slot signals an error (SBCL, CRAM: a simple-error).
+            let u = self.symbol_value(UNBOUND);
+            let unbound = self.call_builtin("eql", vec![v.op.clone(), u]);
+            let bound = self.label("slotbound");
+            let not = self.binop_unary_not(unbound);
+            self.if_goto(not, bound);
+            let msg = format!("Unbound condition slot: {}", slot.replace('~', "~~"));
+            self.lisp_error(Operand::Str(Arc::from(msg.as_str())));
+            self.place_label(bound);
+            Ok(v)
         })())
     }
 }
