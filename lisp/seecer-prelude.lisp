@@ -191,7 +191,7 @@
   ;; A condition without a report prints as `Condition PKG::TYPE was signalled.`, naming the
   ;; plan's package: seecer's message is then the type alone.
   (seecer-prelude::violate "unhandled-failure"
-                           (if (or (typep c 'simple-condition) (gethash (type-of c) *reported*))
+                           (if (or (typep c 'simple-condition) (loop for k being the hash-keys of *reported* thereis (typep c k)))
                                (cl:format nil "unhandled failure ~a: ~a" (type-of c) c)
                                (cl:format nil "unhandled failure ~a" (type-of c)))))
 

@@ -246,7 +246,8 @@ impl Lower<'_> {
         let anc = conditions::ancestors(defs, ty).unwrap_or_default();
         let slots: Vec<conditions::Slot> =
             anc.iter().filter_map(|a| defs.get(a)).flat_map(|d| d.slots.iter().cloned()).collect();
-        let report = defs.get(ty).and_then(|d| d.report.clone());
+        // A subtype inherits the nearest ancestor's `:report` (CL class precedence).
+        let report = anc.iter().filter_map(|a| defs.get(a)).find_map(|d| d.report.clone());
         if !initargs.len().is_multiple_of(2) {
             return self.err(f, "`fail` with a condition type takes `:initarg value` pairs");
         }
