@@ -253,3 +253,29 @@ fn failures_and_syms_inside_branches() {
     let r = run(p, ParMode::All);
     assert_eq!(r.violations[0].kind.as_str(), "unsupported");
 }
+
+#[test]
+fn the_reduction_never_merges_states_with_different_path_conditions() {
+    // Two schedules reach the same positions and globals (`*g*` = 1, both branches at their
+    // last perform) with different path conditions: a1 before b1 assumes x > 1, b1 before a1
+    // assumes x > 0. Only the second admits x = 1, the violation. Merging the states by
+    // positions and globals alone would lose it for one of the two textual orders.
+    let a = "(progn (perform :a1) (setf *g* 1) (perform :a2))";
+    let b = "(progn (perform :b1) (assume (> x *g*)) (perform :b2))";
+    for (first, second) in [(a, b), (b, a)] {
+        let text = format!(
+            "(defun perform (x) x) (defvar *g* 0)
+             (let ((x (sym-int 'x 0 3))) (cpl:par {first} {second}) (assert (/= x 1)))"
+        );
+        let r = run(&text, ParMode::All);
+        assert_eq!(r.verdict, Verdict::Violated, "{text}");
+        for v in &r.violations {
+            let x = v.counterexample.iter().find(|(n, _)| n == "x").map(|(_, c)| format!("{c:?}"));
+            assert_eq!(x.as_deref(), Some("Int(1)"), "{text}: {v:?}");
+        }
+        // Where the assumption does not depend on the order, the same point is merged.
+        let same = text.replace("(assume (> x *g*))", "(assume (> x 1))");
+        let r = run(&same, ParMode::All);
+        assert!(r.stats.interleavings_pruned > 0, "{same}");
+    }
+}
