@@ -279,3 +279,30 @@ fn the_reduction_never_merges_states_with_different_path_conditions() {
         assert!(r.stats.interleavings_pruned > 0, "{same}");
     }
 }
+
+#[test]
+fn special_bindings_and_branches_are_unsupported_never_verified() {
+    // CRAM's branches are threads: they read a special's global value, not a binding around
+    // the form (`a` reads :global in CRAM), and a branch's own binding is private to it (`b`:
+    // CRAM's branch returns 1 whatever the other branch sets). seecer shares the globals, so
+    // each is an `unsupported` violation, also through a call, never "verified".
+    let pre = "(defun perform (x) x) (defvar *mode* :global)";
+    for body in [
+        "(assert (eq (let ((*mode* :bound)) (cpl:par (perform *mode*) (perform :other))) :bound))",
+        "(assert (eql (cpl:par (let ((*mode* 1)) (perform :a) *mode*) (progn (perform :b) (setf *mode* 5))) 1))",
+        "(defun f () (cpl:try-all (perform *mode*))) (let ((*mode* :bound)) (assert (eq (f) :bound)))",
+        "(defun g (*mode*) (perform *mode*)) (cpl:pursue (g 1) (perform :b))",
+    ] {
+        let text = format!("{pre} {body}");
+        let r = run(&text, ParMode::All);
+        assert_ne!(r.verdict, Verdict::Verified, "{text}");
+        assert!(r.violations.iter().any(|v| v.kind.as_str() == "unsupported"), "{text}: {:?}", r.violations);
+    }
+    // Bindings that end before the form, and setf of a global in a branch, are fine.
+    let text = format!(
+        "{pre} (let ((*mode* 1)) (perform *mode*))
+         (cpl:par (perform *mode*) (setf *mode* :set)) (assert (eq *mode* :set))"
+    );
+    let r = run(&text, ParMode::All);
+    assert_eq!(r.verdict, Verdict::Verified, "{text}: {:?}", r.violations);
+}

@@ -67,6 +67,9 @@ pub struct Globals {
     /// Whether any form establishes a failure handler (`with-failure-handling`,
     /// `try-in-order`, `try-all`): then `fail` and `error` throw when one is active.
     pub handles: bool,
+    /// Whether any form mentions `par`, `pursue` or `try-all`: then special bindings are
+    /// counted, as CRAM's branches (threads) do not share them (`lower/par.rs`).
+    pub par: bool,
     /// The plan's `define-condition`s.
     pub conditions: super::conditions::Conditions,
 }

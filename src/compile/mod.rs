@@ -196,6 +196,7 @@ impl Compiler {
                     && (mentions(f, "RETURN-FROM") || mentions(f, "RETURN")));
             // A failure handler makes `fail` (and `error`) throw to it (`lower/failures.rs`).
             g.handles |= conditions::HANDLER_FORMS.iter().any(|h| mentions(f, h));
+            g.par |= ["PAR", "PURSUE", "TRY-ALL"].iter().any(|h| mentions(f, h));
             if !f.is_list() {
                 continue;
             }
@@ -412,6 +413,7 @@ fn form_key(file: &str, f: &Form, g: &Globals) -> u64 {
     syms.dedup();
     g.throws.hash(&mut h);
     g.handles.hash(&mut h);
+    g.par.hash(&mut h);
     for s in &syms {
         g.conditions.get(s).hash(&mut h);
         conditions::ancestors(&g.conditions, s).hash(&mut h);

@@ -23,7 +23,8 @@ impl Lower<'_> {
             let g = self.global_name(lisp);
             // A tracked global is bound inside the binding, and as before after it.
             let flag = self.bound_flag(lisp);
-            for (n, v) in [(Some(g), v)].into_iter().chain([(flag, Operand::Bool(true))]) {
+            let depth = self.special_binding(lisp);
+            for (n, v) in [(Some(g), v)].into_iter().chain([(flag, Operand::Bool(true))]).chain(depth) {
                 let Some(n) = n else { continue };
                 if self.body.in_fn {
                     let saved = self.tmp();

@@ -52,6 +52,7 @@ impl Lower<'_> {
             let fh = self.name(FH);
             self.assign(fh, Expr::Operand(Operand::Bool(false)));
         }
+        self.init_par_state();
     }
 
     /// `define-condition` at top level: the pre-pass has read it; here it is checked.

@@ -371,7 +371,8 @@ impl Lower<'_> {
         if self.g.specials.contains(lisp) {
             let g = self.global_name(lisp);
             let flag = self.bound_flag(lisp);
-            for (m, v) in [(Some(g), Operand::Var(n))].into_iter().chain([(flag, Operand::Bool(true))]) {
+            let depth = self.special_binding(lisp);
+            for (m, v) in [(Some(g), Operand::Var(n))].into_iter().chain([(flag, Operand::Bool(true))]).chain(depth) {
                 let Some(m) = m else { continue };
                 let saved = self.tmp();
                 self.assign(saved, Expr::Operand(Operand::Var(m)));

@@ -9,6 +9,59 @@
 use super::*;
 
 const BRANCH_BLOCK: &str = "\u{1}BRANCH";
+/// How many special bindings are in effect (in programs with concurrent forms).
+const SPECIALS: &str = "_specials";
+/// Whether branches of a concurrent form are running.
+const IN_BRANCHES: &str = "_inbranches";
+
+impl Lower<'_> {
+    /// At the start of every top-level form: no special binding, no branch running.
+    pub(super) fn init_par_state(&mut self) {
+        if self.g.par {
+            let n = self.name(SPECIALS);
+            self.assign(n, Expr::Operand(Operand::Int(0.into())));
+            let b = self.name(IN_BRANCHES);
+            self.assign(b, Expr::Operand(Operand::Bool(false)));
+        }
+    }
+
+    /// Before a binding of the special `lisp`: in a program with concurrent forms, a binding
+    /// made while branches run is `unsupported` (CRAM's branches are threads: a thread's
+    /// binding is its own, which seecer's shared globals do not model). Returns the counter
+    /// of special bindings and its new value, to be bound with the special.
+    pub(super) fn special_binding(&mut self, lisp: &str) -> Option<(Option<Name>, Operand)> {
+        if !self.g.par {
+            return None;
+        }
+        let b = self.name(IN_BRANCHES);
+        let ok = self.label("notinbranch");
+        let not = self.binop_unary_not(Operand::Var(b));
+        self.if_goto(not, ok);
+        let msg = format!(
+            "binding the special variable `{}` in a branch of `par`, `pursue` or `try-all`: CRAM's branches are threads, whose bindings are their own",
+            lisp.to_lowercase()
+        );
+        self.call_builtin("unsupported", vec![Operand::Str(Arc::from(msg.as_str()))]);
+        self.place_label(ok);
+        let n = self.name(SPECIALS);
+        let more = self.binop(BinOp::Add, Operand::Var(n), Operand::Int(1.into()));
+        Some((Some(n), more))
+    }
+
+    /// Binds the flag that branches are running, until the current scope ends.
+    fn bind_in_branches(&mut self) {
+        let b = self.name(IN_BRANCHES);
+        if self.body.in_fn {
+            let saved = self.tmp();
+            self.assign(saved, Expr::Operand(Operand::Var(b)));
+            self.assign(b, Expr::Operand(Operand::Bool(true)));
+            self.body.cleanups.push(Cleanup::Restore { global: b, saved });
+        } else {
+            self.emit(InstrKind::Assign { dst: b, expr: Expr::Operand(Operand::Bool(true)), is_let: true });
+            self.body.cleanups.push(Cleanup::Unlet(b));
+        }
+    }
+}
 
 impl Lower<'_> {
     pub(super) fn concurrent(&mut self, f: &Form, name: &str, args: &[Form]) -> R<Val> {
@@ -59,17 +112,29 @@ impl Lower<'_> {
             }
             me.call_builtin("par_join", vec![])
         };
-        let r = if kind == 2 {
-            // try-all takes its branches' plan failures (it waits for a success).
-            self.scoped(|me| {
-                me.push_try_all_handler();
+        // CRAM's branches are new threads: they see the global values of specials, not the
+        // bindings around the form. seecer's branches share the globals: `unsupported`.
+        let n = self.name(SPECIALS);
+        let none = self.binop(BinOp::Le, Operand::Var(n), Operand::Int(0.into()));
+        let ok = self.label("nospecials");
+        self.if_goto(none, ok);
+        let msg = format!(
+            "`{}` inside a binding of a special variable: CRAM's branches are threads, which see its global value",
+            name.to_lowercase()
+        );
+        self.call_builtin("unsupported", vec![Operand::Str(Arc::from(msg.as_str()))]);
+        self.place_label(ok);
+        let r = self
+            .scoped(|me| {
+                me.bind_in_branches();
+                if kind == 2 {
+                    // try-all takes its branches' plan failures (it waits for a success).
+                    me.push_try_all_handler();
+                }
                 let r = spawn_and_join(me);
                 Ok(me.spill_var(Val::of(r)))
             })?
-            .op
-        } else {
-            spawn_and_join(self)
-        };
+            .op;
         let _ = f;
         let status = self.call_builtin("car", vec![r.clone()]);
         let value = self.call_builtin("nth", vec![Operand::Int(1.into()), r.clone()]);
