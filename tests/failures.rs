@@ -132,3 +132,38 @@ fn an_outer_retry_counter_inside_an_inner_with_retry_counters_is_a_compile_error
     let r = engine::run(&prog, engine::Options::default(), &CancelToken::new());
     assert_eq!(r.verdict, Verdict::Verified, "{:?}", r.violations);
 }
+
+#[test]
+fn a_clause_for_a_failure_inside_an_unwind_protect_or_a_special_binding_is_unsupported() {
+    // CRAM's clauses run at the signal, before unwinding (handler-bind): the cleanup runs
+    // after the clause (CRAM logs (:cleanup :handler) with push) and the clause sees a special
+    // bound between. seecer runs clauses after unwinding: `unsupported`, never "verified".
+    let pre = "(defvar *log* nil) (defvar *mode* :global)";
+    for body in [
+        "(cpl:with-failure-handling ((cpl:plan-failure (e) (push :handler *log*) (return nil)))
+           (unwind-protect (cpl:fail \"x\") (push :cleanup *log*)))
+         (assert (equal *log* '(:handler :cleanup)))",
+        "(defun f () (let ((*mode* :bound)) (cpl:fail \"x\")))
+         (assert (eq (cpl:with-failure-handling ((cpl:plan-failure (e) (return *mode*))) (f)) :global))",
+        "(cpl:with-failure-handling ((error (e) (return *mode*))) (let ((*mode* :bound)) (error \"x\")))",
+    ] {
+        let text = format!("{pre} {body}");
+        let r = engine::run(&compile(&text).unwrap(), engine::Options::default(), &CancelToken::new());
+        assert_ne!(r.verdict, Verdict::Verified, "{text}");
+        assert!(r.violations.iter().any(|v| v.kind == ViolationKind::Unsupported), "{text}: {:?}", r.violations);
+    }
+    // Nothing between the signal and the clause (bindings around the form, ended before the
+    // signal, or inside the clause): as CRAM.
+    let text = format!(
+        "{pre} (let ((*mode* :outer))
+           (assert (eq (cpl:with-failure-handling
+                           ((cpl:plan-failure (e) (unwind-protect (return *mode*) (push :c *log*))))
+                         (let ((*mode* :inner)) (push *mode* *log*))
+                         (unwind-protect (push :p *log*) (push :q *log*))
+                         (cpl:fail \"x\"))
+                       :outer)))
+         (assert (equal *log* '(:c :q :p :inner)))"
+    );
+    let r = engine::run(&compile(&text).unwrap(), engine::Options::default(), &CancelToken::new());
+    assert_eq!(r.verdict, Verdict::Verified, "{text}: {:?}", r.violations);
+}

@@ -179,6 +179,16 @@ impl Lower<'_> {
         let label = self.label("cleanup");
         let end = self.label("endunwind");
         let selector = self.tmp();
+        // Counted for `with-failure-handling` (see `lower/par.rs`, BETWEEN): entered here,
+        // left at the cleanup, which every exit passes.
+        let between = self.g.handles.then(|| {
+            let n = self.name(super::BETWEEN);
+            let saved = self.tmp();
+            self.assign(saved, Expr::Operand(Operand::Var(n)));
+            let more = self.binop(BinOp::Add, Operand::Var(saved), Operand::Int(1.into()));
+            self.assign(n, Expr::Operand(more));
+            (n, saved)
+        });
         let slot = self.body.unwind_exits.len();
         self.body.unwind_exits.push(Vec::new());
         self.body.cleanups.push(Cleanup::Forms { label, selector, slot });
@@ -198,6 +208,9 @@ impl Lower<'_> {
         self.assign(fl, Expr::Operand(Operand::Bool(false)));
         self.assign(selector, Expr::Operand(Operand::Int(1.into())));
         self.place_label(label);
+        if let Some((n, saved)) = between {
+            self.assign(n, Expr::Operand(Operand::Var(saved)));
+        }
         self.progn(cleanup)?;
         let exits = std::mem::take(&mut self.body.unwind_exits[slot]);
         let normal = self.binop(BinOp::Eq, Operand::Var(selector), Operand::Int(0.into()));

@@ -17,6 +17,7 @@ mod lambda;
 mod lists;
 mod loops;
 mod par;
+use par::BETWEEN;
 mod quote;
 mod special;
 mod strings;

@@ -229,8 +229,17 @@ impl Lower<'_> {
                 )
             }
         };
+        self.note_signal();
         self.signal_condition(c);
         Ok(Val::nil())
+    }
+
+    /// At a signal: records how many special bindings and `unwind-protect`s are in effect.
+    fn note_signal(&mut self) {
+        if self.g.handles {
+            let (n, at) = (self.name(super::par::BETWEEN), self.name(super::par::BETWEEN_AT_SIGNAL));
+            self.assign(at, Expr::Operand(Operand::Var(n)));
+        }
     }
 
     fn fail_typed(&mut self, f: &Form, ty: &str, initargs: &[Form]) -> R<Operand> {
@@ -315,6 +324,7 @@ impl Lower<'_> {
         self.if_goto(handled, throw);
         let _ = self.call_builtin("error", ops.clone());
         self.place_label(throw);
+        self.note_signal();
         let msg = self.call_builtin("format", ops);
         let c = self.make_condition("SIMPLE-ERROR", Some(msg), Vec::new());
         let tag = self.fail_tag();
@@ -391,6 +401,9 @@ impl Lower<'_> {
         self.block("NIL", args, |me| {
             let start = me.label("wfhstart");
             me.place_label(start);
+            let entry = me.tmp();
+            let between = me.name(super::par::BETWEEN);
+            me.assign(entry, Expr::Operand(Operand::Var(between)));
             me.block(RETRY_BLOCK, args, |me| {
                 let land = me.label("wfhfail");
                 let depth = me.body.cleanups.len();
@@ -415,6 +428,17 @@ impl Lower<'_> {
                     let next = me.label("nextclause");
                     let miss = me.binop_unary_not(hit);
                     me.if_goto(miss, next);
+                    // CRAM runs the clause at the signal, before unwinding (`handler-bind`);
+                    // seecer after. That differs when a special binding or an `unwind-protect`
+                    // lies in between (the clause would see the binding; the cleanups would
+                    // run after it): then `unsupported`, never a wrong verdict.
+                    let at = me.name(super::par::BETWEEN_AT_SIGNAL);
+                    let same = me.binop(BinOp::Le, Operand::Var(at), Operand::Var(entry));
+                    let fine = me.label("nothingbetween");
+                    me.if_goto(same, fine);
+                    let msg = "a `with-failure-handling` clause for a failure signalled inside a special binding or an `unwind-protect` within its form: CRAM runs the clause before unwinding (handler-bind), which seecer does not model";
+                    me.call_builtin("unsupported", vec![Operand::Str(Arc::from(msg))]);
+                    me.place_label(fine);
                     let r = me.scoped(|me| {
                         me.bind(&cl.var, c.clone());
                         me.progn(&cl.body)
@@ -610,6 +634,7 @@ impl Lower<'_> {
     /// Signals a `composite-failure` holding the list `failures`.
     pub(super) fn composite_failure(&mut self, failures: Operand) {
         let c = self.make_condition("COMPOSITE-FAILURE", None, vec![("FAILURES".into(), failures)]);
+        self.note_signal();
         self.signal_condition(c);
     }
 

@@ -13,10 +13,21 @@ const BRANCH_BLOCK: &str = "\u{1}BRANCH";
 const SPECIALS: &str = "_specials";
 /// Whether branches of a concurrent form are running.
 const IN_BRANCHES: &str = "_inbranches";
+/// In programs with failure handlers: how many special bindings and `unwind-protect`s are in
+/// effect, and that count at the last signal (`with-failure-handling` runs its clauses after
+/// unwinding; CRAM before, which differs only if one of them lies in between).
+pub(crate) const BETWEEN: &str = "_between";
+pub(crate) const BETWEEN_AT_SIGNAL: &str = "_between_sig";
 
 impl Lower<'_> {
     /// At the start of every top-level form: no special binding, no branch running.
     pub(super) fn init_par_state(&mut self) {
+        if self.g.handles {
+            for v in [BETWEEN, BETWEEN_AT_SIGNAL] {
+                let n = self.name(v);
+                self.assign(n, Expr::Operand(Operand::Int(0.into())));
+            }
+        }
         if self.g.par {
             let n = self.name(SPECIALS);
             self.assign(n, Expr::Operand(Operand::Int(0.into())));
@@ -29,9 +40,15 @@ impl Lower<'_> {
     /// made while branches run is `unsupported` (CRAM's branches are threads: a thread's
     /// binding is its own, which seecer's shared globals do not model). Returns the counter
     /// of special bindings and its new value, to be bound with the special.
-    pub(super) fn special_binding(&mut self, lisp: &str) -> Option<(Option<Name>, Operand)> {
+    pub(super) fn special_binding(&mut self, lisp: &str) -> Vec<(Option<Name>, Operand)> {
+        let mut out = Vec::new();
+        if self.g.handles {
+            let n = self.name(BETWEEN);
+            let more = self.binop(BinOp::Add, Operand::Var(n), Operand::Int(1.into()));
+            out.push((Some(n), more));
+        }
         if !self.g.par {
-            return None;
+            return out;
         }
         let b = self.name(IN_BRANCHES);
         let ok = self.label("notinbranch");
@@ -45,7 +62,8 @@ impl Lower<'_> {
         self.place_label(ok);
         let n = self.name(SPECIALS);
         let more = self.binop(BinOp::Add, Operand::Var(n), Operand::Int(1.into()));
-        Some((Some(n), more))
+        out.push((Some(n), more));
+        out
     }
 
     /// Binds the flag that branches are running, until the current scope ends.
