@@ -3,7 +3,7 @@
 //! functions that are terms rather than control flow (`abs`, `min`, `truncate`, …).
 //! None of them forks: where Lisp would branch on a symbolic value they build `ite` terms.
 
-use super::format::{format_term, FormatError};
+use super::format::{format_term, FormatError, BAD_FORMAT};
 use super::interp::{concretize, Executor};
 use super::state::State;
 use super::value::{equal, Designator, Value};
@@ -24,6 +24,7 @@ fn shown(name: &str) -> &str {
         "set_nth" => "(setf nth)",
         "desig_prop" => "desig-prop-value",
         "type_error" => "ecase",
+        "format_later" => "format",
         "symbol" => "quote",
         "designator" => "a",
         _ => name,
@@ -356,7 +357,7 @@ impl Executor<'_> {
                     Value::Scalar(Term::sub(&a, &Term::mul(&b, &tq)))
                 }
             }
-            "format" => {
+            "format" | "format_later" => {
                 let Some((f, rest)) = args.split_first() else {
                     return self.fail(st, ViolationKind::Arity, "`format` needs a format string".into());
                 };
@@ -373,6 +374,9 @@ impl Executor<'_> {
                         return self.fail(st, ViolationKind::Unsupported, format!("`format`: {what}"))
                     }
                     // SBCL's `format-error`; the message is the SBCL prelude's too.
+                    // A condition's message (`fail "…"`, `error "…"`): Lisp formats it only when
+                    // the condition is printed, so the error waits for that (`format.rs`).
+                    Err(FormatError::Error(_)) if name == "format_later" => Value::Symbol(Arc::from(BAD_FORMAT)),
                     Err(FormatError::Error(_)) => {
                         return self.fail(st, ViolationKind::Error, format!("format error in control string: {f}"))
                     }

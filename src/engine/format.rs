@@ -84,6 +84,8 @@ pub fn print(v: &Value, escape: bool, base: u32) -> Res<Term> {
         Value::Desig(d) if d.props.first().is_some_and(|(k, _)| &**k == CONDITION_KEY) => {
             let msg = d.props.iter().find(|(k, _)| &**k == ":%MESSAGE").map(|(_, v)| v);
             match msg {
+                // Its control string did not fit its arguments: printing it is the error.
+                Some(Value::Symbol(s)) if &**s == BAD_FORMAT => return Err(FormatError::Error(String::new())),
                 Some(m) if !escape => print(m, false, base)?,
                 Some(_) => return unsupported(format!("`~s` of the condition {}", no_colon(&d.kind))),
                 None => {
@@ -114,6 +116,8 @@ pub fn print(v: &Value, escape: bool, base: u32) -> Res<Term> {
 
 /// The first property of a condition object, which tells it from a designator.
 pub const CONDITION_KEY: &str = ":%TYPE";
+/// The message of a condition whose `format` would signal an error (when printed).
+pub const BAD_FORMAT: &str = ":%BAD-FORMAT";
 
 fn no_colon(s: &str) -> &str {
     s.strip_prefix(':').unwrap_or(s)

@@ -24,6 +24,7 @@ pub const BUILTINS: &[&str] = &[
     "truncate",
     "rem",
     "format",
+    "format_later",
     "error",
     "set_nth",
     "listp",

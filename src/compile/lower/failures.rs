@@ -104,15 +104,17 @@ impl Lower<'_> {
         ops.extend([k, a]);
         let unhandled = match &message {
             Some(Operand::Str(m)) => Operand::Str(Arc::from(format!("unhandled failure {ty}: {m}").as_str())),
-            Some(m) => {
-                let fmt = Operand::Str(Arc::from(format!("unhandled failure {ty}: ~a").as_str()));
-                self.call_builtin("format", vec![fmt, m.clone()])
-            }
+            // Formatted when reported (printing the message may be a format error).
+            Some(_) => Operand::Str(Arc::from(format!("unhandled failure {ty}: ").as_str())),
             None => Operand::Str(Arc::from(format!("unhandled failure {ty}").as_str())),
         };
         let k = self.symbol_value(":%UNHANDLED");
         ops.extend([k, unhandled]);
         if let Some(message) = message {
+            if !matches!(message, Operand::Str(_)) {
+                let k = self.symbol_value(":%LAZY");
+                ops.extend([k, Operand::Bool(true)]);
+            }
             let k = self.symbol_value(":%MESSAGE");
             ops.extend([k, message]);
         }
@@ -148,7 +150,19 @@ impl Lower<'_> {
         let k = self.symbol_value(":%UNHANDLED");
         let text = self.call_builtin("desig_prop", vec![c.clone(), k]);
         let k = self.symbol_value(":%MESSAGE");
-        let msg = self.call_builtin("desig_prop", vec![c, k]);
+        let msg = self.call_builtin("desig_prop", vec![c.clone(), k]);
+        // A computed message is printed now, after the prefix (see `make_condition`).
+        let k = self.symbol_value(":%LAZY");
+        let lazy = self.call_builtin("desig_prop", vec![c, k]);
+        let text = self.spill_var(Val::of(text)).op;
+        let eager = self.label("eagertext");
+        let not = self.binop_unary_not(lazy);
+        self.if_goto(not, eager);
+        let both = self.call_builtin("format", vec![Operand::Str(Arc::from("~a~a")), text.clone(), msg.clone()]);
+        if let Operand::Var(t) = text {
+            self.assign(t, Expr::Operand(both));
+        }
+        self.place_label(eager);
         let se = self.symbol_value("SIMPLE-ERROR");
         let is_error = self.call_builtin("eql", vec![ty.clone(), se]);
         let lisp_error = self.label("lisperror");
@@ -219,7 +233,7 @@ impl Lower<'_> {
             (Some(_), Some(ty)) => self.fail_typed(f, &ty, &args[1..])?,
             (Some(first), None) if matches!(first.kind(), FormKind::Str(_)) => {
                 let vals = self.args(args)?;
-                let msg = self.call_builtin("format", vals.into_iter().map(|v| v.op).collect());
+                let msg = self.call_builtin("format_later", vals.into_iter().map(|v| v.op).collect());
                 self.make_condition("SIMPLE-PLAN-FAILURE", Some(msg), Vec::new())
             }
             (Some(first), None) => {
@@ -325,7 +339,7 @@ impl Lower<'_> {
         let _ = self.call_builtin("error", ops.clone());
         self.place_label(throw);
         self.note_signal();
-        let msg = self.call_builtin("format", ops);
+        let msg = self.call_builtin("format_later", ops);
         let c = self.make_condition("SIMPLE-ERROR", Some(msg), Vec::new());
         let tag = self.fail_tag();
         self.throw_to(tag, c);
