@@ -109,3 +109,61 @@ fn malformed_failure_forms_are_compile_errors() {
         assert!(e.contains(msg), "{plan}: {e}");
     }
 }
+
+#[test]
+fn an_outer_retry_counter_inside_an_inner_with_retry_counters_is_a_compile_error() {
+    // CRAM's counters are a `macrolet` knowing only its own: an outer counter named inside an
+    // inner `with-retry-counters` is NIL there (`do-retry` a type error in CRAM). Never verify.
+    for use_ in ["(assert (eql (cpl:get-counter a) k))", "(cpl:do-retry a 1)", "(cpl:reset-counter a)"] {
+        let plan = format!(
+            "(let ((k (sym-int 'k 1 2)))
+               (cpl:with-retry-counters ((a k)) (cpl:with-retry-counters ((b 1)) {use_})))"
+        );
+        let e = compile(&plan).expect_err(&plan);
+        assert!(e.contains("belongs to an outer `with-retry-counters`"), "{plan}: {e}");
+    }
+    // Its own counters, and the outer one after the inner form ends, are fine.
+    let prog = compile(
+        "(cpl:with-retry-counters ((a 2))
+           (cpl:with-retry-counters ((b 1)) (assert (eql (cpl:get-counter b) 1)))
+           (assert (eql (cpl:get-counter a) 2)))",
+    )
+    .unwrap();
+    let r = engine::run(&prog, engine::Options::default(), &CancelToken::new());
+    assert_eq!(r.verdict, Verdict::Verified, "{:?}", r.violations);
+}
+
+#[test]
+fn a_clause_for_a_failure_inside_an_unwind_protect_or_a_special_binding_is_unsupported() {
+    // CRAM's clauses run at the signal, before unwinding (handler-bind): the cleanup runs
+    // after the clause (CRAM logs (:cleanup :handler) with push) and the clause sees a special
+    // bound between. seecer runs clauses after unwinding: `unsupported`, never "verified".
+    let pre = "(defvar *log* nil) (defvar *mode* :global)";
+    for body in [
+        "(cpl:with-failure-handling ((cpl:plan-failure (e) (push :handler *log*) (return nil)))
+           (unwind-protect (cpl:fail \"x\") (push :cleanup *log*)))
+         (assert (equal *log* '(:handler :cleanup)))",
+        "(defun f () (let ((*mode* :bound)) (cpl:fail \"x\")))
+         (assert (eq (cpl:with-failure-handling ((cpl:plan-failure (e) (return *mode*))) (f)) :global))",
+        "(cpl:with-failure-handling ((error (e) (return *mode*))) (let ((*mode* :bound)) (error \"x\")))",
+    ] {
+        let text = format!("{pre} {body}");
+        let r = engine::run(&compile(&text).unwrap(), engine::Options::default(), &CancelToken::new());
+        assert_ne!(r.verdict, Verdict::Verified, "{text}");
+        assert!(r.violations.iter().any(|v| v.kind == ViolationKind::Unsupported), "{text}: {:?}", r.violations);
+    }
+    // Nothing between the signal and the clause (bindings around the form, ended before the
+    // signal, or inside the clause): as CRAM.
+    let text = format!(
+        "{pre} (let ((*mode* :outer))
+           (assert (eq (cpl:with-failure-handling
+                           ((cpl:plan-failure (e) (unwind-protect (return *mode*) (push :c *log*))))
+                         (let ((*mode* :inner)) (push *mode* *log*))
+                         (unwind-protect (push :p *log*) (push :q *log*))
+                         (cpl:fail \"x\"))
+                       :outer)))
+         (assert (equal *log* '(:c :q :p :inner)))"
+    );
+    let r = engine::run(&compile(&text).unwrap(), engine::Options::default(), &CancelToken::new());
+    assert_eq!(r.verdict, Verdict::Verified, "{text}: {:?}", r.violations);
+}

@@ -32,6 +32,9 @@ const RETRY_BLOCK: &str = "\u{1}RETRY";
 /// `try-in-order`'s block: `nil`, as CRAM's expansion `(block nil … (return form) …)`, so a
 /// `return` in one of its forms leaves the `try-in-order`.
 const TRY_BLOCK: &str = "NIL";
+/// The value of a condition slot that was given no value (its reader signals an error).
+const UNBOUND: &str = ":%UNBOUND";
+
 /// Retry counters live in the lexical scope under this prefix, out of the plan's reach.
 const COUNTER: &str = "\u{1}COUNTER-";
 
@@ -49,6 +52,7 @@ impl Lower<'_> {
             let fh = self.name(FH);
             self.assign(fh, Expr::Operand(Operand::Bool(false)));
         }
+        self.init_par_state();
     }
 
     /// `define-condition` at top level: the pre-pass has read it; here it is checked.
@@ -100,15 +104,17 @@ impl Lower<'_> {
         ops.extend([k, a]);
         let unhandled = match &message {
             Some(Operand::Str(m)) => Operand::Str(Arc::from(format!("unhandled failure {ty}: {m}").as_str())),
-            Some(m) => {
-                let fmt = Operand::Str(Arc::from(format!("unhandled failure {ty}: ~a").as_str()));
-                self.call_builtin("format", vec![fmt, m.clone()])
-            }
+            // Formatted when reported (printing the message may be a format error).
+            Some(_) => Operand::Str(Arc::from(format!("unhandled failure {ty}: ").as_str())),
             None => Operand::Str(Arc::from(format!("unhandled failure {ty}").as_str())),
         };
         let k = self.symbol_value(":%UNHANDLED");
         ops.extend([k, unhandled]);
         if let Some(message) = message {
+            if !matches!(message, Operand::Str(_)) {
+                let k = self.symbol_value(":%LAZY");
+                ops.extend([k, Operand::Bool(true)]);
+            }
             let k = self.symbol_value(":%MESSAGE");
             ops.extend([k, message]);
         }
@@ -144,7 +150,19 @@ impl Lower<'_> {
         let k = self.symbol_value(":%UNHANDLED");
         let text = self.call_builtin("desig_prop", vec![c.clone(), k]);
         let k = self.symbol_value(":%MESSAGE");
-        let msg = self.call_builtin("desig_prop", vec![c, k]);
+        let msg = self.call_builtin("desig_prop", vec![c.clone(), k]);
+        // A computed message is printed now, after the prefix (see `make_condition`).
+        let k = self.symbol_value(":%LAZY");
+        let lazy = self.call_builtin("desig_prop", vec![c, k]);
+        let text = self.spill_var(Val::of(text)).op;
+        let eager = self.label("eagertext");
+        let not = self.binop_unary_not(lazy);
+        self.if_goto(not, eager);
+        let both = self.call_builtin("format", vec![Operand::Str(Arc::from("~a~a")), text.clone(), msg.clone()]);
+        if let Operand::Var(t) = text {
+            self.assign(t, Expr::Operand(both));
+        }
+        self.place_label(eager);
         let se = self.symbol_value("SIMPLE-ERROR");
         let is_error = self.call_builtin("eql", vec![ty.clone(), se]);
         let lisp_error = self.label("lisperror");
@@ -215,7 +233,7 @@ impl Lower<'_> {
             (Some(_), Some(ty)) => self.fail_typed(f, &ty, &args[1..])?,
             (Some(first), None) if matches!(first.kind(), FormKind::Str(_)) => {
                 let vals = self.args(args)?;
-                let msg = self.call_builtin("format", vals.into_iter().map(|v| v.op).collect());
+                let msg = self.call_builtin("format_later", vals.into_iter().map(|v| v.op).collect());
                 self.make_condition("SIMPLE-PLAN-FAILURE", Some(msg), Vec::new())
             }
             (Some(first), None) => {
@@ -225,8 +243,17 @@ impl Lower<'_> {
                 )
             }
         };
+        self.note_signal();
         self.signal_condition(c);
         Ok(Val::nil())
+    }
+
+    /// At a signal: records how many special bindings and `unwind-protect`s are in effect.
+    fn note_signal(&mut self) {
+        if self.g.handles {
+            let (n, at) = (self.name(super::par::BETWEEN), self.name(super::par::BETWEEN_AT_SIGNAL));
+            self.assign(at, Expr::Operand(Operand::Var(n)));
+        }
     }
 
     fn fail_typed(&mut self, f: &Form, ty: &str, initargs: &[Form]) -> R<Operand> {
@@ -243,7 +270,8 @@ impl Lower<'_> {
         let anc = conditions::ancestors(defs, ty).unwrap_or_default();
         let slots: Vec<conditions::Slot> =
             anc.iter().filter_map(|a| defs.get(a)).flat_map(|d| d.slots.iter().cloned()).collect();
-        let report = defs.get(ty).and_then(|d| d.report.clone());
+        // A subtype inherits the nearest ancestor's `:report` (CL class precedence).
+        let report = anc.iter().filter_map(|a| defs.get(a)).find_map(|d| d.report.clone());
         if !initargs.len().is_multiple_of(2) {
             return self.err(f, "`fail` with a condition type takes `:initarg value` pairs");
         }
@@ -280,10 +308,22 @@ impl Lower<'_> {
                     (self.base, self.span) = saved;
                     values.push((s.name.clone(), v?.op));
                 }
+            } else {
+                // No initarg given and no initform: the slot is unbound; its reader is an error.
+                values.push((s.name.clone(), self.symbol_value(UNBOUND)));
             }
         }
         let msg = report.map(|r| Operand::Str(Arc::from(r.as_str())));
         Ok(self.make_condition(ty, msg, values))
+    }
+
+    /// A Lisp error with the message `control` (no arguments): as `(error control)`.
+    fn lisp_error(&mut self, control: Operand) {
+        if self.g.handles {
+            self.error_with_handlers(vec![Val::of(control)]);
+        } else {
+            let _ = self.call_builtin("error", vec![control]);
+        }
     }
 
     /// `(error "control" args…)` in a program with handlers: thrown as a `simple-error` when
@@ -298,7 +338,8 @@ impl Lower<'_> {
         self.if_goto(handled, throw);
         let _ = self.call_builtin("error", ops.clone());
         self.place_label(throw);
-        let msg = self.call_builtin("format", ops);
+        self.note_signal();
+        let msg = self.call_builtin("format_later", ops);
         let c = self.make_condition("SIMPLE-ERROR", Some(msg), Vec::new());
         let tag = self.fail_tag();
         self.throw_to(tag, c);
@@ -374,6 +415,9 @@ impl Lower<'_> {
         self.block("NIL", args, |me| {
             let start = me.label("wfhstart");
             me.place_label(start);
+            let entry = me.tmp();
+            let between = me.name(super::par::BETWEEN);
+            me.assign(entry, Expr::Operand(Operand::Var(between)));
             me.block(RETRY_BLOCK, args, |me| {
                 let land = me.label("wfhfail");
                 let depth = me.body.cleanups.len();
@@ -398,6 +442,17 @@ impl Lower<'_> {
                     let next = me.label("nextclause");
                     let miss = me.binop_unary_not(hit);
                     me.if_goto(miss, next);
+                    // CRAM runs the clause at the signal, before unwinding (`handler-bind`);
+                    // seecer after. That differs when a special binding or an `unwind-protect`
+                    // lies in between (the clause would see the binding; the cleanups would
+                    // run after it): then `unsupported`, never a wrong verdict.
+                    let at = me.name(super::par::BETWEEN_AT_SIGNAL);
+                    let same = me.binop(BinOp::Le, Operand::Var(at), Operand::Var(entry));
+                    let fine = me.label("nothingbetween");
+                    me.if_goto(same, fine);
+                    let msg = "a `with-failure-handling` clause for a failure signalled inside a special binding or an `unwind-protect` within its form: CRAM runs the clause before unwinding (handler-bind), which seecer does not model";
+                    me.call_builtin("unsupported", vec![Operand::Str(Arc::from(msg))]);
+                    me.place_label(fine);
                     let r = me.scoped(|me| {
                         me.bind(&cl.var, c.clone());
                         me.progn(&cl.body)
@@ -463,6 +518,9 @@ impl Lower<'_> {
                 vals.push(me.spill_var(v).op);
             }
             let n_inits = me.counter_inits.len();
+            // CRAM's counters are a `macrolet` that knows only its own: this marks where the
+            // innermost group starts (an outer counter is not reachable inside).
+            me.counter_inits.push((String::new(), f.clone()));
             for ((name, init), v) in counters.iter().zip(vals) {
                 let key = format!("{COUNTER}{name}");
                 let var = me.local_var("retry_counter");
@@ -485,7 +543,17 @@ impl Lower<'_> {
             return self.err(f, "expected the name of a retry counter");
         };
         let key = format!("{COUNTER}{}", s.name);
+        let group = self.counter_inits.iter().rposition(|(k, _)| k.is_empty()).map_or(0, |i| i + 1);
+        let inner = self.counter_inits[group..].iter().any(|(k, _)| *k == key);
         match self.lookup(&key) {
+            Some(Binding::Lexical(_)) if !inner => self.err(
+                f,
+                format!(
+                    "retry counter `{}` belongs to an outer `with-retry-counters`: CRAM's inner one hides it \
+                     (`get-counter` is nil there, `do-retry` a type error)",
+                    s.name.to_lowercase()
+                ),
+            ),
             Some(Binding::Lexical(n)) => Ok((n, key)),
             Some(_) => self.err(f, "a retry counter cannot be changed from a local function"),
             None => {
@@ -580,6 +648,7 @@ impl Lower<'_> {
     /// Signals a `composite-failure` holding the list `failures`.
     pub(super) fn composite_failure(&mut self, failures: Operand) {
         let c = self.make_condition("COMPOSITE-FAILURE", None, vec![("FAILURES".into(), failures)]);
+        self.note_signal();
         self.signal_condition(c);
     }
 
@@ -597,7 +666,18 @@ impl Lower<'_> {
             let [c] = self.n_args::<1>(f, args)?;
             let c = self.expr(&c)?;
             let k = self.symbol_value(&format!(":{slot}"));
-            Ok(Val::of(self.call_builtin("desig_prop", vec![c.op, k])))
+            let v = self.call_builtin("desig_prop", vec![c.op, k]);
+            let v = self.spill_var(Val::of(v));
+            // CL: reading an unbound slot signals an error (SBCL, CRAM: a simple-error).
+            let u = self.symbol_value(UNBOUND);
+            let unbound = self.call_builtin("eql", vec![v.op.clone(), u]);
+            let bound = self.label("slotbound");
+            let not = self.binop_unary_not(unbound);
+            self.if_goto(not, bound);
+            let msg = format!("Unbound condition slot: {}", slot.replace('~', "~~"));
+            self.lisp_error(Operand::Str(Arc::from(msg.as_str())));
+            self.place_label(bound);
+            Ok(v)
         })())
     }
 }
