@@ -7,6 +7,9 @@ use seecer::cancel::CancelToken;
 use seecer::engine::{self, Observer, Options, Verdict};
 use seecer::ipvl::Program;
 
+mod common;
+use common::slalom;
+
 /// `n` independent symbolic branches in sequence: 2^n paths, each ending in an assertion
 /// that needs the solver.
 fn diamonds(n: usize) -> String {
@@ -55,23 +58,6 @@ fn bench(c: &mut Criterion) {
         });
     }
     g.finish();
-}
-
-/// The Slalom plan of the case study on an `n`×`n` world with `pits` pits, as `seecer table`
-/// runs it.
-fn slalom(n: u32, pits: u32) -> Program {
-    use seecer::compile::{Compiler, FileSet, Options};
-    let dir = concat!(env!("CARGO_MANIFEST_DIR"), "/examples/wumpus");
-    let mut files = FileSet::new();
-    for e in std::fs::read_dir(dir).unwrap() {
-        let f = e.unwrap().path();
-        if f.extension().is_some_and(|x| x == "lisp") {
-            files.insert(&f.to_string_lossy(), &std::fs::read_to_string(&f).unwrap());
-        }
-    }
-    let opts =
-        Options { root: None, set: vec![("world-size".into(), n.to_string()), ("pit-count".into(), pits.to_string())] };
-    Compiler::new().compile(&files, &format!("{dir}/slalom.lisp"), &opts).program.expect("slalom compiles")
 }
 
 /// An observer that does nothing: what the hooks cost by themselves.
