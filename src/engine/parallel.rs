@@ -72,9 +72,11 @@ pub(super) fn run(
     opts: &Options,
     cancel: &CancelToken,
     jobs: usize,
-    mut progress: Option<super::ProgressFn>,
+    progress: Option<super::ProgressFn>,
     start: Instant,
 ) -> Finished {
+    // Any worker may report (the one holding the long-running state may be any of them).
+    let progress = progress.map(|p| Mutex::new((p, Instant::now())));
     let shared = Shared::default();
     let frontier = Frontier {
         queues: (0..jobs).map(|_| Mutex::new(VecDeque::new())).collect(),
@@ -89,10 +91,11 @@ pub(super) fn run(
         let handles: Vec<_> = (1..jobs)
             .map(|w| {
                 let o = copy(opts);
-                scope.spawn(move || worker(w, prog, &o, cancel, shared, frontier, paths, violations, None))
+                let p = progress.as_ref().map(|p| (p, start));
+                scope.spawn(move || worker(w, prog, &o, cancel, shared, frontier, paths, violations, p))
             })
             .collect();
-        let p = progress.as_mut().map(|p| (p, start));
+        let p = progress.as_ref().map(|p| (p, start));
         let mut out = vec![worker(0, prog, opts, cancel, shared, frontier, paths, violations, p)];
         for h in handles {
             match h.join() {
@@ -135,16 +138,27 @@ fn worker(
     frontier: &Frontier,
     paths: &AtomicU64,
     violations: &AtomicUsize,
-    mut progress: Option<(&mut super::ProgressFn, Instant)>,
+    progress: Option<(&Mutex<(super::ProgressFn, Instant)>, Instant)>,
 ) -> Finished {
     let mut solver = crate::solver::stack(opts.solver_layers, cancel);
     let mut ex = Executor::new(prog, opts, cancel, &mut solver, None);
     ex.share(shared);
-    let mut last_progress = Instant::now();
     let mut idle = 0u32;
     loop {
         if ex.stopped() {
             break;
+        }
+        // At the top, so that an idle worker 0 (the others hold the states) still reports.
+        if let Some((m, start)) = progress {
+            if let Some(mut g) = m.try_lock().filter(|g| g.1.elapsed() >= Duration::from_millis(200)) {
+                g.1 = Instant::now();
+                (g.0)(&Progress {
+                    paths: paths.load(Ordering::Relaxed),
+                    waiting: frontier.waiting.load(Ordering::Relaxed),
+                    elapsed: start.elapsed(),
+                    violations: violations.load(Ordering::Relaxed),
+                });
+            }
         }
         let Some(mut st) = frontier.pop(w) else {
             if frontier.pending.load(Ordering::Acquire) == 0 {
@@ -181,17 +195,6 @@ fn worker(
         }
         paths.fetch_add(ex.paths - before, Ordering::Relaxed);
         violations.fetch_add(ex.violations.len() - vbefore, Ordering::Relaxed);
-        if let Some((p, start)) = progress.as_mut() {
-            if last_progress.elapsed() >= Duration::from_millis(200) {
-                last_progress = Instant::now();
-                p(&Progress {
-                    paths: paths.load(Ordering::Relaxed),
-                    waiting: frontier.waiting.load(Ordering::Relaxed),
-                    elapsed: start.elapsed(),
-                    violations: violations.load(Ordering::Relaxed),
-                });
-            }
-        }
     }
     ex.finish()
 }
