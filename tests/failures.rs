@@ -3,23 +3,13 @@
 //! unhandled failure is reported with the stack where it was signalled; compile errors.
 
 use seecer::cancel::CancelToken;
-use seecer::compile::{Compiler, Options};
 use seecer::engine::{self, Incomplete, Verdict, ViolationKind};
 use std::time::{Duration, Instant};
 
+mod common;
+
 fn compile(text: &str) -> Result<seecer::ipvl::Program, String> {
-    let dir = std::env::temp_dir().join(format!("seecer-failures-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
-    let n = text.len() ^ (text.bytes().map(u64::from).sum::<u64>() as usize);
-    let p = dir.join(format!("plan-{n}.lisp"));
-    std::fs::write(&p, text).unwrap();
-    let out = seecer::loader::compile(
-        &mut Compiler::new(),
-        &seecer::loader::DiskSource,
-        &p.to_string_lossy(),
-        &Options { root: None, set: vec![] },
-    );
-    out.program.ok_or_else(|| format!("{:?}", out.diagnostics))
+    common::plan::compile_text("failures", text)
 }
 
 #[test]

@@ -5,23 +5,13 @@
 //! ranges over every branch; failures stop `par`/`pursue`; `--par one` is textual order.
 
 use seecer::cancel::CancelToken;
-use seecer::compile::{Compiler, Options};
 use seecer::engine::{self, sched::ParMode, Verdict};
 use std::collections::BTreeSet;
 
+mod common;
+
 fn compile(text: &str) -> seecer::ipvl::Program {
-    let dir = std::env::temp_dir().join(format!("seecer-interleavings-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
-    let h = text.bytes().fold(0u64, |h, b| h.wrapping_mul(31).wrapping_add(u64::from(b)));
-    let p = dir.join(format!("plan-{h:x}.lisp"));
-    std::fs::write(&p, text).unwrap();
-    let out = seecer::loader::compile(
-        &mut Compiler::new(),
-        &seecer::loader::DiskSource,
-        &p.to_string_lossy(),
-        &Options { root: None, set: vec![] },
-    );
-    out.program.unwrap_or_else(|| panic!("{text}: {:?}", out.diagnostics))
+    common::plan::compile_text("interleavings", text).unwrap_or_else(|e| panic!("{text}: {e}"))
 }
 
 fn run(text: &str, mode: ParMode) -> engine::RunResult {

@@ -1,0 +1,23 @@
+//! Compiling a plan given as text, as `seecer verify` would from a file: the text goes to a
+//! temporary file of its own (a process-wide counter names it, so tests running in parallel
+//! never share one), and the loader compiles it from disk.
+#![allow(dead_code)]
+
+use seecer::compile::{Compiler, Options};
+use std::sync::atomic::{AtomicUsize, Ordering};
+
+/// The program, or the compiler's diagnostics as text.
+pub fn compile_text(tag: &str, text: &str) -> Result<seecer::ipvl::Program, String> {
+    static NEXT: AtomicUsize = AtomicUsize::new(0);
+    let dir = std::env::temp_dir().join(format!("seecer-{tag}-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).map_err(|e| e.to_string())?;
+    let p = dir.join(format!("plan-{}.lisp", NEXT.fetch_add(1, Ordering::Relaxed)));
+    std::fs::write(&p, text).map_err(|e| e.to_string())?;
+    let out = seecer::loader::compile(
+        &mut Compiler::new(),
+        &seecer::loader::DiskSource,
+        &p.to_string_lossy(),
+        &Options { root: None, set: vec![] },
+    );
+    out.program.ok_or_else(|| format!("{:?}", out.diagnostics))
+}
