@@ -213,6 +213,7 @@ fn merge(results: Vec<Finished>) -> Finished {
         acc.violations.extend(f.violations);
         acc.stats.instructions += f.stats.instructions;
         acc.stats.forks += f.stats.forks;
+        acc.stats.interleavings_pruned += f.stats.interleavings_pruned;
         acc.stats.solver.add(&f.stats.solver);
     }
     // Discovery order depends on scheduling; source order does not.
