@@ -9,14 +9,7 @@ use common::sbcl::differential;
 use seecer::engine::Verdict;
 use std::path::Path;
 
-/// `;; set: NAME=VALUE …` on a plan's first line gives --set overrides for both sides.
-fn sets_of(text: &str) -> Vec<String> {
-    text.lines()
-        .next()
-        .and_then(|l| l.strip_prefix(";; set:"))
-        .map(|s| s.split_whitespace().map(String::from).collect())
-        .unwrap_or_default()
-}
+use common::plan::sets_of;
 
 fn check(path: &Path) -> Result<(), String> {
     let text = std::fs::read_to_string(path).unwrap();

@@ -11,13 +11,9 @@ use seecer::ipvl::Program;
 use std::collections::BTreeSet;
 use std::path::{Path, PathBuf};
 
-fn sets_of(text: &str) -> Vec<String> {
-    text.lines()
-        .next()
-        .and_then(|l| l.strip_prefix(";; set:"))
-        .map(|s| s.split_whitespace().map(String::from).collect())
-        .unwrap_or_default()
-}
+mod common;
+
+use common::plan::sets_of;
 
 fn compile(path: &Path, sets: &[String]) -> Option<Program> {
     let set = sets.iter().filter_map(|s| seecer::compile::parse_set(s).ok()).collect();

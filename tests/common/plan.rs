@@ -21,3 +21,12 @@ pub fn compile_text(tag: &str, text: &str) -> Result<seecer::ipvl::Program, Stri
     );
     out.program.ok_or_else(|| format!("{:?}", out.diagnostics))
 }
+
+/// `;; set: NAME=VALUE …` on a plan's first line: its --set overrides.
+pub fn sets_of(text: &str) -> Vec<String> {
+    text.lines()
+        .next()
+        .and_then(|l| l.strip_prefix(";; set:"))
+        .map(|s| s.split_whitespace().map(String::from).collect())
+        .unwrap_or_default()
+}
