@@ -3,25 +3,7 @@
 ;;; missed detection or a slipped grasp (the whole fetch) and a failed placing, each up to
 ;;; *retries* times; the kitchen fails at most *max-failures* times per object.
 (load "kitchen.lisp")
-(defparameter *retries* 2)
-
-(defun search-at (?obj ?place)
-  (perform (an action (type navigating) (location (a location (on ?place)))))
-  (perform (an action (type detecting) (object (an object (type ?obj)))))
-  ?place)
-
-(defun find-object (?obj)
-  (cpl:try-in-order
-    (search-at ?obj :counter)
-    (search-at ?obj :sink)
-    (search-at ?obj :drawer)))
-
-(defun place-on-table (?obj)
-  (cpl:with-retry-counters ((tries *retries*))
-    (cpl:with-failure-handling
-        ((placing-failed (e) (cpl:do-retry tries (cpl:retry))))
-      (perform (an action (type placing) (object (an object (type ?obj)))
-                   (target (a location (on :table))))))))
+(load "steps.lisp")
 
 (defun fetch (?obj)
   (cpl:with-retry-counters ((tries *retries*))
