@@ -91,7 +91,9 @@
 (defun sym-key (name)
   (let* ((base (string-downcase (if (symbolp name) (symbol-name name) (string name))))
          (n (incf (getf *counts* (intern base :keyword) 0))))
-    (if (= n 1) base (cl:format nil "~a#~a" base n))))
+    ;; As the engine's `sym_key`: a name with a # in it is always suffixed, so that no draw of
+    ;; one name is taken for a draw of another.
+    (if (and (= n 1) (not (find #\# base))) base (cl:format nil "~a#~a" base n))))
 
 (defun draw (name domain default)
   (let ((key (sym-key name)))

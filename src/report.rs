@@ -185,7 +185,29 @@ pub fn cex_text(v: &Violation) -> String {
     if v.counterexample.is_empty() {
         return "(no symbolic inputs)".into();
     }
-    v.counterexample.iter().map(|(k, c)| format!("{k} = {c}")).collect::<Vec<_>>().join(", ")
+    v.counterexample.iter().map(|(k, c)| format!("{} = {c}", sym_name_text(k))).collect::<Vec<_>>().join(", ")
+}
+
+/// A sym's name as the text shows it: as it is when it reads unambiguously in `name = value,
+/// …`, else as a Lisp string (an empty name, spaces, control characters, `=` or `,` in it).
+pub fn sym_name_text(k: &str) -> String {
+    let plain = !k.is_empty() && k.chars().all(|c| !c.is_whitespace() && !c.is_control() && !"=,\"".contains(c));
+    if plain {
+        return k.to_string();
+    }
+    let mut out = String::from("\"");
+    for c in k.chars() {
+        match c {
+            '"' | '\\' => {
+                out.push('\\');
+                out.push(c);
+            }
+            c if c.is_control() => out.push_str(&format!("\\u{{{:x}}}", c as u32)),
+            c => out.push(c),
+        }
+    }
+    out.push('"');
+    out
 }
 
 /// The innermost frame of `v`'s stack that lies in the file `plan` (the one named on the

@@ -114,3 +114,21 @@ fn wumpus_plans_give_the_same_results_on_any_number_of_workers() {
     }
     assert!(failures.is_empty(), "{}", failures.join("\n"));
 }
+
+/// Sym names Z3 could not take (empty, a NUL byte) once panicked inside the z3 crate, and with
+/// two workers the other worker then waited for ever on the states the first held. Z3 now gets
+/// numbered constants; each run must end with the same answer whatever the number of workers.
+#[test]
+fn sym_names_z3_cannot_take_are_solved_with_any_number_of_workers() {
+    for name in ["(quote ||)", "\"a\u{0}b\"", "\"a b = 1, c\""] {
+        let text = format!("(let ((x (sym-int {name}))) (assert (/= (* x x) 4)))\n");
+        let prog = common::plan::compile_text("z3names", &text).expect("compiles");
+        for jobs in [1, 2] {
+            let r = run(&prog, jobs, false);
+            assert_eq!(r.verdict.as_str(), "violated", "{name} with {jobs} jobs: {:?}", r.reason);
+            let v = &r.violations[0];
+            let x = v.counterexample.first().map(|(_, c)| c.to_string());
+            assert!(matches!(x.as_deref(), Some("2") | Some("-2")), "{name}: {:?}", v.counterexample);
+        }
+    }
+}

@@ -2,7 +2,7 @@
 //! its path ends or it forks at a branch whose condition is feasible both ways.
 
 use super::observer::{Observer, PathEnd, PathId};
-use super::state::{Env, Frame, State, TraceEvent};
+use super::state::{sym_key, Env, Frame, State, TraceEvent};
 use super::value::{equal, Value};
 use super::{Incomplete, Options, StackEntry, Stats, Violation, ViolationKind};
 use crate::cancel::CancelToken;
@@ -335,7 +335,7 @@ impl<'a> Executor<'a> {
                 };
                 let count = st.sym_counts.get(&base).map_or(0, |c| c.0) + 1;
                 st.sym_counts.insert(base.clone(), (count, *t));
-                let name = if count == 1 { base.to_string() } else { format!("{base}#{count}") };
+                let name = sym_key(&base, count);
                 st.assign(*n, Value::Scalar(Term::var(&name, sort_of(*t))));
                 Flow::Next
             }
@@ -654,7 +654,7 @@ impl<'a> Executor<'a> {
         for (base, t) in &names {
             let count = st.sym_counts.get(base).map_or(0, |c| c.0).max(1);
             for k in 1..=count {
-                let key = if k == 1 { base.to_string() } else { format!("{base}#{k}") };
+                let key = sym_key(base, k);
                 let v = model.get(&key).cloned().unwrap_or_else(|| Const::default_of(sort_of(*t)));
                 cex.push((key, v));
             }

@@ -140,6 +140,7 @@ fn worker(
     violations: &AtomicUsize,
     progress: Option<(&Mutex<(super::ProgressFn, Instant)>, Instant)>,
 ) -> Finished {
+    let _stop_on_panic = StopOnPanic(shared);
     let mut solver = crate::solver::stack(opts.solver_layers, cancel);
     let mut ex = Executor::new(prog, opts, cancel, &mut solver, None);
     ex.share(shared);
@@ -199,6 +200,18 @@ fn worker(
     ex.finish()
 }
 
+/// Stops every worker when this one panics: the others would otherwise wait for ever on the
+/// states it held (`pending` never reaches 0), and the panic would never reach the caller.
+struct StopOnPanic<'a>(&'a Shared);
+
+impl Drop for StopOnPanic<'_> {
+    fn drop(&mut self) {
+        if std::thread::panicking() {
+            self.0.stop();
+        }
+    }
+}
+
 /// One result from the workers': sums, the first reason (by worker), violations by location.
 fn merge(results: Vec<Finished>) -> Finished {
     let mut it = results.into_iter();
@@ -219,4 +232,26 @@ fn merge(results: Vec<Finished>) -> Finished {
     // Discovery order depends on scheduling; source order does not.
     acc.violations.sort_by_key(|v| (v.loc.file, v.loc.line, v.loc.col, v.loc.start, v.kind));
     acc
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A worker that panics stops the others (they would wait for its states for ever).
+    #[test]
+    fn a_panicking_worker_stops_the_run() {
+        let shared = Shared::default();
+        std::thread::scope(|scope| {
+            let h = scope.spawn(|| {
+                let _guard = StopOnPanic(&shared);
+                panic!("a worker's bug");
+            });
+            assert!(h.join().is_err());
+        });
+        assert!(shared.stopped());
+        let calm = Shared::default();
+        drop(StopOnPanic(&calm));
+        assert!(!calm.stopped(), "a worker that ends normally stops no one");
+    }
 }

@@ -267,3 +267,15 @@ impl State {
         }
     }
 }
+
+/// The name of the `k`-th draw (from 1) of the sym named `base`: `base` itself, then
+/// `base#2`, `base#3`… A name that contains `#` is always suffixed (`x#2` first drawn is
+/// `x#2#1`), so no draw of one name can be taken for a draw of another: the suffix after the
+/// last `#` is the draw number. `lisp/seecer-prelude.lisp`'s `sym-key` is the same rule.
+pub fn sym_key(base: &str, k: u32) -> String {
+    if k == 1 && !base.contains('#') {
+        base.to_string()
+    } else {
+        format!("{base}#{k}")
+    }
+}

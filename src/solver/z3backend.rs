@@ -27,6 +27,17 @@ enum Z {
     S(ZStr),
 }
 
+impl Z {
+    fn sort(&self) -> Sort {
+        match self {
+            Z::B(_) => Sort::Bool,
+            Z::I(_) => Sort::Int,
+            Z::R(_) => Sort::Real,
+            Z::S(_) => Sort::Str,
+        }
+    }
+}
+
 struct SendCtx(NonNull<z3_sys::_Z3_context>);
 // SAFETY: Z3_interrupt is documented as callable from any thread; the hook is unregistered
 // (under the token's lock) before the context can be dropped.
@@ -46,6 +57,8 @@ pub struct Z3Solver {
     cache: FxHashMap<u64, (Term, Z)>,
     /// Every variable Z3 has seen, by name: the model reports a value for each.
     vars: FxHashMap<Arc<str>, Z>,
+    /// The number the next new variable gets as its Z3 symbol.
+    next_sym: u32,
     /// Ids of terms that have no faithful translation (an operator applied to sorts Z3 has no
     /// meaning for, or a string character past Z3's range), and of every term above one. A
     /// query that involves one is answered `Unknown`: a stand-in `false` could make a real
@@ -78,6 +91,7 @@ impl Z3Solver {
             ctx,
             cache: FxHashMap::default(),
             vars: FxHashMap::default(),
+            next_sym: 0,
             poisoned: FxHashSet::default(),
             stack: Vec::new(),
             cores,
@@ -112,12 +126,21 @@ impl Z3Solver {
                     },
                 },
                 Kind::Var(name) => {
-                    let z = match x.sort() {
-                        Sort::Bool => Z::B(Bool::new_const(&**name)),
-                        Sort::Int => Z::I(Int::new_const(&**name)),
-                        Sort::Real => Z::R(Real::new_const(&**name)),
-                        Sort::Str => Z::S(ZStr::new_const(&**name)),
+                    // Z3 gets a number, not the plan's name: a name with a NUL byte, or an
+                    // empty one, is no Z3 symbol (the crate panics), and the model is read
+                    // back through `vars` anyway.
+                    // A name seen before (its term rebuilt after it was dropped) is the same
+                    // constant; a new one gets the next number.
+                    let seen = self.vars.get(name).filter(|z| z.sort() == x.sort()).cloned();
+                    let sym = z3::Symbol::Int(self.next_sym);
+                    let z = match (seen, x.sort()) {
+                        (Some(z), _) => z,
+                        (None, Sort::Bool) => Z::B(Bool::new_const(sym)),
+                        (None, Sort::Int) => Z::I(Int::new_const(sym)),
+                        (None, Sort::Real) => Z::R(Real::new_const(sym)),
+                        (None, Sort::Str) => Z::S(ZStr::new_const(sym)),
                     };
+                    self.next_sym += 1;
                     self.vars.insert(name.clone(), z.clone());
                     z
                 }
