@@ -15,6 +15,31 @@ pub(super) struct ClauseShape {
     pub(super) no_match: Option<String>,
 }
 
+const NEVER_MATCHES: &str =
+    "this `case` key never matches: `case` compares with `eql`, and no value is `eql` to a literal string or list";
+
+/// One key of a `case` clause.
+enum CaseKey {
+    Form(Form),
+    /// The symbol a reader macro stands for (`'a` is the key list `(quote a)`).
+    Symbol(&'static str),
+}
+
+/// The keys of a `case` clause head, as Lisp reads them: a list is a list of keys, `nil` (or
+/// `()`) the empty list (the clause never applies), `'a` the two-key list `(quote a)` and `#'f`
+/// `(function f)`; anything else is one key.
+fn case_keys(head: &Form) -> Vec<CaseKey> {
+    match head.kind() {
+        FormKind::List => head.items().into_iter().map(CaseKey::Form).collect(),
+        FormKind::Atom(Atom::Symbol(s)) if s.name == "NIL" && !s.keyword && s.package.is_none() => Vec::new(),
+        FormKind::Prefixed(k @ (SyntaxKind::QUOTE | SyntaxKind::FUNCTION)) => {
+            let name = if k == SyntaxKind::QUOTE { "QUOTE" } else { "FUNCTION" };
+            std::iter::once(CaseKey::Symbol(name)).chain(head.items().into_iter().map(CaseKey::Form)).collect()
+        }
+        _ => vec![CaseKey::Form(head.clone())],
+    }
+}
+
 impl Lower<'_> {
     pub(super) fn binop_unary_not(&mut self, c: Operand) -> Operand {
         let t = self.tmp();
@@ -165,10 +190,21 @@ impl Lower<'_> {
             no_match: (name == "ECASE").then(|| "ecase: no clause matches the key ~a".to_string()),
         };
         self.clauses(key, clauses, &shape, |this, k, keys, next| {
-            let key_forms = if keys.is_list() { keys.items() } else { vec![keys.clone()] };
             let hit = this.label("casehit");
-            for kf in &key_forms {
-                let kv = this.quoted(kf)?;
+            for key in case_keys(keys) {
+                let kv = match key {
+                    CaseKey::Form(kf) => match kf.kind() {
+                        // `eql` to a literal string or list is never true: the literal is an
+                        // object of its own, which no key form can return.
+                        FormKind::Str(_) | FormKind::List | FormKind::Vector | FormKind::Prefixed(_) => {
+                            let r = this.rel(&kf);
+                            this.diag(Severity::Warning, r, NEVER_MATCHES.to_string());
+                            continue;
+                        }
+                        _ => this.quoted(&kf)?,
+                    },
+                    CaseKey::Symbol(name) => Val::of(this.symbol_value(name)),
+                };
                 let c = this.binop(BinOp::Eq, k.clone(), kv.op);
                 this.if_goto(c, hit);
             }
