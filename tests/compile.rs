@@ -650,3 +650,32 @@ fn format_checks_its_control_for_every_destination() {
         }
     }
 }
+
+/// A local `special` declaration would change what the plan computes (a callee sees the
+/// dynamic binding), which seecer does not model: an error at the name, never ignored. One
+/// of a variable special anyway changes nothing and is accepted.
+#[test]
+fn a_local_special_declaration_is_an_error_unless_the_variable_is_special() {
+    for text in [
+        "(setq y 1)\n(defun rd () y)\n(let ((y 5)) (declare (special y)) (assert (= (rd) 1)))\n",
+        "(defun f (g) (declare (ignorable g) (special g)) g)\n(f 1)\n",
+        "(defun rd () (declare (special z)) z)\n",
+        "(let ((n 0)) (flet ((h () (declare (special n)) n)) (h)))\n",
+    ] {
+        let out = compile(text);
+        let errors: Vec<_> = out.diagnostics.iter().filter(|d| d.severity == Severity::Error).collect();
+        assert!(
+            errors.iter().any(|d| d.message.contains("a local `special` declaration of")),
+            "{text}: {:?}",
+            out.diagnostics
+        );
+        assert!(out.program.is_none(), "{text}");
+    }
+    for text in [
+        "(defvar *v* 1)\n(let ((*v* 2)) (declare (special *v*)) (assert (= *v* 2)))\n",
+        "(declaim (special *w*))\n(setq *w* 3)\n(defun rd () (declare (special *w*)) *w*)\n(assert (= (rd) 3))\n",
+        "(let ((x '(declare (special q)))) (assert (consp x)))\n",
+    ] {
+        assert_eq!(verify(text).verdict, Verdict::Verified, "{text}");
+    }
+}

@@ -9,6 +9,7 @@
 //! carry the file, line, column and byte range of the Lisp form they came from.
 
 mod conditions;
+mod declarations;
 mod dispatch;
 mod forms;
 mod lower;
@@ -200,6 +201,11 @@ impl Compiler {
             if !f.is_list() {
                 continue;
             }
+            for name in declarations::proclaimed_specials(f) {
+                // Special everywhere, unbound until assigned, as after `(defvar x)`.
+                g.defvars.insert(name.clone());
+                g.specials.insert(name);
+            }
             if head_class(f) == Some(forms::Class::DefineCondition) {
                 if let Ok(d) = conditions::parse(f) {
                     g.conditions.insert(d.name.clone(), d);
@@ -235,6 +241,11 @@ impl Compiler {
             }
         }
         g.throws |= g.handles;
+        for it in &st.items {
+            for (range, msg) in declarations::local_special_errors(&it.form, &g.specials) {
+                diags.push((it.file, range, msg));
+            }
+        }
         for (file, range, msg) in diags {
             st.diag(file, range, Severity::Error, msg);
         }

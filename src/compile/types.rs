@@ -85,6 +85,28 @@ impl Lower<'_> {
         }
     }
 
+    /// `(the type form)` checks its value as SBCL does at its default safety (a `type-error`
+    /// when the value is not of the type): ignoring it would verify plans that crash. Of a
+    /// `(values t1 …)` type the primary value is checked against `t1`.
+    pub(super) fn the_check(&mut self, v: Val, ty: &Form) -> R<Val> {
+        let spec = if head_name(ty).as_deref() == Some("VALUES") {
+            match ty.items().get(1) {
+                Some(t) if !t.as_symbol().is_some_and(|s| s.name.starts_with('&')) => t.clone(),
+                _ => return Ok(v),
+            }
+        } else {
+            ty.clone()
+        };
+        let v = self.spill_var(v);
+        let ok = self.type_test(v.op.clone(), &spec)?;
+        let fine = self.label("theok");
+        self.if_goto(ok, fine);
+        let msg = format!("the value ~s is not of type {}", spec.text().to_uppercase());
+        self.call_builtin("type_error", vec![Operand::Str(Arc::from(msg.as_str())), v.op.clone()]);
+        self.place_label(fine);
+        Ok(v)
+    }
+
     /// `typecase`, `etypecase` and `ctypecase` (no match is a `type-error` for the last two; the
     /// correction `ctypecase` offers is not modelled).
     pub(super) fn typecase(&mut self, f: &Form, name: &str, args: &[Form]) -> R<Val> {

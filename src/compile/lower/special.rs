@@ -93,8 +93,9 @@ const SPECIAL_FORMS: &[(&str, Handler)] = &[
         Ok(Val::of(me.call_builtin("desig_prop", vals.into_iter().map(|v| v.op).collect())))
     }),
     ("THE", |me, f, _, a| {
-        let [_, x] = me.n_args::<2>(f, a)?;
-        me.expr(&x)
+        let [ty, x] = me.n_args::<2>(f, a)?;
+        let v = me.expr(&x)?;
+        me.the_check(v, &ty)
     }),
     ("DECLARE", |_, _, _, _| Ok(Val::nil())),
     ("LAMBDA", |me, f, _, _| me.err(f, "lambda expressions are not in the verifiable subset yet")),

@@ -1,0 +1,77 @@
+//! `special` declarations. `(declaim (special x))` and `(proclaim '(special x))` at top level
+//! make `x` special everywhere, like a `defvar` without a value (seecer's specials are special
+//! in the whole plan). A local `(declare (special x))` makes only the bindings and references
+//! of its form dynamic, which seecer does not model: it is an error unless `x` is special
+//! anyway (then it changes nothing). Ignoring it would give wrong answers: a callee reading
+//! `x` sees the dynamic binding in Lisp.
+//!
+//! Other declarations (`ignore`, `type`, `optimize`, …) do not change what a plan computes
+//! under SBCL's default safety and stay ignored.
+
+use crate::syntax::ast::head_name;
+use crate::syntax::{Form, FormKind, SyntaxKind, TextRange};
+use rustc_hash::FxHashSet;
+
+/// The variables a top-level `declaim`/`proclaim` form proclaims special.
+pub fn proclaimed_specials(f: &Form) -> Vec<String> {
+    let specs: Vec<Form> = match head_name(f).as_deref() {
+        Some("DECLAIM") => f.items().into_iter().skip(1).collect(),
+        // `(proclaim '(special x))`: the argument is quoted data.
+        Some("PROCLAIM") => f
+            .items()
+            .into_iter()
+            .skip(1)
+            .filter(|a| matches!(a.kind(), FormKind::Prefixed(SyntaxKind::QUOTE)))
+            .filter_map(|a| a.items().into_iter().next())
+            .collect(),
+        _ => return Vec::new(),
+    };
+    specs.iter().flat_map(special_names).collect()
+}
+
+/// The variable names of a `(special …)` declaration specifier (none for other specifiers).
+fn special_names(spec: &Form) -> Vec<String> {
+    if head_name(spec).as_deref() != Some("SPECIAL") {
+        return Vec::new();
+    }
+    spec.items().into_iter().skip(1).filter_map(|v| v.as_symbol()).map(|s| s.name).collect()
+}
+
+/// The local `(declare (special x))` in `f` whose `x` is not special in the whole plan:
+/// the range of each such name and the error. The walk visits every form once, with an
+/// explicit stack (no recursion on the input's depth), and skips quoted data.
+pub fn local_special_errors(f: &Form, specials: &FxHashSet<String>) -> Vec<(TextRange, String)> {
+    let mut out = Vec::new();
+    let mut stack = vec![f.clone()];
+    while let Some(g) = stack.pop() {
+        match g.kind() {
+            FormKind::List => {
+                if head_name(&g).as_deref() == Some("DECLARE") {
+                    for spec in g.items().iter().skip(1) {
+                        if head_name(spec).as_deref() != Some("SPECIAL") {
+                            continue;
+                        }
+                        for v in spec.items().iter().skip(1) {
+                            match v.as_symbol() {
+                                Some(s) if specials.contains(&s.name) => {}
+                                _ => out.push((
+                                    v.range(),
+                                    format!(
+                                        "a local `special` declaration of `{}` is not in the verifiable subset yet (declare it with `defvar` or `declaim` instead)",
+                                        v.text().to_lowercase()
+                                    ),
+                                )),
+                            }
+                        }
+                    }
+                    continue;
+                }
+                stack.extend(g.items());
+            }
+            FormKind::Prefixed(SyntaxKind::QUOTE) => {}
+            FormKind::Prefixed(_) | FormKind::Vector => stack.extend(g.items()),
+            _ => {}
+        }
+    }
+    out
+}
