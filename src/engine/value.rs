@@ -161,18 +161,15 @@ pub fn equal(a: &Value, b: &Value) -> Term {
                 todo.extend(x.iter().zip(y.iter()).rev());
                 continue;
             }
+            // A designator is an object (a CLOS instance in CRAM, a structure in the SBCL
+            // prelude), which `equal` compares with `eq`. Each evaluation of `(a …)` makes a
+            // new one, and a designator value is only ever passed on (shared), never copied
+            // on a path, so the same object is the same `Arc`.
             (Value::Desig(x), Value::Desig(y)) => {
                 if Arc::ptr_eq(x, y) {
                     continue;
                 }
-                if x.kind != y.kind
-                    || x.props.len() != y.props.len()
-                    || x.props.iter().zip(y.props.iter()).any(|((k1, _), (k2, _))| k1 != k2)
-                {
-                    return Term::bool(false);
-                }
-                todo.extend(x.props.iter().zip(y.props.iter()).map(|((_, v1), (_, v2))| (v1, v2)).rev());
-                continue;
+                return Term::bool(false);
             }
             _ => Term::bool(false),
         };
