@@ -68,6 +68,11 @@ pub fn print(v: &Value, escape: bool, base: u32) -> Res<Term> {
             },
         },
         Value::Symbol(name) => Term::string(&print_symbol(name, escape)),
+        // SBCL's pretty printer (on by default) abbreviates `(quote x)` and `(function f)`.
+        Value::List(items) if items.len() == 2 && reader_macro(&items[0]).is_some() => {
+            let prefix = reader_macro(&items[0]).unwrap_or_default();
+            Term::str_concat(&[Term::string(prefix), print(&items[1], escape, base)?])
+        }
         Value::List(items) => {
             let mut parts = vec![Term::string("(")];
             for (i, x) in items.iter().enumerate() {
@@ -574,6 +579,15 @@ impl Formatter {
             }
         }
         Ok(())
+    }
+}
+
+/// The prefix SBCL's pretty printer writes for a two-element list headed by `head`.
+fn reader_macro(head: &Value) -> Option<&'static str> {
+    match head {
+        Value::Symbol(s) if &**s == "QUOTE" => Some("'"),
+        Value::Symbol(s) if &**s == "FUNCTION" => Some("#'"),
+        _ => None,
     }
 }
 
