@@ -294,14 +294,17 @@
 
 (defvar *overrides* nil)   ; alist symbol-name → value
 
+;;; A --set value is a form that replaces the initial value form, evaluated where the
+;;; defvar/defparameter is (as seecer compiles it: `--set l=(list 3 4)` is a list, `--set
+;;; mode=fast` reads the variable FAST).
 (defun initial (name thunk)
   (let ((o (assoc (symbol-name name) *overrides* :test #'string-equal)))
-    (if o (cdr o) (funcall thunk))))
+    (if o (eval (cdr o)) (funcall thunk))))
 
 (defun initial-defvar (name value-p thunk)
   "Binds the unbound NAME to its --set value, else to THUNK's value if the defvar has one."
   (let ((o (assoc (symbol-name name) *overrides* :test #'string-equal)))
-    (cond (o (setf (symbol-value name) (cdr o)))
+    (cond (o (setf (symbol-value name) (eval (cdr o))))
           (value-p (setf (symbol-value name) (funcall thunk))))))
 
 (defun read-value (text)
