@@ -52,9 +52,9 @@ struct RunArgs {
     #[arg(long, value_name = "N")]
     jobs: Option<usize>,
     /// Branches of `par`, `pursue`, `try-all`: every interleaving of their `perform` steps
-    /// (all) or textual order (one).
-    /// (all-unreduced: every interleaving, without merging equal states; to measure).
-    #[arg(long, value_parser = ["all", "one", "all-unreduced"], default_value = "all")]
+    /// (all: reduced by sleep sets and state matching) or textual order (one); to measure
+    /// the reduction: sleep (sleep sets only), matching (state matching only), all-unreduced.
+    #[arg(long, value_parser = ["all", "sleep", "matching", "all-unreduced", "one"], default_value = "all")]
     par: String,
 }
 
@@ -258,11 +258,7 @@ fn options(args: &RunArgs) -> Result<Options, String> {
         .strategy(if args.strategy == "bfs" { Strategy::Bfs } else { Strategy::Dfs })
         .solver_layers(layers)
         .jobs(args.jobs.unwrap_or_else(engine::default_jobs))
-        .par(match args.par.as_str() {
-            "one" => engine::sched::ParMode::One,
-            "all-unreduced" => engine::sched::ParMode::Unreduced,
-            _ => engine::sched::ParMode::All,
-        })
+        .par(engine::sched::ParMode::parse(&args.par).unwrap_or_default())
         .progress(progress))
 }
 

@@ -238,10 +238,10 @@ fn failures_and_syms_inside_branches() {
     let r = run(p, ParMode::All);
     assert_eq!(r.verdict, Verdict::Violated);
     assert_eq!(r.violations[0].kind.as_str(), "unhandled-failure");
-    // Nested concurrent forms are declined, not guessed.
-    let p = "(defun perform (x) x) (cpl:par (cpl:par (perform 1) (perform 2)) (perform 3))";
+    // Nested concurrent forms run (their branches interleave with the outer ones).
+    let p = "(defun perform (x) x) (assert (eql (cpl:par (cpl:par (perform 1) (perform 2)) (perform 3)) 1))";
     let r = run(p, ParMode::All);
-    assert_eq!(r.violations[0].kind.as_str(), "unsupported");
+    assert_eq!(r.verdict, Verdict::Verified, "{:?}", r.violations);
 }
 
 #[test]

@@ -71,6 +71,9 @@ pub struct Executor<'a> {
     perform_fn: Option<FuncId>,
     throw_names: Option<[crate::ipvl::Name; 3]>,
     par_seen: super::sched::Seen,
+    /// Globals read by the current instruction while a step's footprint is recorded
+    /// (`por.rs`); moved into the state after each instruction.
+    par_reads: Vec<crate::ipvl::Name>,
 }
 
 /// Resident memory is polled once per this many instructions (a read of `/proc/self/statm`
@@ -109,6 +112,7 @@ impl<'a> Executor<'a> {
             next_path: 1,
             par: opts.par,
             par_seen: Default::default(),
+            par_reads: Vec::new(),
             perform_fn: prog.functions.iter().position(|f| prog.name(f.name) == "perform"),
             throw_names: {
                 let find = |s: &str| prog.names.iter().position(|n| &**n == s).map(|i| crate::ipvl::Name(i as u32));
@@ -189,6 +193,8 @@ impl<'a> Executor<'a> {
         let exit = self.run_until_exit(st);
         match &exit {
             Exit::End => {
+                self.flush_reads(st);
+                super::sched::path_ended(st);
                 let how = self.end.take().unwrap_or(PathEnd::Cut);
                 if let Some(o) = self.observer.as_deref_mut() {
                     o.on_path_end(st.id, how);
@@ -233,21 +239,40 @@ impl<'a> Executor<'a> {
             if let Some(o) = self.observer.as_deref_mut() {
                 o.on_instr(st.id, &body[st.ip].loc, &st.pc);
             }
-            match self.step(st) {
+            let mut flow = self.step(st);
+            if !self.par_reads.is_empty() {
+                if let Flow::Fork(other) = &mut flow {
+                    // Forked inside the instruction: both halves read what it read.
+                    super::sched::note_reads(other, &self.par_reads);
+                }
+                self.flush_reads(st);
+            }
+            match flow {
                 Flow::Next => st.ip += 1,
                 Flow::Jump(t) => st.ip = t,
                 Flow::Stay => {}
                 Flow::End => return Exit::End,
-                Flow::Fork(mut other) => {
-                    self.stats.forks += 1;
-                    other.id = self.next_path;
-                    self.next_path += 1;
-                    if let Some(o) = self.observer.as_deref_mut() {
-                        o.on_fork(st.id, other.id);
-                    }
-                    return Exit::Fork(other);
-                }
+                Flow::Fork(other) => return self.forked(st, other),
             }
+        }
+    }
+
+    fn forked(&mut self, st: &mut State, mut other: Box<State>) -> Exit {
+        self.flush_reads(st);
+        self.stats.forks += 1;
+        other.id = self.next_path;
+        self.next_path += 1;
+        if let Some(o) = self.observer.as_deref_mut() {
+            o.on_fork(st.id, other.id);
+        }
+        Exit::Fork(other)
+    }
+
+    /// Moves the globals the last instruction read into the running step's footprint.
+    pub(super) fn flush_reads(&mut self, st: &mut State) {
+        if !self.par_reads.is_empty() {
+            super::sched::note_reads(st, &self.par_reads);
+            self.par_reads.clear();
         }
     }
 
@@ -333,6 +358,7 @@ impl<'a> Executor<'a> {
                         }
                     }
                 };
+                super::sched::note_sym(st, &base);
                 let count = st.sym_counts.get(&base).map_or(0, |c| c.0) + 1;
                 st.sym_counts.insert(base.clone(), (count, *t));
                 let name = if count == 1 { base.to_string() } else { format!("{base}#{count}") };
@@ -423,6 +449,7 @@ impl<'a> Executor<'a> {
             };
         };
         if st.sched.is_some() {
+            self.flush_reads(st);
             let act = super::sched::at_call(st, Some(f) == self.perform_fn, self.par, &mut self.par_seen);
             if let Some(flow) = self.sched_flow(st, act) {
                 return flow;
@@ -475,7 +502,7 @@ impl<'a> Executor<'a> {
         st.env = frame.env;
         st.ip = frame.call_ip;
         st.depth -= 1;
-        if st.sched.as_ref().is_some_and(|s| s.base_depth == st.depth) {
+        if st.sched.as_ref().is_some_and(|s| s.task_base_depth() == st.depth) {
             return self.task_end(st, v);
         }
         if let InstrKind::Assign { dst, is_let, .. } = &self.prog.body(st.func)[st.ip].kind {
@@ -688,7 +715,12 @@ impl<'a> Executor<'a> {
     pub(super) fn operand(&mut self, st: &State, o: &Operand) -> Option<Value> {
         Some(Value::Scalar(match o {
             Operand::Var(n) => match st.lookup(*n) {
-                Some(v) => return Some(v.clone()),
+                Some(v) => {
+                    if super::sched::logging(st) && st.is_global(*n) {
+                        self.par_reads.push(*n);
+                    }
+                    return Some(v.clone());
+                }
                 None => {
                     self.error(
                         st,

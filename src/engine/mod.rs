@@ -14,6 +14,7 @@ mod memory;
 pub use memory::{peak_bytes, reset_peak};
 pub mod observer;
 mod parallel;
+pub mod por;
 pub mod sched;
 pub mod searcher;
 pub mod state;

@@ -1,52 +1,87 @@
 //! Interleavings of CPL's concurrent forms (`par`, `pursue`, `try-all`) at the granularity
-//! of plan-interface steps.
+//! of plan-interface steps, with nesting.
 //!
 //! The compiler lifts each branch into a function and emits `par_spawn(kind, k)`, then one
 //! call instruction per branch (`b_i := branch_i(…)`), then `r := par_join()`. At the spawn the
-//! state becomes a *scheduler*: the parent's position (the join) is saved and each branch is
-//! a task positioned at its call instruction. A task runs without interruption until it is
-//! about to call `perform` (each `perform` is one atomic step; the code up to the next one
-//! belongs to it) or its branch function returns. There a *decision* picks the next task:
-//! with [`ParMode::All`] the state forks once per runnable task, so every interleaving of
-//! the branches' steps is explored; with [`ParMode::One`] the lowest-numbered runnable task
-//! runs and tasks never yield, which is textual order (what SBCL's sequential reading does).
+//! state gets a *scheduler* (or, inside a branch of another form, the running task becomes a
+//! nested [`Form`] of the task tree): the spawner's position (the join) is saved and each
+//! branch is a task positioned at its call instruction. A task runs without interruption
+//! until it is about to call `perform` (each `perform` is one atomic step; the code up to the
+//! next one belongs to it), spawns a nested form, or its branch function returns. There a
+//! *decision* picks the next task among the runnable leaves of the whole tree (CRAM's nested
+//! branches are threads like the outer ones): with the interleaving modes the state forks
+//! once per candidate; with [`ParMode::One`] the first runnable leaf in textual order runs
+//! and tasks never yield at a `perform` (SBCL's sequential reading).
 //!
 //! A k-way decision is made by binary forks: the state continues with the first candidate,
-//! and its fork is positioned at the second with the first excluded and a "deciding" flag,
-//! so that when it runs it decides again among the rest.
+//! and its fork is positioned at the second with the first put to sleep (or, unreduced,
+//! excluded) and a "deciding" flag, so that when it runs it decides again among the rest.
 //!
-//! Reduction ([`ParMode::All`]): at every fresh decision (after a spawn, a step, a task's end)
-//! the state's fingerprint is taken — position and frames of every task and of the parent,
-//! globals, the path condition's constraints (as a set), the `sym` counters — and a state
-//! whose fingerprint was met before is not explored again: its future is the other's. Two
-//! orders of steps that touch disjoint state reach the same state, so independent branches
-//! are not interleaved twice (the effect of a partial-order reduction, by state matching,
-//! not sleep sets). The fingerprint is 128 bits of two independent hashes of everything the
-//! rest of the path depends on (not the trace, step count or model, which only report).
-//! [`ParMode::Unreduced`] explores every interleaving (the number of paths is then the
-//! multinomial of the branches' step counts; `tests/interleavings.rs` checks it).
+//! A form completes when its kind says so (`par`: every branch done, or one failed;
+//! `pursue`: the first to finish; `try-all`: the first success, or every branch failed); its
+//! other tasks, nested forms included, are dropped (CRAM evaporates them), and its spawner
+//! resumes after the join with the result — the outermost form's spawner is the plan (the
+//! scheduler ends), a nested form's is the task that spawned it, which goes on running (so a
+//! failure propagates: the join re-raises it in that task, whose branch then ends with it and
+//! its own form completes). Nesting is bounded by [`MAX_NESTING`].
+//!
+//! Reduction (`por.rs` has the argument): [`ParMode::All`] uses sleep sets over dynamic step
+//! footprints and state matching restricted to Godefroid's sleep-set subset condition;
+//! [`ParMode::Sleep`] sleep sets only; [`ParMode::Matching`] state matching only (the
+//! fingerprint of a state at a decision — every task's position and frames, the globals, the
+//! path condition's constraints as a set, the `sym` counters; a state met before is not
+//! explored again). [`ParMode::Unreduced`] explores every schedule (the number of paths is
+//! then the multinomial of the branches' step counts; `tests/interleavings.rs` checks it).
 //!
 //! A branch that ends with a throw in flight (a failure, `_throwing` set by the compiler's
-//! throw code) ends the task with that throw; `par` and `pursue` then stop the others
-//! (CRAM evaporates them) and the join re-raises it; `try-all` waits for a success.
-//! Nested concurrent forms inside a branch are reported `unsupported`.
+//! throw code) ends the task with that throw.
 
+use super::por::{self, Sleeper, StepLog, Token};
 use super::state::{Env, Frames, State};
 use super::value::Value;
-use crate::ipvl::FuncId;
+use crate::ipvl::{FuncId, Name};
 use std::sync::Arc;
 
 /// How the branches of `par`, `pursue` and `try-all` are scheduled (`--par`).
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub enum ParMode {
-    /// Every interleaving of the branches' plan-interface steps, up to equal states.
+    /// Every interleaving of the branches' plan-interface steps, reduced by sleep sets and
+    /// state matching (under the subset condition).
     #[default]
     All,
-    /// Every interleaving, without the reduction (to measure it).
+    /// Every interleaving, reduced by sleep sets only.
+    Sleep,
+    /// Every interleaving, reduced by state matching only (the earlier reduction).
+    Matching,
+    /// Every interleaving, without a reduction (to measure it).
     Unreduced,
     /// The branches one after the other, in textual order.
     One,
 }
+
+impl ParMode {
+    /// By its `--par` name.
+    pub fn parse(s: &str) -> Option<ParMode> {
+        Some(match s {
+            "all" => ParMode::All,
+            "sleep" => ParMode::Sleep,
+            "matching" => ParMode::Matching,
+            "all-unreduced" => ParMode::Unreduced,
+            "one" => ParMode::One,
+            _ => return None,
+        })
+    }
+    fn sleeps(self) -> bool {
+        matches!(self, ParMode::All | ParMode::Sleep)
+    }
+    fn matches(self) -> bool {
+        matches!(self, ParMode::All | ParMode::Matching)
+    }
+}
+
+/// How deep concurrent forms may nest inside each other's branches (a deeper one is an
+/// `unsupported` violation; it bounds every walk of the task tree).
+pub const MAX_NESTING: usize = 64;
 
 /// Which concurrent form a scheduler runs.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -102,6 +137,19 @@ pub enum Task {
     Runnable(Pos),
     Running,
     Done(Outcome),
+    /// The task spawned a concurrent form and waits at its join.
+    Nested(Form),
+}
+
+/// One concurrent form of the task tree.
+#[derive(Clone)]
+pub struct Form {
+    pub kind: Kind,
+    /// The spawner, at the join instruction.
+    pub parent: Pos,
+    /// The depth of the branch calls: a return to it ends a task.
+    pub base_depth: usize,
+    pub tasks: Vec<Task>,
 }
 
 #[derive(Clone, Debug, PartialEq, Eq)]
@@ -109,22 +157,75 @@ pub enum Flag {
     Normal,
     /// The task was just resumed at a call: execute it without yielding.
     Resume,
-    /// This state is positioned at a candidate of a decision whose earlier candidates (and
-    /// sleeping tasks) are excluded: decide again when it runs.
-    Deciding(Vec<usize>),
+    /// This state is positioned at a candidate of a decision whose earlier candidates sleep
+    /// (or are excluded): decide again when it runs.
+    Deciding,
 }
 
 #[derive(Clone)]
 pub struct Sched {
-    pub kind: Kind,
-    /// The parent, at the join instruction.
-    pub parent: Pos,
-    pub base_depth: usize,
-    pub tasks: Vec<Task>,
-    pub current: usize,
+    pub root: Form,
+    /// The running leaf's path in the task tree (task indices from the root form down).
+    pub current: Vec<usize>,
     pub flag: Flag,
-    /// Tasks in the order they finished.
-    pub finished: Vec<usize>,
+    /// Tasks not to be run at the next decision (`por.rs`).
+    pub sleep: Vec<Sleeper>,
+    /// The footprint of the running step, under sleep sets.
+    pub log: Option<StepLog>,
+}
+
+impl Sched {
+    fn form(&self, path: &[usize]) -> Option<&Form> {
+        let mut f = &self.root;
+        for &i in path {
+            match f.tasks.get(i) {
+                Some(Task::Nested(n)) => f = n,
+                _ => return None,
+            }
+        }
+        Some(f)
+    }
+    fn form_mut(&mut self, path: &[usize]) -> Option<&mut Form> {
+        let mut f = &mut self.root;
+        for &i in path {
+            match f.tasks.get_mut(i) {
+                Some(Task::Nested(n)) => f = n,
+                _ => return None,
+            }
+        }
+        Some(f)
+    }
+    fn task_mut(&mut self, path: &[usize]) -> Option<&mut Task> {
+        let (last, up) = path.split_last()?;
+        self.form_mut(up)?.tasks.get_mut(*last)
+    }
+    /// The depth at which the running task's branch function returns (its form's).
+    pub fn task_base_depth(&self) -> usize {
+        let up = self.current.split_last().map_or(&[][..], |(_, up)| up);
+        self.form(up).map_or(self.root.base_depth, |f| f.base_depth)
+    }
+    /// The runnable leaves, in textual order (depth first; bounded by [`MAX_NESTING`]).
+    fn runnable(&self) -> Vec<Vec<usize>> {
+        let mut out = Vec::new();
+        let mut todo: Vec<(&Form, Vec<usize>)> = vec![(&self.root, Vec::new())];
+        while let Some((f, path)) = todo.pop() {
+            for (i, t) in f.tasks.iter().enumerate().rev() {
+                let mut p = path.clone();
+                p.push(i);
+                match t {
+                    Task::Runnable(_) => out.push(p),
+                    Task::Nested(n) => todo.push((n, p)),
+                    _ => {}
+                }
+            }
+        }
+        // The stack visits the tree depth first, last task first: reverse to textual order.
+        out.sort();
+        out
+    }
+    fn nesting(&self) -> usize {
+        self.current.len()
+    }
 }
 
 /// What a scheduling hook did to the state.
@@ -137,14 +238,15 @@ pub enum Act {
     Fork(Box<State>),
     /// The state cannot go on: message of an `unsupported` violation.
     Unsupported(&'static str),
-    /// An equal state was met at a decision before: this one need not go on.
+    /// An equal state was met at a decision before, or every runnable task sleeps: this
+    /// one need not go on.
     Merged,
 }
 
-/// Fingerprints of the states met at decisions, shared by the workers of a `--jobs` run so
-/// that each state is explored once whichever worker meets it first (the path count then
-/// does not depend on the number of workers).
-pub type Seen = std::sync::Arc<parking_lot::Mutex<rustc_hash::FxHashSet<(u64, u64)>>>;
+/// Fingerprints of the states met at decisions (with their sleep sets), shared by the
+/// workers of a `--jobs` run so that each state is explored once whichever worker meets it
+/// first.
+pub type Seen = por::Seen;
 
 fn hash_pos(p: &Pos, h: &mut impl std::hash::Hasher) {
     use std::hash::Hash;
@@ -156,25 +258,14 @@ fn hash_pos(p: &Pos, h: &mut impl std::hash::Hasher) {
     }
 }
 
-fn hash_state(st: &State, h: &mut impl std::hash::Hasher) {
+fn hash_form(f: &Form, h: &mut impl std::hash::Hasher) {
     use super::value::hash_value;
     use std::hash::Hash;
-    hash_pos(&Pos::of(st), h);
-    st.globals.hash_into(h);
-    // By structure, not id: an equal condition rebuilt after its terms were dropped has new
-    // ids, and whether they were dropped depends on what else (another worker) holds them.
-    let mut memo = rustc_hash::FxHashMap::default();
-    let mut pc: Vec<u64> = st.pc.iter().map(|t| t.structural_hash(&mut memo)).collect();
-    pc.sort_unstable();
-    pc.dedup();
-    pc.hash(h);
-    let mut syms: Vec<(&str, u32)> = st.sym_counts.iter().map(|(k, v)| (&**k, v.0)).collect();
-    syms.sort_unstable();
-    syms.hash(h);
-    if let Some(s) = &st.sched {
-        (s.kind as u8, s.base_depth, s.current, s.tasks.len()).hash(h);
-        hash_pos(&s.parent, h);
-        for t in &s.tasks {
+    let mut todo = vec![f];
+    while let Some(f) = todo.pop() {
+        (f.kind as u8, f.base_depth, f.tasks.len()).hash(h);
+        hash_pos(&f.parent, h);
+        for t in &f.tasks {
             match t {
                 Task::Runnable(p) => {
                     0u8.hash(h);
@@ -190,14 +281,40 @@ fn hash_state(st: &State, h: &mut impl std::hash::Hasher) {
                     hash_value(t, h);
                     hash_value(v, h);
                 }
+                Task::Nested(n) => {
+                    4u8.hash(h);
+                    todo.push(n);
+                }
             }
         }
     }
 }
 
-/// True if a state equal to `st` was met at a decision before (and records it).
+/// Everything the rest of the path depends on (not the trace, step count or model, which
+/// only report), at a decision (where no task is running).
+fn hash_state(st: &State, h: &mut impl std::hash::Hasher) {
+    use std::hash::Hash;
+    hash_pos(&Pos::of(st), h);
+    st.globals.hash_into(h);
+    // By structure, not id: an equal condition rebuilt after its terms were dropped has new
+    // ids, and whether they were dropped depends on what else (another worker) holds them.
+    let mut memo = rustc_hash::FxHashMap::default();
+    let mut pc: Vec<u64> = st.pc.iter().map(|t| t.structural_hash(&mut memo)).collect();
+    pc.sort_unstable();
+    pc.dedup();
+    pc.hash(h);
+    let mut syms: Vec<(&str, u32)> = st.sym_counts.iter().map(|(k, v)| (&**k, v.0)).collect();
+    syms.sort_unstable();
+    syms.hash(h);
+    if let Some(s) = &st.sched {
+        hash_form(&s.root, h);
+    }
+}
+
+/// True if a state equal to `st` was met at a decision before, with a sleep set that is a
+/// subset of this one (and records it).
 fn met_before(st: &State, mode: ParMode, seen: &Seen) -> bool {
-    if mode != ParMode::All {
+    if !mode.matches() {
         return false;
     }
     let mut a = rustc_hash::FxHasher::default();
@@ -205,19 +322,82 @@ fn met_before(st: &State, mode: ParMode, seen: &Seen) -> bool {
     hash_state(st, &mut a);
     hash_state(st, &mut b);
     use std::hash::Hasher;
-    !seen.lock().insert((a.finish(), b.finish()))
+    let sleep = st.sched.as_ref().map_or(&[][..], |s| &s.sleep[..]);
+    por::met_before(seen, (a.finish(), b.finish()), sleep)
 }
 
-fn sched_mut(st: &mut State) -> &mut Sched {
-    Arc::make_mut(st.sched.as_mut().expect("a scheduler is active"))
+fn sched_mut(st: &mut State) -> Option<&mut Sched> {
+    st.sched.as_mut().map(Arc::make_mut)
+}
+
+/// A write of global `n` by the running step (called by `State`'s setters).
+pub fn note_write(st: &mut State, n: Name) {
+    if st.sched.as_ref().is_some_and(|s| s.log.is_some()) {
+        if let Some(l) = sched_mut(st).and_then(|s| s.log.as_mut()) {
+            l.write(n);
+        }
+    }
+}
+
+/// Reads of globals by the running step (the interpreter collects them per instruction).
+pub fn note_reads(st: &mut State, ns: &[Name]) {
+    if let Some(l) = sched_mut(st).and_then(|s| s.log.as_mut()) {
+        for &n in ns {
+            l.read(n);
+        }
+    }
+}
+
+/// True if reads of globals are being recorded on this path.
+pub fn logging(st: &State) -> bool {
+    st.sched.as_ref().is_some_and(|s| s.log.is_some())
+}
+
+/// A `sym` named `base` consumed by the running step (its counter is shared state).
+pub fn note_sym(st: &mut State, base: &Arc<str>) {
+    if logging(st) {
+        if let Some(l) = sched_mut(st).and_then(|s| s.log.as_mut()) {
+            l.sym(base);
+        }
+    }
+}
+
+/// The path ended inside a step: its footprint joins the step's record (so that the record
+/// is known; a path that ends does nothing more).
+pub fn path_ended(st: &mut State) {
+    if logging(st) {
+        let log = sched_mut(st).and_then(|s| s.log.take());
+        if let Some(l) = log {
+            l.finish(&st.globals);
+        }
+    }
+}
+
+/// The running step ends (at a decision): its footprint joins its record, and the sleeping
+/// tasks that conflict with it wake (without sleep sets, the exclusions of the last
+/// decision are dropped).
+fn end_step(st: &mut State) {
+    let log = sched_mut(st).and_then(|s| s.log.take());
+    let fp = log.map(|l| l.finish(&st.globals));
+    if let Some(s) = sched_mut(st) {
+        match fp {
+            Some(fp) => por::wake(&mut s.sleep, &fp),
+            None => s.sleep.clear(),
+        }
+    }
+}
+
+/// A fresh decision: pruned if an equal state was met before, else a choice of task.
+fn fresh(st: &mut State, mode: ParMode, seen: &Seen) -> Act {
+    if met_before(st, mode, seen) {
+        return Act::Merged;
+    }
+    decide(st, mode)
 }
 
 /// `par_spawn(kind, k)` at `st.ip`: the next `k` instructions are the branches' calls, the
 /// one after them the join.
 pub fn spawn(st: &mut State, kind: Kind, k: usize, mode: ParMode, seen: &mut Seen) -> Act {
-    if st.sched.is_some() {
-        return Act::Unsupported("a `par`, `pursue` or `try-all` inside a branch of another is not supported yet");
-    }
     let mut parent = Pos::of(st);
     parent.ip = st.ip + 1 + k;
     let tasks = (0..k)
@@ -227,67 +407,100 @@ pub fn spawn(st: &mut State, kind: Kind, k: usize, mode: ParMode, seen: &mut See
             Task::Runnable(p)
         })
         .collect();
-    st.sched = Some(Arc::new(Sched {
-        kind,
-        parent,
-        base_depth: st.depth,
-        tasks,
-        current: 0,
-        flag: Flag::Normal,
-        finished: Vec::new(),
-    }));
-    if met_before(st, mode, seen) {
-        return Act::Merged;
+    let form = Form { kind, parent, base_depth: st.depth, tasks };
+    if st.sched.is_none() {
+        st.sched =
+            Some(Arc::new(Sched { root: form, current: Vec::new(), flag: Flag::Normal, sleep: Vec::new(), log: None }));
+        return fresh(st, mode, seen);
     }
-    decide(st, Vec::new(), mode)
+    if st.sched.as_ref().is_some_and(|s| s.nesting() >= MAX_NESTING) {
+        return Act::Unsupported("concurrent forms are nested too deeply");
+    }
+    // Inside a branch: the spawning step ends here, and the task becomes the nested form.
+    end_step(st);
+    let Some(s) = sched_mut(st) else {
+        return Act::Unsupported("internal: no scheduler");
+    };
+    let cur = s.current.clone();
+    match s.task_mut(&cur) {
+        Some(t @ Task::Running) => *t = Task::Nested(form),
+        _ => return Act::Unsupported("internal: the spawning task is not running"),
+    }
+    fresh(st, mode, seen)
 }
 
 /// Before a call of a plan function in a task: `perform` ends the task's step (a decision).
 pub fn at_call(st: &mut State, is_perform: bool, mode: ParMode, seen: &mut Seen) -> Act {
-    let s = sched_mut(st);
+    let Some(s) = sched_mut(st) else {
+        return Act::Proceed;
+    };
     match std::mem::replace(&mut s.flag, Flag::Normal) {
         Flag::Resume => Act::Proceed,
-        Flag::Deciding(ex) => decide(st, ex, mode),
+        Flag::Deciding => decide(st, mode),
         Flag::Normal if is_perform && mode != ParMode::One => {
             let pos = Pos::of(st);
-            let s = sched_mut(st);
-            let c = s.current;
-            s.tasks[c] = Task::Runnable(pos);
-            if met_before(st, mode, seen) {
-                return Act::Merged;
+            let Some(s) = sched_mut(st) else {
+                return Act::Proceed;
+            };
+            let cur = s.current.clone();
+            match s.task_mut(&cur) {
+                Some(t) => *t = Task::Runnable(pos),
+                None => return Act::Unsupported("internal: the running task is missing"),
             }
-            decide(st, Vec::new(), mode)
+            end_step(st);
+            fresh(st, mode, seen)
         }
         Flag::Normal => Act::Proceed,
     }
 }
 
-/// Picks the next task among the runnable ones not in `excluded`.
-fn decide(st: &mut State, excluded: Vec<usize>, mode: ParMode) -> Act {
-    let s = sched_mut(st);
-    let runnable: Vec<usize> =
-        (0..s.tasks.len()).filter(|i| matches!(s.tasks[*i], Task::Runnable(_)) && !excluded.contains(i)).collect();
-    let runnable = if mode == ParMode::One { runnable.into_iter().take(1).collect() } else { runnable };
-    let Some(&c) = runnable.first() else {
-        return Act::Unsupported("internal: no task of the concurrent form can run");
+/// Picks the next task among the runnable ones that do not sleep.
+fn decide(st: &mut State, mode: ParMode) -> Act {
+    let Some(s) = sched_mut(st) else {
+        return Act::Unsupported("internal: no scheduler");
     };
-    let other = runnable.get(1).map(|&d| {
-        let mut b = st.clone();
-        let bs = sched_mut(&mut b);
-        let mut ex = excluded.clone();
-        ex.push(c);
-        if let Task::Runnable(p) = bs.tasks[d].clone() {
-            p.restore(&mut b);
+    let mut cands: Vec<Vec<usize>> =
+        s.runnable().into_iter().filter(|p| !s.sleep.iter().any(|z| &z.task == p)).collect();
+    if mode == ParMode::One {
+        cands.truncate(1);
+    }
+    let Some(c) = cands.first().cloned() else {
+        // Every runnable task sleeps: its continuations were explored with the steps swapped.
+        return if s.sleep.is_empty() {
+            Act::Unsupported("internal: no task of the concurrent form can run")
+        } else {
+            Act::Merged
+        };
+    };
+    let (token, rec) = match mode.sleeps() {
+        true => {
+            let (t, r) = Token::new();
+            (Some(t), Some(r))
         }
-        sched_mut(&mut b).flag = Flag::Deciding(ex);
+        false => (None, None),
+    };
+    let other = cands.get(1).map(|d| {
+        let mut b = st.clone();
+        if let Some(bs) = sched_mut(&mut b) {
+            bs.sleep.push(Sleeper { task: c.clone(), rec });
+            bs.current = d.clone();
+            bs.flag = Flag::Deciding;
+            if let Some(Task::Runnable(p)) = bs.task_mut(d).cloned() {
+                p.restore(&mut b);
+            }
+        }
         Box::new(b)
     });
-    let s = sched_mut(st);
-    let Task::Runnable(p) = std::mem::replace(&mut s.tasks[c], Task::Running) else {
+    let globals = st.globals.clone();
+    let Some(s) = sched_mut(st) else {
+        return Act::Unsupported("internal: no scheduler");
+    };
+    let Some(Task::Runnable(p)) = s.task_mut(&c).map(|t| std::mem::replace(t, Task::Running)) else {
         return Act::Unsupported("internal: a scheduled task is not runnable");
     };
     s.current = c;
     s.flag = Flag::Resume;
+    s.log = token.map(|t| StepLog::new(t, &globals));
     p.restore(st);
     match other {
         Some(b) => Act::Fork(b),
@@ -315,24 +528,18 @@ enum JoinResult {
     AllFailed(Vec<Value>),
 }
 
-/// A task's branch function returned `v` (with `thrown` the throw in flight, if any). Either
-/// the form is complete (the parent resumes after the join, whose destination gets the
-/// result: returned as `Some`), or the next task is chosen.
-pub fn task_end(st: &mut State, outcome: Outcome, mode: ParMode, seen: &mut Seen) -> (Act, Option<Value>) {
-    let s = sched_mut(st);
-    let c = s.current;
-    s.tasks[c] = Task::Done(outcome.clone());
-    s.finished.push(c);
-    let done = |i: usize| match &s.tasks[i] {
+/// Whether `f` is complete now that one of its tasks ended with `outcome`.
+fn completion(f: &Form, outcome: &Outcome) -> Option<JoinResult> {
+    let done = |i: usize| match &f.tasks[i] {
         Task::Done(o) => Some(o.clone()),
         _ => None,
     };
-    let result = match (s.kind, &outcome) {
+    match (f.kind, outcome) {
         (Kind::Par | Kind::Pursue, Outcome::Thrown(t, v)) => Some(JoinResult::Thrown(t.clone(), v.clone())),
         (Kind::Pursue, Outcome::Value(v)) => Some(JoinResult::Value(v.clone())),
         (Kind::TryAll, Outcome::Value(v)) => Some(JoinResult::Value(v.clone())),
         (Kind::Par, Outcome::Value(_)) => {
-            if (0..s.tasks.len()).all(|i| done(i).is_some()) {
+            if (0..f.tasks.len()).all(|i| done(i).is_some()) {
                 match done(0) {
                     Some(Outcome::Value(v)) => Some(JoinResult::Value(v)),
                     _ => None,
@@ -342,7 +549,7 @@ pub fn task_end(st: &mut State, outcome: Outcome, mode: ParMode, seen: &mut Seen
             }
         }
         (Kind::TryAll, Outcome::Thrown(..)) => {
-            let all: Option<Vec<Value>> = (0..s.tasks.len())
+            let all: Option<Vec<Value>> = (0..f.tasks.len())
                 .map(|i| match done(i) {
                     Some(Outcome::Thrown(_, v)) => Some(v),
                     _ => None,
@@ -353,15 +560,45 @@ pub fn task_end(st: &mut State, outcome: Outcome, mode: ParMode, seen: &mut Seen
                 JoinResult::AllFailed(vs)
             })
         }
-    };
-    match result {
-        Some(r) => {
-            let parent = s.parent.clone();
-            st.sched = None;
-            parent.restore(st);
-            (Act::Switched, Some(join_value(&r)))
-        }
-        None if met_before(st, mode, seen) => (Act::Merged, None),
-        None => (decide(st, Vec::new(), mode), None),
     }
+}
+
+/// A task's branch function returned (with `outcome`). Either its form is complete (its
+/// spawner resumes after the join, whose destination gets the result: returned as `Some`),
+/// or the next task is chosen.
+pub fn task_end(st: &mut State, outcome: Outcome, mode: ParMode, seen: &mut Seen) -> (Act, Option<Value>) {
+    let Some(s) = sched_mut(st) else {
+        return (Act::Unsupported("internal: no scheduler"), None);
+    };
+    let cur = s.current.clone();
+    let Some((&last, up)) = cur.split_last() else {
+        return (Act::Unsupported("internal: no running task"), None);
+    };
+    let Some(form) = s.form_mut(up) else {
+        return (Act::Unsupported("internal: the running task's form is missing"), None);
+    };
+    form.tasks[last] = Task::Done(outcome.clone());
+    let Some(result) = completion(form, &outcome) else {
+        end_step(st);
+        return (fresh(st, mode, seen), None);
+    };
+    let parent = form.parent.clone();
+    // Ending a form disables its other tasks: the step conflicts with every other.
+    if let Some(l) = s.log.as_mut() {
+        l.ended_form = true;
+    }
+    if up.is_empty() {
+        end_step(st);
+        st.sched = None;
+    } else {
+        match s.task_mut(up) {
+            Some(t) => *t = Task::Running,
+            None => return (Act::Unsupported("internal: the spawning task is missing"), None),
+        }
+        s.current = up.to_vec();
+        // The spawner goes on within the same step (until its next decision).
+        s.sleep.clear();
+    }
+    parent.restore(st);
+    (Act::Switched, Some(join_value(&result)))
 }

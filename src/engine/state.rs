@@ -78,6 +78,24 @@ impl Env {
 }
 
 impl Env {
+    /// True if `n` has the same binding stack here and in `other` (the same nodes, or an
+    /// equal innermost value over the same rest): for a step's footprint (`por.rs`), a global
+    /// written and left as it was is not a change other tasks can see.
+    pub fn same_binding(&self, other: &Env, n: Name) -> bool {
+        match (self.0.get(&n), other.0.get(&n)) {
+            (None, None) => true,
+            (Some(a), Some(b)) => {
+                let same_rest = match (&a.0.next, &b.0.next) {
+                    (None, None) => true,
+                    (Some(x), Some(y)) => Arc::ptr_eq(&x.0, &y.0),
+                    _ => false,
+                };
+                Arc::ptr_eq(&a.0, &b.0) || (same_rest && super::por::same_value(&a.0.value, &b.0.value))
+            }
+            _ => false,
+        }
+    }
+
     /// Feeds every variable (sorted by name) with its whole binding stack to `h`: equal maps
     /// hash equally (for the scheduler's state fingerprints, `sched.rs`).
     pub fn hash_into(&self, h: &mut impl std::hash::Hasher) {
@@ -229,6 +247,11 @@ impl State {
         self.func.is_some() && self.env.has(n)
     }
 
+    /// True if `n` here names a global (the current frame does not bind it).
+    pub fn is_global(&self, n: Name) -> bool {
+        !self.frame_has(n)
+    }
+
     pub fn lookup(&self, n: Name) -> Option<&Value> {
         if self.frame_has(n) {
             self.env.get(n)
@@ -243,6 +266,7 @@ impl State {
         if self.frame_has(n) {
             self.env.set(n, v)
         } else if self.func.is_none() || self.globals.has(n) {
+            super::sched::note_write(self, n);
             self.globals.set(n, v)
         } else {
             self.env.set(n, v)
@@ -254,6 +278,7 @@ impl State {
         if self.func.is_some() {
             self.env.push(n, v)
         } else {
+            super::sched::note_write(self, n);
             self.globals.push(n, v)
         }
     }
@@ -263,6 +288,7 @@ impl State {
         if self.frame_has(n) {
             self.env.pop(n)
         } else {
+            super::sched::note_write(self, n);
             self.globals.pop(n)
         }
     }

@@ -32,6 +32,7 @@ impl<'a> Executor<'a> {
             self.error(st, ViolationKind::TypeError, "`par_spawn` needs its branch calls and join after it".into());
             return Flow::End;
         }
+        self.flush_reads(st);
         let act = sched::spawn(st, kind, k, self.par, &mut self.par_seen);
         self.sched_flow(st, act).unwrap_or(Flow::Stay)
     }
@@ -64,9 +65,11 @@ impl<'a> Executor<'a> {
             if st.globals.get(fl).and_then(|x| x.scalar()).and_then(|t| t.as_bool()) == Some(true) {
                 let get = |n| st.globals.get(n).cloned().unwrap_or_else(Value::nil);
                 outcome = Outcome::Thrown(get(tag), get(val));
+                crate::engine::sched::note_write(st, fl);
                 st.globals.set(fl, Value::bool(false));
             }
         }
+        self.flush_reads(st);
         let (act, joined) = crate::engine::sched::task_end(st, outcome, self.par, &mut self.par_seen);
         if let Some(r) = joined {
             // The parent is back at the join: its destination gets the result.
