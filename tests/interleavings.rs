@@ -296,3 +296,71 @@ fn special_bindings_and_branches_are_unsupported_never_verified() {
     let r = run(&text, ParMode::All);
     assert_eq!(r.verdict, Verdict::Verified, "{text}: {:?}", r.violations);
 }
+
+#[path = "common/por_oracle.rs"]
+mod oracle;
+
+/// Random small programs (2–3 branches of 1–3 steps, shared or disjoint globals, syms that
+/// fork inside steps, failures, every kind of form, one nested form in half of them): every
+/// reduction reaches exactly the outcomes (the form's value, the globals, the log) of the
+/// brute-force enumeration of every schedule and sym choice; unreduced, the paths are
+/// exactly its executions; reduced, never more.
+#[test]
+fn every_reduction_reaches_exactly_the_outcomes_of_every_schedule() {
+    let modes = [ParMode::All, ParMode::Sleep, ParMode::Matching, ParMode::Unreduced];
+    let mut fewer = [0u32; 4];
+    for seed in 0..36u64 {
+        let (kind, bs) = oracle::Gen::new(seed).program(seed % 2 == 1);
+        let (n, outs) = oracle::outcomes(kind, &bs);
+        let quoted: Vec<String> = outs.iter().map(oracle::quote).collect();
+        // One assertion per outcome, failing where it is reached (each is reported once, at
+        // its own place, and the path goes on), and one that no other outcome is.
+        let mut tail: String =
+            quoted.iter().enumerate().map(|(i, q)| format!("(assert (not (equal out {q})) () \"o{i}\") ")).collect();
+        let member = quoted.iter().map(|q| format!("(equal out {q})")).collect::<Vec<_>>().join(" ");
+        tail.push_str(&format!("(assert (or {member}) () \"other\")"));
+        let p = oracle::plan(kind, &bs, &format!("(progn {tail})"));
+        let prog = compile(&p);
+        let only = compile(&oracle::plan(kind, &bs, &format!("(assert (or {member}))")));
+        let mut paths = [0u64; 4];
+        for (m, mode) in modes.iter().enumerate() {
+            let r = engine::run(&prog, engine::Options::default().par(*mode), &CancelToken::new());
+            let reached: BTreeSet<String> = r.violations.iter().map(|v| v.message.clone()).collect();
+            let want: BTreeSet<String> = (0..quoted.len()).map(|i| format!("o{i}")).collect();
+            assert_eq!(reached, want, "{mode:?}: the outcomes reached: {p}\n{:?}", r.violations);
+            assert!(r.reason.is_none(), "{mode:?}: complete: {p}");
+            // No other outcome, and the paths explored.
+            let r = engine::run(&only, engine::Options::default().par(*mode), &CancelToken::new());
+            assert_eq!(r.verdict, Verdict::Verified, "{mode:?}: {p}");
+            paths[m] = r.paths;
+        }
+        assert_eq!(paths[3], n, "unreduced: one path per execution: {p}");
+        for m in 0..3 {
+            assert!(paths[m] <= n, "{:?}: {} paths of {n}: {p}", modes[m], paths[m]);
+            fewer[m] += u32::from(paths[m] < n);
+        }
+    }
+    // The reductions do reduce (on most of these programs).
+    assert!(fewer.iter().take(3).all(|&f| f >= 10), "{fewer:?}");
+}
+
+/// Branches on disjoint globals: one interleaving under sleep sets, whatever the sizes; as
+/// soon as they share a global, more (and the unreduced count is the multinomial).
+#[test]
+fn disjoint_branches_give_one_interleaving() {
+    let leaf = |g: usize, steps: usize| oracle::Branch::Leaf((0..steps).map(|_| vec![oracle::Op::Incr(g)]).collect());
+    for sizes in [[1, 1, 1], [2, 3, 1], [3, 3, 3]] {
+        let bs: Vec<_> = sizes.iter().enumerate().map(|(g, &s)| leaf(g, s)).collect();
+        let p = oracle::plan(oracle::Kind::Par, &bs, "out");
+        for mode in [ParMode::All, ParMode::Sleep] {
+            let r = run(&p, mode);
+            assert_eq!((r.verdict, r.paths), (Verdict::Verified, 1), "{mode:?}: {p}");
+        }
+        let (n, _) = oracle::outcomes(oracle::Kind::Par, &bs);
+        assert_eq!(run(&p, ParMode::Unreduced).paths, n, "{p}");
+        let mut shared = bs.clone();
+        shared[1] = leaf(0, sizes[1]);
+        let r = run(&oracle::plan(oracle::Kind::Par, &shared, "out"), ParMode::Sleep);
+        assert!(r.paths > 1, "{shared:?}");
+    }
+}
