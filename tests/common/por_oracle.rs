@@ -177,7 +177,7 @@ fn exec<'a>(w: World<'a>, ops: &[Op]) -> Vec<(World<'a>, bool)> {
 fn complete(kind: Kind, tasks: &[T]) -> Option<Option<usize>> {
     let done: Vec<Option<Option<usize>>> =
         tasks.iter().map(|t| if let T::Done(r) = t { Some(*r) } else { None }).collect();
-    let any_fail = done.iter().any(|d| *d == Some(None));
+    let any_fail = done.contains(&Some(None));
     let first_ok = done.iter().flatten().flatten().next().copied();
     let all = done.iter().all(|d| d.is_some());
     match kind {
@@ -190,7 +190,7 @@ fn complete(kind: Kind, tasks: &[T]) -> Option<Option<usize>> {
     }
 }
 
-fn task_at<'a, 'b>(ts: &'b mut Vec<T<'a>>, path: &[usize]) -> &'b mut T<'a> {
+fn task_at<'a, 'b>(ts: &'b mut [T<'a>], path: &[usize]) -> &'b mut T<'a> {
     let (first, rest) = path.split_first().expect("a path");
     let t = &mut ts[*first];
     if rest.is_empty() {
