@@ -382,15 +382,18 @@ fn parse_sizes(s: &str) -> Option<Vec<u32>> {
 
 /// `seecer table --case household`: both household plans over objects 1-4 and retry bound
 /// 1-3 (the kitchen fails as often as the plan retries), with every interleaving of `par`
-/// explored (`--par all`) and without the reduction: verdict, paths, time, interleavings
-/// pruned, and the paths without the reduction. A markdown table on stdout.
+/// explored (`--par all`: sleep sets and matching), with each reduction alone (`sleep`,
+/// `matching`) and without one: verdict, paths, time, interleavings pruned, and the paths
+/// and time of the others. A markdown table on stdout.
 fn cmd_household_table(timeout: f64) -> u8 {
     if !(timeout.is_finite() && timeout > 0.0) {
         eprintln!("seecer: error: --timeout must be a positive number of seconds");
         return 3;
     }
-    println!("| plan | objects | retries | verdict | paths | time (s) | interleavings pruned | paths unreduced | time unreduced (s) |");
-    println!("|---|---|---|---|---|---|---|---|---|");
+    println!(
+        "| plan | objects | retries | verdict | paths | time (s) | interleavings pruned | paths sleep | time sleep (s) | paths matching | time matching (s) | paths unreduced | time unreduced (s) |"
+    );
+    println!("|---|---|---|---|---|---|---|---|---|---|---|---|---|");
     for plan in ["set-table", "set-table-faulty"] {
         for n in 1..=4u32 {
             for r in 1..=3u32 {
@@ -411,12 +414,16 @@ fn cmd_household_table(timeout: f64) -> u8 {
                     (r, time)
                 };
                 let (a, ta) = cell(engine::sched::ParMode::All);
+                let (sl, ts) = cell(engine::sched::ParMode::Sleep);
+                let (m, tm) = cell(engine::sched::ParMode::Matching);
                 let (u, tu) = cell(engine::sched::ParMode::Unreduced);
                 println!(
-                    "| {plan} | {n} | {r} | {} | {} | {ta} | {} | {} | {tu} |",
+                    "| {plan} | {n} | {r} | {} | {} | {ta} | {} | {} | {ts} | {} | {tm} | {} | {tu} |",
                     a.verdict.as_str(),
                     a.paths,
                     a.stats.interleavings_pruned,
+                    sl.paths,
+                    m.paths,
                     u.paths
                 );
             }

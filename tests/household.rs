@@ -72,16 +72,22 @@ fn faulty_counterexample_replays_in_sbcl() {
 fn reduction_keeps_verdicts_with_fewer_paths() {
     for (plan, n) in [(SAFE, 2), (FAULTY, 2), (SAFE, 1)] {
         let s = sets(n, 1);
-        let reduced = run(plan, &s, ParMode::All);
         let full = run(plan, &s, ParMode::Unreduced);
-        assert_eq!(reduced.verdict, full.verdict, "{plan}");
         let locs = |r: &engine::RunResult| {
             let mut l: Vec<_> = r.violations.iter().map(|v| (v.kind, v.loc.line, v.message.clone())).collect();
             l.sort_by(|a, b| (a.1, &a.2).cmp(&(b.1, &b.2)));
             l
         };
-        assert_eq!(locs(&reduced), locs(&full), "{plan}");
-        assert!(reduced.paths < full.paths, "{plan}: {} vs {}", reduced.paths, full.paths);
-        assert!(reduced.stats.interleavings_pruned > 0, "{plan}");
+        let mut paths = Vec::new();
+        for mode in [ParMode::All, ParMode::Sleep, ParMode::Matching] {
+            let reduced = run(plan, &s, mode);
+            assert_eq!(reduced.verdict, full.verdict, "{plan} {mode:?}");
+            assert_eq!(locs(&reduced), locs(&full), "{plan} {mode:?}");
+            assert!(reduced.paths < full.paths, "{plan} {mode:?}: {} vs {}", reduced.paths, full.paths);
+            assert!(reduced.stats.interleavings_pruned > 0, "{plan} {mode:?}");
+            paths.push(reduced.paths);
+        }
+        // Sleep sets and matching together explore no more than either alone.
+        assert!(paths[0] <= paths[1] && paths[0] <= paths[2], "{plan}: {paths:?}");
     }
 }

@@ -1,12 +1,13 @@
 //! `--jobs`: the verdict, the path count and the set of violations (kind, place, message) are
 //! the same with one worker and with several, on every plan of `tests/cpl/` and
-//! `examples/cpl/`, every IPVL example, and the Wumpus plans; counterexamples found by several
+//! `examples/cpl/`, every IPVL example, the Wumpus plans and the household plans (for plans
+//! with `par`, the path count only under `--par matching`: see `concurrent`); counterexamples found by several
 //! workers still satisfy their violation's condition. (The SBCL suites also run under
 //! `SEECER_JOBS=2`, which replays every counterexample.)
 
 use seecer::cancel::CancelToken;
 use seecer::compile::{Compiler, Options as CompileOptions};
-use seecer::engine::{self, Options, RunResult};
+use seecer::engine::{self, sched::ParMode, Options, RunResult};
 use seecer::ipvl::Program;
 use std::collections::BTreeSet;
 use std::path::{Path, PathBuf};
@@ -23,7 +24,18 @@ fn compile(path: &Path, sets: &[String]) -> Option<Program> {
 }
 
 fn run(prog: &Program, jobs: usize, first: bool) -> RunResult {
-    engine::run(prog, Options::default().jobs(jobs).first(first).max_steps(2_000_000), &CancelToken::new())
+    run_par(prog, jobs, first, ParMode::All)
+}
+
+fn run_par(prog: &Program, jobs: usize, first: bool, par: ParMode) -> RunResult {
+    engine::run(prog, Options::default().jobs(jobs).first(first).max_steps(2_000_000).par(par), &CancelToken::new())
+}
+
+/// Does the program run a `par`, `pursue` or `try-all`? With sleep sets a sleeping task
+/// whose step is still running in another worker counts as conflicting (docs/cpl.md), so the
+/// number of paths may depend on the workers there; verdict and violations may not.
+fn concurrent(prog: &Program) -> bool {
+    prog.names.iter().any(|n| &**n == "par_spawn")
 }
 
 /// Verdict, paths, violations (kind, line, column, message), incomplete.
@@ -47,9 +59,28 @@ fn lisp_files(dir: &str) -> Vec<PathBuf> {
 
 fn compare(name: &str, prog: &Program, failures: &mut Vec<String>) {
     let one = run(prog, 1, false);
+    let par = concurrent(prog);
+    let sig = |r: &RunResult| {
+        let mut s = signature(r);
+        if par {
+            s.1 = 0;
+        }
+        s
+    };
+    if par {
+        // State matching alone shares one fingerprint set: there the paths agree too.
+        let (a, b) = (run_par(prog, 1, false, ParMode::Matching), run_par(prog, 2, false, ParMode::Matching));
+        if signature(&a) != signature(&b) {
+            failures.push(format!(
+                "{name}: --par matching: --jobs 1 {:?}\n  --jobs 2 {:?}",
+                signature(&a),
+                signature(&b)
+            ));
+        }
+    }
     for jobs in [2, 3] {
         let many = run(prog, jobs, false);
-        if signature(&one) != signature(&many) {
+        if sig(&one) != sig(&many) {
             failures.push(format!("{name}: --jobs 1 {:?}\n  --jobs {jobs} {:?}", signature(&one), signature(&many)));
         }
         for v in &many.violations {
@@ -111,6 +142,19 @@ fn wumpus_plans_give_the_same_results_on_any_number_of_workers() {
             let prog = compile(&p, &sets).expect("the Wumpus plans compile");
             compare(&format!("{plan} {size}×{size} {pits} pits"), &prog, &mut failures);
         }
+    }
+    assert!(failures.is_empty(), "{}", failures.join("\n"));
+}
+
+#[test]
+fn household_plans_give_the_same_results_on_any_number_of_workers() {
+    let mut failures = Vec::new();
+    for plan in ["set-table", "set-table-faulty"] {
+        let p = Path::new(env!("CARGO_MANIFEST_DIR")).join(format!("examples/household/{plan}.lisp"));
+        let sets = ["objects=2", "retries=1", "max-failures=1"].map(String::from);
+        let Some(prog) = compile(&p, &sets) else { panic!("{plan} compiles") };
+        assert!(concurrent(&prog), "{plan} uses par");
+        compare(plan, &prog, &mut failures);
     }
     assert!(failures.is_empty(), "{}", failures.join("\n"));
 }
