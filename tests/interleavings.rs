@@ -305,43 +305,78 @@ mod oracle;
 /// reduction reaches exactly the outcomes (the form's value, the globals, the log) of the
 /// brute-force enumeration of every schedule and sym choice; unreduced, the paths are
 /// exactly its executions; reduced, never more.
+/// Checks that every reduction mode reaches exactly the brute-force outcomes of the program
+/// (and, unreduced, one path per execution); returns the paths of each mode.
+fn check_outcomes(kind: oracle::Kind, bs: &[oracle::Branch]) -> [u64; 4] {
+    let modes = [ParMode::All, ParMode::Sleep, ParMode::Matching, ParMode::Unreduced];
+    let (n, outs) = oracle::outcomes(kind, bs);
+    let quoted: Vec<String> = outs.iter().map(oracle::quote).collect();
+    // One assertion per outcome, failing where it is reached (each is reported once, at its
+    // own place, and the path goes on), and one that no other outcome is.
+    let mut tail: String =
+        quoted.iter().enumerate().map(|(i, q)| format!("(assert (not (equal out {q})) () \"o{i}\") ")).collect();
+    let member = quoted.iter().map(|q| format!("(equal out {q})")).collect::<Vec<_>>().join(" ");
+    tail.push_str(&format!("(assert (or {member}) () \"other\")"));
+    let p = oracle::plan(kind, bs, &format!("(progn {tail})"));
+    let prog = compile(&p);
+    let only = compile(&oracle::plan(kind, bs, &format!("(assert (or {member}))")));
+    let mut paths = [0u64; 4];
+    for (m, mode) in modes.iter().enumerate() {
+        let r = engine::run(&prog, engine::Options::default().par(*mode), &CancelToken::new());
+        let reached: BTreeSet<String> = r.violations.iter().map(|v| v.message.clone()).collect();
+        let want: BTreeSet<String> = (0..quoted.len()).map(|i| format!("o{i}")).collect();
+        assert_eq!(reached, want, "{mode:?}: the outcomes reached: {p}\n{:?}", r.violations);
+        assert!(r.reason.is_none(), "{mode:?}: complete: {p}");
+        // No other outcome, and the paths explored.
+        let r = engine::run(&only, engine::Options::default().par(*mode), &CancelToken::new());
+        assert_eq!(r.verdict, Verdict::Verified, "{mode:?}: {p}");
+        paths[m] = r.paths;
+    }
+    assert_eq!(paths[3], n, "unreduced: one path per execution: {p}");
+    for m in 0..3 {
+        assert!(paths[m] <= n, "{:?}: {} paths of {n}: {p}", modes[m], paths[m]);
+    }
+    paths
+}
+
+/// Random small programs (2–3 branches of 1–3 steps, shared or disjoint globals, syms that
+/// fork inside steps, failures, every kind of form, one nested form in half of them): every
+/// reduction reaches exactly the outcomes (the form's value, the globals, the log) of the
+/// brute-force enumeration of every schedule and sym choice; unreduced, the paths are
+/// exactly its executions; reduced, never more. (Run locally also over 300 programs with a
+/// nested form each, seeds 100..400.)
 #[test]
 fn every_reduction_reaches_exactly_the_outcomes_of_every_schedule() {
-    let modes = [ParMode::All, ParMode::Sleep, ParMode::Matching, ParMode::Unreduced];
-    let mut fewer = [0u32; 4];
+    let mut fewer = [0u32; 3];
     for seed in 0..36u64 {
         let (kind, bs) = oracle::Gen::new(seed).program(seed % 2 == 1);
-        let (n, outs) = oracle::outcomes(kind, &bs);
-        let quoted: Vec<String> = outs.iter().map(oracle::quote).collect();
-        // One assertion per outcome, failing where it is reached (each is reported once, at
-        // its own place, and the path goes on), and one that no other outcome is.
-        let mut tail: String =
-            quoted.iter().enumerate().map(|(i, q)| format!("(assert (not (equal out {q})) () \"o{i}\") ")).collect();
-        let member = quoted.iter().map(|q| format!("(equal out {q})")).collect::<Vec<_>>().join(" ");
-        tail.push_str(&format!("(assert (or {member}) () \"other\")"));
-        let p = oracle::plan(kind, &bs, &format!("(progn {tail})"));
-        let prog = compile(&p);
-        let only = compile(&oracle::plan(kind, &bs, &format!("(assert (or {member}))")));
-        let mut paths = [0u64; 4];
-        for (m, mode) in modes.iter().enumerate() {
-            let r = engine::run(&prog, engine::Options::default().par(*mode), &CancelToken::new());
-            let reached: BTreeSet<String> = r.violations.iter().map(|v| v.message.clone()).collect();
-            let want: BTreeSet<String> = (0..quoted.len()).map(|i| format!("o{i}")).collect();
-            assert_eq!(reached, want, "{mode:?}: the outcomes reached: {p}\n{:?}", r.violations);
-            assert!(r.reason.is_none(), "{mode:?}: complete: {p}");
-            // No other outcome, and the paths explored.
-            let r = engine::run(&only, engine::Options::default().par(*mode), &CancelToken::new());
-            assert_eq!(r.verdict, Verdict::Verified, "{mode:?}: {p}");
-            paths[m] = r.paths;
-        }
-        assert_eq!(paths[3], n, "unreduced: one path per execution: {p}");
+        let (n, _) = oracle::outcomes(kind, &bs);
+        let paths = check_outcomes(kind, &bs);
         for m in 0..3 {
-            assert!(paths[m] <= n, "{:?}: {} paths of {n}: {p}", modes[m], paths[m]);
             fewer[m] += u32::from(paths[m] < n);
         }
     }
     // The reductions do reduce (on most of these programs).
-    assert!(fewer.iter().take(3).all(|&f| f >= 10), "{fewer:?}");
+    assert!(fewer.iter().all(|&f| f >= 10), "{fewer:?}");
+}
+
+/// The program (from the random test over nested forms) on which sleep sets lost outcomes
+/// while the end of a nested task counted only its own globals: the spawner's code after the
+/// nested `par` (`(setf *g1* 2)`) runs within whichever child's end completes it.
+#[test]
+fn a_nested_forms_completion_is_not_reordered_away() {
+    use oracle::{Branch::*, Op::*};
+    let bs = vec![
+        Leaf(vec![vec![Incr(2), Log(0)], vec![]]),
+        Leaf(vec![vec![Copy(1, 1), Set(0, 1)], vec![Set(2, 0), Incr(2)], vec![]]),
+        Nested {
+            pre: vec![],
+            kind: oracle::Kind::Par,
+            branches: vec![Leaf(vec![vec![]]), Leaf(vec![vec![Log(2)], vec![Copy(0, 1)], vec![Incr(1), Incr(2)]])],
+            post: vec![Set(1, 2)],
+        },
+    ];
+    check_outcomes(oracle::Kind::TryAll, &bs);
 }
 
 /// Branches on disjoint globals: one interleaving under sleep sets, whatever the sizes; as

@@ -578,11 +578,22 @@ pub fn task_end(st: &mut State, outcome: Outcome, mode: ParMode, seen: &mut Seen
         return (Act::Unsupported("internal: the running task's form is missing"), None);
     };
     form.tasks[last] = Task::Done(outcome.clone());
-    let Some(result) = completion(form, &outcome) else {
+    let result = completion(form, &outcome);
+    let parent = form.parent.clone();
+    // A nested task's end conflicts with every step: whether it completes its form (and its
+    // spawner goes on, within this step, with steps other tasks may conflict with) depends
+    // on the order of its siblings' ends, so the footprint recorded in one order would not
+    // cover the other. (At the outermost form that order does not matter: a completing end
+    // leaves no task to run, and every order reaches the same state at the join.)
+    if !up.is_empty() {
+        if let Some(l) = s.log.as_mut() {
+            l.ended_form = true;
+        }
+    }
+    let Some(result) = result else {
         end_step(st);
         return (fresh(st, mode, seen), None);
     };
-    let parent = form.parent.clone();
     // Ending a form disables its other tasks: the step conflicts with every other.
     if let Some(l) = s.log.as_mut() {
         l.ended_form = true;
