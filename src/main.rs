@@ -52,9 +52,9 @@ struct RunArgs {
     #[arg(long, value_name = "N")]
     jobs: Option<usize>,
     /// Branches of `par`, `pursue`, `try-all`: every interleaving of their `perform` steps
-    /// (all) or textual order (one).
-    /// (all-unreduced: every interleaving, without merging equal states; to measure).
-    #[arg(long, value_parser = ["all", "one", "all-unreduced"], default_value = "all")]
+    /// (all: reduced by sleep sets and state matching) or textual order (one); to measure
+    /// the reduction: sleep (sleep sets only), matching (state matching only), all-unreduced.
+    #[arg(long, value_parser = ["all", "sleep", "matching", "all-unreduced", "one"], default_value = "all")]
     par: String,
 }
 
@@ -258,11 +258,7 @@ fn options(args: &RunArgs) -> Result<Options, String> {
         .strategy(if args.strategy == "bfs" { Strategy::Bfs } else { Strategy::Dfs })
         .solver_layers(layers)
         .jobs(args.jobs.unwrap_or_else(engine::default_jobs))
-        .par(match args.par.as_str() {
-            "one" => engine::sched::ParMode::One,
-            "all-unreduced" => engine::sched::ParMode::Unreduced,
-            _ => engine::sched::ParMode::All,
-        })
+        .par(engine::sched::ParMode::parse(&args.par).unwrap_or_default())
         .progress(progress))
 }
 
@@ -386,15 +382,18 @@ fn parse_sizes(s: &str) -> Option<Vec<u32>> {
 
 /// `seecer table --case household`: both household plans over objects 1-4 and retry bound
 /// 1-3 (the kitchen fails as often as the plan retries), with every interleaving of `par`
-/// explored (`--par all`) and without the reduction: verdict, paths, time, interleavings
-/// pruned, and the paths without the reduction. A markdown table on stdout.
+/// explored (`--par all`: sleep sets and matching), with each reduction alone (`sleep`,
+/// `matching`) and without one: verdict, paths, time, interleavings pruned, and the paths
+/// and time of the others. A markdown table on stdout.
 fn cmd_household_table(timeout: f64) -> u8 {
     if !(timeout.is_finite() && timeout > 0.0) {
         eprintln!("seecer: error: --timeout must be a positive number of seconds");
         return 3;
     }
-    println!("| plan | objects | retries | verdict | paths | time (s) | interleavings pruned | paths unreduced | time unreduced (s) |");
-    println!("|---|---|---|---|---|---|---|---|---|");
+    println!(
+        "| plan | objects | retries | verdict | paths | time (s) | interleavings pruned | paths sleep | time sleep (s) | paths matching | time matching (s) | paths unreduced | time unreduced (s) |"
+    );
+    println!("|---|---|---|---|---|---|---|---|---|---|---|---|---|");
     for plan in ["set-table", "set-table-faulty"] {
         for n in 1..=4u32 {
             for r in 1..=3u32 {
@@ -415,12 +414,16 @@ fn cmd_household_table(timeout: f64) -> u8 {
                     (r, time)
                 };
                 let (a, ta) = cell(engine::sched::ParMode::All);
+                let (sl, ts) = cell(engine::sched::ParMode::Sleep);
+                let (m, tm) = cell(engine::sched::ParMode::Matching);
                 let (u, tu) = cell(engine::sched::ParMode::Unreduced);
                 println!(
-                    "| {plan} | {n} | {r} | {} | {} | {ta} | {} | {} | {tu} |",
+                    "| {plan} | {n} | {r} | {} | {} | {ta} | {} | {} | {ts} | {} | {tm} | {} | {tu} |",
                     a.verdict.as_str(),
                     a.paths,
                     a.stats.interleavings_pruned,
+                    sl.paths,
+                    m.paths,
                     u.paths
                 );
             }
