@@ -138,9 +138,12 @@ impl Executor<'_> {
                 );
             }
             "list" => Value::list(args.to_vec()),
+            // A quoted literal's list (the compiler's `quote`): its cells are the literal's.
+            "quote_list" => Value::literal_list(args.to_vec()),
+            // One new cell in front of the tail's (shared, as in Lisp).
             "cons" => {
                 let [a, b] = self.arity(st, name, args)?;
-                let Some(rest) = b.list_items() else {
+                let (Some(rest), Some(cells)) = (b.list_items(), b.list_cells()) else {
                     return self.fail(
                         st,
                         ViolationKind::Unsupported,
@@ -150,15 +153,18 @@ impl Executor<'_> {
                 let mut v = Vec::with_capacity(rest.len() + 1);
                 v.push(a.clone());
                 v.extend_from_slice(rest);
-                Value::list(v)
+                let mut c = super::cells::fresh(1, false);
+                c.extend_from_slice(cells);
+                Value::list_of(v, c)
             }
             "car" | "cdr" => {
                 let [l] = self.arity(st, name, args)?;
                 let items = self.list_arg(st, name, l)?;
-                match (name, items.first()) {
-                    (_, None) => Value::nil(),
-                    ("car", Some(x)) => x.clone(),
-                    _ => Value::list(items[1..].to_vec()),
+                match (name, items.first(), l) {
+                    (_, None, _) => Value::nil(),
+                    ("car", Some(x), _) => x.clone(),
+                    (_, _, Value::List(l)) => Value::list_of(l[1..].to_vec(), l.cells()[1..].to_vec()),
+                    _ => Value::nil(),
                 }
             }
             "nth" => {
@@ -167,6 +173,8 @@ impl Executor<'_> {
                 let items = self.list_arg(st, name, l)?;
                 items.get(i).cloned().unwrap_or_else(Value::nil)
             }
+            // `(setf (nth i l) x)`: the `i`-th cell's car, in every list of the state that holds
+            // it (`cells::write_car`); the value is `x`, as `setf`'s.
             "set_nth" => {
                 // An optional fourth argument names the place as the plan wrote it (`car`, `nth`).
                 let (args, place) = match args {
@@ -178,8 +186,8 @@ impl Executor<'_> {
                 };
                 let [i, l, x] = self.arity(st, name, args)?;
                 let i = self.index_arg(st, name, i)?;
-                let mut items = self.list_arg(st, name, l)?.to_vec();
-                if i >= items.len() {
+                let items = self.list_arg(st, name, l)?;
+                let Some(&cell) = l.list_cells().and_then(|c| c.get(i)) else {
                     // Lisp sets the car of the `i`th tail, which is nil: a type error.
                     return self.fail(
                         st,
@@ -189,9 +197,28 @@ impl Executor<'_> {
                             items.len()
                         ),
                     );
+                };
+                match super::cells::write_car(st, cell, x) {
+                    Ok(()) => x.clone(),
+                    Err(super::cells::WriteError::Literal) => {
+                        return self.fail(
+                            st,
+                            ViolationKind::Unsupported,
+                            format!(
+                                "`(setf {place})` of a quoted literal list: modifying a literal is undefined in Lisp"
+                            ),
+                        )
+                    }
+                    Err(super::cells::WriteError::Circular) => {
+                        return self.fail(
+                            st,
+                            ViolationKind::Unsupported,
+                            format!(
+                                "`(setf {place})` would make a list contain itself: circular lists are not supported"
+                            ),
+                        )
+                    }
                 }
-                items[i] = x.clone();
-                Value::list(items)
             }
             "length" => {
                 let [l] = self.arity(st, name, args)?;
@@ -201,10 +228,13 @@ impl Executor<'_> {
                 let items = self.list_arg(st, name, l)?;
                 Value::Scalar(Term::int(items.len()))
             }
+            // Copies every argument but the last, whose cells the result shares (as in Lisp).
             "append" => {
                 let mut out = Vec::new();
+                let mut cells = Vec::new();
                 for (i, a) in args.iter().enumerate() {
-                    if i + 1 == args.len() && a.list_items().is_none() {
+                    let last = i + 1 == args.len();
+                    if last && a.list_items().is_none() {
                         // Lisp's `(append '(1) 2)` is the dotted list `(1 . 2)`, no error.
                         return self.fail(
                             st,
@@ -212,9 +242,14 @@ impl Executor<'_> {
                             format!("`append` onto a {} (dotted lists are not supported)", a.type_name()),
                         );
                     }
-                    out.extend_from_slice(self.list_arg(st, name, a)?);
+                    let items = self.list_arg(st, name, a)?;
+                    out.extend_from_slice(items);
+                    match (last, a.list_cells()) {
+                        (true, Some(c)) => cells.extend_from_slice(c),
+                        _ => cells.extend(super::cells::fresh(items.len(), false)),
+                    }
                 }
-                Value::list(out)
+                Value::list_of(out, cells)
             }
             "reverse" => {
                 let [l] = self.arity(st, name, args)?;
@@ -222,9 +257,12 @@ impl Executor<'_> {
                 items.reverse();
                 Value::list(items)
             }
-            // `eq`/`eql`: identity. seecer's lists, strings and designators are values, so when
-            // both sides are such objects with possibly equal contents the answer depends on
-            // identity, which is not modelled (the same object, by sharing, is identical).
+            // `eq`/`eql`: identity. Lists are the same object iff their first cells are (cells
+            // are allocated as Lisp allocates conses, `cells.rs`); two distinct literals may be
+            // one object (Lisp may coalesce constants), so their `eql` is decided only where
+            // their contents differ. Strings and designators are values: when both sides are
+            // such objects with possibly equal contents the answer depends on identity, which
+            // is not modelled for them (the same object, by sharing, is identical).
             "eql" => {
                 let [a, b] = self.arity(st, name, args)?;
                 let object = |v: &Value| match v {
@@ -232,11 +270,17 @@ impl Executor<'_> {
                     Value::Scalar(t) => t.sort() == Sort::Str,
                     Value::Symbol(_) => false,
                 };
-                let same = match (a, b) {
-                    (Value::List(x), Value::List(y)) => Arc::ptr_eq(x, y),
-                    (Value::Desig(x), Value::Desig(y)) => Arc::ptr_eq(x, y),
-                    _ => false,
+                let (same, known) = match (a, b) {
+                    (Value::List(x), Value::List(y)) => {
+                        let same = x.head() == y.head();
+                        (same, same || !x.head().is_literal() || !y.head().is_literal())
+                    }
+                    (Value::Desig(x), Value::Desig(y)) => (Arc::ptr_eq(x, y), false),
+                    _ => (false, false),
                 };
+                if known {
+                    return Some(Value::bool(same));
+                }
                 let e = equal(a, b);
                 // Numbers: an int is never `eql` to a float, but is to an integer-valued ratio
                 // (`(/ 4 2)`), and a float is never `eql` to a ratio; seecer's exact reals do
@@ -252,14 +296,16 @@ impl Executor<'_> {
                     );
                 }
                 if object(a) && object(b) && !same && e.as_bool() != Some(false) {
-                    return self.fail(
-                        st,
-                        ViolationKind::Unsupported,
-                        format!(
-                            "`eql` of two {}s: seecer does not model the identity of lists, strings and designators",
+                    let what = match a {
+                        Value::List(_) => {
+                            "two literal lists: seecer does not model whether Lisp coalesced them".to_string()
+                        }
+                        _ => format!(
+                            "two {}s: seecer does not model the identity of strings and designators",
                             a.type_name()
                         ),
-                    );
+                    };
+                    return self.fail(st, ViolationKind::Unsupported, format!("`eql` of {what}"));
                 }
                 Value::Scalar(if same { Term::bool(true) } else { e })
             }

@@ -819,7 +819,7 @@ pub fn concretize(v: &Value, m: &Model) -> Value {
             None => v.clone(),
         },
         Value::Symbol(_) => v.clone(),
-        Value::List(l) => Value::List(l.iter().map(|x| concretize(x, m)).collect()),
+        Value::List(l) => Value::List(l.with_items(l.iter().map(|x| concretize(x, m)).collect())),
         Value::Desig(d) => Value::Desig(Arc::new(super::value::Designator {
             kind: d.kind.clone(),
             props: d.props.iter().map(|(k, x)| (k.clone(), concretize(x, m))).collect(),

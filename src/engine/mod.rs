@@ -6,6 +6,7 @@
 //! does no I/O (progress goes to a callback).
 
 mod builtins;
+pub mod cells;
 mod diagnostic;
 pub mod format;
 pub use builtins::{format_string, BUILTINS};

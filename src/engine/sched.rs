@@ -31,6 +31,7 @@
 //! (CRAM evaporates them) and the join re-raises it; `try-all` waits for a success.
 //! Nested concurrent forms inside a branch are reported `unsupported`.
 
+use super::cells::CellNames;
 use super::state::{Env, Frames, State};
 use super::value::Value;
 use crate::ipvl::FuncId;
@@ -146,21 +147,23 @@ pub enum Act {
 /// does not depend on the number of workers).
 pub type Seen = std::sync::Arc<parking_lot::Mutex<rustc_hash::FxHashSet<(u64, u64)>>>;
 
-fn hash_pos(p: &Pos, h: &mut impl std::hash::Hasher) {
+fn hash_pos(p: &Pos, h: &mut impl std::hash::Hasher, cells: &mut CellNames) {
     use std::hash::Hash;
     (p.func, p.ip, p.depth).hash(h);
-    p.env.hash_into(h);
+    p.env.hash_into(h, cells);
     for f in p.frames.iter() {
         (f.func, f.call_ip).hash(h);
-        f.env.hash_into(h);
+        f.env.hash_into(h, cells);
     }
 }
 
 fn hash_state(st: &State, h: &mut impl std::hash::Hasher) {
     use super::value::hash_value;
     use std::hash::Hash;
-    hash_pos(&Pos::of(st), h);
-    st.globals.hash_into(h);
+    // Cells by first occurrence over the whole state: the same aliasing, the same hash.
+    let cells = &mut CellNames::default();
+    hash_pos(&Pos::of(st), h, cells);
+    st.globals.hash_into(h, cells);
     // By structure, not id: an equal condition rebuilt after its terms were dropped has new
     // ids, and whether they were dropped depends on what else (another worker) holds them.
     let mut memo = rustc_hash::FxHashMap::default();
@@ -173,22 +176,22 @@ fn hash_state(st: &State, h: &mut impl std::hash::Hasher) {
     syms.hash(h);
     if let Some(s) = &st.sched {
         (s.kind as u8, s.base_depth, s.current, s.tasks.len()).hash(h);
-        hash_pos(&s.parent, h);
+        hash_pos(&s.parent, h, cells);
         for t in &s.tasks {
             match t {
                 Task::Runnable(p) => {
                     0u8.hash(h);
-                    hash_pos(p, h);
+                    hash_pos(p, h, cells);
                 }
                 Task::Running => 1u8.hash(h),
                 Task::Done(Outcome::Value(v)) => {
                     2u8.hash(h);
-                    hash_value(v, h);
+                    hash_value(v, h, cells);
                 }
                 Task::Done(Outcome::Thrown(t, v)) => {
                     3u8.hash(h);
-                    hash_value(t, h);
-                    hash_value(v, h);
+                    hash_value(t, h, cells);
+                    hash_value(v, h, cells);
                 }
             }
         }
@@ -301,7 +304,7 @@ fn decide(st: &mut State, excluded: Vec<usize>, mode: ParMode) -> Act {
 /// `(mapcar #'result failed-tasks)`, whatever order they failed in).
 fn join_value(r: &JoinResult) -> Value {
     let sym = |s: &str| Value::Symbol(Arc::from(s));
-    let list = |v: Vec<Value>| if v.is_empty() { Value::nil() } else { Value::List(Arc::from(v)) };
+    let list = Value::list;
     match r {
         JoinResult::Value(v) => list(vec![Value::nil(), v.clone(), Value::nil()]),
         JoinResult::Thrown(t, v) => list(vec![Value::bool(true), t.clone(), v.clone()]),

@@ -80,7 +80,7 @@ impl Env {
 impl Env {
     /// Feeds every variable (sorted by name) with its whole binding stack to `h`: equal maps
     /// hash equally (for the scheduler's state fingerprints, `sched.rs`).
-    pub fn hash_into(&self, h: &mut impl std::hash::Hasher) {
+    pub fn hash_into(&self, h: &mut impl std::hash::Hasher, cells: &mut super::cells::CellNames) {
         use std::hash::Hash;
         let mut names: Vec<Name> = self.0.keys().copied().collect();
         names.sort_by_key(|n| n.0);
@@ -88,11 +88,42 @@ impl Env {
             n.0.hash(h);
             let mut b = self.0.get(&n);
             while let Some(x) = b {
-                super::value::hash_value(&x.0.value, h);
+                super::value::hash_value(&x.0.value, h, cells);
                 b = x.0.next.as_ref();
             }
             u32::MAX.hash(h);
         }
+    }
+}
+
+impl Env {
+    /// Replaces every value, shadowed bindings' too, that `f` gives a new one for (a
+    /// destructive list write, `cells::write_car`); false if none changed.
+    pub fn rewrite(&mut self, f: &mut impl FnMut(&Value) -> Option<Value>) -> bool {
+        let mut changed = Vec::new();
+        for (n, b) in self.0.iter() {
+            let mut vals = Vec::new();
+            let mut any = false;
+            let mut cur = Some(b);
+            while let Some(x) = cur {
+                let nv = f(&x.0.value);
+                any |= nv.is_some();
+                vals.push(nv.unwrap_or_else(|| x.0.value.clone()));
+                cur = x.0.next.as_ref();
+            }
+            if any {
+                let mut next = None;
+                for v in vals.into_iter().rev() {
+                    next = Some(Binding::new(v, next));
+                }
+                changed.extend(next.map(|b| (*n, b)));
+            }
+        }
+        let any = !changed.is_empty();
+        for (n, b) in changed {
+            self.0.insert(n, b);
+        }
+        any
     }
 }
 
@@ -167,6 +198,23 @@ impl Frames {
     pub fn pop(&self) -> Option<(Frame, Frames)> {
         self.0.as_ref().map(|n| (n.0.clone(), n.1.clone()))
     }
+    /// Rewrites every frame's variables with `f` (see [`Env::rewrite`]); the stack is
+    /// rebuilt only if a frame changed.
+    pub fn rewrite(&mut self, f: &mut impl FnMut(&Value) -> Option<Value>) {
+        let mut frames: Vec<Frame> = self.iter().cloned().collect();
+        let mut any = false;
+        for fr in &mut frames {
+            any |= fr.env.rewrite(f);
+        }
+        if any {
+            let mut out = Frames::default();
+            for fr in frames.into_iter().rev() {
+                out = out.push(fr);
+            }
+            *self = out;
+        }
+    }
+
     pub fn iter(&self) -> impl Iterator<Item = &Frame> {
         let mut cur = &self.0;
         std::iter::from_fn(move || {

@@ -4,6 +4,10 @@
 //!
 //! Lisp's `nil` is the Boolean `false`, and it is also the empty list: a `List` is never
 //! empty, list operations take `false` for the empty list and return it.
+//!
+//! A list is its elements and, in parallel, the identities of its cons cells
+//! ([`super::cells`]): two list values holding one cell are views of the same Lisp object,
+//! so a destructive write is seen through both.
 
 use crate::term::{Sort, Term};
 use std::fmt;
@@ -16,8 +20,57 @@ pub enum Value {
     /// A Lisp symbol, by its (upper-case) name; keywords keep their colon (`:TYPE`).
     Symbol(Arc<str>),
     /// A non-empty proper list.
-    List(Arc<[Value]>),
+    List(List),
     Desig(Arc<Designator>),
+}
+
+/// A non-empty proper list: its elements and the identity of each of its cons cells (the
+/// `i`-th cell holds element `i`; its cdr is cell `i + 1`). One allocation, shared by clones.
+#[derive(Clone, Debug)]
+pub struct List(Arc<ListData>);
+
+#[derive(Debug)]
+pub struct ListData {
+    items: Vec<Value>,
+    cells: Vec<Cell>,
+}
+
+/// The identity of a cons cell (see [`super::cells`]).
+pub use super::cells::Cell;
+
+impl List {
+    /// A list of `items` with the given cells (`cells.len() == items.len()`, non-empty).
+    pub(super) fn from_parts(items: Vec<Value>, cells: Vec<Cell>) -> List {
+        debug_assert_eq!(items.len(), cells.len());
+        debug_assert!(!items.is_empty());
+        List(Arc::new(ListData { items, cells }))
+    }
+    /// The cells, in order.
+    pub fn cells(&self) -> &[Cell] {
+        &self.0.cells
+    }
+    /// The first cell: the list's identity.
+    pub fn head(&self) -> Cell {
+        self.0.cells[0]
+    }
+    /// Same allocation (then certainly the same cells).
+    pub fn ptr_eq(&self, o: &List) -> bool {
+        Arc::ptr_eq(&self.0, &o.0)
+    }
+    pub(super) fn addr(&self) -> usize {
+        Arc::as_ptr(&self.0) as usize
+    }
+    /// The same cells with other elements (`items.len()` must be the list's length).
+    pub(super) fn with_items(&self, items: Vec<Value>) -> List {
+        List::from_parts(items, self.0.cells.clone())
+    }
+}
+
+impl std::ops::Deref for List {
+    type Target = [Value];
+    fn deref(&self) -> &[Value] {
+        &self.0.items
+    }
 }
 
 /// A CRAM designator: a kind (`action`, `location`, …) and properties in order.
@@ -86,34 +139,65 @@ impl Value {
         }
     }
 
-    /// A list value from elements (`false` when empty).
+    /// A list value of freshly allocated cells (`false` when empty).
     pub fn list(items: Vec<Value>) -> Value {
         if items.is_empty() {
             Value::nil()
         } else {
-            Value::List(items.into())
+            let cells = super::cells::fresh(items.len(), false);
+            Value::List(List::from_parts(items, cells))
+        }
+    }
+
+    /// A list of cells a quoted literal owns (`false` when empty): writing one is
+    /// `unsupported`, and identity with another literal is not decided (Lisp may coalesce).
+    pub fn literal_list(items: Vec<Value>) -> Value {
+        if items.is_empty() {
+            Value::nil()
+        } else {
+            let cells = super::cells::fresh(items.len(), true);
+            Value::List(List::from_parts(items, cells))
+        }
+    }
+
+    /// The cells of a list (`false`: none); `None` if not a list.
+    pub fn list_cells(&self) -> Option<&[Cell]> {
+        match self {
+            Value::List(l) => Some(l.cells()),
+            Value::Scalar(t) if t.as_bool() == Some(false) => Some(&[]),
+            _ => None,
+        }
+    }
+
+    /// A list from elements and their cells (`false` when empty).
+    pub fn list_of(items: Vec<Value>, cells: Vec<Cell>) -> Value {
+        if items.is_empty() {
+            Value::nil()
+        } else {
+            Value::List(List::from_parts(items, cells))
         }
     }
 }
 
-/// The empty list that a dropped list's place is taken by (shared, so taking costs no
+/// The empty list data that a dropped list's place is taken by (shared, so taking costs no
 /// allocation).
-static HOLLOW: std::sync::LazyLock<Arc<[Value]>> = std::sync::LazyLock::new(|| Arc::from(Vec::new()));
+static HOLLOW: std::sync::LazyLock<Arc<ListData>> =
+    std::sync::LazyLock::new(|| Arc::new(ListData { items: Vec::new(), cells: Vec::new() }));
 
 /// Nested lists (`(setq l (list l))` in a loop) are dropped with a worklist, not by a recursion
 /// as deep as the nesting: a list held only here is emptied into the worklist first.
 impl Drop for Value {
     fn drop(&mut self) {
-        let mut todo: Vec<Arc<[Value]>> = Vec::new();
-        let take = |v: &mut Value, todo: &mut Vec<Arc<[Value]>>| match v {
-            Value::List(l) if Arc::strong_count(l) == 1 && !l.is_empty() => {
+        let mut todo: Vec<Arc<ListData>> = Vec::new();
+        let take = |v: &mut Value, todo: &mut Vec<Arc<ListData>>| match v {
+            Value::List(List(l)) if Arc::strong_count(l) == 1 && !l.items.is_empty() => {
                 todo.push(std::mem::replace(l, HOLLOW.clone()));
             }
             Value::Desig(d) => {
                 if let Some(d) = Arc::get_mut(d) {
                     for (_, x) in d.props.iter_mut() {
-                        if let Value::List(l) = x {
-                            if Arc::strong_count(l) == 1 && !l.is_empty() {
+                        if let Value::List(List(l)) = x {
+                            if Arc::strong_count(l) == 1 && !l.items.is_empty() {
                                 todo.push(std::mem::replace(l, HOLLOW.clone()));
                             }
                         }
@@ -124,8 +208,8 @@ impl Drop for Value {
         };
         take(self, &mut todo);
         while let Some(mut l) = todo.pop() {
-            if let Some(items) = Arc::get_mut(&mut l) {
-                for x in items.iter_mut() {
+            if let Some(data) = Arc::get_mut(&mut l) {
+                for x in data.items.iter_mut() {
                     take(x, &mut todo);
                 }
             }
@@ -157,6 +241,10 @@ pub fn equal(a: &Value, b: &Value) -> Term {
             (Value::List(x), Value::List(y)) => {
                 if x.len() != y.len() {
                     return Term::bool(false);
+                }
+                if x.head() == y.head() {
+                    // One object (a shared cell has the same cdr chain and cars).
+                    continue;
                 }
                 todo.extend(x.iter().zip(y.iter()).rev());
                 continue;
@@ -243,7 +331,12 @@ impl fmt::Display for Value {
 /// gets a new id), a symbolic term by its id (the state holds it, so it is stable while the
 /// state lives; an equal term with another id only hashes differently, which is safe for the
 /// scheduler's state matching). Nested lists are walked with an explicit stack.
-pub fn hash_value(v: &Value, h: &mut impl std::hash::Hasher) {
+///
+/// Cells are hashed by `names`, their order of first occurrence over everything hashed with
+/// it (one `CellNames` per state): states with the same aliasing structure hash equally
+/// whatever the cells' ids, states where other lists share cells do not. A cell met before
+/// ends its list's hashing: the rest of the list (cells and elements) was hashed then.
+pub fn hash_value(v: &Value, h: &mut impl std::hash::Hasher, names: &mut super::cells::CellNames) {
     use std::hash::Hash;
     let mut memo = rustc_hash::FxHashMap::default();
     let mut todo = vec![v];
@@ -256,7 +349,16 @@ pub fn hash_value(v: &Value, h: &mut impl std::hash::Hasher) {
             Value::Symbol(s) => (1u8, &**s).hash(h),
             Value::List(xs) => {
                 (2u8, xs.len()).hash(h);
-                todo.extend(xs.iter().rev());
+                let mut fresh = xs.len();
+                for (i, c) in xs.cells().iter().enumerate() {
+                    let (name, new) = names.name(*c);
+                    (name, c.is_literal()).hash(h);
+                    if !new {
+                        fresh = i;
+                        break;
+                    }
+                }
+                todo.extend(xs[..fresh].iter().rev());
             }
             Value::Desig(d) => {
                 (3u8, &*d.kind, d.props.len()).hash(h);

@@ -7,6 +7,7 @@ pub const BUILTINS: &[&str] = &[
     "truthy",
     "null",
     "list",
+    "quote_list",
     "cons",
     "car",
     "cdr",

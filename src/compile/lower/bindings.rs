@@ -6,12 +6,11 @@ use crate::syntax::ast::{AstForm, Let};
 /// A place whose subforms are evaluated (see [`Lower::place`]).
 pub(super) enum Place {
     Var(Form),
-    /// Element `index` (evaluated) of the list in variable `target`, whose value (read after
-    /// the index, as SBCL does) is in `list`; `head` the accessor.
+    /// Element `index` (evaluated) of the list `list` (evaluated after the index, as SBCL
+    /// does); `head` the accessor.
     Elem {
         index: Operand,
         head: String,
-        target: Form,
         list: Operand,
     },
 }
@@ -114,8 +113,9 @@ impl Lower<'_> {
     }
 
     /// Evaluates the subforms of a place once, left to right (CLHS 5.1.1.1), so that its read
-    /// and its write use the same values: a variable, or `(car x)`, `(first x)`, `(second x)`,
-    /// `(third x)`, `(nth i x)` of a variable `x`.
+    /// and its write use the same values: a variable, or `(car l)`, `(first l)`, `(second l)`,
+    /// `(third l)`, `(nth i l)` of any list form `l` (the write changes the cell itself, seen
+    /// wherever the list is, `engine::cells`).
     pub(super) fn place(&mut self, place: &Form) -> R<Place> {
         if place.as_symbol().is_some() {
             return Ok(Place::Var(place.clone()));
@@ -128,20 +128,17 @@ impl Lower<'_> {
                 ("SECOND", 2) => (Operand::Int(1.into()), &items[1]),
                 ("THIRD", 2) => (Operand::Int(2.into()), &items[1]),
                 ("NTH", 3) => {
-                    if items[2].as_symbol().is_none() {
-                        return self.err(&items[2], "the list of a `setf` place must be a variable");
-                    }
                     let i = self.expr(&items[1])?;
                     (self.spill_var(i).op, &items[2])
                 }
-                _ => return self.err(place, "only variables and `(car x)`, `(nth i x)` of a variable can be assigned"),
+                _ => return self.err(
+                    place,
+                    "only variables and `(car l)`, `(first l)`, `(second l)`, `(third l)`, `(nth i l)` can be assigned",
+                ),
             };
-            if target.as_symbol().is_none() {
-                return self.err(target, "the list of a `setf` place must be a variable");
-            }
             let list = self.expr(target)?;
             let list = self.spill_var(list).op;
-            return Ok(Place::Elem { index, head, target: target.clone(), list });
+            return Ok(Place::Elem { index, head, list });
         }
         self.err(place, "this place cannot be assigned")
     }
@@ -168,20 +165,13 @@ impl Lower<'_> {
     pub(super) fn write_place(&mut self, p: &Place, v: Operand) -> R<()> {
         match p {
             Place::Var(f) => self.store(f, v),
-            Place::Elem { index, head, target, list } => {
-                // Lisp changes the cons it read; seecer's lists are values, written back to
-                // the variable. If the value form assigned the variable meanwhile, Lisp
-                // changes the old list only, which seecer cannot model: `unsupported`.
-                let cur = self.expr(target)?;
-                let same = self.call_builtin("eql", vec![list.clone(), cur.op]);
-                let ok = self.label("placekept");
-                self.if_goto(same, ok);
-                let msg = "the list variable of a place was assigned while the place was updated";
-                self.call_builtin("unsupported", vec![Operand::Str(Arc::from(msg))]);
-                self.place_label(ok);
+            Place::Elem { index, head, list } => {
+                // Lisp changes the cons it read, wherever it is: `set_nth` writes the cell in
+                // every list of the state holding it, the variable's too (if the value form
+                // assigned the variable meanwhile, its new list is untouched, as in Lisp).
                 let shown = Operand::Str(Arc::from(head.to_lowercase().as_str()));
-                let new = self.call_builtin("set_nth", vec![index.clone(), list.clone(), v, shown]);
-                self.store(target, new)
+                self.call_builtin("set_nth", vec![index.clone(), list.clone(), v, shown]);
+                Ok(())
             }
         }
     }

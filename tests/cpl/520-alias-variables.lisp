@@ -1,0 +1,40 @@
+; expect: verified
+;; A destructive write to a list place changes the cons cell: every variable holding the
+;; list sees it (Lisp lists are not values). Every place kind, through setf, incf, decf,
+;; push and pop, with the second variable read afterwards.
+(let* ((a (sym-int 'a 0 11))
+       (x (list 1 2 3 4))
+       (y x)
+       (xs (list (list 1) nil (list 3)))
+       (ys xs))
+  (case a
+    (0 (setf (car x) 10))
+    (1 (setf (first x) 10))
+    (2 (setf (second x) 10))
+    (3 (setf (third x) 10))
+    (4 (setf (nth 3 x) 10))
+    (5 (incf (car x) 9))
+    (6 (decf (second x) -8))
+    (7 (incf (nth 2 x)))
+    (8 (push 0 (car xs)))
+    (9 (push 0 (second xs)))
+    (10 (pop (third xs)))
+    (t (pop (nth 0 xs))))
+  (assert (eq x y) () "still the same object")
+  (assert (equal y (case a
+                     ((0 1) '(10 2 3 4))
+                     (2 '(1 10 3 4))
+                     (3 '(1 2 10 4))
+                     (4 '(1 2 3 10))
+                     (5 '(10 2 3 4))
+                     (6 '(1 10 3 4))
+                     (7 '(1 2 4 4))
+                     (t '(1 2 3 4))))
+          () "y sees the write")
+  (assert (equal ys (case a
+                      (8 '((0 1) nil (3)))
+                      (9 '((1) (0) (3)))
+                      (10 '((1) nil nil))
+                      (11 '(nil nil (3)))
+                      (t '((1) nil (3)))))
+          () "ys sees the write"))

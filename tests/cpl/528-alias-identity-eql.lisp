@@ -1,0 +1,20 @@
+; expect: verified
+;; With cell identity eq/eql/member/catch tags of lists are decided: the same cell is eql,
+;; a freshly made list with equal contents is not.
+(let* ((a (sym-int 'a 0 3))
+       (x (list a 2))
+       (y (list a 2))
+       (z (if (= a 0) x y))
+       (hs (list x y)))
+  (assert (eq z (if (= a 0) x y)) () "z")
+  (assert (not (eq x y)) () "equal contents, different objects")
+  (assert (eq (cdr x) (cdr x)) () "cdr shares")
+  (assert (not (eql (cdr x) (cdr y))) () "different tails")
+  (assert (eq (member y hs) (cdr hs)) () "member by eql")
+  (assert (equal (position z hs) (if (= a 0) 0 1)) () "position by eql")
+  (assert (= (count x (list x y x)) 2) () "count by eql")
+  (assert (equal (remove x hs) (list y)) () "remove by eql")
+  (assert (equal (catch y (list :inner (catch x (throw z :caught))))
+                 (if (= a 0) '(:inner :caught) :caught))
+          () "catch by identity")
+  :done)
