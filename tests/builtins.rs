@@ -50,7 +50,7 @@ fn lists_symbols_and_designators() {
          x := nth(1, l);\nok := x = a;\nassert ok;\nt := cdr(l);\nh := car(t);\nok := h = a;\nassert ok;\n\
          e := list();\nok := null(e);\nassert ok;\nk := cons(0, e);\nm := length(k);\nok := m = 1;\nassert ok;\n\
          r := reverse(l);\nf := car(r);\nok := f = 3;\nassert ok;\nap := append(l, r);\nn := length(ap);\nok := n = 6;\nassert ok;\n\
-         l2 := list(1, a, 3);\nok := equal(l, l2);\nassert ok;\nl3 := set_nth(1, l2, 7);\nz := nth(1, l3);\nok := z = 7;\nassert ok;\n\
+         l2 := list(1, a, 3);\nok := equal(l, l2);\nassert ok;\nl3 := set_nth(1, l2, 7);\nok := l3 = 7;\nassert ok;\nz := nth(1, l2);\nok := z = 7;\nassert ok;\n\
          s := symbol(\":WALKING\");\nt2 := symbol(\":WALKING\");\nok := s = t2;\nassert ok;\n\
          ty := symbol(\":TYPE\");\nkind := symbol(\"ACTION\");\nd := designator(kind, ty, s);\nv := desig_prop(d, ty);\nok := v = s;\nassert ok;\n\
          other := symbol(\":ARM\");\nw := desig_prop(d, other);\nok := null(w);\nassert ok;\n\
