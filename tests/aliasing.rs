@@ -115,3 +115,11 @@ fn the_interleaving_reduction_keeps_states_that_alias_differently() {
     let r = run(plan, ParMode::All);
     assert!(r.stats.interleavings_pruned > 0, "nothing pruned");
 }
+
+#[test]
+fn a_throw_to_an_equal_but_other_list_is_uncaught() {
+    // SBCL: a control-error (two conses are two tags), seecer's uncaught-throw `error`.
+    let (kind, msg) = only_violation("(catch (list 1) (throw (list 1) 2))");
+    assert_eq!(kind, ViolationKind::Error, "{msg}");
+    assert!(msg.contains("no catch"), "{msg}");
+}

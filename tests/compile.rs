@@ -574,16 +574,20 @@ fn pure_boolean_conditions_fork_once() {
     assert_eq!(r.paths, 3);
 }
 
-/// Where `eq`/`eql`/`member` of lists, strings or designators would depend on their identity
-/// (not modelled: they are values), the path ends with an `unsupported` violation, never a
-/// guessed answer; where contents differ, or one side is a symbol or number, the answer is
-/// exact.
+/// Where `eq`/`eql`/`member` of strings, designators or two quoted literal lists would depend
+/// on their identity (not modelled: they are values; literals may be coalesced), the path
+/// ends with an `unsupported` violation, never a guessed answer; where contents differ, or
+/// one side is a symbol or number, the answer is exact, and lists other than two literals
+/// are compared by their cons cells (`engine::cells`).
 #[test]
 fn identity_comparisons_are_unsupported_not_guessed() {
     for (src, unsupported) in [
-        ("(eql (list 1 2) (list 1 2))", true),
+        ("(assert (not (eql (list 1 2) (list 1 2))))", false),
+        ("(eql '(1 2) '(1 2))", true),
+        ("(assert (not (eql '(1 2) (list 1 2))))", false),
         ("(eq \"ab\" \"ab\")", true),
-        ("(member (list 1) (list (list 1)))", true),
+        ("(assert (not (member (list 1) (list (list 1)))))", false),
+        ("(member '(1) '((1)))", true),
         ("(eql (an action (type a)) (an action (type a)))", true),
         ("(let ((l (list 1))) (assert (eq l l)))", false),
         ("(assert (not (eql (list 1) (list 2))))", false),
@@ -595,11 +599,15 @@ fn identity_comparisons_are_unsupported_not_guessed() {
         ("(eql 1.5 1.5)", true),
         ("(assert (not (eql 1 1.5)))", false),
         ("(assert (eql 1 1))", false),
-        ("(catch (list 1) (throw (list 1) 2))", true),
+        ("(catch '(1) (throw '(1) 2))", true),
+        ("(let ((l (list 1))) (assert (= (catch (cdr (cons 0 l)) (throw l 2)) 2)))", false),
         ("(catch (format nil \"x\") (throw (format nil \"x\") 1))", true),
         ("(catch 1.0 (throw 1 5))", true),
         // The value form assigns the place's list variable: SBCL changes the old list only.
-        ("(let ((l (list 1 2))) (setf (nth 0 l) (progn (setq l (list 9 9)) 1)))", true),
+        (
+            "(let* ((l (list 1 2)) (m l)) (setf (nth 0 l) (progn (setq l (list 9 9)) 5)) (assert (equal (list l m) '((9 9) (5 2)))))",
+            false,
+        ),
         ("(let ((l (list 1 2))) (setf (nth 0 l) 5) (assert (equal l '(5 2))))", false),
         ("(defvar *l* (list 1)) (assert (= (catch *l* (throw *l* 3)) 3))", false),
     ] {
