@@ -172,7 +172,12 @@ fn errors_have_messages_and_spans() {
             1,
             25,
         ),
-        ("(setf (gethash k h) 1)", "only variables and `(car x)`, `(nth i x)` of a variable can be assigned", 1, 7),
+        (
+            "(setf (gethash k h) 1)",
+            "only variables and `(car l)`, `(first l)`, `(second l)`, `(third l)`, `(nth i l)` can be assigned",
+            1,
+            7,
+        ),
         ("(setq t 1)", "cannot assign to a constant", 1, 7),
         ("(setq x)", "`setq`/`setf` need place/value pairs", 1, 1),
         ("(if)", "`if` takes 2 or 3 arguments, got 0", 1, 1),
@@ -236,7 +241,12 @@ fn errors_have_messages_and_spans() {
         ("(flet)", "expected function definitions", 1, 1),
         ("(flet ((f)) 1)", "expected `(name (params…) body…)`", 1, 8),
         ("(setf 1 2)", "this place cannot be assigned", 1, 7),
-        ("(setf (car (list 1)) 2)", "the list of a `setf` place must be a variable", 1, 12),
+        (
+            "(setf (cdr (list 1)) 2)",
+            "only variables and `(car l)`, `(first l)`, `(second l)`, `(third l)`, `(nth i l)` can be assigned",
+            1,
+            7,
+        ),
         ("(sym-int '(1) 0 1)", "the name of `sym-int` must be a quoted symbol or a string", 1, 10),
         ("(an action (3 x))", "a property key must be a symbol", 1, 13),
         ("(an 3)", "a designator kind must be a symbol", 1, 5),
@@ -564,16 +574,20 @@ fn pure_boolean_conditions_fork_once() {
     assert_eq!(r.paths, 3);
 }
 
-/// Where `eq`/`eql`/`member` of lists, strings or designators would depend on their identity
-/// (not modelled: they are values), the path ends with an `unsupported` violation, never a
-/// guessed answer; where contents differ, or one side is a symbol or number, the answer is
-/// exact.
+/// Where `eq`/`eql`/`member` of strings, designators or two quoted literal lists would depend
+/// on their identity (not modelled: they are values; literals may be coalesced), the path
+/// ends with an `unsupported` violation, never a guessed answer; where contents differ, or
+/// one side is a symbol or number, the answer is exact, and lists other than two literals
+/// are compared by their cons cells (`engine::cells`).
 #[test]
 fn identity_comparisons_are_unsupported_not_guessed() {
     for (src, unsupported) in [
-        ("(eql (list 1 2) (list 1 2))", true),
+        ("(assert (not (eql (list 1 2) (list 1 2))))", false),
+        ("(eql '(1 2) '(1 2))", true),
+        ("(assert (not (eql '(1 2) (list 1 2))))", false),
         ("(eq \"ab\" \"ab\")", true),
-        ("(member (list 1) (list (list 1)))", true),
+        ("(assert (not (member (list 1) (list (list 1)))))", false),
+        ("(member '(1) '((1)))", true),
         ("(eql (an action (type a)) (an action (type a)))", true),
         ("(let ((l (list 1))) (assert (eq l l)))", false),
         ("(assert (not (eql (list 1) (list 2))))", false),
@@ -585,11 +599,15 @@ fn identity_comparisons_are_unsupported_not_guessed() {
         ("(eql 1.5 1.5)", true),
         ("(assert (not (eql 1 1.5)))", false),
         ("(assert (eql 1 1))", false),
-        ("(catch (list 1) (throw (list 1) 2))", true),
+        ("(catch '(1) (throw '(1) 2))", true),
+        ("(let ((l (list 1))) (assert (= (catch (cdr (cons 0 l)) (throw l 2)) 2)))", false),
         ("(catch (format nil \"x\") (throw (format nil \"x\") 1))", true),
         ("(catch 1.0 (throw 1 5))", true),
         // The value form assigns the place's list variable: SBCL changes the old list only.
-        ("(let ((l (list 1 2))) (setf (nth 0 l) (progn (setq l (list 9 9)) 1)))", true),
+        (
+            "(let* ((l (list 1 2)) (m l)) (setf (nth 0 l) (progn (setq l (list 9 9)) 5)) (assert (equal (list l m) '((9 9) (5 2)))))",
+            false,
+        ),
         ("(let ((l (list 1 2))) (setf (nth 0 l) 5) (assert (equal l '(5 2))))", false),
         ("(defvar *l* (list 1)) (assert (= (catch *l* (throw *l* 3)) 3))", false),
     ] {

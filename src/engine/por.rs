@@ -231,17 +231,21 @@ pub fn met_before(seen: &Seen, key: (u64, u64), sleep: &[Sleeper]) -> bool {
 }
 
 /// True if `a` and `b` are the same value (by two independent 64-bit hashes of
-/// `value::hash_value`, equal for equal values: a collision is negligible).
+/// `value::hash_value`, equal for equal values: a collision is negligible), lists with the
+/// same cells: both are hashed with one naming of cells, so a list rebuilt with equal
+/// contents but new cells (which `eq` tells apart) is another value.
 pub fn same_value(a: &super::value::Value, b: &super::value::Value) -> bool {
     use std::hash::Hasher;
-    let h = |v: &super::value::Value| {
-        let mut x = rustc_hash::FxHasher::default();
-        let mut y = std::collections::hash_map::DefaultHasher::new();
-        super::value::hash_value(v, &mut x);
-        super::value::hash_value(v, &mut y);
-        (x.finish(), y.finish())
+    let hash = |h: &mut dyn FnMut() -> Box<dyn Hasher>| {
+        let mut names = super::cells::CellNames::default();
+        let mut x = h();
+        super::value::hash_value(a, &mut x, &mut names);
+        let mut y = h();
+        super::value::hash_value(b, &mut y, &mut names);
+        x.finish() == y.finish()
     };
-    h(a) == h(b)
+    hash(&mut || Box::new(rustc_hash::FxHasher::default()))
+        && hash(&mut || Box::new(std::collections::hash_map::DefaultHasher::new()))
 }
 
 #[cfg(test)]

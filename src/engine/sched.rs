@@ -36,6 +36,7 @@
 //! A branch that ends with a throw in flight (a failure, `_throwing` set by the compiler's
 //! throw code) ends the task with that throw.
 
+use super::cells::CellNames;
 use super::por::{self, Sleeper, StepLog, Token};
 use super::state::{Env, Frames, State};
 use super::value::Value;
@@ -248,38 +249,38 @@ pub enum Act {
 /// first.
 pub type Seen = por::Seen;
 
-fn hash_pos(p: &Pos, h: &mut impl std::hash::Hasher) {
+fn hash_pos(p: &Pos, h: &mut impl std::hash::Hasher, cells: &mut CellNames) {
     use std::hash::Hash;
     (p.func, p.ip, p.depth).hash(h);
-    p.env.hash_into(h);
+    p.env.hash_into(h, cells);
     for f in p.frames.iter() {
         (f.func, f.call_ip).hash(h);
-        f.env.hash_into(h);
+        f.env.hash_into(h, cells);
     }
 }
 
-fn hash_form(f: &Form, h: &mut impl std::hash::Hasher) {
+fn hash_form(f: &Form, h: &mut impl std::hash::Hasher, cells: &mut CellNames) {
     use super::value::hash_value;
     use std::hash::Hash;
     let mut todo = vec![f];
     while let Some(f) = todo.pop() {
         (f.kind as u8, f.base_depth, f.tasks.len()).hash(h);
-        hash_pos(&f.parent, h);
+        hash_pos(&f.parent, h, cells);
         for t in &f.tasks {
             match t {
                 Task::Runnable(p) => {
                     0u8.hash(h);
-                    hash_pos(p, h);
+                    hash_pos(p, h, cells);
                 }
                 Task::Running => 1u8.hash(h),
                 Task::Done(Outcome::Value(v)) => {
                     2u8.hash(h);
-                    hash_value(v, h);
+                    hash_value(v, h, cells);
                 }
                 Task::Done(Outcome::Thrown(t, v)) => {
                     3u8.hash(h);
-                    hash_value(t, h);
-                    hash_value(v, h);
+                    hash_value(t, h, cells);
+                    hash_value(v, h, cells);
                 }
                 Task::Nested(n) => {
                     4u8.hash(h);
@@ -294,8 +295,10 @@ fn hash_form(f: &Form, h: &mut impl std::hash::Hasher) {
 /// only report), at a decision (where no task is running).
 fn hash_state(st: &State, h: &mut impl std::hash::Hasher) {
     use std::hash::Hash;
-    hash_pos(&Pos::of(st), h);
-    st.globals.hash_into(h);
+    // Cells by first occurrence over the whole state: the same aliasing, the same hash.
+    let cells = &mut CellNames::default();
+    hash_pos(&Pos::of(st), h, cells);
+    st.globals.hash_into(h, cells);
     // By structure, not id: an equal condition rebuilt after its terms were dropped has new
     // ids, and whether they were dropped depends on what else (another worker) holds them.
     let mut memo = rustc_hash::FxHashMap::default();
@@ -307,7 +310,7 @@ fn hash_state(st: &State, h: &mut impl std::hash::Hasher) {
     syms.sort_unstable();
     syms.hash(h);
     if let Some(s) = &st.sched {
-        hash_form(&s.root, h);
+        hash_form(&s.root, h, cells);
     }
 }
 
@@ -514,7 +517,7 @@ fn decide(st: &mut State, mode: ParMode) -> Act {
 /// `(mapcar #'result failed-tasks)`, whatever order they failed in).
 fn join_value(r: &JoinResult) -> Value {
     let sym = |s: &str| Value::Symbol(Arc::from(s));
-    let list = |v: Vec<Value>| if v.is_empty() { Value::nil() } else { Value::List(Arc::from(v)) };
+    let list = Value::list;
     match r {
         JoinResult::Value(v) => list(vec![Value::nil(), v.clone(), Value::nil()]),
         JoinResult::Thrown(t, v) => list(vec![Value::bool(true), t.clone(), v.clone()]),
