@@ -244,12 +244,6 @@ fn errors_have_messages_and_spans() {
         ("(defun f 3 1)", "expected a parameter list", 1, 10),
         ("(defun f (&optional (3)) 1)", "expected a parameter name", 1, 21),
         ("(let ((x 1)) (defvar *y* 2))", "`defvar` inside another form is not in the verifiable subset yet", 1, 14),
-        (
-            "(defun f (x) (flet ((g () (setq x 1))) (g)))",
-            "assigning `x`, a variable of an enclosing function, from a local function",
-            1,
-            33,
-        ),
         ("(push 1)", "`push` takes 2 arguments, got 1", 1, 1),
         ("(the fixnum)", "`the` takes 2 arguments, got 1", 1, 1),
         ("`(a ,)", "expected a form after this", 1, 5),

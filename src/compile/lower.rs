@@ -10,6 +10,7 @@ mod arith;
 mod arity;
 mod bindings;
 mod calls;
+mod cells;
 mod control;
 mod definitions;
 mod failures;
@@ -142,6 +143,9 @@ pub struct Frag {
     /// (value, assigned-flag) of each undeclared global the form reads or assigns: assembly
     /// binds them at the start of the program (see `undeclared.rs`).
     pub undeclared: Vec<(Name, Name)>,
+    /// The global lists holding shared cells (`lower/cells.rs`): assembly binds each to the
+    /// empty list at the start of the program.
+    pub cells: Vec<Name>,
 }
 
 #[derive(Clone)]
@@ -150,6 +154,12 @@ enum Binding {
     /// A variable of an enclosing function, passed by value into a lifted local function:
     /// it can be read, not assigned.
     Captured(Name),
+    /// A variable some local function or branch assigns: element `r` (a lexical holding
+    /// the index) of the global list `store` (see `lower/cells.rs`).
+    Cell {
+        r: Name,
+        store: Name,
+    },
     Special,
 }
 
@@ -244,6 +254,13 @@ pub struct Lower<'g> {
     outer_blocks: Vec<(String, Arc<str>)>,
     /// The count forms of the retry counters in scope (`reset-counter` evaluates them again).
     counter_inits: Vec<(String, Form)>,
+    /// Names whose lexical bindings are cells, and what names the cell stores of this form
+    /// (see `lower/cells.rs`).
+    cells: FxHashSet<String>,
+    cell_prefix: String,
+    cell_stores: Vec<Name>,
+    /// Cell references (lexicals and the parameters they are passed in) → their store.
+    cell_of: FxHashMap<Name, Name>,
 }
 
 impl<'g> Lower<'g> {
@@ -268,6 +285,10 @@ impl<'g> Lower<'g> {
             defun: None,
             outer_blocks: Vec::new(),
             counter_inits: Vec::new(),
+            cells: FxHashSet::default(),
+            cell_prefix: prefix.to_string(),
+            cell_stores: Vec::new(),
+            cell_of: FxHashMap::default(),
         }
     }
 
@@ -289,6 +310,7 @@ impl<'g> Lower<'g> {
             failed,
             sources,
             undeclared: self.undeclared,
+            cells: self.cell_stores,
             defun: self.defun,
         }
     }
@@ -519,6 +541,7 @@ impl<'g> Lower<'g> {
                 }
                 match self.lookup(&s.name) {
                     Some(Binding::Lexical(n) | Binding::Captured(n)) => Ok(Val::of(Operand::Var(n))),
+                    Some(Binding::Cell { r, store }) => Ok(Val::of(self.read_cell(r, store))),
                     Some(Binding::Special) | None => {
                         if !self.g.specials.contains(&s.name) && self.lookup(&s.name).is_none() {
                             let r = self.rel(f);

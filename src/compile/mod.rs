@@ -499,6 +499,16 @@ impl Assembly {
                 }
             }
         }
+        // Cell stores too (`lower/cells.rs`): the empty list, before any binding allocates.
+        for (_, _, frag) in frags {
+            for c in &frag.cells {
+                let c = names.intern(&mut prog, &frag.names[c.0 as usize]);
+                if seen.insert(c) {
+                    let kind = InstrKind::Assign { dst: c, expr: Expr::Operand(Operand::Bool(false)), is_let: false };
+                    prog.top.push(Instr { kind, loc: Loc::start_of(0) });
+                }
+            }
+        }
         for (k, (file, base, frag)) in frags.iter().enumerate() {
             let map: Vec<Name> = frag.names.iter().map(|s| names.intern(&mut prog, s)).collect();
             for (n, lisp) in &frag.sources {

@@ -38,6 +38,9 @@ impl Lower<'_> {
                 }
             }
             self.body.scopes.push((lisp.to_string(), Binding::Special));
+        } else if self.needs_cell(lisp) {
+            let b = self.alloc_cell(lisp, v);
+            self.body.scopes.push((lisp.to_string(), b));
         } else {
             let n = self.local_var(lisp);
             self.assign(n, Expr::Operand(v));
@@ -200,6 +203,10 @@ impl Lower<'_> {
             }
             let dst = match self.lookup(&s.name) {
                 Some(Binding::Lexical(n)) => n,
+                Some(Binding::Cell { r, store }) => {
+                    self.write_cell(r, store, v);
+                    return Ok(());
+                }
                 Some(Binding::Captured(_)) => {
                     return self.err(place, format!("assigning `{}`, a variable of an enclosing function, from a local function is not in the verifiable subset yet", s.name.to_lowercase()));
                 }
@@ -225,6 +232,7 @@ impl Lower<'_> {
     pub(super) fn var_operand(&mut self, lisp: &str) -> Operand {
         match self.lookup(lisp) {
             Some(Binding::Lexical(n) | Binding::Captured(n)) => Operand::Var(n),
+            Some(Binding::Cell { r, store }) => self.read_cell(r, store),
             _ => Operand::Var(self.global_name(lisp)),
         }
     }
@@ -232,6 +240,7 @@ impl Lower<'_> {
     pub(super) fn store_var(&mut self, lisp: &str, v: Operand) {
         let dst = match self.lookup(lisp) {
             Some(Binding::Lexical(n)) => n,
+            Some(Binding::Cell { r, store }) => return self.write_cell(r, store, v),
             _ => self.global_name(lisp),
         };
         self.assign(dst, Expr::Operand(v));

@@ -8,6 +8,7 @@ impl Lower<'_> {
     /// Compiles a top-level form (other than `load`, handled by the caller).
     pub fn top_form(&mut self, f: &Form) -> R<()> {
         self.span = self.rel(f);
+        self.cells = cells::assigned_in_closures(f);
         let class = head_name(f).and_then(|h| forms::class(&h));
         match class {
             Some(forms::Class::DefineFunction) => match Defun::cast(f.clone()) {

@@ -326,7 +326,8 @@ impl Lower<'_> {
         for (l, n) in captured {
             let p = self.name(&format!("{}", self.names[n.0 as usize]));
             params.push(p);
-            self.body.scopes.push((l.clone(), Binding::Captured(p)));
+            let b = self.captured_binding(p);
+            self.body.scopes.push((l.clone(), b));
         }
         for (l, n) in &required {
             self.bind_param(l, *n);
@@ -380,6 +381,9 @@ impl Lower<'_> {
                 self.body.cleanups.push(Cleanup::Restore { global: m, saved });
             }
             self.body.scopes.push((lisp.to_string(), Binding::Special));
+        } else if self.needs_cell(lisp) {
+            let b = self.alloc_cell(lisp, Operand::Var(n));
+            self.body.scopes.push((lisp.to_string(), b));
         } else {
             self.body.scopes.push((lisp.to_string(), Binding::Lexical(n)));
         }

@@ -14,10 +14,11 @@ impl Lower<'_> {
         self.block("NIL", body, |me| {
             me.scoped(|me| {
                 me.bind(&var.name, Operand::Int(0.into()));
-                let i = me.var_operand(&var.name);
                 let head = me.label("dotimes");
                 let done = me.label("enddotimes");
                 me.place_label(head);
+                // Read at each test: the variable may be a cell (`cells.rs`), read into a temporary.
+                let i = me.var_operand(&var.name);
                 let c = me.binop(BinOp::Ge, i, n.op.clone());
                 me.if_goto(c, done);
                 me.progn(body)?;

@@ -93,7 +93,7 @@ impl Lower<'_> {
         }
         let mut captured: Vec<(String, Name)> = Vec::new();
         for (lisp, b) in &self.body.scopes {
-            if let Binding::Lexical(n) | Binding::Captured(n) = b {
+            if let Binding::Lexical(n) | Binding::Captured(n) | Binding::Cell { r: n, .. } = b {
                 captured.retain(|(l, _)| l != lisp);
                 captured.push((lisp.clone(), *n));
             }

@@ -1,0 +1,25 @@
+; expect: violated
+; A labels function counting in a captured variable, recursion through it, and recursion of
+; the binder itself: each activation of a binding has its own variable.
+(defun count-down (k)
+  (let ((calls 0))
+    (labels ((rec (i) (incf calls) (when (> i 0) (rec (- i 1)))))
+      (rec k))
+    calls))
+(defun nest (k)
+  ;; Every activation binds its own `c`; the inner call's changes do not reach the outer's.
+  (let ((c k))
+    (flet ((dec () (decf c)))
+      (dec)
+      (if (> c 0) (+ (* 10 c) (nest c)) c))))
+(defun mutual (k)
+  (let ((evens 0) (odds 0))
+    (labels ((ev (i) (incf evens) (when (> i 0) (od (- i 1))))
+             (od (i) (incf odds) (when (> i 0) (ev (- i 1)))))
+      (ev k))
+    (list evens odds)))
+(let ((k (sym-int 'k 0 3)))
+  (assert (= (count-down k) (+ k 1)))
+  (assert (= (nest k) (case k (0 -1) (1 0) (2 10) (3 (+ 20 10)))))
+  (assert (equal (mutual k) (list (floor (+ k 2) 2) (floor (+ k 1) 2))))
+  (assert (/= (count-down k) 3) () "three calls"))
