@@ -171,12 +171,24 @@
 ;; returns the first one's value; pursue's first branch finishes first (the others never
 ;; start); try-all tries its branches in order until one succeeds (its composite-failure
 ;; lists the failures in reverse textual order, as CRAM's; try-in-order's in textual order).
-(defmacro par (&body body) (when body `(prog1 ,@body)))
-(defmacro pursue (&body body) (first body))
+;; As in CRAM, they signal an error outside a plan (a top-level), and top-levels do not nest.
+(defvar *in-plan* nil)
+(defmacro require-plan (name)
+  `(unless *in-plan* (error ,(format nil "'~a' form not inside a plan." name))))
+(defmacro as-plan (&body body)
+  `(progn (when *in-plan* (error "top-level calls cannot be nested."))
+          (let ((*in-plan* t)) ,@body)))
+(defmacro par (&body body) `(progn (require-plan par) ,(when body `(prog1 ,@body))))
+(defmacro pursue (&body body) `(progn (require-plan pursue) ,(first body)))
 (defmacro seq (&body body) `(progn ,@body))
-(defmacro top-level (&body body) `(progn ,@body))
+(defmacro top-level (&body body) `(as-plan ,@body))
 (defmacro def-cram-function (name lambda-list &body body) `(defun ,name ,lambda-list ,@body))
-(defmacro def-top-level-cram-function (name lambda-list &body body) `(defun ,name ,lambda-list ,@body))
+(defmacro def-top-level-cram-function (name lambda-list &body body)
+  ;; A docstring and declarations stay in front of the plan's body.
+  (let ((head (loop while (or (and (stringp (car body)) (cdr body))
+                              (and (consp (car body)) (eq (caar body) 'declare)))
+                    collect (pop body))))
+    `(defun ,name ,lambda-list ,@head (as-plan ,@body))))
 
 ;;; Failure handling, as cram-language's failures.lisp defines it (without tasks, logging and
 ;;; the Lisp-error envelope): plan-failure is a serious-condition, not an error, so an `error`
@@ -249,6 +261,7 @@
 (defmacro try-all (&body forms)
   (let ((failures (gensym "FAILURES")) (done (gensym "TRY-ALL")))
     `(block ,done
+       (require-plan try-all)
        (let ((,failures (list)))
          ,@(mapcar (lambda (form)
                      `(handler-case (return-from ,done ,form)

@@ -373,7 +373,7 @@ fn json_reals_are_exact_and_replay_in_sbcl() {
 fn par_one_notes_the_single_interleaving() {
     let plan = write_temp(
         "par-hint.lisp",
-        "(defvar *x* 0)\n(defun perform (v) (setq *x* v))\n(cpl:par (perform 1) (perform 2))\n(assert (= *x* 2))\n",
+        "(defvar *x* 0)\n(defun perform (v) (setq *x* v))\n(cpl:top-level (cpl:par (perform 1) (perform 2)))\n(assert (= *x* 2))\n",
     );
     let all = seecer(&["verify", &plan]);
     let err = String::from_utf8_lossy(&all.stderr);

@@ -106,7 +106,7 @@ fn plan(kind: Kind, bs: &[Branch], tail: &str) -> String {
     format!(
         "(defvar *log* nil)
          (defun perform (x) (push x *log*) x)
-         (let ((v {wrap}))
+         (let ((v (cpl:top-level {wrap})))
            {tail})"
     )
 }
@@ -178,7 +178,7 @@ fn independent_branches_are_not_interleaved() {
         format!(
             "(defvar *a* 0) (defvar *b* 0)
              (defun perform (x) (if (= x 0) (incf *a*) (incf *b*)))
-             (cpl:par (progn (perform 0) (perform 0) (perform 0)) (progn (perform 1) (perform 1) (perform 1)))
+             (cpl:top-level (cpl:par (progn (perform 0) (perform 0) (perform 0)) (progn (perform 1) (perform 1) (perform 1))))
              {tail}"
         )
     };
@@ -224,7 +224,7 @@ fn an_interleaving_bug_is_found_only_under_all() {
     // The tester's cpl03: passing the door may run before opening it.
     let p = "(defparameter *door* :closed)
              (defun perform (a) (if (eq a :open) (setq *door* :open) (assert (eq *door* :open) () \"door closed\")))
-             (cpl:par (perform :open) (perform :pass))";
+             (cpl:top-level (cpl:par (perform :open) (perform :pass)))";
     assert_eq!(run(p, ParMode::All).verdict, Verdict::Violated);
     assert_eq!(run(p, ParMode::One).verdict, Verdict::Verified);
 }
@@ -234,12 +234,12 @@ fn failures_and_syms_inside_branches() {
     // A sym in a branch forks inside a task; an unhandled failure in a branch is reported.
     let p = "(defvar *n* 0)
              (defun perform (x) (incf *n* x))
-             (cpl:par (when (sym-bool 'slip) (cpl:fail \"slipped\")) (perform 1))";
+             (cpl:top-level (cpl:par (when (sym-bool 'slip) (cpl:fail \"slipped\")) (perform 1)))";
     let r = run(p, ParMode::All);
     assert_eq!(r.verdict, Verdict::Violated);
     assert_eq!(r.violations[0].kind.as_str(), "unhandled-failure");
     // Nested concurrent forms are declined, not guessed.
-    let p = "(defun perform (x) x) (cpl:par (cpl:par (perform 1) (perform 2)) (perform 3))";
+    let p = "(defun perform (x) x) (cpl:top-level (cpl:par (cpl:par (perform 1) (perform 2)) (perform 3)))";
     let r = run(p, ParMode::All);
     assert_eq!(r.violations[0].kind.as_str(), "unsupported");
 }
@@ -255,7 +255,7 @@ fn the_reduction_never_merges_states_with_different_path_conditions() {
     for (first, second) in [(a, b), (b, a)] {
         let text = format!(
             "(defun perform (x) x) (defvar *g* 0)
-             (let ((x (sym-int 'x 0 3))) (cpl:par {first} {second}) (assert (/= x 1)))"
+             (let ((x (sym-int 'x 0 3))) (cpl:top-level (cpl:par {first} {second})) (assert (/= x 1)))"
         );
         let r = run(&text, ParMode::All);
         assert_eq!(r.verdict, Verdict::Violated, "{text}");
@@ -278,10 +278,10 @@ fn special_bindings_and_branches_are_unsupported_never_verified() {
     // each is an `unsupported` violation, also through a call, never "verified".
     let pre = "(defun perform (x) x) (defvar *mode* :global)";
     for body in [
-        "(assert (eq (let ((*mode* :bound)) (cpl:par (perform *mode*) (perform :other))) :bound))",
-        "(assert (eql (cpl:par (let ((*mode* 1)) (perform :a) *mode*) (progn (perform :b) (setf *mode* 5))) 1))",
-        "(defun f () (cpl:try-all (perform *mode*))) (let ((*mode* :bound)) (assert (eq (f) :bound)))",
-        "(defun g (*mode*) (perform *mode*)) (cpl:pursue (g 1) (perform :b))",
+        "(cpl:top-level (assert (eq (let ((*mode* :bound)) (cpl:par (perform *mode*) (perform :other))) :bound)))",
+        "(cpl:top-level (assert (eql (cpl:par (let ((*mode* 1)) (perform :a) *mode*) (progn (perform :b) (setf *mode* 5))) 1)))",
+        "(defun f () (cpl:try-all (perform *mode*))) (cpl:top-level (let ((*mode* :bound)) (assert (eq (f) :bound))))",
+        "(defun g (*mode*) (perform *mode*)) (cpl:top-level (cpl:pursue (g 1) (perform :b)))",
     ] {
         let text = format!("{pre} {body}");
         let r = run(&text, ParMode::All);
@@ -291,7 +291,7 @@ fn special_bindings_and_branches_are_unsupported_never_verified() {
     // Bindings that end before the form, and setf of a global in a branch, are fine.
     let text = format!(
         "{pre} (let ((*mode* 1)) (perform *mode*))
-         (cpl:par (perform *mode*) (setf *mode* :set)) (assert (eq *mode* :set))"
+         (cpl:top-level (cpl:par (perform *mode*) (setf *mode* :set))) (assert (eq *mode* :set))"
     );
     let r = run(&text, ParMode::All);
     assert_eq!(r.verdict, Verdict::Verified, "{text}: {:?}", r.violations);

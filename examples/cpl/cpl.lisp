@@ -19,6 +19,6 @@
 (cpl:def-top-level-cram-function main ()
   (fetch (sym-int 'cup 1 3) :left))
 
-(let ((ok (cpl:top-level (main))))
+(let ((ok (main)))  ; a top-level function runs as a plan (a top-level inside it is an error)
   (assert ok () "the left arm grasps")
   (assert (equal *log* '(:grasping :looking :navigating)) () "the actions in order"))

@@ -143,9 +143,9 @@ pub struct Frag {
     /// (value, assigned-flag) of each undeclared global the form reads or assigns: assembly
     /// binds them at the start of the program (see `undeclared.rs`).
     pub undeclared: Vec<(Name, Name)>,
-    /// The global lists holding shared cells (`lower/cells.rs`): assembly binds each to the
-    /// empty list at the start of the program.
-    pub cells: Vec<Name>,
+    /// Globals assembly binds to `nil` at the start of the program: the lists holding shared
+    /// cells (`lower/cells.rs`) and the flag that a plan (`top-level`) runs (`lower/par.rs`).
+    pub nil_globals: Vec<Name>,
 }
 
 #[derive(Clone)]
@@ -255,12 +255,14 @@ pub struct Lower<'g> {
     /// The count forms of the retry counters in scope (`reset-counter` evaluates them again).
     counter_inits: Vec<(String, Form)>,
     /// Names whose lexical bindings are cells, and what names the cell stores of this form
-    /// (see `lower/cells.rs`).
+    /// (see `lower/cells.rs`); the globals to bind to `nil` at the start (`Frag::nil_globals`).
     cells: FxHashSet<String>,
     cell_prefix: String,
-    cell_stores: Vec<Name>,
+    nil_globals: Vec<Name>,
     /// Cell references (lexicals and the parameters they are passed in) → their store.
     cell_of: FxHashMap<Name, Name>,
+    /// The function body about to be compiled is a `def-top-level-cram-function`'s.
+    plan_entry: bool,
 }
 
 impl<'g> Lower<'g> {
@@ -287,8 +289,9 @@ impl<'g> Lower<'g> {
             counter_inits: Vec::new(),
             cells: FxHashSet::default(),
             cell_prefix: prefix.to_string(),
-            cell_stores: Vec::new(),
+            nil_globals: Vec::new(),
             cell_of: FxHashMap::default(),
+            plan_entry: false,
         }
     }
 
@@ -310,7 +313,7 @@ impl<'g> Lower<'g> {
             failed,
             sources,
             undeclared: self.undeclared,
-            cells: self.cell_stores,
+            nil_globals: self.nil_globals,
             defun: self.defun,
         }
     }

@@ -499,9 +499,10 @@ impl Assembly {
                 }
             }
         }
-        // Cell stores too (`lower/cells.rs`): the empty list, before any binding allocates.
+        // Cell stores (`lower/cells.rs`: the empty list, before any binding allocates) and the
+        // flag that a plan runs (`lower/par.rs`).
         for (_, _, frag) in frags {
-            for c in &frag.cells {
+            for c in &frag.nil_globals {
                 let c = names.intern(&mut prog, &frag.names[c.0 as usize]);
                 if seen.insert(c) {
                     let kind = InstrKind::Assign { dst: c, expr: Expr::Operand(Operand::Bool(false)), is_let: false };

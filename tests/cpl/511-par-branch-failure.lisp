@@ -3,7 +3,7 @@
 ; try-all when every branch fails.
 (defun perform (x) x)
 (let ((k (sym-int 'k 0 2)))
-  (case k
+  (cpl:top-level (case k
     (0 (cpl:par (perform :a) (cpl:fail "gripper lost the ~a" 'cup)))
     (1 (cpl:try-all (cpl:fail "one") (cpl:fail "two")))
-    (t (cpl:pursue (perform :fine) (cpl:fail "never starts")))))
+    (t (cpl:pursue (perform :fine) (cpl:fail "never starts"))))))

@@ -9,9 +9,10 @@
 (let ((b (sym-bool 'b)))
   (let ((r (cpl:with-failure-handling
                ((cpl:composite-failure (e) (return (names e))))
-             (cpl:try-all (progn (perform :slow) (cpl:fail "one"))
-                          (if b (cpl:fail "two") (cpl:fail "deux"))
-                          (cpl:fail "three")))))
+             (cpl:top-level
+               (cpl:try-all (progn (perform :slow) (cpl:fail "one"))
+                            (if b (cpl:fail "two") (cpl:fail "deux"))
+                            (cpl:fail "three"))))))
     (assert (equal r (list 3 "three" (if b "two" "deux") "one"))))
   (let ((r (cpl:with-failure-handling
                ((cpl:composite-failure (e) (return (names e))))

@@ -7,6 +7,6 @@
     (cpl:seq
       (perform (an action (type placing)))
       (when (> n 1) (perform (an action (type waving)))))))
-(cpl:top-level (main (sym-int 'n 0 2)))
+(main (sym-int 'n 0 2))
 (assert (< (length *log*) 3) () "at most two actions")
 (assert (eq (car (last-action)) :placing) () "never reached")

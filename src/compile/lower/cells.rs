@@ -102,8 +102,8 @@ impl Lower<'_> {
     pub(super) fn alloc_cell(&mut self, lisp: &str, v: Operand) -> Binding {
         self.counter += 1;
         let store = self.name(&format!("_C{}_{}", self.counter, self.cell_prefix));
-        if !self.cell_stores.contains(&store) {
-            self.cell_stores.push(store);
+        if !self.nil_globals.contains(&store) {
+            self.nil_globals.push(store);
         }
         let r = self.local_var(lisp);
         let length = self.name("length");

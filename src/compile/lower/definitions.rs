@@ -108,6 +108,7 @@ impl Lower<'_> {
         // The docstring (a string followed by more forms) is left out; declarations are skipped.
         let body = d.body();
         let loc = self.form_span();
+        self.plan_entry = d.kind() == crate::syntax::ast::DefunKind::DefTopLevelCramFunction;
         let func = self.function_body(&ipvl, &ll, &[], &body, &name.name, loc)?;
         self.defun = Some(self.functions.len());
         self.functions.push(func);
@@ -143,6 +144,10 @@ impl Lower<'_> {
         loc: FormSpan,
     ) -> R<(Function<FormSpan>, usize)> {
         let params = self.bind_params(ll, captured)?;
+        if std::mem::take(&mut self.plan_entry) {
+            // A `def-top-level-cram-function` runs its body as a plan (as `top-level`).
+            self.enter_plan();
+        }
         // The function is an implicit block named after it (the parameters' bindings are
         // undone once, below, on every way out).
         let v = self.block(block, body, |me| me.progn(body))?;

@@ -69,6 +69,11 @@ impl Lower<'_> {
     /// Binds the flag that branches are running, until the current scope ends.
     fn bind_in_branches(&mut self) {
         let b = self.name(IN_BRANCHES);
+        self.bind_true(b);
+    }
+
+    /// Sets the global flag `b` until the current scope ends (restored on every exit).
+    fn bind_true(&mut self, b: Name) {
         if self.body.in_fn {
             let saved = self.tmp();
             self.assign(saved, Expr::Operand(Operand::Var(b)));
@@ -81,6 +86,63 @@ impl Lower<'_> {
     }
 }
 
+/// Whether a plan runs: CRAM's `top-level` (and a `def-top-level-cram-function`) runs its
+/// body as a plan; `par`, `pursue` and `try-all` outside one signal the `simple-error` "'PAR'
+/// form not inside a plan.", and a `top-level` inside one "top-level calls cannot be
+/// nested." (both observed with the real CRAM, `/work/shared/tools/cram-oracle`).
+const IN_PLAN: &str = "_inplan";
+
+impl Lower<'_> {
+    /// The flag that a plan runs (bound to `nil` at the start of the program).
+    fn in_plan_flag(&mut self) -> Name {
+        let n = self.name(IN_PLAN);
+        if !self.nil_globals.contains(&n) {
+            self.nil_globals.push(n);
+        }
+        n
+    }
+
+    /// Signals the Lisp error `msg` (a `simple-error`, which a handler of it may take).
+    fn signal_error(&mut self, msg: &str) {
+        let vals = vec![Val::of(Operand::Str(Arc::from(msg)))];
+        if self.g.handles {
+            self.error_with_handlers(vals);
+        } else {
+            self.call_builtin("error", vals.into_iter().map(|v| v.op).collect());
+        }
+    }
+
+    /// Entering a plan (`top-level`, a `def-top-level-cram-function`'s body): an error if
+    /// one runs already, else the flag is set until the current scope ends.
+    pub(super) fn enter_plan(&mut self) {
+        let n = self.in_plan_flag();
+        let ok = self.label("notinplan");
+        let not = self.binop_unary_not(Operand::Var(n));
+        self.if_goto(not, ok);
+        self.signal_error("top-level calls cannot be nested.");
+        self.place_label(ok);
+        self.bind_true(n);
+    }
+
+    /// `(top-level body…)`: the body as a plan.
+    pub(super) fn top_level(&mut self, body: &[Form]) -> R<Val> {
+        self.scoped(|me| {
+            me.enter_plan();
+            let v = me.progn(body)?;
+            Ok(me.spill_var(v))
+        })
+    }
+
+    /// A concurrent form outside a plan is CRAM's error.
+    fn require_plan(&mut self, name: &str) {
+        let n = self.in_plan_flag();
+        let ok = self.label("inplan");
+        self.if_goto(Operand::Var(n), ok);
+        self.signal_error(&format!("'{name}' form not inside a plan."));
+        self.place_label(ok);
+    }
+}
+
 impl Lower<'_> {
     pub(super) fn concurrent(&mut self, f: &Form, name: &str, args: &[Form]) -> R<Val> {
         let kind: i64 = match name {
@@ -88,6 +150,7 @@ impl Lower<'_> {
             "PURSUE" => 1,
             _ => 2,
         };
+        self.require_plan(name);
         if args.is_empty() {
             return Ok(Val::nil());
         }

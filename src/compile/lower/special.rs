@@ -16,7 +16,7 @@ const SPECIAL_FORMS: &[(&str, Handler)] = &[
     }),
     ("PROGN", |me, _, _, a| me.progn(a)),
     ("SEQ", |me, _, _, a| me.progn(a)),
-    ("TOP-LEVEL", |me, _, _, a| me.progn(a)),
+    ("TOP-LEVEL", |me, _, _, a| me.top_level(a)),
     ("WITH-TAGS", |me, _, _, a| me.progn(a)),
     ("PAR", |me, f, n, a| me.concurrent(f, n, a)),
     ("PURSUE", |me, f, n, a| me.concurrent(f, n, a)),
