@@ -157,3 +157,74 @@ fn a_clause_for_a_failure_inside_an_unwind_protect_or_a_special_binding_is_unsup
     let r = engine::run(&compile(&text).unwrap(), engine::Options::default(), &CancelToken::new());
     assert_eq!(r.verdict, Verdict::Verified, "{text}: {:?}", r.violations);
 }
+
+/// A failure every matching handler declines (a clause that falls through, an exhausted
+/// `do-retry`, nested handlers both declining, a `try-in-order` passing a Lisp error on, a
+/// failure re-raised from a `par` branch) is reported where it was signalled, with the stack
+/// there, as a failure no handler takes — not at a handler.
+#[test]
+fn a_failure_every_handler_declines_is_reported_at_its_signal() {
+    let pre = "(defun perform (x) x)
+               (defun grasp (n) (perform n) (cpl:fail \"slipped ~a\" n))
+               (defun oops (n) (error \"broke ~a\" n))
+               ";
+    // (body, kind, expected function names of the stack)
+    let cases = [
+        (
+            "(defun fetch () (cpl:with-failure-handling ((cpl:plan-failure (e) (perform :declined))) (grasp 1)))
+          (fetch)",
+            ViolationKind::UnhandledFailure,
+            vec!["grasp", "fetch", "<top>"],
+        ),
+        (
+            "(defun fetch () (cpl:with-retry-counters ((tries 2))
+                            (cpl:with-failure-handling ((cpl:plan-failure (e) (cpl:do-retry tries (cpl:retry))))
+                              (grasp 2))))
+          (fetch)",
+            ViolationKind::UnhandledFailure,
+            vec!["grasp", "fetch", "<top>"],
+        ),
+        (
+            "(defun inner () (cpl:with-failure-handling ((cpl:simple-plan-failure (e) nil)) (grasp 3)))
+          (defun outer () (cpl:with-failure-handling ((cpl:plan-failure (e) nil) (condition (e) nil)) (inner)))
+          (outer)",
+            ViolationKind::UnhandledFailure,
+            vec!["grasp", "inner", "outer", "<top>"],
+        ),
+        (
+            "(defun fetch () (cpl:with-failure-handling ((simple-error (e) nil)) (oops 4)))
+          (fetch)",
+            ViolationKind::Error,
+            vec!["oops", "fetch", "<top>"],
+        ),
+        (
+            "(defun fetch () (cpl:with-failure-handling ((error (e) nil)) (cpl:try-in-order (oops 5) 1)))
+          (fetch)",
+            ViolationKind::Error,
+            vec!["oops", "fetch", "<top>"],
+        ),
+        (
+            "(cpl:def-top-level-cram-function main ()
+            (cpl:with-failure-handling ((cpl:plan-failure (e) nil))
+              (cpl:par (perform :a) (grasp 6))))
+          (main)",
+            ViolationKind::UnhandledFailure,
+            vec!["grasp", "branch", "main", "<top>"],
+        ),
+    ];
+    for (body, kind, stack) in cases {
+        let text = format!("{pre}{body}");
+        let prog = compile(&text).unwrap_or_else(|e| panic!("{text}: {e}"));
+        let r = engine::run(&prog, engine::Options::default(), &CancelToken::new());
+        assert_eq!(r.verdict, Verdict::Violated, "{text}");
+        assert_eq!(r.violations.len(), 1, "{text}: {:?}", r.violations);
+        let v = &r.violations[0];
+        assert_eq!(v.kind, kind, "{text}: {v:?}");
+        let at = if kind == ViolationKind::Error { (3, 32) } else { (2, 45) };
+        assert_eq!((v.loc.line, v.loc.col), at, "{text}: reported at {}:{}, not at the signal", v.loc.line, v.loc.col);
+        // (a branch's function is named `\u{1}branch`, which the report shows as `branch`)
+        let names: Vec<&str> = v.stack.iter().map(|s| s.function.trim_start_matches('\u{1}')).collect();
+        assert_eq!(names, stack, "{text}: {:?}", v.stack);
+        assert_eq!(v.stack[0].loc, v.loc, "{text}");
+    }
+}

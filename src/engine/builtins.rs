@@ -396,6 +396,35 @@ impl Executor<'_> {
                 let msg = if args.is_empty() { "unhandled failure".to_string() } else { message(args, &st.model) };
                 return self.fail(st, ViolationKind::UnhandledFailure, msg);
             }
+            // Where a failure is signalled, kept in its condition object: the position and
+            // the callers' call sites as integers (function index, or -1 for the top level;
+            // instruction index), innermost first.
+            "signal_site" => {
+                let mut out = Vec::new();
+                for (f, ip) in Self::site_of(st) {
+                    out.push(Value::Scalar(Term::int(f.map_or(-1, |f| f as i64))));
+                    out.push(Value::Scalar(Term::int(ip as i64)));
+                }
+                Value::List(out.into())
+            }
+            // `violation_at(site, kind, fmt, args…)`: the violation `kind` ("error" or
+            // "unhandled-failure") reported at `site` (from `signal_site`) with that stack:
+            // a failure every handler declined is reported where it was signalled.
+            "violation_at" => {
+                let kind = match args.get(1).and_then(|k| k.scalar()).and_then(|t| t.as_const()) {
+                    Some(Const::Str(k)) if &**k == "error" => ViolationKind::Error,
+                    _ => ViolationKind::UnhandledFailure,
+                };
+                let msg = if args.len() > 2 { message(&args[2..], &st.model) } else { "unhandled failure".to_string() };
+                let site = args.first().and_then(|s| self.decode_site(s));
+                return match site {
+                    Some(site) => {
+                        self.error_at(st, kind, msg, site);
+                        None
+                    }
+                    None => self.fail(st, kind, msg),
+                };
+            }
             // Whether two lists of symbols share one: the active handlers' condition types
             // against a condition's types (both built by the compiler, always concrete).
             "fh_active" => {
@@ -415,6 +444,27 @@ impl Executor<'_> {
             _ => return self.string_builtin(st, name, args),
         };
         Some(v)
+    }
+
+    /// A site made by `signal_site`, checked against the program (else `None`: reported at
+    /// the current instruction instead).
+    fn decode_site(&self, v: &Value) -> Option<Vec<(Option<crate::ipvl::FuncId>, usize)>> {
+        let items = v.list_items()?;
+        let int = |x: &Value| match x.scalar().and_then(|t| t.as_const()) {
+            Some(Const::Int(i)) => i64::try_from(i).ok(),
+            _ => None,
+        };
+        let mut out = Vec::new();
+        for pair in items.chunks(2) {
+            let [f, ip] = pair else { return None };
+            let (f, ip) = (int(f)?, usize::try_from(int(ip)?).ok()?);
+            let f = if f < 0 { None } else { Some(usize::try_from(f).ok()?) };
+            if f.is_some_and(|f| f >= self.prog.functions.len()) || ip >= self.prog.body(f).len() {
+                return None;
+            }
+            out.push((f, ip));
+        }
+        (!out.is_empty()).then_some(out)
     }
 
     pub(super) fn fail(&mut self, st: &State, kind: ViolationKind, msg: String) -> R {

@@ -71,6 +71,10 @@ pub struct Executor<'a> {
     perform_fn: Option<FuncId>,
     throw_names: Option<[crate::ipvl::Name; 3]>,
     par_seen: super::sched::Seen,
+    /// Where the violation being reported happened, if not at the current instruction: the
+    /// position and the callers' call sites (`violation_at`, a failure re-signalled after
+    /// every handler declined it is reported at its `fail`).
+    site: Option<Vec<(Option<FuncId>, usize)>>,
 }
 
 /// Resident memory is polled once per this many instructions (a read of `/proc/self/statm`
@@ -109,6 +113,7 @@ impl<'a> Executor<'a> {
             next_path: 1,
             par: opts.par,
             par_seen: Default::default(),
+            site: None,
             perform_fn: prog.functions.iter().position(|f| prog.name(f.name) == "perform"),
             throw_names: {
                 let find = |s: &str| prog.names.iter().position(|n| &**n == s).map(|i| crate::ipvl::Name(i as u32));
@@ -619,17 +624,46 @@ impl<'a> Executor<'a> {
     /// A violation that ends the path unconditionally (type errors and the like).
     pub(super) fn error(&mut self, st: &State, kind: ViolationKind, message: String) {
         let model = st.model.clone();
-        let loc = self.prog.body(st.func)[st.ip].loc;
+        let loc = self.violation_loc(st);
         if !self.was_reported(&(kind, loc)) {
             self.report(st, kind, message, &model, st.pc.conjunction());
         }
         self.end_path(PathEnd::Violated);
     }
 
+    /// Where a violation reported now happened: the site given to `violation_at`, else the
+    /// current instruction.
+    fn violation_loc(&self, st: &State) -> Loc {
+        match self.site.as_deref().and_then(|s| s.first()) {
+            Some(&(f, ip)) => self.prog.body(f)[ip].loc,
+            None => self.prog.body(st.func)[st.ip].loc,
+        }
+    }
+
+    /// [`Self::error`] at `site` (a position and its callers' call sites, innermost first).
+    pub(super) fn error_at(
+        &mut self,
+        st: &State,
+        kind: ViolationKind,
+        message: String,
+        site: Vec<(Option<FuncId>, usize)>,
+    ) {
+        self.site = Some(site);
+        self.error(st, kind, message);
+        self.site = None;
+    }
+
+    /// The current position and the callers' call sites, as `error_at` takes them.
+    pub(super) fn site_of(st: &State) -> Vec<(Option<FuncId>, usize)> {
+        let mut site = vec![(st.func, st.ip)];
+        site.extend(st.frames.iter().map(|fr| (fr.func, fr.call_ip)));
+        site
+    }
+
     /// Records a violation; false if it had been reported already (by another worker).
     fn report(&mut self, st: &State, kind: ViolationKind, message: String, model: &Model, condition: Term) -> bool {
         let prog = self.prog;
-        let loc = prog.body(st.func)[st.ip].loc;
+        let loc = self.violation_loc(st);
         if !self.claim_report((kind, loc)) {
             return false;
         }
@@ -637,10 +671,18 @@ impl<'a> Executor<'a> {
             None => "<top>".to_string(),
             Some(i) => prog.functions[i].display.as_deref().unwrap_or(prog.name(prog.functions[i].name)).to_string(),
         };
-        let mut stack = vec![StackEntry { function: fname(st.func), loc }];
-        for fr in st.frames.iter() {
-            stack.push(StackEntry { function: fname(fr.func), loc: prog.body(fr.func)[fr.call_ip].loc });
-        }
+        let stack = match &self.site {
+            Some(site) => {
+                site.iter().map(|&(f, ip)| StackEntry { function: fname(f), loc: prog.body(f)[ip].loc }).collect()
+            }
+            None => {
+                let mut stack = vec![StackEntry { function: fname(st.func), loc }];
+                for fr in st.frames.iter() {
+                    stack.push(StackEntry { function: fname(fr.func), loc: prog.body(fr.func)[fr.call_ip].loc });
+                }
+                stack
+            }
+        };
         let mut cex = Vec::new();
         let mut names: Vec<(Arc<str>, SymType)> = self.syms.clone();
         let mut dynamic: Vec<(Arc<str>, SymType)> = st

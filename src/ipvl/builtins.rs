@@ -49,6 +49,8 @@ pub const BUILTINS: &[&str] = &[
     "concatenate_string",
     "fh_active",
     "unhandled_failure",
+    "signal_site",
+    "violation_at",
     "par_spawn",
     "par_join",
 ];

@@ -118,6 +118,12 @@ impl Lower<'_> {
             let k = self.symbol_value(":%MESSAGE");
             ops.extend([k, message]);
         }
+        if self.g.handles {
+            // Where it is signalled: if every handler declines it, it is reported there.
+            let k = self.symbol_value(":%SITE");
+            let site = self.call_builtin("signal_site", vec![]);
+            ops.extend([k, site]);
+        }
         for (s, v) in slots {
             let k = self.symbol_value(&format!(":{s}"));
             ops.extend([k, v]);
@@ -143,8 +149,25 @@ impl Lower<'_> {
     }
 
     /// Reports condition `c` as not handled: a Lisp error as an `error` violation, a plan
-    /// failure as `unhandled-failure`. Ends the path.
-    fn report_unhandled(&mut self, c: Operand) {
+    /// failure as `unhandled-failure`; with `at_site`, where it was signalled (its `:%SITE`,
+    /// with that stack), else here. Ends the path.
+    fn report_unhandled(&mut self, c: Operand, at_site: bool) {
+        let site = if at_site {
+            let k = self.symbol_value(":%SITE");
+            Some(self.call_builtin("desig_prop", vec![c.clone(), k]))
+        } else {
+            None
+        };
+        let report = |me: &mut Self, kind: &str, text: Operand| {
+            let fmt = Operand::Str(Arc::from("~a"));
+            match &site {
+                Some(site) => {
+                    let kind = Operand::Str(Arc::from(kind));
+                    me.call_builtin("violation_at", vec![site.clone(), kind, fmt, text])
+                }
+                None => me.call_builtin(if kind == "error" { "error" } else { "unhandled_failure" }, vec![fmt, text]),
+            }
+        };
         let k = self.symbol_value(":%TYPE");
         let ty = self.call_builtin("desig_prop", vec![c.clone(), k]);
         let k = self.symbol_value(":%UNHANDLED");
@@ -168,18 +191,24 @@ impl Lower<'_> {
         let lisp_error = self.label("lisperror");
         let done = self.label("unhandled");
         self.if_goto(is_error, lisp_error);
-        let _ = self.call_builtin("unhandled_failure", vec![Operand::Str(Arc::from("~a")), text]);
+        let _ = report(self, "unhandled-failure", text);
         self.goto(done);
         self.place_label(lisp_error);
-        let _ = self.call_builtin("error", vec![Operand::Str(Arc::from("~a")), msg]);
+        let _ = report(self, "error", msg);
         self.place_label(done);
     }
 
     /// Signals condition `c`: thrown to the handlers if one of them takes its type, else
     /// reported here.
     fn signal_condition(&mut self, c: Operand) {
+        self.signal_condition_from(c, false)
+    }
+
+    /// [`Self::signal_condition`]; `resignal`: a handler declined `c`, so if no outer one
+    /// takes it, it is reported where it was first signalled.
+    fn signal_condition_from(&mut self, c: Operand, resignal: bool) {
         if !self.g.handles {
-            self.report_unhandled(c);
+            self.report_unhandled(c, false);
             return;
         }
         let c = self.spill_var(Val::of(c)).op;
@@ -189,7 +218,7 @@ impl Lower<'_> {
         let handled = self.call_builtin("fh_active", vec![Operand::Var(fh), anc]);
         let throw = self.label("failthrow");
         self.if_goto(handled, throw);
-        self.report_unhandled(c.clone());
+        self.report_unhandled(c.clone(), resignal);
         self.place_label(throw);
         let tag = self.fail_tag();
         self.throw_to(tag, c);
@@ -347,7 +376,7 @@ impl Lower<'_> {
 
     /// After a handler declined condition `c`: on to the outer handlers, or unhandled here.
     fn resignal(&mut self, c: Operand) {
-        self.signal_condition(c);
+        self.signal_condition_from(c, true);
     }
 
     fn failure_clauses(&mut self, list: &Form) -> R<Vec<Clause>> {
