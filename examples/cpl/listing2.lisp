@@ -14,7 +14,7 @@
                   (arm ?arm) (target (a location (pose ?target-pose)))))))
 
 (let ((pose (sym-int 'pose 0 10)))
-  (place-object pose 'left)
+  (top-level (place-object pose 'left))  ; a plan: `par` outside one is an error in CRAM
   (assert (= (length *performed*) 2) () "both branches of par were performed")
   ;; The branches of `par` run in either order: find the placing action wherever it is.
   (let ((placing (if (eq (desig-prop-value (first *performed*) :type) :placing)
