@@ -171,13 +171,13 @@
 ;; returns the first one's value; pursue's first branch finishes first (the others never
 ;; start); try-all tries its branches in order until one succeeds (its composite-failure
 ;; lists the failures in reverse textual order, as CRAM's; try-in-order's in textual order).
-;; As in CRAM, they signal an error outside a plan (a top-level), and top-levels do not nest.
+;; As in CRAM, they signal an error outside a plan (a top-level). (CRAM also rejects a
+;; top-level inside another, which seecer does not model: the paper's Wumpus plans nest them.)
 (defvar *in-plan* nil)
 (defmacro require-plan (name)
   `(unless *in-plan* (error ,(format nil "'~a' form not inside a plan." name))))
 (defmacro as-plan (&body body)
-  `(progn (when *in-plan* (error "top-level calls cannot be nested."))
-          (let ((*in-plan* t)) ,@body)))
+  `(let ((*in-plan* t)) ,@body))
 (defmacro par (&body body) `(progn (require-plan par) ,(when body `(prog1 ,@body))))
 (defmacro pursue (&body body) `(progn (require-plan pursue) ,(first body)))
 (defmacro seq (&body body) `(progn ,@body))

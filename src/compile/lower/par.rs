@@ -88,8 +88,7 @@ impl Lower<'_> {
 
 /// Whether a plan runs: CRAM's `top-level` (and a `def-top-level-cram-function`) runs its
 /// body as a plan; `par`, `pursue` and `try-all` outside one signal the `simple-error` "'PAR'
-/// form not inside a plan.", and a `top-level` inside one "top-level calls cannot be
-/// nested." (both observed with the real CRAM, `/work/shared/tools/cram-oracle`).
+/// form not inside a plan." (observed with the real CRAM, `/work/shared/tools/cram-oracle`).
 const IN_PLAN: &str = "_inplan";
 
 impl Lower<'_> {
@@ -112,15 +111,12 @@ impl Lower<'_> {
         }
     }
 
-    /// Entering a plan (`top-level`, a `def-top-level-cram-function`'s body): an error if
-    /// one runs already, else the flag is set until the current scope ends.
+    /// Entering a plan (`top-level`, a `def-top-level-cram-function`'s body): the flag is set
+    /// until the current scope ends. CRAM also signals "top-level calls cannot be nested." for
+    /// a top-level inside another; seecer does not (the paper's Wumpus plans call a
+    /// `def-top-level-cram-function` inside `top-level`), see docs/cpl.md.
     pub(super) fn enter_plan(&mut self) {
         let n = self.in_plan_flag();
-        let ok = self.label("notinplan");
-        let not = self.binop_unary_not(Operand::Var(n));
-        self.if_goto(not, ok);
-        self.signal_error("top-level calls cannot be nested.");
-        self.place_label(ok);
         self.bind_true(n);
     }
 
