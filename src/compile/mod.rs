@@ -510,6 +510,17 @@ impl Assembly {
                 }
             }
         }
+        // Cell stores (`lower/cells.rs`: the empty list, before any binding allocates) and the
+        // flag that a plan runs (`lower/par.rs`).
+        for (_, _, frag) in frags {
+            for c in &frag.nil_globals {
+                let c = names.intern(&mut prog, &frag.names[c.0 as usize]);
+                if seen.insert(c) {
+                    let kind = InstrKind::Assign { dst: c, expr: Expr::Operand(Operand::Bool(false)), is_let: false };
+                    prog.top.push(Instr { kind, loc: Loc::start_of(0) });
+                }
+            }
+        }
         for (k, (file, base, frag)) in frags.iter().enumerate() {
             let map: Vec<Name> = frag.names.iter().map(|s| names.intern(&mut prog, s)).collect();
             for (n, lisp) in &frag.sources {
