@@ -99,10 +99,11 @@ fn the_interleaving_reduction_keeps_states_that_alias_differently() {
 (defvar *x* (list 1 2))
 (defvar *y* nil)
 (defun perform (a) a)
-(cpl:par
-  (progn (perform :a) (setq *y* *x*))
-  (progn (perform :b) (setq *y* (list 1 2)))
-  (progn (perform :c1) (perform :c2) (perform :c3)))
+(cpl:top-level
+  (cpl:par
+    (progn (perform :a) (setq *y* *x*))
+    (progn (perform :b) (setq *y* (list 1 2)))
+    (progn (perform :c1) (perform :c2) (perform :c3))))
 (setf (car *x*) 5)
 (assert (= (car *y*) 1) () "y is a copy")
 "#;

@@ -582,7 +582,7 @@ fn identity_comparisons_are_unsupported_not_guessed() {
         ("(eq \"ab\" \"ab\")", true),
         ("(assert (not (member (list 1) (list (list 1)))))", false),
         ("(member '(1) '((1)))", true),
-        ("(eql (an action (type a)) (an action (type a)))", true),
+        ("(assert (not (eql (an action (type a)) (an action (type a)))))", false),
         ("(let ((l (list 1))) (assert (eq l l)))", false),
         ("(assert (not (eql (list 1) (list 2))))", false),
         ("(assert (not (eql \"a\" 'a)))", false),

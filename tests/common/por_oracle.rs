@@ -109,7 +109,7 @@ pub fn plan(kind: Kind, bs: &[Branch], tail: &str) -> String {
     format!(
         "(defvar *g0* 0) (defvar *g1* 0) (defvar *g2* 0) (defvar *log* nil)
          (defun perform (x) x)
-         (let* ((v (cpl:with-failure-handling ((cpl:plan-failure (e) (return :failed))) {form}))
+         (let* ((v (cpl:top-level (cpl:with-failure-handling ((cpl:plan-failure (e) (return :failed))) {form})))
                 (out (list v *g0* *g1* *g2* *log*)))
            {tail})"
     )
