@@ -45,9 +45,13 @@ struct RunArgs {
     #[arg(long, value_parser = ["dfs", "bfs"], default_value = "dfs")]
     strategy: String,
     /// Solver layers in front of Z3: `all`, `none`, or a list such as `all,-cex-cache`
-    /// (domain, independence, query-cache, cex-cache, cores).
+    /// (domain, independence, query-cache, cex-cache, cores, lia).
     #[arg(long, value_name = "LIST")]
     solver_layers: Option<String>,
+    /// The interpreter's fast paths: `all`, `none`, or a list such as `all,-concrete`
+    /// (concrete: no terms for concrete operations; resolved: built-ins resolved at start).
+    #[arg(long, value_name = "LIST")]
+    fast_paths: Option<String>,
     /// Worker threads (default: the machine's cores; depth-first search only).
     #[arg(long, value_name = "N")]
     jobs: Option<usize>,
@@ -86,7 +90,8 @@ struct TableArgs {
     timeout: f64,
     #[arg(long, value_parser = ["md", "csv", "json"], default_value = "md")]
     format: String,
-    /// Also draw time against world size (log scale), ours and the paper's, as SVG.
+    /// Also draw time and paths against world size (log scale), ours and the paper's, as SVG
+    /// (with `--ablation`: each configuration's time relative to the first, per cell).
     #[arg(long, value_name = "FILE")]
     svg: Option<String>,
     /// Where the plans are.
@@ -230,6 +235,10 @@ fn options(args: &RunArgs) -> Result<Options, String> {
         Some(l) => seecer::solver::Layers::parse(l).map_err(|e| format!("--solver-layers: {e}"))?,
         None => seecer::solver::Layers::default(),
     };
+    let fast = match &args.fast_paths {
+        Some(l) => engine::fast::FastPaths::parse(l).map_err(|e| format!("--fast-paths: {e}"))?,
+        None => engine::fast::FastPaths::default(),
+    };
     let show = !args.json && std::io::stderr().is_terminal();
     let progress: Option<ProgressFn> = if show {
         Some(Box::new(|p: &Progress| {
@@ -257,6 +266,7 @@ fn options(args: &RunArgs) -> Result<Options, String> {
         .first(args.first)
         .strategy(if args.strategy == "bfs" { Strategy::Bfs } else { Strategy::Dfs })
         .solver_layers(layers)
+        .fast(fast)
         .jobs(args.jobs.unwrap_or_else(engine::default_jobs))
         .par(match args.par.as_str() {
             "one" => engine::sched::ParMode::One,
@@ -542,15 +552,24 @@ fn cmd_table(t: &TableArgs) -> u8 {
 
 /// `seecer table --ablation`: every technique off and on, in one run, per cell.
 fn cmd_ablation(t: &TableArgs, sizes: &[u32]) -> u8 {
+    use seecer::engine::fast::FastPaths;
     use seecer::solver::Layers;
     let jobs = t.jobs.unwrap_or_else(engine::default_jobs).max(2);
-    let mut configs: Vec<(String, Layers, usize)> = vec![("all layers, --jobs 1".into(), Layers::all(), 1)];
+    let all = FastPaths::all();
+    let mut configs: Vec<(String, Layers, FastPaths, usize)> =
+        vec![("all layers and fast paths, --jobs 1".into(), Layers::all(), all, 1)];
     for name in Layers::NAMES {
         let l = Layers::parse(&format!("all,-{name}")).unwrap_or_else(|_| Layers::all());
-        configs.push((format!("without {name}"), l, 1));
+        configs.push((format!("without {name}"), l, all, 1));
     }
-    configs.push(("no layers".into(), Layers::none(), 1));
-    configs.push((format!("all layers, --jobs {jobs}"), Layers::all(), jobs));
+    configs.push(("no layers".into(), Layers::none(), all, 1));
+    for name in FastPaths::NAMES {
+        let f = FastPaths::parse(&format!("all,-{name}")).unwrap_or_else(|_| FastPaths::all());
+        configs.push((format!("without fast path {name}"), Layers::all(), f, 1));
+    }
+    configs.push(("no fast paths".into(), Layers::all(), FastPaths::none(), 1));
+    configs.push((format!("all, --jobs {jobs}"), Layers::all(), all, jobs));
+    let mut plot: Vec<(String, Vec<(String, f64)>)> = Vec::new();
     println!("| cell | configuration | verdict | time | paths | Z3 checks | without Z3 | time / all |");
     println!("|---|---|---|---|---|---|---|---|");
     for plan in &t.plans {
@@ -566,17 +585,20 @@ fn cmd_ablation(t: &TableArgs, sizes: &[u32]) -> u8 {
                     Err(c) => return c,
                 };
                 let mut base = None;
-                for (label, layers, j) in &configs {
+                let mut bars = Vec::new();
+                for (label, layers, fast, j) in &configs {
                     let opts = Options::default()
                         .max_steps(10_000_000)
                         .timeout(Some(t.timeout))
                         .first(plan.ends_with("-faulty"))
                         .solver_layers(*layers)
+                        .fast(*fast)
                         .jobs(*j);
                     let r = engine::run(&prog, opts, &CancelToken::new());
                     let secs = r.time.as_secs_f64();
                     let timed_out = matches!(r.reason, Some(engine::Incomplete::Timeout(_)));
                     let b = *base.get_or_insert(secs);
+                    bars.push((label.clone(), secs / b.max(1e-9)));
                     let time = if timed_out { format!("TO ({}s)", t.timeout) } else { seecer::wumpus::fmt_time(secs) };
                     println!(
                         "| {plan} {n}×{n}, {k} pits | {label} | {} | {time} | {} | {} | {} | {:.2} |",
@@ -587,7 +609,14 @@ fn cmd_ablation(t: &TableArgs, sizes: &[u32]) -> u8 {
                         secs / b.max(1e-9)
                     );
                 }
+                plot.push((format!("{plan} {n}×{n}, {k}"), bars));
             }
+        }
+    }
+    if let Some(path) = &t.svg {
+        if let Err(e) = std::fs::write(path, seecer::wumpus::ablation_svg(&plot)) {
+            eprintln!("{}", whole_file(path, Severity::Error, format!("cannot write file: {e}")));
+            return 3;
         }
     }
     0

@@ -12,6 +12,9 @@ use crate::term::Const;
 use num::ToPrimitive;
 use std::fmt::Write;
 
+mod plot;
+pub use plot::{ablation_svg, svg};
+
 /// A counterexample world.
 #[derive(Clone, Debug, PartialEq)]
 pub struct World {
@@ -566,76 +569,6 @@ pub fn json(cells: &[Cell]) -> serde_json::Value {
             })
             .collect(),
     )
-}
-
-/// Time against world size on a log scale, ours (solid) and the paper's (dashed), one line per
-/// plan and pit count.
-pub fn svg(cells: &[Cell]) -> String {
-    let (w, h, ml, mb, mt, mr) = (760.0, 460.0, 70.0, 50.0, 20.0, 200.0);
-    let sizes: Vec<u32> = (3..=10).collect();
-    let (lo, hi) = (-3.0f64, 5.0f64); // 1 ms .. 100000 s
-    let xs = |n: u32| ml + (n as f64 - 3.0) / 7.0 * (w - ml - mr);
-    let ys = |t: f64| {
-        let l = t.max(1e-3).log10().clamp(lo, hi);
-        mt + (hi - l) / (hi - lo) * (h - mt - mb)
-    };
-    let colors = ["#1f77b4", "#ff7f0e", "#2ca02c", "#d62728", "#9467bd", "#8c564b"];
-    let mut s = format!("<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"{w}\" height=\"{h}\" font-family=\"sans-serif\" font-size=\"12\">\n");
-    let _ = writeln!(s, "<rect width=\"{w}\" height=\"{h}\" fill=\"white\"/>");
-    for e in (lo as i32)..=(hi as i32) {
-        let y = ys(10f64.powi(e));
-        let _ = writeln!(s, "<line x1=\"{ml}\" y1=\"{y}\" x2=\"{}\" y2=\"{y}\" stroke=\"#ddd\"/>", w - mr);
-        let label = if e < 0 { format!("{}ms", 10f64.powi(e + 3)) } else { format!("{}s", 10f64.powi(e)) };
-        let _ = writeln!(s, "<text x=\"{}\" y=\"{}\" text-anchor=\"end\">{label}</text>", ml - 6.0, y + 4.0);
-    }
-    for n in &sizes {
-        let x = xs(*n);
-        let _ = writeln!(s, "<text x=\"{x}\" y=\"{}\" text-anchor=\"middle\">{n}×{n}</text>", h - mb + 18.0);
-    }
-    let _ =
-        writeln!(s, "<text x=\"{}\" y=\"{}\" text-anchor=\"middle\">world size</text>", (ml + w - mr) / 2.0, h - 10.0);
-    let mut legend_y = mt + 10.0;
-    for (k, (plan, pits, row)) in PAPER.iter().enumerate() {
-        let color = colors[k % colors.len()];
-        let ours: Vec<(f64, f64)> = sizes
-            .iter()
-            .filter_map(|n| {
-                cells
-                    .iter()
-                    .find(|c| c.plan == *plan && c.pits == *pits && c.size == *n)
-                    .and_then(|c| c.time)
-                    .map(|t| (xs(*n), ys(t)))
-            })
-            .collect();
-        let theirs: Vec<(f64, f64)> =
-            sizes.iter().zip(row.iter()).filter_map(|(n, p)| p.map(|(t, _)| (xs(*n), ys(t)))).collect();
-        for (pts, dash) in [(&ours, ""), (&theirs, " stroke-dasharray=\"5,4\"")] {
-            if pts.len() > 1 {
-                let d: Vec<String> = pts.iter().map(|(x, y)| format!("{x:.1},{y:.1}")).collect();
-                let _ = writeln!(
-                    s,
-                    "<polyline points=\"{}\" fill=\"none\" stroke=\"{color}\" stroke-width=\"2\"{dash}/>",
-                    d.join(" ")
-                );
-            }
-            for (x, y) in pts.iter() {
-                let _ = writeln!(s, "<circle cx=\"{x:.1}\" cy=\"{y:.1}\" r=\"2.5\" fill=\"{color}\"/>");
-            }
-        }
-        let lx = w - mr + 10.0;
-        let _ = writeln!(
-            s,
-            "<line x1=\"{lx}\" y1=\"{legend_y}\" x2=\"{}\" y2=\"{legend_y}\" stroke=\"{color}\" stroke-width=\"2\"/>",
-            lx + 24.0
-        );
-        let _ = writeln!(s, "<text x=\"{}\" y=\"{}\">{plan}, {pits} pits</text>", lx + 30.0, legend_y + 4.0);
-        legend_y += 18.0;
-    }
-    let lx = w - mr + 10.0;
-    let _ = writeln!(s, "<text x=\"{lx}\" y=\"{}\">solid: seecer</text>", legend_y + 10.0);
-    let _ = writeln!(s, "<text x=\"{lx}\" y=\"{}\">dashed: paper (Table I)</text>", legend_y + 28.0);
-    s.push_str("</svg>\n");
-    s
 }
 
 #[cfg(test)]

@@ -8,6 +8,7 @@ use common::gen::{program, Rng};
 use common::reference::{run as concrete, CVal, Outcome};
 use num::BigInt;
 use seecer::cancel::CancelToken;
+use seecer::engine::fast::FastPaths;
 use seecer::engine::{self, Options, Strategy, Verdict};
 use seecer::term::Const;
 use std::collections::{BTreeSet, HashMap};
@@ -61,7 +62,7 @@ struct Coverage {
     checks: u64,
 }
 
-fn check_one(seed: u64, strategy: Strategy, cov: &mut Coverage) {
+fn check_one(seed: u64, strategy: Strategy, fast: FastPaths, cov: &mut Coverage) {
     let mut rng = Rng::new(seed);
     let g = program(&mut rng);
     let prog = seecer::ipvl::parse("gen.ipvl", &g.text)
@@ -78,7 +79,7 @@ fn check_one(seed: u64, strategy: Strategy, cov: &mut Coverage) {
         }
     }
 
-    let opts = Options { max_steps: STEPS, strategy, ..Options::default() };
+    let opts = Options { max_steps: STEPS, strategy, fast, ..Options::default() };
     let r = engine::run(&prog, opts, &CancelToken::new());
     assert!(r.reason.is_none(), "seed {seed}: incomplete run: {:?}\n{}", r.reason, g.text);
     let got: BTreeSet<(String, u32)> = r.violations.iter().map(|v| (v.kind.as_str().to_string(), v.loc.line)).collect();
@@ -107,13 +108,17 @@ fn check_one(seed: u64, strategy: Strategy, cov: &mut Coverage) {
 }
 
 fn run_range(from: u64, to: u64, strategy: Strategy) {
+    run_range_with(from, to, strategy, FastPaths::default())
+}
+
+fn run_range_with(from: u64, to: u64, strategy: Strategy, fast: FastPaths) {
     // The engine walks deep terms recursively; give it room as the CLI does.
     std::thread::Builder::new()
         .stack_size(256 << 20)
         .spawn(move || {
             let mut cov = Coverage::default();
             for seed in from..to {
-                check_one(seed, strategy, &mut cov);
+                check_one(seed, strategy, fast, &mut cov);
             }
             let n = to - from;
             eprintln!(
@@ -147,4 +152,14 @@ fn random_programs_agree_with_reference_dfs_second_half() {
 #[test]
 fn random_programs_agree_with_reference_bfs() {
     run_range(10_000, 10_100, Strategy::Bfs);
+}
+
+/// The interpreter's fast paths (concrete values without terms, built-ins and constants
+/// resolved at the start) each off, and both: the same violations as the reference.
+#[test]
+fn random_programs_agree_with_reference_fast_paths_off() {
+    for (k, fast) in ["none", "resolved", "concrete"].iter().enumerate() {
+        let from = 20_000 + 100 * k as u64;
+        run_range_with(from, from + 100, Strategy::Dfs, FastPaths::parse(fast).unwrap());
+    }
 }

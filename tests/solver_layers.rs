@@ -57,13 +57,14 @@ fn holds(pc: &PathCond, q: &Term, m: &Model) -> bool {
 
 fn combos() -> Vec<Layers> {
     let mut v = Vec::new();
-    for bits in 0..32u32 {
+    for bits in 0..64u32 {
         v.push(Layers {
             domain: bits & 1 != 0,
             independence: bits & 2 != 0,
             query_cache: bits & 4 != 0,
             cex_cache: bits & 8 != 0,
             cores: bits & 16 != 0,
+            lia: bits & 32 != 0,
         });
     }
     v
@@ -140,4 +141,44 @@ fn layer_lists_parse() {
     assert!(!l.cex_cache && l.domain && l.independence && l.query_cache && l.cores);
     assert_eq!(Layers::parse("domain").unwrap().describe(), "domain");
     assert!(Layers::parse("bogus").unwrap_err().contains("unknown solver layer `bogus`"));
+}
+
+/// The finite-domain path stays on for linear integer queries, gives the general solver's
+/// answers, and leaves for good at the first term outside linear integer arithmetic (here a
+/// real, then a product of two syms), still answering correctly.
+#[test]
+fn the_lia_path_falls_back_to_the_general_solver() {
+    use seecer::term::Const;
+    let cancel = CancelToken::new();
+    let x = Term::var("x", Sort::Int);
+    let y = Term::var("y", Sort::Int);
+    let pc = PathCond::new().and(Term::le(&Term::int(0), &x)).and(Term::le(&x, &Term::int(3)));
+    for outside in [
+        Term::lt(&seecer::term::to_real(&x), &Term::real(num::BigRational::new(5.into(), 2.into()))),
+        Term::eq(&Term::mul(&x, &y), &Term::int(6)),
+    ] {
+        let mut s = Z3Solver::with_options(&cancel, true, true);
+        let mut oracle = Z3Solver::new(&cancel);
+        let linear = Term::eq(&Term::add(&x, &y), &Term::int(5));
+        for q in [linear.clone(), Term::lt(&Term::int(3), &x)] {
+            let (a, b) = (s.check(&pc, &q, None), oracle.check(&pc, &q, None));
+            assert_eq!(matches!(a, SatResult::Sat(_)), matches!(b, SatResult::Sat(_)), "{q}");
+            if let SatResult::Sat(m) = a {
+                assert!(holds(&pc, &q, &m));
+            }
+        }
+        assert!(s.on_lia_path(), "linear queries keep the path");
+        let q = Term::and(&outside, &linear);
+        match (s.check(&pc, &q, None), oracle.check(&pc, &q, None)) {
+            (SatResult::Sat(m), SatResult::Sat(_)) => {
+                assert!(holds(&pc, &q, &m));
+                assert!(matches!(m.values.get("x"), Some(Const::Int(_))));
+            }
+            (SatResult::Unsat, SatResult::Unsat) => {}
+            (a, b) => panic!("{q}: lia path {a:?}, general {b:?}"),
+        }
+        assert!(!s.on_lia_path(), "{outside} is not linear integer arithmetic");
+        // Afterwards the same solver still answers a linear query under the path condition.
+        assert!(matches!(s.check(&pc, &Term::lt(&Term::int(3), &x), None), SatResult::Unsat));
+    }
 }

@@ -43,7 +43,8 @@ impl Executor<'_> {
         Some(self.builtin_body(st, name, args))
     }
 
-    fn builtin_body(&mut self, st: &mut State, name: &str, args: &[Value]) -> R {
+    /// Runs built-in `name`, which must be one of [`BUILTINS`].
+    pub(super) fn builtin_body(&mut self, st: &mut State, name: &str, args: &[Value]) -> R {
         let v = match name {
             "truthy" => {
                 let [x] = self.arity(st, name, args)?;

@@ -71,6 +71,9 @@ pub struct Executor<'a> {
     perform_fn: Option<FuncId>,
     throw_names: Option<[crate::ipvl::Name; 3]>,
     par_seen: super::sched::Seen,
+    fast: super::fast::FastPaths,
+    /// With the `resolved` fast path: built-ins and constant operands, resolved at the start.
+    resolved: Option<super::resolved::Resolved>,
 }
 
 /// Resident memory is polled once per this many instructions (a read of `/proc/self/statm`
@@ -85,6 +88,8 @@ impl<'a> Executor<'a> {
         solver: &'a mut dyn Solver,
         observer: Option<&'a mut dyn Observer>,
     ) -> Self {
+        // Terms are built on the thread that runs the paths: the setting is per thread.
+        crate::term::set_concrete_fast_path(opts.fast.concrete);
         Executor {
             prog,
             max_steps: opts.max_steps,
@@ -117,6 +122,8 @@ impl<'a> Executor<'a> {
                     _ => None,
                 }
             },
+            fast: opts.fast,
+            resolved: opts.fast.resolved.then(|| super::resolved::Resolved::new(prog)),
         }
     }
 
@@ -397,11 +404,21 @@ impl<'a> Executor<'a> {
             args.push(v);
         }
         let Some(f) = c.target else {
-            let name = prog.name(c.func);
-            if name == "par_spawn" || name == "par_join" {
-                return self.par_builtin(st, name, &args);
-            }
-            return match self.builtin(st, name, &args) {
+            let found = if let Some(r) = &self.resolved {
+                // Resolved when the run started: an index, no string comparison.
+                match r.builtin(c.func) {
+                    Some(name @ ("par_spawn" | "par_join")) => return self.par_builtin(st, name, &args),
+                    Some(name) => Some(self.builtin_body(st, name, &args)),
+                    None => None,
+                }
+            } else {
+                let name = prog.name(c.func);
+                if name == "par_spawn" || name == "par_join" {
+                    return self.par_builtin(st, name, &args);
+                }
+                self.builtin(st, name, &args)
+            };
+            return match found {
                 // Not a built-in (`builtin` answers `Some` for every name in `BUILTINS`).
                 None => {
                     let shown = prog.source_name(c.func);
@@ -686,6 +703,19 @@ impl<'a> Executor<'a> {
     // ----- expressions -----
 
     pub(super) fn operand(&mut self, st: &State, o: &Operand) -> Option<Value> {
+        // The fast paths first: a small integer from the table, any other constant as
+        // resolved at the start.
+        match o {
+            Operand::Var(_) | Operand::Bool(_) => {}
+            Operand::Int(i) if self.fast.concrete && Term::small_int(i).is_some() => {
+                return Term::small_int(i).map(Value::Scalar);
+            }
+            _ => {
+                if let Some(t) = self.resolved.as_ref().and_then(|r| r.constant(o)) {
+                    return Some(Value::Scalar(t.clone()));
+                }
+            }
+        }
         Some(Value::Scalar(match o {
             Operand::Var(n) => match st.lookup(*n) {
                 Some(v) => return Some(v.clone()),

@@ -7,6 +7,7 @@
 
 mod builtins;
 mod diagnostic;
+pub mod fast;
 pub mod format;
 pub use builtins::{format_string, BUILTINS};
 mod interp;
@@ -14,6 +15,7 @@ mod memory;
 pub use memory::{peak_bytes, reset_peak};
 pub mod observer;
 mod parallel;
+mod resolved;
 pub mod sched;
 pub mod searcher;
 pub mod state;
@@ -250,6 +252,8 @@ pub struct Options {
     pub jobs: usize,
     /// How `par`, `pursue` and `try-all` branches are scheduled (`--par all|one`).
     pub par: sched::ParMode,
+    /// The interpreter's fast paths (`--fast-paths`).
+    pub fast: fast::FastPaths,
 }
 
 /// The default number of workers: `SEECER_JOBS` if set (how the differential suites run with
@@ -284,6 +288,7 @@ impl Default for Options {
             solver_layers: crate::solver::Layers::default(),
             jobs: default_jobs(),
             par: sched::ParMode::All,
+            fast: fast::FastPaths::default(),
         }
     }
 }
@@ -339,6 +344,10 @@ impl Options {
     }
     pub fn jobs(mut self, n: usize) -> Self {
         self.jobs = n.max(1);
+        self
+    }
+    pub fn fast(mut self, f: fast::FastPaths) -> Self {
+        self.fast = f;
         self
     }
 }

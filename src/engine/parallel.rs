@@ -125,6 +125,7 @@ fn copy(o: &Options) -> Options {
         solver_layers: o.solver_layers,
         jobs: 1,
         par: o.par,
+        fast: o.fast,
     }
 }
 

@@ -187,16 +187,19 @@ pub struct Layers {
     pub cex_cache: bool,
     /// Z3 names each path constraint so that `unsat` comes with a core (for the cex cache).
     pub cores: bool,
+    /// The finite-domain path: Z3 configured for linear integer arithmetic while every term
+    /// is one (`Z3Solver::with_options`), the general configuration after.
+    pub lia: bool,
 }
 
 impl Layers {
-    pub const NAMES: [&'static str; 5] = ["domain", "independence", "query-cache", "cex-cache", "cores"];
+    pub const NAMES: [&'static str; 6] = ["domain", "independence", "query-cache", "cex-cache", "cores", "lia"];
 
     pub fn all() -> Layers {
-        Layers { domain: true, independence: true, query_cache: true, cex_cache: true, cores: true }
+        Layers { domain: true, independence: true, query_cache: true, cex_cache: true, cores: true, lia: true }
     }
     pub fn none() -> Layers {
-        Layers { domain: false, independence: false, query_cache: false, cex_cache: false, cores: false }
+        Layers { domain: false, independence: false, query_cache: false, cex_cache: false, cores: false, lia: false }
     }
 
     fn flag(&mut self, name: &str) -> Option<&mut bool> {
@@ -206,6 +209,7 @@ impl Layers {
             "query-cache" => &mut self.query_cache,
             "cex-cache" => &mut self.cex_cache,
             "cores" => &mut self.cores,
+            "lia" => &mut self.lia,
             _ => return None,
         })
     }
@@ -310,7 +314,7 @@ impl<S: Solver> Solver for ModelReuse<S> {
 /// caches sit above the domain layer because a cache hit is cheaper than an enumeration, and
 /// below independence so that the sets they key on are small and recur.
 pub fn stack(layers: Layers, cancel: &crate::cancel::CancelToken) -> ModelReuse<Box<dyn Solver>> {
-    let mut s: Box<dyn Solver> = Box::new(Z3Solver::with_cores(cancel, layers.cores && layers.cex_cache));
+    let mut s: Box<dyn Solver> = Box::new(Z3Solver::with_options(cancel, layers.cores && layers.cex_cache, layers.lia));
     if layers.domain {
         s = Box::new(Domain::new(s));
     }

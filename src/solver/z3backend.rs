@@ -61,6 +61,42 @@ pub struct Z3Solver {
     cancel: CancelToken,
     slot: usize,
     stats: SolverStats,
+    /// On the finite-domain path: `solver` is configured for linear integer arithmetic.
+    lia: bool,
+    /// A term outside linear integer arithmetic has been translated.
+    outside_lia: bool,
+}
+
+/// The finite-domain path (issue 11): a solver for the logic QF_LIA with Z3's older simplex
+/// arithmetic (`arith.solver=2`). The plans' queries are over a few bounded integer syms
+/// (coordinates, indices) compared with constants and with each other; on Column-wise 5×5
+/// with 5 pits this configuration spends 2.5–3× less time in Z3 than the default one (see
+/// docs/benchmarks.md). It is only a configuration: every answer is still Z3's, sound for any
+/// formula; `leave_lia` leaves it when a term is not linear integer arithmetic or an answer
+/// is `unknown`, so no verdict can change.
+fn lia_solver() -> z3::Solver {
+    let s = z3::Solver::new_for_logic("QF_LIA").unwrap_or_default();
+    let mut p = z3::Params::new();
+    p.set_u32("arith.solver", 2);
+    s.set_params(&p);
+    s
+}
+
+/// Whether `t`'s own operator leaves linear integer arithmetic (its arguments are checked
+/// when they are translated): reals, strings, a product of two non-constants, a division.
+fn outside_lia(t: &Term) -> bool {
+    if matches!(t.sort(), Sort::Real | Sort::Str) {
+        return true;
+    }
+    match t.kind() {
+        Kind::App(Op::Mul, a) => !a.iter().any(Term::is_const),
+        Kind::App(Op::FloorDiv | Op::FloorMod, a) => !a.get(1).is_some_and(Term::is_const),
+        Kind::App(op, a) => {
+            matches!(op, Op::Div | Op::ToReal | Op::Floor | Op::StrLen | Op::StrLt | Op::StrPrefix)
+                || a.iter().any(|x| matches!(x.sort(), Sort::Real | Sort::Str))
+        }
+        _ => false,
+    }
 }
 
 impl Z3Solver {
@@ -70,11 +106,18 @@ impl Z3Solver {
 
     /// `cores`: track constraints so that [`Solver::take_core`] answers after `unsat`.
     pub fn with_cores(cancel: &CancelToken, cores: bool) -> Z3Solver {
+        Z3Solver::with_options(cancel, cores, false)
+    }
+
+    /// `lia`: start on the finite-domain path (see [`lia_solver`]); the solver leaves it for
+    /// good at the first term outside linear integer arithmetic, or the first `unknown`.
+    pub fn with_options(cancel: &CancelToken, cores: bool, lia: bool) -> Z3Solver {
         let ctx = z3::Context::thread_local();
         let raw = SendCtx(ctx.get_z3_context());
         let slot = cancel.register(Box::new(move || raw.interrupt()));
+        let solver = if lia { lia_solver() } else { z3::Solver::new() };
         Z3Solver {
-            solver: z3::Solver::new(),
+            solver,
             ctx,
             cache: FxHashMap::default(),
             vars: FxHashMap::default(),
@@ -86,7 +129,23 @@ impl Z3Solver {
             cancel: cancel.clone(),
             slot,
             stats: SolverStats::default(),
+            lia,
+            outside_lia: false,
         }
+    }
+
+    /// Whether queries still go to the linear-integer configuration.
+    pub fn on_lia_path(&self) -> bool {
+        self.lia
+    }
+
+    /// Leaves the finite-domain path: a general solver, with nothing asserted (the next
+    /// query asserts its whole path condition again). Translations stay valid (one context).
+    fn leave_lia(&mut self) {
+        self.lia = false;
+        self.solver = z3::Solver::new();
+        self.stack.clear();
+        self.lits.clear();
     }
 
     /// Translates `t` (and every subterm not yet in the cache), children first with an
@@ -138,6 +197,9 @@ impl Z3Solver {
                     }
                 }
             };
+            if !self.outside_lia && outside_lia(&x) {
+                self.outside_lia = true;
+            }
             self.cache.insert(x.id(), (x.clone(), z));
             stack.pop();
         }
@@ -369,7 +431,17 @@ impl Solver for Z3Solver {
             return SatResult::Unknown("cancelled".into());
         }
         let cs = pc.to_vec();
-        let common = self.stack.iter().zip(cs.iter()).take_while(|(a, b)| **a == b.id()).count();
+        let mut common = self.stack.iter().zip(cs.iter()).take_while(|(a, b)| **a == b.id()).count();
+        if self.lia {
+            // Translate first: a term outside linear integer arithmetic ends the path here.
+            for c in cs[common..].iter().chain(std::iter::once(q)) {
+                self.tr(c);
+            }
+            if self.outside_lia {
+                self.leave_lia();
+                common = 0;
+            }
+        }
         if self.stack.len() > common {
             self.solver.pop((self.stack.len() - common) as u32);
             self.stack.truncate(common);
@@ -424,6 +496,11 @@ impl Solver for Z3Solver {
                     self.core = Some(core);
                 }
                 SatResult::Unsat
+            }
+            // On the finite-domain path an `unknown` is asked again of the general solver.
+            z3::SatResult::Unknown if self.lia && !self.cancel.is_cancelled() => {
+                self.leave_lia();
+                self.check(pc, q, _hint)
             }
             z3::SatResult::Unknown => {
                 SatResult::Unknown(self.solver.get_reason_unknown().unwrap_or_else(|| "unknown".into()))

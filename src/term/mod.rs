@@ -9,9 +9,11 @@
 mod eval;
 mod intern;
 pub mod print;
+mod small;
 mod strings;
 
 pub use eval::{eval, eval_bool, Model};
+pub use small::{enabled as concrete_fast_path, set_enabled as set_concrete_fast_path};
 
 use num::{BigInt, BigRational, Integer, One, Signed, ToPrimitive, Zero};
 use std::fmt;
@@ -263,14 +265,31 @@ impl Term {
     // ----- leaves -----
 
     pub fn constant(c: Const) -> Term {
+        let fast = match &c {
+            Const::Bool(b) => small::bool(*b),
+            Const::Int(i) => i.to_i64().and_then(small::int),
+            _ => None,
+        };
+        if let Some(t) = fast {
+            return t;
+        }
         let sort = c.sort();
         intern::mk(sort, Kind::Const(c))
     }
     pub fn bool(b: bool) -> Term {
-        Term::constant(Const::Bool(b))
+        small::bool(b).unwrap_or_else(|| intern::mk(Sort::Bool, Kind::Const(Const::Bool(b))))
     }
     pub fn int(i: impl Into<BigInt>) -> Term {
         Term::constant(Const::Int(i.into()))
+    }
+    /// The integer constant `i` from the concrete fast path's table, if it is on and `i` is
+    /// in the table's range (no allocation, no interner).
+    pub fn small_int(i: &BigInt) -> Option<Term> {
+        i.to_i64().and_then(small::int)
+    }
+    /// The integer constant `i`, made without a `BigInt` when it is small.
+    pub fn int64(i: i64) -> Term {
+        small::int_or_mk(i)
     }
     pub fn real(r: BigRational) -> Term {
         Term::constant(Const::Real(r))
@@ -344,6 +363,9 @@ impl Term {
 
     /// Equality of two terms of the same sort (Int and Real are promoted to Real).
     pub fn eq(a: &Term, b: &Term) -> Term {
+        if let Some((x, y)) = small::pair(a, b) {
+            return Term::bool(x == y);
+        }
         let (a, b) = promote(a, b);
         if a == b {
             return Term::bool(true);
@@ -368,6 +390,9 @@ impl Term {
     }
 
     pub fn lt(a: &Term, b: &Term) -> Term {
+        if let Some((x, y)) = small::pair(a, b) {
+            return Term::bool(x < y);
+        }
         let (a, b) = promote(a, b);
         if a == b {
             return Term::bool(false);
@@ -379,6 +404,9 @@ impl Term {
     }
 
     pub fn le(a: &Term, b: &Term) -> Term {
+        if let Some((x, y)) = small::pair(a, b) {
+            return Term::bool(x <= y);
+        }
         let (a, b) = promote(a, b);
         if a == b {
             return Term::bool(true);
@@ -392,6 +420,9 @@ impl Term {
     // ----- arithmetic (Int/Real; mixed operands are promoted to Real) -----
 
     pub fn add(a: &Term, b: &Term) -> Term {
+        if let Some(z) = small::pair(a, b).and_then(|(x, y)| x.checked_add(y)) {
+            return small::int_or_mk(z);
+        }
         let (a, b) = promote(a, b);
         if is_zero(&a) {
             return b;
@@ -421,6 +452,9 @@ impl Term {
     }
 
     pub fn sub(a: &Term, b: &Term) -> Term {
+        if let Some(z) = small::pair(a, b).and_then(|(x, y)| x.checked_sub(y)) {
+            return small::int_or_mk(z);
+        }
         let (a, b) = promote(a, b);
         if is_zero(&b) {
             return a;
@@ -437,6 +471,9 @@ impl Term {
     }
 
     pub fn mul(a: &Term, b: &Term) -> Term {
+        if let Some(z) = small::pair(a, b).and_then(|(x, y)| x.checked_mul(y)) {
+            return small::int_or_mk(z);
+        }
         let (a, b) = promote(a, b);
         if is_zero(&a) || is_one(&b) {
             return a;
@@ -458,6 +495,9 @@ impl Term {
     }
 
     pub fn neg(a: &Term) -> Term {
+        if let Some(z) = small::pair(a, a).and_then(|(x, _)| x.checked_neg()) {
+            return small::int_or_mk(z);
+        }
         match a.as_const() {
             Some(Const::Int(x)) => Term::int(-x),
             Some(Const::Real(x)) => Term::real(-x),
@@ -485,6 +525,10 @@ impl Term {
 
     /// Common Lisp `floor` quotient. Int × Int → Int; with a Real operand, `floor(a / b)`.
     pub fn floor_div(a: &Term, b: &Term) -> Term {
+        // `y` is neither 0 (no constant quotient) nor -1 (`i64::MIN / -1` overflows).
+        if let Some((x, y)) = small::pair(a, b).filter(|&(_, y)| y != 0 && y != -1) {
+            return small::int_or_mk(Integer::div_floor(&x, &y));
+        }
         if a.sort() == Sort::Int && b.sort() == Sort::Int {
             if is_one(b) {
                 return a.clone();
@@ -500,6 +544,9 @@ impl Term {
 
     /// Common Lisp `mod` (result has the divisor's sign). Int × Int → Int; else Real.
     pub fn floor_mod(a: &Term, b: &Term) -> Term {
+        if let Some((x, y)) = small::pair(a, b).filter(|&(_, y)| y != 0 && y != -1) {
+            return small::int_or_mk(Integer::mod_floor(&x, &y));
+        }
         if a.sort() == Sort::Int && b.sort() == Sort::Int {
             match (a.as_int(), b.as_int()) {
                 (Some(x), Some(y)) if !y.is_zero() => Term::int(x.mod_floor(y)),

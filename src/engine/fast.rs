@@ -1,0 +1,97 @@
+//! The interpreter's fast paths (issue 11), each switchable so that it can be measured on and
+//! off in one run (`--fast-paths`, `seecer table --ablation`). Like the solver layers, none of
+//! them changes what a run finds; they differ only in what a path costs.
+
+/// Which fast paths are on.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct FastPaths {
+    /// Concrete Booleans and small integers bypass the term interner, and arithmetic and
+    /// comparisons on them are done in machine integers (`term::small`).
+    pub concrete: bool,
+    /// Calls of built-ins are resolved once, when the run starts (a table by IPVL name),
+    /// instead of by comparing the callee's name with every built-in's at each call.
+    pub resolved: bool,
+}
+
+impl FastPaths {
+    pub const NAMES: [&'static str; 2] = ["concrete", "resolved"];
+
+    pub fn all() -> FastPaths {
+        FastPaths { concrete: true, resolved: true }
+    }
+    pub fn none() -> FastPaths {
+        FastPaths { concrete: false, resolved: false }
+    }
+
+    fn flag(&mut self, name: &str) -> Option<&mut bool> {
+        Some(match name {
+            "concrete" => &mut self.concrete,
+            "resolved" => &mut self.resolved,
+            _ => return None,
+        })
+    }
+
+    /// `all`, `none`, or a comma-separated list of names, each optionally prefixed with `-`
+    /// (`all,-concrete`); items apply left to right, from `none` (as `--solver-layers`).
+    pub fn parse(s: &str) -> Result<FastPaths, String> {
+        let mut f = FastPaths::none();
+        for item in s.split(',').map(str::trim).filter(|i| !i.is_empty()) {
+            match item {
+                "all" => f = FastPaths::all(),
+                "none" => f = FastPaths::none(),
+                _ => {
+                    let (on, name) = match item.strip_prefix('-') {
+                        Some(n) => (false, n),
+                        None => (true, item),
+                    };
+                    match f.flag(name) {
+                        Some(x) => *x = on,
+                        None => {
+                            return Err(format!(
+                                "unknown fast path `{name}` (known: all, none, {})",
+                                FastPaths::NAMES.join(", ")
+                            ))
+                        }
+                    }
+                }
+            }
+        }
+        Ok(f)
+    }
+
+    /// The names of the paths that are on, comma-separated (`none` if none).
+    pub fn describe(&self) -> String {
+        let mut c = *self;
+        let on: Vec<&str> = FastPaths::NAMES.iter().copied().filter(|n| c.flag(n).is_some_and(|f| *f)).collect();
+        if on.is_empty() {
+            "none".into()
+        } else {
+            on.join(",")
+        }
+    }
+}
+
+impl Default for FastPaths {
+    /// Every fast path, unless `SEECER_FAST_PATHS` says otherwise ([`FastPaths::parse`]'s
+    /// syntax): how a whole differential suite runs with them off.
+    fn default() -> FastPaths {
+        match std::env::var("SEECER_FAST_PATHS") {
+            Ok(s) => FastPaths::parse(&s).unwrap_or_else(|e| panic!("SEECER_FAST_PATHS: {e}")),
+            Err(_) => FastPaths::all(),
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn lists_parse() {
+        assert_eq!(FastPaths::parse("all").unwrap(), FastPaths::all());
+        assert_eq!(FastPaths::parse("none").unwrap(), FastPaths::none());
+        assert_eq!(FastPaths::parse("all,-concrete").unwrap(), FastPaths { concrete: false, resolved: true });
+        assert_eq!(FastPaths::parse("resolved").unwrap().describe(), "resolved");
+        assert!(FastPaths::parse("bogus").unwrap_err().contains("unknown fast path `bogus`"));
+    }
+}

@@ -1,0 +1,65 @@
+//! IPVL resolved when a run starts (issue 11, the paper's "compiled symbolic simulation"):
+//! what the interpreter would otherwise look up or build again at every execution of an
+//! instruction. Labels and user functions are already indices in IPVL (the parser and the
+//! compiler resolve them); here the built-in each name calls, and the term of every constant
+//! operand that the concrete fast path does not make for free (strings, reals, large
+//! integers), are computed once per run.
+
+use crate::ipvl::{builtins::BUILTINS, Expr, InstrKind, Operand, Program};
+use crate::term::Term;
+use rustc_hash::FxHashMap;
+
+/// The resolved program: built-ins by IPVL name index, constant terms by operand address.
+pub struct Resolved {
+    builtin_of: Vec<Option<&'static str>>,
+    /// Keyed by the operand's address in the program, which outlives the run (the terms are
+    /// held here, so the interner keeps them and ids stay stable).
+    constants: FxHashMap<usize, Term>,
+}
+
+impl Resolved {
+    pub fn new(prog: &Program) -> Resolved {
+        let builtin_of = prog.names.iter().map(|n| BUILTINS.iter().copied().find(|b| *b == &**n)).collect();
+        let mut constants = FxHashMap::default();
+        let all = prog.top.iter().chain(prog.functions.iter().flat_map(|f| f.body.iter()));
+        for i in all {
+            let mut add = |o: &Operand| {
+                let t = match o {
+                    Operand::Str(s) => Term::string(s),
+                    Operand::Real(r) => Term::real(r.clone()),
+                    Operand::Int(i) => Term::int(i.clone()),
+                    Operand::Var(_) | Operand::Bool(_) => return,
+                };
+                constants.insert(o as *const Operand as usize, t);
+            };
+            match &i.kind {
+                InstrKind::Assign { expr, .. } => match expr {
+                    Expr::Operand(o) | Expr::Unary(_, o) => add(o),
+                    Expr::Binary(_, a, b) => {
+                        add(a);
+                        add(b);
+                    }
+                    Expr::Call(c) => c.args.iter().for_each(add),
+                },
+                InstrKind::Sym(_, _, Some(o))
+                | InstrKind::If { cond: o, .. }
+                | InstrKind::Assume(o)
+                | InstrKind::Assert(o, _)
+                | InstrKind::Return(o) => add(o),
+                InstrKind::Call(c) => c.args.iter().for_each(add),
+                InstrKind::Label(_) | InstrKind::Unlet(_) | InstrKind::Sym(_, _, None) | InstrKind::Goto { .. } => {}
+            }
+        }
+        Resolved { builtin_of, constants }
+    }
+
+    /// The built-in a call of IPVL name `n` runs, if any.
+    pub fn builtin(&self, n: crate::ipvl::Name) -> Option<&'static str> {
+        self.builtin_of.get(n.0 as usize).copied().flatten()
+    }
+
+    /// The term of constant operand `o` (an operand of the program this was made from).
+    pub fn constant(&self, o: &Operand) -> Option<&Term> {
+        self.constants.get(&(o as *const Operand as usize))
+    }
+}
