@@ -596,8 +596,16 @@ fn promote(a: &Term, b: &Term) -> (Term, Term) {
     }
 }
 
+/// The canonical order of a commutative operator's two arguments: a constant after a
+/// non-constant (so conditions print as `(= wumpus-x 1)`, whatever the ids: the concrete fast
+/// path's constants are made first and live for the process), else by id.
 fn ordered(a: &Term, b: &Term) -> Vec<Term> {
-    if a.id() <= b.id() {
+    let a_first = match (a.is_const(), b.is_const()) {
+        (false, true) => true,
+        (true, false) => false,
+        _ => a.id() <= b.id(),
+    };
+    if a_first {
         vec![a.clone(), b.clone()]
     } else {
         vec![b.clone(), a.clone()]

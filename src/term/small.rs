@@ -70,8 +70,8 @@ pub(super) fn int_or_mk(i: i64) -> Term {
     int(i).unwrap_or_else(|| intern::mk(Sort::Int, Kind::Const(Const::Int(i.into()))))
 }
 
-/// The value of an integer constant that fits an `i64`, if the fast path is on: both operands
-/// of an operation having one is the case the path handles.
+/// The value of an integer constant that fits an `i64` (both operands of an operation having
+/// one is the case the fast path handles; [`pair`] checks that it is on).
 #[inline]
 pub(super) fn value(t: &Term) -> Option<i64> {
     match t.as_const() {
