@@ -75,10 +75,20 @@ fn ablation_runs_every_configuration_with_the_same_verdict() {
     let s = String::from_utf8_lossy(&out.stdout);
     for plan in ["column-wise 3×3, 1 pits", "slalom-faulty 3×3, 1 pits"] {
         let rows: Vec<&str> = s.lines().filter(|l| l.contains(plan)).collect();
-        assert_eq!(rows.len(), 8, "{s}");
+        // Every layer on, each of the 6 off, none; each of the 2 fast paths off, none; --jobs.
+        assert_eq!(rows.len(), 12, "{s}");
         let want = if plan.starts_with("slalom-faulty") { "| violated |" } else { "| verified |" };
         assert!(rows.iter().all(|r| r.contains(want)), "{s}");
-        for label in ["without domain", "without independence", "without query-cache", "without cex-cache"] {
+        for label in [
+            "without domain",
+            "without independence",
+            "without query-cache",
+            "without cex-cache",
+            "without lia",
+            "without fast path concrete",
+            "without fast path resolved",
+            "no fast paths",
+        ] {
             assert!(rows.iter().any(|r| r.contains(label)), "{label} missing:\n{s}");
         }
         assert!(rows.iter().any(|r| r.contains("no layers")) && rows.iter().any(|r| r.contains("--jobs 2")), "{s}");
