@@ -8,6 +8,7 @@
 mod builtins;
 pub mod cells;
 mod diagnostic;
+pub mod fast;
 pub mod format;
 pub use builtins::{format_string, BUILTINS};
 mod interp;
@@ -16,6 +17,7 @@ pub use memory::{peak_bytes, reset_peak};
 pub mod observer;
 mod parallel;
 pub mod por;
+mod resolved;
 pub mod sched;
 pub mod searcher;
 pub mod state;
@@ -252,6 +254,8 @@ pub struct Options {
     pub jobs: usize,
     /// How `par`, `pursue` and `try-all` branches are scheduled (`--par all|one`).
     pub par: sched::ParMode,
+    /// The interpreter's fast paths (`--fast-paths`).
+    pub fast: fast::FastPaths,
 }
 
 /// The default number of workers: `SEECER_JOBS` if set (how the differential suites run with
@@ -286,6 +290,7 @@ impl Default for Options {
             solver_layers: crate::solver::Layers::default(),
             jobs: default_jobs(),
             par: sched::ParMode::All,
+            fast: fast::FastPaths::default(),
         }
     }
 }
@@ -341,6 +346,10 @@ impl Options {
     }
     pub fn jobs(mut self, n: usize) -> Self {
         self.jobs = n.max(1);
+        self
+    }
+    pub fn fast(mut self, f: fast::FastPaths) -> Self {
+        self.fast = f;
         self
     }
 }
