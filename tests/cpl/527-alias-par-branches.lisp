@@ -11,7 +11,7 @@
       (perform (list :seen (car x) (second x))))
     x))
 (let* ((k (sym-int 'k 0 2))
-       (r (run k)))
+       (r (cpl:top-level (run k))))
   (assert (equal r (case k (0 '(1 2 3)) (1 '(10 2 3)) (t '(10 7 3)))) () "after par")
   (assert (equal (reverse *log*)
                  (case k (0 '(:a 1 (:seen 1 2))) (1 '(:a 10 (:seen 10 2))) (t '(:a 10 (:seen 10 7)))))
