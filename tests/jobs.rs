@@ -6,22 +6,13 @@
 //! `SEECER_JOBS=2`, which replays every counterexample.)
 
 use seecer::cancel::CancelToken;
-use seecer::compile::{Compiler, Options as CompileOptions};
 use seecer::engine::{self, sched::ParMode, Options, RunResult};
 use seecer::ipvl::Program;
-use std::collections::BTreeSet;
-use std::path::{Path, PathBuf};
+use std::path::Path;
 
 mod common;
 
-use common::plan::sets_of;
-
-fn compile(path: &Path, sets: &[String]) -> Option<Program> {
-    let set = sets.iter().filter_map(|s| seecer::compile::parse_set(s).ok()).collect();
-    let opts = CompileOptions { root: None, set };
-    let p = path.to_string_lossy();
-    seecer::loader::compile(&mut Compiler::new(), &seecer::loader::DiskSource, &p, &opts).program
-}
+use common::corpus::{self, compile, signature};
 
 fn run(prog: &Program, jobs: usize, first: bool) -> RunResult {
     run_par(prog, jobs, first, ParMode::All)
@@ -36,25 +27,6 @@ fn run_par(prog: &Program, jobs: usize, first: bool, par: ParMode) -> RunResult 
 /// number of paths may depend on the workers there; verdict and violations may not.
 fn concurrent(prog: &Program) -> bool {
     prog.names.iter().any(|n| &**n == "par_spawn")
-}
-
-/// Verdict, paths, violations (kind, line, column, message), incomplete.
-type Signature = (String, u64, BTreeSet<(String, u32, u32, String)>, bool);
-
-fn signature(r: &RunResult) -> Signature {
-    let v = r.violations.iter().map(|v| (v.kind.as_str().to_string(), v.loc.line, v.loc.col, v.message.clone()));
-    (r.verdict.as_str().to_string(), r.paths, v.collect(), r.reason.is_some())
-}
-
-fn lisp_files(dir: &str) -> Vec<PathBuf> {
-    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join(dir);
-    let mut v: Vec<PathBuf> = std::fs::read_dir(dir)
-        .unwrap()
-        .map(|e| e.unwrap().path())
-        .filter(|p| p.extension().is_some_and(|e| e == "lisp"))
-        .collect();
-    v.sort();
-    v
 }
 
 fn compare(name: &str, prog: &Program, failures: &mut Vec<String>) {
@@ -102,46 +74,26 @@ fn compare(name: &str, prog: &Program, failures: &mut Vec<String>) {
 #[test]
 fn cpl_plans_give_the_same_results_on_any_number_of_workers() {
     let mut failures = Vec::new();
-    let mut n = 0;
-    for p in lisp_files("tests/cpl").into_iter().chain(lisp_files("examples/cpl")) {
-        let text = std::fs::read_to_string(&p).unwrap();
-        let Some(prog) = compile(&p, &sets_of(&text)) else { continue };
-        compare(&p.display().to_string(), &prog, &mut failures);
-        n += 1;
+    for (name, prog) in corpus::cpl_plans() {
+        compare(&name, &prog, &mut failures);
     }
-    assert!(n >= 60, "only {n} plans compiled");
     assert!(failures.is_empty(), "{}", failures.join("\n"));
 }
 
 #[test]
 fn ipvl_examples_give_the_same_results_on_any_number_of_workers() {
-    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("examples/ipvl");
     let mut failures = Vec::new();
-    let mut n = 0;
-    for e in std::fs::read_dir(dir).unwrap() {
-        let p = e.unwrap().path();
-        if p.extension().is_none_or(|e| e != "ipvl") {
-            continue;
-        }
-        let text = std::fs::read_to_string(&p).unwrap();
-        let Ok(prog) = seecer::ipvl::parse(&p.to_string_lossy(), &text) else { continue };
-        compare(&p.display().to_string(), &prog, &mut failures);
-        n += 1;
+    for (name, prog) in corpus::ipvl_examples() {
+        compare(&name, &prog, &mut failures);
     }
-    assert!(n >= 3, "only {n} IPVL examples");
     assert!(failures.is_empty(), "{}", failures.join("\n"));
 }
 
 #[test]
 fn wumpus_plans_give_the_same_results_on_any_number_of_workers() {
     let mut failures = Vec::new();
-    for plan in ["slalom", "column-wise", "slalom-faulty", "column-wise-faulty"] {
-        for (size, pits) in [(3, 1), (4, 1), (4, 5)] {
-            let p = Path::new(env!("CARGO_MANIFEST_DIR")).join(format!("examples/wumpus/{plan}.lisp"));
-            let sets = vec![format!("world-size={size}"), format!("pit-count={pits}")];
-            let prog = compile(&p, &sets).expect("the Wumpus plans compile");
-            compare(&format!("{plan} {size}×{size} {pits} pits"), &prog, &mut failures);
-        }
+    for (name, prog) in corpus::wumpus_cells() {
+        compare(&name, &prog, &mut failures);
     }
     assert!(failures.is_empty(), "{}", failures.join("\n"));
 }

@@ -1,3 +1,4 @@
+pub mod corpus;
 pub mod gen;
 pub mod plan;
 pub mod reference;
