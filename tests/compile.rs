@@ -691,3 +691,16 @@ fn a_local_special_declaration_is_an_error_unless_the_variable_is_special() {
         assert_eq!(verify(text).verdict, Verdict::Verified, "{text}");
     }
 }
+
+/// Lisp's sequence functions take strings, which seecer's take only as lists: `unsupported`,
+/// not a `type-error` Lisp never signals (a false alarm).
+#[test]
+fn sequence_functions_of_a_string_are_unsupported_not_type_errors() {
+    for f in ["(position \"b\" s)", "(find \"a\" s)", "(count \"a\" s)", "(remove \"a\" s)", "(reverse s)"] {
+        let text = format!("(let ((s (if (sym-bool 'b) \"abc\" (list \"a\" \"b\")))) {f})\n");
+        let r = verify(&text);
+        let kinds: Vec<&str> = r.violations.iter().map(|v| v.kind.as_str()).collect();
+        assert_eq!(kinds, ["unsupported"], "{f}: {:?}", r.violations);
+        assert!(r.violations[0].message.contains("of a string"), "{f}: {}", r.violations[0].message);
+    }
+}

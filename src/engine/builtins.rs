@@ -31,6 +31,11 @@ fn shown(name: &str) -> &str {
     }
 }
 
+/// The built-ins that are Lisp sequence functions (a string is a sequence), by the name the
+/// plan knows them by.
+const SEQUENCE_FUNCTIONS: &[&str] =
+    &["length", "reverse", "find", "position", "count", "remove", "elt", "subseq", "every", "some", "reduce"];
+
 impl Executor<'_> {
     /// Runs built-in `name`; `None` if there is no such built-in, `Some(None)` if the path
     /// ended (a violation was reported). The check for the name comes first and apart from
@@ -647,6 +652,16 @@ impl Executor<'_> {
     fn list_arg<'v>(&mut self, st: &State, name: &str, v: &'v Value) -> Option<&'v [Value]> {
         match v.list_items() {
             Some(items) => Some(items),
+            // Lisp's sequence functions take strings too, which seecer's take only as lists:
+            // not a `type-error` Lisp would never signal.
+            None if v.sort() == Some(Sort::Str) && SEQUENCE_FUNCTIONS.contains(&shown(name)) => {
+                self.error(
+                    st,
+                    ViolationKind::Unsupported,
+                    format!("`{}` of a string: seecer's sequence functions take lists only", shown(name)),
+                );
+                None
+            }
             None => {
                 self.error(
                     st,

@@ -189,6 +189,17 @@ impl Lower<'_> {
         self.assign(result, Expr::Operand(init));
         let index = self.tmp();
         self.assign(index, Expr::Operand(Operand::Int(0.into())));
+        if name != "ASSOC" {
+            // A sequence function: Lisp takes a string too, which this walk cannot (it is no
+            // `type-error` Lisp would signal).
+            let ok = self.label("notstring");
+            let is_string = self.call_builtin("stringp", vec![l.clone()]);
+            let not = self.binop_unary_not(is_string);
+            self.if_goto(not, ok);
+            let msg = format!("`{}` of a string: seecer's sequence functions take lists only", name.to_lowercase());
+            self.call_builtin("unsupported", vec![Operand::Str(Arc::from(msg.as_str()))]);
+            self.place_label(ok);
+        }
         self.walk(l, |me, e, done| {
             // `assoc` compares the car of each (non-nil) element: an alist of lists here.
             if name == "ASSOC" {
