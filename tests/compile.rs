@@ -704,3 +704,23 @@ fn sequence_functions_of_a_string_are_unsupported_not_type_errors() {
         assert!(r.violations[0].message.contains("of a string"), "{f}: {}", r.violations[0].message);
     }
 }
+
+/// Bindings SBCL rejects are errors here too: `nil`, `t` and a `defconstant` cannot be bound,
+/// and a `let` may not bind one variable twice (`let*` may: each binding is nested).
+#[test]
+fn binding_a_constant_or_a_let_variable_twice_is_an_error() {
+    for (text, msg) in [
+        ("(let ((nil 1)) nil)\n", "cannot bind `nil`"),
+        ("(let ((t nil)) t)\n", "cannot bind `t`"),
+        ("(defconstant +c+ 1)\n(let ((+c+ 2)) +c+)\n", "cannot bind `+c+`"),
+        ("(let ((x 1) (y 2) (x 3)) (list x y))\n", "occurs more than once"),
+    ] {
+        let out = compile(text);
+        assert!(
+            out.diagnostics.iter().any(|d| d.severity == Severity::Error && d.message.contains(msg)),
+            "{text}: {:?}",
+            out.diagnostics
+        );
+    }
+    assert_eq!(verify("(let* ((x 1) (x (+ x 1))) (assert (= x 2)))\n").verdict, Verdict::Verified);
+}

@@ -68,10 +68,23 @@ impl Lower<'_> {
                 let Some(var) = b.var.as_ref().and_then(|v| v.as_symbol()).filter(|s| !s.keyword) else {
                     return me.err(&b.form, "expected a variable name");
                 };
-                if me.g.constants.contains(&var.name) {
+                if me.g.constants.contains(&var.name)
+                    || (var.package.is_none() && ["NIL", "T"].contains(&var.name.as_str()))
+                {
+                    return me.err(&b.form, format!("cannot bind `{}`: it is a constant", var.name.to_lowercase()));
+                }
+                // SBCL: "The variable X occurs more than once in the LET." (a program-error).
+                if !star
+                    && list.iter().take_while(|o| !std::ptr::eq(*o, b)).any(|o| {
+                        o.var
+                            .as_ref()
+                            .and_then(|v| v.as_symbol())
+                            .is_some_and(|s| s.name == var.name && s.package == var.package)
+                    })
+                {
                     return me.err(
                         &b.form,
-                        format!("cannot bind `{}`: it is a constant (`defconstant`)", var.name.to_lowercase()),
+                        format!("the variable `{}` occurs more than once in the `let`", var.name.to_lowercase()),
                     );
                 }
                 let v = match &b.init {
