@@ -16,6 +16,7 @@ pub mod loader;
 pub mod lsp;
 pub mod report;
 pub mod solver;
+pub mod switches;
 pub mod syntax;
 pub mod term;
 pub mod wumpus;

@@ -34,29 +34,7 @@ impl FastPaths {
     /// `all`, `none`, or a comma-separated list of names, each optionally prefixed with `-`
     /// (`all,-concrete`); items apply left to right, from `none` (as `--solver-layers`).
     pub fn parse(s: &str) -> Result<FastPaths, String> {
-        let mut f = FastPaths::none();
-        for item in s.split(',').map(str::trim).filter(|i| !i.is_empty()) {
-            match item {
-                "all" => f = FastPaths::all(),
-                "none" => f = FastPaths::none(),
-                _ => {
-                    let (on, name) = match item.strip_prefix('-') {
-                        Some(n) => (false, n),
-                        None => (true, item),
-                    };
-                    match f.flag(name) {
-                        Some(x) => *x = on,
-                        None => {
-                            return Err(format!(
-                                "unknown fast path `{name}` (known: all, none, {})",
-                                FastPaths::NAMES.join(", ")
-                            ))
-                        }
-                    }
-                }
-            }
-        }
-        Ok(f)
+        crate::switches::parse(s, FastPaths::all(), FastPaths::none(), FastPaths::flag, "fast path", &FastPaths::NAMES)
     }
 
     /// The names of the paths that are on, comma-separated (`none` if none).

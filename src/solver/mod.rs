@@ -217,29 +217,7 @@ impl Layers {
     /// `all`, `none`, or a comma-separated list of layer names, each optionally prefixed with
     /// `-` to turn it off (`all,-cex-cache`); items apply left to right, from `none`.
     pub fn parse(s: &str) -> Result<Layers, String> {
-        let mut l = Layers::none();
-        for item in s.split(',').map(str::trim).filter(|i| !i.is_empty()) {
-            match item {
-                "all" => l = Layers::all(),
-                "none" => l = Layers::none(),
-                _ => {
-                    let (on, name) = match item.strip_prefix('-') {
-                        Some(n) => (false, n),
-                        None => (true, item),
-                    };
-                    match l.flag(name) {
-                        Some(f) => *f = on,
-                        None => {
-                            return Err(format!(
-                                "unknown solver layer `{name}` (known: all, none, {})",
-                                Layers::NAMES.join(", ")
-                            ))
-                        }
-                    }
-                }
-            }
-        }
-        Ok(l)
+        crate::switches::parse(s, Layers::all(), Layers::none(), Layers::flag, "solver layer", &Layers::NAMES)
     }
 
     /// The names of the layers that are on, comma-separated (`none` if none).
