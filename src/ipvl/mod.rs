@@ -6,6 +6,7 @@
 pub mod builtins;
 mod lexer;
 mod parser;
+pub mod postdom;
 mod print;
 
 pub use parser::parse;
