@@ -56,6 +56,10 @@ struct RunArgs {
     /// (all-unreduced: every interleaving, without merging equal states; to measure).
     #[arg(long, value_parser = ["all", "one", "all-unreduced"], default_value = "all")]
     par: String,
+    /// State merging where the sides of a symbolic branch meet again: never, whenever sound,
+    /// or when no differing variable feeds a later branch (default auto, or `SEECER_MERGE`).
+    #[arg(long, value_parser = ["off", "always", "auto"])]
+    merge: Option<String>,
 }
 
 #[derive(clap::Args, Clone)]
@@ -263,6 +267,7 @@ fn options(args: &RunArgs) -> Result<Options, String> {
             "all-unreduced" => engine::sched::ParMode::Unreduced,
             _ => engine::sched::ParMode::All,
         })
+        .merge(args.merge.as_deref().and_then(engine::MergeMode::parse).unwrap_or_else(engine::default_merge))
         .progress(progress))
 }
 
@@ -544,15 +549,22 @@ fn cmd_table(t: &TableArgs) -> u8 {
 fn cmd_ablation(t: &TableArgs, sizes: &[u32]) -> u8 {
     use seecer::solver::Layers;
     let jobs = t.jobs.unwrap_or_else(engine::default_jobs).max(2);
-    let mut configs: Vec<(String, Layers, usize)> = vec![("all layers, --jobs 1".into(), Layers::all(), 1)];
+    let merge = engine::default_merge();
+    let mut configs: Vec<(String, Layers, usize, engine::MergeMode)> =
+        vec![("all layers, --jobs 1".into(), Layers::all(), 1, merge)];
     for name in Layers::NAMES {
         let l = Layers::parse(&format!("all,-{name}")).unwrap_or_else(|_| Layers::all());
-        configs.push((format!("without {name}"), l, 1));
+        configs.push((format!("without {name}"), l, 1, merge));
     }
-    configs.push(("no layers".into(), Layers::none(), 1));
-    configs.push((format!("all layers, --jobs {jobs}"), Layers::all(), jobs));
-    println!("| cell | configuration | verdict | time | paths | Z3 checks | without Z3 | time / all |");
-    println!("|---|---|---|---|---|---|---|---|");
+    configs.push(("no layers".into(), Layers::none(), 1, merge));
+    for m in [engine::MergeMode::Off, engine::MergeMode::Always, engine::MergeMode::Auto] {
+        if m != merge {
+            configs.push((format!("--merge {}", m.as_str()), Layers::all(), 1, m));
+        }
+    }
+    configs.push((format!("all layers, --jobs {jobs}"), Layers::all(), jobs, merge));
+    println!("| cell | configuration | verdict | time | paths | merged | Z3 checks | without Z3 | time / all |");
+    println!("|---|---|---|---|---|---|---|---|---|");
     for plan in &t.plans {
         for &k in &t.pits {
             for &n in sizes {
@@ -566,8 +578,9 @@ fn cmd_ablation(t: &TableArgs, sizes: &[u32]) -> u8 {
                     Err(c) => return c,
                 };
                 let mut base = None;
-                for (label, layers, j) in &configs {
+                for (label, layers, j, m) in &configs {
                     let opts = Options::default()
+                        .merge(*m)
                         .max_steps(10_000_000)
                         .timeout(Some(t.timeout))
                         .first(plan.ends_with("-faulty"))
@@ -579,9 +592,10 @@ fn cmd_ablation(t: &TableArgs, sizes: &[u32]) -> u8 {
                     let b = *base.get_or_insert(secs);
                     let time = if timed_out { format!("TO ({}s)", t.timeout) } else { seecer::wumpus::fmt_time(secs) };
                     println!(
-                        "| {plan} {n}×{n}, {k} pits | {label} | {} | {time} | {} | {} | {} | {:.2} |",
+                        "| {plan} {n}×{n}, {k} pits | {label} | {} | {time} | {} | {} | {} | {} | {:.2} |",
                         r.verdict.as_str(),
                         r.paths,
+                        r.stats.merges,
                         r.stats.solver.z3_checks,
                         r.stats.solver.without_z3(),
                         secs / b.max(1e-9)

@@ -163,6 +163,9 @@ pub fn to_json_with(prog: &Program, r: &RunResult, p: &dyn Presenter) -> Value {
         json!({
             "instructions": r.stats.instructions,
             "forks": r.stats.forks,
+            "merges": r.stats.merges,
+            "merges_declined": r.stats.merges_declined,
+            "states": r.paths - r.stats.merges,
             "queries": r.stats.solver.queries,
             "model_hits": r.stats.solver.model_hits,
             "z3_checks": r.stats.solver.z3_checks,
@@ -261,8 +264,13 @@ pub fn to_text_with(prog: &Program, r: &RunResult, p: &dyn Presenter, plan: Opti
     if let Some(reason) = &r.reason {
         s.push_str(&format!("reason: {reason}\n"));
     }
+    let merged = if r.stats.merges > 0 {
+        format!(" ({} explored, {} merged away)", r.paths - r.stats.merges, r.stats.merges)
+    } else {
+        String::new()
+    };
     s.push_str(&format!(
-        "paths: {}, time: {:.1} ms, solver: {} queries ({} answered from models, {} without Z3, {} Z3 checks)\n",
+        "paths: {}{merged}, time: {:.1} ms, solver: {} queries ({} answered from models, {} without Z3, {} Z3 checks)\n",
         r.paths,
         r.time.as_secs_f64() * 1000.0,
         r.stats.solver.queries,

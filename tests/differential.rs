@@ -8,7 +8,7 @@ use common::gen::{program, Rng};
 use common::reference::{run as concrete, CVal, Outcome};
 use num::BigInt;
 use seecer::cancel::CancelToken;
-use seecer::engine::{self, Options, Strategy, Verdict};
+use seecer::engine::{self, MergeMode, Options, Strategy, Verdict};
 use seecer::term::Const;
 use std::collections::{BTreeSet, HashMap};
 
@@ -59,9 +59,10 @@ struct Coverage {
     forked: u64,
     kinds: BTreeSet<String>,
     checks: u64,
+    merged: u64,
 }
 
-fn check_one(seed: u64, strategy: Strategy, cov: &mut Coverage) {
+fn check_one(seed: u64, strategy: Strategy, merge: MergeMode, jobs: usize, cov: &mut Coverage) {
     let mut rng = Rng::new(seed);
     let g = program(&mut rng);
     let prog = seecer::ipvl::parse("gen.ipvl", &g.text)
@@ -78,7 +79,7 @@ fn check_one(seed: u64, strategy: Strategy, cov: &mut Coverage) {
         }
     }
 
-    let opts = Options { max_steps: STEPS, strategy, ..Options::default() };
+    let opts = Options { max_steps: STEPS, strategy, merge, ..Options::default() }.jobs(jobs);
     let r = engine::run(&prog, opts, &CancelToken::new());
     assert!(r.reason.is_none(), "seed {seed}: incomplete run: {:?}\n{}", r.reason, g.text);
     let got: BTreeSet<(String, u32)> = r.violations.iter().map(|v| (v.kind.as_str().to_string(), v.loc.line)).collect();
@@ -88,6 +89,7 @@ fn check_one(seed: u64, strategy: Strategy, cov: &mut Coverage) {
 
     cov.violated += u64::from(!r.violations.is_empty());
     cov.forked += u64::from(r.stats.forks > 0);
+    cov.merged += u64::from(r.stats.merges > 0);
     cov.checks += r.stats.solver.z3_checks;
     cov.kinds.extend(got.iter().map(|(k, _)| k.clone()));
     for v in &r.violations {
@@ -107,13 +109,17 @@ fn check_one(seed: u64, strategy: Strategy, cov: &mut Coverage) {
 }
 
 fn run_range(from: u64, to: u64, strategy: Strategy) {
+    run_range_with(from, to, strategy, seecer::engine::default_merge(), 1)
+}
+
+fn run_range_with(from: u64, to: u64, strategy: Strategy, merge: MergeMode, jobs: usize) {
     // The engine walks deep terms recursively; give it room as the CLI does.
     std::thread::Builder::new()
         .stack_size(256 << 20)
         .spawn(move || {
             let mut cov = Coverage::default();
             for seed in from..to {
-                check_one(seed, strategy, &mut cov);
+                check_one(seed, strategy, merge, jobs, &mut cov);
             }
             let n = to - from;
             eprintln!(
@@ -122,6 +128,10 @@ fn run_range(from: u64, to: u64, strategy: Strategy) {
             );
             assert!(cov.violated * 5 >= n, "too few programs with violations");
             assert!(cov.forked * 3 >= n, "too few programs that fork");
+            if merge == MergeMode::Always {
+                eprintln!("{} programs merged states", cov.merged);
+                assert!(cov.merged * 10 >= n, "too few programs that merge");
+            }
             if n >= 200 {
                 for k in ["assert", "division-by-zero", "type-error", "undefined-variable", "unknown-function", "arity"]
                 {
@@ -142,6 +152,24 @@ fn random_programs_agree_with_reference_dfs_first_half() {
 #[test]
 fn random_programs_agree_with_reference_dfs_second_half() {
     run_range(PROGRAMS / 2, PROGRAMS, Strategy::Dfs);
+}
+
+// State merging (`--merge`): every mode must agree with the reference on every program (the
+// halves above run with the default, auto, unless `SEECER_MERGE` says otherwise).
+#[test]
+fn random_programs_agree_with_reference_merge_always() {
+    run_range_with(0, PROGRAMS, Strategy::Dfs, MergeMode::Always, 1);
+}
+
+#[test]
+fn random_programs_agree_with_reference_merge_off() {
+    run_range_with(0, PROGRAMS, Strategy::Dfs, MergeMode::Off, 1);
+}
+
+#[test]
+fn random_programs_agree_with_reference_merge_always_bfs_and_two_workers() {
+    run_range_with(20_000, 20_100, Strategy::Bfs, MergeMode::Always, 1);
+    run_range_with(0, 200, Strategy::Dfs, MergeMode::Always, 2);
 }
 
 #[test]

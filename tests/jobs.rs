@@ -23,7 +23,12 @@ fn compile(path: &Path, sets: &[String]) -> Option<Program> {
 }
 
 fn run(prog: &Program, jobs: usize, first: bool) -> RunResult {
-    engine::run(prog, Options::default().jobs(jobs).first(first).max_steps(2_000_000), &CancelToken::new())
+    run_merging(prog, jobs, first, engine::MergeMode::Off)
+}
+
+fn run_merging(prog: &Program, jobs: usize, first: bool, merge: engine::MergeMode) -> RunResult {
+    let opts = Options::default().jobs(jobs).first(first).max_steps(2_000_000).merge(merge);
+    engine::run(prog, opts, &CancelToken::new())
 }
 
 /// Verdict, paths, violations (kind, line, column, message), incomplete.
@@ -58,6 +63,33 @@ fn compare(name: &str, prog: &Program, failures: &mut Vec<String>) {
             };
             if seecer::term::eval_bool(&v.condition, &m) != Some(true) {
                 failures.push(format!("{name}: --jobs {jobs}: counterexample of `{}` misses its condition", v.message));
+            }
+        }
+    }
+    // State merging, on one worker and on two: the verdict and the violations of `off` (the
+    // path count is an estimate with merging, see `RunResult::paths`).
+    let without_paths = |s: Signature| (s.0, s.2, s.3);
+    for (jobs, merge) in [(1, engine::MergeMode::Always), (1, engine::MergeMode::Auto), (2, engine::MergeMode::Always)]
+    {
+        let r = run_merging(prog, jobs, false, merge);
+        if without_paths(signature(&one)) != without_paths(signature(&r)) {
+            failures.push(format!(
+                "{name}: --merge off {:?}\n  --merge {} --jobs {jobs} {:?}",
+                signature(&one),
+                merge.as_str(),
+                signature(&r)
+            ));
+        }
+        for v in &r.violations {
+            let m = seecer::term::Model {
+                values: v.counterexample.iter().map(|(k, c)| (std::sync::Arc::from(k.as_str()), c.clone())).collect(),
+            };
+            if seecer::term::eval_bool(&v.condition, &m) != Some(true) {
+                failures.push(format!(
+                    "{name}: --merge {}: counterexample of `{}` misses its condition",
+                    merge.as_str(),
+                    v.message
+                ));
             }
         }
     }

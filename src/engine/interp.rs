@@ -19,6 +19,8 @@ pub enum Exit {
     End,
     /// The state forked; both halves go back to the searcher.
     Fork(Box<State>),
+    /// The state reached its innermost join (`merge`): it waits there for its siblings.
+    Join,
 }
 
 /// Control flow after one instruction.
@@ -71,6 +73,9 @@ pub struct Executor<'a> {
     perform_fn: Option<FuncId>,
     throw_names: Option<[crate::ipvl::Name; 3]>,
     par_seen: super::sched::Seen,
+    /// State merging: the mode, and the program's joins and value flow (none when off).
+    merge: super::merge::MergeMode,
+    merge_plan: Option<Arc<super::merge::MergePlan>>,
 }
 
 /// Resident memory is polled once per this many instructions (a read of `/proc/self/statm`
@@ -109,6 +114,9 @@ impl<'a> Executor<'a> {
             next_path: 1,
             par: opts.par,
             par_seen: Default::default(),
+            merge: opts.merge,
+            merge_plan: (opts.merge != super::merge::MergeMode::Off)
+                .then(|| Arc::new(super::merge::MergePlan::new(prog))),
             perform_fn: prog.functions.iter().position(|f| prog.name(f.name) == "perform"),
             throw_names: {
                 let find = |s: &str| prog.names.iter().position(|n| &**n == s).map(|i| crate::ipvl::Name(i as u32));
@@ -118,6 +126,10 @@ impl<'a> Executor<'a> {
                 }
             },
         }
+    }
+
+    pub fn stats(&self) -> &Stats {
+        &self.stats
     }
 
     pub fn stopped(&self) -> bool {
@@ -194,9 +206,33 @@ impl<'a> Executor<'a> {
                     o.on_path_end(st.id, how);
                 }
             }
-            Exit::Fork(_) => self.end = None,
+            Exit::Fork(_) | Exit::Join => self.end = None,
         }
         exit
+    }
+
+    /// Merges what it can of a group of states that met at a join (`merge`): each state is
+    /// merged into the first earlier result that accepts it. Returns the states that go on.
+    pub fn merge_group(&mut self, group: Vec<State>) -> Vec<State> {
+        let Some(plan) = self.merge_plan.clone() else { return group };
+        let mut out: Vec<State> = Vec::with_capacity(group.len());
+        'next: for s in group {
+            for o in out.iter_mut() {
+                match super::merge::states::merge(o, &s, self.merge, &plan) {
+                    Ok(m) => {
+                        *o = m;
+                        self.stats.merges += 1;
+                        if let Some(obs) = self.observer.as_deref_mut() {
+                            obs.on_path_end(s.id, PathEnd::Merged);
+                        }
+                        continue 'next;
+                    }
+                    Err(_) => self.stats.merges_declined += 1,
+                }
+            }
+            out.push(s);
+        }
+        out
     }
 
     fn run_until_exit(&mut self, st: &mut State) -> Exit {
@@ -204,6 +240,9 @@ impl<'a> Executor<'a> {
         loop {
             if self.stop || self.shared.is_some_and(|s| s.stopped()) {
                 return Exit::End;
+            }
+            if st.joins.arrived(st.func, st.ip, st.depth) {
+                return Exit::Join;
             }
             if self.cancel.is_cancelled() {
                 self.stop = true;
@@ -581,6 +620,16 @@ impl<'a> Executor<'a> {
         let (rt, rf) = if first_is_true { (r1, r2) } else { (r2, r1) };
         match (taken(&rt), taken(&rf)) {
             (true, true) => {
+                // The halves may meet again at the branch's join (`merge`), outside any
+                // concurrent form.
+                if let Some(plan) = &self.merge_plan {
+                    if st.sched.is_none() {
+                        if let Some(ip) = plan.join_of(st.func, st.ip) {
+                            let j = super::merge::JoinPoint { id: 0, func: st.func, ip, depth: st.depth };
+                            st.joins = st.joins.push(j);
+                        }
+                    }
+                }
                 let mut other = st.clone();
                 if let SatResult::Sat(m) = rf {
                     other.known.insert(not_c.clone());
@@ -659,7 +708,7 @@ impl<'a> Executor<'a> {
                 cex.push((key, v));
             }
         }
-        let mut trace = st.trace.to_vec();
+        let mut trace = st.trace.to_vec(model);
         let mut pending: Vec<TraceEvent> =
             st.frames.iter().filter_map(|f| f.traced.clone()).map(|args| TraceEvent { args, result: None }).collect();
         pending.reverse();

@@ -11,6 +11,7 @@ pub mod format;
 pub use builtins::{format_string, BUILTINS};
 mod interp;
 mod memory;
+pub mod merge;
 pub use memory::{peak_bytes, reset_peak};
 pub mod observer;
 mod parallel;
@@ -27,6 +28,7 @@ use crate::term::{Const, Term};
 use std::fmt;
 use std::time::{Duration, Instant};
 
+pub use merge::{default_merge, MergeMode};
 pub use observer::{Observer, PathEnd, PathId, RecordingObserver};
 pub use searcher::Strategy;
 
@@ -149,7 +151,12 @@ impl Verdict {
 #[derive(Clone, Debug)]
 pub struct RunResult {
     pub verdict: Verdict,
-    /// Terminated paths: end of program, pruned by `assume`, or cut by a violation.
+    /// Terminated paths: end of program, pruned by `assume`, or cut by a violation; with
+    /// merging, plus the states merged away (`stats.merges`), so that the count stays
+    /// comparable with a run without merging. It is that run's count exactly when no merged
+    /// state forks again; otherwise an estimate (a merged state that forks may stand for
+    /// fewer or more paths of the unmerged run). The states explored to their end are
+    /// `paths - stats.merges`.
     pub paths: u64,
     pub time: Duration,
     /// Why exploration was incomplete (a bound, a cancellation, a solver `unknown`), if it was.
@@ -208,6 +215,11 @@ pub struct Stats {
     /// States at a `par`/`pursue`/`try-all` decision not explored because an equal one was
     /// (`sched.rs`): the interleavings the reduction saved.
     pub interleavings_pruned: u64,
+    /// States merged into another at a join (`--merge`): each is a path that was not
+    /// explored on its own. [`RunResult::paths`] counts them.
+    pub merges: u64,
+    /// Pairs of states at a join that were not merged (see `merge::states::Declined`).
+    pub merges_declined: u64,
     pub solver: SolverStats,
 }
 
@@ -250,6 +262,8 @@ pub struct Options {
     pub jobs: usize,
     /// How `par`, `pursue` and `try-all` branches are scheduled (`--par all|one`).
     pub par: sched::ParMode,
+    /// State merging at the joins of symbolic branches (`--merge off|always|auto`).
+    pub merge: MergeMode,
 }
 
 /// The default number of workers: `SEECER_JOBS` if set (how the differential suites run with
@@ -284,6 +298,7 @@ impl Default for Options {
             solver_layers: crate::solver::Layers::default(),
             jobs: default_jobs(),
             par: sched::ParMode::All,
+            merge: default_merge(),
         }
     }
 }
@@ -337,6 +352,10 @@ impl Options {
         self.solver_layers = l;
         self
     }
+    pub fn merge(mut self, m: MergeMode) -> Self {
+        self.merge = m;
+        self
+    }
     pub fn jobs(mut self, n: usize) -> Self {
         self.jobs = n.max(1);
         self
@@ -385,25 +404,55 @@ pub fn run_observed(
     let mut progress = opts.progress.take();
     let mut searcher = opts.strategy.make();
     let mut ex = interp::Executor::new(prog, &opts, cancel, solver, observer);
+    let mut joins = merge::Joins::default();
     searcher.push(state::State::initial());
     let mut last_progress = Instant::now();
-    while let Some(mut st) = searcher.pop() {
+    // A state is waiting in the searcher, running, or held at a join; the last resort
+    // (`drain_one`) is for a held group whose siblings were lost, which the counting rules out.
+    while let Some(mut st) = searcher.pop().or_else(|| {
+        let group = joins.drain_one()?;
+        let mut it = group.into_iter();
+        let first = it.next();
+        for s in it {
+            searcher.push(s);
+        }
+        first
+    }) {
         if ex.stopped() {
             break;
         }
         if let Some(m) = opts.max_paths {
-            if ex.paths >= m {
+            if ex.paths + ex.stats().merges >= m {
                 ex.incomplete(Incomplete::MaxPaths(m));
                 break;
             }
         }
-        if let interp::Exit::Fork(other) = ex.run_path(&mut st) {
-            if searcher.len() + 2 > opts.max_frontier {
-                ex.incomplete(Incomplete::MaxFrontier(opts.max_frontier));
-                break;
+        let groups = match ex.run_path(&mut st) {
+            interp::Exit::Fork(mut other) => {
+                if searcher.len() + joins.held() + 2 > opts.max_frontier {
+                    ex.incomplete(Incomplete::MaxFrontier(opts.max_frontier));
+                    break;
+                }
+                joins.forked(&mut st, &mut other);
+                searcher.push(*other);
+                searcher.push(st);
+                Vec::new()
             }
-            searcher.push(*other);
-            searcher.push(st);
+            interp::Exit::End => joins.ended(&st),
+            interp::Exit::Join => joins.arrived(st).into_iter().collect(),
+        };
+        // Complete groups merge and go on; merging may complete no further group (the merged
+        // states are live at the joins below), but `settled` says so if it does.
+        let mut groups = groups;
+        while let Some(group) = groups.pop() {
+            let before = group.len();
+            let merged = ex.merge_group(group);
+            if let Some(first) = merged.first() {
+                groups.extend(joins.settled(&first.joins.clone(), before, merged.len()));
+            }
+            for s in merged.into_iter().rev() {
+                searcher.push(s);
+            }
         }
         if let Some(p) = progress.as_mut() {
             if last_progress.elapsed() >= Duration::from_millis(200) {
@@ -439,7 +488,7 @@ fn conclude(mut finished: interp::Finished, opts: &Options, cancel: &CancelToken
     let vacuous = verdict == Verdict::Verified && finished.ended == 0 && finished.pruned > 0;
     RunResult {
         verdict,
-        paths: finished.paths,
+        paths: finished.paths + finished.stats.merges,
         time: start.elapsed(),
         reason: finished.reason,
         vacuous,

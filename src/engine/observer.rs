@@ -24,6 +24,9 @@ pub enum PathEnd {
     Violated,
     /// A bound, a cancellation or a solver `unknown` cut it.
     Cut,
+    /// It met another path at a join and was merged into it (`--merge`); the other path
+    /// goes on for both.
+    Merged,
 }
 
 /// Engine events. All methods default to doing nothing.

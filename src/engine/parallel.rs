@@ -26,6 +26,10 @@ pub struct Shared {
     stop: AtomicBool,
     /// The `par` reduction's fingerprints (`sched::Seen`), one set for every worker.
     pub(super) par_seen: super::sched::Seen,
+    /// States held back at joins (`merge`): the siblings of a fork may run on any worker.
+    joins: Mutex<super::merge::Joins>,
+    /// States merged away, over all workers (they count as paths for `--max-paths`).
+    merges: AtomicU64,
 }
 
 impl Shared {
@@ -125,6 +129,7 @@ fn copy(o: &Options) -> Options {
         solver_layers: o.solver_layers,
         jobs: 1,
         par: o.par,
+        merge: o.merge,
     }
 }
 
@@ -171,27 +176,53 @@ fn worker(
         };
         idle = 0;
         if let Some(m) = opts.max_paths {
-            if paths.load(Ordering::Relaxed) >= m {
+            if paths.load(Ordering::Relaxed) + shared.merges.load(Ordering::Relaxed) >= m {
                 ex.incomplete(Incomplete::MaxPaths(m));
                 shared.stop();
                 break;
             }
         }
         let (before, vbefore) = (ex.paths, ex.violations.len());
-        match ex.run_path(&mut st) {
-            Exit::Fork(other) => {
-                if frontier.waiting.load(Ordering::Relaxed) + 2 > opts.max_frontier {
+        // A state held at a join stays pending until its group is released.
+        let mut ended = false;
+        let mut groups = match ex.run_path(&mut st) {
+            Exit::Fork(mut other) => {
+                let held = shared.joins.lock().held();
+                if frontier.waiting.load(Ordering::Relaxed) + held + 2 > opts.max_frontier {
                     ex.incomplete(Incomplete::MaxFrontier(opts.max_frontier));
                     shared.stop();
                     break;
                 }
+                shared.joins.lock().forked(&mut st, &mut other);
                 frontier.pending.fetch_add(1, Ordering::AcqRel);
                 frontier.push(w, *other);
                 frontier.push(w, st);
+                Vec::new()
             }
             Exit::End => {
-                frontier.pending.fetch_sub(1, Ordering::AcqRel);
+                ended = true;
+                shared.joins.lock().ended(&st)
             }
+            Exit::Join => shared.joins.lock().arrived(st).into_iter().collect(),
+        };
+        // Merge outside the lock; the merged states go on here.
+        while let Some(group) = groups.pop() {
+            let before = group.len();
+            let merged = ex.merge_group(group);
+            if let Some(first) = merged.first() {
+                let below = first.joins.clone();
+                groups.extend(shared.joins.lock().settled(&below, before, merged.len()));
+            }
+            let folded = before - merged.len();
+            shared.merges.fetch_add(folded as u64, Ordering::Relaxed);
+            for s in merged.into_iter().rev() {
+                frontier.push(w, s);
+            }
+            frontier.pending.fetch_sub(folded, Ordering::AcqRel);
+        }
+        // After the released states are queued, so that `pending` never reads 0 too early.
+        if ended {
+            frontier.pending.fetch_sub(1, Ordering::AcqRel);
         }
         paths.fetch_add(ex.paths - before, Ordering::Relaxed);
         violations.fetch_add(ex.violations.len() - vbefore, Ordering::Relaxed);
@@ -214,6 +245,8 @@ fn merge(results: Vec<Finished>) -> Finished {
         acc.stats.instructions += f.stats.instructions;
         acc.stats.forks += f.stats.forks;
         acc.stats.interleavings_pruned += f.stats.interleavings_pruned;
+        acc.stats.merges += f.stats.merges;
+        acc.stats.merges_declined += f.stats.merges_declined;
         acc.stats.solver.add(&f.stats.solver);
     }
     // Discovery order depends on scheduling; source order does not.

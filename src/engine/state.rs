@@ -31,6 +31,28 @@ impl Binding {
     pub fn value(&self) -> &Value {
         &self.0.value
     }
+    /// The values of this stack, innermost first (for merging, `merge::states`).
+    pub fn levels(&self) -> Vec<&Value> {
+        let mut out = vec![&self.0.value];
+        let mut cur = &self.0.next;
+        while let Some(b) = cur {
+            out.push(&b.0.value);
+            cur = &b.0.next;
+        }
+        out
+    }
+    /// A stack of `levels`, innermost first; `levels` must not be empty.
+    pub fn from_levels(levels: Vec<Value>) -> Binding {
+        let mut next = None;
+        for v in levels.into_iter().rev() {
+            next = Some(Binding::new(v, next));
+        }
+        next.unwrap_or_else(|| Binding::new(Value::nil(), None))
+    }
+    /// The same stack (shared, so equal).
+    pub fn same(&self, other: &Binding) -> bool {
+        Arc::ptr_eq(&self.0, &other.0)
+    }
 }
 
 /// A variable map of one frame.
@@ -47,6 +69,26 @@ impl Env {
     }
     pub fn has(&self, n: Name) -> bool {
         self.0.contains_key(&n)
+    }
+    pub fn len(&self) -> usize {
+        self.0.len()
+    }
+    pub fn is_empty(&self) -> bool {
+        self.0.is_empty()
+    }
+    /// Every variable with its whole binding stack.
+    pub fn stacks(&self) -> impl Iterator<Item = (Name, &Binding)> {
+        self.0.iter().map(|(n, b)| (*n, b))
+    }
+    pub fn stack(&self, n: Name) -> Option<&Binding> {
+        self.0.get(&n)
+    }
+    pub fn set_stack(&mut self, n: Name, b: Binding) {
+        self.0.insert(n, b);
+    }
+    /// The same map (shared, so equal).
+    pub fn same(&self, other: &Env) -> bool {
+        self.0.ptr_eq(&other.0)
     }
     /// Replaces the innermost binding of `n` (or binds `n` if it is unbound).
     pub fn set(&mut self, n: Name, v: Value) {
@@ -115,21 +157,53 @@ pub struct TraceEvent {
     pub result: Option<Value>,
 }
 
-/// The calls of the traced function on a path, as a persistent list (latest first).
+/// The calls of the traced function on a path, as a persistent list (latest first). A merged
+/// state's trace is a choice between its two paths' traces (`Trace::choice`), resolved under a
+/// model of the merged path condition: the trace of the path that model takes.
 #[derive(Clone, Default)]
-pub struct Trace(Option<Arc<(TraceEvent, Trace)>>);
+pub struct Trace(Option<Arc<TraceNode>>);
+
+enum TraceNode {
+    Event(TraceEvent, Trace),
+    /// `if cond then a else b`.
+    Choice(crate::term::Term, Trace, Trace),
+}
 
 impl Trace {
-    pub fn push(&self, e: TraceEvent) -> Trace {
-        Trace(Some(Arc::new((e, self.clone()))))
+    /// The same list (shared, so equal).
+    pub fn same(&self, other: &Trace) -> bool {
+        match (&self.0, &other.0) {
+            (None, None) => true,
+            (Some(a), Some(b)) => Arc::ptr_eq(a, b),
+            _ => false,
+        }
     }
-    /// The events, oldest first.
-    pub fn to_vec(&self) -> Vec<TraceEvent> {
+    pub fn push(&self, e: TraceEvent) -> Trace {
+        Trace(Some(Arc::new(TraceNode::Event(e, self.clone()))))
+    }
+    /// The trace of `a` where `cond` holds, else of `b` (a merge, `merge::states`).
+    pub fn choice(cond: &crate::term::Term, a: &Trace, b: &Trace) -> Trace {
+        if a.same(b) {
+            return a.clone();
+        }
+        Trace(Some(Arc::new(TraceNode::Choice(cond.clone(), a.clone(), b.clone()))))
+    }
+    /// The events under `model`, oldest first. A choice whose condition `model` does not
+    /// decide (it always does for a model of the path condition: the condition is over the
+    /// path's syms) takes its first trace.
+    pub fn to_vec(&self, model: &crate::term::Model) -> Vec<TraceEvent> {
         let mut v = Vec::new();
         let mut cur = &self.0;
         while let Some(n) = cur {
-            v.push(n.0.clone());
-            cur = &n.1 .0;
+            match &**n {
+                TraceNode::Event(e, rest) => {
+                    v.push(e.clone());
+                    cur = &rest.0;
+                }
+                TraceNode::Choice(c, a, b) => {
+                    cur = if crate::term::eval_bool(c, model) == Some(false) { &b.0 } else { &a.0 };
+                }
+            }
         }
         v.reverse();
         v
@@ -153,14 +227,29 @@ impl Drop for Frames {
 
 impl Drop for Trace {
     fn drop(&mut self) {
-        let mut next = self.0.take();
-        while let Some(n) = next {
-            next = Arc::into_inner(n).and_then(|(_, mut rest)| rest.0.take());
+        let mut todo: Vec<Arc<TraceNode>> = self.0.take().into_iter().collect();
+        while let Some(n) = todo.pop() {
+            match Arc::into_inner(n) {
+                Some(TraceNode::Event(_, mut rest)) => todo.extend(rest.0.take()),
+                Some(TraceNode::Choice(_, mut a, mut b)) => {
+                    todo.extend(a.0.take());
+                    todo.extend(b.0.take());
+                }
+                None => {}
+            }
         }
     }
 }
 
 impl Frames {
+    /// The same stack (shared, so equal).
+    pub fn same(&self, other: &Frames) -> bool {
+        match (&self.0, &other.0) {
+            (None, None) => true,
+            (Some(a), Some(b)) => Arc::ptr_eq(a, b),
+            _ => false,
+        }
+    }
     pub fn push(&self, f: Frame) -> Frames {
         Frames(Some(Arc::new((f, self.clone()))))
     }
@@ -203,6 +292,8 @@ pub struct State {
     pub known: PSet<crate::term::Term>,
     /// The scheduler of the `par`/`pursue`/`try-all` running, if any (`sched.rs`).
     pub sched: Option<Arc<super::sched::Sched>>,
+    /// The joins this state is on the way to (`merge`), innermost first.
+    pub joins: super::merge::JoinStack,
 }
 
 impl State {
@@ -222,6 +313,7 @@ impl State {
             trace: Trace::default(),
             known: PSet::default(),
             sched: None,
+            joins: Default::default(),
         }
     }
 

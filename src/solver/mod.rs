@@ -59,6 +59,11 @@ impl PathCond {
         self.0.is_none()
     }
 
+    /// The newest constraint and the condition before it (for state merging's common prefix).
+    pub fn split_last(&self) -> Option<(&Term, &PathCond)> {
+        self.0.as_ref().map(|n| (&n.c, &n.parent))
+    }
+
     /// The constraints, oldest first.
     pub fn to_vec(&self) -> Vec<Term> {
         let mut v = Vec::with_capacity(self.len());

@@ -110,41 +110,55 @@ pub fn differential(path: &Path, sets: &[String]) -> Result<Verdict, String> {
     let Some(prog) = out.program else {
         return Err(format!("{plan}: does not compile: {:?}", out.diagnostics));
     };
-    // SBCL runs `par`, `pursue` and `try-all` branches in textual order: compare that schedule.
-    let r = engine::run(&prog, engine::Options::default().par(engine::sched::ParMode::One), &CancelToken::new());
-    if r.reason.is_some() {
-        return Err(format!("{plan}: incomplete: {:?}", r.reason));
-    }
-    let got: BTreeSet<(String, String)> = r.violations.iter().map(|v| key(v.kind.as_str(), &v.message)).collect();
-
     let runs = enumerate(&plan, &set_refs);
     if runs.iter().all(|r| *r == Run::Pruned) {
         return Err(format!("{plan}: every SBCL run was pruned"));
     }
     let want = violations(&runs);
-    if got != want {
-        return Err(format!("{plan}: violations differ\n  seecer: {got:?}\n  sbcl:   {want:?}"));
+    // Every state-merging mode must agree with SBCL (and so with each other); their
+    // counterexamples are replayed in one SBCL run.
+    let mut all: Vec<(engine::MergeMode, engine::Violation)> = Vec::new();
+    let mut verdict = Verdict::Unknown;
+    for mode in [engine::MergeMode::Off, engine::MergeMode::Always, engine::MergeMode::Auto] {
+        // SBCL runs `par`, `pursue` and `try-all` branches in textual order: compare that schedule.
+        let opts = engine::Options::default().par(engine::sched::ParMode::One).merge(mode);
+        let r = engine::run(&prog, opts, &CancelToken::new());
+        let m = mode.as_str();
+        if r.reason.is_some() {
+            return Err(format!("{plan}: --merge {m}: incomplete: {:?}", r.reason));
+        }
+        let got: BTreeSet<(String, String)> = r.violations.iter().map(|v| key(v.kind.as_str(), &v.message)).collect();
+        if got != want {
+            return Err(format!("{plan}: --merge {m}: violations differ\n  seecer: {got:?}\n  sbcl:   {want:?}"));
+        }
+        if (r.verdict == Verdict::Violated) == want.is_empty() {
+            return Err(format!("{plan}: --merge {m}: verdict {:?} but SBCL found {want:?}", r.verdict));
+        }
+        verdict = r.verdict;
+        all.extend(r.violations.into_iter().map(|v| (mode, v)));
     }
-    if (r.verdict == Verdict::Violated) == want.is_empty() {
-        return Err(format!("{plan}: verdict {:?} but SBCL found {want:?}", r.verdict));
-    }
-    let cexs: Vec<String> = r
-        .violations
+    let cexs: Vec<String> = all
         .iter()
-        .map(|v| v.counterexample.iter().map(|(k, c)| format!("{k}={}", lisp_value(c))).collect::<Vec<_>>().join(" "))
+        .map(|(_, v)| {
+            v.counterexample.iter().map(|(k, c)| format!("{k}={}", lisp_value(c))).collect::<Vec<_>>().join(" ")
+        })
         .collect();
-    let replays = replay(&plan, &set_refs, &cexs);
-    for (v, rr) in r.violations.iter().zip(&replays) {
+    let replays = if cexs.is_empty() { Vec::new() } else { replay(&plan, &set_refs, &cexs) };
+    for ((mode, v), rr) in all.iter().zip(&replays) {
         let expect = key(v.kind.as_str(), &v.message);
         match rr {
             Run::Violation(k, m) if key(k, m) == expect => {}
             other => {
                 return Err(format!(
-                    "{plan}: counterexample {:?} of `{}` at {}:{} gives {other:?} in SBCL",
-                    v.counterexample, v.message, v.loc.line, v.loc.col
+                    "{plan}: --merge {}: counterexample {:?} of `{}` at {}:{} gives {other:?} in SBCL",
+                    mode.as_str(),
+                    v.counterexample,
+                    v.message,
+                    v.loc.line,
+                    v.loc.col
                 ))
             }
         }
     }
-    Ok(r.verdict)
+    Ok(verdict)
 }

@@ -1,0 +1,312 @@
+//! What merging needs to know about a program, computed once per run before exploring:
+//! each branch's join (its immediate post-dominator) and the variables that feed branch
+//! conditions.
+
+use crate::ipvl::{postdom, Expr, FuncId, InstrKind, Name, Operand, Program};
+use rustc_hash::FxHashSet;
+
+pub struct MergePlan {
+    /// Per body (index 0 the top level, `f + 1` function `f`): each instruction's immediate
+    /// post-dominator (only branches' are asked for).
+    ipdom: Vec<Vec<Option<usize>>>,
+    /// Names whose value may flow into an `if` condition, anywhere in the program (names are
+    /// program-wide indices, so locals of one name in two functions count together: an
+    /// over-approximation, which only makes `auto` decline more).
+    feeds: FxHashSet<Name>,
+    /// Names whose value may flow into a built-in's argument or a `sym` name: built-ins may
+    /// need concrete values (a list index, a `format` argument), so these never become
+    /// `ite` terms in any mode; a merge would otherwise turn a concrete operation into an
+    /// `unsupported` one that no unmerged path has.
+    concrete: FxHashSet<Name>,
+    /// At each join (by body and instruction), the names live there: read on some path from
+    /// it before being assigned. A variable dead at the join may differ (or be bound on one
+    /// side only): no later instruction of this activation sees its value.
+    live: rustc_hash::FxHashMap<(usize, usize), Vec<u64>>,
+    /// Names read anywhere in a function body: a top-level binding such a name may be read
+    /// by a call after the join, so it is never dead at a top-level join.
+    read_in_functions: FxHashSet<Name>,
+}
+
+impl MergePlan {
+    pub fn new(prog: &Program) -> MergePlan {
+        let mut ipdom = vec![postdom::immediate_post_dominators(&prog.top)];
+        ipdom.extend(prog.functions.iter().map(|f| postdom::immediate_post_dominators(&f.body)));
+        let flows = Flows::new(prog);
+        let mut live = rustc_hash::FxHashMap::default();
+        let bodies = std::iter::once(&prog.top).chain(prog.functions.iter().map(|f| &f.body));
+        for (b, body) in bodies.enumerate() {
+            let joins: FxHashSet<usize> = body
+                .iter()
+                .enumerate()
+                .filter(|(_, i)| matches!(i.kind, InstrKind::If { .. }))
+                .filter_map(|(i, _)| ipdom[b][i])
+                .collect();
+            if !joins.is_empty() {
+                for (ip, set) in liveness(body, prog.names.len(), &joins) {
+                    live.insert((b, ip), set);
+                }
+            }
+        }
+        let mut read_in_functions = FxHashSet::default();
+        for f in &prog.functions {
+            for i in &f.body {
+                uses(&i.kind, &mut |n| {
+                    read_in_functions.insert(n);
+                });
+            }
+        }
+        MergePlan {
+            ipdom,
+            feeds: flows.closure(flows.branch_seeds.clone()),
+            concrete: flows.closure(flows.concrete_seeds.clone()),
+            live,
+            read_in_functions,
+        }
+    }
+
+    /// Where the halves of a fork at instruction `ip` of `func` meet again, if anywhere in
+    /// the same activation.
+    pub fn join_of(&self, func: Option<FuncId>, ip: usize) -> Option<usize> {
+        let body = func.map_or(0, |f| f + 1);
+        *self.ipdom.get(body)?.get(ip)?
+    }
+
+    /// Whether `n`'s value may decide a branch (Kuznetsov et al.'s query count estimate,
+    /// reduced to "is it used in a branch condition at all, through any chain of
+    /// assignments, calls and returns").
+    pub fn feeds_branch(&self, n: Name) -> bool {
+        self.feeds.contains(&n)
+    }
+
+    /// Whether the value of `n` at the join at `ip` of `func` may be read later in this
+    /// activation (or, for a top-level binding, by any function). `frame` says whether `n`
+    /// is bound in the function's frame (else in the top-level map).
+    pub fn live(&self, func: Option<FuncId>, ip: usize, n: Name, frame: bool) -> bool {
+        if func.is_some() && !frame {
+            // A top-level binding seen from a function: read after the return, perhaps.
+            return true;
+        }
+        if func.is_none() && self.read_in_functions.contains(&n) {
+            return true;
+        }
+        let body = func.map_or(0, |f| f + 1);
+        match self.live.get(&(body, ip)) {
+            Some(set) => set.get(n.0 as usize / 64).is_none_or(|w| w >> (n.0 % 64) & 1 == 1),
+            None => true,
+        }
+    }
+
+    /// Whether `n`'s value may reach an operation that needs it concrete (see `concrete`).
+    pub fn needs_concrete(&self, n: Name) -> bool {
+        self.concrete.contains(&n)
+    }
+}
+
+/// Built-ins that treat a symbolic scalar as they treat a concrete one (their result is a
+/// term over it, or depends only on its sort): an `ite` argument changes nothing for them.
+const SYMBOLIC_BUILTINS: &[&str] = &["truthy", "null", "listp", "numberp", "symbolp", "stringp", "check_number"];
+
+fn operand_var(o: &Operand) -> Option<Name> {
+    match o {
+        Operand::Var(n) => Some(*n),
+        _ => None,
+    }
+}
+
+/// The value flow of a program, flow-insensitively: "`x := e` makes `e`'s variables flow into
+/// `x`" (a call's arguments into its result, a user function's returned operands into the
+/// result, arguments into parameters), and where values are used: `if` conditions, built-in
+/// arguments and `sym` names.
+struct Flows {
+    /// into[x]: the names whose values flow into x.
+    into: Vec<Vec<Name>>,
+    branch_seeds: Vec<Name>,
+    concrete_seeds: Vec<Name>,
+}
+
+impl Flows {
+    /// The names from which a value flows into one of `seeds`. Each name enters the worklist
+    /// once: linear in the edges.
+    fn closure(&self, mut seeds: Vec<Name>) -> FxHashSet<Name> {
+        let mut seen: FxHashSet<Name> = FxHashSet::default();
+        while let Some(x) = seeds.pop() {
+            if seen.insert(x) {
+                if let Some(srcs) = self.into.get(x.0 as usize) {
+                    seeds.extend(srcs.iter().copied().filter(|s| !seen.contains(s)));
+                }
+            }
+        }
+        seen
+    }
+
+    fn new(prog: &Program) -> Flows {
+        let n = prog.names.len();
+        let mut into: Vec<Vec<Name>> = vec![Vec::new(); n];
+        let mut seeds: Vec<Name> = Vec::new();
+        let mut concrete: Vec<Name> = Vec::new();
+        let returns: Vec<Vec<Name>> = prog
+            .functions
+            .iter()
+            .map(|f| {
+                f.body
+                    .iter()
+                    .filter_map(|i| match &i.kind {
+                        InstrKind::Return(o) => operand_var(o),
+                        _ => None,
+                    })
+                    .collect()
+            })
+            .collect();
+        let bodies = std::iter::once(&prog.top).chain(prog.functions.iter().map(|f| &f.body));
+        for body in bodies {
+            for instr in body {
+                let mut add = |dst: Name, src: Name| {
+                    if let Some(v) = into.get_mut(dst.0 as usize) {
+                        v.push(src);
+                    }
+                };
+                let call = match &instr.kind {
+                    InstrKind::If { cond, .. } => {
+                        seeds.extend(operand_var(cond));
+                        None
+                    }
+                    InstrKind::Assign { dst, expr, .. } => match expr {
+                        Expr::Operand(o) | Expr::Unary(_, o) => {
+                            if let Some(s) = operand_var(o) {
+                                add(*dst, s);
+                            }
+                            None
+                        }
+                        Expr::Binary(_, a, b) => {
+                            for s in [a, b].into_iter().filter_map(operand_var) {
+                                add(*dst, s);
+                            }
+                            None
+                        }
+                        Expr::Call(c) => Some((Some(*dst), c)),
+                    },
+                    InstrKind::Call(c) => Some((None, c)),
+                    InstrKind::Sym(_, _, Some(o)) => {
+                        concrete.extend(operand_var(o));
+                        None
+                    }
+                    _ => None,
+                };
+                let Some((dst, c)) = call else { continue };
+                match c.target.and_then(|f| prog.functions.get(f).map(|func| (f, func))) {
+                    Some((f, func)) => {
+                        for (p, a) in func.params.iter().zip(&c.args) {
+                            if let Some(s) = operand_var(a) {
+                                add(*p, s);
+                            }
+                        }
+                        if let Some(d) = dst {
+                            for r in &returns[f] {
+                                add(d, *r);
+                            }
+                        }
+                    }
+                    // A built-in: its result depends on its arguments, which it may need
+                    // concrete unless it is one that works on any scalar term alike.
+                    None => {
+                        let symbolic_ok = SYMBOLIC_BUILTINS.contains(&prog.name(c.func));
+                        for s in c.args.iter().filter_map(operand_var) {
+                            if !symbolic_ok {
+                                concrete.push(s);
+                            }
+                            if let Some(d) = dst {
+                                add(d, s);
+                            }
+                        }
+                    }
+                }
+            }
+        }
+        Flows { into, branch_seeds: seeds, concrete_seeds: concrete }
+    }
+}
+
+/// Calls `f` with every name instruction `k` reads. `let x := …` counts as a read of `x`
+/// (it pushes over the binding, which comes back at the `unlet`), and so does `unlet x`.
+fn uses(k: &InstrKind, f: &mut dyn FnMut(Name)) {
+    let op = |o: &Operand, f: &mut dyn FnMut(Name)| {
+        if let Some(n) = operand_var(o) {
+            f(n)
+        }
+    };
+    match k {
+        InstrKind::Label(_) | InstrKind::Goto { .. } => {}
+        InstrKind::Assign { dst, expr, is_let } => {
+            if *is_let {
+                f(*dst);
+            }
+            match expr {
+                Expr::Operand(o) | Expr::Unary(_, o) => op(o, f),
+                Expr::Binary(_, a, b) => {
+                    op(a, f);
+                    op(b, f);
+                }
+                Expr::Call(c) => c.args.iter().for_each(|a| op(a, f)),
+            }
+        }
+        InstrKind::Unlet(n) => f(*n),
+        InstrKind::Sym(_, _, o) => {
+            if let Some(o) = o {
+                op(o, f)
+            }
+        }
+        InstrKind::If { cond, .. } => op(cond, f),
+        InstrKind::Assume(o) | InstrKind::Assert(o, _) | InstrKind::Return(o) => op(o, f),
+        InstrKind::Call(c) => c.args.iter().for_each(|a| op(a, f)),
+    }
+}
+
+/// The name instruction `k` overwrites (a plain assignment, a call's result, a `sym`).
+fn kill(k: &InstrKind) -> Option<Name> {
+    match k {
+        InstrKind::Assign { dst, is_let: false, .. } => Some(*dst),
+        InstrKind::Sym(n, _, _) => Some(*n),
+        _ => None,
+    }
+}
+
+/// Backward liveness over one body (bit sets of names), kept only at `at`. Each pass walks
+/// the body backwards; a pass that changes nothing ends it, and the passes are bounded by
+/// the body's length plus two (each pass that changes something settles at least one more
+/// instruction along the longest loop-free chain).
+fn liveness(body: &[crate::ipvl::Instr], names: usize, at: &FxHashSet<usize>) -> Vec<(usize, Vec<u64>)> {
+    let words = names.div_ceil(64).max(1);
+    let n = body.len();
+    let mut live_in: Vec<Vec<u64>> = vec![vec![0; words]; n + 1];
+    for _ in 0..n + 2 {
+        let mut changed = false;
+        for i in (0..n).rev() {
+            let mut out = vec![0u64; words];
+            let succ: [Option<usize>; 2] = match &body[i].kind {
+                InstrKind::Goto { target, .. } => [Some(*target), None],
+                InstrKind::If { target, .. } => [Some(*target), Some(i + 1)],
+                InstrKind::Return(_) => [None, None],
+                _ => [Some(i + 1), None],
+            };
+            for s in succ.into_iter().flatten() {
+                for (o, x) in out.iter_mut().zip(&live_in[s.min(n)]) {
+                    *o |= x;
+                }
+            }
+            if let Some(k) = kill(&body[i].kind) {
+                out[k.0 as usize / 64] &= !(1u64 << (k.0 % 64));
+            }
+            uses(&body[i].kind, &mut |u| out[u.0 as usize / 64] |= 1u64 << (u.0 % 64));
+            if out != live_in[i] {
+                live_in[i] = out;
+                changed = true;
+            }
+        }
+        if !changed {
+            break;
+        }
+    }
+    let mut keep: Vec<usize> = at.iter().copied().collect();
+    keep.sort_unstable();
+    keep.into_iter().map(|i| (i, std::mem::take(&mut live_in[i]))).collect()
+}

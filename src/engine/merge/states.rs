@@ -1,0 +1,174 @@
+//! The merge of two states that stand at the same join (same function, instruction, call
+//! depth). The result's path condition is the common prefix of theirs conjoined with the
+//! disjunction of the rest; each variable they differ in is `ite(rest of a, value in a,
+//! value in b)`. The two rests are exclusive (they start with the two sides of a branch), so
+//! under any model of the merged condition the merged state is exactly one of the two.
+
+use super::{MergeMode, MergePlan};
+use crate::engine::state::{Binding, Env, State};
+use crate::engine::value::Value;
+use crate::ipvl::Name;
+use crate::solver::PathCond;
+use crate::term::Term;
+use std::sync::Arc;
+
+/// Why two states were not merged (for the statistics and the tests).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Declined {
+    /// They are not at the same place, or one is inside a concurrent form, or their call
+    /// stacks differ.
+    Position,
+    /// They executed `sym`s a different number of times.
+    Syms,
+    /// A variable is bound in one and not the other, or to binding stacks of other depths.
+    Shape,
+    /// They differ in a value that has no `ite` form (a list, symbol or designator, values of
+    /// two types) or that may reach an operation needing it concrete.
+    Value,
+    /// `--merge auto`: they differ in a variable that feeds a branch condition.
+    Feeds,
+}
+
+/// `a` and `b` as one state, or why not. `a`'s identity, model and step count (the larger
+/// of both) are kept.
+pub fn merge(a: &State, b: &State, mode: MergeMode, plan: &MergePlan) -> Result<State, Declined> {
+    if mode == MergeMode::Off
+        || a.func != b.func
+        || a.ip != b.ip
+        || a.depth != b.depth
+        || a.sched.is_some()
+        || b.sched.is_some()
+        || !a.frames.same(&b.frames)
+    {
+        return Err(Declined::Position);
+    }
+    if a.sym_counts != b.sym_counts {
+        return Err(Declined::Syms);
+    }
+    let (prefix, ra, rb) = split(&a.pc, &b.pc);
+    let ca = conj(&ra);
+    let cb = conj(&rb);
+    let allow = |n: Name| -> Result<(), Declined> {
+        if plan.needs_concrete(n) {
+            Err(Declined::Value)
+        } else if mode == MergeMode::Auto && plan.feeds_branch(n) {
+            Err(Declined::Feeds)
+        } else {
+            Ok(())
+        }
+    };
+    let (func, ip) = (a.func, a.ip);
+    let frame_live = |n: Name| plan.live(func, ip, n, func.is_some());
+    let top_live = |n: Name| plan.live(func, ip, n, func.is_none());
+    let env = merge_env(&a.env, &b.env, &ca, &allow, &frame_live)?;
+    let globals = merge_env(&a.globals, &b.globals, &ca, &allow, &top_live)?;
+    let mut m = a.clone();
+    m.env = env;
+    m.globals = globals;
+    m.pc = prefix.and(Term::or(&ca, &cb));
+    m.steps = a.steps.max(b.steps);
+    // A violation's trace is the one of the path its counterexample takes.
+    m.trace = crate::engine::state::Trace::choice(&ca, &a.trace, &b.trace);
+    // What both paths know holds on either.
+    m.known = a.known.clone().intersection(b.known.clone());
+    Ok(m)
+}
+
+/// The common prefix of two path conditions (by shared nodes) and the constraints after it
+/// on each side, newest first.
+pub fn split(a: &PathCond, b: &PathCond) -> (PathCond, Vec<Term>, Vec<Term>) {
+    let (mut x, mut y) = (a.clone(), b.clone());
+    let (mut rx, mut ry) = (Vec::new(), Vec::new());
+    let pop = |p: &mut PathCond, r: &mut Vec<Term>| {
+        let next = p.split_last().map(|(c, rest)| (c.clone(), rest.clone()));
+        if let Some((c, rest)) = next {
+            r.push(c);
+            *p = rest;
+        }
+    };
+    while x.len() > y.len() {
+        pop(&mut x, &mut rx);
+    }
+    while y.len() > x.len() {
+        pop(&mut y, &mut ry);
+    }
+    // Equal lengths: step both back until they share a node (at the latest, the empty one).
+    while x.node_id() != y.node_id() && !x.is_empty() {
+        pop(&mut x, &mut rx);
+        pop(&mut y, &mut ry);
+    }
+    (x, rx, ry)
+}
+
+fn conj(cs: &[Term]) -> Term {
+    cs.iter().fold(Term::bool(true), |acc, c| Term::and(&acc, c))
+}
+
+/// Values equal as the engine compares them for merging: scalars by term (terms are
+/// hash-consed), symbols by name, lists and designators only by identity (a list's identity
+/// is part of its value once lists have cells: two equal-looking lists are not merged).
+fn same(a: &Value, b: &Value) -> bool {
+    match (a, b) {
+        (Value::Scalar(x), Value::Scalar(y)) => x == y,
+        (Value::Symbol(x), Value::Symbol(y)) => x == y,
+        (Value::List(x), Value::List(y)) => Arc::ptr_eq(x, y),
+        (Value::Desig(x), Value::Desig(y)) => Arc::ptr_eq(x, y),
+        _ => false,
+    }
+}
+
+/// `ite(c, a, b)` for two scalars of one sort; no other values have an `ite` form.
+fn ite(c: &Term, a: &Value, b: &Value) -> Option<Value> {
+    match (a, b) {
+        (Value::Scalar(x), Value::Scalar(y)) if x.sort() == y.sort() => Some(Value::Scalar(Term::ite(c, x, y))),
+        _ => None,
+    }
+}
+
+/// One variable map from `a`'s and `b`'s. A variable dead at the join (`live` false) keeps
+/// `a`'s binding, or `b`'s if `a` has none: nothing reads it before it is assigned again.
+fn merge_env(
+    a: &Env,
+    b: &Env,
+    c: &Term,
+    allow: &dyn Fn(Name) -> Result<(), Declined>,
+    live: &dyn Fn(Name) -> bool,
+) -> Result<Env, Declined> {
+    if a.same(b) {
+        return Ok(a.clone());
+    }
+    let mut out = a.clone();
+    for (n, sb) in b.stacks() {
+        if a.stack(n).is_none() {
+            if live(n) {
+                return Err(Declined::Shape);
+            }
+            out.set_stack(n, sb.clone());
+        }
+    }
+    for (n, sa) in a.stacks() {
+        let Some(sb) = b.stack(n) else {
+            if live(n) {
+                return Err(Declined::Shape);
+            }
+            continue;
+        };
+        if sa.same(sb) || !live(n) {
+            continue;
+        }
+        let (la, lb) = (sa.levels(), sb.levels());
+        if la.len() != lb.len() {
+            return Err(Declined::Shape);
+        }
+        if la.iter().zip(&lb).all(|(x, y)| same(x, y)) {
+            continue;
+        }
+        allow(n)?;
+        let mut levels = Vec::with_capacity(la.len());
+        for (x, y) in la.iter().zip(&lb) {
+            levels.push(if same(x, y) { (*x).clone() } else { ite(c, x, y).ok_or(Declined::Value)? });
+        }
+        out.set_stack(n, Binding::from_levels(levels));
+    }
+    Ok(out)
+}

@@ -1,0 +1,132 @@
+//! Unit tests of the merge of two states and of the waiting area's counting.
+
+use super::states::{merge, split, Declined};
+use super::*;
+use crate::engine::value::Value;
+use crate::ipvl::Name;
+use crate::solver::PathCond;
+use crate::term::{eval_bool, Model, Sort, Term};
+
+fn plan() -> MergePlan {
+    // `y` feeds a branch; `z` is a built-in's argument; `w` is used by neither.
+    let src = "sym x int;\nc := y < 3;\nif c goto l;\nl:\nq := list(z);\nw := 1;\n";
+    MergePlan::new(&crate::ipvl::parse("t.ipvl", src).unwrap())
+}
+
+fn name(p: &crate::ipvl::Program, s: &str) -> Name {
+    Name(p.names.iter().position(|n| &**n == s).unwrap() as u32)
+}
+
+/// Two halves of a fork on `x < 0` from a common state.
+fn halves() -> (State, State, Term) {
+    let x = Term::var("x", Sort::Int);
+    let c = Term::lt(&x, &Term::int(0));
+    let mut base = State::initial();
+    base.pc = PathCond::new().and(Term::lt(&Term::int(-10), &x));
+    let mut a = base.clone();
+    let mut b = base;
+    a.pc = a.pc.and(c.clone());
+    b.pc = b.pc.and(Term::not(&c));
+    (a, b, c)
+}
+
+#[test]
+fn split_finds_the_common_prefix() {
+    let (a, b, c) = halves();
+    let (prefix, ra, rb) = split(&a.pc, &b.pc);
+    assert_eq!(prefix.len(), 1);
+    assert_eq!(ra, vec![c.clone()]);
+    assert_eq!(rb, vec![Term::not(&c)]);
+    let longer = a.pc.and(Term::lt(&Term::var("x", Sort::Int), &Term::int(-3)));
+    let (prefix, ra, rb) = split(&longer, &b.pc);
+    assert_eq!((prefix.len(), ra.len(), rb.len()), (1, 2, 1));
+}
+
+#[test]
+fn equal_states_merge_with_the_disjunction_in_every_mode() {
+    let p = plan();
+    for mode in [MergeMode::Always, MergeMode::Auto] {
+        let (a, b, _) = halves();
+        let m = merge(&a, &b, mode, &p).unwrap();
+        // `c ∨ ¬c` folds away: the merged condition is the common prefix.
+        assert_eq!(m.pc.len(), 1);
+    }
+    let (a, b, _) = halves();
+    assert_eq!(merge(&a, &b, MergeMode::Off, &p).err(), Some(Declined::Position));
+}
+
+#[test]
+fn differing_scalars_become_ite_and_each_model_sees_its_side() {
+    let src = "sym x int;\nc := y < 3;\nif c goto l;\nl:\nq := list(z);\nw := 1;\n";
+    let prog = crate::ipvl::parse("t.ipvl", src).unwrap();
+    let p = MergePlan::new(&prog);
+    let (y, z, w) = (name(&prog, "y"), name(&prog, "z"), name(&prog, "w"));
+    let (mut a, mut b, _) = halves();
+    a.globals.set(w, Value::Scalar(Term::int(1)));
+    b.globals.set(w, Value::Scalar(Term::int(2)));
+    let m = merge(&a, &b, MergeMode::Auto, &p).unwrap();
+    let v = m.globals.get(w).and_then(|v| v.scalar().cloned()).unwrap();
+    for (x, want) in [(-5, 1), (4, 2)] {
+        let mut model = Model::default();
+        model.values.insert("x".into(), crate::term::Const::Int(x.into()));
+        assert_eq!(eval_bool(&Term::eq(&v, &Term::int(want)), &model), Some(true));
+        assert_eq!(eval_bool(&m.pc.conjunction(), &model), Some(true));
+    }
+    // A variable feeding a branch: `auto` declines, `always` merges.
+    a.globals.set(y, Value::Scalar(Term::int(1)));
+    b.globals.set(y, Value::Scalar(Term::int(2)));
+    assert_eq!(merge(&a, &b, MergeMode::Auto, &p).err(), Some(Declined::Feeds));
+    assert!(merge(&a, &b, MergeMode::Always, &p).is_ok());
+    // A built-in's argument never becomes an `ite`.
+    let (mut a, mut b, _) = halves();
+    a.globals.set(z, Value::Scalar(Term::int(1)));
+    b.globals.set(z, Value::Scalar(Term::int(2)));
+    assert_eq!(merge(&a, &b, MergeMode::Always, &p).err(), Some(Declined::Value));
+}
+
+#[test]
+fn values_without_an_ite_form_or_other_shapes_decline() {
+    let p = plan();
+    let w = Name(1_000);
+    let (mut a, mut b, _) = halves();
+    a.globals.set(w, Value::Scalar(Term::int(1)));
+    b.globals.set(w, Value::Scalar(Term::bool(true)));
+    assert_eq!(merge(&a, &b, MergeMode::Always, &p).err(), Some(Declined::Value));
+    let (mut a, mut b, _) = halves();
+    a.globals.set(w, Value::list(vec![Value::nil()]));
+    b.globals.set(w, Value::list(vec![Value::nil()]));
+    assert_eq!(merge(&a, &b, MergeMode::Always, &p).err(), Some(Declined::Value));
+    let (mut a, b, _) = halves();
+    a.globals.set(w, Value::nil());
+    assert_eq!(merge(&a, &b, MergeMode::Always, &p).err(), Some(Declined::Shape));
+    let (mut a, b, _) = halves();
+    a.ip = 3;
+    assert_eq!(merge(&a, &b, MergeMode::Always, &p).err(), Some(Declined::Position));
+}
+
+#[test]
+fn joins_release_when_every_live_state_arrived_or_ended() {
+    let mut joins = Joins::default();
+    let mut a = State::initial();
+    a.joins = a.joins.push(JoinPoint { id: 0, func: None, ip: 5, depth: 0 });
+    let mut b = a.clone();
+    joins.forked(&mut a, &mut b);
+    let id = a.joins.top().unwrap().id;
+    assert_ne!(id, 0);
+    // `b` forks again at an inner join.
+    b.joins = b.joins.push(JoinPoint { id: 0, func: None, ip: 4, depth: 0 });
+    let mut c = b.clone();
+    joins.forked(&mut b, &mut c);
+    assert!(joins.arrived(a).is_none());
+    assert_eq!(joins.held(), 1);
+    // `c` ends: the inner join has only `b` left, which arrives and goes on alone.
+    assert!(joins.ended(&c).is_empty());
+    let g = joins.arrived(b).unwrap();
+    assert_eq!(g.len(), 1);
+    assert_eq!(g[0].joins.top().map(|j| j.id), Some(id));
+    // It reaches the outer join: both are released, with the join popped.
+    let g = joins.arrived(g.into_iter().next().unwrap()).unwrap();
+    assert_eq!(g.len(), 2);
+    assert!(g.iter().all(|s| s.joins.top().is_none()));
+    assert_eq!(joins.held(), 0);
+}
