@@ -14,12 +14,20 @@ fn offset_of(text: &str, needle: &str) -> u32 {
     text.find(needle).unwrap_or_else(|| panic!("{needle}")) as u32
 }
 
+// The recording tests run without state merging: with it, the spans after a join are reached
+// once by the merged state, under the disjunction (`c ∨ ¬c` folds to true).
 #[test]
 fn recording_observer_counts_paths_and_conditions_per_span() {
     let prog = seecer::ipvl::parse("b.ipvl", BRANCH).unwrap();
     let mut rec = RecordingObserver::new();
     let mut solver = seecer::solver::default_solver(&CancelToken::new());
-    let r = engine::run_observed(&prog, Options::default(), &CancelToken::new(), &mut solver, Some(&mut rec));
+    let r = engine::run_observed(
+        &prog,
+        Options::default().merge(engine::MergeMode::Off),
+        &CancelToken::new(),
+        &mut solver,
+        Some(&mut rec),
+    );
     assert_eq!((r.verdict, r.paths), (Verdict::Verified, 2));
     let c = Term::var("c", Sort::Bool);
     // Inside `then`: one path, under `c`.
@@ -72,7 +80,9 @@ fn events_give_forks_fresh_ids_and_end_every_path_once() {
     let prog = seecer::ipvl::parse("e.ipvl", text).unwrap();
     let mut log = Log::default();
     let mut solver = seecer::solver::default_solver(&CancelToken::new());
-    let r = engine::run_observed(&prog, Options::default(), &CancelToken::new(), &mut solver, Some(&mut log));
+    // Without state merging (below: with it), each half runs to the end.
+    let opts = || Options::default().merge(engine::MergeMode::Off);
+    let r = engine::run_observed(&prog, opts(), &CancelToken::new(), &mut solver, Some(&mut log));
     assert_eq!(r.verdict, Verdict::Violated);
     assert_eq!(log.forks, vec![(0, 1)]);
     // Every path id that ran ends exactly once.
@@ -88,12 +98,32 @@ fn events_give_forks_fresh_ids_and_end_every_path_once() {
     // last instruction (where it ends), which has no instruction to report.
     assert_eq!(log.instrs.len() as u64, r.stats.instructions - 2);
 
+    // Merged at the join (`e:`, where both sides' own variables are dead): the merged-away
+    // half ends as `Merged`, the other goes on for both; every id still ends once.
+    let mut log = Log::default();
+    let opts = Options::default().merge(engine::MergeMode::Always);
+    let r = engine::run_observed(&prog, opts, &CancelToken::new(), &mut solver, Some(&mut log));
+    assert_eq!(r.verdict, Verdict::Violated);
+    // The failing assertion's half, the merged state and the path merged into it: as without.
+    assert_eq!((r.stats.merges, r.paths), (1, 3));
+    let mut ended: Vec<PathId> = log.ends.iter().map(|e| e.0).collect();
+    ended.sort();
+    assert_eq!(ended, vec![0, 1]);
+    let kinds: Vec<PathEnd> = log.ends.iter().map(|e| e.1).collect();
+    assert!(kinds.contains(&PathEnd::Merged) && kinds.contains(&PathEnd::Finished), "{:?}", log.ends);
+
     // Pruned paths and violations end as such.
     let prog =
         seecer::ipvl::parse("p.ipvl", "sym b bool;\nif b goto t;\nassume false;\nt:\nerror(\"boom\");\n").unwrap();
     let mut log = Log::default();
     let mut solver = seecer::solver::default_solver(&CancelToken::new());
-    engine::run_observed(&prog, Options::default(), &CancelToken::new(), &mut solver, Some(&mut log));
+    engine::run_observed(
+        &prog,
+        Options::default().merge(engine::MergeMode::Off),
+        &CancelToken::new(),
+        &mut solver,
+        Some(&mut log),
+    );
     let mut ends = log.ends.clone();
     ends.sort_by_key(|e| e.0);
     let kinds: Vec<PathEnd> = ends.iter().map(|e| e.1).collect();
@@ -112,7 +142,13 @@ fn recording_observer_on_a_plan() {
     let prog = out.program.expect("compiles");
     let mut rec = RecordingObserver::new();
     let mut solver = seecer::solver::default_solver(&CancelToken::new());
-    let r = engine::run_observed(&prog, Options::default(), &CancelToken::new(), &mut solver, Some(&mut rec));
+    let r = engine::run_observed(
+        &prog,
+        Options::default().merge(engine::MergeMode::Off),
+        &CancelToken::new(),
+        &mut solver,
+        Some(&mut rec),
+    );
     assert_eq!(r.verdict, Verdict::Verified);
     let file = prog.files.iter().position(|f| f == "plan.lisp").unwrap() as u32;
     let cov = finish(rec);
@@ -144,7 +180,13 @@ fn recording_observer_keeps_a_bounded_number_of_conditions() {
     let prog = seecer::ipvl::parse("m.ipvl", &text).unwrap();
     let mut rec = RecordingObserver::new();
     let mut solver = seecer::solver::default_solver(&CancelToken::new());
-    let r = engine::run_observed(&prog, Options::default(), &CancelToken::new(), &mut solver, Some(&mut rec));
+    let r = engine::run_observed(
+        &prog,
+        Options::default().merge(engine::MergeMode::Off),
+        &CancelToken::new(),
+        &mut solver,
+        Some(&mut rec),
+    );
     assert_eq!(r.verdict, Verdict::Verified);
     let last = prog.top.last().unwrap().loc;
     let cov = finish(rec);
@@ -169,7 +211,7 @@ fn recording_observer_is_independent_of_the_search_order() {
         let mut solver = seecer::solver::default_solver(&CancelToken::new());
         let r = engine::run_observed(
             &prog,
-            Options::default().strategy(s),
+            Options::default().merge(engine::MergeMode::Off).strategy(s),
             &CancelToken::new(),
             &mut solver,
             Some(&mut rec),

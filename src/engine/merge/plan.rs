@@ -3,7 +3,7 @@
 //! conditions.
 
 use crate::ipvl::{postdom, Expr, FuncId, InstrKind, Name, Operand, Program};
-use rustc_hash::FxHashSet;
+use rustc_hash::{FxHashMap, FxHashSet};
 
 pub struct MergePlan {
     /// Per body (index 0 the top level, `f + 1` function `f`): each instruction's immediate
@@ -12,12 +12,13 @@ pub struct MergePlan {
     /// Names whose value may flow into an `if` condition, anywhere in the program (names are
     /// program-wide indices, so locals of one name in two functions count together: an
     /// over-approximation, which only makes `auto` decline more).
-    feeds: FxHashSet<Name>,
+    feeds: FxHashSet<Key>,
     /// Names whose value may flow into a built-in's argument or a `sym` name: built-ins may
     /// need concrete values (a list index, a `format` argument), so these never become
     /// `ite` terms in any mode; a merge would otherwise turn a concrete operation into an
     /// `unsupported` one that no unmerged path has.
-    concrete: FxHashSet<Name>,
+    concrete: FxHashSet<Key>,
+    scope: Scope,
     /// At each join (by body and instruction), the names live there: read on some path from
     /// it before being assigned. A variable dead at the join may differ (or be bound on one
     /// side only): no later instruction of this activation sees its value.
@@ -59,6 +60,7 @@ impl MergePlan {
             ipdom,
             feeds: flows.closure(flows.branch_seeds.clone()),
             concrete: flows.closure(flows.concrete_seeds.clone()),
+            scope: flows.scope,
             live,
             read_in_functions,
         }
@@ -74,8 +76,13 @@ impl MergePlan {
     /// Whether `n`'s value may decide a branch (Kuznetsov et al.'s query count estimate,
     /// reduced to "is it used in a branch condition at all, through any chain of
     /// assignments, calls and returns").
-    pub fn feeds_branch(&self, n: Name) -> bool {
-        self.feeds.contains(&n)
+    /// `frame`: the binding is in `func`'s frame (else the top-level one).
+    pub fn feeds_branch(&self, func: Option<FuncId>, n: Name, frame: bool) -> bool {
+        self.feeds.contains(&self.key(func, n, frame))
+    }
+
+    fn key(&self, func: Option<FuncId>, n: Name, frame: bool) -> Key {
+        self.scope.key(if frame { func } else { None }, n)
     }
 
     /// Whether the value of `n` at the join at `ip` of `func` may be read later in this
@@ -97,8 +104,8 @@ impl MergePlan {
     }
 
     /// Whether `n`'s value may reach an operation that needs it concrete (see `concrete`).
-    pub fn needs_concrete(&self, n: Name) -> bool {
-        self.concrete.contains(&n)
+    pub fn needs_concrete(&self, func: Option<FuncId>, n: Name, frame: bool) -> bool {
+        self.concrete.contains(&self.key(func, n, frame))
     }
 }
 
@@ -118,20 +125,21 @@ fn operand_var(o: &Operand) -> Option<Name> {
 /// result, arguments into parameters), and where values are used: `if` conditions, built-in
 /// arguments and `sym` names.
 struct Flows {
-    /// into[x]: the names whose values flow into x.
-    into: Vec<Vec<Name>>,
-    branch_seeds: Vec<Name>,
-    concrete_seeds: Vec<Name>,
+    /// into[x]: the variables whose values flow into x.
+    into: FxHashMap<Key, Vec<Key>>,
+    branch_seeds: Vec<Key>,
+    concrete_seeds: Vec<Key>,
+    scope: Scope,
 }
 
 impl Flows {
     /// The names from which a value flows into one of `seeds`. Each name enters the worklist
     /// once: linear in the edges.
-    fn closure(&self, mut seeds: Vec<Name>) -> FxHashSet<Name> {
-        let mut seen: FxHashSet<Name> = FxHashSet::default();
+    fn closure(&self, mut seeds: Vec<Key>) -> FxHashSet<Key> {
+        let mut seen: FxHashSet<Key> = FxHashSet::default();
         while let Some(x) = seeds.pop() {
             if seen.insert(x) {
-                if let Some(srcs) = self.into.get(x.0 as usize) {
+                if let Some(srcs) = self.into.get(&x) {
                     seeds.extend(srcs.iter().copied().filter(|s| !seen.contains(s)));
                 }
             }
@@ -140,70 +148,67 @@ impl Flows {
     }
 
     fn new(prog: &Program) -> Flows {
-        let n = prog.names.len();
-        let mut into: Vec<Vec<Name>> = vec![Vec::new(); n];
-        let mut seeds: Vec<Name> = Vec::new();
-        let mut concrete: Vec<Name> = Vec::new();
-        let returns: Vec<Vec<Name>> = prog
+        let scope = Scope::new(prog);
+        let mut into: FxHashMap<Key, Vec<Key>> = FxHashMap::default();
+        let mut seeds: Vec<Key> = Vec::new();
+        let mut concrete: Vec<Key> = Vec::new();
+        let returns: Vec<Vec<Key>> = prog
             .functions
             .iter()
-            .map(|f| {
-                f.body
+            .enumerate()
+            .map(|(f, func)| {
+                func.body
                     .iter()
                     .filter_map(|i| match &i.kind {
-                        InstrKind::Return(o) => operand_var(o),
+                        InstrKind::Return(o) => operand_var(o).map(|n| scope.key(Some(f), n)),
                         _ => None,
                     })
                     .collect()
             })
             .collect();
-        let bodies = std::iter::once(&prog.top).chain(prog.functions.iter().map(|f| &f.body));
-        for body in bodies {
+        let bodies = std::iter::once((None, &prog.top))
+            .chain(prog.functions.iter().enumerate().map(|(f, x)| (Some(f), &x.body)));
+        for (func, body) in bodies {
+            let k = |n: Name| scope.key(func, n);
             for instr in body {
-                let mut add = |dst: Name, src: Name| {
-                    if let Some(v) = into.get_mut(dst.0 as usize) {
-                        v.push(src);
-                    }
-                };
+                let mut add = |dst: Key, src: Name| into.entry(dst).or_default().push(k(src));
                 let call = match &instr.kind {
                     InstrKind::If { cond, .. } => {
-                        seeds.extend(operand_var(cond));
+                        seeds.extend(operand_var(cond).map(k));
                         None
                     }
                     InstrKind::Assign { dst, expr, .. } => match expr {
                         Expr::Operand(o) | Expr::Unary(_, o) => {
                             if let Some(s) = operand_var(o) {
-                                add(*dst, s);
+                                add(k(*dst), s);
                             }
                             None
                         }
                         Expr::Binary(_, a, b) => {
                             for s in [a, b].into_iter().filter_map(operand_var) {
-                                add(*dst, s);
+                                add(k(*dst), s);
                             }
                             None
                         }
-                        Expr::Call(c) => Some((Some(*dst), c)),
+                        Expr::Call(c) => Some((Some(k(*dst)), c)),
                     },
                     InstrKind::Call(c) => Some((None, c)),
                     InstrKind::Sym(_, _, Some(o)) => {
-                        concrete.extend(operand_var(o));
+                        concrete.extend(operand_var(o).map(k));
                         None
                     }
                     _ => None,
                 };
                 let Some((dst, c)) = call else { continue };
                 match c.target.and_then(|f| prog.functions.get(f).map(|func| (f, func))) {
-                    Some((f, func)) => {
-                        for (p, a) in func.params.iter().zip(&c.args) {
+                    Some((f, callee)) => {
+                        for (p, a) in callee.params.iter().zip(&c.args) {
                             if let Some(s) = operand_var(a) {
-                                add(*p, s);
+                                add(scope.key(Some(f), *p), s);
                             }
                         }
                         if let Some(d) = dst {
-                            for r in &returns[f] {
-                                add(d, *r);
-                            }
+                            into.entry(d).or_default().extend(returns[f].iter().copied());
                         }
                     }
                     // A built-in: its result depends on its arguments, which it may need
@@ -212,7 +217,7 @@ impl Flows {
                         let symbolic_ok = SYMBOLIC_BUILTINS.contains(&prog.name(c.func));
                         for s in c.args.iter().filter_map(operand_var) {
                             if !symbolic_ok {
-                                concrete.push(s);
+                                concrete.push(k(s));
                             }
                             if let Some(d) = dst {
                                 add(d, s);
@@ -222,7 +227,47 @@ impl Flows {
                 }
             }
         }
-        Flows { into, branch_seeds: seeds, concrete_seeds: concrete }
+        Flows { into, branch_seeds: seeds, concrete_seeds: concrete, scope }
+    }
+}
+
+/// A variable of the analysis: a name in a function's frame (scope `f + 1`) or at the top
+/// level (scope 0), as `scope << 32 | name`.
+type Key = u64;
+
+/// Which names are local to a function: its parameters, and every name the top-level code
+/// never mentions (only top-level code binds top-level variables, so a function's assignment
+/// to such a name always binds it in the frame). Any other name may be the top-level binding
+/// and counts as one variable for the whole program.
+struct Scope {
+    params: Vec<FxHashSet<Name>>,
+    top: FxHashSet<Name>,
+}
+
+impl Scope {
+    fn new(prog: &Program) -> Scope {
+        let mut top = FxHashSet::default();
+        for i in &prog.top {
+            uses(&i.kind, &mut |n| {
+                top.insert(n);
+            });
+            if let Some(n) = kill(&i.kind) {
+                top.insert(n);
+            }
+            if let InstrKind::Assign { dst, .. } = &i.kind {
+                top.insert(*dst);
+            }
+        }
+        Scope { params: prog.functions.iter().map(|f| f.params.iter().copied().collect()).collect(), top }
+    }
+
+    fn key(&self, func: Option<FuncId>, n: Name) -> Key {
+        match func {
+            Some(f) if self.params.get(f).is_some_and(|p| p.contains(&n)) || !self.top.contains(&n) => {
+                ((f as u64 + 1) << 32) | u64::from(n.0)
+            }
+            _ => u64::from(n.0),
+        }
     }
 }
 

@@ -48,20 +48,22 @@ pub fn merge(a: &State, b: &State, mode: MergeMode, plan: &MergePlan) -> Result<
     let (prefix, ra, rb) = split(&a.pc, &b.pc);
     let ca = conj(&ra);
     let cb = conj(&rb);
-    let allow = |n: Name| -> Result<(), Declined> {
-        if plan.needs_concrete(n) {
+    let (func, ip) = (a.func, a.ip);
+    // `frame`: a binding of the function's frame (at top level, `globals` is the frame).
+    let allow = |n: Name, frame: bool| -> Result<(), Declined> {
+        if plan.needs_concrete(func, n, frame) {
             Err(Declined::Value)
-        } else if mode == MergeMode::Auto && plan.feeds_branch(n) {
+        } else if mode == MergeMode::Auto && plan.feeds_branch(func, n, frame) {
             Err(Declined::Feeds)
         } else {
             Ok(())
         }
     };
-    let (func, ip) = (a.func, a.ip);
-    let frame_live = |n: Name| plan.live(func, ip, n, func.is_some());
-    let top_live = |n: Name| plan.live(func, ip, n, func.is_none());
-    let env = merge_env(&a.env, &b.env, &ca, &allow, &frame_live)?;
-    let globals = merge_env(&a.globals, &b.globals, &ca, &allow, &top_live)?;
+    let in_frame = func.is_some();
+    let frame_live = |n: Name| plan.live(func, ip, n, in_frame);
+    let top_live = |n: Name| plan.live(func, ip, n, !in_frame);
+    let env = merge_env(&a.env, &b.env, &ca, &|n| allow(n, in_frame), &frame_live)?;
+    let globals = merge_env(&a.globals, &b.globals, &ca, &|n| allow(n, !in_frame), &top_live)?;
     let mut m = a.clone();
     m.env = env;
     m.globals = globals;
