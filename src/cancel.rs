@@ -11,6 +11,8 @@ use std::sync::Arc;
 pub enum StopReason {
     Cancelled,
     Timeout,
+    /// The process's resident memory passed the run's bound ([`CancelToken::watch_memory`]).
+    Memory,
 }
 
 #[derive(Default)]
@@ -38,6 +40,7 @@ impl CancelToken {
         let code = match reason {
             StopReason::Cancelled => 1,
             StopReason::Timeout => 2,
+            StopReason::Memory => 3,
         };
         let _ = self.0.reason.compare_exchange(0, code, Ordering::SeqCst, Ordering::SeqCst);
         self.0.flag.store(true, Ordering::SeqCst);
@@ -55,6 +58,7 @@ impl CancelToken {
         match self.0.reason.load(Ordering::SeqCst) {
             1 => Some(StopReason::Cancelled),
             2 => Some(StopReason::Timeout),
+            3 => Some(StopReason::Memory),
             _ => None,
         }
     }
@@ -94,5 +98,39 @@ impl CancelToken {
                 std::thread::sleep((dur - start.elapsed()).min(std::time::Duration::from_millis(20)));
             }
         });
+    }
+
+    /// Starts a thread that stops the run with [`StopReason::Memory`] once `resident` reports
+    /// more than `bytes`, until the returned guard is dropped. The engine also polls between
+    /// instructions; this catches growth inside one long solver query, which it interrupts.
+    pub fn watch_memory(&self, bytes: u64, resident: fn() -> Option<u64>) -> MemoryWatch {
+        let done = Arc::new(AtomicBool::new(false));
+        let weak = Arc::downgrade(&self.0);
+        let flag = done.clone();
+        std::thread::spawn(move || {
+            while !flag.load(Ordering::Relaxed) {
+                let Some(inner) = weak.upgrade() else { return };
+                let me = CancelToken(inner);
+                if me.is_cancelled() {
+                    return;
+                }
+                if resident().is_some_and(|b| b > bytes) {
+                    me.stop(StopReason::Memory);
+                    return;
+                }
+                drop(me);
+                std::thread::sleep(std::time::Duration::from_millis(20));
+            }
+        });
+        MemoryWatch(done)
+    }
+}
+
+/// Ends a [`CancelToken::watch_memory`] thread when dropped (at the end of the run).
+pub struct MemoryWatch(Arc<AtomicBool>);
+
+impl Drop for MemoryWatch {
+    fn drop(&mut self) {
+        self.0.store(true, Ordering::Relaxed);
     }
 }

@@ -60,6 +60,10 @@ struct RunArgs {
     /// the reduction: sleep (sleep sets only), matching (state matching only), all-unreduced.
     #[arg(long, value_parser = ["all", "sleep", "matching", "all-unreduced", "one"], default_value = "all")]
     par: String,
+    /// State merging where the sides of a symbolic branch meet again: never, whenever sound,
+    /// or when no differing variable feeds a later branch (default auto, or `SEECER_MERGE`).
+    #[arg(long, value_parser = ["off", "always", "auto"])]
+    merge: Option<String>,
 }
 
 #[derive(clap::Args, Clone)]
@@ -269,6 +273,7 @@ fn options(args: &RunArgs) -> Result<Options, String> {
         .fast(fast)
         .jobs(args.jobs.unwrap_or_else(engine::default_jobs))
         .par(engine::sched::ParMode::parse(&args.par).unwrap_or_default())
+        .merge(args.merge.as_deref().and_then(engine::MergeMode::parse).unwrap_or_else(engine::default_merge))
         .progress(progress))
 }
 
@@ -559,22 +564,28 @@ fn cmd_ablation(t: &TableArgs, sizes: &[u32]) -> u8 {
     use seecer::solver::Layers;
     let jobs = t.jobs.unwrap_or_else(engine::default_jobs).max(2);
     let all = FastPaths::all();
-    let mut configs: Vec<(String, Layers, FastPaths, usize)> =
-        vec![("all layers and fast paths, --jobs 1".into(), Layers::all(), all, 1)];
+    let merge = engine::default_merge();
+    let mut configs: Vec<(String, Layers, FastPaths, usize, engine::MergeMode)> =
+        vec![("all layers and fast paths, --jobs 1".into(), Layers::all(), all, 1, merge)];
     for name in Layers::NAMES {
         let l = Layers::parse(&format!("all,-{name}")).unwrap_or_else(|_| Layers::all());
-        configs.push((format!("without {name}"), l, all, 1));
+        configs.push((format!("without {name}"), l, all, 1, merge));
     }
-    configs.push(("no layers".into(), Layers::none(), all, 1));
+    configs.push(("no layers".into(), Layers::none(), all, 1, merge));
     for name in FastPaths::NAMES {
         let f = FastPaths::parse(&format!("all,-{name}")).unwrap_or_else(|_| FastPaths::all());
-        configs.push((format!("without fast path {name}"), Layers::all(), f, 1));
+        configs.push((format!("without fast path {name}"), Layers::all(), f, 1, merge));
     }
-    configs.push(("no fast paths".into(), Layers::all(), FastPaths::none(), 1));
-    configs.push((format!("all, --jobs {jobs}"), Layers::all(), all, jobs));
+    configs.push(("no fast paths".into(), Layers::all(), FastPaths::none(), 1, merge));
+    for m in [engine::MergeMode::Off, engine::MergeMode::Always, engine::MergeMode::Auto] {
+        if m != merge {
+            configs.push((format!("--merge {}", m.as_str()), Layers::all(), all, 1, m));
+        }
+    }
+    configs.push((format!("all, --jobs {jobs}"), Layers::all(), all, jobs, merge));
     let mut plot: Vec<(String, Vec<(String, f64)>)> = Vec::new();
-    println!("| cell | configuration | verdict | time | paths | Z3 checks | without Z3 | time / all |");
-    println!("|---|---|---|---|---|---|---|---|");
+    println!("| cell | configuration | verdict | time | paths | merged | Z3 checks | without Z3 | time / all |");
+    println!("|---|---|---|---|---|---|---|---|---|");
     for plan in &t.plans {
         for &k in &t.pits {
             for &n in sizes {
@@ -589,8 +600,9 @@ fn cmd_ablation(t: &TableArgs, sizes: &[u32]) -> u8 {
                 };
                 let mut base = None;
                 let mut bars = Vec::new();
-                for (label, layers, fast, j) in &configs {
+                for (label, layers, fast, j, m) in &configs {
                     let opts = Options::default()
+                        .merge(*m)
                         .max_steps(10_000_000)
                         .timeout(Some(t.timeout))
                         .first(plan.ends_with("-faulty"))
@@ -604,9 +616,10 @@ fn cmd_ablation(t: &TableArgs, sizes: &[u32]) -> u8 {
                     bars.push((label.clone(), secs / b.max(1e-9)));
                     let time = if timed_out { format!("TO ({}s)", t.timeout) } else { seecer::wumpus::fmt_time(secs) };
                     println!(
-                        "| {plan} {n}×{n}, {k} pits | {label} | {} | {time} | {} | {} | {} | {:.2} |",
+                        "| {plan} {n}×{n}, {k} pits | {label} | {} | {time} | {} | {} | {} | {} | {:.2} |",
                         r.verdict.as_str(),
                         r.paths,
+                        r.stats.merges,
                         r.stats.solver.z3_checks,
                         r.stats.solver.without_z3(),
                         secs / b.max(1e-9)

@@ -9,7 +9,7 @@ use common::reference::{run as concrete, CVal, Outcome};
 use num::BigInt;
 use seecer::cancel::CancelToken;
 use seecer::engine::fast::FastPaths;
-use seecer::engine::{self, Options, Strategy, Verdict};
+use seecer::engine::{self, MergeMode, Options, Strategy, Verdict};
 use seecer::term::Const;
 use std::collections::{BTreeSet, HashMap};
 
@@ -60,9 +60,11 @@ struct Coverage {
     forked: u64,
     kinds: BTreeSet<String>,
     checks: u64,
+    merged: u64,
 }
 
-fn check_one(seed: u64, strategy: Strategy, fast: FastPaths, cov: &mut Coverage) {
+fn check_one(seed: u64, strategy: Strategy, modes: Modes, cov: &mut Coverage) {
+    let Modes { fast, merge, jobs } = modes;
     let mut rng = Rng::new(seed);
     let g = program(&mut rng);
     let prog = seecer::ipvl::parse("gen.ipvl", &g.text)
@@ -79,7 +81,7 @@ fn check_one(seed: u64, strategy: Strategy, fast: FastPaths, cov: &mut Coverage)
         }
     }
 
-    let opts = Options { max_steps: STEPS, strategy, fast, ..Options::default() };
+    let opts = Options { max_steps: STEPS, strategy, fast, merge, ..Options::default() }.jobs(jobs);
     let r = engine::run(&prog, opts, &CancelToken::new());
     assert!(r.reason.is_none(), "seed {seed}: incomplete run: {:?}\n{}", r.reason, g.text);
     let got: BTreeSet<(String, u32)> = r.violations.iter().map(|v| (v.kind.as_str().to_string(), v.loc.line)).collect();
@@ -89,6 +91,7 @@ fn check_one(seed: u64, strategy: Strategy, fast: FastPaths, cov: &mut Coverage)
 
     cov.violated += u64::from(!r.violations.is_empty());
     cov.forked += u64::from(r.stats.forks > 0);
+    cov.merged += u64::from(r.stats.merges > 0);
     cov.checks += r.stats.solver.z3_checks;
     cov.kinds.extend(got.iter().map(|(k, _)| k.clone()));
     for v in &r.violations {
@@ -108,17 +111,31 @@ fn check_one(seed: u64, strategy: Strategy, fast: FastPaths, cov: &mut Coverage)
 }
 
 fn run_range(from: u64, to: u64, strategy: Strategy) {
-    run_range_with(from, to, strategy, FastPaths::default())
+    run_range_with(from, to, strategy, Modes::default())
 }
 
-fn run_range_with(from: u64, to: u64, strategy: Strategy, fast: FastPaths) {
+/// What a run may switch besides the strategy: each setting must give the reference's outcomes.
+#[derive(Clone, Copy)]
+struct Modes {
+    fast: FastPaths,
+    merge: MergeMode,
+    jobs: usize,
+}
+
+impl Default for Modes {
+    fn default() -> Self {
+        Modes { fast: FastPaths::default(), merge: seecer::engine::default_merge(), jobs: 1 }
+    }
+}
+
+fn run_range_with(from: u64, to: u64, strategy: Strategy, modes: Modes) {
     // The engine walks deep terms recursively; give it room as the CLI does.
     std::thread::Builder::new()
         .stack_size(256 << 20)
         .spawn(move || {
             let mut cov = Coverage::default();
             for seed in from..to {
-                check_one(seed, strategy, fast, &mut cov);
+                check_one(seed, strategy, modes, &mut cov);
             }
             let n = to - from;
             eprintln!(
@@ -127,6 +144,10 @@ fn run_range_with(from: u64, to: u64, strategy: Strategy, fast: FastPaths) {
             );
             assert!(cov.violated * 5 >= n, "too few programs with violations");
             assert!(cov.forked * 3 >= n, "too few programs that fork");
+            if modes.merge == MergeMode::Always {
+                eprintln!("{} programs merged states", cov.merged);
+                assert!(cov.merged * 10 >= n, "too few programs that merge");
+            }
             if n >= 200 {
                 for k in ["assert", "division-by-zero", "type-error", "undefined-variable", "unknown-function", "arity"]
                 {
@@ -149,6 +170,24 @@ fn random_programs_agree_with_reference_dfs_second_half() {
     run_range(PROGRAMS / 2, PROGRAMS, Strategy::Dfs);
 }
 
+// State merging (`--merge`): every mode must agree with the reference on every program (the
+// halves above run with the default, auto, unless `SEECER_MERGE` says otherwise).
+#[test]
+fn random_programs_agree_with_reference_merge_always() {
+    run_range_with(0, PROGRAMS, Strategy::Dfs, Modes { merge: MergeMode::Always, ..Modes::default() });
+}
+
+#[test]
+fn random_programs_agree_with_reference_merge_off() {
+    run_range_with(0, PROGRAMS, Strategy::Dfs, Modes { merge: MergeMode::Off, ..Modes::default() });
+}
+
+#[test]
+fn random_programs_agree_with_reference_merge_always_bfs_and_two_workers() {
+    run_range_with(20_000, 20_100, Strategy::Bfs, Modes { merge: MergeMode::Always, ..Modes::default() });
+    run_range_with(0, 200, Strategy::Dfs, Modes { merge: MergeMode::Always, jobs: 2, ..Modes::default() });
+}
+
 #[test]
 fn random_programs_agree_with_reference_bfs() {
     run_range(10_000, 10_100, Strategy::Bfs);
@@ -160,6 +199,11 @@ fn random_programs_agree_with_reference_bfs() {
 fn random_programs_agree_with_reference_fast_paths_off() {
     for (k, fast) in ["none", "resolved", "concrete"].iter().enumerate() {
         let from = 20_000 + 100 * k as u64;
-        run_range_with(from, from + 100, Strategy::Dfs, FastPaths::parse(fast).unwrap());
+        run_range_with(
+            from,
+            from + 100,
+            Strategy::Dfs,
+            Modes { fast: FastPaths::parse(fast).unwrap(), ..Modes::default() },
+        );
     }
 }

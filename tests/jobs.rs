@@ -12,14 +12,22 @@ use std::path::Path;
 
 mod common;
 
-use common::corpus::{self, compile, signature};
+use common::corpus::{self, compile, signature, Signature};
 
 fn run(prog: &Program, jobs: usize, first: bool) -> RunResult {
     run_par(prog, jobs, first, ParMode::All)
 }
 
+fn run_merging(prog: &Program, jobs: usize, first: bool, merge: engine::MergeMode) -> RunResult {
+    let opts = Options::default().jobs(jobs).first(first).max_steps(2_000_000).merge(merge);
+    engine::run(prog, opts, &CancelToken::new())
+}
+
 fn run_par(prog: &Program, jobs: usize, first: bool, par: ParMode) -> RunResult {
-    engine::run(prog, Options::default().jobs(jobs).first(first).max_steps(2_000_000).par(par), &CancelToken::new())
+    // Without merging: its path count is an estimate (`RunResult::paths`); merging is compared
+    // separately below.
+    let opts = Options::default().jobs(jobs).first(first).max_steps(2_000_000).par(par).merge(engine::MergeMode::Off);
+    engine::run(prog, opts, &CancelToken::new())
 }
 
 /// Does the program run a `par`, `pursue` or `try-all`? With sleep sets a sleeping task
@@ -30,6 +38,11 @@ fn concurrent(prog: &Program) -> bool {
 }
 
 fn compare(name: &str, prog: &Program, failures: &mut Vec<String>) {
+    compare_modes(name, prog, true, failures)
+}
+
+/// `merge_always`: false for a plan marked `;; merge-always: skip` (`plan::skips_merge_always`).
+fn compare_modes(name: &str, prog: &Program, merge_always: bool, failures: &mut Vec<String>) {
     let one = run(prog, 1, false);
     let par = concurrent(prog);
     let sig = |r: &RunResult| {
@@ -64,6 +77,36 @@ fn compare(name: &str, prog: &Program, failures: &mut Vec<String>) {
             }
         }
     }
+    // State merging, on one worker and on two: the verdict and the violations of `off` (the
+    // path count is an estimate with merging, see `RunResult::paths`).
+    let without_paths = |s: Signature| (s.0, s.2, s.3);
+    for (jobs, merge) in [(1, engine::MergeMode::Always), (1, engine::MergeMode::Auto), (2, engine::MergeMode::Always)]
+    {
+        if merge == engine::MergeMode::Always && !merge_always {
+            continue;
+        }
+        let r = run_merging(prog, jobs, false, merge);
+        if without_paths(signature(&one)) != without_paths(signature(&r)) {
+            failures.push(format!(
+                "{name}: --merge off {:?}\n  --merge {} --jobs {jobs} {:?}",
+                signature(&one),
+                merge.as_str(),
+                signature(&r)
+            ));
+        }
+        for v in &r.violations {
+            let m = seecer::term::Model {
+                values: v.counterexample.iter().map(|(k, c)| (std::sync::Arc::from(k.as_str()), c.clone())).collect(),
+            };
+            if seecer::term::eval_bool(&v.condition, &m) != Some(true) {
+                failures.push(format!(
+                    "{name}: --merge {}: counterexample of `{}` misses its condition",
+                    merge.as_str(),
+                    v.message
+                ));
+            }
+        }
+    }
     // `--first` with several workers still finds a violation exactly when there is one.
     let first = run(prog, 2, true);
     if (first.verdict == engine::Verdict::Violated) != (one.verdict == engine::Verdict::Violated) {
@@ -75,7 +118,8 @@ fn compare(name: &str, prog: &Program, failures: &mut Vec<String>) {
 fn cpl_plans_give_the_same_results_on_any_number_of_workers() {
     let mut failures = Vec::new();
     for (name, prog) in corpus::cpl_plans() {
-        compare(&name, &prog, &mut failures);
+        let text = std::fs::read_to_string(&name).unwrap_or_default();
+        compare_modes(&name, &prog, !common::plan::skips_merge_always(&text), &mut failures);
     }
     assert!(failures.is_empty(), "{}", failures.join("\n"));
 }

@@ -127,7 +127,10 @@ mod tests {
         let prog = crate::ipvl::parse("m.ipvl", &text).unwrap();
         let mut obs = RecordingObserver::new();
         let mut solver = crate::solver::default_solver(&CancelToken::new());
-        engine::run_observed(&prog, engine::Options::default(), &CancelToken::new(), &mut solver, Some(&mut obs));
+        // Without merging: with it the 128 states are equal but for their conditions and meet
+        // at every join, so one state reaches the end (below).
+        let opts = engine::Options::default().merge(engine::MergeMode::Off);
+        engine::run_observed(&prog, opts, &CancelToken::new(), &mut solver, Some(&mut obs));
         let cov = finish(obs);
         let last = prog.top.last().unwrap().loc;
         let s = render(&cov.at(last.file, last.start).unwrap().tally);
@@ -138,5 +141,11 @@ mod tests {
         // The first instruction: every path, under no condition.
         let first = render(&cov.at(0, 0).unwrap().tally);
         assert_eq!((first.paths, first.conditions.as_slice(), first.more), (128, &["t".to_string()][..], 0));
+
+        let mut obs = RecordingObserver::new();
+        let opts = engine::Options::default().merge(engine::MergeMode::Auto);
+        engine::run_observed(&prog, opts, &CancelToken::new(), &mut solver, Some(&mut obs));
+        let s = render(&finish(obs).at(last.file, last.start).unwrap().tally);
+        assert_eq!((s.paths, s.conditions.as_slice(), s.more), (1, &["t".to_string()][..], 0));
     }
 }

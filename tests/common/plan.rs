@@ -30,3 +30,10 @@ pub fn sets_of(text: &str) -> Vec<String> {
         .map(|s| s.split_whitespace().map(String::from).collect())
         .unwrap_or_default()
 }
+
+/// `;; merge-always: skip REASON` on a line of a plan's header (its leading comment lines):
+/// `--merge always` makes this plan's queries too hard to finish (the reason says why), so
+/// the comparisons of merging modes leave that mode out for it; `off` and `auto` still run.
+pub fn skips_merge_always(text: &str) -> bool {
+    text.lines().take_while(|l| l.starts_with(';')).any(|l| l.starts_with(";; merge-always: skip"))
+}

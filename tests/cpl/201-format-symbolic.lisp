@@ -1,6 +1,8 @@
 ;; `format` of symbolic integers and Booleans: on each path (one per value of n and b)
 ;; the string is a term over them; it must equal what SBCL prints (the literals were
 ;; printed by SBCL). Representative values only: each path asserts with Z3 string queries.
+;; merge-always: skip: merged, n is no longer one value per path, and Z3 takes minutes
+;; (and gigabytes) on the string conversions of n under the disjunctive condition.
 (let ((n (sym-int 'n -12 12))
       (b (sym-bool 'b)))
   (cond

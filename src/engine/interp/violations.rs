@@ -99,7 +99,7 @@ impl<'a> Executor<'a> {
                 cex.push((key, v));
             }
         }
-        let mut trace = st.trace.to_vec();
+        let mut trace = st.trace.to_vec(model);
         let mut pending: Vec<TraceEvent> =
             st.frames.iter().filter_map(|f| f.traced.clone()).map(|args| TraceEvent { args, result: None }).collect();
         pending.reverse();
