@@ -108,7 +108,7 @@ impl CancelToken {
         let weak = Arc::downgrade(&self.0);
         let flag = done.clone();
         std::thread::spawn(move || {
-            while !flag.load(Ordering::Relaxed) {
+            while !flag.load(Ordering::SeqCst) {
                 let Some(inner) = weak.upgrade() else { return };
                 let me = CancelToken(inner);
                 if me.is_cancelled() {
@@ -131,6 +131,52 @@ pub struct MemoryWatch(Arc<AtomicBool>);
 
 impl Drop for MemoryWatch {
     fn drop(&mut self) {
-        self.0.store(true, Ordering::Relaxed);
+        self.0.store(true, Ordering::SeqCst);
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Waits (up to 10 s, in steps) until `t` is stopped; its reason then.
+    fn stopped_within(t: &CancelToken) -> Option<StopReason> {
+        for _ in 0..500 {
+            if t.is_cancelled() {
+                return t.reason();
+            }
+            std::thread::sleep(std::time::Duration::from_millis(20));
+        }
+        None
+    }
+
+    #[test]
+    fn the_memory_watch_stops_a_run_past_its_bound_and_interrupts_its_solvers() {
+        let t = CancelToken::new();
+        let hit = Arc::new(AtomicBool::new(false));
+        let h = hit.clone();
+        t.register(Box::new(move || h.store(true, Ordering::SeqCst)));
+        let _w = t.watch_memory(1 << 20, || Some(2 << 20));
+        assert_eq!(stopped_within(&t), Some(StopReason::Memory));
+        assert!(hit.load(Ordering::SeqCst), "the registered solver was not interrupted");
+    }
+
+    #[test]
+    fn the_memory_watch_leaves_a_run_under_its_bound_and_ends_with_its_guard() {
+        static RESIDENT: std::sync::atomic::AtomicU64 = std::sync::atomic::AtomicU64::new(1 << 20);
+        let t = CancelToken::new();
+        let w = t.watch_memory(4 << 20, || Some(RESIDENT.load(Ordering::SeqCst)));
+        std::thread::sleep(std::time::Duration::from_millis(100));
+        assert!(!t.is_cancelled());
+        drop(w);
+        // The memory grows after the run: its finished watch stops nothing (a later run on
+        // the same token must not be cancelled by it).
+        RESIDENT.store(8 << 20, Ordering::SeqCst);
+        std::thread::sleep(std::time::Duration::from_millis(100));
+        assert!(!t.is_cancelled());
+        // A process whose memory is unknown is never stopped.
+        let _w = t.watch_memory(0, || None);
+        std::thread::sleep(std::time::Duration::from_millis(100));
+        assert!(!t.is_cancelled());
     }
 }
