@@ -117,6 +117,9 @@ struct TableArgs {
     /// Worker threads per cell (as for `verify`).
     #[arg(long, value_name = "N")]
     jobs: Option<usize>,
+    /// State merging (as for `verify`; default auto, or `SEECER_MERGE`).
+    #[arg(long, value_parser = ["off", "always", "auto"])]
+    merge: Option<String>,
     /// Instead of the table: run each cell with every solver layer on, with each one off, with
     /// none, and with one worker against `--jobs`, and print the times and their ratios.
     #[arg(long)]
@@ -501,6 +504,7 @@ fn cmd_table(t: &TableArgs) -> u8 {
                     .timeout(Some(timeout))
                     .first(plan.ends_with("-faulty"))
                     .solver_layers(layers)
+                    .merge(t.merge.as_deref().and_then(engine::MergeMode::parse).unwrap_or_else(engine::default_merge))
                     .jobs(t.jobs.unwrap_or_else(engine::default_jobs));
                 let measured = engine::reset_peak();
                 let r = engine::run(&prog, opts, &CancelToken::new());
@@ -524,6 +528,7 @@ fn cmd_table(t: &TableArgs) -> u8 {
                     pits: k,
                     time: (!timed_out).then_some(r.time.as_secs_f64()),
                     paths: r.paths,
+                    merged: r.stats.merges,
                     verdict: r.verdict.as_str().to_string(),
                     peak_bytes,
                     baseline,

@@ -345,7 +345,11 @@ pub struct Cell {
     pub pits: u32,
     /// Seconds, or `None` if the cell timed out.
     pub time: Option<f64>,
+    /// Paths as the paper counts them: with state merging, each merged state counts as the
+    /// paths it stands for (`RunResult::paths`), so the #P column stays comparable.
     pub paths: u64,
+    /// States merged away (`Stats::merges`): `paths - merged` states were explored.
+    pub merged: u64,
     pub verdict: String,
     /// The process's peak resident memory during the cell, in bytes (where Linux tells).
     pub peak_bytes: Option<u64>,
@@ -499,7 +503,10 @@ pub fn markdown(cells: &[Cell], timeout: f64) -> String {
             let _ = write!(s, "\n| | #P |");
             for n in &sizes {
                 let ours = match get(*n) {
-                    Some(Cell { time: Some(_), paths, .. }) => paths.to_string(),
+                    Some(Cell { time: Some(_), paths, merged: 0, .. }) => paths.to_string(),
+                    Some(Cell { time: Some(_), paths, merged, .. }) => {
+                        format!("{paths} [{} explored]", paths.saturating_sub(*merged))
+                    }
                     Some(_) => "—".into(),
                     None => "—".into(),
                 };
@@ -517,7 +524,10 @@ pub fn markdown(cells: &[Cell], timeout: f64) -> String {
         }
         s.push('\n');
     }
-    s.push_str("Ours, with the paper's figure in parentheses (T: time, #P: paths; TO: timeout).\n");
+    s.push_str(
+        "Ours, with the paper's figure in parentheses (T: time, #P: paths; TO: timeout; \
+         with state merging, [N explored]: the states explored, each merged state counted as its paths in #P).\n",
+    );
     if cells.iter().any(|c| c.baseline.is_some()) {
         s.push_str(
             "SBCL: the plan run under SBCL on every assignment of the world's symbols (valid worlds counted), \
@@ -528,8 +538,9 @@ pub fn markdown(cells: &[Cell], timeout: f64) -> String {
 }
 
 pub fn csv(cells: &[Cell]) -> String {
-    let mut s =
-        String::from("plan,size,pits,verdict,time_s,paths,paper_time_s,paper_paths,peak_mib,sbcl_time_s,sbcl_worlds\n");
+    let mut s = String::from(
+        "plan,size,pits,verdict,time_s,paths,merged,paper_time_s,paper_paths,peak_mib,sbcl_time_s,sbcl_worlds\n",
+    );
     for c in cells {
         let (pt, pp) = match paper(&c.plan, c.pits, c.size) {
             Some(Some((t, p))) => (t.to_string(), p.to_string()),
@@ -544,8 +555,8 @@ pub fn csv(cells: &[Cell]) -> String {
         };
         let _ = writeln!(
             s,
-            "{},{},{},{},{},{},{},{},{},{},{}",
-            c.plan, c.size, c.pits, c.verdict, t, c.paths, pt, pp, mem, bt, bw
+            "{},{},{},{},{},{},{},{},{},{},{},{}",
+            c.plan, c.size, c.pits, c.verdict, t, c.paths, c.merged, pt, pp, mem, bt, bw
         );
     }
     s
@@ -559,7 +570,7 @@ pub fn json(cells: &[Cell]) -> serde_json::Value {
                 let paper = paper(&c.plan, c.pits, c.size).flatten();
                 serde_json::json!({
                     "plan": c.plan, "size": c.size, "pits": c.pits, "verdict": c.verdict,
-                    "time_s": c.time, "paths": c.paths,
+                    "time_s": c.time, "paths": c.paths, "merged": c.merged,
                     "paper_time_s": paper.map(|p| p.0), "paper_paths": paper.map(|p| p.1),
                     "peak_bytes": c.peak_bytes,
                     "sbcl": c.baseline.as_ref().map(|b| serde_json::json!({

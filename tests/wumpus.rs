@@ -215,6 +215,9 @@ fn cli_verify_prints_trace_and_world_and_table_runs() {
     let s = String::from_utf8_lossy(&out.stdout);
     assert!(s.contains("### slalom\n") && s.contains("| 0 | T |") && s.contains("(1s)") && s.contains("(10) |"), "{s}");
     assert!(s.contains("### column-wise-faulty (time to the first counterexample)"), "{s}");
+    // Slalom 4×4 with a pit merges states (default `--merge auto`): #P shows the paths as the
+    // paper counts them and the states explored.
+    assert!(s.contains(" explored] ("), "{s}");
     let svg = std::fs::read_to_string(svg).unwrap();
     assert!(svg.starts_with("<svg") && svg.contains("polyline") && svg.contains("dashed: paper"));
     let out = Command::new(env!("CARGO_BIN_EXE_seecer"))
@@ -224,7 +227,9 @@ fn cli_verify_prints_trace_and_world_and_table_runs() {
         .unwrap();
     let s = String::from_utf8_lossy(&out.stdout);
     assert!(
-        s.starts_with("plan,size,pits,verdict,time_s,paths,paper_time_s,paper_paths,peak_mib,sbcl_time_s,sbcl_worlds\nslalom,3,0,verified,"),
+        s.starts_with(
+            "plan,size,pits,verdict,time_s,paths,merged,paper_time_s,paper_paths,peak_mib,sbcl_time_s,sbcl_worlds\nslalom,3,0,verified,"
+        ),
         "{s}"
     );
 }

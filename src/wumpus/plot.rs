@@ -226,6 +226,7 @@ mod tests {
             pits,
             time,
             paths,
+            merged: 0,
             verdict: "verified".into(),
             peak_bytes: None,
             baseline: None,
