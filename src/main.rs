@@ -52,8 +52,8 @@ struct RunArgs {
     /// (concrete: no terms for concrete operations; resolved: built-ins resolved at start).
     #[arg(long, value_name = "LIST")]
     fast_paths: Option<String>,
-    /// Worker threads (default: the machine's cores; depth-first search only).
-    #[arg(long, value_name = "N")]
+    /// Worker threads, 1 to 64 (default: the machine's cores; depth-first search only).
+    #[arg(long, value_name = "N", value_parser = parse_jobs)]
     jobs: Option<usize>,
     /// Branches of `par`, `pursue`, `try-all`: every interleaving of their `perform` steps
     /// (all: reduced by sleep sets and state matching) or textual order (one); to measure
@@ -115,7 +115,7 @@ struct TableArgs {
     #[arg(long, value_name = "LIST")]
     solver_layers: Option<String>,
     /// Worker threads per cell (as for `verify`).
-    #[arg(long, value_name = "N")]
+    #[arg(long, value_name = "N", value_parser = parse_jobs)]
     jobs: Option<usize>,
     /// State merging (as for `verify`; default auto, or `SEECER_MERGE`).
     #[arg(long, value_parser = ["off", "always", "auto"])]
@@ -128,6 +128,15 @@ struct TableArgs {
     /// (`examples/household`, objects 1-4 × retry bound 1-3; docs/household.md).
     #[arg(long = "case", value_parser = ["wumpus", "household"], default_value = "wumpus")]
     case: String,
+}
+
+/// `--jobs`: each worker has its own Z3 context (about 15 MB before it explores anything), so
+/// the number is bounded; more workers than cores only cost memory.
+fn parse_jobs(s: &str) -> Result<usize, String> {
+    match s.parse::<usize>() {
+        Ok(n) if (1..=engine::MAX_JOBS).contains(&n) => Ok(n),
+        _ => Err(format!("expected a number of workers from 1 to {}", engine::MAX_JOBS)),
+    }
 }
 
 #[derive(Subcommand)]

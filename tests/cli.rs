@@ -163,6 +163,13 @@ fn bad_input_is_one_error_line_and_exit_3() {
     assert_eq!(out.status.code(), Some(3));
     let out = seecer(&["run", "examples/ipvl/listing3.ipvl", "--timeout", "-1"]);
     assert_eq!(out.status.code(), Some(3));
+    // Workers are bounded (each has its own Z3 context): 0 and more than 64 are errors.
+    for jobs in ["0", "65", "1000"] {
+        let out = seecer(&["run", "examples/ipvl/listing3.ipvl", "--jobs", jobs]);
+        assert_eq!(out.status.code(), Some(3), "--jobs {jobs}");
+        assert!(String::from_utf8_lossy(&out.stderr).contains("from 1 to 64"), "--jobs {jobs}");
+    }
+    assert_eq!(seecer(&["run", "examples/ipvl/listing3.ipvl", "--jobs", "64"]).status.code(), Some(0));
 }
 
 #[test]

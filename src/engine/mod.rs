@@ -279,8 +279,13 @@ pub fn default_jobs() -> usize {
         .ok()
         .and_then(|s| s.parse().ok())
         .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()))
-        .max(1)
+        .clamp(1, MAX_JOBS)
 }
+
+/// The most workers a run starts (`--jobs`, `SEECER_JOBS`, [`Options::jobs`]): each has its own
+/// Z3 context, about 15 MB before it explores anything, so a thousand workers asked for by
+/// mistake took 14.6 GB before the memory bound was looked at.
+pub const MAX_JOBS: usize = 64;
 
 /// Default bounds: generous for real plans, and together well under the machine's memory.
 pub const DEFAULT_MAX_STEPS: u64 = 1_000_000;
@@ -364,7 +369,7 @@ impl Options {
         self
     }
     pub fn jobs(mut self, n: usize) -> Self {
-        self.jobs = n.max(1);
+        self.jobs = n.clamp(1, MAX_JOBS);
         self
     }
     pub fn fast(mut self, f: fast::FastPaths) -> Self {
@@ -375,6 +380,7 @@ impl Options {
 
 /// Explores every path of `prog` with the options' solver stack, on `opts.jobs` workers.
 pub fn run(prog: &Program, mut opts: Options, cancel: &CancelToken) -> RunResult {
+    opts.jobs = opts.jobs.clamp(1, MAX_JOBS);
     if opts.jobs > 1 && opts.strategy == Strategy::Dfs {
         let start = Instant::now();
         let _watch = cancel.watch_memory(opts.max_memory, memory::resident_bytes);
