@@ -75,8 +75,9 @@ fn ablation_runs_every_configuration_with_the_same_verdict() {
     let s = String::from_utf8_lossy(&out.stdout);
     for plan in ["column-wise 3×3, 1 pits", "slalom-faulty 3×3, 1 pits"] {
         let rows: Vec<&str> = s.lines().filter(|l| l.contains(plan)).collect();
-        // Every layer on, each of the 6 off, none; each of the 2 fast paths off, none; --jobs.
-        assert_eq!(rows.len(), 12, "{s}");
+        // Every layer on, each of the 6 off, none; each of the 2 fast paths off, none; the two
+        // merge modes besides the default; --jobs.
+        assert_eq!(rows.len(), 14, "{s}");
         let want = if plan.starts_with("slalom-faulty") { "| violated |" } else { "| verified |" };
         assert!(rows.iter().all(|r| r.contains(want)), "{s}");
         for label in [
@@ -88,6 +89,8 @@ fn ablation_runs_every_configuration_with_the_same_verdict() {
             "without fast path concrete",
             "without fast path resolved",
             "no fast paths",
+            "--merge off",
+            "--merge always",
         ] {
             assert!(rows.iter().any(|r| r.contains(label)), "{label} missing:\n{s}");
         }

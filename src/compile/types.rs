@@ -117,6 +117,7 @@ impl Lower<'_> {
             labels: ("endtypecase", "nexttype"),
             bad_clause: "a `typecase` clause must be a list `(type form…)`",
             default_allowed: name == "TYPECASE",
+            t_only_last: false,
             no_match: (name != "TYPECASE")
                 .then(|| format!("{}: the value ~a is of none of the types", name.to_lowercase())),
         };

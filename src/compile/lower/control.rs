@@ -9,8 +9,12 @@ pub(super) struct ClauseShape {
     pub(super) labels: (&'static str, &'static str),
     /// The error for a clause that is no list.
     pub(super) bad_clause: &'static str,
-    /// Whether a `t`/`otherwise` head is the default clause.
+    /// Whether a `t`/`otherwise` head is the default clause (in `ecase` they are keys, in
+    /// `etypecase` `t` is the type that every value has).
     pub(super) default_allowed: bool,
+    /// Whether a `t` head is the default only in the last clause (`case`: elsewhere SBCL
+    /// rejects it; `typecase`: `t` is the type `t` anywhere). `otherwise` must always be last.
+    pub(super) t_only_last: bool,
     /// The `type-error` message (with `~a` for the key) when no clause applies, or none.
     pub(super) no_match: Option<String>,
 }
@@ -186,7 +190,9 @@ impl Lower<'_> {
         let shape = ClauseShape {
             labels: ("endcase", "nextcase"),
             bad_clause: "a `case` clause must be a list `(keys form…)`",
-            default_allowed: true,
+            // In `ecase`, `(t …)` and `(otherwise …)` are the keys T and OTHERWISE (SBCL).
+            default_allowed: name != "ECASE",
+            t_only_last: true,
             no_match: (name == "ECASE").then(|| "ecase: no clause matches the key ~a".to_string()),
         };
         self.clauses(key, clauses, &shape, |this, k, keys, next| {
@@ -231,7 +237,7 @@ impl Lower<'_> {
         self.assign(result, Expr::Operand(Operand::Bool(false)));
         let end = self.label(shape.labels.0);
         let mut has_default = false;
-        for cl in clauses {
+        for (i, cl) in clauses.iter().enumerate() {
             let items = cl.items();
             if !cl.is_list() || items.is_empty() {
                 return self.err(cl, shape.bad_clause);
@@ -240,6 +246,10 @@ impl Lower<'_> {
             let next = self.label(shape.labels.1);
             let is_default = shape.default_allowed
                 && head.as_symbol().is_some_and(|s| !s.keyword && (s.name == "OTHERWISE" || s.name == "T"));
+            let last = i + 1 == clauses.len();
+            if is_default && !last && (shape.t_only_last || head.as_symbol().is_some_and(|s| s.name == "OTHERWISE")) {
+                return self.err(head, "a `t` or `otherwise` clause must be the last clause");
+            }
             if is_default {
                 has_default = true;
             } else {
