@@ -109,12 +109,12 @@ impl Lower<'_> {
         self.take_throw_to(own, result, "blockcaught");
     }
 
-    /// At a handler's landing: if the throw in flight is to `own` (compared as by `eql`:
-    /// identity; lists and strings only by identity), end it with its value in `result`;
+    /// At a handler's landing: if the throw in flight is to `own` (compared by the `eq`
+    /// built-in, as Lisp compares tags: identity), end it with its value in `result`;
     /// otherwise pass it on.
     fn take_throw_to(&mut self, own: Operand, result: Name, hint: &str) {
         let tn = self.name(TAG);
-        let hit = self.call_builtin("eql", vec![own, Operand::Var(tn)]);
+        let hit = self.call_builtin("eq", vec![own, Operand::Var(tn)]);
         let take = self.label(hint);
         self.if_goto(hit, take);
         self.propagate();
@@ -124,7 +124,7 @@ impl Lower<'_> {
         self.assign(result, Expr::Operand(Operand::Var(vn)));
     }
 
-    /// A block's throw tag as a symbol no plan spells, so that `eql` against a plan's own
+    /// A block's throw tag as a symbol no plan spells, so that `eq` against a plan's own
     /// tags (lists, strings) is a plain `false`, never an identity question.
     pub(super) fn block_tag(&mut self, tag: &Arc<str>) -> Operand {
         self.call_builtin("symbol", vec![Operand::Str(tag.clone())])
@@ -144,9 +144,9 @@ impl Lower<'_> {
         Ok(Val::nil())
     }
 
-    /// `(catch tag body…)`: the tag is evaluated; a throw to a tag `eql` to it (the `eql`
+    /// `(catch tag body…)`: the tag is evaluated; a throw to a tag `eq` to it (the `eq`
     /// built-in: lists and strings by identity, an `unsupported` violation where seecer cannot
-    /// tell) ends the body with the thrown value.
+    /// tell, e.g. equal bignums) ends the body with the thrown value.
     pub(super) fn catch_form(&mut self, f: &Form, args: &[Form]) -> R<Val> {
         let Some((tag, body)) = args.split_first() else { return self.err(f, "`catch` needs a tag") };
         let t = self.expr(tag)?;

@@ -31,6 +31,15 @@ fn shown(name: &str) -> &str {
     }
 }
 
+/// SBCL's (x86-64) `most-positive-fixnum` (`upper`) or `most-negative-fixnum`.
+fn fixnum_bound(upper: bool) -> Term {
+    if upper {
+        Term::int64((1i64 << 62) - 1)
+    } else {
+        Term::int64(-(1i64 << 62))
+    }
+}
+
 /// The built-ins that are Lisp sequence functions (a string is a sequence), by the name the
 /// plan knows them by.
 const SEQUENCE_FUNCTIONS: &[&str] =
@@ -269,7 +278,10 @@ impl Executor<'_> {
             // their contents differ. Strings and designators are values: when both sides are
             // such objects with possibly equal contents the answer depends on identity, which
             // is not modelled for them (the same object, by sharing, is identical).
-            "eql" => {
+            // `eq` is `eql` but for integers: SBCL boxes those outside the fixnum range
+            // (bignums), and two bignums are `eq` only if they are one object, which seecer
+            // does not model; equal integers that may be bignums are an identity question.
+            "eql" | "eq" => {
                 let [a, b] = self.arity(st, name, args)?;
                 let object = |v: &Value| match v {
                     Value::List(_) | Value::Desig(_) => true,
@@ -298,7 +310,7 @@ impl Executor<'_> {
                     return self.fail(
                         st,
                         ViolationKind::Unsupported,
-                        "`eql` of a real and a number it may equal: seecer does not model whether a real is a float or a ratio".into(),
+                        format!("`{name}` of a real and a number it may equal: seecer does not model whether a real is a float or a ratio"),
                     );
                 }
                 if object(a) && object(b) && !same && e.as_bool() != Some(false) {
@@ -311,7 +323,17 @@ impl Executor<'_> {
                             a.type_name()
                         ),
                     };
-                    return self.fail(st, ViolationKind::Unsupported, format!("`eql` of {what}"));
+                    return self.fail(st, ViolationKind::Unsupported, format!("`{name}` of {what}"));
+                }
+                if let (true, Value::Scalar(x), Value::Scalar(y)) = (name == "eq", a, b) {
+                    if x.sort() == Sort::Int && y.sort() == Sort::Int {
+                        let fixnum = Term::and(&Term::le(&fixnum_bound(false), x), &Term::le(x, &fixnum_bound(true)));
+                        let ok = Term::or(&Term::not(&Term::eq(x, y)), &fixnum);
+                        let msg = "`eq` of integers that may be equal and outside SBCL's fixnum range (-2^62 … 2^62-1): seecer does not model whether two bignums are one object";
+                        if !self.require(st, ok, ViolationKind::Unsupported, msg) {
+                            return None;
+                        }
+                    }
                 }
                 Value::Scalar(if same { Term::bool(true) } else { e })
             }

@@ -37,6 +37,7 @@ pub const BUILTINS: &[&str] = &[
     "check_integer",
     "typep",
     "eql",
+    "eq",
     "wrong_arity",
     "unsupported",
     "check_list",

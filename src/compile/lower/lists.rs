@@ -17,7 +17,16 @@ impl Lower<'_> {
             // Characters are compiled as one-character strings but are immediate objects in
             // Lisp: `eql` to a character literal compares by value.
             "EQ" | "EQL" if args.iter().any(|a| matches!(a.kind(), FormKind::Char(_))) => ("equal", Some(2), true),
-            "EQ" | "EQL" => ("eql", Some(2), true),
+            // One variable read twice is one object, whatever its value (a string, a bignum):
+            // nothing runs between the two reads.
+            "EQ" | "EQL" if matches!(args, [a, b] if same_variable(a, b)) => {
+                return Some((|| {
+                    self.args(args)?;
+                    Ok(Val::bool(Operand::Bool(true)))
+                })());
+            }
+            "EQ" => ("eq", Some(2), true),
+            "EQL" => ("eql", Some(2), true),
             "EQUAL" => ("equal", Some(2), true),
             "LISTP" => ("listp", Some(1), true),
             "CONSP" => {
@@ -149,7 +158,8 @@ impl Lower<'_> {
                 };
                 match fun.map(|s| s.name).as_deref() {
                     Some("EQUAL") => Ok(("equal", &args[..2])),
-                    Some("EQ" | "EQL") => Ok(("eql", &args[..2])),
+                    Some("EQ") => Ok(("eq", &args[..2])),
+                    Some("EQL") => Ok(("eql", &args[..2])),
                     _ => self.err(
                         t,
                         format!("`{}` with this `:test` is not in the verifiable subset yet", name.to_lowercase()),
@@ -326,5 +336,13 @@ impl Lower<'_> {
         self.assign(result, Expr::Operand(Operand::Var(rest)));
         self.place_label(done);
         Val::of(Operand::Var(result))
+    }
+}
+
+/// Whether `a` and `b` are the same variable (a symbol that is not a keyword, `nil` or `t`).
+fn same_variable(a: &Form, b: &Form) -> bool {
+    match (a.as_symbol(), b.as_symbol()) {
+        (Some(x), Some(y)) => !x.keyword && !x.uninterned && x == y && x.name != "NIL" && x.name != "T",
+        _ => false,
     }
 }

@@ -1,0 +1,27 @@
+; expect: violated
+;; eq, member/assoc/find/position/count/remove with :test #'eq, and catch/throw tags compare
+;; fixnums by value (SBCL's fixnums are immediate), up to the ends of the fixnum range; one
+;; variable read twice is one object whatever its value (a string, a bignum).
+(let* ((x (sym-int 'x -3 3))
+       (y (sym-int 'y 0 2))
+       (big (expt 2 (+ 100 x)))
+       (s (if (= y 0) "abc" (list y)))
+       (top (- (expt 2 62) 1))
+       (bottom (- (expt 2 62))))
+  (assert (eq (+ top (min x 0)) (+ top (min x 0))) () "top of the range")
+  (assert (eq (- bottom (min x 0)) (- bottom (min x 0))) () "bottom of the range")
+  (assert (eq s s) () "one variable")
+  (assert (eql s s) () "one variable, eql")
+  (assert (eq big big) () "one variable, a power")
+  (assert (eql big (* (expt 2 50) (expt 2 (+ 50 x)))) () "eql of bignums is by value")
+  (assert (eq (eq #\a (if (= y 0) #\a #\b)) (= y 0)) () "characters are immediate")
+  (assert (equal (member y (list 0 1 2) :test #'eq) (nthcdr y (list 0 1 2))) () "member :test eq")
+  (assert (eql (position (* y 2) (list 0 2 4) :test #'eq) y) () "position :test eq")
+  (assert (= (count x (list x 1 x) :test #'eq) (if (= x 1) 3 2)) () "count :test eq")
+  (assert (equal (remove x (list 1 x 2) :test #'eq) (remove x (list 1 x 2))) () "remove :test eq")
+  (assert (eql (find y (list 2 1 0) :test #'eq) y) () "find :test eq")
+  (assert (equal (assoc y (list (list 0 :a) (list 1 :b)) :test #'eq) (if (= y 2) nil (list y (if (= y 0) :a :b))))
+          () "assoc :test eq")
+  (assert (eql (catch (- top y) (throw (- top y) 5)) 5) () "a fixnum tag")
+  (assert (eql (catch (* 2 y) (catch (* 3 y) (throw (* 2 y) 7)) 8) (if (= y 0) 8 7)) () "inner tag first")
+  (assert (not (eq x y)) () "x is not y"))
