@@ -724,3 +724,86 @@ fn binding_a_constant_or_a_let_variable_twice_is_an_error() {
     }
     assert_eq!(verify("(let* ((x 1) (x (+ x 1))) (assert (= x 2)))\n").verdict, Verdict::Verified);
 }
+
+/// Every binder rejects a constant (`nil`, `t`, a keyword, a `defconstant`'s name) as its
+/// variable, as SBCL does: each parameter kind of `defun`, `def-cram-function`, `flet` and
+/// `labels`, and `dolist`, `dotimes`, `loop for`, `multiple-value-bind` and a failure
+/// handler's clause variable. SBCL (one process for all cases) must reject each too.
+#[test]
+fn binding_a_constant_is_an_error_in_every_binder() {
+    let lists = [
+        "(C)",
+        "(&optional (C 2))",
+        "(&optional (x 2 C))",
+        "(&key C)",
+        "(&key ((:k C)))",
+        "(&key (x 1 C))",
+        "(&rest C)",
+        "(&aux (C 1))",
+        "(a &optional b &rest C)",
+    ];
+    let mut forms = Vec::new();
+    for l in lists {
+        forms.push(format!("(defun f {l} 1)"));
+        forms.push(format!("(cpl:def-cram-function f {l} 1)"));
+        forms.push(format!("(flet ((g {l} 1)) (g 1))"));
+        forms.push(format!("(labels ((g {l} 1)) (g 1))"));
+    }
+    for f in [
+        "(dolist (C '(1 2)) 1)",
+        "(dotimes (C 2) 1)",
+        "(loop for C from 1 to 2 do (print 1))",
+        "(loop for C in '(1 2) do (print 1))",
+        "(multiple-value-bind (x C) (values 1 2) x)",
+        "(cpl:with-failure-handling ((cpl:plan-failure (C) (return 1))) (cpl:fail \"x\"))",
+    ] {
+        forms.push(f.to_string());
+    }
+    let mut sbcl_forms = String::new();
+    for c in ["+c+", "nil", "t", ":k"] {
+        for f in &forms {
+            let form = f.replace('C', c);
+            if c == "nil" && f.starts_with("(loop") {
+                continue; // `loop` destructures: `for nil` is no variable (580-…)
+            }
+            let text = format!("(defconstant +c+ 1)\n{form}\n");
+            let out = compile(&text);
+            assert!(
+                out.diagnostics.iter().any(|d| d.severity == Severity::Error
+                    && (d.message.contains(&format!("cannot bind `{c}`"))
+                        || d.message.contains("expected a parameter name")
+                        || d.message.contains("expected a variable name"))),
+                "{text}: {:?}",
+                out.diagnostics
+            );
+            // With another name it compiles: the error is the constant's.
+            let ok = format!("(defconstant +c+ 1)\n{}\n", f.replace('C', "v"));
+            assert!(compile(&ok).program.is_some(), "{ok}: {:?}", compile(&ok).diagnostics);
+            sbcl_forms.push_str(&format!("{form}\n"));
+        }
+    }
+    // SBCL: each form signals a program-error when evaluated (compiled or interpreted).
+    let dir = std::env::temp_dir().join(format!("seecer-constant-binding-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let p = dir.join("check.lisp");
+    let prelude = concat!(env!("CARGO_MANIFEST_DIR"), "/lisp/seecer-prelude.lisp");
+    std::fs::write(
+        &p,
+        format!(
+            "(load \"{prelude}\")\n(in-package :seecer-user)\n(defconstant +c+ 1)\n\
+             (with-open-file (in \"{}\")\n  (loop for form = (read in nil in) until (eq form in)\n\
+             do (handler-case (progn (eval `(let ((cpl::*in-plan* t)) ,form)) (print (list :accepted form)))\n\
+                  (error () nil))))\n",
+            dir.join("forms.lisp").display()
+        ),
+    )
+    .unwrap();
+    std::fs::write(dir.join("forms.lisp"), &sbcl_forms).unwrap();
+    let out = Command::new("sbcl").arg("--script").arg(&p).output().expect("SBCL is installed");
+    let text = String::from_utf8_lossy(&out.stdout);
+    assert!(
+        out.status.success() && !text.contains(":ACCEPTED"),
+        "SBCL accepts: {text}\n{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+}

@@ -123,10 +123,7 @@ impl Lower<'_> {
         } else if vars.is_list() {
             let mut out = Vec::new();
             for v in vars.items() {
-                match v.as_symbol().filter(|s| !s.keyword && s.name != "T" && s.name != "NIL") {
-                    Some(s) => out.push(s.name),
-                    None => return self.err(&v, "expected a variable name"),
-                }
+                out.push(self.binding_variable(&v)?.name);
             }
             out
         } else {

@@ -68,10 +68,8 @@ impl Lower<'_> {
                 let Some(var) = b.var.as_ref().and_then(|v| v.as_symbol()).filter(|s| !s.keyword) else {
                     return me.err(&b.form, "expected a variable name");
                 };
-                if me.g.constants.contains(&var.name)
-                    || (var.package.is_none() && ["NIL", "T"].contains(&var.name.as_str()))
-                {
-                    return me.err(&b.form, format!("cannot bind `{}`: it is a constant", var.name.to_lowercase()));
+                if let Some(m) = me.constant_binding(&var) {
+                    return me.err(&b.form, m);
                 }
                 // SBCL: "The variable X occurs more than once in the LET." (a program-error).
                 if !star
@@ -247,5 +245,29 @@ impl Lower<'_> {
             _ => self.global_name(lisp),
         };
         self.assign(dst, Expr::Operand(v));
+    }
+
+    /// Why the symbol `s` cannot be bound as a variable, if it cannot: `nil`, `t`, a keyword
+    /// and a `defconstant`'s name are constants, and binding one (by `let`, a parameter of any
+    /// kind, `dolist`, `loop for`, …) is a program-error in SBCL, at compile time.
+    pub(super) fn constant_binding(&self, s: &crate::syntax::Symbol) -> Option<String> {
+        if s.keyword {
+            return Some(format!("cannot bind `:{}`: it is a constant (a keyword)", s.name.to_lowercase()));
+        }
+        let cl = s.package.as_deref().is_none_or(|p| ["CL", "COMMON-LISP"].contains(&p));
+        (self.g.constants.contains(&s.name) || (cl && ["NIL", "T"].contains(&s.name.as_str())))
+            .then(|| format!("cannot bind `{}`: it is a constant", s.name.to_lowercase()))
+    }
+
+    /// The variable that the form `v` binds: a symbol that is not a constant
+    /// ([`Self::constant_binding`]), else an error at `v`.
+    pub(super) fn binding_variable(&mut self, v: &Form) -> R<crate::syntax::Symbol> {
+        let Some(s) = v.as_symbol() else {
+            return self.err(v, "expected a variable name");
+        };
+        match self.constant_binding(&s) {
+            Some(m) => self.err(v, m),
+            None => Ok(s),
+        }
     }
 }

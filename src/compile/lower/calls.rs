@@ -28,6 +28,9 @@ impl Lower<'_> {
                 Ok(ll) => ll,
                 Err((at, m)) => return self.err(&at, m),
             };
+            if let Err((at, m)) = self.constant_parameters(&ll) {
+                return self.err(&at, m);
+            }
             self.counter += 1;
             let ipvl = format!("{}__{}_{}", self.fn_name, names::mangle(&name.name), self.counter);
             let sig = ll.signature(ipvl.clone());

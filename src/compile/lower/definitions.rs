@@ -104,6 +104,9 @@ impl Lower<'_> {
             Ok(ll) => ll,
             Err((at, m)) => return self.err(&at, m),
         };
+        if let Err((at, m)) = self.constant_parameters(&ll) {
+            return self.err(&at, m);
+        }
         let ipvl = names::function(&name.name);
         // The docstring (a string followed by more forms) is left out; declarations are skipped.
         let body = d.body();

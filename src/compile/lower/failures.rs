@@ -412,10 +412,7 @@ impl Lower<'_> {
             let ll = &it[1];
             let vs = ll.items();
             let var = match (ll.is_list(), vs.as_slice()) {
-                (true, [v]) => match v.as_symbol().filter(|s| !s.keyword) {
-                    Some(s) => s.name,
-                    None => return self.err(v, "expected a variable name"),
-                },
+                (true, [v]) => self.binding_variable(v)?.name,
                 _ => return self.err(ll, "a clause's lambda list is `(var)`: CRAM calls it with the condition"),
             };
             // `(or a b)` is one clause per type, as CRAM expands it (a condition of both types

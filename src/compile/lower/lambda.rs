@@ -167,6 +167,28 @@ pub fn lambda_list(list: &Form) -> Result<LambdaList, (Form, String)> {
     Ok(ll)
 }
 
+impl LambdaList {
+    /// Every variable the lambda list binds, supplied-p variables included.
+    pub fn variables(&self) -> impl Iterator<Item = &Form> {
+        let opt = self.optional.iter().flat_map(|(v, _, sp)| std::iter::once(v).chain(sp));
+        let keys = self.keys.iter().flat_map(|(_, v, _, sp)| std::iter::once(v).chain(sp));
+        self.required.iter().chain(opt).chain(&self.rest).chain(keys).chain(self.aux.iter().map(|(v, _)| v))
+    }
+}
+
+impl Lower<'_> {
+    /// A parameter that names a `defconstant` is an error, as in SBCL (`lambda_list` itself
+    /// rejects `nil`, `t` and keywords; it does not know the program's constants).
+    pub(super) fn constant_parameters(&self, ll: &LambdaList) -> Result<(), (Form, String)> {
+        for v in ll.variables() {
+            if let Some(m) = v.as_symbol().and_then(|s| self.constant_binding(&s)) {
+                return Err((v.clone(), m));
+            }
+        }
+        Ok(())
+    }
+}
+
 /// A symbol that can name a variable (not a keyword, `t` or `nil`).
 fn is_variable(v: &Form) -> bool {
     v.as_symbol().is_some_and(|s| !s.keyword && s.name != "T" && s.name != "NIL")

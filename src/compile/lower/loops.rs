@@ -6,9 +6,10 @@ impl Lower<'_> {
     pub(super) fn dotimes(&mut self, f: &Form, args: &[Form]) -> R<Val> {
         let Some((spec, body)) = args.split_first() else { return self.err(f, "`dotimes` needs `(var count)`") };
         let sp = spec.items();
-        let (Some(var), Some(count)) = (sp.first().and_then(|v| v.as_symbol()), sp.get(1)) else {
+        let (Some(var), Some(count)) = (sp.first().filter(|v| v.as_symbol().is_some()), sp.get(1)) else {
             return self.err(spec, "expected `(var count [result])`");
         };
+        let var = self.binding_variable(var)?;
         let n = self.expr(count)?;
         let n = self.spill(n);
         self.block("NIL", body, |me| {
@@ -35,9 +36,10 @@ impl Lower<'_> {
     pub(super) fn dolist(&mut self, f: &Form, args: &[Form]) -> R<Val> {
         let Some((spec, body)) = args.split_first() else { return self.err(f, "`dolist` needs `(var list)`") };
         let sp = spec.items();
-        let (Some(var), Some(list)) = (sp.first().and_then(|v| v.as_symbol()), sp.get(1)) else {
+        let (Some(var), Some(list)) = (sp.first().filter(|v| v.as_symbol().is_some()), sp.get(1)) else {
             return self.err(spec, "expected `(var list [result])`");
         };
+        let var = self.binding_variable(var)?;
         let l = self.expr(list)?;
         let rest = self.tmp();
         self.assign(rest, Expr::Operand(l.op));
@@ -92,8 +94,14 @@ impl Lower<'_> {
                 while i < args.len() {
                     let a = &args[i];
                     if is_kw(a, &["FOR", "AS"]) {
-                        let Some(var) = args.get(i + 1).and_then(|v| v.as_symbol()) else {
+                        let Some(var) = args.get(i + 1).filter(|v| v.as_symbol().is_some()) else {
                             return me.err(a, "expected a variable after `for`");
+                        };
+                        // `loop` destructures: a `nil` variable is no variable (the binding
+                        // of `NIL` is never read: `nil` is the constant).
+                        let var = match var.as_symbol() {
+                            Some(s) if s.name == "NIL" && s.package.is_none() => s,
+                            _ => me.binding_variable(var)?,
                         };
                         let Some(kw) = args.get(i + 2) else { return me.err(a, "expected `from` or `in`") };
                         if is_kw(kw, &["IN"]) {
