@@ -35,16 +35,25 @@ impl Lower<'_> {
                 }
                 Ok(Val::of(self.call_builtin("quote_list", ops)))
             }
-            FormKind::Prefixed(SyntaxKind::QUOTE) => {
+            // `'x` and `#'f` in data are the lists `(quote x)` and `(function f)`.
+            FormKind::Prefixed(k @ (SyntaxKind::QUOTE | SyntaxKind::FUNCTION)) => {
                 let inner = q.items().into_iter().next();
                 match inner {
                     Some(x) => {
-                        let quote = self.symbol_value("QUOTE");
+                        let head = self.symbol_value(if k == SyntaxKind::QUOTE { "QUOTE" } else { "FUNCTION" });
                         let v = self.quoted(&x)?;
-                        Ok(Val::of(self.call_builtin("quote_list", vec![quote, v.op])))
+                        Ok(Val::of(self.call_builtin("quote_list", vec![head, v.op])))
                     }
                     None => self.err(q, "expected a form"),
                 }
+            }
+            // SBCL reads them as its own internal objects (`sb-int:quasiquote`, comma
+            // structures), which seecer does not model; a comma outside a backquote does not read.
+            FormKind::Prefixed(SyntaxKind::QUASIQUOTE) => {
+                self.err(q, "a backquote inside quoted data is not in the verifiable subset yet")
+            }
+            FormKind::Prefixed(SyntaxKind::UNQUOTE | SyntaxKind::UNQUOTE_SPLICING) => {
+                self.err(q, "a comma is only allowed inside a backquote")
             }
             _ => self.expr(q),
         }
@@ -112,14 +121,22 @@ impl Lower<'_> {
                     _ => self.call_builtin("append", parts),
                 }))
             }
-            // `',x` inside a backquote is `(list 'quote x)`: fresh.
-            FormKind::Prefixed(SyntaxKind::QUOTE) => match q.items().into_iter().next() {
+            // `',x` inside a backquote is `(list 'quote x)`, `#',x` `(list 'function x)`: fresh.
+            FormKind::Prefixed(k @ (SyntaxKind::QUOTE | SyntaxKind::FUNCTION)) => match q.items().into_iter().next() {
                 Some(x) => {
-                    let quote = self.symbol_value("QUOTE");
+                    let head = self.symbol_value(if k == SyntaxKind::QUOTE { "QUOTE" } else { "FUNCTION" });
                     let v = self.quasi(&x)?;
-                    Ok(Val::of(self.call_builtin("list", vec![quote, v.op])))
+                    Ok(Val::of(self.call_builtin("list", vec![head, v.op])))
                 }
                 None => self.err(q, "expected a form"),
+            },
+            FormKind::Prefixed(SyntaxKind::QUASIQUOTE) => {
+                self.err(q, "a backquote inside a backquote is not in the verifiable subset yet")
+            }
+            // `` `,x `` is `x`.
+            FormKind::Prefixed(SyntaxKind::UNQUOTE) => match q.items().into_iter().next() {
+                Some(x) => self.expr(&x),
+                None => self.err(q, "expected a form after `,`"),
             },
             _ => self.quoted(q),
         }

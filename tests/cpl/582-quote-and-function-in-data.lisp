@@ -1,0 +1,20 @@
+; expect: verified
+;; `'x` and `#'f` inside quoted data (and in a backquote's constant or unquoted parts) are the
+;; lists (QUOTE X) and (FUNCTION F), at any depth, and print as SBCL's pretty printer does.
+(let* ((k (sym-int 'k 0 2))
+       (x (case k (0 'f) (1 "s") (t (list k))))
+       (d '(a #'c 'b (#'d (e 'f)))))
+  (assert (equal d (list 'a (list 'function 'c) (list 'quote 'b)
+                         (list (list 'function 'd) (list 'e (list 'quote 'f)))))
+          () "structure")
+  (assert (eq (car (second d)) 'function) () "function symbol")
+  (assert (eq (second (second d)) 'c) () "function name")
+  (assert (string= (format nil "~a" d) "(A #'C 'B (#'D (E 'F)))") () "print ~a")
+  (assert (string= (format nil "~s" d) "(A #'C 'B (#'D (E 'F)))") () "print ~s")
+  (assert (equal '#'g (list 'function 'g)) () "quoted #'")
+  (assert (equal ''#'g (list 'quote (list 'function 'g))) () "quoted quote of #'")
+  (assert (equal `(a #'c) (list (first d) (second d))) () "backquote constant")
+  (assert (equal `(a #',x ',x) (list 'a (list 'function x) (list 'quote x))) () "backquote unquoted")
+  (assert (equal `,x x) () "backquote of a comma")
+  (assert (string= (format nil "~a" `(#',x)) (case k (0 "(#'F)") (1 "(#'s)") (t "(#'(2))"))) () "print unquoted")
+  (assert (= (length (second d)) 2) () "length"))
