@@ -4,7 +4,8 @@
 ;;;;   sbcl --script lisp/seecer-prelude.lisp enumerate PLAN.lisp [NAME=VALUE ...]
 ;;;;       runs PLAN once for every assignment of its syms (an odometer over the choices the
 ;;;;       run makes: sym-int draws from [LOW, HIGH], or [-6, 6] without bounds; sym-bool from
-;;;;       nil, t; sym-real from -2 -1 -1/2 0 1/2 1 2) and prints one line per run.
+;;;;       nil, t; sym-real from -2 -1 -1/2 0 1/2 1 2 inside its bounds, plus the bounds, their
+;;;;       midpoint and quarter points) and prints one line per run.
 ;;;;   sbcl --script lisp/seecer-prelude.lisp replay PLAN.lisp [NAME=VALUE ...] < CEXS
 ;;;;       runs PLAN once per line of CEXS (`name=value name=value …`, the sym values) and
 ;;;;       prints one line per run.
@@ -116,8 +117,20 @@
 (defun sym-bool (name)
   (seecer-prelude::draw name '(nil t) nil))
 
-(defun sym-real (name)
-  (seecer-prelude::draw name '(-2 -1 -1/2 0 1/2 1 2) 0))
+(defun sym-real (name &optional low high)
+  ;; Bounds as seecer has them (floats are exact rationals there): the domain is the usual
+  ;; values inside the bounds, plus the bounds, their midpoint and quarter points.
+  (let* ((low (and low (rational low)))
+         (high (and high (rational high)))
+         (extra (remove nil (list low high (and low high (/ (+ low high) 2))
+                                  (and low high (+ low (/ (- high low) 4)))
+                                  (and low high (- high (/ (- high low) 4))))))
+         (domain (remove-if (lambda (v) (or (and low (< v low)) (and high (> v high))))
+                            (sort (remove-duplicates (append '(-2 -1 -1/2 0 1/2 1 2) extra)) #'<)))
+         (v (seecer-prelude::draw name (or domain (list (or low high 0))) 0)))
+    (when (and low (< v low)) (seecer-prelude::prune))
+    (when (and high (> v high)) (seecer-prelude::prune))
+    v))
 
 (defun assume (test)
   (unless test (seecer-prelude::prune))

@@ -810,3 +810,57 @@ fn binding_a_constant_is_an_error_in_every_binder() {
         String::from_utf8_lossy(&out.stderr)
     );
 }
+
+/// A symbol of another package than the plan's is another symbol (identity, printed name),
+/// which seecer does not model: an error wherever it stands for data or a variable, never the
+/// plan's symbol of the same name (`'cpl::helper` is not `'helper` in SBCL). SBCL must agree
+/// that each is not the plan's symbol (or does not read at all).
+#[test]
+fn symbols_of_other_packages_are_errors() {
+    let cases = [
+        ("(print (eq 'cpl::helper 'helper))", "`cpl::helper` is a symbol of `cpl`"),
+        ("(print (eq 'cram-language::x 'x))", "`cram-language::x` is a symbol of `cram-language`"),
+        ("(print (eq 'desig::helper 'helper))", "`desig::helper` is a symbol of `desig`"),
+        ("(print (eq 'cl-user::x 'x))", "symbols of the package `cl-user` are not modelled"),
+        ("(print (eq 'foo::bar 'bar))", "symbols of the package `foo` are not modelled"),
+        ("(print (eq 'foo:bar 'bar))", "symbols of the package `foo` are not modelled"),
+        ("(let ((cpl::x 1)) (print x))", "`cpl::x` is a symbol of `cpl`"),
+        ("(defun f (cpl::x) x)", "`cpl::x` is a symbol of `cpl`"),
+        ("(dolist (cpl::x (list 1)) (print x))", "`cpl::x` is a symbol of `cpl`"),
+        ("(print cpl::*v*)", "`cpl::*v*` is a symbol of `cpl`"),
+        ("(print (case 'a (cpl::a 1) (t 2)))", "`cpl::a` is a symbol of `cpl`"),
+        ("(print (eq '#:x 'x))", "uninterned symbols"),
+    ];
+    let mut sbcl = String::from("(in-package :seecer-user)\n");
+    for (text, msg) in cases {
+        let out = compile(text);
+        assert!(
+            out.diagnostics.iter().any(|d| d.severity == Severity::Error && d.message.contains(msg)),
+            "{text}: {:?}",
+            out.diagnostics
+        );
+        // In SBCL the form reads as something other than the same form without the prefix.
+        sbcl.push_str(&format!(
+            "(print (handler-case (equal (read-from-string {:?}) (read-from-string {:?})) (error () :no-read)))\n",
+            text,
+            text.replace("cpl::", "")
+                .replace("cram-language::", "")
+                .replace("desig::", "")
+                .replace("cl-user::", "")
+                .replace("foo::", "")
+                .replace("foo:", "")
+                .replace("#:", "")
+        ));
+    }
+    let dir = std::env::temp_dir().join(format!("seecer-packages-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let p = dir.join("check.lisp");
+    let prelude = concat!(env!("CARGO_MANIFEST_DIR"), "/lisp/seecer-prelude.lisp");
+    std::fs::write(&p, format!("(load \"{prelude}\")\n{sbcl}")).unwrap();
+    let out = Command::new("sbcl").arg("--script").arg(&p).output().expect("SBCL is installed");
+    let text = String::from_utf8_lossy(&out.stdout);
+    assert!(out.status.success(), "{text}\n{}", String::from_utf8_lossy(&out.stderr));
+    let answers: Vec<&str> = text.split_whitespace().collect();
+    assert_eq!(answers.len(), cases.len(), "{text}");
+    assert!(answers.iter().all(|a| *a != "T"), "SBCL reads one as the plan's symbol: {text}");
+}

@@ -537,6 +537,9 @@ impl<'g> Lower<'g> {
                 if s.keyword {
                     return Ok(Val::of(self.symbol_value(&format!(":{}", s.name))));
                 }
+                if let Err(m) = crate::compile::packages::plan_symbol(&s) {
+                    return self.err(f, m);
+                }
                 match s.name.as_str() {
                     "T" => return Ok(Val::of(Operand::Bool(true))),
                     "NIL" => return Ok(Val::nil()),

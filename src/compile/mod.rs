@@ -14,6 +14,7 @@ mod dispatch;
 mod forms;
 mod lower;
 pub mod names;
+mod packages;
 mod set;
 pub mod subset;
 

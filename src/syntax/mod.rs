@@ -9,6 +9,7 @@
 //! [`crate::diag::LineIndex`]; UTF-16 is the LSP layer's business.
 
 pub mod ast;
+mod case;
 mod kind;
 mod lexer;
 mod parser;
@@ -109,6 +110,8 @@ pub struct Symbol {
     pub keyword: bool,
     /// `#:name`
     pub uninterned: bool,
+    /// Written with `::` (`pkg::name`: the symbol need not be external in `pkg`).
+    pub internal: bool,
 }
 
 impl Form {
@@ -281,18 +284,23 @@ pub fn classify(text: &str) -> Option<Atom> {
     let mut package = None;
     let mut name_part = body;
     let mut keyword = false;
+    let mut internal = false;
     if let Some(i) = unescaped_colon(body) {
         let pkg = &body[..i];
         let rest = &body[i..];
+        internal = rest.starts_with("::");
         let rest = rest.strip_prefix("::").or_else(|| rest.strip_prefix(':')).unwrap_or(rest);
-        if pkg.is_empty() {
+        let pkg = fold(pkg);
+        // `keyword:x` and `keyword::x` are `:x`.
+        if pkg.is_empty() || pkg == "KEYWORD" {
             keyword = true;
+            internal = false;
         } else {
-            package = Some(fold(pkg));
+            package = Some(pkg);
         }
         name_part = rest;
     }
-    Some(Atom::Symbol(Symbol { package, name: fold(name_part), keyword, uninterned }))
+    Some(Atom::Symbol(Symbol { package, name: fold(name_part), keyword, uninterned, internal }))
 }
 
 fn unescaped_colon(s: &str) -> Option<usize> {
@@ -328,7 +336,7 @@ fn fold(s: &str) -> String {
             '\\' => esc = true,
             '|' => in_bar = !in_bar,
             c if in_bar => out.push(c),
-            c => out.extend(c.to_uppercase()),
+            c => case::upcase_into(c, &mut out),
         }
     }
     out

@@ -219,6 +219,11 @@ impl P<'_> {
                 let t = &self.text[s..s + l];
                 if super::zero_ratio(t) {
                     self.error_here(&format!("division by zero in the ratio `{t}`"));
+                } else if let Some(c) = super::case::unsupported_char(t) {
+                    self.error_here(&format!(
+                        "the character `{c}` (U+{:04X}) in a symbol: SBCL's reader normalizes it with its neighbours or reads it as a digit, which seecer does not model (escape it with `|…|`)",
+                        c as u32
+                    ));
                 }
                 self.bump();
             }

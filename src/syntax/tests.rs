@@ -10,6 +10,7 @@ fn sym(pkg: Option<&str>, name: &str, keyword: bool) -> FormKind {
         name: name.into(),
         keyword,
         uninterned: false,
+        internal: false,
     }))
 }
 
@@ -43,7 +44,7 @@ fn numbers_read_as_common_lisp_does() {
 #[test]
 fn symbols_packages_keywords_and_escapes() {
     assert_eq!(
-        kinds("Foo cpl:par desig::a :type ?var |odd Sym| a\\b"),
+        kinds("Foo cpl:par desig:a :type ?var |odd Sym| a\\b keyword::zz Keyword:y"),
         vec![
             sym(None, "FOO", false),
             sym(Some("CPL"), "PAR", false),
@@ -52,8 +53,14 @@ fn symbols_packages_keywords_and_escapes() {
             sym(None, "?VAR", false),
             sym(None, "odd Sym", false),
             sym(None, "Ab", false),
+            sym(None, "ZZ", true),
+            sym(None, "Y", true),
         ]
     );
+    match &kinds("desig::a")[0] {
+        FormKind::Atom(Atom::Symbol(s)) => assert!(s.internal && s.package.as_deref() == Some("DESIG")),
+        k => panic!("{k:?}"),
+    }
     match &kinds("#:gensym")[0] {
         FormKind::Atom(Atom::Symbol(s)) => assert!(s.uninterned && s.name == "GENSYM"),
         k => panic!("{k:?}"),

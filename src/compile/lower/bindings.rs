@@ -71,6 +71,9 @@ impl Lower<'_> {
                 if let Some(m) = me.constant_binding(&var) {
                     return me.err(&b.form, m);
                 }
+                if let Err(m) = crate::compile::packages::plan_symbol(&var) {
+                    return me.err(&b.form, m);
+                }
                 // SBCL: "The variable X occurs more than once in the LET." (a program-error).
                 if !star
                     && list.iter().take_while(|o| !std::ptr::eq(*o, b)).any(|o| {
@@ -265,6 +268,9 @@ impl Lower<'_> {
         let Some(s) = v.as_symbol() else {
             return self.err(v, "expected a variable name");
         };
+        if let Err(m) = crate::compile::packages::plan_symbol(&s) {
+            return self.err(v, m);
+        }
         match self.constant_binding(&s) {
             Some(m) => self.err(v, m),
             None => Ok(s),

@@ -181,9 +181,11 @@ impl Lower<'_> {
     /// rejects `nil`, `t` and keywords; it does not know the program's constants).
     pub(super) fn constant_parameters(&self, ll: &LambdaList) -> Result<(), (Form, String)> {
         for v in ll.variables() {
-            if let Some(m) = v.as_symbol().and_then(|s| self.constant_binding(&s)) {
+            let Some(s) = v.as_symbol() else { continue };
+            if let Some(m) = self.constant_binding(&s) {
                 return Err((v.clone(), m));
             }
+            crate::compile::packages::plan_symbol(&s).map_err(|m| (v.clone(), m))?;
         }
         Ok(())
     }

@@ -12,6 +12,13 @@ impl Lower<'_> {
     pub(super) fn quoted(&mut self, q: &Form) -> R<Val> {
         match q.kind() {
             FormKind::Atom(Atom::Symbol(s)) => {
+                if let Err(m) = crate::compile::packages::plan_symbol(&s) {
+                    return self.err(q, m);
+                }
+                // Each `#:x` is a symbol of its own, which seecer's symbols (names) cannot be.
+                if s.uninterned {
+                    return self.err(q, "uninterned symbols (`#:x`) in data are not in the verifiable subset yet");
+                }
                 if s.name == "NIL" && !s.keyword {
                     return Ok(Val::nil());
                 }
