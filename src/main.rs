@@ -1,6 +1,8 @@
 //! The `seecer` command line: reads files, runs the library, prints, sets the exit code
 //! (0 verified, 1 violated, 2 unknown, 3 bad input or usage).
 
+mod compile_memory;
+
 use clap::{Parser, Subcommand};
 use seecer::cancel::CancelToken;
 use seecer::diag::{Diagnostic, FileId, Severity};
@@ -138,6 +140,9 @@ enum Cmd {
         /// Write the IPVL here instead of stdout.
         #[arg(short = 'o', value_name = "OUT.ipvl")]
         out: Option<String>,
+        /// Stop when the process's resident memory passes this many MiB (exit 2, unknown).
+        #[arg(long, value_name = "MIB", default_value_t = engine::DEFAULT_MAX_MEMORY >> 20)]
+        max_memory: u64,
     },
     /// Compile a CPL plan and verify it.
     Verify {
@@ -167,7 +172,9 @@ fn main() -> ExitCode {
     // Term walks are iterative; the stack is for the compiler's recursion over nested forms.
     let worker = std::thread::Builder::new().stack_size(WORKER_STACK).spawn(move || match cli.cmd {
         Cmd::Run { file, args } => cmd_run(&file, &args),
-        Cmd::Compile { plan, out } => cmd_compile(&plan, out.as_deref()),
+        Cmd::Compile { plan, out, max_memory } => {
+            cmd_compile(&plan, out.as_deref(), max_memory.saturating_mul(1 << 20))
+        }
         Cmd::Verify { plan, args } => cmd_verify(&plan, &args),
         Cmd::Table(t) if t.case == "household" => cmd_household_table(t.timeout),
         Cmd::Table(t) => cmd_table(&t),
@@ -283,7 +290,8 @@ fn traced_perform(prog: &seecer::ipvl::Program) -> Option<String> {
 
 /// Compiles a plan, reading the files it loads from disk. Prints diagnostics (errors and
 /// warnings) to stderr; `Err(3)` if it does not compile.
-fn compile_plan(p: &PlanArgs) -> Result<seecer::ipvl::Program, u8> {
+fn compile_plan(p: &PlanArgs, max_memory: u64) -> Result<seecer::ipvl::Program, u8> {
+    let _guard = compile_memory::guard(max_memory);
     use seecer::compile::{Compiler, Options};
     let mut set = Vec::new();
     for s in &p.set {
@@ -304,8 +312,10 @@ fn compile_plan(p: &PlanArgs) -> Result<seecer::ipvl::Program, u8> {
     out.program.ok_or(3)
 }
 
-fn cmd_compile(p: &PlanArgs, out: Option<&str>) -> u8 {
-    let prog = match compile_plan(p) {
+fn cmd_compile(p: &PlanArgs, out: Option<&str>, max_memory: u64) -> u8 {
+    // Printing a huge program takes memory too.
+    let _guard = compile_memory::guard(max_memory);
+    let prog = match compile_plan(p, u64::MAX) {
         Ok(prog) => prog,
         Err(c) => return c,
     };
@@ -323,7 +333,7 @@ fn cmd_compile(p: &PlanArgs, out: Option<&str>) -> u8 {
 }
 
 fn cmd_verify(p: &PlanArgs, args: &RunArgs) -> u8 {
-    let prog = match compile_plan(p) {
+    let prog = match compile_plan(p, args.max_memory.saturating_mul(1 << 20)) {
         Ok(prog) => prog,
         Err(c) => return c,
     };
@@ -412,7 +422,7 @@ fn cmd_household_table(timeout: f64) -> u8 {
                     set: vec![format!("objects={n}"), format!("retries={r}"), format!("max-failures={r}")],
                     root: None,
                 };
-                let prog = match compile_plan(&p) {
+                let prog = match compile_plan(&p, u64::MAX) {
                     Ok(prog) => prog,
                     Err(c) => return c,
                 };
@@ -487,7 +497,7 @@ fn cmd_table(t: &TableArgs) -> u8 {
                     set: vec![format!("world-size={n}"), format!("pit-count={k}")],
                     root: None,
                 };
-                let prog = match compile_plan(&p) {
+                let prog = match compile_plan(&p, u64::MAX) {
                     Ok(prog) => prog,
                     Err(c) => return c,
                 };
@@ -583,7 +593,7 @@ fn cmd_ablation(t: &TableArgs, sizes: &[u32]) -> u8 {
                     set: vec![format!("world-size={n}"), format!("pit-count={k}")],
                     root: None,
                 };
-                let prog = match compile_plan(&p) {
+                let prog = match compile_plan(&p, u64::MAX) {
                     Ok(prog) => prog,
                     Err(c) => return c,
                 };

@@ -12,7 +12,7 @@ pub mod fast;
 pub mod format;
 pub use builtins::{format_string, BUILTINS};
 mod interp;
-mod memory;
+pub mod memory;
 pub use memory::{peak_bytes, reset_peak};
 pub mod observer;
 mod parallel;

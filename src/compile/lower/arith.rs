@@ -18,7 +18,7 @@ impl Lower<'_> {
                 };
                 let mut any = false;
                 for v in it {
-                    acc = self.binop(op, acc, v.op);
+                    acc = self.accumulate(op, acc, v.op, any);
                     any = true;
                 }
                 if !any {
@@ -37,8 +37,8 @@ impl Lower<'_> {
                     }
                     _ => {
                         let mut acc = vals[0].op.clone();
-                        for v in &vals[1..] {
-                            acc = self.binop(op, acc, v.op.clone());
+                        for (i, v) in vals[1..].iter().enumerate() {
+                            acc = self.accumulate(op, acc, v.op.clone(), i > 0);
                         }
                         Ok(Val::of(acc))
                     }
@@ -247,5 +247,18 @@ impl Lower<'_> {
                 _ => Val::of(self.call_builtin("check_number", vec![v.op, Operand::Str(Arc::from(op))])),
             })
             .collect()
+    }
+
+    /// `acc op x`: into a fresh temporary the first time, then (`again`, `acc` being that
+    /// temporary) into `acc` itself, so an n-ary `(+ …)` of a million arguments uses one
+    /// temporary rather than a million names.
+    fn accumulate(&mut self, op: BinOp, acc: Operand, x: Operand, again: bool) -> Operand {
+        match acc {
+            Operand::Var(t) if again => {
+                self.assign(t, Expr::Binary(op, Operand::Var(t), x));
+                Operand::Var(t)
+            }
+            acc => self.binop(op, acc, x),
+        }
     }
 }
