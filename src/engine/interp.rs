@@ -87,6 +87,8 @@ pub struct Executor<'a> {
     /// State merging: the mode, and the program's joins and value flow (none when off).
     merge: super::merge::MergeMode,
     merge_plan: Option<Arc<super::merge::MergePlan>>,
+    /// Each function's frame slots (`env.rs`), by function index.
+    layouts: Vec<Arc<super::env::Layout>>,
 }
 
 /// Resident memory is polled once per this many instructions (a read of `/proc/self/statm`
@@ -142,6 +144,7 @@ impl<'a> Executor<'a> {
             },
             fast: opts.fast,
             resolved: opts.fast.resolved.then(|| super::resolved::Resolved::new(prog)),
+            layouts: prog.functions.iter().map(|f| Arc::new(super::env::Layout::of(f))).collect(),
         }
     }
 
@@ -539,7 +542,7 @@ impl<'a> Executor<'a> {
             return Flow::End;
         }
         let traced: Option<Arc<[Value]>> = (self.trace_fn == Some(f)).then(|| args.clone().into());
-        let mut env = Env::default();
+        let mut env = self.layouts.get(f).map_or_else(Env::default, |l| Env::with_layout(l.clone()));
         for (p, v) in func.params.iter().zip(args) {
             env.push(*p, v);
         }

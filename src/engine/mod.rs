@@ -8,6 +8,7 @@
 mod builtins;
 pub mod cells;
 mod diagnostic;
+pub mod env;
 pub mod fast;
 pub mod format;
 pub use builtins::{format_string, BUILTINS};

@@ -1,6 +1,6 @@
 //! Symbolic execution states (paper §III-D1): path condition, instruction pointer, variable
-//! map and call stack. Everything is persistent (structure-shared), so forking a state is a
-//! handful of reference-count increments.
+//! maps and call stack. Everything is shared at a fork, so forking a state is a handful of
+//! reference-count increments; variables are slots copied on write (`env.rs`).
 
 use super::value::Value;
 use crate::ipvl::{FuncId, Name};
@@ -15,177 +15,7 @@ type PMap<K, V> = imbl::GenericHashMap<K, V, FxBuild, imbl::shared_ptr::DefaultS
 /// A persistent hash set.
 type PSet<T> = imbl::GenericHashSet<T, FxBuild, imbl::shared_ptr::DefaultSharedPtr>;
 
-/// One binding stack: the innermost binding first; `let` pushes, `unlet` pops.
-#[derive(Clone)]
-pub struct Binding(Arc<BindNode>);
-
-struct BindNode {
-    value: Value,
-    next: Option<Binding>,
-}
-
-impl Binding {
-    fn new(value: Value, next: Option<Binding>) -> Binding {
-        Binding(Arc::new(BindNode { value, next }))
-    }
-    pub fn value(&self) -> &Value {
-        &self.0.value
-    }
-    /// The values of this stack, innermost first (for merging, `merge::states`).
-    pub fn levels(&self) -> Vec<&Value> {
-        let mut out = vec![&self.0.value];
-        let mut cur = &self.0.next;
-        while let Some(b) = cur {
-            out.push(&b.0.value);
-            cur = &b.0.next;
-        }
-        out
-    }
-    /// A stack of `levels`, innermost first; `levels` must not be empty.
-    pub fn from_levels(levels: Vec<Value>) -> Binding {
-        let mut next = None;
-        for v in levels.into_iter().rev() {
-            next = Some(Binding::new(v, next));
-        }
-        next.unwrap_or_else(|| Binding::new(Value::nil(), None))
-    }
-    /// The same stack (shared, so equal).
-    pub fn same(&self, other: &Binding) -> bool {
-        Arc::ptr_eq(&self.0, &other.0)
-    }
-}
-
-/// A variable map of one frame.
-#[derive(Clone, Default)]
-pub struct Env(PMap<Name, Binding>);
-
-impl Env {
-    /// Every variable with its innermost value (in no particular order).
-    pub fn bindings(&self) -> impl Iterator<Item = (Name, &Value)> {
-        self.0.iter().map(|(n, b)| (*n, b.value()))
-    }
-    pub fn get(&self, n: Name) -> Option<&Value> {
-        self.0.get(&n).map(|b| b.value())
-    }
-    pub fn has(&self, n: Name) -> bool {
-        self.0.contains_key(&n)
-    }
-    pub fn len(&self) -> usize {
-        self.0.len()
-    }
-    pub fn is_empty(&self) -> bool {
-        self.0.is_empty()
-    }
-    /// Every variable with its whole binding stack.
-    pub fn stacks(&self) -> impl Iterator<Item = (Name, &Binding)> {
-        self.0.iter().map(|(n, b)| (*n, b))
-    }
-    pub fn stack(&self, n: Name) -> Option<&Binding> {
-        self.0.get(&n)
-    }
-    pub fn set_stack(&mut self, n: Name, b: Binding) {
-        self.0.insert(n, b);
-    }
-    /// The same map (shared, so equal).
-    pub fn same(&self, other: &Env) -> bool {
-        self.0.ptr_eq(&other.0)
-    }
-    /// Replaces the innermost binding of `n` (or binds `n` if it is unbound).
-    pub fn set(&mut self, n: Name, v: Value) {
-        let next = self.0.get(&n).and_then(|b| b.0.next.clone());
-        self.0.insert(n, Binding::new(v, next));
-    }
-    /// Pushes a new binding that shadows any existing one.
-    pub fn push(&mut self, n: Name, v: Value) {
-        let next = self.0.get(&n).cloned();
-        self.0.insert(n, Binding::new(v, next));
-    }
-    /// Drops the innermost binding; false if `n` was unbound.
-    pub fn pop(&mut self, n: Name) -> bool {
-        match self.0.get(&n).cloned() {
-            None => false,
-            Some(b) => {
-                match &b.0.next {
-                    Some(next) => {
-                        self.0.insert(n, next.clone());
-                    }
-                    None => {
-                        self.0.remove(&n);
-                    }
-                }
-                true
-            }
-        }
-    }
-}
-
-impl Env {
-    /// True if `n` has the same binding stack here and in `other` (the same nodes, or an
-    /// equal innermost value over the same rest): for a step's footprint (`por.rs`), a global
-    /// written and left as it was is not a change other tasks can see.
-    pub fn same_binding(&self, other: &Env, n: Name) -> bool {
-        match (self.0.get(&n), other.0.get(&n)) {
-            (None, None) => true,
-            (Some(a), Some(b)) => {
-                let same_rest = match (&a.0.next, &b.0.next) {
-                    (None, None) => true,
-                    (Some(x), Some(y)) => Arc::ptr_eq(&x.0, &y.0),
-                    _ => false,
-                };
-                Arc::ptr_eq(&a.0, &b.0) || (same_rest && super::por::same_value(&a.0.value, &b.0.value))
-            }
-            _ => false,
-        }
-    }
-
-    /// Feeds every variable (sorted by name) with its whole binding stack to `h`: equal maps
-    /// hash equally (for the scheduler's state fingerprints, `sched.rs`).
-    pub fn hash_into(&self, h: &mut impl std::hash::Hasher, cells: &mut super::cells::CellNames) {
-        use std::hash::Hash;
-        let mut names: Vec<Name> = self.0.keys().copied().collect();
-        names.sort_by_key(|n| n.0);
-        for n in names {
-            n.0.hash(h);
-            let mut b = self.0.get(&n);
-            while let Some(x) = b {
-                super::value::hash_value(&x.0.value, h, cells);
-                b = x.0.next.as_ref();
-            }
-            u32::MAX.hash(h);
-        }
-    }
-}
-
-impl Env {
-    /// Replaces every value, shadowed bindings' too, that `f` gives a new one for (a
-    /// destructive list write, `cells::write_car`); false if none changed.
-    pub fn rewrite(&mut self, f: &mut impl FnMut(&Value) -> Option<Value>) -> bool {
-        let mut changed = Vec::new();
-        for (n, b) in self.0.iter() {
-            let mut vals = Vec::new();
-            let mut any = false;
-            let mut cur = Some(b);
-            while let Some(x) = cur {
-                let nv = f(&x.0.value);
-                any |= nv.is_some();
-                vals.push(nv.unwrap_or_else(|| x.0.value.clone()));
-                cur = x.0.next.as_ref();
-            }
-            if any {
-                let mut next = None;
-                for v in vals.into_iter().rev() {
-                    next = Some(Binding::new(v, next));
-                }
-                changed.extend(next.map(|b| (*n, b)));
-            }
-        }
-        let any = !changed.is_empty();
-        for (n, b) in changed {
-            self.0.insert(n, b);
-        }
-        any
-    }
-}
+pub use super::env::Env;
 
 /// A suspended caller: where to resume and its local variables.
 #[derive(Clone)]
@@ -392,11 +222,11 @@ impl State {
         !self.frame_has(n)
     }
 
+    #[inline]
     pub fn lookup(&self, n: Name) -> Option<&Value> {
-        if self.frame_has(n) {
-            self.env.get(n)
-        } else {
-            self.globals.get(n)
+        match self.func.and(self.env.get(n)) {
+            Some(v) => Some(v),
+            None => self.globals.get(n),
         }
     }
 

@@ -5,7 +5,7 @@
 //! under any model of the merged condition the merged state is exactly one of the two.
 
 use super::{MergeMode, MergePlan};
-use crate::engine::state::{Binding, Env, State};
+use crate::engine::state::{Env, State};
 use crate::engine::value::Value;
 use crate::ipvl::Name;
 use crate::solver::PathCond;
@@ -140,25 +140,25 @@ fn merge_env(
         return Ok(a.clone());
     }
     let mut out = a.clone();
-    for (n, sb) in b.stacks() {
-        if a.stack(n).is_none() {
+    for n in b.names() {
+        if !a.has(n) {
             if live(n) {
                 return Err(Declined::Shape);
             }
-            out.set_stack(n, sb.clone());
+            let levels = b.levels(n).unwrap_or_default().into_iter().cloned().collect();
+            out.set_levels(n, levels);
         }
     }
-    for (n, sa) in a.stacks() {
-        let Some(sb) = b.stack(n) else {
+    for n in a.names() {
+        let (Some(la), Some(lb)) = (a.levels(n), b.levels(n)) else {
             if live(n) {
                 return Err(Declined::Shape);
             }
             continue;
         };
-        if sa.same(sb) || !live(n) {
+        if !live(n) {
             continue;
         }
-        let (la, lb) = (sa.levels(), sb.levels());
         if la.len() != lb.len() {
             return Err(Declined::Shape);
         }
@@ -170,7 +170,7 @@ fn merge_env(
         for (x, y) in la.iter().zip(&lb) {
             levels.push(if same(x, y) { (*x).clone() } else { ite(c, x, y).ok_or(Declined::Value)? });
         }
-        out.set_stack(n, Binding::from_levels(levels));
+        out.set_levels(n, levels);
     }
     Ok(out)
 }
