@@ -10,7 +10,8 @@
 //!   a fork is O(1) and a write after it copies one chunk and the chunk table.
 //!
 //! A slot holds its innermost value inline; only `let` shadowing (rare) allocates, for the
-//! shadowed bindings kept out of line.
+//! shadowed bindings kept out of line. Every `Name` indexes `Program::names`, so the chunk
+//! table is bounded by the program's name count.
 
 use super::value::Value;
 use crate::ipvl::{Function, InstrKind, Name};
