@@ -72,6 +72,7 @@ impl Lower<'_> {
                 let l = h.label;
                 self.goto(l);
             }
+            None if self.body.branch => self.leave_branch(),
             None if self.body.in_fn => self.emit(InstrKind::Return(Operand::Bool(false))),
             None => {
                 let tag = self.name(TAG);
@@ -79,6 +80,38 @@ impl Lower<'_> {
                 let _ = self.call_builtin("error", vec![msg, Operand::Var(tag)]);
             }
         }
+    }
+
+    /// A throw leaves a branch of `par`, `pursue` or `try-all`. A plan failure (or a Lisp
+    /// error a handler takes) goes on to the spawner, which re-raises it at the join, as CRAM
+    /// hands a failed child's condition to its parent. Any other throw found no catch in the
+    /// branch: CRAM's branch is a thread, so a `catch` around the concurrent form (in the
+    /// spawner's thread) cannot take it, and SBCL signals the control error "attempt to THROW
+    /// to a tag that does not exist" — the uncaught-throw `error`, which, as any Lisp error of
+    /// a branch, a handler around the form may take.
+    fn leave_branch(&mut self) {
+        let ret = self.label("branchfailure");
+        if self.g.handles {
+            let own = self.fail_tag();
+            let tn = self.name(TAG);
+            let hit = self.call_builtin("eql", vec![own, Operand::Var(tn)]);
+            self.if_goto(hit, ret);
+        }
+        let tag = self.tmp();
+        let tn = self.name(TAG);
+        self.assign(tag, Expr::Operand(Operand::Var(tn)));
+        let fl = self.name(THROWING);
+        self.assign(fl, Expr::Operand(Operand::Bool(false)));
+        let msg = Operand::Str("throw to tag ~s: no catch is waiting".into());
+        // The error's own throw (to a handler) leaves the branch by a plain return; the
+        // branch's bindings are undone already (by the caller, `propagate`).
+        let cleanups = std::mem::take(&mut self.body.cleanups);
+        self.body.branch = false;
+        self.lisp_error_args(vec![msg, Operand::Var(tag)]);
+        self.body.branch = true;
+        self.body.cleanups = cleanups;
+        self.place_label(ret);
+        self.emit(InstrKind::Return(Operand::Bool(false)));
     }
 
     /// Starts a throw of `value` to `tag` (evaluated operands) and jumps to the innermost
@@ -189,6 +222,16 @@ impl Lower<'_> {
             self.assign(n, Expr::Operand(more));
             (n, saved)
         });
+        // In programs with concurrent forms: the running task's count of pending cleanups,
+        // which the scheduler keeps per task (`engine::sched::Pos::unwinding`).
+        let unwinding = self.g.par.then(|| {
+            let n = self.name(super::par::UNWINDING);
+            let saved = self.tmp();
+            self.assign(saved, Expr::Operand(Operand::Var(n)));
+            let more = self.binop(BinOp::Add, Operand::Var(saved), Operand::Int(1.into()));
+            self.assign(n, Expr::Operand(more));
+            (n, saved)
+        });
         let slot = self.body.unwind_exits.len();
         self.body.unwind_exits.push(Vec::new());
         self.body.cleanups.push(Cleanup::Forms { label, selector, slot });
@@ -208,7 +251,7 @@ impl Lower<'_> {
         self.assign(fl, Expr::Operand(Operand::Bool(false)));
         self.assign(selector, Expr::Operand(Operand::Int(1.into())));
         self.place_label(label);
-        if let Some((n, saved)) = between {
+        for (n, saved) in between.into_iter().chain(unwinding) {
             self.assign(n, Expr::Operand(Operand::Var(saved)));
         }
         self.progn(cleanup)?;

@@ -222,6 +222,9 @@ impl Val {
 struct Body {
     code: Vec<Instr<FormSpan>>,
     in_fn: bool,
+    /// The body of a `par`/`pursue`/`try-all` branch (a thread in CRAM): a throw no catch of
+    /// the branch takes is an error here, not a throw to the spawner (`control_flow.rs`).
+    branch: bool,
     scopes: Vec<(String, Binding)>,
     blocks: Vec<Block>,
     cleanups: Vec<Cleanup>,

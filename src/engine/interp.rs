@@ -73,6 +73,8 @@ pub struct Executor<'a> {
     par: super::sched::ParMode,
     perform_fn: Option<FuncId>,
     throw_names: Option<[crate::ipvl::Name; 3]>,
+    /// The compiler's count of pending `unwind-protect` cleanups (`sched::Pos::unwinding`).
+    unwinding_name: Option<crate::ipvl::Name>,
     par_seen: super::sched::Seen,
     /// Globals read by the current instruction while a step's footprint is recorded
     /// (`por.rs`); moved into the state after each instruction.
@@ -140,6 +142,7 @@ impl<'a> Executor<'a> {
                     _ => None,
                 }
             },
+            unwinding_name: prog.names.iter().position(|n| &**n == "_unwinding").map(|i| crate::ipvl::Name(i as u32)),
             fast: opts.fast,
             resolved: opts.fast.resolved.then(|| super::resolved::Resolved::new(prog)),
         }

@@ -19,7 +19,9 @@
 //!
 //! A form completes when its kind says so (`par`: every branch done, or one failed;
 //! `pursue`: the first to finish; `try-all`: the first success, or every branch failed); its
-//! other tasks, nested forms included, are dropped (CRAM evaporates them), and its spawner
+//! other tasks, nested forms included, are dropped (CRAM evaporates them: a dropped task
+//! inside an `unwind-protect` of its own, whose cleanup CRAM would run, makes the completion
+//! `unsupported`; [`Pos::unwinding`] is that count, kept per task), and its spawner
 //! resumes after the join with the result — the outermost form's spawner is the plan (the
 //! scheduler ends), a nested form's is the task that spawned it, which goes on running (so a
 //! failure propagates: the join re-raises it in that task, whose branch then ends with it and
@@ -111,18 +113,50 @@ pub struct Pos {
     pub env: Env,
     pub frames: Frames,
     pub depth: usize,
+    /// The task's own count of `unwind-protect`s whose cleanups are pending (the compiler's
+    /// `_unwinding`): a thread-local value, saved when the task stops and restored when it
+    /// runs, so that a form ending while a task it drops has one is `unsupported`.
+    pub unwinding: Option<Value>,
 }
 
 impl Pos {
     pub fn of(st: &State) -> Pos {
-        Pos { func: st.func, ip: st.ip, env: st.env.clone(), frames: st.frames.clone(), depth: st.depth }
+        Pos {
+            func: st.func,
+            ip: st.ip,
+            env: st.env.clone(),
+            frames: st.frames.clone(),
+            depth: st.depth,
+            unwinding: None,
+        }
     }
-    fn restore(self, st: &mut State) {
+    /// As [`Pos::of`], with the running task's count of pending cleanups (global `unw`).
+    fn of_task(st: &State, unw: Option<Name>) -> Pos {
+        let mut p = Pos::of(st);
+        p.unwinding = unw.and_then(|n| st.globals.get(n).cloned());
+        p
+    }
+    fn restore(self, st: &mut State, unw: Option<Name>) {
         st.func = self.func;
         st.ip = self.ip;
         st.env = self.env;
         st.frames = self.frames;
         st.depth = self.depth;
+        if let Some(n) = unw {
+            // A fresh branch (a new thread) has none of its own.
+            let v = self.unwinding.unwrap_or_else(|| Value::Scalar(crate::term::Term::int(0)));
+            st.globals.set(n, v);
+        }
+    }
+    /// True if the task stopped inside an `unwind-protect` of its own (a count that is not
+    /// a known 0).
+    fn in_unwind_protect(&self) -> bool {
+        use crate::term::Const;
+        match self.unwinding.as_ref().and_then(|v| v.scalar()).and_then(|t| t.as_const()) {
+            None => self.unwinding.is_some(),
+            Some(Const::Int(i)) => *i != 0.into(),
+            Some(_) => true,
+        }
     }
 }
 
@@ -173,6 +207,9 @@ pub struct Sched {
     pub sleep: Vec<Sleeper>,
     /// The footprint of the running step, under sleep sets.
     pub log: Option<StepLog>,
+    /// The global counting the running task's pending `unwind-protect` cleanups, if the
+    /// program has one (see [`Pos::unwinding`]).
+    pub unw: Option<Name>,
 }
 
 impl Sched {
@@ -229,6 +266,35 @@ impl Sched {
     }
 }
 
+impl Form {
+    /// True if a task the form drops when it completes (every task not done, nested forms
+    /// and their spawners included) is inside an `unwind-protect` of its own: CRAM unwinds
+    /// an evaporated task and runs those cleanups, which seecer does not model.
+    fn drops_cleanups(&self) -> bool {
+        let mut todo = vec![self];
+        let mut seen = 0usize;
+        while let Some(f) = todo.pop() {
+            seen += 1;
+            if seen > 1 << 16 {
+                return true;
+            }
+            for t in &f.tasks {
+                match t {
+                    Task::Runnable(p) if p.in_unwind_protect() => return true,
+                    Task::Nested(n) => {
+                        if n.parent.in_unwind_protect() {
+                            return true;
+                        }
+                        todo.push(n);
+                    }
+                    _ => {}
+                }
+            }
+        }
+        false
+    }
+}
+
 /// What a scheduling hook did to the state.
 pub enum Act {
     /// Go on with the instruction.
@@ -253,6 +319,10 @@ fn hash_pos(p: &Pos, h: &mut impl std::hash::Hasher, cells: &mut CellNames) {
     use std::hash::Hash;
     (p.func, p.ip, p.depth).hash(h);
     p.env.hash_into(h, cells);
+    match &p.unwinding {
+        Some(v) => super::value::hash_value(v, h, cells),
+        None => 0u8.hash(h),
+    }
     for f in p.frames.iter() {
         (f.func, f.call_ip).hash(h);
         f.env.hash_into(h, cells);
@@ -400,8 +470,8 @@ fn fresh(st: &mut State, mode: ParMode, seen: &Seen) -> Act {
 
 /// `par_spawn(kind, k)` at `st.ip`: the next `k` instructions are the branches' calls, the
 /// one after them the join.
-pub fn spawn(st: &mut State, kind: Kind, k: usize, mode: ParMode, seen: &mut Seen) -> Act {
-    let mut parent = Pos::of(st);
+pub fn spawn(st: &mut State, kind: Kind, k: usize, mode: ParMode, seen: &mut Seen, unw: Option<Name>) -> Act {
+    let mut parent = Pos::of_task(st, unw);
     parent.ip = st.ip + 1 + k;
     let tasks = (0..k)
         .map(|i| {
@@ -412,8 +482,14 @@ pub fn spawn(st: &mut State, kind: Kind, k: usize, mode: ParMode, seen: &mut See
         .collect();
     let form = Form { kind, parent, base_depth: st.depth, tasks };
     if st.sched.is_none() {
-        st.sched =
-            Some(Arc::new(Sched { root: form, current: Vec::new(), flag: Flag::Normal, sleep: Vec::new(), log: None }));
+        st.sched = Some(Arc::new(Sched {
+            root: form,
+            current: Vec::new(),
+            flag: Flag::Normal,
+            sleep: Vec::new(),
+            log: None,
+            unw,
+        }));
         return fresh(st, mode, seen);
     }
     if st.sched.as_ref().is_some_and(|s| s.nesting() >= MAX_NESTING) {
@@ -441,7 +517,8 @@ pub fn at_call(st: &mut State, is_perform: bool, mode: ParMode, seen: &mut Seen)
         Flag::Resume => Act::Proceed,
         Flag::Deciding => decide(st, mode),
         Flag::Normal if is_perform && mode != ParMode::One => {
-            let pos = Pos::of(st);
+            let unw = s.unw;
+            let pos = Pos::of_task(st, unw);
             let Some(s) = sched_mut(st) else {
                 return Act::Proceed;
             };
@@ -488,8 +565,9 @@ fn decide(st: &mut State, mode: ParMode) -> Act {
             bs.sleep.push(Sleeper { task: c.clone(), rec });
             bs.current = d.clone();
             bs.flag = Flag::Deciding;
+            let unw = bs.unw;
             if let Some(Task::Runnable(p)) = bs.task_mut(d).cloned() {
-                p.restore(&mut b);
+                p.restore(&mut b, unw);
             }
         }
         Box::new(b)
@@ -504,7 +582,8 @@ fn decide(st: &mut State, mode: ParMode) -> Act {
     s.current = c;
     s.flag = Flag::Resume;
     s.log = token.map(|t| StepLog::new(t, &globals));
-    p.restore(st);
+    let unw = s.unw;
+    p.restore(st, unw);
     match other {
         Some(b) => Act::Fork(b),
         None => Act::Switched,
@@ -597,10 +676,21 @@ pub fn task_end(st: &mut State, outcome: Outcome, mode: ParMode, seen: &mut Seen
         end_step(st);
         return (fresh(st, mode, seen), None);
     };
+    // CRAM unwinds the tasks it evaporates, running their pending cleanups; seecer drops
+    // them, so a form ending while one is inside an `unwind-protect` is not modelled.
+    if s.form(up).is_some_and(Form::drops_cleanups) {
+        return (
+            Act::Unsupported(
+                "a concurrent form ends while another of its branches is inside an `unwind-protect`: CRAM unwinds the evaporated branch and runs its cleanup, which seecer does not model",
+            ),
+            None,
+        );
+    }
     // Ending a form disables its other tasks: the step conflicts with every other.
     if let Some(l) = s.log.as_mut() {
         l.ended_form = true;
     }
+    let unw = s.unw;
     if up.is_empty() {
         end_step(st);
         st.sched = None;
@@ -613,6 +703,6 @@ pub fn task_end(st: &mut State, outcome: Outcome, mode: ParMode, seen: &mut Seen
         // The spawner goes on within the same step (until its next decision).
         s.sleep.clear();
     }
-    parent.restore(st);
+    parent.restore(st, unw);
     (Act::Switched, Some(join_value(&result)))
 }

@@ -126,7 +126,8 @@ impl Lower<'_> {
         block: &str,
         loc: FormSpan,
     ) -> R<(Function<FormSpan>, usize)> {
-        let saved_body = std::mem::replace(&mut self.body, Body { in_fn: true, ..Body::default() });
+        let branch = block == super::par::BRANCH_BLOCK;
+        let saved_body = std::mem::replace(&mut self.body, Body { in_fn: true, branch, ..Body::default() });
         let saved_fn = std::mem::replace(&mut self.fn_name, ipvl.to_string());
         let r = self.function_body_inner(ipvl, ll, captured, body, block, loc);
         self.body = saved_body;

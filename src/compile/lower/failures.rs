@@ -87,7 +87,7 @@ impl Lower<'_> {
         self.call_builtin("list", ops)
     }
 
-    fn fail_tag(&mut self) -> Operand {
+    pub(crate) fn fail_tag(&mut self) -> Operand {
         self.call_builtin("symbol", vec![Operand::Str(Arc::from(FAIL_TAG))])
     }
 
@@ -352,6 +352,15 @@ impl Lower<'_> {
             self.error_with_handlers(vec![Val::of(control)]);
         } else {
             let _ = self.call_builtin("error", vec![control]);
+        }
+    }
+
+    /// A Lisp error `(error control args…)`: thrown to a handler that takes it, if any.
+    pub(crate) fn lisp_error_args(&mut self, ops: Vec<Operand>) {
+        if self.g.handles {
+            self.error_with_handlers(ops.into_iter().map(Val::of).collect());
+        } else {
+            let _ = self.call_builtin("error", ops);
         }
     }
 

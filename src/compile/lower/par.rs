@@ -8,11 +8,14 @@
 
 use super::*;
 
-const BRANCH_BLOCK: &str = "\u{1}BRANCH";
+pub(super) const BRANCH_BLOCK: &str = "\u{1}BRANCH";
 /// How many special bindings are in effect (in programs with concurrent forms).
 const SPECIALS: &str = "_specials";
 /// Whether branches of a concurrent form are running.
 const IN_BRANCHES: &str = "_inbranches";
+/// How many `unwind-protect`s of the running task are in effect (in programs with concurrent
+/// forms; the scheduler keeps it per task, by this name).
+pub(crate) const UNWINDING: &str = "_unwinding";
 /// In programs with failure handlers: how many special bindings and `unwind-protect`s are in
 /// effect, and that count at the last signal (`with-failure-handling` runs its clauses after
 /// unwinding; CRAM before, which differs only if one of them lies in between).
@@ -33,6 +36,8 @@ impl Lower<'_> {
             self.assign(n, Expr::Operand(Operand::Int(0.into())));
             let b = self.name(IN_BRANCHES);
             self.assign(b, Expr::Operand(Operand::Bool(false)));
+            let u = self.name(UNWINDING);
+            self.assign(u, Expr::Operand(Operand::Int(0.into())));
         }
     }
 

@@ -33,7 +33,7 @@ impl<'a> Executor<'a> {
             return Flow::End;
         }
         self.flush_reads(st);
-        let act = sched::spawn(st, kind, k, self.par, &mut self.par_seen);
+        let act = sched::spawn(st, kind, k, self.par, &mut self.par_seen, self.unwinding_name);
         self.sched_flow(st, act).unwrap_or(Flow::Stay)
     }
 

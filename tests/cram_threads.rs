@@ -1,0 +1,146 @@
+//! CRAM's branches are threads: what the sequential SBCL differential (`tests/cpl/`) cannot
+//! show, checked against the real CRAM's behaviour (`/work/shared/tools/cram-oracle`,
+//! `run-cpl`; the probes of the hunt2 report, `/work/hunt2/cram/h2-*.lisp`):
+//! - a `throw` from a branch to a `catch` around the concurrent form is SBCL's control error
+//!   "attempt to THROW to a tag that does not exist: OUT" (`OUTCOME: FAILURE
+//!   CONDITION-TYPE: SB-INT:SIMPLE-CONTROL-ERROR`): the catch is in another thread;
+//! - a task the form evaporates is unwound, and its pending `unwind-protect` cleanups run
+//!   (`SHOW clean: T` for a `pursue`/`try-all` whose losing branch was inside one): seecer
+//!   does not run them, so that is an `unsupported` violation, never "verified".
+//!
+//! Every `--par` mode must agree.
+
+use seecer::cancel::CancelToken;
+use seecer::engine::{self, sched::ParMode, Verdict, ViolationKind};
+
+mod common;
+
+const MODES: [ParMode; 5] = [ParMode::All, ParMode::Sleep, ParMode::Matching, ParMode::Unreduced, ParMode::One];
+
+fn run(text: &str, mode: ParMode) -> engine::RunResult {
+    let prog = common::plan::compile_text("cram-threads", text).unwrap_or_else(|e| panic!("{text}: {e}"));
+    engine::run(&prog, engine::Options::default().par(mode), &CancelToken::new())
+}
+
+const PRE: &str = "(defun perform (x) x) (defun perform-free () 1) (defun thr (x) (throw 'out x)) (defvar *clean* nil)";
+
+#[test]
+fn a_throw_out_of_a_branch_is_an_uncaught_throw_error() {
+    for form in ["par", "pursue", "try-all"] {
+        for throw in
+            ["(throw 'out :thrown)", "(thr :thrown)", "(let ((y 1)) (unwind-protect (thr y) (setq *clean* t)))"]
+        {
+            // The throwing branch runs first in textual order, so `--par one` meets it too.
+            let text = format!(
+                "{PRE} (top-level (let ((r (catch 'out ({form} (progn (perform :a) {throw}) (progn (perform :b) :b)))))
+                   (assert (eq r :b) () \"not caught\")))"
+            );
+            for mode in MODES {
+                let r = run(&text, mode);
+                assert_eq!(r.verdict, Verdict::Violated, "{mode:?} {text}");
+                assert!(
+                    r.violations.iter().any(|v| v.kind == ViolationKind::Error
+                        && v.message == "throw to tag OUT: no catch is waiting"),
+                    "{mode:?} {text}: {:?}",
+                    r.violations
+                );
+                assert!(
+                    r.violations.iter().all(|v| v.kind == ViolationKind::Error),
+                    "{mode:?} {text}: {:?}",
+                    r.violations
+                );
+            }
+        }
+    }
+}
+
+#[test]
+fn a_catch_inside_the_branch_still_takes_its_throw() {
+    for form in ["par", "pursue", "try-all"] {
+        for throw in ["(throw 'out :thrown)", "(thr :thrown)"] {
+            let text = format!(
+                "{PRE} (top-level (let ((r ({form} (catch 'out (perform :a) {throw}) (progn (perform :b) (perform :b) :b))))
+                   (assert (member r '(:thrown :b)) () \"caught\")
+                   (assert (or (eq r :thrown) (not (eq '{form} 'par))) () \"par returns its first\")))"
+            );
+            for mode in MODES {
+                let r = run(&text, mode);
+                assert_eq!(r.verdict, Verdict::Verified, "{mode:?} {text}: {:?}", r.violations);
+            }
+        }
+    }
+}
+
+#[test]
+fn a_handler_around_the_form_takes_the_control_error() {
+    // As any Lisp error of a branch, CRAM hands it to the spawner, where a handler takes it.
+    let text = format!(
+        "{PRE} (top-level (let ((r (with-failure-handling ((error (e) (return :err)))
+                       (catch 'out (par (progn (perform :a) (thr :thrown)) (progn (perform :b) :b))))))
+           (assert (eq r :err) () \"handled\")))"
+    );
+    for mode in MODES {
+        let r = run(&text, mode);
+        assert_eq!(r.verdict, Verdict::Verified, "{mode:?}: {:?}", r.violations);
+    }
+    // A plan failure still leaves the branch for the spawner's handler.
+    let text = format!(
+        "{PRE} (top-level (let ((r (with-failure-handling ((plan-failure (e) (return :failed)))
+                       (par (progn (perform :a) (fail \"x\")) (progn (perform :b) :b)))))
+           (assert (eq r :failed) () \"handled\")))"
+    );
+    for mode in MODES {
+        let r = run(&text, mode);
+        assert_eq!(r.verdict, Verdict::Verified, "{mode:?}: {:?}", r.violations);
+    }
+}
+
+fn unsupported(r: &engine::RunResult) -> bool {
+    r.violations
+        .iter()
+        .any(|v| v.kind == ViolationKind::Unsupported && v.message.contains("inside an `unwind-protect`"))
+}
+
+#[test]
+fn a_form_ending_while_a_dropped_branch_has_a_cleanup_pending_is_unsupported() {
+    // `a` can end its form while `b` waits at a `perform` inside its `unwind-protect`
+    // (CRAM: `clean` is T although `b` never finished); a nested form inside it, and a
+    // `par` ended by a failure, too.
+    let cases = [
+        "(pursue (progn (perform :a) :a) (unwind-protect (progn (perform :b) (perform :b2) :b) (setf *clean* t)))",
+        "(try-all (progn (perform :a) :a) (unwind-protect (progn (perform :b) (perform :b2) :b) (setf *clean* t)))",
+        "(pursue (progn (perform :a) :a) (unwind-protect (par (perform :b) (perform :b2)) (setf *clean* t)))",
+        "(pursue (progn (perform :a) :a) (par (perform :c) (unwind-protect (perform :b) (setf *clean* t))))",
+        "(with-failure-handling ((plan-failure (e) (return nil)))
+           (par (progn (perform :a) (fail \"x\")) (unwind-protect (progn (perform :b) (perform :b2)) (setf *clean* t))))",
+    ];
+    for c in cases {
+        let text = format!("{PRE} (top-level {c}) (assert (not *clean*) () \"no cleanup\")");
+        for mode in [ParMode::All, ParMode::Sleep, ParMode::Matching, ParMode::Unreduced] {
+            let r = run(&text, mode);
+            assert_eq!(r.verdict, Verdict::Violated, "{mode:?} {text}");
+            assert!(unsupported(&r), "{mode:?} {text}: {:?}", r.violations);
+        }
+    }
+}
+
+#[test]
+fn cleanups_that_ran_or_belong_to_the_spawner_are_no_problem() {
+    let cases = [
+        // `par` waits for every branch: nothing is dropped.
+        ("(par (unwind-protect (perform :a) (setf *clean* t)) (unwind-protect (perform :b) (perform :b2)))", "*clean*"),
+        // The cleanup ran before the last `perform`: nothing pending when `a` wins.
+        ("(pursue (progn (perform :a) (perform :a2) :a) (progn (perform :b) (unwind-protect (perform-free) (setf *clean* t)) (perform :b2)))", "t"),
+        // The spawner's own `unwind-protect` around the form: it resumes, its cleanup runs.
+        ("(unwind-protect (pursue (perform :a) (perform :b)) (setf *clean* t))", "*clean*"),
+        // Around a nested form in the winning branch.
+        ("(par (unwind-protect (par (perform :a) (perform :a2)) (setf *clean* t)) (perform :b))", "*clean*"),
+    ];
+    for (c, post) in cases {
+        let text = format!("{PRE} (top-level {c}) (assert {post} () \"post\")");
+        for mode in MODES {
+            let r = run(&text, mode);
+            assert_eq!(r.verdict, Verdict::Verified, "{mode:?} {text}: {:?}", r.violations);
+        }
+    }
+}
