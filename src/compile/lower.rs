@@ -542,6 +542,9 @@ impl<'g> Lower<'g> {
                     "NIL" => return Ok(Val::nil()),
                     _ => {}
                 }
+                if let Some(i) = super::cl_vars::int_constant(&s) {
+                    return Ok(Val::of(Operand::Int(i.into())));
+                }
                 match self.lookup(&s.name) {
                     Some(Binding::Lexical(n) | Binding::Captured(n)) => Ok(Val::of(Operand::Var(n))),
                     Some(Binding::Cell { r, store }) => Ok(Val::of(self.read_cell(r, store))),

@@ -8,6 +8,7 @@
 //! then concatenates fragments in execution order into one [`Program`] whose instructions
 //! carry the file, line, column and byte range of the Lisp form they came from.
 
+pub mod cl_vars;
 mod conditions;
 mod declarations;
 mod dispatch;
@@ -187,6 +188,8 @@ impl Compiler {
 
         // What the program defines.
         let mut g = Globals::default();
+        // Common Lisp's integer constants: binding or assigning one is an error (`cl_vars`).
+        g.constants.extend(cl_vars::INT_CONSTANTS.iter().map(|(n, _)| n.to_string()));
         let mut diags = Vec::new();
         for it in &st.items {
             let f = &it.form;
@@ -243,6 +246,9 @@ impl Compiler {
         g.throws |= g.handles;
         for it in &st.items {
             for (range, msg) in declarations::local_special_errors(&it.form, &g.specials) {
+                diags.push((it.file, range, msg));
+            }
+            for (range, msg) in cl_vars::errors(&it.form) {
                 diags.push((it.file, range, msg));
             }
         }

@@ -18,6 +18,7 @@ pub(super) enum Place {
 impl Lower<'_> {
     /// Binds `lisp` to the value in `v` in the current scope (lexical or dynamic).
     pub(super) fn bind(&mut self, lisp: &str, v: Operand) {
+        self.check_bindable(lisp);
         if self.g.specials.contains(lisp) {
             let g = self.global_name(lisp);
             // A tracked global is bound inside the binding, and as before after it.
@@ -47,6 +48,15 @@ impl Lower<'_> {
                 self.body.cleanups.push(Cleanup::Unlet(n));
             }
             self.body.scopes.push((lisp.to_string(), Binding::Lexical(n)));
+        }
+    }
+
+    /// Binding a constant (a `defconstant`, Common Lisp's `most-positive-fixnum`, …) is an
+    /// error in SBCL: one at the form being compiled (`let` reports it at its binding).
+    pub(super) fn check_bindable(&mut self, lisp: &str) {
+        if self.g.constants.contains(lisp) {
+            let msg = format!("cannot bind `{}`: it is a constant", lisp.to_lowercase());
+            self.diag(Severity::Error, self.span, msg);
         }
     }
 

@@ -369,6 +369,7 @@ impl Lower<'_> {
 
     /// Binds the parameter `lisp`, whose value is in the IPVL parameter `n`.
     fn bind_param(&mut self, lisp: &str, n: Name) {
+        self.check_bindable(lisp);
         if self.g.specials.contains(lisp) {
             let g = self.global_name(lisp);
             let flag = self.bound_flag(lisp);
