@@ -393,13 +393,23 @@ as a fresh `sbcl --script PLAN` would (a call before the plan's defun stays unde
         (if sp (setf start (1+ sp)) (return))))
     out))
 
+(defun compile-mode-p (plan)
+  "Whether PLAN has a line starting with `;; sbcl: compile`."
+  (with-open-file (in plan)
+    (loop for line = (read-line in nil)
+          while line
+          thereis (eql 0 (search ";; sbcl: compile" line)))))
+
 (defun main (args)
   (destructuring-bind (mode plan &rest sets) args
     (setf *overrides*
           (loop for s in sets
                 for eq = (position #\= s)
                 collect (cons (cl:format nil "*~a*" (subseq s 0 eq)) (read-value (subseq s (1+ eq))))))
-    (setf sb-ext:*evaluator-mode* :interpret)
+    ;; `:interpret` ignores type declarations (SBCL's `loop` declares its `by` step
+    ;; positive); a plan with the line `;; sbcl: compile` runs as `sbcl --script` runs
+    ;; files, in `:compile` mode, which checks them.
+    (setf sb-ext:*evaluator-mode* (if (compile-mode-p plan) :compile :interpret))
     (setf *baseline* (plan-symbols))
     (cond ((string= mode "enumerate")
            (setf *mode* :enumerate)

@@ -140,6 +140,14 @@ impl Lower<'_> {
                                         let Some(bf) = args.get(j + 1) else { return me.err(k, "expected a step") };
                                         let b = me.expr(bf)?;
                                         step = me.spill(b).op;
+                                        // SBCL's `loop` declares the step `(real (0))`: a step
+                                        // ≤ 0 is a type-error there (never a loop forever).
+                                        let pos = me.binop(BinOp::Gt, step.clone(), Operand::Int(0.into()));
+                                        let fine = me.label("stepok");
+                                        me.if_goto(pos, fine);
+                                        let msg = Operand::Str(Arc::from("the loop step ~s is not a positive number"));
+                                        me.call_builtin("type_error", vec![msg, step.clone()]);
+                                        me.place_label(fine);
                                         j += 2;
                                     }
                                     _ => break,
