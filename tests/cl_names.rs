@@ -84,3 +84,93 @@ fn cl_integer_constants_cannot_be_bound_or_assigned() {
         }
     }
 }
+
+/// SBCL's package lock on `COMMON-LISP`: no definition form may define a Common Lisp
+/// operator as a function or macro of the plan, globally or locally.
+#[test]
+fn defining_a_common_lisp_operator_violates_the_package_lock() {
+    use seecer::compile::subset::{FUNCTIONS, MACROS, SPECIAL_OPERATORS};
+    let all = FUNCTIONS.iter().chain(MACROS).chain(SPECIAL_OPERATORS);
+    for (k, name) in all.enumerate() {
+        let n = name.to_lowercase();
+        let msg = format!("cannot define `{n}`");
+        let forms = [
+            format!("(defun {n} (x) x)"),
+            format!("(flet (({n} (x) x)) (list 1))"),
+            format!("(labels ((g (x) x) ({n} (x) x)) (list 1))"),
+            format!("(defmacro {n} (x) x)"),
+            format!("(macrolet (({n} (x) x)) (list 1))"),
+            format!("(def-cram-function {n} (x) x)"),
+            format!("(defun cl:{n} (x) x)"),
+        ];
+        // Every name with the two commonest forms; every form with a sample of names.
+        let take = if k % 37 == 0 { forms.len() } else { 2 };
+        for text in &forms[..take] {
+            assert_error(text, &msg);
+        }
+    }
+    // A name of the plan's own package, and the CRAM forms, are not locked.
+    let ok = compile("(defun my:search (x) x)\n(defun searcher (x) x)\n(assert (= (searcher 1) 1))");
+    assert!(!ok.diagnostics.iter().any(|d| d.message.contains("locked")), "{:?}", ok.diagnostics);
+    // Nor is a Common Lisp constant a global of the plan.
+    assert_error("(defvar most-positive-fixnum 1)", "cannot define `most-positive-fixnum`");
+    assert_error("(defconstant char-code-limit 5)", "cannot define `char-code-limit`");
+}
+
+/// A second `defconstant` of a name is an error (SBCL's `defconstant-uneql`) unless both
+/// values are the same integer, character or keyword literal.
+#[test]
+fn a_defconstant_again_with_another_value_is_an_error() {
+    let msg = "defined again by `defconstant`";
+    for (a, b) in
+        [("1", "2"), ("1", "(+ 0 1)"), ("(list 1)", "(list 1)"), ("\"s\"", "\"s\""), (":a", ":b"), ("#\\a", "#\\b")]
+    {
+        assert_error(&format!("(defconstant +c+ {a})\n(defconstant +c+ {b})\n"), msg);
+    }
+    for v in ["1", ":a", "#\\a", "nil", "-4"] {
+        let out = compile(&format!("(defconstant +c+ {v})\n(defconstant +c+ {v})\n(assert (eql +c+ {v}))\n"));
+        assert!(out.program.is_some(), "{v}: {:?}", out.diagnostics);
+    }
+}
+
+/// Type declarations are not checked, so none is accepted: in `declare` of every binding
+/// form, and in `declaim`/`proclaim`. The declarations that change nothing are accepted.
+#[test]
+fn type_declarations_are_not_in_the_subset() {
+    let msg = "is not in the verifiable subset yet (type declarations";
+    let specs = [
+        "(type fixnum x)",
+        "(type (integer 0 1) x)",
+        "(fixnum x)",
+        "(integer x)",
+        "(list x)",
+        "(string x)",
+        "(symbol x)",
+        "(cons x)",
+        "((integer 0 3) x)",
+        "(ftype (function (integer) integer) f)",
+        "(values x)",
+    ];
+    for spec in specs {
+        for text in [
+            format!("(defun f (x) (declare {spec}) x)"),
+            format!("(defun f (&optional (x 1)) (declare {spec}) x)"),
+            format!("(defun f (&key (x 1)) (declare (ignorable x) {spec}) x)"),
+            format!("(defun f (&rest x) (declare {spec}) x)"),
+            format!("(flet ((f (x) (declare {spec}) x)) (f 1))"),
+            format!("(let ((x 1)) (declare {spec}) x)"),
+            format!("(let* ((x 1)) (declare {spec}) x)"),
+            format!("(dolist (x (list 1)) (declare {spec}) x)"),
+            format!("(dotimes (x 2) (declare {spec}) x)"),
+            format!("(multiple-value-bind (x y) (values 1 2) (declare {spec}) (list x y))"),
+            format!("(declaim {spec})"),
+            format!("(proclaim '{spec})"),
+        ] {
+            assert_error(&text, msg);
+        }
+    }
+    for spec in ["(ignore y)", "(ignorable x)", "(optimize speed)", "(type t x)", "(dynamic-extent x)"] {
+        let out = compile(&format!("(defun f (x y) (declare {spec}) x)\n(assert (= (f 1 2) 1))"));
+        assert!(out.program.is_some(), "{spec}: {:?}", out.diagnostics);
+    }
+}

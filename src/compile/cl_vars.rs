@@ -11,7 +11,7 @@
 //! too, and a plan that binds one gets what SBCL gives (its own value).
 
 use crate::syntax::ast::head_name;
-use crate::syntax::{Form, FormKind, Symbol, SyntaxKind, TextRange};
+use crate::syntax::{Atom, Form, FormKind, Symbol, SyntaxKind, TextRange};
 
 /// The special variables of `COMMON-LISP` (sorted).
 pub const SPECIAL_VARIABLES: &[&str] = &[
@@ -163,6 +163,9 @@ pub fn errors(f: &Form) -> Vec<(TextRange, String)> {
                 if !quoted && head_name(&g).as_deref() == Some("QUOTE") {
                     continue;
                 }
+                if !quoted {
+                    out.extend(lock_errors(&g));
+                }
                 stack.extend(g.items().into_iter().map(|i| (i, quoted)));
             }
             FormKind::Prefixed(SyntaxKind::QUOTE) => {}
@@ -179,6 +182,63 @@ pub fn errors(f: &Form) -> Vec<(TextRange, String)> {
         }
     }
     out
+}
+
+/// Whether two `defconstant` value forms surely give `eql` values: the same integer,
+/// character or keyword literal (or both absent). Anything else may differ (a list, a string,
+/// a computed value), and SBCL signals `defconstant-uneql` when it does.
+pub fn same_eql_literal(a: Option<&Form>, b: Option<&Form>) -> bool {
+    let literal = |f: &Form| match f.kind() {
+        FormKind::Atom(Atom::Int(_)) | FormKind::Char(_) => true,
+        _ => f.as_symbol().is_some_and(|s| s.keyword || s.name == "NIL" || s.name == "T"),
+    };
+    match (a, b) {
+        (None, None) => true,
+        (Some(a), Some(b)) => literal(a) && literal(b) && a.text().to_uppercase() == b.text().to_uppercase(),
+        _ => false,
+    }
+}
+
+/// The names a definition form `f` defines that SBCL's package lock on `COMMON-LISP` forbids:
+/// a function or macro (`defun`, `defmacro`, `flet`, `labels`, `macrolet`, the CRAM
+/// definitions) named by an operator of Common Lisp, a global (`defvar`, `defparameter`,
+/// `defconstant`) named by one of its constants.
+fn lock_errors(f: &Form) -> Vec<(TextRange, String)> {
+    let items = f.items();
+    let names: Vec<Form> = match head_name(f).as_deref() {
+        Some("DEFUN" | "DEFMACRO" | "DEF-CRAM-FUNCTION" | "DEF-TOP-LEVEL-CRAM-FUNCTION" | "DEFGENERIC") => {
+            items.get(1).cloned().into_iter().collect()
+        }
+        Some("FLET" | "LABELS" | "MACROLET") => items
+            .get(1)
+            .map(|defs| defs.items().into_iter().filter_map(|d| d.items().into_iter().next()).collect())
+            .unwrap_or_default(),
+        Some("DEFVAR" | "DEFPARAMETER" | "DEFCONSTANT") => {
+            return items
+                .get(1)
+                .and_then(|n| n.as_symbol().filter(|s| int_constant(s).is_some()).map(|s| (n.range(), s)))
+                .map(|(r, s)| {
+                    (r, format!("cannot define `{}`: it is a constant of Common Lisp", s.name.to_lowercase()))
+                })
+                .into_iter()
+                .collect();
+        }
+        _ => return Vec::new(),
+    };
+    names
+        .iter()
+        .filter_map(|n| {
+            let s = n.as_symbol().filter(in_cl)?;
+            let kind = super::subset::kind(&s.name).filter(|k| *k != "CRAM form")?;
+            Some((
+                n.range(),
+                format!(
+                    "cannot define `{}`: it is a Common Lisp {kind} (the package `COMMON-LISP` is locked)",
+                    s.name.to_lowercase()
+                ),
+            ))
+        })
+        .collect()
 }
 
 #[cfg(test)]

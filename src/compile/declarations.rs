@@ -5,8 +5,12 @@
 //! anyway (then it changes nothing). Ignoring it would give wrong answers: a callee reading
 //! `x` sees the dynamic binding in Lisp.
 //!
-//! Other declarations (`ignore`, `type`, `optimize`, …) do not change what a plan computes
-//! under SBCL's default safety and stay ignored.
+//! Type declarations (`(type fixnum x)`, `(fixnum x)`, `(ftype …)`, in `declare` or
+//! `declaim`) are checked by SBCL as it compiles a file, at the binding and at every
+//! assignment; seecer does not check them, so they are not in the verifiable subset (ignoring
+//! them gave wrong verdicts). `(type t x)` declares nothing and is accepted. The other
+//! declarations (`ignore`, `ignorable`, `optimize`, `dynamic-extent`, `inline`, `notinline`)
+//! do not change what a plan computes and stay ignored.
 
 use crate::syntax::ast::head_name;
 use crate::syntax::{Form, FormKind, SyntaxKind, TextRange};
@@ -67,6 +71,59 @@ pub fn local_special_errors(f: &Form, specials: &FxHashSet<String>) -> Vec<(Text
                     continue;
                 }
                 stack.extend(g.items());
+            }
+            FormKind::Prefixed(SyntaxKind::QUOTE) => {}
+            FormKind::Prefixed(_) | FormKind::Vector => stack.extend(g.items()),
+            _ => {}
+        }
+    }
+    out
+}
+
+/// Declaration identifiers that never change what a plan computes (besides `special`).
+const HARMLESS: &[&str] = &["SPECIAL", "IGNORE", "IGNORABLE", "OPTIMIZE", "DYNAMIC-EXTENT", "INLINE", "NOTINLINE"];
+
+/// Every type declaration in `f` (a `declare` anywhere, or a top-level `declaim`/`proclaim`):
+/// its range and the error. Walks like [`local_special_errors`].
+pub fn type_declaration_errors(f: &Form) -> Vec<(TextRange, String)> {
+    let check = |spec: &Form, out: &mut Vec<(TextRange, String)>| {
+        let head = head_name(spec);
+        let harmless = head.as_deref().is_some_and(|h| HARMLESS.contains(&h))
+            || (head.as_deref() == Some("TYPE")
+                && spec.items().get(1).is_some_and(|t| t.as_symbol().is_some_and(|s| s.name == "T")));
+        if !harmless {
+            out.push((
+                spec.range(),
+                format!(
+                    "the declaration `{}` is not in the verifiable subset yet (type declarations are not checked; use `the`)",
+                    spec.text().to_lowercase()
+                ),
+            ));
+        }
+    };
+    let mut out = Vec::new();
+    match head_name(f).as_deref() {
+        Some("DECLAIM") => f.items().iter().skip(1).for_each(|s| check(s, &mut out)),
+        Some("PROCLAIM") => f
+            .items()
+            .iter()
+            .skip(1)
+            .filter(|a| matches!(a.kind(), FormKind::Prefixed(SyntaxKind::QUOTE)))
+            .filter_map(|a| a.items().into_iter().next())
+            .for_each(|s| check(&s, &mut out)),
+        _ => {}
+    }
+    let mut stack = vec![f.clone()];
+    while let Some(g) = stack.pop() {
+        match g.kind() {
+            FormKind::List => {
+                if head_name(&g).as_deref() == Some("DECLARE") {
+                    g.items().iter().skip(1).for_each(|s| check(s, &mut out));
+                    continue;
+                }
+                if head_name(&g).as_deref() != Some("QUOTE") {
+                    stack.extend(g.items());
+                }
             }
             FormKind::Prefixed(SyntaxKind::QUOTE) => {}
             FormKind::Prefixed(_) | FormKind::Vector => stack.extend(g.items()),

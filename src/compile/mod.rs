@@ -191,6 +191,7 @@ impl Compiler {
         // Common Lisp's integer constants: binding or assigning one is an error (`cl_vars`).
         g.constants.extend(cl_vars::INT_CONSTANTS.iter().map(|(n, _)| n.to_string()));
         let mut diags = Vec::new();
+        let mut defconstants: FxHashMap<String, Option<Form>> = FxHashMap::default();
         for it in &st.items {
             let f = &it.form;
             // A `return-from`/`return` from a local function to a block around it is a throw to
@@ -219,7 +220,17 @@ impl Compiler {
                 if let Some(s) = d.name_symbol() {
                     match d.kind() {
                         GlobalKind::Defvar => g.defvars.insert(s.name.clone()),
-                        GlobalKind::Defconstant => g.constants.insert(s.name.clone()),
+                        GlobalKind::Defconstant => {
+                            let value = f.items().get(2).cloned();
+                            if let Some(old) = defconstants.insert(s.name.clone(), value.clone()) {
+                                if !cl_vars::same_eql_literal(old.as_ref(), value.as_ref()) {
+                                    // SBCL: `defconstant-uneql` (a value not `eql` to the old one).
+                                    let msg = format!("`{}` is defined again by `defconstant` with a value that may not be `eql` to its first one", s.name.to_lowercase());
+                                    diags.push((it.file, f.range(), msg));
+                                }
+                            }
+                            g.constants.insert(s.name.clone())
+                        }
                         GlobalKind::Defparameter => false,
                     };
                     g.specials.insert(s.name);
@@ -246,6 +257,9 @@ impl Compiler {
         g.throws |= g.handles;
         for it in &st.items {
             for (range, msg) in declarations::local_special_errors(&it.form, &g.specials) {
+                diags.push((it.file, range, msg));
+            }
+            for (range, msg) in declarations::type_declaration_errors(&it.form) {
                 diags.push((it.file, range, msg));
             }
             for (range, msg) in cl_vars::errors(&it.form) {

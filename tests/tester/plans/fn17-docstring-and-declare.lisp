@@ -1,4 +1,5 @@
 ; docstring and declarations in a defun, (the fixnum ...)
+; tester: unsupported
 (defun f (x)
   "Doubles X."
   (declare (type integer x) (optimize speed))
