@@ -131,7 +131,7 @@ fn file_ids_do_not_depend_on_load_order() {
 #[test]
 fn a_violation_is_a_diagnostic_with_its_stack() {
     let lib = ";; lib\n(defun check (x)\n  (assert (> x 0)))\n";
-    let plan = "(load \"lib.lisp\")\n(defun go (y) (check y))\n(go (sym-int \"n\"))\n";
+    let plan = "(load \"lib.lisp\")\n(defun run (y) (check y))\n(run (sym-int \"n\"))\n";
     let mut fs = FileSet::new();
     fs.insert("p/lib.lisp", lib);
     fs.insert("p/plan.lisp", plan);
@@ -158,8 +158,8 @@ fn a_violation_is_a_diagnostic_with_its_stack() {
         related,
         vec![
             ("(assert (> x 0))".to_string(), "p/lib.lisp", "in check"),
-            ("(check y)".to_string(), "p/plan.lisp", "in go"),
-            ("(go (sym-int \"n\"))".to_string(), "p/plan.lisp", "in <top>"),
+            ("(check y)".to_string(), "p/plan.lisp", "in run"),
+            ("(run (sym-int \"n\"))".to_string(), "p/plan.lisp", "in <top>"),
         ]
     );
 }
