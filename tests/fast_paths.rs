@@ -27,6 +27,7 @@ fn configurations() -> Vec<(&'static str, FastPaths, Layers)> {
     vec![
         ("-concrete", FastPaths::parse("all,-concrete").unwrap(), Layers::all()),
         ("-resolved", FastPaths::parse("all,-resolved").unwrap(), Layers::all()),
+        ("-optimize", FastPaths::parse("all,-optimize").unwrap(), Layers::all()),
         ("-lia", FastPaths::all(), no_lia),
         ("none, -lia", FastPaths::none(), no_lia),
     ]

@@ -11,22 +11,26 @@ pub struct FastPaths {
     /// Calls of built-ins are resolved once, when the run starts (a table by IPVL name),
     /// instead of by comparing the callee's name with every built-in's at each call.
     pub resolved: bool,
+    /// The program is optimised before the run (`ipvl::opt`: copy propagation, dead
+    /// temporaries, jump threading): fewer instructions a path, the same observations.
+    pub optimize: bool,
 }
 
 impl FastPaths {
-    pub const NAMES: [&'static str; 2] = ["concrete", "resolved"];
+    pub const NAMES: [&'static str; 3] = ["concrete", "resolved", "optimize"];
 
     pub fn all() -> FastPaths {
-        FastPaths { concrete: true, resolved: true }
+        FastPaths { concrete: true, resolved: true, optimize: true }
     }
     pub fn none() -> FastPaths {
-        FastPaths { concrete: false, resolved: false }
+        FastPaths { concrete: false, resolved: false, optimize: false }
     }
 
     fn flag(&mut self, name: &str) -> Option<&mut bool> {
         Some(match name {
             "concrete" => &mut self.concrete,
             "resolved" => &mut self.resolved,
+            "optimize" => &mut self.optimize,
             _ => return None,
         })
     }
@@ -68,7 +72,10 @@ mod tests {
     fn lists_parse() {
         assert_eq!(FastPaths::parse("all").unwrap(), FastPaths::all());
         assert_eq!(FastPaths::parse("none").unwrap(), FastPaths::none());
-        assert_eq!(FastPaths::parse("all,-concrete").unwrap(), FastPaths { concrete: false, resolved: true });
+        assert_eq!(
+            FastPaths::parse("all,-concrete").unwrap(),
+            FastPaths { concrete: false, resolved: true, optimize: true }
+        );
         assert_eq!(FastPaths::parse("resolved").unwrap().describe(), "resolved");
         assert!(FastPaths::parse("bogus").unwrap_err().contains("unknown fast path `bogus`"));
     }

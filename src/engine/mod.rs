@@ -375,6 +375,10 @@ impl Options {
 
 /// Explores every path of `prog` with the options' solver stack, on `opts.jobs` workers.
 pub fn run(prog: &Program, mut opts: Options, cancel: &CancelToken) -> RunResult {
+    let optimized = opts.fast.optimize.then(|| crate::ipvl::opt::optimize(prog));
+    let prog = optimized.as_ref().unwrap_or(prog);
+    // `run_observed` must not optimise it again.
+    opts.fast.optimize = false;
     if opts.jobs > 1 && opts.strategy == Strategy::Dfs {
         let start = Instant::now();
         let _watch = cancel.watch_memory(opts.max_memory, memory::resident_bytes);
@@ -409,6 +413,8 @@ pub fn run_observed(
         None => None,
     };
     let solver: &mut dyn Solver = &mut *solver;
+    let optimized = opts.fast.optimize.then(|| crate::ipvl::opt::optimize(prog));
+    let prog = optimized.as_ref().unwrap_or(prog);
     let start = Instant::now();
     if let Some(t) = opts.timeout {
         cancel.stop_after(t);

@@ -5,6 +5,7 @@
 
 pub mod builtins;
 mod lexer;
+pub mod opt;
 mod parser;
 pub mod postdom;
 mod print;

@@ -1,0 +1,525 @@
+//! A peephole optimisation of IPVL (issue 11: fewer instructions a path), run by the engine
+//! before exploring when `--fast-paths` includes `optimize`. It removes instructions
+//! without changing what a run observes:
+//!
+//! - copy propagation and dead-assignment elimination, only for a function's *private*
+//!   names: names the top-level code never mentions, not the function's parameters, never
+//!   `let`-bound, `unlet` or drawn by `sym` in its body. Only top-level code creates
+//!   globals (`State::assign`/`bind`; the engine's own writes, `par`'s throw flag, only set
+//!   globals that exist), and a callee never sees its caller's frame, so such a name is a
+//!   variable of each activation's frame that no other code reads or writes (the
+//!   compiler's function temporaries `_t…` are, `compile::lower`'s `tmp`). A copy's
+//!   source is a constant, a private name or a parameter never `let`/`unlet` (frame
+//!   variables no call and no other task can change); an assignment is removed only when
+//!   its value is a constant or such a name that is definitely bound there (so no
+//!   `undefined variable` and no global read, which `par`'s footprints record, goes away);
+//! - jump threading (a jump to a `goto`), unreachable instructions, jumps to the next
+//!   instruction and labels nothing jumps to, in every body.
+//!
+//! Coverage (the server's hover, `engine::observer`) records per source span the path
+//! condition when a path first reaches it. An instruction is removed only if the one that
+//! runs right after it (with the same path condition: removed instructions never fork) has
+//! its span, and a jump skips only instructions of its own span or its landing's; so every
+//! path reaches the same spans under the same conditions. Calls, branches, `sym`, `assume`,
+//! `assert` and `return` are never removed, so violations, traces, stacks and forks stay.
+//! A body that calls `par_spawn` (whose branch calls run as tasks, by relative position)
+//! gets only the jump clean-ups, which keep relative order.
+
+use super::{Expr, Instr, InstrKind, Name, Operand, Program};
+use rustc_hash::{FxHashMap, FxHashSet};
+
+/// Rounds of the whole pass per body (each removes what the last one exposed).
+const MAX_ROUNDS: usize = 16;
+/// Jumps followed when threading one jump.
+const MAX_HOPS: usize = 64;
+
+/// `prog` with its bodies optimised (see the module doc).
+pub fn optimize(prog: &Program) -> Program {
+    let mut out = prog.clone();
+    let top = top_names(prog);
+    for f in out.functions.iter_mut() {
+        let private =
+            if calls(&f.body, prog, "par_spawn") { Private::default() } else { Private::of(&f.body, &f.params, &top) };
+        optimize_body(&mut f.body, &private);
+    }
+    optimize_body(&mut out.top, &Private::default());
+    out
+}
+
+fn calls(body: &[Instr], prog: &Program, name: &str) -> bool {
+    body.iter().any(|i| match &i.kind {
+        InstrKind::Call(c) | InstrKind::Assign { expr: Expr::Call(c), .. } => prog.name(c.func) == name,
+        _ => false,
+    })
+}
+
+/// Every name the top-level code mentions: the only names that can be globals (only
+/// top-level code creates a global, `State::assign`/`bind`).
+fn top_names(prog: &Program) -> FxHashSet<Name> {
+    let mut m = FxHashSet::default();
+    for i in &prog.top {
+        names_of(&i.kind, &mut |n| {
+            m.insert(n);
+        });
+    }
+    m
+}
+
+/// Every variable name instruction `k` mentions (read, written, bound or drawn).
+fn names_of(k: &InstrKind, f: &mut dyn FnMut(Name)) {
+    if let Some(d) = def(k) {
+        f(d);
+    }
+    if let InstrKind::Unlet(n) = k {
+        f(*n);
+    }
+    uses(k, f);
+}
+
+/// The name instruction `k` writes.
+fn def(k: &InstrKind) -> Option<Name> {
+    match k {
+        InstrKind::Assign { dst, .. } => Some(*dst),
+        InstrKind::Sym(n, _, _) => Some(*n),
+        _ => None,
+    }
+}
+
+fn uses(k: &InstrKind, f: &mut dyn FnMut(Name)) {
+    let mut op = |o: &Operand| {
+        if let Operand::Var(n) = o {
+            f(*n)
+        }
+    };
+    match k {
+        InstrKind::Label(_) | InstrKind::Goto { .. } | InstrKind::Unlet(_) => {}
+        InstrKind::Assign { expr, .. } => match expr {
+            Expr::Operand(o) | Expr::Unary(_, o) => op(o),
+            Expr::Binary(_, a, b) => {
+                op(a);
+                op(b);
+            }
+            Expr::Call(c) => c.args.iter().for_each(op),
+        },
+        InstrKind::Sym(_, _, o) => o.iter().for_each(op),
+        InstrKind::If { cond, .. } => op(cond),
+        InstrKind::Assume(o) | InstrKind::Assert(o, _) | InstrKind::Return(o) => op(o),
+        InstrKind::Call(c) => c.args.iter().for_each(op),
+    }
+}
+
+/// A body's private names (by dense index) and the names a copy may read (private names
+/// and parameters never rebound).
+#[derive(Default)]
+struct Private {
+    index: FxHashMap<Name, usize>,
+    stable: FxHashMap<Name, ()>,
+}
+
+impl Private {
+    fn of(body: &[Instr], params: &[Name], top: &FxHashSet<Name>) -> Private {
+        let mut rebound: FxHashMap<Name, ()> = FxHashMap::default();
+        for i in body {
+            match &i.kind {
+                InstrKind::Assign { dst, is_let: true, .. } | InstrKind::Unlet(dst) | InstrKind::Sym(dst, _, _) => {
+                    rebound.insert(*dst, ());
+                }
+                _ => {}
+            }
+        }
+        let mut p = Private::default();
+        for i in body {
+            names_of(&i.kind, &mut |n| {
+                if !top.contains(&n) && !params.contains(&n) && !rebound.contains_key(&n) && !p.index.contains_key(&n) {
+                    let k = p.index.len();
+                    p.index.insert(n, k);
+                    p.stable.insert(n, ());
+                }
+            });
+        }
+        for n in params {
+            if !rebound.contains_key(n) {
+                p.stable.insert(*n, ());
+            }
+        }
+        p
+    }
+
+    fn get(&self, n: Name) -> Option<usize> {
+        self.index.get(&n).copied()
+    }
+
+    /// A value a copy may stand for: a constant or a name no other code changes.
+    fn copyable(&self, o: &Operand) -> bool {
+        match o {
+            Operand::Var(n) => self.stable.contains_key(n),
+            _ => true,
+        }
+    }
+}
+
+fn optimize_body(body: &mut Vec<Instr>, p: &Private) {
+    for _ in 0..MAX_ROUNDS {
+        let mut changed = false;
+        if !p.index.is_empty() {
+            changed |= propagate_copies(body, p);
+            changed |= remove_dead(body, p);
+        }
+        changed |= thread_jumps(body);
+        changed |= remove_unused(body);
+        if !changed {
+            break;
+        }
+    }
+}
+
+/// The instructions that may run right after `i`.
+fn successors(body: &[Instr], i: usize) -> [Option<usize>; 2] {
+    let n = body.len();
+    let next = (i + 1 < n).then_some(i + 1);
+    match &body[i].kind {
+        InstrKind::Goto { target, .. } => [Some(*target), None],
+        InstrKind::If { target, .. } => [Some(*target), next],
+        InstrKind::Return(_) => [None, None],
+        _ => [next, None],
+    }
+}
+
+fn same_span(a: &Instr, b: &Instr) -> bool {
+    (a.loc.file, a.loc.start, a.loc.end) == (b.loc.file, b.loc.start, b.loc.end)
+}
+
+/// Runs a forward data-flow problem to its fixed point: `entry` at instruction 0, `None`
+/// for instructions not reached yet, `transfer` in place, `meet` into the first argument
+/// (true if it changed). `None` if it did not settle within the bound (then nothing is
+/// rewritten).
+fn forward<S: Clone>(
+    body: &[Instr],
+    entry: S,
+    transfer: &dyn Fn(usize, &mut S),
+    meet: &dyn Fn(&mut S, &S) -> bool,
+) -> Option<Vec<Option<S>>> {
+    let n = body.len();
+    let mut inn: Vec<Option<S>> = vec![None; n];
+    if n == 0 {
+        return Some(inn);
+    }
+    inn[0] = Some(entry);
+    let mut work: Vec<usize> = vec![0];
+    let mut on: Vec<bool> = vec![false; n];
+    on[0] = true;
+    // Each state only descends a lattice of height at most 3 per name; the bound is loose.
+    let mut budget = (n as u64 + 1) * 64 + 100_000;
+    while let Some(i) = work.pop() {
+        on[i] = false;
+        budget = budget.checked_sub(1)?;
+        let mut s = inn[i].clone()?;
+        transfer(i, &mut s);
+        for t in successors(body, i).into_iter().flatten() {
+            let changed = match &mut inn[t] {
+                Some(x) => meet(x, &s),
+                slot @ None => {
+                    *slot = Some(s.clone());
+                    true
+                }
+            };
+            if changed && !on[t] {
+                on[t] = true;
+                work.push(t);
+            }
+        }
+    }
+    Some(inn)
+}
+
+/// Available copies: per private name, `UNKNOWN` or `2 + k` (it holds source `k`).
+const UNKNOWN: u32 = 1;
+
+fn propagate_copies(body: &mut [Instr], p: &Private) -> bool {
+    let mut sources: Vec<Operand> = Vec::new();
+    let mut copy_of: Vec<Option<(usize, u32)>> = vec![None; body.len()];
+    for (i, ins) in body.iter().enumerate() {
+        if let InstrKind::Assign { dst, expr: Expr::Operand(o), is_let: false } = &ins.kind {
+            if let Some(t) = p.get(*dst) {
+                if p.copyable(o) && *o != Operand::Var(*dst) {
+                    let k = sources.iter().position(|s| s == o).unwrap_or_else(|| {
+                        sources.push(o.clone());
+                        sources.len() - 1
+                    });
+                    copy_of[i] = Some((t, 2 + k as u32));
+                }
+            }
+        }
+    }
+    let src_name: Vec<Option<Name>> =
+        sources.iter().map(|s| if let Operand::Var(n) = s { Some(*n) } else { None }).collect();
+    let transfer = |i: usize, s: &mut Vec<u32>| {
+        let written = match &body[i].kind {
+            InstrKind::Unlet(n) => Some(*n),
+            k => def(k),
+        };
+        if let Some(w) = written {
+            if let Some(t) = p.get(w) {
+                s[t] = UNKNOWN;
+            }
+            for v in s.iter_mut() {
+                if *v >= 2 && src_name[(*v - 2) as usize] == Some(w) {
+                    *v = UNKNOWN;
+                }
+            }
+        }
+        if let Some((t, v)) = copy_of[i] {
+            s[t] = v;
+        }
+    };
+    let meet = |a: &mut Vec<u32>, b: &Vec<u32>| {
+        let mut changed = false;
+        for (x, y) in a.iter_mut().zip(b) {
+            if *x != *y && *x != UNKNOWN {
+                *x = UNKNOWN;
+                changed = true;
+            }
+        }
+        changed
+    };
+    let Some(inn) = forward(body, vec![UNKNOWN; p.index.len()], &transfer, &meet) else {
+        return false;
+    };
+    let mut changed = false;
+    for (i, ins) in body.iter_mut().enumerate() {
+        let Some(s) = &inn[i] else { continue };
+        let mut sub = |o: &mut Operand| {
+            if let Operand::Var(n) = o {
+                if let Some(t) = p.get(*n) {
+                    if s[t] >= 2 {
+                        *o = sources[(s[t] - 2) as usize].clone();
+                        changed = true;
+                    }
+                }
+            }
+        };
+        match &mut ins.kind {
+            InstrKind::Assign { expr, .. } => match expr {
+                Expr::Operand(o) | Expr::Unary(_, o) => sub(o),
+                Expr::Binary(_, a, b) => {
+                    sub(a);
+                    sub(b);
+                }
+                Expr::Call(c) => c.args.iter_mut().for_each(sub),
+            },
+            InstrKind::If { cond, .. } => sub(cond),
+            InstrKind::Assume(o) | InstrKind::Return(o) | InstrKind::Assert(o, Some(_)) => sub(o),
+            InstrKind::Call(c) => c.args.iter_mut().for_each(sub),
+            // An assertion without a message shows its operand; a `sym`'s name operand
+            // decides whether the name is known statically (`Program::syms`).
+            InstrKind::Assert(_, None) | InstrKind::Sym(..) => {}
+            InstrKind::Label(_) | InstrKind::Goto { .. } | InstrKind::Unlet(_) => {}
+        }
+    }
+    changed
+}
+
+/// Bit sets over a body's private names.
+type Bits = Vec<u64>;
+
+fn bit(s: &Bits, k: usize) -> bool {
+    s[k / 64] >> (k % 64) & 1 == 1
+}
+
+fn set_bit(s: &mut Bits, k: usize, on: bool) {
+    if on {
+        s[k / 64] |= 1 << (k % 64);
+    } else {
+        s[k / 64] &= !(1 << (k % 64));
+    }
+}
+
+/// Removes assignments to private names nothing reads afterwards, when evaluating their
+/// value cannot fail or read a global, and the next instruction has their span.
+fn remove_dead(body: &mut Vec<Instr>, p: &Private) -> bool {
+    let n = body.len();
+    let words = p.index.len().div_ceil(64).max(1);
+    // Definitely bound private names before each instruction (must: intersection).
+    let bound_transfer = |i: usize, s: &mut Bits| {
+        if let Some(t) = def(&body[i].kind).and_then(|d| p.get(d)) {
+            set_bit(s, t, true);
+        }
+    };
+    let bound_meet = |a: &mut Bits, b: &Bits| {
+        let mut changed = false;
+        for (x, y) in a.iter_mut().zip(b) {
+            let v = *x & *y;
+            changed |= v != *x;
+            *x = v;
+        }
+        changed
+    };
+    let Some(bound) = forward(body, vec![0u64; words], &bound_transfer, &bound_meet) else {
+        return false;
+    };
+    // Live private names after each instruction (may: union), by backward passes.
+    let mut live_in: Vec<Bits> = vec![vec![0u64; words]; n];
+    let mut settled = false;
+    for _ in 0..n + 2 {
+        let mut changed = false;
+        for i in (0..n).rev() {
+            let mut s = live_out(body, &live_in, i, words);
+            if let Some(t) = def(&body[i].kind).and_then(|d| p.get(d)) {
+                set_bit(&mut s, t, false);
+            }
+            uses(&body[i].kind, &mut |u| {
+                if let Some(t) = p.get(u) {
+                    set_bit(&mut s, t, true);
+                }
+            });
+            if s != live_in[i] {
+                live_in[i] = s;
+                changed = true;
+            }
+        }
+        if !changed {
+            settled = true;
+            break;
+        }
+    }
+    if !settled {
+        return false;
+    }
+    let mut remove = vec![false; n];
+    for i in 0..n {
+        let InstrKind::Assign { dst, expr: Expr::Operand(o), is_let: false } = &body[i].kind else { continue };
+        let Some(t) = p.get(*dst) else { continue };
+        let Some(b) = &bound[i] else { continue };
+        if bit(&live_out(body, &live_in, i, words), t) {
+            continue;
+        }
+        let safe = match o {
+            // A private name definitely bound here, or a parameter never rebound.
+            Operand::Var(v) => match p.get(*v) {
+                Some(k) => bit(b, k),
+                None => p.stable.contains_key(v),
+            },
+            _ => true,
+        };
+        let [Some(next), None] = successors(body, i) else { continue };
+        if safe && same_span(&body[i], &body[next]) {
+            remove[i] = true;
+        }
+    }
+    compact(body, &remove)
+}
+
+fn live_out(body: &[Instr], live_in: &[Bits], i: usize, words: usize) -> Bits {
+    let mut s = vec![0u64; words];
+    for t in successors(body, i).into_iter().flatten() {
+        for (o, x) in s.iter_mut().zip(&live_in[t]) {
+            *o |= x;
+        }
+    }
+    s
+}
+
+/// Points each jump whose target is a run of labels ending in a `goto` at that `goto`'s
+/// target, when every skipped instruction has the jump's span or its new landing's.
+fn thread_jumps(body: &mut [Instr]) -> bool {
+    let mut changed = false;
+    for j in 0..body.len() {
+        let (InstrKind::If { target, .. } | InstrKind::Goto { target, .. }) = body[j].kind else { continue };
+        let mut at = target;
+        let mut skipped: Vec<usize> = Vec::new();
+        let mut land: Option<(Name, usize)> = None;
+        for _ in 0..MAX_HOPS {
+            let mut k = at;
+            let mut run = Vec::new();
+            while k < body.len() && matches!(body[k].kind, InstrKind::Label(_)) {
+                run.push(k);
+                k += 1;
+            }
+            let Some(InstrKind::Goto { label, target: t }) = body.get(k).map(|i| &i.kind) else { break };
+            if *t == at || *t == target || *t == j {
+                break;
+            }
+            run.push(k);
+            skipped.extend(run);
+            land = Some((*label, *t));
+            at = *t;
+        }
+        let Some((label, t)) = land else { continue };
+        let ok = skipped.iter().all(|&s| same_span(&body[s], &body[j]) || same_span(&body[s], &body[t]));
+        if ok && t != target {
+            match &mut body[j].kind {
+                InstrKind::If { label: l, target: tg, .. } | InstrKind::Goto { label: l, target: tg } => {
+                    *l = label;
+                    *tg = t;
+                }
+                _ => {}
+            }
+            changed = true;
+        }
+    }
+    changed
+}
+
+/// Removes unreachable instructions, and (when the next instruction has their span) jumps
+/// to the next instruction and labels nothing jumps to.
+fn remove_unused(body: &mut Vec<Instr>) -> bool {
+    let n = body.len();
+    let mut reached = vec![false; n];
+    let mut work = vec![0usize];
+    while let Some(i) = work.pop() {
+        if i >= n || reached[i] {
+            continue;
+        }
+        reached[i] = true;
+        work.extend(successors(body, i).into_iter().flatten());
+    }
+    let mut remove: Vec<bool> = reached.iter().map(|r| !r).collect();
+    let mut targeted = vec![false; n];
+    for i in 0..n {
+        if let (false, InstrKind::If { target, .. } | InstrKind::Goto { target, .. }) = (remove[i], &body[i].kind) {
+            targeted[*target] = true;
+        }
+    }
+    for i in 0..n {
+        if remove[i] || i + 1 >= n || !same_span(&body[i], &body[i + 1]) {
+            continue;
+        }
+        match body[i].kind {
+            InstrKind::Label(_) if !targeted[i] => remove[i] = true,
+            InstrKind::Goto { target, .. } if target == i + 1 => remove[i] = true,
+            _ => {}
+        }
+    }
+    compact(body, &remove)
+}
+
+/// Drops the instructions marked in `remove` and renumbers the jumps (whose targets are
+/// never removed: a kept jump's target is reached and, if a label, targeted).
+fn compact(body: &mut Vec<Instr>, remove: &[bool]) -> bool {
+    if !remove.iter().any(|r| *r) {
+        return false;
+    }
+    let mut new_index = vec![usize::MAX; body.len() + 1];
+    let mut k = 0;
+    for (i, r) in remove.iter().enumerate() {
+        new_index[i] = k;
+        if !r {
+            k += 1;
+        }
+    }
+    new_index[body.len()] = k;
+    let old = std::mem::take(body);
+    for (i, mut ins) in old.into_iter().enumerate() {
+        if remove[i] {
+            continue;
+        }
+        if let InstrKind::If { target, .. } | InstrKind::Goto { target, .. } = &mut ins.kind {
+            *target = new_index[*target];
+        }
+        body.push(ins);
+    }
+    true
+}
+
+#[cfg(test)]
+mod tests;

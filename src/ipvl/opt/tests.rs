@@ -1,0 +1,187 @@
+//! The pass on small bodies: each rewrite, and each case where it must hold back. Every
+//! IPVL statement has its own span; tests that want a rewrite give their statements one
+//! position with [`one_span`], as a compiled form's instructions share its span.
+
+use super::optimize;
+use crate::ipvl::{parse, print, Program};
+
+/// `src` with every line attributed to one position (`# file:line:col`: no byte range), as
+/// a compiled form's instructions share their form's span.
+/// Statements are split one a line first (`; `, a label's `: `, a function header's `) `).
+fn one_span(src: &str) -> String {
+    let split = src.replace("; ", ";\n").replace(": ", ":\n").replace(") _", ")\n_").replace(") let", ")\nlet");
+    let split = split.replace(") sym", ")\nsym").replace(") return", ")\nreturn").replace(") g :=", ")\ng :=");
+    split.lines().map(|l| format!("{l}    # t.lisp:1:1\n")).collect()
+}
+
+/// [`optimize_text`] of `src` with one span.
+fn opt(src: &str) -> (Program, String) {
+    optimize_text(&one_span(src))
+}
+
+/// Parses `src`, optimises it and checks the result: every jump at a label of its name,
+/// and the printed program parsing back to itself.
+fn optimize_text(src: &str) -> (Program, String) {
+    let p = parse("t.ipvl", src).expect("test program parses");
+    let o = optimize(&p);
+    // Jumps point at labels of the same name in the optimised body.
+    for body in std::iter::once(&o.top).chain(o.functions.iter().map(|f| &f.body)) {
+        for i in body {
+            if let crate::ipvl::InstrKind::If { label, target, .. } | crate::ipvl::InstrKind::Goto { label, target } =
+                &i.kind
+            {
+                assert!(matches!(body[*target].kind, crate::ipvl::InstrKind::Label(l) if l == *label));
+            }
+        }
+    }
+    let text = print(&o, false);
+    // The result parses back to itself (targets renumbered consistently).
+    let again = parse("t.ipvl", &text).expect("optimised program parses");
+    assert_eq!(print(&again, false), text);
+    (o, text)
+}
+
+fn body_of(text: &str, f: &str) -> String {
+    let start = text.find(&format!("defun {f}(")).expect("function printed");
+    let rest = &text[start..];
+    rest[..rest.find("end defun;").unwrap()].to_string()
+}
+
+#[test]
+fn copies_of_temporaries_propagate_and_die() {
+    let (_, t) = opt(
+        "defun f(p) _t1 := car(p); _t2 := _t1; _t3 := _t2; x := _t3; return x; end defun;\nq := list(1);\ny := f(q);\n",
+    );
+    let b = body_of(&t, "f");
+    // `x` occurs in `f` alone: private too.
+    assert!(b.contains("return _t1;"), "{b}");
+    assert!(!b.contains("_t2") && !b.contains("_t3") && !b.contains("x :="), "{b}");
+}
+
+#[test]
+fn constants_propagate_and_a_dead_initial_false_goes() {
+    let (_, t) = opt("defun f(p) _t1 := false; _t1 := car(p); _t2 := 3; _t4 := _t2 + _t1; return _t4; end defun;\nq := list(1);\ny := f(q);\n");
+    let b = body_of(&t, "f");
+    assert!(!b.contains("_t1 := false"), "{b}");
+    assert!(b.contains("_t4 := 3 + _t1;"), "{b}");
+    assert!(!b.contains("_t2 :="), "{b}");
+}
+
+#[test]
+fn a_different_span_keeps_the_instruction() {
+    // Each statement on its own line: removing `_t2 := _t1` would lose its span.
+    let (_, t) =
+        optimize_text("defun f(p)\n_t1 := car(p);\n_t2 := _t1;\nreturn _t2;\nend defun;\nq := list(1);\ny := f(q);\n");
+    let b = body_of(&t, "f");
+    assert!(b.contains("_t2 := _t1;"), "{b}");
+    // The use is still rewritten (a use changes no span).
+    assert!(b.contains("return _t1;"), "{b}");
+}
+
+#[test]
+fn a_temporary_read_after_a_loop_back_edge_is_kept() {
+    // `_t2` holds `_t1`'s value of the previous iteration when read at the loop head.
+    let src = "defun f(n) _t1 := 0; _t2 := 5; loop: _t3 := _t2; _t2 := _t1; _t1 := _t1 + 1; _t4 := _t1 < n; if _t4 goto loop; return _t3; end defun;\ny := f(3);\n";
+    let (_, t) = opt(src);
+    let b = body_of(&t, "f");
+    assert!(b.contains("_t3 := _t2;"), "{b}");
+    assert!(b.contains("_t2 := _t1;"), "{b}");
+    assert!(b.contains("return _t3;"), "{b}");
+}
+
+#[test]
+fn a_copy_of_a_global_is_not_propagated_across_a_call() {
+    // `g` may change in `h`; `_t1` must keep the value before the call.
+    let src = "defun h() g := 2; return 0; end defun;\ndefun f() _t1 := g; _t2 := h(); return _t1; end defun;\ng := 1;\ny := f();\n";
+    let (_, t) = opt(src);
+    let b = body_of(&t, "f");
+    assert!(b.contains("_t1 := g;") && b.contains("return _t1;"), "{b}");
+}
+
+#[test]
+fn a_temporary_live_across_a_call_keeps_its_value() {
+    let src = "defun h(a) r := a + 1; return r; end defun;\ndefun f(p) _t1 := p; _t2 := h(_t1); _t3 := _t1; _t4 := _t3 + _t2; return _t4; end defun;\ny := f(1);\n";
+    let (_, t) = opt(src);
+    let b = body_of(&t, "f");
+    assert!(b.contains("_t2 := h(p);"), "{b}");
+    assert!(b.contains("_t4 := p + _t2;"), "{b}");
+}
+
+#[test]
+fn let_and_unlet_names_are_left_alone() {
+    let src = "defun f(p) let x := p; _t1 := x; unlet x; x := 7; return _t1; end defun;\nx := 0;\ny := f(1);\n";
+    let (_, t) = opt(src);
+    let b = body_of(&t, "f");
+    // `_t1` holds the let-bound `x`, which `unlet` drops: it must not become `x`.
+    assert!(b.contains("return _t1;") && b.contains("_t1 := x;"), "{b}");
+    let src2 = "defun f(p) let _t1 := p; _t2 := _t1; unlet _t1; return _t2; end defun;\ny := f(1);\n";
+    let (_, t2) = opt(src2);
+    let b2 = body_of(&t2, "f");
+    assert!(b2.contains("return _t2;") && b2.contains("_t2 := _t1;"), "{b2}");
+}
+
+#[test]
+fn a_sym_temporary_is_never_removed_nor_copied() {
+    let src = "defun f() sym _t1 int; _t2 := _t1; _t3 := _t2 > 0; assert _t3; return _t2; end defun;\ny := f();\n";
+    let (o, t) = opt(src);
+    let b = body_of(&t, "f");
+    assert!(b.contains("sym _t1 int;"), "{b}");
+    assert!(b.contains("_t2 := _t1;"), "the sym's name is rebound per draw: {b}");
+    assert!(b.contains("assert _t3;"), "an assertion without message keeps its operand: {b}");
+    assert_eq!(o.syms().len(), 1);
+}
+
+#[test]
+fn an_unbound_read_is_not_removed() {
+    // `_t1 := _t2` reads `_t2` before any assignment: an `undefined variable` to keep.
+    let (_, t) = opt("defun f() _t1 := _t2; _t2 := 1; return 0; end defun;\ny := f();\n");
+    assert!(body_of(&t, "f").contains("_t1 := _t2;"), "{t}");
+}
+
+#[test]
+fn names_used_at_top_level_are_not_private() {
+    let src = "defun f() _t1 := 1; _t2 := _t1; return 0; end defun;\ndefun g() return _t2; end defun;\n_t2 := 0;\ny := f();\nz := g();\n";
+    let (_, t) = opt(src);
+    let b = body_of(&t, "f");
+    assert!(b.contains("_t2 := "), "{b}");
+}
+
+#[test]
+fn jumps_are_threaded_and_labels_renumbered() {
+    let src = "x := true; if x goto a; goto b; a: goto c; b: x := 2; c: x := 3; d := x = 3; assert d \"m\";\n";
+    let (o, t) = opt(src);
+    assert!(t.contains("if x goto c;"), "{t}");
+    assert!(!t.contains("a:"), "the label nothing jumps to goes: {t}");
+    // Unreachable `goto c` after label `a` is gone, and targets index labels.
+    assert!(o.top.len() < parse("t.ipvl", src).unwrap().top.len());
+}
+
+#[test]
+fn unreachable_code_and_a_jump_to_the_next_instruction_go() {
+    let src = "x := 1; goto n; x := 2; n: d := x = 1; assert d \"m\";\n";
+    let (_, t) = opt(src);
+    assert!(!t.contains("x := 2"), "{t}");
+    assert!(!t.contains("goto n"), "{t}");
+}
+
+#[test]
+fn a_jump_over_another_span_is_not_threaded() {
+    let src = "x := true;\nif x goto a;\nx := 5;\na:\ngoto b;\nx := 4;\nb:\nassert x \"m\";\n";
+    let (_, t) = optimize_text(src);
+    assert!(t.contains("if x goto a;"), "{t}");
+}
+
+#[test]
+fn one_name_in_two_functions_is_private_to_each() {
+    let src = "defun f() _t1 := 1; _t2 := _t1; return _t2; end defun;\ndefun g() _t2 := 5; _t1 := _t2; return _t1; end defun;\ny := f();\nz := g();\n";
+    let (_, t) = opt(src);
+    assert!(body_of(&t, "f").contains("return 1;"), "{t}");
+    assert!(body_of(&t, "g").contains("return 5;"), "{t}");
+}
+
+#[test]
+fn a_spawning_body_gets_no_data_flow_rewrites() {
+    let src = "defun b1() return 1; end defun;\ndefun f() _t1 := 1; _t2 := _t1; par_spawn(\"par\", 1); _t3 := b1(); _t4 := par_join(); return _t2; end defun;\ny := f();\n";
+    let (_, t) = opt(src);
+    assert!(body_of(&t, "f").contains("_t2 := _t1;"), "{t}");
+}
