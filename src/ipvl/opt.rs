@@ -460,7 +460,7 @@ fn thread_jumps(body: &mut [Instr]) -> bool {
     changed
 }
 
-/// Removes unreachable instructions, and (when the next instruction has their span) jumps
+/// Removes unreachable instructions but `sym`s, and (when the next instruction has their span) jumps
 /// to the next instruction and labels nothing jumps to.
 fn remove_unused(body: &mut Vec<Instr>) -> bool {
     let n = body.len();
@@ -473,7 +473,10 @@ fn remove_unused(body: &mut Vec<Instr>) -> bool {
         reached[i] = true;
         work.extend(successors(body, i).into_iter().flatten());
     }
-    let mut remove: Vec<bool> = reached.iter().map(|r| !r).collect();
+    // An unreachable `sym` stays: counterexamples list every statically named sym
+    // (`Program::syms`, with its default value if never drawn).
+    let mut remove: Vec<bool> =
+        reached.iter().zip(body.iter()).map(|(r, i)| !r && !matches!(i.kind, InstrKind::Sym(..))).collect();
     let mut targeted = vec![false; n];
     for i in 0..n {
         if let (false, InstrKind::If { target, .. } | InstrKind::Goto { target, .. }) = (remove[i], &body[i].kind) {

@@ -185,3 +185,11 @@ fn a_spawning_body_gets_no_data_flow_rewrites() {
     let (_, t) = opt(src);
     assert!(body_of(&t, "f").contains("_t2 := _t1;"), "{t}");
 }
+
+#[test]
+fn an_unreachable_sym_stays_for_the_counterexample() {
+    let src = "goto e; sym never int; e: x := 1;\n";
+    let (o, t) = opt(src);
+    assert!(t.contains("sym never int;"), "{t}");
+    assert_eq!(o.syms().len(), 1);
+}
