@@ -16,18 +16,18 @@ fn offset_of(text: &str, needle: &str) -> u32 {
 
 // The recording tests run without state merging: with it, the spans after a join are reached
 // once by the merged state, under the disjunction (`c ∨ ¬c` folds to true).
+fn record_unmerged(prog: &seecer::ipvl::Program, opts: Options) -> (engine::RunResult, RecordingObserver) {
+    let mut rec = RecordingObserver::new();
+    let mut solver = seecer::solver::default_solver(&CancelToken::new());
+    let opts = opts.merge(engine::MergeMode::Off);
+    let r = engine::run_observed(prog, opts, &CancelToken::new(), &mut solver, Some(&mut rec));
+    (r, rec)
+}
+
 #[test]
 fn recording_observer_counts_paths_and_conditions_per_span() {
     let prog = seecer::ipvl::parse("b.ipvl", BRANCH).unwrap();
-    let mut rec = RecordingObserver::new();
-    let mut solver = seecer::solver::default_solver(&CancelToken::new());
-    let r = engine::run_observed(
-        &prog,
-        Options::default().merge(engine::MergeMode::Off),
-        &CancelToken::new(),
-        &mut solver,
-        Some(&mut rec),
-    );
+    let (r, rec) = record_unmerged(&prog, Options::default());
     assert_eq!((r.verdict, r.paths), (Verdict::Verified, 2));
     let c = Term::var("c", Sort::Bool);
     // Inside `then`: one path, under `c`.
@@ -140,15 +140,7 @@ fn recording_observer_on_a_plan() {
     fs.insert("plan.lisp", text);
     let out = Compiler::new().compile(&fs, "plan.lisp", &CompileOptions { root: None, set: vec![] });
     let prog = out.program.expect("compiles");
-    let mut rec = RecordingObserver::new();
-    let mut solver = seecer::solver::default_solver(&CancelToken::new());
-    let r = engine::run_observed(
-        &prog,
-        Options::default().merge(engine::MergeMode::Off),
-        &CancelToken::new(),
-        &mut solver,
-        Some(&mut rec),
-    );
+    let (r, rec) = record_unmerged(&prog, Options::default());
     assert_eq!(r.verdict, Verdict::Verified);
     let file = prog.files.iter().position(|f| f == "plan.lisp").unwrap() as u32;
     let cov = finish(rec);
@@ -178,15 +170,7 @@ fn recording_observer_keeps_a_bounded_number_of_conditions() {
     }
     text.push_str("x := 1;\n");
     let prog = seecer::ipvl::parse("m.ipvl", &text).unwrap();
-    let mut rec = RecordingObserver::new();
-    let mut solver = seecer::solver::default_solver(&CancelToken::new());
-    let r = engine::run_observed(
-        &prog,
-        Options::default().merge(engine::MergeMode::Off),
-        &CancelToken::new(),
-        &mut solver,
-        Some(&mut rec),
-    );
+    let (r, rec) = record_unmerged(&prog, Options::default());
     assert_eq!(r.verdict, Verdict::Verified);
     let last = prog.top.last().unwrap().loc;
     let cov = finish(rec);
@@ -207,15 +191,7 @@ fn recording_observer_is_independent_of_the_search_order() {
     }
     let prog = seecer::ipvl::parse("o.ipvl", &text).unwrap();
     let record = |s: Strategy| {
-        let mut rec = RecordingObserver::new();
-        let mut solver = seecer::solver::default_solver(&CancelToken::new());
-        let r = engine::run_observed(
-            &prog,
-            Options::default().merge(engine::MergeMode::Off).strategy(s),
-            &CancelToken::new(),
-            &mut solver,
-            Some(&mut rec),
-        );
+        let (r, rec) = record_unmerged(&prog, Options::default().strategy(s));
         assert_eq!(r.paths, 16);
         let mut v: Vec<_> = finish(rec)
             .spans
