@@ -22,7 +22,11 @@ fn run(plan: &str, sets: &[String], mode: ParMode) -> engine::RunResult {
     let out =
         seecer::loader::compile(&mut Compiler::new(), &seecer::loader::DiskSource, plan, &Options { root: None, set });
     let prog = out.program.unwrap_or_else(|| panic!("{plan}: {:?}", out.diagnostics));
-    engine::run(&prog, engine::Options::default().par(mode).trace(Some("perform".into())), &CancelToken::new())
+    // One worker: with sleep sets the path count depends on how workers interleave (a sleeping
+    // task whose step runs in another worker counts as conflicting), and the comparisons of
+    // path counts below must not.
+    let opts = engine::Options::default().par(mode).trace(Some("perform".into())).jobs(1);
+    engine::run(&prog, opts, &CancelToken::new())
 }
 
 #[test]
