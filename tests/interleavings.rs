@@ -14,8 +14,10 @@ fn compile(text: &str) -> seecer::ipvl::Program {
     common::plan::compile_text("interleavings", text).unwrap_or_else(|e| panic!("{text}: {e}"))
 }
 
+/// One worker: with sleep sets the path count may depend on how workers interleave (a sleeping
+/// task whose step runs in another worker counts as conflicting); the counts below must not.
 fn run(text: &str, mode: ParMode) -> engine::RunResult {
-    engine::run(&compile(text), engine::Options::default().par(mode), &CancelToken::new())
+    engine::run(&compile(text), engine::Options::default().par(mode).jobs(1), &CancelToken::new())
 }
 
 #[derive(Clone, Copy, PartialEq)]
@@ -322,13 +324,13 @@ fn check_outcomes(kind: oracle::Kind, bs: &[oracle::Branch]) -> [u64; 4] {
     let only = compile(&oracle::plan(kind, bs, &format!("(assert (or {member}))")));
     let mut paths = [0u64; 4];
     for (m, mode) in modes.iter().enumerate() {
-        let r = engine::run(&prog, engine::Options::default().par(*mode), &CancelToken::new());
+        let r = engine::run(&prog, engine::Options::default().par(*mode).jobs(1), &CancelToken::new());
         let reached: BTreeSet<String> = r.violations.iter().map(|v| v.message.clone()).collect();
         let want: BTreeSet<String> = (0..quoted.len()).map(|i| format!("o{i}")).collect();
         assert_eq!(reached, want, "{mode:?}: the outcomes reached: {p}\n{:?}", r.violations);
         assert!(r.reason.is_none(), "{mode:?}: complete: {p}");
         // No other outcome, and the paths explored.
-        let r = engine::run(&only, engine::Options::default().par(*mode), &CancelToken::new());
+        let r = engine::run(&only, engine::Options::default().par(*mode).jobs(1), &CancelToken::new());
         assert_eq!(r.verdict, Verdict::Verified, "{mode:?}: {p}");
         paths[m] = r.paths;
     }
