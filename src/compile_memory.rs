@@ -2,7 +2,8 @@
 //! engine polls the bound itself once a run starts, but a huge plan can exhaust memory
 //! before that. A watchdog thread polls the resident set (`/proc/self/statm`, microseconds)
 //! every few milliseconds and, past the bound, ends the process with the `unknown` exit code
-//! and a message naming the bound; the compiler has no partial state worth keeping.
+//! and a message naming the bound (with `--json`, also as the JSON object on stdout); the
+//! compiler has no partial state worth keeping.
 
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::Arc;
@@ -18,8 +19,9 @@ pub struct Guard {
     handle: Option<JoinHandle<()>>,
 }
 
-/// A guard for `max_bytes` (none for `u64::MAX`).
-pub fn guard(max_bytes: u64) -> Guard {
+/// A guard for `max_bytes` (none for `u64::MAX`); with `json`, the stop also prints the one
+/// JSON object `--json` promises on stdout.
+pub fn guard(max_bytes: u64, json: bool) -> Guard {
     let stop = Arc::new(AtomicBool::new(false));
     if max_bytes == u64::MAX || seecer::engine::memory::resident_bytes().is_none() {
         return Guard { stop, handle: None };
@@ -30,10 +32,14 @@ pub fn guard(max_bytes: u64) -> Guard {
         .spawn(move || {
             while !s.load(Ordering::Relaxed) {
                 if seecer::engine::memory::resident_bytes().is_some_and(|b| b > max_bytes) {
-                    eprintln!(
-                        "seecer: unknown: max-memory: the process used more than {} MiB while compiling the plan (--max-memory)",
+                    let reason = format!(
+                        "max-memory: the process used more than {} MiB while compiling the plan (--max-memory)",
                         max_bytes >> 20
                     );
+                    eprintln!("seecer: unknown: {reason}");
+                    if json {
+                        println!("{}", seecer::report::no_run_json("unknown", Some(&reason), &[]));
+                    }
                     std::process::exit(UNKNOWN);
                 }
                 std::thread::sleep(Duration::from_millis(5));

@@ -237,13 +237,15 @@ fn whole_file(path: &str, severity: Severity, message: String) -> Diagnostic {
 }
 
 /// Reads a file named on the command line (only a regular file of at most 64 MiB).
-fn read(file: &str) -> Result<String, u8> {
+/// On failure, the diagnostic (already printed to stderr).
+fn read(file: &str) -> Result<String, Diagnostic> {
     use seecer::loader::FileSource;
     match seecer::loader::DiskSource.read(file, None) {
         Ok(t) => Ok(t.to_string()),
         Err(e) => {
-            eprintln!("{}", whole_file(file, Severity::Error, format!("cannot read file: {e}")));
-            Err(3)
+            let d = whole_file(file, Severity::Error, format!("cannot read file: {e}"));
+            eprintln!("{d}");
+            Err(d)
         }
     }
 }
@@ -307,8 +309,8 @@ fn traced_perform(prog: &seecer::ipvl::Program) -> Option<String> {
 
 /// Compiles a plan, reading the files it loads from disk. Prints diagnostics (errors and
 /// warnings) to stderr; `Err(3)` if it does not compile.
-fn compile_plan(p: &PlanArgs, max_memory: u64) -> Result<seecer::ipvl::Program, u8> {
-    let _guard = compile_memory::guard(max_memory);
+fn compile_plan(p: &PlanArgs, max_memory: u64, json: bool) -> Result<seecer::ipvl::Program, u8> {
+    let _guard = compile_memory::guard(max_memory, json);
     use seecer::compile::{Compiler, Options};
     let mut set = Vec::new();
     for s in &p.set {
@@ -316,6 +318,7 @@ fn compile_plan(p: &PlanArgs, max_memory: u64) -> Result<seecer::ipvl::Program, 
             Ok(nv) => set.push(nv),
             Err(m) => {
                 eprintln!("seecer: error: --set `{s}`: {m}");
+                json_error(json, &[whole_file(&p.plan, Severity::Error, format!("--set `{s}`: {m}"))]);
                 return Err(3);
             }
         }
@@ -326,13 +329,23 @@ fn compile_plan(p: &PlanArgs, max_memory: u64) -> Result<seecer::ipvl::Program, 
     for d in &out.diagnostics {
         eprintln!("{d}");
     }
+    if out.program.is_none() {
+        json_error(json, &out.diagnostics);
+    }
     out.program.ok_or(3)
+}
+
+/// With `--json`, the one object on stdout when there is no run to report (exit 3).
+fn json_error(json: bool, diagnostics: &[Diagnostic]) {
+    if json {
+        println!("{}", seecer::report::no_run_json("error", None, diagnostics));
+    }
 }
 
 fn cmd_compile(p: &PlanArgs, out: Option<&str>, max_memory: u64) -> u8 {
     // Printing a huge program takes memory too.
-    let _guard = compile_memory::guard(max_memory);
-    let prog = match compile_plan(p, u64::MAX) {
+    let _guard = compile_memory::guard(max_memory, false);
+    let prog = match compile_plan(p, u64::MAX, false) {
         Ok(prog) => prog,
         Err(c) => return c,
     };
@@ -350,7 +363,7 @@ fn cmd_compile(p: &PlanArgs, out: Option<&str>, max_memory: u64) -> u8 {
 }
 
 fn cmd_verify(p: &PlanArgs, args: &RunArgs) -> u8 {
-    let prog = match compile_plan(p, args.max_memory.saturating_mul(1 << 20)) {
+    let prog = match compile_plan(p, args.max_memory.saturating_mul(1 << 20), args.json) {
         Ok(prog) => prog,
         Err(c) => return c,
     };
@@ -363,14 +376,18 @@ fn cmd_verify(p: &PlanArgs, args: &RunArgs) -> u8 {
 fn cmd_run(file: &str, args: &RunArgs) -> u8 {
     let text = match read(file) {
         Ok(t) => t,
-        Err(c) => return c,
+        Err(d) => {
+            json_error(args.json, &[d]);
+            return 3;
+        }
     };
     let prog = match seecer::ipvl::parse(file, &text) {
         Ok(p) => p,
         Err(ds) => {
-            for d in ds {
+            for d in &ds {
                 eprintln!("{d}");
             }
+            json_error(args.json, &ds);
             return 3;
         }
     };
@@ -383,6 +400,7 @@ fn verify(prog: &seecer::ipvl::Program, args: &RunArgs, plan: &str) -> u8 {
         Ok(o) => o.trace(traced_perform(prog)),
         Err(m) => {
             eprintln!("seecer: error: {m}");
+            json_error(args.json, &[whole_file(plan, Severity::Error, m)]);
             return 3;
         }
     };
@@ -439,7 +457,7 @@ fn cmd_household_table(timeout: f64) -> u8 {
                     set: vec![format!("objects={n}"), format!("retries={r}"), format!("max-failures={r}")],
                     root: None,
                 };
-                let prog = match compile_plan(&p, u64::MAX) {
+                let prog = match compile_plan(&p, u64::MAX, false) {
                     Ok(prog) => prog,
                     Err(c) => return c,
                 };
@@ -514,7 +532,7 @@ fn cmd_table(t: &TableArgs) -> u8 {
                     set: vec![format!("world-size={n}"), format!("pit-count={k}")],
                     root: None,
                 };
-                let prog = match compile_plan(&p, u64::MAX) {
+                let prog = match compile_plan(&p, u64::MAX, false) {
                     Ok(prog) => prog,
                     Err(c) => return c,
                 };
@@ -618,7 +636,7 @@ fn cmd_ablation(t: &TableArgs, sizes: &[u32]) -> u8 {
                     set: vec![format!("world-size={n}"), format!("pit-count={k}")],
                     root: None,
                 };
-                let prog = match compile_plan(&p, u64::MAX) {
+                let prog = match compile_plan(&p, u64::MAX, false) {
                     Ok(prog) => prog,
                     Err(c) => return c,
                 };

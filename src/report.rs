@@ -142,6 +142,34 @@ pub fn violation_json(prog: &Program, v: &Violation, p: &dyn Presenter) -> Value
     })
 }
 
+/// The one JSON object `--json` prints when there is no run to report: the plan does not
+/// compile, a setting is invalid (`verdict: "error"`, exit 3), or compiling stopped at
+/// `--max-memory` (`verdict: "unknown"` with its reason, exit 2). `--json` promises one object
+/// on stdout whatever happens; the diagnostics also go to stderr as text.
+pub fn no_run_json(verdict: &str, reason: Option<&str>, diagnostics: &[crate::diag::Diagnostic]) -> Value {
+    let mut o = Map::new();
+    o.insert("verdict".into(), json!(verdict));
+    o.insert("paths".into(), json!(0));
+    if let Some(r) = reason {
+        o.insert("reason".into(), json!(r));
+    }
+    o.insert("violations".into(), json!([]));
+    let ds: Vec<Value> = diagnostics
+        .iter()
+        .map(|d| {
+            json!({
+                "file": d.file.as_str(),
+                "line": d.line,
+                "col": d.col,
+                "severity": d.severity.as_str(),
+                "message": d.message,
+            })
+        })
+        .collect();
+    o.insert("diagnostics".into(), Value::Array(ds));
+    Value::Object(o)
+}
+
 /// The one JSON object `--json` prints, with the generic presenter.
 pub fn to_json(prog: &Program, r: &RunResult) -> Value {
     to_json_with(prog, r, &Generic::default())

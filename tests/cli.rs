@@ -172,6 +172,50 @@ fn bad_input_is_one_error_line_and_exit_3() {
     assert_eq!(seecer(&["run", "examples/ipvl/listing3.ipvl", "--jobs", "64"]).status.code(), Some(0));
 }
 
+/// `--json` prints exactly one JSON object on stdout also when nothing runs: a file that
+/// cannot be read or does not parse or compile, an invalid setting (`verdict: "error"`, exit 3,
+/// with the diagnostics the text mode prints), compiling past `--max-memory` (`unknown`, exit 2).
+#[test]
+fn json_is_one_object_when_nothing_runs() {
+    let ipvl = write_temp("bad-json.ipvl", "x := 1 +;\n");
+    let plan = write_temp("bad-json.lisp", "(defun f (x)\n  (+ x 1)\n(assert (f 1))\n");
+    let constant = write_temp("const-json.lisp", "(assert (let ((t 1)) t))\n");
+    let good = write_temp("good-json.lisp", "(assert (= 1 1))\n");
+    let wide = write_temp("wide-json.lisp", &format!("(assert (= (+ {}) 1))\n", vec!["1"; 400_000].join(" ")));
+    let cases: Vec<(Vec<&str>, i32, &str, Option<(&str, u64, u64)>)> = vec![
+        (vec!["run", &ipvl], 3, "error", Some(("expected an operand", 1, 9))),
+        (vec!["run", "/no/such/file.ipvl"], 3, "error", Some(("cannot read", 1, 1))),
+        (vec!["verify", &plan], 3, "error", Some(("unclosed", 1, 1))),
+        (vec!["verify", &constant], 3, "error", Some(("constant", 1, 15))),
+        (vec!["verify", &good, "--set", "nonsense"], 3, "error", Some(("--set", 1, 1))),
+        (vec!["verify", &good, "--timeout", "0"], 3, "error", Some(("--timeout", 1, 1))),
+        (vec!["verify", &wide, "--max-memory", "40"], 2, "unknown", None),
+    ];
+    for (mut args, code, verdict, diag) in cases {
+        args.push("--json");
+        let out = seecer(&args);
+        assert_eq!(out.status.code(), Some(code), "{args:?}: {}", String::from_utf8_lossy(&out.stderr));
+        let stdout = String::from_utf8_lossy(&out.stdout);
+        assert_eq!(stdout.trim().lines().count(), 1, "{args:?}: one object: {stdout}");
+        let j = json_of(&out);
+        assert_eq!(j["verdict"], verdict, "{args:?}: {j}");
+        assert_eq!(j["paths"], 0);
+        assert_eq!(j["violations"].as_array().map(Vec::len), Some(0));
+        match diag {
+            Some((what, line, col)) => {
+                let d = &j["diagnostics"][0];
+                assert_eq!(d["severity"], "error", "{args:?}: {j}");
+                assert!(d["message"].as_str().unwrap_or("").contains(what), "{args:?}: {j}");
+                assert_eq!((d["line"].as_u64(), d["col"].as_u64()), (Some(line), Some(col)), "{args:?}: {j}");
+                // The text on stderr is the same diagnostic.
+                let err = String::from_utf8_lossy(&out.stderr);
+                assert!(err.contains(d["message"].as_str().unwrap_or("?")), "{args:?}: {err}");
+            }
+            None => assert!(j["reason"].as_str().unwrap_or("").contains("max-memory"), "{j}"),
+        }
+    }
+}
+
 #[test]
 fn no_progress_line_when_piped() {
     let f = write_temp("quick.ipvl", "sym a int;\nc := a > 0;\nassert c;\n");
