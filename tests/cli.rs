@@ -182,7 +182,9 @@ fn json_is_one_object_when_nothing_runs() {
     let constant = write_temp("const-json.lisp", "(assert (let ((t 1)) t))\n");
     let good = write_temp("good-json.lisp", "(assert (= 1 1))\n");
     let wide = write_temp("wide-json.lisp", &format!("(assert (= (+ {}) 1))\n", vec!["1"; 400_000].join(" ")));
-    let cases: Vec<(Vec<&str>, i32, &str, Option<(&str, u64, u64)>)> = vec![
+    // (arguments, exit code, verdict, the first diagnostic's message part, line and column)
+    type Case<'a> = (Vec<&'a str>, i32, &'a str, Option<(&'a str, u64, u64)>);
+    let cases: Vec<Case> = vec![
         (vec!["run", &ipvl], 3, "error", Some(("expected an operand", 1, 9))),
         (vec!["run", "/no/such/file.ipvl"], 3, "error", Some(("cannot read", 1, 1))),
         (vec!["verify", &plan], 3, "error", Some(("unclosed", 1, 1))),
