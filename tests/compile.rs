@@ -814,6 +814,38 @@ fn binding_a_constant_is_an_error_in_every_binder() {
     );
 }
 
+/// A used package's external symbols, with one colon or two, are the plan's own: every name of
+/// SBCL's `COMMON-LISP` and of the real CRAM's `CRAM-LANGUAGE` and `CRAM-DESIGNATORS` export
+/// lists (`src/compile/externals.txt`) reads, and the operators seecer models work with the
+/// prefix.
+#[test]
+fn external_symbols_of_used_packages_are_the_plans() {
+    let list = include_str!("../src/compile/externals.txt");
+    let mut quoted = String::from("(print (list");
+    for (pkg, name) in list.lines().filter(|l| !l.starts_with('#')).filter_map(|l| l.split_once(' ')) {
+        // Names the reader needs escaped (`|`, `(`…) are not in the lists; `'pkg:name` is data.
+        quoted.push_str(&format!(" '{}:{}", pkg.to_lowercase(), name.to_lowercase()));
+    }
+    quoted.push_str("))");
+    let out = compile(&quoted);
+    assert!(
+        out.program.is_some(),
+        "{:?}",
+        out.diagnostics.iter().filter(|d| d.severity == Severity::Error).take(5).collect::<Vec<_>>()
+    );
+    for text in [
+        "(cpl:top-level (cpl:par (print 1) (print 2)))",
+        "(assert (cl:= (cl:car (cl:list 1 2)) 1))",
+        "(print (cpl:with-failure-handling ((cpl:plan-failure (e) (declare (ignore e)) (cpl:return 1))) (cpl:fail \"x\")))",
+        "(print (desig:desig-prop-value (desig:an object (type cup)) :type))",
+        "(assert (eq 'cpl::par 'par))",
+        "(assert (eq 'cl::car 'car))",
+    ] {
+        let out = compile(text);
+        assert!(out.program.is_some(), "{text}: {:?}", out.diagnostics);
+    }
+}
+
 /// A symbol of another package than the plan's is another symbol (identity, printed name),
 /// which seecer does not model: an error wherever it stands for data or a variable, never the
 /// plan's symbol of the same name (`'cpl::helper` is not `'helper` in SBCL). SBCL must agree
@@ -833,6 +865,13 @@ fn symbols_of_other_packages_are_errors() {
         ("(print cpl::*v*)", "`cpl::*v*` is a symbol of `cpl`"),
         ("(print (case 'a (cpl::a 1) (t 2)))", "`cpl::a` is a symbol of `cpl`"),
         ("(print (eq '#:x 'x))", "uninterned symbols"),
+        // `pkg:name` with `name` not external in `pkg` does not read at all, in any position.
+        ("(print (cpl:helper))", "`helper` is not an external symbol of `cpl`"),
+        ("(defun cpl:helper () 1)", "`helper` is not an external symbol of `cpl`"),
+        ("(print (eq 'cl:foo 'foo))", "`foo` is not an external symbol of `cl`"),
+        ("(print (list 'desig:zz))", "`zz` is not an external symbol of `desig`"),
+        ("(let ((cl:x 1)) (print x))", "`x` is not an external symbol of `cl`"),
+        ("(print (funcall #'cram-language:helper))", "`helper` is not an external symbol of `cram-language`"),
     ];
     let mut sbcl = String::from("(in-package :seecer-user)\n");
     for (text, msg) in cases {
@@ -852,6 +891,10 @@ fn symbols_of_other_packages_are_errors() {
                 .replace("cl-user::", "")
                 .replace("foo::", "")
                 .replace("foo:", "")
+                .replace("cram-language:", "")
+                .replace("cpl:", "")
+                .replace("desig:", "")
+                .replace("cl:", "")
                 .replace("#:", "")
         ));
     }

@@ -150,7 +150,8 @@ pub fn unmodelled(s: &Symbol) -> bool {
             || OTHER_CONSTANTS.binary_search(&s.name.as_str()).is_ok())
 }
 
-/// Every evaluated mention in `f` of an unmodelled Common Lisp variable or constant: its
+/// Every evaluated mention in `f` of an unmodelled Common Lisp variable or constant, and every
+/// `pkg:name` anywhere in `f` that Lisp does not read (`name` not external in `pkg`): its
 /// range and the error. Quoted data (`'x`, `(quote x)`, a backquote outside its commas) is
 /// skipped. The walk uses an explicit stack (no recursion on the input's depth).
 pub fn errors(f: &Form) -> Vec<(TextRange, String)> {
@@ -177,6 +178,12 @@ pub fn errors(f: &Form) -> Vec<(TextRange, String)> {
             _ => {
                 if let Some(s) = g.as_symbol().filter(|s| !quoted && unmodelled(s)) {
                     out.push((g.range(), format!("`{}` is not in the verifiable subset yet", s.name.to_lowercase())));
+                }
+                // `pkg:name` of a name not external in `pkg` does not read, wherever it is.
+                if let Some(m) =
+                    g.as_symbol().filter(|s| !s.internal).and_then(|s| super::packages::plan_symbol(&s).err())
+                {
+                    out.push((g.range(), m));
                 }
             }
         }
