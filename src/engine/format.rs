@@ -530,6 +530,33 @@ impl Formatter {
                     }
                 }
                 Dir::Iter { rest, sub, body } => {
+                    // An empty body takes its control string from the arguments (CLHS 22.3.7.4).
+                    let taken;
+                    let body: &[Dir] = if body.is_empty() {
+                        let v = args.next("~{")?;
+                        let control = match v {
+                            Value::Scalar(t) => match t.as_const() {
+                                Some(crate::term::Const::Str(c)) => c.clone(),
+                                Some(_) => {
+                                    return Err(FormatError::Error(format!(
+                                        "format: `~{{~}}` needs a control string, got {}",
+                                        v.type_name()
+                                    )))
+                                }
+                                None => return unsupported("a `~{~}` whose control string is symbolic"),
+                            },
+                            _ => {
+                                return Err(FormatError::Error(format!(
+                                    "format: `~{{~}}` needs a control string, got {}",
+                                    v.type_name()
+                                )))
+                            }
+                        };
+                        taken = parse(&control)?;
+                        &taken
+                    } else {
+                        body
+                    };
                     let items: &[Value] = if *rest {
                         let r = &args.items[args.pos.min(args.items.len())..];
                         args.pos = args.items.len();
