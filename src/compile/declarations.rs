@@ -16,17 +16,98 @@ use crate::syntax::ast::head_name;
 use crate::syntax::{Form, FormKind, SyntaxKind, TextRange};
 use rustc_hash::FxHashSet;
 
+/// Where a `declare` form may stand: among the first forms of a body that allows declarations
+/// (after a docstring where one is allowed). Anywhere else Lisp evaluates it, and SBCL says
+/// "There is no function named DECLARE" (undefined behaviour): a compile error here, where
+/// ignoring it would verify a plan SBCL does not run. Decided on the syntax tree: `d`'s list
+/// and that list's place in its parents.
+pub fn misplaced_declare(d: &Form) -> bool {
+    let Some(parent) = parent_list(d) else { return true };
+    let items = parent.items();
+    let Some(k) = items.iter().position(|i| i.range() == d.range()) else { return true };
+    // (body start, docstring allowed) for the body `parent` is, if it is one.
+    let body = match head_name(&parent).as_deref() {
+        Some(
+            "DEFUN"
+            | "DEFMACRO"
+            | "DEF-CRAM-FUNCTION"
+            | "DEF-TOP-LEVEL-CRAM-FUNCTION"
+            | "DEF-PLAN"
+            | "DEF-TOP-LEVEL-PLAN",
+        ) => Some((3, true)),
+        Some("LAMBDA") => Some((2, true)),
+        Some(
+            "LET"
+            | "LET*"
+            | "DOLIST"
+            | "DOTIMES"
+            | "FLET"
+            | "LABELS"
+            | "MACROLET"
+            | "SYMBOL-MACROLET"
+            | "PROG"
+            | "PROG*"
+            | "WITH-RETRY-COUNTERS",
+        ) => Some((2, false)),
+        Some("MULTIPLE-VALUE-BIND" | "DESTRUCTURING-BIND" | "DO" | "DO*") => Some((3, false)),
+        Some("LOCALLY") => Some((1, false)),
+        _ => None,
+    };
+    // A local function definition `(name (params) body…)` in `flet`/`labels`/`macrolet`, or a
+    // handler clause `(type (var) body…)` of `handler-case` or `with-failure-handling`.
+    let body = body.or_else(|| {
+        let up = parent_list(&parent)?;
+        let up_head = head_name(&up);
+        let clause_of = |outer: &Form, heads: &[&str]| {
+            head_name(outer).is_some_and(|h| heads.contains(&h.as_str()))
+                && outer.items().get(1).is_some_and(|b| b.range() == up.range())
+        };
+        if let Some(outer) = parent_list(&up) {
+            if clause_of(&outer, &["FLET", "LABELS", "MACROLET"]) {
+                return Some((2, true));
+            }
+            if clause_of(&outer, &["WITH-FAILURE-HANDLING"]) {
+                return Some((2, false));
+            }
+        }
+        (up_head.as_deref() == Some("HANDLER-CASE")).then_some((2, false))
+    });
+    let Some((start, doc)) = body else { return true };
+    if k < start {
+        return true;
+    }
+    let mut doc_seen = false;
+    items[start..k].iter().any(|i| {
+        let is_doc = doc && !doc_seen && matches!(i.kind(), FormKind::Str(_));
+        doc_seen |= is_doc;
+        !(is_doc || head_name(i).as_deref() == Some("DECLARE"))
+    })
+}
+
+/// The list form directly containing `f`, if any.
+fn parent_list(f: &Form) -> Option<Form> {
+    let p = f.syntax().parent()?;
+    let form = Form(rowan::NodeOrToken::Node(p));
+    form.is_list().then_some(form)
+}
+
 /// The variables a top-level `declaim`/`proclaim` form proclaims special.
 pub fn proclaimed_specials(f: &Form) -> Vec<String> {
     let specs: Vec<Form> = match head_name(f).as_deref() {
         Some("DECLAIM") => f.items().into_iter().skip(1).collect(),
         // `(proclaim '(special x))`: the argument is quoted data.
+        // `(proclaim '(special x))` or `(proclaim (quote (special x)))`: quoted data.
         Some("PROCLAIM") => f
             .items()
             .into_iter()
             .skip(1)
-            .filter(|a| matches!(a.kind(), FormKind::Prefixed(SyntaxKind::QUOTE)))
-            .filter_map(|a| a.items().into_iter().next())
+            .filter_map(|a| match a.kind() {
+                FormKind::Prefixed(SyntaxKind::QUOTE) => a.items().into_iter().next(),
+                FormKind::List if head_name(&a).as_deref() == Some("QUOTE") && a.items().len() == 2 => {
+                    a.items().into_iter().nth(1)
+                }
+                _ => None,
+            })
             .collect(),
         _ => return Vec::new(),
     };

@@ -32,7 +32,7 @@ use crate::syntax::ast::{AstForm, DefGlobal, Defun, GlobalKind, Load};
 use crate::syntax::{self, Form, SyntaxKind};
 pub(crate) use lower::FormSpan;
 use lower::{lambda_list, Frag, Lower};
-use rustc_hash::{FxHashMap, FxHasher};
+use rustc_hash::{FxHashMap, FxHashSet, FxHasher};
 use std::collections::BTreeMap;
 use std::hash::{Hash, Hasher};
 use std::path::Path;
@@ -498,7 +498,11 @@ impl Assembly {
         self.diags.push(d);
     }
 
-    fn output(self, program: Option<Program>, compiled: usize, reused: usize) -> Output {
+    fn output(mut self, program: Option<Program>, compiled: usize, reused: usize) -> Output {
+        // Two checks may find the same fault (a symbol that does not read is an error in the
+        // form walk and where the symbol is compiled): say it once.
+        let mut seen = FxHashSet::default();
+        self.diags.retain(|d| seen.insert((d.file.clone(), d.range, d.message.clone())));
         Output {
             program,
             diagnostics: self.diags,

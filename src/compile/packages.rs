@@ -44,6 +44,14 @@ fn externals() -> &'static FxHashSet<(&'static str, &'static str)> {
 /// `Ok` if `s` is the plan's own symbol of its name (always, without a package prefix);
 /// otherwise why not, for the error at the symbol.
 pub fn plan_symbol(s: &Symbol) -> Result<(), String> {
+    // `\:x` and `|:x|` are symbols named ":X" of the plan's package, not keywords; seecer's
+    // values spell keywords with their colon, so it would take them for `:x`.
+    if !s.keyword && s.name.starts_with(':') {
+        return Err(format!(
+            "the symbol `|{}|` (its name begins with a colon; it is not the keyword) is not in the verifiable subset yet",
+            s.name
+        ));
+    }
     let Some(p) = s.package.as_deref() else { return Ok(()) };
     if p == "SEECER-USER" {
         return Ok(());

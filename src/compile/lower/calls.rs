@@ -32,7 +32,7 @@ impl Lower<'_> {
                 return self.err(&at, m);
             }
             self.counter += 1;
-            let ipvl = format!("{}__{}_{}", self.fn_name, names::mangle(&name.name), self.counter);
+            let ipvl = names::lifted(&self.fn_name, &name.name, self.counter);
             let sig = ll.signature(ipvl.clone());
             pending.push((name.name.clone(), sig, ll, it[2..].to_vec(), d.clone()));
         }

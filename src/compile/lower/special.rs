@@ -97,7 +97,15 @@ const SPECIAL_FORMS: &[(&str, Handler)] = &[
         let v = me.expr(&x)?;
         me.the_check(v, &ty)
     }),
-    ("DECLARE", |_, _, _, _| Ok(Val::nil())),
+    ("DECLARE", |me, f, _, _| {
+        if crate::compile::declarations::misplaced_declare(f) {
+            return me.err(
+                f,
+                "misplaced `declare`: declarations may only begin a body (of `defun`, `let`, `flet`, `dolist`, …); here Lisp would call an undefined function DECLARE",
+            );
+        }
+        Ok(Val::nil())
+    }),
     ("LAMBDA", |me, f, _, _| me.err(f, "lambda expressions are not in the verifiable subset yet")),
     ("FUNCTION", |me, f, _, _| me.err(f, "lambda expressions are not in the verifiable subset yet")),
 ];
