@@ -144,3 +144,79 @@ fn cleanups_that_ran_or_belong_to_the_spawner_are_no_problem() {
         }
     }
 }
+
+/// Checks that `body` (a plan leaving a log in `*log*`) reaches exactly the logs `want` in
+/// every interleaving mode: one assertion per log that fails where it is reached, and one
+/// that no other is.
+fn reaches_exactly(body: &str, want: &[&str]) {
+    let mut tail: String =
+        want.iter().enumerate().map(|(i, w)| format!("(assert (not (equal *log* '{w})) () \"o{i}\") ")).collect();
+    let member = want.iter().map(|w| format!("(equal *log* '{w})")).collect::<Vec<_>>().join(" ");
+    tail.push_str(&format!("(assert (or {member}) () \"other\")"));
+    let text = format!("{body} {tail}");
+    for mode in [ParMode::All, ParMode::Sleep, ParMode::Matching, ParMode::Unreduced] {
+        let r = run(&text, mode);
+        let got: std::collections::BTreeSet<String> = r.violations.iter().map(|v| v.message.clone()).collect();
+        let expected: std::collections::BTreeSet<String> = (0..want.len()).map(|i| format!("o{i}")).collect();
+        assert_eq!(got, expected, "{mode:?} {text}: {:?}", r.violations);
+    }
+}
+
+#[test]
+fn a_throw_to_the_spawners_catch_is_taken_by_its_handler_when_it_resumes() {
+    // A nested form's branch throws to a `catch` in its spawner: the uncaught-throw error
+    // ends the nested form, and the spawner's handler takes it when the spawner runs again;
+    // the sibling's `perform :c` may come between (the logs are those of hunt2's thread
+    // oracle, `par-prelude.lisp` with HUNT2_JOIN_DECIDE=1, over every schedule).
+    let plan = |inner: &str| {
+        format!(
+            "(defvar *log* nil) (defun perform (x) (push x *log*) x)
+             (top-level
+               (par (progn (with-failure-handling ((error (e) (push :err *log*) (return :e)))
+                             (catch 'out ({inner} (progn (perform :a) (throw 'out :t)) (perform :b))))
+                           (push :after *log*))
+                    (perform :c)))"
+        )
+    };
+    reaches_exactly(
+        &plan("par"),
+        &[
+            "(:after :err :a :b :c)",
+            "(:after :err :a :c :b)",
+            "(:after :err :a :c)",
+            "(:after :err :c :a :b)",
+            "(:after :err :c :a)",
+            "(:c :after :err :a :b)",
+            "(:c :after :err :a)",
+        ],
+    );
+    reaches_exactly(
+        &plan("pursue"),
+        &[
+            "(:after :b :c)",
+            "(:after :c :b)",
+            "(:after :err :a :c)",
+            "(:after :err :c :a)",
+            "(:c :after :b)",
+            "(:c :after :err :a)",
+        ],
+    );
+}
+
+#[test]
+fn a_joined_value_sees_a_write_made_before_its_spawner_resumes() {
+    // The nested form returns the list `*l*`; the sibling may change its car after the form
+    // completed and before the spawner runs again: the value the join delivers is that list,
+    // so it sees the change (and `(eq v *l*)` holds).
+    let text = "(defvar *l* (list 1 2)) (defvar *done* nil) (defvar *late* nil) (defun perform (x) x)
+        (top-level
+          (par (let ((v (par (progn (perform :a) *l*) (progn (perform :b) (setf *done* t)))))
+                 (assert (and (eq v *l*) (eql (car v) (car *l*))) () \"same cell\")
+                 (assert (not (and *late* (eql (car v) 9))) () \"written late\"))
+               (progn (perform :c) (setf *late* *done*) (setf (car *l*) 9))))";
+    for mode in MODES {
+        let r = run(text, mode);
+        assert!(r.violations.iter().all(|v| v.message == "written late"), "{mode:?}: {:?}", r.violations);
+        assert_eq!(r.verdict == Verdict::Violated, mode != ParMode::One, "{mode:?}");
+    }
+}

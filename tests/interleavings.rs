@@ -376,6 +376,7 @@ fn a_nested_forms_completion_is_not_reordered_away() {
             kind: oracle::Kind::Par,
             branches: vec![Leaf(vec![vec![]]), Leaf(vec![vec![Log(2)], vec![Copy(0, 1)], vec![Incr(1), Incr(2)]])],
             post: vec![Set(1, 2)],
+            handled: false,
         },
     ];
     check_outcomes(oracle::Kind::TryAll, &bs);
@@ -399,5 +400,95 @@ fn disjoint_branches_give_one_interleaving() {
         shared[1] = leaf(0, sizes[1]);
         let r = run(&oracle::plan(oracle::Kind::Par, &shared, "out"), ParMode::Sleep);
         assert!(r.paths > 1, "{shared:?}");
+    }
+}
+
+/// The hunt2 report's p021 (§4): the real CRAM ran `:c` after the nested `par` completed
+/// and before its spawner's `(push :after …)`; the spawner is a task of its own at its join,
+/// so every mode but textual order finds that order.
+#[test]
+fn a_sibling_may_run_between_a_nested_forms_end_and_its_spawner() {
+    let p = "(defvar *log* nil) (defun perform (x) (push x *log*) x)
+             (top-level (par (progn (par (perform :a) (perform :b)) (push :after *log*)) (perform :c)))
+             (assert (not (and (eq (first *log*) :after) (eq (second *log*) :c))) () \"c between join and continuation\")";
+    for mode in [ParMode::All, ParMode::Sleep, ParMode::Matching, ParMode::Unreduced] {
+        let r = run(p, mode);
+        assert_eq!(r.verdict, Verdict::Violated, "{mode:?}");
+        assert!(r.violations.iter().all(|v| v.message == "c between join and continuation"), "{mode:?}");
+    }
+    assert_eq!(run(p, ParMode::One).verdict, Verdict::Verified);
+    // Without the assertion: the spawner's resumed step makes 168 schedules (126 when it went
+    // on within the step that completed the nested form).
+    let ok = &p[..p.find("(assert").unwrap_or(p.len())];
+    assert_eq!(run(ok, ParMode::Unreduced).paths, 168);
+}
+
+/// The class of nested forms against the brute-force enumeration (whose spawner is a task of
+/// its own at its join): every kind as the inner and the outer form, a sibling of the spawner
+/// with 0, 1 or 2 `perform`s, an inner branch that fails (re-raised in the resumed spawner,
+/// or taken by a handler there), `pursue`/`try-all` completions that evaporate siblings, two
+/// levels of nesting.
+#[test]
+fn nested_forms_reach_exactly_the_outcomes_of_every_schedule() {
+    use oracle::{Branch, Kind::*, Op::*};
+    // A branch that performs, then logs `x` (so the log shows the order of the steps).
+    let leaf = |x: i64| Branch::Leaf(vec![vec![], vec![Log(x)]]);
+    let nested = |kind, branches, post, handled| Branch::Nested { pre: vec![], kind, branches, post, handled };
+    let sibling = |steps: usize| Branch::Leaf((0..=steps).map(|_| vec![Log(1)]).collect());
+    let mut cases = Vec::new();
+    for outer in [Par, Pursue, TryAll] {
+        for inner in [Par, Pursue, TryAll] {
+            cases.push((
+                outer,
+                vec![nested(inner, vec![leaf(10), leaf(11)], vec![Log(0)], false), leaf(1)],
+                outer == Par,
+            ));
+        }
+    }
+    for steps in 0..3 {
+        cases.push((Par, vec![nested(Par, vec![leaf(10), leaf(11)], vec![Log(0)], false), sibling(steps)], true));
+    }
+    // `(when (= *g0* 0) (fail …))` after the perform: the inner branch fails.
+    let failing = Branch::Leaf(vec![vec![], vec![Log(10), FailIf(0, 0)]]);
+    for inner in [Par, Pursue, TryAll] {
+        for handled in [false, true] {
+            let bs = vec![nested(inner, vec![failing.clone(), leaf(11)], vec![Log(0)], handled), sibling(1)];
+            // The spawner goes on to `post` if the failure is handled or the other branch
+            // wins (`pursue`, `try-all`); the sibling's first step logs without ending it.
+            let between = handled || inner != Par;
+            cases.push((Par, bs.clone(), between));
+            cases.push((Pursue, bs, between));
+        }
+    }
+    // Both branches of a `try-all` fail: the composite failure, handled or not.
+    let failing2 = Branch::Leaf(vec![vec![], vec![Log(11), FailIf(0, 0)]]);
+    for handled in [false, true] {
+        cases.push((
+            Par,
+            vec![nested(TryAll, vec![failing.clone(), failing2.clone()], vec![Log(0)], handled), leaf(1)],
+            handled,
+        ));
+    }
+    // Two levels, the inner spawner's step and the outer one's both resumed.
+    for (k1, k2) in [(Par, Par), (TryAll, Pursue), (Pursue, TryAll)] {
+        let deep = nested(k2, vec![leaf(20), leaf(21)], vec![Log(2)], false);
+        cases.push((Par, vec![nested(k1, vec![deep, leaf(11)], vec![Log(0)], false), leaf(1)], true));
+    }
+    for (kind, bs, between) in &cases {
+        let (_, outs) = oracle::outcomes(*kind, bs);
+        check_outcomes(*kind, bs);
+        // The oracle itself lets the sibling (`1`) log between the nested form's end and the
+        // spawner's `post` (`0`) where the spawner goes on to it and the outer form waits.
+        assert_eq!(outs.iter().any(|o| o.2.starts_with(&[0, 1])), *between, "{kind:?} {bs:?}");
+    }
+}
+
+/// Random programs with two levels of nested forms (smaller leaves: the schedules multiply).
+/// (Run locally also over 150 seeds, 0..150, and 300 programs with one level, 100..400.)
+#[test]
+fn two_levels_of_nesting_reach_exactly_the_outcomes_of_every_schedule() {
+    for seed in 0..8u64 {
+        let (kind, bs) = oracle::Gen::new(seed).program_at(2);
+        check_outcomes(kind, &bs);
     }
 }

@@ -152,6 +152,10 @@ pub fn write_car(st: &mut State, cell: Cell, v: &Value) -> Result<(), WriteError
 fn rewrite_pos(p: &mut Pos, f: &mut impl FnMut(&Value) -> Option<Value>) {
     p.env.rewrite(f);
     p.frames.rewrite(f);
+    // A resumed spawner's join result (a list its nested form returned).
+    if let Some(n) = p.joined.as_ref().and_then(&mut *f) {
+        p.joined = Some(n);
+    }
 }
 
 /// A list or designator met by the rewrite.

@@ -7,12 +7,14 @@
 //! globals whose value it changes (a global written and left with the value it had at the
 //! step's start counts as read: other tasks only see values at step boundaries), the `sym`
 //! names it consumes (a counter read and written), and whether it ended the concurrent form
-//! (which disables every other task of it: a conflict with every step). The end of a task of
-//! a nested form also conflicts with every step: whether it completes the form depends on
-//! the order of its siblings' ends, and if it does, the spawner goes on within the same step
-//! (so that step's footprint differs between the orders). At the outermost form the order
-//! of ends does not matter: every order reaches the same state at the join, with no task
-//! left to run.
+//! (which disables every other task of it: a conflict with every step). A spawner resumed
+//! after its nested form completed takes a step of its own (from its join), with a footprint
+//! like any other. An end that does not complete its form commutes with its siblings' ends:
+//! whichever order they end in, the last completes the form with the same result (`par`:
+//! the first branch's value; `try-all`: every failure, in textual order) and the same
+//! runnable spawner, and no end that evaporates a sibling is order-dependent (a `pursue`
+//! end, a `par` failure and a `try-all` success always complete their form, so their record
+//! conflicts with every step whatever the order).
 //!
 //! Two steps conflict when one changes a global the other reads or changes, or both consume
 //! the same `sym` name, or either ends a form. Steps that do not conflict commute: each reads

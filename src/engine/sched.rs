@@ -22,10 +22,16 @@
 //! other tasks, nested forms included, are dropped (CRAM evaporates them: a dropped task
 //! inside an `unwind-protect` of its own, whose cleanup CRAM would run, makes the completion
 //! `unsupported`; [`Pos::unwinding`] is that count, kept per task), and its spawner
-//! resumes after the join with the result — the outermost form's spawner is the plan (the
-//! scheduler ends), a nested form's is the task that spawned it, which goes on running (so a
-//! failure propagates: the join re-raises it in that task, whose branch then ends with it and
-//! its own form completes). Nesting is bounded by [`MAX_NESTING`].
+//! resumes after the join with the result. The outermost form's spawner is the plan: the
+//! scheduler ends and the plan goes on at once (no task is left to run). A nested form's is
+//! the task that spawned it: it becomes a runnable task again, positioned at its
+//! `par_join` and holding the result ([`Pos::joined`]), and a decision picks the next task —
+//! CRAM's spawner is a thread woken by the completion, and other threads may run before it
+//! does (the real CRAM ran a sibling's `perform` between a nested `par`'s end and its
+//! spawner's next form, hunt2 report §4). When it is picked, its `par_join` delivers the
+//! result ([`join`]) and its continuation up to its next decision is one step like any
+//! other (a failure propagates: the join re-raises it in that task, whose branch then ends
+//! with it and its own form completes). Nesting is bounded by [`MAX_NESTING`].
 //!
 //! Reduction (`por.rs` has the argument): [`ParMode::All`] uses sleep sets over dynamic step
 //! footprints and state matching restricted to Godefroid's sleep-set subset condition;
@@ -34,6 +40,9 @@
 //! path condition's constraints as a set, the `sym` counters; a state met before is not
 //! explored again). [`ParMode::Unreduced`] explores every schedule (the number of paths is
 //! then the multinomial of the branches' step counts; `tests/interleavings.rs` checks it).
+//!
+//! The running task is resumed by restoring its [`Pos`]; a task positioned at a call
+//! continues with it, a resumed spawner (at its `par_join`) with the join.
 //!
 //! A branch that ends with a throw in flight (a failure, `_throwing` set by the compiler's
 //! throw code) ends the task with that throw.
@@ -117,6 +126,9 @@ pub struct Pos {
     /// `_unwinding`): a thread-local value, saved when the task stops and restored when it
     /// runs, so that a form ending while a task it drops has one is `unsupported`.
     pub unwinding: Option<Value>,
+    /// A spawner whose nested form completed: the value its join receives when it runs
+    /// again (it is positioned at the `par_join`).
+    pub joined: Option<Value>,
 }
 
 impl Pos {
@@ -128,6 +140,7 @@ impl Pos {
             frames: st.frames.clone(),
             depth: st.depth,
             unwinding: None,
+            joined: None,
         }
     }
     /// As [`Pos::of`], with the running task's count of pending cleanups (global `unw`).
@@ -210,6 +223,8 @@ pub struct Sched {
     /// The global counting the running task's pending `unwind-protect` cleanups, if the
     /// program has one (see [`Pos::unwinding`]).
     pub unw: Option<Name>,
+    /// The value for the `par_join` of the spawner just resumed (taken by [`join`]).
+    pub joined: Option<Value>,
 }
 
 impl Sched {
@@ -319,9 +334,14 @@ fn hash_pos(p: &Pos, h: &mut impl std::hash::Hasher, cells: &mut CellNames) {
     use std::hash::Hash;
     (p.func, p.ip, p.depth).hash(h);
     p.env.hash_into(h, cells);
-    match &p.unwinding {
-        Some(v) => super::value::hash_value(v, h, cells),
-        None => 0u8.hash(h),
+    for x in [&p.unwinding, &p.joined] {
+        match x {
+            Some(v) => {
+                1u8.hash(h);
+                super::value::hash_value(v, h, cells)
+            }
+            None => 0u8.hash(h),
+        }
     }
     for f in p.frames.iter() {
         (f.func, f.call_ip).hash(h);
@@ -489,6 +509,7 @@ pub fn spawn(st: &mut State, kind: Kind, k: usize, mode: ParMode, seen: &mut See
             sleep: Vec::new(),
             log: None,
             unw,
+            joined: None,
         }));
         return fresh(st, mode, seen);
     }
@@ -534,6 +555,20 @@ pub fn at_call(st: &mut State, is_perform: bool, mode: ParMode, seen: &mut Seen)
     }
 }
 
+/// `par_join()`: a spawner whose nested form completed runs again (it was picked at a
+/// decision): `Ok` with the value its join receives, or the decision to make first (a fork
+/// positioned at it by an earlier decision).
+pub fn join(st: &mut State, mode: ParMode) -> Result<Value, Act> {
+    let Some(s) = sched_mut(st) else {
+        return Err(Act::Unsupported("internal: `par_join` without a scheduler"));
+    };
+    match std::mem::replace(&mut s.flag, Flag::Normal) {
+        Flag::Deciding => Err(decide(st, mode)),
+        Flag::Resume => s.joined.take().ok_or(Act::Unsupported("internal: `par_join` without a completed form")),
+        Flag::Normal => Err(Act::Unsupported("internal: `par_join` reached by a running task")),
+    }
+}
+
 /// Picks the next task among the runnable ones that do not sleep.
 fn decide(st: &mut State, mode: ParMode) -> Act {
     let Some(s) = sched_mut(st) else {
@@ -576,12 +611,13 @@ fn decide(st: &mut State, mode: ParMode) -> Act {
     let Some(s) = sched_mut(st) else {
         return Act::Unsupported("internal: no scheduler");
     };
-    let Some(Task::Runnable(p)) = s.task_mut(&c).map(|t| std::mem::replace(t, Task::Running)) else {
+    let Some(Task::Runnable(mut p)) = s.task_mut(&c).map(|t| std::mem::replace(t, Task::Running)) else {
         return Act::Unsupported("internal: a scheduled task is not runnable");
     };
     s.current = c;
     s.flag = Flag::Resume;
     s.log = token.map(|t| StepLog::new(t, &globals));
+    s.joined = p.joined.take();
     let unw = s.unw;
     p.restore(st, unw);
     match other {
@@ -645,9 +681,12 @@ fn completion(f: &Form, outcome: &Outcome) -> Option<JoinResult> {
     }
 }
 
-/// A task's branch function returned (with `outcome`). Either its form is complete (its
-/// spawner resumes after the join, whose destination gets the result: returned as `Some`),
-/// or the next task is chosen.
+/// A task's branch function returned (with `outcome`). Either its form is complete or the
+/// next task is chosen. At the outermost form the plan resumes after the join at once (no
+/// task is left to run), and the join's result is returned as `Some` for its destination; a
+/// nested form's spawner becomes a runnable task again, positioned at its join and holding
+/// the result (CRAM's spawner is a thread woken by the completion: other threads may run
+/// before it), and a decision picks the next task.
 pub fn task_end(st: &mut State, outcome: Outcome, mode: ParMode, seen: &mut Seen) -> (Act, Option<Value>) {
     let Some(s) = sched_mut(st) else {
         return (Act::Unsupported("internal: no scheduler"), None);
@@ -662,16 +701,10 @@ pub fn task_end(st: &mut State, outcome: Outcome, mode: ParMode, seen: &mut Seen
     form.tasks[last] = Task::Done(outcome.clone());
     let result = completion(form, &outcome);
     let parent = form.parent.clone();
-    // A nested task's end conflicts with every step: whether it completes its form (and its
-    // spawner goes on, within this step, with steps other tasks may conflict with) depends
-    // on the order of its siblings' ends, so the footprint recorded in one order would not
-    // cover the other. (At the outermost form that order does not matter: a completing end
-    // leaves no task to run, and every order reaches the same state at the join.)
-    if !up.is_empty() {
-        if let Some(l) = s.log.as_mut() {
-            l.ended_form = true;
-        }
-    }
+    // An end that does not complete the form changes only the task's own entry (and the
+    // globals in its footprint): whichever order siblings end in, the last one completes the
+    // form with the same result (`par`: its first branch's value; `try-all`: every failure,
+    // in textual order), and an end that evaporates siblings always completes (below).
     let Some(result) = result else {
         end_step(st);
         return (fresh(st, mode, seen), None);
@@ -686,7 +719,8 @@ pub fn task_end(st: &mut State, outcome: Outcome, mode: ParMode, seen: &mut Seen
             None,
         );
     }
-    // Ending a form disables its other tasks: the step conflicts with every other.
+    // Ending a form disables its other tasks (and frees their paths in the tree for a later
+    // form of the same spawner): the step conflicts with every other.
     if let Some(l) = s.log.as_mut() {
         l.ended_form = true;
     }
@@ -694,15 +728,15 @@ pub fn task_end(st: &mut State, outcome: Outcome, mode: ParMode, seen: &mut Seen
     if up.is_empty() {
         end_step(st);
         st.sched = None;
-    } else {
-        match s.task_mut(up) {
-            Some(t) => *t = Task::Running,
-            None => return (Act::Unsupported("internal: the spawning task is missing"), None),
-        }
-        s.current = up.to_vec();
-        // The spawner goes on within the same step (until its next decision).
-        s.sleep.clear();
+        parent.restore(st, unw);
+        return (Act::Switched, Some(join_value(&result)));
     }
-    parent.restore(st, unw);
-    (Act::Switched, Some(join_value(&result)))
+    let mut spawner = parent;
+    spawner.joined = Some(join_value(&result));
+    match s.task_mut(up) {
+        Some(t) => *t = Task::Runnable(spawner),
+        None => return (Act::Unsupported("internal: the spawning task is missing"), None),
+    }
+    end_step(st);
+    (fresh(st, mode, seen), None)
 }

@@ -5,8 +5,10 @@
 //! A leaf branch is a list of segments: segment 0 runs before its first `perform`, segment j
 //! is the j-th `perform` (pure) and the code up to the next. A nested branch runs its `pre`
 //! code, then a concurrent form of leaf branches, then its `post` code; the spawn ends its
-//! step, and when the nested form completes the spawner goes on within the step that
-//! completed it (docs/cpl.md). A failure ends the branch; forms complete as CRAM's do.
+//! step, and when the nested form completes the spawner becomes a runnable task again (a
+//! `Post` task: its resumed step is the `post` code, or the re-raised failure of the nested
+//! form), which a schedule may run after other tasks' steps (docs/cpl.md). A failure ends
+//! the branch; forms complete as CRAM's do.
 
 use std::collections::BTreeSet;
 
@@ -35,7 +37,15 @@ pub enum Op {
 #[derive(Clone, Debug)]
 pub enum Branch {
     Leaf(Vec<Vec<Op>>),
-    Nested { pre: Vec<Op>, kind: Kind, branches: Vec<Branch>, post: Vec<Op> },
+    /// `handled`: the nested form is inside a `with-failure-handling` of the spawner whose
+    /// clause returns `nil` (its failure is taken there, and `post` runs).
+    Nested {
+        pre: Vec<Op>,
+        kind: Kind,
+        branches: Vec<Branch>,
+        post: Vec<Op>,
+        handled: bool,
+    },
 }
 
 /// The observable outcome: the form's value (`None`: it failed), the globals, the log
@@ -77,11 +87,14 @@ fn branch_text(b: &Branch, i: usize, out: &mut String) {
             }
             out.push_str(&format!(" :b{i})"));
         }
-        Branch::Nested { pre, kind, branches, post } => {
+        Branch::Nested { pre, kind, branches, post, handled } => {
             out.push_str("(progn");
             for o in pre {
                 out.push(' ');
                 out.push_str(&op_text(o));
+            }
+            if *handled {
+                out.push_str(" (cpl:with-failure-handling ((cpl:plan-failure (e) (return nil)))");
             }
             out.push_str(&format!(" ({}", form_name(*kind)));
             for (j, c) in branches.iter().enumerate() {
@@ -89,6 +102,9 @@ fn branch_text(b: &Branch, i: usize, out: &mut String) {
                 branch_text(c, 10 * (i + 1) + j, out);
             }
             out.push(')');
+            if *handled {
+                out.push(')');
+            }
             for o in post {
                 out.push(' ');
                 out.push_str(&op_text(o));
@@ -131,9 +147,29 @@ pub fn quote(o: &Outcome) -> String {
 
 #[derive(Clone)]
 enum T<'a> {
-    Leaf { segs: &'a [Vec<Op>], next: usize, id: usize },
-    Owner { b: &'a Branch, id: usize },
-    Nested { kind: Kind, tasks: Vec<T<'a>>, post: &'a [Op], id: usize },
+    Leaf {
+        segs: &'a [Vec<Op>],
+        next: usize,
+        id: usize,
+    },
+    Owner {
+        b: &'a Branch,
+        id: usize,
+    },
+    Nested {
+        kind: Kind,
+        tasks: Vec<T<'a>>,
+        post: &'a [Op],
+        id: usize,
+        handled: bool,
+    },
+    /// A spawner whose nested form completed (`failed`: with a failure, which it re-raises
+    /// unless `handled`).
+    Post {
+        post: &'a [Op],
+        id: usize,
+        failed: bool,
+    },
     Done(Option<usize>),
 }
 
@@ -202,8 +238,8 @@ fn task_at<'a, 'b>(ts: &'b mut [T<'a>], path: &[usize]) -> &'b mut T<'a> {
     }
 }
 
-/// The task at `path` ended with `r` (the only task of the newest form that just finished;
-/// exactly one task ends at a time, so at most one form completes, then its spawner runs on).
+/// The task at `path` ended with `r` (exactly one task ends at a time, so at most one form
+/// completes; its spawner then waits to be scheduled).
 fn end_task<'a>(mut w: World<'a>, path: &[usize], r: Option<usize>) -> Vec<World<'a>> {
     *task_at(&mut w.root, path) = T::Done(r);
     let (_, up) = path.split_last().expect("a path");
@@ -220,15 +256,13 @@ fn end_task<'a>(mut w: World<'a>, path: &[usize], r: Option<usize>) -> Vec<World
         w.result = Some(res);
         return vec![w];
     }
-    let (post, id) = match task_at(&mut w.root, up) {
-        T::Nested { post, id, .. } => (*post, *id),
+    let t = task_at(&mut w.root, up);
+    let (post, id, handled) = match t {
+        T::Nested { post, id, handled, .. } => (*post, *id, *handled),
         _ => panic!("not nested"),
     };
-    if res.is_none() {
-        // The nested form failed: so does its spawner.
-        return end_task(w, up, None);
-    }
-    exec(w, post).into_iter().flat_map(|(w, failed)| end_task(w, up, if failed { None } else { Some(id) })).collect()
+    *t = T::Post { post, id, failed: res.is_none() && !handled };
+    vec![w]
 }
 
 impl World<'_> {
@@ -245,7 +279,7 @@ fn runnable(ts: &[T], path: &mut Vec<usize>, out: &mut Vec<Vec<usize>>) {
     for (i, t) in ts.iter().enumerate() {
         path.push(i);
         match t {
-            T::Leaf { .. } | T::Owner { .. } => out.push(path.clone()),
+            T::Leaf { .. } | T::Owner { .. } | T::Post { .. } => out.push(path.clone()),
             T::Nested { tasks, .. } => runnable(tasks, path, out),
             T::Done(_) => {}
         }
@@ -269,16 +303,22 @@ fn step<'a>(w: &World<'a>, path: &[usize]) -> Vec<World<'a>> {
                 }
             })
             .collect(),
-        T::Owner { b: Branch::Nested { pre, kind, branches, post }, id } => exec(w, pre)
+        T::Owner { b: Branch::Nested { pre, kind, branches, post, handled }, id } => exec(w, pre)
             .into_iter()
             .flat_map(|(mut w, failed)| {
                 if failed {
                     return end_task(w, path, None);
                 }
                 let tasks = branches.iter().enumerate().map(|(j, c)| task_of(c, 10 * (id + 1) + j)).collect();
-                *task_at(&mut w.root, path) = T::Nested { kind: *kind, tasks, post, id };
+                *task_at(&mut w.root, path) = T::Nested { kind: *kind, tasks, post, id, handled: *handled };
                 vec![w]
             })
+            .collect(),
+        // The nested form failed: so does its spawner, when it runs again.
+        T::Post { failed: true, .. } => end_task(w, path, None),
+        T::Post { post, id, failed: false } => exec(w, post)
+            .into_iter()
+            .flat_map(|(w, failed)| end_task(w, path, if failed { None } else { Some(id) }))
             .collect(),
         _ => panic!("not runnable"),
     }
@@ -313,17 +353,21 @@ pub fn outcomes(kind: Kind, bs: &[Branch]) -> (u64, BTreeSet<Outcome>) {
 }
 
 /// A deterministic generator of small programs.
-pub struct Gen(u64);
+pub struct Gen {
+    state: u64,
+    /// A leaf has 1 to `max_segs` steps.
+    max_segs: u64,
+}
 
 impl Gen {
     pub fn new(seed: u64) -> Gen {
-        Gen(seed.wrapping_mul(0x9E37_79B9_7F4A_7C15) | 1)
+        Gen { state: seed.wrapping_mul(0x9E37_79B9_7F4A_7C15) | 1, max_segs: 3 }
     }
     fn next(&mut self, n: u64) -> u64 {
-        self.0 ^= self.0 << 13;
-        self.0 ^= self.0 >> 7;
-        self.0 ^= self.0 << 17;
-        self.0 % n
+        self.state ^= self.state << 13;
+        self.state ^= self.state >> 7;
+        self.state ^= self.state << 17;
+        self.state % n
     }
     fn op(&mut self, branch: usize, shared: bool) -> Op {
         // With `shared` off, each branch keeps to its own global (independent branches).
@@ -341,22 +385,39 @@ impl Gen {
         }
     }
     fn leaf(&mut self, branch: usize, shared: bool) -> Branch {
-        let segs = 1 + self.next(3) as usize;
+        let segs = 1 + self.next(self.max_segs) as usize;
         Branch::Leaf((0..segs).map(|_| (0..self.next(3)).map(|_| self.op(branch, shared)).collect()).collect())
+    }
+    /// A nested branch (number `i` of its form) of two leaves, or (if `deeper`) of a leaf
+    /// and another nested branch of two leaves; its form's failure is handled in the spawner
+    /// one time in three.
+    fn nested(&mut self, i: usize, shared: bool, deeper: bool) -> Branch {
+        let kind = [Kind::Par, Kind::Pursue, Kind::TryAll][self.next(3) as usize];
+        let pre = (0..self.next(2)).map(|_| self.op(i, shared)).collect();
+        let post = (0..self.next(2)).map(|_| self.op(i, shared)).collect();
+        let mut branches: Vec<Branch> = (0..2).map(|_| self.leaf(i, shared)).collect();
+        if deeper {
+            let j = self.next(2) as usize;
+            branches[j] = self.nested(i, shared, false);
+        }
+        let handled = self.next(3) == 0;
+        Branch::Nested { pre, kind, branches, post, handled }
     }
     /// A program: its form's kind and 2–3 branches, one of them nested if `nest`.
     pub fn program(&mut self, nest: bool) -> (Kind, Vec<Branch>) {
+        self.program_at(if nest { 1 } else { 0 })
+    }
+    /// As [`Gen::program`], with `depth` levels of nested forms (0–2) in one branch; with two,
+    /// the outer form has 2 branches and leaves at most 2 steps (to keep the schedules few).
+    pub fn program_at(&mut self, depth: usize) -> (Kind, Vec<Branch>) {
+        self.max_segs = if depth >= 2 { 2 } else { 3 };
         let kind = [Kind::Par, Kind::Pursue, Kind::TryAll][self.next(3) as usize];
         let shared = self.next(3) != 0;
-        let n = 2 + self.next(2) as usize;
+        let n = if depth >= 2 { 2 } else { 2 + self.next(2) as usize };
         let mut bs: Vec<Branch> = (0..n).map(|i| self.leaf(i, shared)).collect();
-        if nest {
+        if depth >= 1 {
             let i = self.next(n as u64) as usize;
-            let kind = [Kind::Par, Kind::Pursue, Kind::TryAll][self.next(3) as usize];
-            let pre = (0..self.next(2)).map(|_| self.op(i, shared)).collect();
-            let post = (0..self.next(2)).map(|_| self.op(i, shared)).collect();
-            let branches = (0..2).map(|_| self.leaf(i, shared)).collect();
-            bs[i] = Branch::Nested { pre, kind, branches, post };
+            bs[i] = self.nested(i, shared, depth >= 2);
         }
         (kind, bs)
     }

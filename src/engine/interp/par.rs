@@ -11,9 +11,19 @@ use crate::ipvl::InstrKind;
 use crate::term::Const;
 
 impl<'a> Executor<'a> {
-    /// `par_spawn(kind, k)`; `par_join()` is never executed (the scheduler resumes after it).
+    /// `par_spawn(kind, k)`, and `par_join()`: the outermost form's is never executed (the
+    /// scheduler resumes after it), a nested form's runs when its resumed spawner is picked.
     pub(super) fn par_builtin(&mut self, st: &mut State, name: &str, args: &[Value]) -> Flow {
         use crate::engine::sched::{self, Kind};
+        if name == "par_join" && args.is_empty() {
+            return match sched::join(st, self.par) {
+                Ok(r) => {
+                    self.assign_result(st, r);
+                    Flow::Next
+                }
+                Err(act) => self.sched_flow(st, act).unwrap_or(Flow::Stay),
+            };
+        }
         let parsed = match args {
             [Value::Scalar(k), Value::Scalar(n)] if name == "par_spawn" => match (k.as_const(), n.as_const()) {
                 (Some(Const::Int(k)), Some(Const::Int(n))) => {
@@ -72,17 +82,22 @@ impl<'a> Executor<'a> {
         self.flush_reads(st);
         let (act, joined) = crate::engine::sched::task_end(st, outcome, self.par, &mut self.par_seen);
         if let Some(r) = joined {
-            // The parent is back at the join: its destination gets the result.
-            if let InstrKind::Assign { dst, is_let, .. } = &self.prog.body(st.func)[st.ip].kind {
-                if *is_let {
-                    st.bind(*dst, r)
-                } else {
-                    st.assign(*dst, r)
-                }
-            }
+            // The plan is back at the outermost form's join: its destination gets the result.
+            self.assign_result(st, r);
             st.ip += 1;
             return Flow::Stay;
         }
         self.sched_flow(st, act).unwrap_or(Flow::Stay)
+    }
+
+    /// The join at `st.ip` receives `r`.
+    fn assign_result(&mut self, st: &mut State, r: Value) {
+        if let InstrKind::Assign { dst, is_let, .. } = &self.prog.body(st.func)[st.ip].kind {
+            if *is_let {
+                st.bind(*dst, r)
+            } else {
+                st.assign(*dst, r)
+            }
+        }
     }
 }
