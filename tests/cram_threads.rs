@@ -6,7 +6,9 @@
 //!   CONDITION-TYPE: SB-INT:SIMPLE-CONTROL-ERROR`): the catch is in another thread;
 //! - a task the form evaporates is unwound, and its pending `unwind-protect` cleanups run
 //!   (`SHOW clean: T` for a `pursue`/`try-all` whose losing branch was inside one): seecer
-//!   does not run them, so that is an `unsupported` violation, never "verified".
+//!   does not run them, so that is an `unsupported` violation, never "verified";
+//! - a nested form's spawner is woken by the completion, and other threads may run before
+//!   it goes on (a sibling's `perform` between a nested failure and the spawner's handler).
 //!
 //! Every `--par` mode must agree.
 
@@ -218,5 +220,25 @@ fn a_joined_value_sees_a_write_made_before_its_spawner_resumes() {
         let r = run(text, mode);
         assert!(r.violations.iter().all(|v| v.message == "written late"), "{mode:?}: {:?}", r.violations);
         assert_eq!(r.verdict == Verdict::Violated, mode != ParMode::One, "{mode:?}");
+    }
+}
+
+#[test]
+fn a_sibling_may_run_before_the_spawners_handler_of_a_nested_failure() {
+    // The real CRAM (run-cpl, 6 runs; `perform :c` waited until `:a` was logged, `:b` slept
+    // 0.2 s) logged `(:AFTER :HANDLED :C :A)`: `:c` after the failing branch, before the
+    // spawner's handler. The failing step (`perform :a`, then `fail`) is atomic, so that
+    // order needs a decision between the nested form's end and its spawner's resumption.
+    let text = "(defvar *log* nil) (defun perform (x) (push x *log*) x)
+        (top-level
+          (par (progn (with-failure-handling ((plan-failure (e) (push :handled *log*) (return nil)))
+                        (par (progn (perform :a) (fail \"x\")) (perform :b)))
+                      (push :after *log*))
+               (perform :c)))
+        (assert (not (equal *log* '(:after :handled :c :a))) () \"CRAM's order\")";
+    for mode in MODES {
+        let r = run(text, mode);
+        assert_eq!(r.verdict == Verdict::Violated, mode != ParMode::One, "{mode:?}: {:?}", r.violations);
+        assert!(r.violations.iter().all(|v| v.message == "CRAM's order"), "{mode:?}: {:?}", r.violations);
     }
 }
