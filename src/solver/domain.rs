@@ -13,26 +13,21 @@
 //!   the hint's values, which satisfy them).
 //! - Otherwise the query goes on. A tuple on which evaluation is undefined counts as possible.
 
-use super::vars::{intersects, subset_of, VarCache};
+use super::summary::{split, to_const, value_in, RelKey, Relation, Summary, TupleEval, MAX_VARS};
+use super::vars::{VarCache, VarSet};
 use super::{PathCond, SatResult, Solver, SolverStats};
-use crate::term::{eval_bool, Const, Kind, Model, Op, Sort, Term};
-use num::{BigInt, ToPrimitive};
-use rustc_hash::{FxHashMap, FxHashSet};
+use crate::term::{eval_bool, Kind, Model, Op, Sort, Term};
+use rustc_hash::FxHashSet;
 use std::sync::Arc;
 
-/// At most this many variables in a query.
-const MAX_VARS: usize = 4;
 /// At most this many tuples enumerated.
 const MAX_TUPLES: u64 = 1024;
 /// At most this many candidate models (hint plus a tuple) checked against the other conjuncts.
 const MAX_REPAIRS: usize = 16;
-/// Above this many cached conjunct lists the cache starts over.
-const MAX_CACHED: usize = 200_000;
 
 pub struct Domain<S> {
     inner: S,
     vars: VarCache,
-    conj: FxHashMap<u64, (Term, Arc<[Term]>)>,
     /// The last query was answered here (so there is no core to pass on).
     own_answer: bool,
     unsat: u64,
@@ -41,34 +36,18 @@ pub struct Domain<S> {
 
 impl<S: Solver> Domain<S> {
     pub fn new(inner: S) -> Self {
-        Domain { inner, vars: VarCache::default(), conj: FxHashMap::default(), own_answer: false, unsat: 0, sat: 0 }
-    }
-
-    /// The conjuncts of a path constraint (`a ∧ b`, `¬(a ∨ b)` split), cached by term id.
-    fn conjuncts(&mut self, c: &Term) -> Arc<[Term]> {
-        if let Some((_, v)) = self.conj.get(&c.id()) {
-            return v.clone();
-        }
-        let v: Arc<[Term]> = split(c, Op::And).into();
-        if self.conj.len() >= MAX_CACHED {
-            self.conj.clear();
-        }
-        self.conj.insert(c.id(), (c.clone(), v.clone()));
-        v
+        Domain { inner, vars: VarCache::default(), own_answer: false, unsat: 0, sat: 0 }
     }
 
     /// `Some(answer)` when the domains decide the query. A disjunction is unsatisfiable when
     /// each of its disjuncts is, and each disjunct usually has fewer variables.
     fn decide(&mut self, pc: &PathCond, q: &Term, hint: &Model) -> Option<SatResult> {
-        let mut conj: Vec<Term> = Vec::new();
-        for c in pc.iter() {
-            conj.extend(self.conjuncts(c).iter().cloned());
-        }
+        let s = pc.summary();
         let ds = split(q, Op::Or);
         if ds.len() > 1 {
             let mut all_unsat = true;
             for d in &ds {
-                match self.decide_one(&conj, d, hint) {
+                match self.decide_one(&s, d, hint) {
                     Some(SatResult::Unsat) => {}
                     Some(sat @ SatResult::Sat(_)) => return Some(sat),
                     _ => all_unsat = false,
@@ -80,118 +59,130 @@ impl<S: Solver> Domain<S> {
             self.unsat += 1;
             return Some(SatResult::Unsat);
         }
-        let r = self.decide_one(&conj, q, hint);
+        let r = self.decide_one(&s, q, hint);
         if matches!(r, Some(SatResult::Unsat)) {
             self.unsat += 1;
         }
         r
     }
 
-    /// Decides `conj ∧ q` over `q`'s variables. `Sat` when a tuple, put into the hint, makes
-    /// every conjunct true (the conjuncts without `q`'s variables keep the hint's values).
-    fn decide_one(&mut self, conj: &[Term], q: &Term, hint: &Model) -> Option<SatResult> {
+    /// Decides `pc ∧ q` over `q`'s variables, from the summary's entries for them. `Sat` when
+    /// a tuple, put into the hint, makes every conjunct on them true (the conjuncts without
+    /// `q`'s variables keep the hint's values).
+    fn decide_one(&mut self, s: &Summary, q: &Term, hint: &Model) -> Option<SatResult> {
         let vq = self.vars.vars(q);
-        if vq.is_empty() || vq.len() > MAX_VARS || vq.iter().any(|v| !matches!(v.sort(), Sort::Int | Sort::Bool)) {
+        let n = vq.len();
+        if n == 0 || n > MAX_VARS || vq.iter().any(|v| !matches!(v.sort(), Sort::Int | Sort::Bool)) {
             return None;
         }
-        let ids: FxHashSet<u64> = vq.iter().map(Term::id).collect();
-        let mut local: Vec<&Term> = Vec::new();
-        let mut shared: Vec<&Term> = Vec::new();
-        for c in conj {
-            let vc = self.vars.vars(c);
-            if subset_of(&vc, &ids) {
-                local.push(c);
-            } else if intersects(&vc, &vq) {
-                shared.push(c);
-            }
-        }
-        // Each variable's domain: its interval, filtered by the constraints on it alone.
-        let mut doms: Vec<Vec<Const>> = Vec::with_capacity(vq.len());
+        // Each variable's values: its interval from the bounds on the path.
+        let (mut lo, mut hi) = ([0i64; MAX_VARS], [0i64; MAX_VARS]);
         let mut tuples: u64 = 1;
-        for v in vq.iter() {
-            let unary: Vec<&Term> =
-                local.iter().copied().filter(|c| self.vars.vars(c).len() == 1 && self.vars.vars(c)[0] == *v).collect();
-            let cands: Vec<Const> = match v.sort() {
-                Sort::Bool => vec![Const::Bool(false), Const::Bool(true)],
-                _ => {
-                    let (lo, hi) = interval(v, &unary)?;
-                    if hi < lo {
-                        Vec::new()
-                    } else if (hi as i128 - lo as i128) >= MAX_TUPLES as i128 {
-                        return None;
-                    } else {
-                        (lo..=hi).map(|i| Const::Int(BigInt::from(i))).collect()
-                    }
-                }
-            };
-            let Kind::Var(name) = v.kind() else { return None };
-            let mut m = Model::default();
-            let dom: Vec<Const> = cands
-                .into_iter()
-                .filter(|c| {
-                    m.values.insert(name.clone(), c.clone());
-                    unary.iter().all(|u| eval_bool(u, &m) != Some(false))
-                })
-                .collect();
-            tuples = tuples.saturating_mul(dom.len() as u64);
+        for (i, v) in vq.iter().enumerate() {
+            let (l, h) = s.interval(v)?;
+            if h < l {
+                return Some(SatResult::Unsat);
+            }
+            let w = (h as i128 - l as i128 + 1).min(MAX_TUPLES as i128 + 1) as u64;
+            tuples = tuples.saturating_mul(w);
             if tuples > MAX_TUPLES {
                 return None;
             }
-            doms.push(dom);
+            (lo[i], hi[i]) = (l, h);
         }
-        let names: Vec<Arc<str>> =
-            vq.iter().filter_map(|v| if let Kind::Var(n) = v.kind() { Some(n.clone()) } else { None }).collect();
-        let rest: Vec<&Term> = local.iter().copied().filter(|c| self.vars.vars(c).len() > 1).collect();
-        let mut idx = vec![0usize; doms.len()];
-        let mut m = Model::default();
+        let ids: Vec<u64> = vq.iter().map(Term::id).collect();
+        // The relations over some of `q`'s variables only, with those variables' positions in
+        // the tuple (the subsets of at most four variables: at most fifteen look-ups).
+        let mut local_rels: Vec<(&Relation, Vec<usize>)> = Vec::new();
+        for mask in 1u32..(1 << n) {
+            let pos: Vec<usize> = (0..n).filter(|i| mask >> i & 1 == 1).collect();
+            if let Some(r) = RelKey::of(pos.iter().map(|&i| &vq[i])).and_then(|k| s.rel(&k)) {
+                local_rels.push((r, pos));
+            }
+        }
+        // The opaque conjuncts and relations that mention `q`'s variables: local (only
+        // them) or shared (with others, checked on the candidate model).
+        let mut local: Vec<TupleEval> = Vec::new();
+        let mut shared: Vec<Term> = Vec::new();
+        let mut shared_rels: Vec<&Relation> = Vec::new();
+        let mut seen: FxHashSet<u64> = FxHashSet::default();
+        let mut seen_rels: FxHashSet<RelKey> = FxHashSet::default();
+        for v in vq.iter() {
+            let Some(info) = s.var(v.id()) else { continue };
+            for (k, vk) in info.opaque.iter() {
+                if seen.insert(k.id()) {
+                    if vk.iter().all(|w| ids.binary_search(&w.id()).is_ok()) {
+                        local.push(TupleEval::new(k, &vq));
+                    } else {
+                        shared.push(k.clone());
+                    }
+                }
+            }
+            for key in info.rels.iter() {
+                if !key.within(&ids) && seen_rels.insert(*key) {
+                    shared_rels.extend(s.rel(key));
+                }
+            }
+        }
+        let qe = TupleEval::new(q, &vq);
+        let mut regs = Vec::new();
+        let mut sub = [0i64; MAX_VARS];
+        let mut t = lo;
         let mut possible = false;
         let mut repairs = 0;
-        if tuples > 0 {
-            'tuples: loop {
-                for (k, n) in names.iter().enumerate() {
-                    m.values.insert(n.clone(), doms[k][idx[k]].clone());
+        'tuples: loop {
+            let mut all_true = true;
+            let mut any_false = false;
+            for (r, pos) in &local_rels {
+                for (j, &i) in pos.iter().enumerate() {
+                    sub[j] = t[i];
                 }
-                let vals = std::iter::once(q).chain(rest.iter().copied()).map(|t| eval_bool(t, &m));
-                let mut all_true = true;
-                let mut any_false = false;
-                for v in vals {
-                    match v {
+                match r.allows(&sub[..pos.len()]) {
+                    Some(true) => {}
+                    Some(false) => {
+                        any_false = true;
+                        break;
+                    }
+                    None => all_true = false,
+                }
+            }
+            if !any_false {
+                for e in std::iter::once(&qe).chain(local.iter()) {
+                    match e.eval(&t[..n], &mut regs) {
+                        Some(true) => {}
                         Some(false) => {
                             any_false = true;
                             break;
                         }
-                        Some(true) => {}
                         None => all_true = false,
                     }
                 }
-                if !any_false {
-                    possible = true;
-                    if all_true && repairs < MAX_REPAIRS {
-                        repairs += 1;
-                        let mut out = hint.clone();
-                        out.values.extend(m.values.iter().map(|(k, v)| (k.clone(), v.clone())));
-                        if shared.iter().all(|c| eval_bool(c, &out) == Some(true)) {
-                            self.sat += 1;
-                            return Some(SatResult::Sat(Arc::new(out)));
-                        }
-                    }
-                    if repairs >= MAX_REPAIRS {
-                        break 'tuples;
+            }
+            if !any_false {
+                possible = true;
+                if all_true && repairs < MAX_REPAIRS {
+                    repairs += 1;
+                    if let Some(m) = repair(hint, &vq, &t[..n], &shared, &shared_rels) {
+                        self.sat += 1;
+                        return Some(SatResult::Sat(Arc::new(m)));
                     }
                 }
-                // The next tuple (odometer order).
-                let mut k = 0;
-                loop {
-                    if k == idx.len() {
-                        break 'tuples;
-                    }
-                    idx[k] += 1;
-                    if idx[k] < doms[k].len() {
-                        break;
-                    }
-                    idx[k] = 0;
-                    k += 1;
+                if repairs >= MAX_REPAIRS {
+                    break 'tuples;
                 }
+            }
+            // The next tuple (odometer order).
+            let mut k = 0;
+            loop {
+                if k == n {
+                    break 'tuples;
+                }
+                if t[k] < hi[k] {
+                    t[k] += 1;
+                    break;
+                }
+                t[k] = lo[k];
+                k += 1;
             }
         }
         if possible {
@@ -201,80 +192,29 @@ impl<S: Solver> Domain<S> {
     }
 }
 
-/// The operands of `t` as a flat `op` (`And` or `Or`), with negations pushed through the dual
-/// (`¬(a ∨ b)` is a conjunction). Bounded: every step takes a subterm of `t`.
-fn split(t: &Term, op: Op) -> Vec<Term> {
-    let dual = if op == Op::And { Op::Or } else { Op::And };
-    let mut out = Vec::new();
-    let mut stack = vec![t.clone()];
-    while let Some(x) = stack.pop() {
-        match x.kind() {
-            Kind::App(o, args) if *o == op => stack.extend(args.iter().cloned()),
-            Kind::App(Op::Not, a) => match a[0].kind() {
-                Kind::App(o, args) if *o == dual => stack.extend(args.iter().map(Term::not)),
-                _ => out.push(x.clone()),
-            },
-            _ => out.push(x.clone()),
-        }
-    }
-    out
-}
-
-/// The interval a variable's bound constraints (`k ≤ x`, `x < k`, `x = k`, their negations)
-/// give it; `None` if a side is unbounded or a bound does not fit an `i64`.
-fn interval(v: &Term, unary: &[&Term]) -> Option<(i64, i64)> {
-    let (mut lo, mut hi): (Option<i64>, Option<i64>) = (None, None);
-    let mut tighten = |l: Option<i64>, h: Option<i64>| {
-        if let Some(l) = l {
-            lo = Some(lo.map_or(l, |x: i64| x.max(l)));
-        }
-        if let Some(h) = h {
-            hi = Some(hi.map_or(h, |x: i64| x.min(h)));
-        }
+/// The hint with `vq` set to the tuple, if it satisfies every shared conjunct and relation
+/// (then it satisfies the whole path condition and the query).
+fn repair(hint: &Model, vq: &VarSet, t: &[i64], shared: &[Term], rels: &[&Relation]) -> Option<Model> {
+    let value = |w: &Term| match vq.iter().position(|v| v == w) {
+        Some(i) => Some(t[i]),
+        None => value_in(hint, w),
     };
-    let mut stack: Vec<(&Term, bool)> = unary.iter().map(|c| (*c, true)).collect();
-    while let Some((c, pos)) = stack.pop() {
-        let Kind::App(op, args) = c.kind() else { continue };
-        let side = |a: &Term, b: &Term| -> Option<(bool, i64)> {
-            // (true, k) for `x op k`, (false, k) for `k op x`.
-            if a == v {
-                Some((true, b.as_int()?.to_i64()?))
-            } else if b == v {
-                Some((false, a.as_int()?.to_i64()?))
-            } else {
-                None
-            }
-        };
-        match (op, pos) {
-            (Op::And, true) => stack.extend(args.iter().map(|a| (a, true))),
-            (Op::Or, false) => stack.extend(args.iter().map(|a| (a, false))),
-            (Op::Not, _) => stack.push((&args[0], !pos)),
-            (Op::Eq, true) => {
-                if let Some((_, k)) = side(&args[0], &args[1]) {
-                    tighten(Some(k), Some(k));
-                }
-            }
-            (Op::Le | Op::Lt, _) => {
-                let Some((x_left, k)) = side(&args[0], &args[1]) else { continue };
-                let strict = *op == Op::Lt;
-                // Normalise to the constraint that holds: `x ≤ k`, `x ≥ k`, with strictness.
-                let (upper, strict) = match (x_left, pos) {
-                    (true, true) => (true, strict),    // x < k / x ≤ k
-                    (true, false) => (false, !strict), // x ≥ k / x > k
-                    (false, true) => (false, strict),  // k < x / k ≤ x
-                    (false, false) => (true, !strict), // x ≤ k / x < k
-                };
-                match (upper, strict) {
-                    (true, false) => tighten(None, Some(k)),
-                    (true, true) => tighten(None, Some(k.checked_sub(1)?)),
-                    (false, false) => tighten(Some(k), None),
-                    (false, true) => tighten(Some(k.checked_add(1)?), None),
-                }
-            }
-            _ => {}
+    let mut vals = [0i64; MAX_VARS];
+    for r in rels {
+        for (j, w) in r.vars.iter().enumerate() {
+            vals[j] = value(w)?;
+        }
+        if r.allows(&vals[..r.vars.len()]) != Some(true) {
+            return None;
         }
     }
-    Some((lo?, hi?))
+    let mut out = hint.clone();
+    for (v, &x) in vq.iter().zip(t) {
+        if let Kind::Var(name) = v.kind() {
+            out.values.insert(name.clone(), to_const(v.sort(), x));
+        }
+    }
+    shared.iter().all(|c| eval_bool(c, &out) == Some(true)).then_some(out)
 }
 
 impl<S: Solver> Solver for Domain<S> {

@@ -24,44 +24,42 @@ impl<S: Solver> Independence<S> {
 impl<S: Solver> Solver for Independence<S> {
     fn check(&mut self, pc: &PathCond, q: &Term, hint: Option<&Arc<Model>>) -> SatResult {
         // Without a model of the whole path condition the dropped constraints have no values.
-        let Some(h) = hint else { return self.inner.check(pc, q, hint) };
-        let cs: Vec<&Term> = pc.iter().collect();
-        let vs: Vec<_> = cs.iter().map(|c| self.vars.vars(c)).collect();
+        // A slice's summary describes the condition it was cut from, so it is not cut again.
+        let Some(h) = hint.filter(|_| !pc.is_slice()) else { return self.inner.check(pc, q, hint) };
+        // The constraints connected to the query's variables, found through the summary's
+        // per-variable index: the cost is the component's, not the whole condition's.
+        let summary = pc.summary();
         let mut rel_vars: Vec<Term> = self.vars.vars(q).to_vec();
         let mut rel: FxHashSet<u64> = rel_vars.iter().map(Term::id).collect();
-        let mut inc = vec![false; cs.len()];
-        let mut n_inc = 0;
-        // A fixpoint: each round adds the constraints touching a relevant variable. Bounded by
-        // the number of constraints (each round adds at least one or ends).
-        loop {
-            let mut changed = false;
-            for i in 0..cs.len() {
-                if !inc[i] && vs[i].iter().any(|v| rel.contains(&v.id())) {
-                    inc[i] = true;
-                    n_inc += 1;
-                    changed = true;
-                    for v in vs[i].iter() {
-                        if rel.insert(v.id()) {
-                            rel_vars.push(v.clone());
-                        }
+        let mut seen: FxHashSet<usize> = FxHashSet::default();
+        let mut picked: Vec<(usize, Term)> = Vec::new();
+        let mut next = 0;
+        // Each variable is visited once, each constraint taken once: bounded by the summary.
+        while next < rel_vars.len() && picked.len() < pc.len() {
+            let v = rel_vars[next].clone();
+            next += 1;
+            let Some(info) = summary.var(v.id()) else { continue };
+            for e in info.cons.iter() {
+                if !seen.insert(e.pos) {
+                    continue;
+                }
+                picked.push((e.pos, e.c.clone()));
+                for w in e.vars.iter() {
+                    if rel.insert(w.id()) {
+                        rel_vars.push(w.clone());
                     }
                 }
             }
-            if !changed {
-                break;
-            }
         }
-        if n_inc == cs.len() {
+        if picked.len() >= pc.len() {
             return self.inner.check(pc, q, hint);
         }
         self.sliced += 1;
-        self.dropped += (cs.len() - n_inc) as u64;
-        let mut sub = PathCond::new();
-        for i in (0..cs.len()).rev() {
-            if inc[i] {
-                sub = sub.and(cs[i].clone());
-            }
-        }
+        self.dropped += (pc.len() - picked.len()) as u64;
+        // Oldest first, as on the path (the incremental Z3 backend shares the common prefix).
+        picked.sort_unstable_by_key(|(pos, _)| *pos);
+        let cs: Vec<Term> = picked.into_iter().map(|(_, c)| c).collect();
+        let sub = pc.slice(&cs);
         match self.inner.check(&sub, q, hint) {
             SatResult::Sat(m) => {
                 // The answer's values for the relevant variables, the hint's for the others:

@@ -11,6 +11,8 @@
 mod cache;
 mod domain;
 mod independence;
+mod list;
+pub mod summary;
 mod vars;
 mod z3backend;
 
@@ -20,7 +22,8 @@ pub use independence::Independence;
 pub use z3backend::Z3Solver;
 
 use crate::term::{eval_bool, Model, Term};
-use std::sync::Arc;
+use std::sync::{Arc, OnceLock};
+use summary::Summary;
 
 /// A path condition: a persistent stack of Boolean constraints. Forking shares the prefix.
 #[derive(Clone, Default)]
@@ -30,6 +33,11 @@ struct PcNode {
     c: Term,
     parent: PathCond,
     len: usize,
+    /// The condition's [`Summary`], made on first use from the parent's (so each node's is
+    /// computed once, however many queries ask).
+    summary: OnceLock<Arc<Summary>>,
+    /// A slice made by [`PathCond::slice`]: its summary is the whole condition's.
+    slice: bool,
 }
 
 impl PathCond {
@@ -42,7 +50,54 @@ impl PathCond {
         if c.as_bool() == Some(true) {
             return self.clone();
         }
-        PathCond(Some(Arc::new(PcNode { c, parent: self.clone(), len: self.len() + 1 })))
+        let len = self.len() + 1;
+        PathCond(Some(Arc::new(PcNode { c, parent: self.clone(), len, summary: OnceLock::new(), slice: false })))
+    }
+
+    /// The condition's summary (per-variable bounds, relations and constraints). Each node's is
+    /// made once, from its parent's: the nodes up to the nearest one that has a summary are
+    /// summarised oldest first (no recursion; a path condition can be long).
+    pub fn summary(&self) -> Arc<Summary> {
+        let mut todo: Vec<&PcNode> = Vec::new();
+        let mut base: Option<Arc<Summary>> = None;
+        let mut cur = &self.0;
+        while let Some(n) = cur {
+            if let Some(s) = n.summary.get() {
+                base = Some(s.clone());
+                break;
+            }
+            todo.push(n);
+            cur = &n.parent.0;
+        }
+        let mut s = base.unwrap_or_default();
+        for n in todo.iter().rev() {
+            s = Arc::new(s.with(n.len, &n.c));
+            // Another thread may have made the same summary meanwhile; either is right.
+            let _ = n.summary.set(s.clone());
+        }
+        s
+    }
+
+    /// The sub-condition of `cs` (constraints of `self`, oldest first), which must hold every
+    /// constraint of `self` that shares a variable with one of them (constraint independence's
+    /// slice). Its summary is `self`'s: for the variables of the slice, which are the only
+    /// ones a query on it mentions, the two summaries say the same.
+    pub fn slice(&self, cs: &[Term]) -> PathCond {
+        let Some((last, init)) = cs.split_last() else { return PathCond::new() };
+        let mut sub = PathCond::new();
+        for c in init {
+            sub = sub.and(c.clone());
+        }
+        let summary = OnceLock::new();
+        let _ = summary.set(self.summary());
+        let len = sub.len() + 1;
+        PathCond(Some(Arc::new(PcNode { c: last.clone(), parent: sub, len, summary, slice: true })))
+    }
+
+    /// Whether this condition is a slice ([`PathCond::slice`]): its summary then describes the
+    /// condition it was cut from.
+    pub fn is_slice(&self) -> bool {
+        self.0.as_ref().is_some_and(|n| n.slice)
     }
 
     pub fn len(&self) -> usize {

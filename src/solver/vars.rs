@@ -33,7 +33,7 @@ impl VarCache {
 }
 
 /// Walks the term DAG once (an explicit stack: terms may be deep).
-fn collect(t: &Term) -> VarSet {
+pub fn collect(t: &Term) -> VarSet {
     let mut seen: FxHashSet<u64> = FxHashSet::default();
     let mut out: Vec<Term> = Vec::new();
     let mut stack: Vec<&Term> = vec![t];
@@ -49,22 +49,4 @@ fn collect(t: &Term) -> VarSet {
     }
     out.sort_by_key(Term::id);
     out.into()
-}
-
-/// Do two sorted variable sets share a variable?
-pub fn intersects(a: &[Term], b: &[Term]) -> bool {
-    let (mut i, mut j) = (0, 0);
-    while i < a.len() && j < b.len() {
-        match a[i].id().cmp(&b[j].id()) {
-            std::cmp::Ordering::Less => i += 1,
-            std::cmp::Ordering::Greater => j += 1,
-            std::cmp::Ordering::Equal => return true,
-        }
-    }
-    false
-}
-
-/// Is every variable of sorted `a` in the id set `b`?
-pub fn subset_of(a: &[Term], b: &FxHashSet<u64>) -> bool {
-    a.iter().all(|v| b.contains(&v.id()))
 }

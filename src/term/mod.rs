@@ -7,12 +7,14 @@
 //! engine free of Z3's thread-bound types.
 
 mod eval;
+mod fast_eval;
 mod intern;
 pub mod print;
 mod small;
 mod strings;
 
 pub use eval::{eval, eval_bool, Model};
+pub use fast_eval::Compiled;
 pub use small::{enabled as concrete_fast_path, set_enabled as set_concrete_fast_path};
 
 use num::{BigInt, BigRational, Integer, One, Signed, ToPrimitive, Zero};
