@@ -369,3 +369,6 @@ pub fn stack(layers: Layers, cancel: &crate::cancel::CancelToken) -> ModelReuse<
 pub fn default_solver(cancel: &crate::cancel::CancelToken) -> ModelReuse<Box<dyn Solver>> {
     stack(Layers::default(), cancel)
 }
+
+#[cfg(test)]
+mod summary_tests;
