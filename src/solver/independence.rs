@@ -29,7 +29,11 @@ impl<S: Solver> Solver for Independence<S> {
         // The constraints connected to the query's variables, found through the summary's
         // per-variable index: the cost is the component's, not the whole condition's.
         let summary = pc.summary();
-        let mut rel_vars: Vec<Term> = self.vars.vars(q).to_vec();
+        let vq = self.vars.vars(q);
+        if summary.component_size(vq.iter()) >= pc.len() {
+            return self.inner.check(pc, q, hint);
+        }
+        let mut rel_vars: Vec<Term> = vq.to_vec();
         let mut rel: FxHashSet<u64> = rel_vars.iter().map(Term::id).collect();
         let mut seen: FxHashSet<usize> = FxHashSet::default();
         let mut picked: Vec<(usize, Term)> = Vec::new();

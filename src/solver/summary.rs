@@ -119,10 +119,24 @@ impl VarInfo {
     }
 }
 
+/// A connected component of the constraints (two are connected when they share a variable):
+/// independence needs only the query's components, and when those hold every constraint
+/// there is nothing to cut, which the counts tell without a walk.
+pub struct Comp {
+    /// Its constraints.
+    pub ncons: usize,
+    /// Its variables (by id), for re-pointing them when a smaller component joins a larger.
+    vars: List<u64>,
+    nvars: usize,
+}
+
 #[derive(Clone, Default)]
 pub struct Summary {
     vars: PMap<u64, Arc<VarInfo>>,
     rels: PMap<RelKey, Arc<Relation>>,
+    /// Variable id → the id of its component (the id of one of its variables).
+    comp_of: PMap<u64, u64>,
+    comps: PMap<u64, Arc<Comp>>,
 }
 
 impl Summary {
@@ -147,6 +161,49 @@ impl Summary {
         }
     }
 
+    /// The number of constraints in the components of the variables `vs`.
+    pub fn component_size<'a>(&self, vs: impl IntoIterator<Item = &'a Term>) -> usize {
+        let mut ids: Vec<u64> = vs.into_iter().filter_map(|v| self.comp_of.get(&v.id()).copied()).collect();
+        ids.sort_unstable();
+        ids.dedup();
+        ids.iter().filter_map(|c| self.comps.get(c)).map(|c| c.ncons).sum()
+    }
+
+    /// Joins the components of `vs` (and the constraint that connects them). The smaller ones
+    /// are re-pointed to the largest, so a variable moves O(log n) times along a path.
+    fn connect(&mut self, vs: &[Term]) {
+        let Some(first) = vs.first() else { return };
+        let mut ids: Vec<u64> = vs.iter().map(|v| self.comp_of.get(&v.id()).copied().unwrap_or(v.id())).collect();
+        ids.sort_unstable();
+        ids.dedup();
+        let size = |s: &Summary, c: u64| s.comps.get(&c).map_or(0, |c| c.nvars);
+        let base = ids.iter().copied().max_by_key(|&c| size(self, c)).unwrap_or(first.id());
+        let (mut ncons, mut vars, mut nvars) = match self.comps.get(&base) {
+            Some(c) => (c.ncons, c.vars.clone(), c.nvars),
+            None => (0, List::default().push(base), 1),
+        };
+        self.comp_of.insert(base, base);
+        for &c in ids.iter().filter(|&&c| c != base) {
+            match self.comps.remove(&c) {
+                Some(old) => {
+                    ncons += old.ncons;
+                    nvars += old.nvars;
+                    for &v in old.vars.iter() {
+                        vars = vars.push(v);
+                        self.comp_of.insert(v, base);
+                    }
+                }
+                // A variable new to the path: a component of its own until now.
+                None => {
+                    vars = vars.push(c);
+                    nvars += 1;
+                    self.comp_of.insert(c, base);
+                }
+            }
+        }
+        self.comps.insert(base, Arc::new(Comp { ncons: ncons + 1, vars, nvars }));
+    }
+
     fn update(&mut self, v: &Term, f: impl FnOnce(&mut VarInfo)) {
         let mut info = self.vars.get(&v.id()).map_or_else(VarInfo::new, |a| (**a).clone());
         f(&mut info);
@@ -157,6 +214,7 @@ impl Summary {
     pub fn with(&self, pos: usize, c: &Term) -> Summary {
         let mut s = self.clone();
         let vs = collect(c);
+        s.connect(&vs);
         for v in vs.iter() {
             let e = Entry { pos, c: c.clone(), vars: vs.clone() };
             s.update(v, |i| i.cons = i.cons.push(e));

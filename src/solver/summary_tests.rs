@@ -142,6 +142,28 @@ fn summary_keeps(s: &Summary, vars: &[Term], sols: &[Vec<i64>]) {
     }
 }
 
+/// The constraints connected to `vs`, by the fixpoint over the whole condition (the
+/// independence layer's old walk).
+fn connected(pc: &PathCond, vs: &[Term]) -> usize {
+    let cs: Vec<(Term, Vec<u64>)> =
+        pc.iter().map(|c| (c.clone(), super::vars::collect(c).iter().map(Term::id).collect())).collect();
+    let mut rel: Vec<u64> = vs.iter().map(Term::id).collect();
+    let mut inc = vec![false; cs.len()];
+    loop {
+        let mut changed = false;
+        for (i, (_, v)) in cs.iter().enumerate() {
+            if !inc[i] && v.iter().any(|x| rel.contains(x)) {
+                inc[i] = true;
+                changed = true;
+                rel.extend(v.iter().copied());
+            }
+        }
+        if !changed {
+            return inc.iter().filter(|b| **b).count();
+        }
+    }
+}
+
 #[test]
 fn domain_answers_agree_with_enumeration_and_z3() {
     let cancel = CancelToken::new();
@@ -185,6 +207,8 @@ fn domain_answers_agree_with_enumeration_and_z3() {
         for _ in 0..12 {
             let q = formula(&mut r, &atom_ints, &b, 2);
             queries += 1;
+            let qv = super::vars::collect(&q);
+            assert_eq!(pc.summary().component_size(qv.iter()), connected(&pc, &qv), "components of {q}");
             let got = domain.check(&pc, &q, Some(&hint));
             let want = z3.check(&pc, &q, Some(&hint));
             match (&got, &want) {
