@@ -1,16 +1,17 @@
 //! Cheap finite-domain reasoning before Z3, for queries over a few bounded integer (or
-//! Boolean) variables, as plans' `sym-int`s with bounds are: the path constraints that
-//! mention only the query's variables give each one an interval (from its bounds) and a
-//! domain (filtered by evaluation); the query and those constraints are then evaluated on
-//! every tuple of the domains, if there are few.
+//! Boolean) variables, as plans' `sym-int`s with bounds are. Everything it needs about the
+//! path comes from the path condition's [`Summary`] entries for the query's variables: each
+//! variable's interval (its bounds), the relations over some of them (the tuples their
+//! conjuncts allow, filtered once when the conjuncts joined the path) and the opaque
+//! conjuncts on them; the query is evaluated (compiled) on every tuple of the intervals, if
+//! there are few.
 //!
-//! Path constraints are split into conjuncts first (`¬(a ∨ b)` is two), and a disjunctive
-//! query is decided disjunct by disjunct (a pit in this room: one disjunct per pit, two
-//! variables each).
+//! A disjunctive query is decided disjunct by disjunct (a pit in this room: one disjunct per
+//! pit, two variables each).
 //! - No tuple satisfies them: `Unsat` (the other constraints could only remove more tuples).
-//! - A tuple satisfies them, and the hint with the tuple's values satisfies every conjunct
-//!   that mentions the query's variables: `Sat` with that model (the other conjuncts keep
-//!   the hint's values, which satisfy them).
+//! - A tuple satisfies them, and the hint with the tuple's values satisfies every relation and
+//!   conjunct that mentions the query's variables: `Sat` with that model (the other conjuncts
+//!   keep the hint's values, which satisfy them).
 //! - Otherwise the query goes on. A tuple on which evaluation is undefined counts as possible.
 
 use super::summary::{split, to_const, value_in, RelKey, Relation, Summary, TupleEval, MAX_VARS};
