@@ -10,6 +10,7 @@ mod arith;
 mod arity;
 mod bindings;
 mod calls;
+mod captures;
 mod cells;
 mod control;
 mod definitions;
@@ -190,11 +191,12 @@ enum Cleanup {
     },
 }
 
+#[derive(Clone)]
 struct LocalFn {
     lisp: String,
     sig: Signature,
-    /// Captured lexical variables, passed as extra trailing arguments.
-    captured: Vec<Name>,
+    /// Its index in `Lower::lifted` (its captured variables, `lower/captures.rs`).
+    id: usize,
 }
 
 /// A compiled expression: where its value is, and whether it is known to be a Boolean.
@@ -233,6 +235,10 @@ struct Body {
     /// For each `unwind-protect` of the body, the blocks (indices in `blocks`) that a
     /// `return-from` through it leaves to; its selector value for entry `k` is `k + 2`.
     unwind_exits: Vec<Vec<usize>>,
+    /// The lifted function this is the body of (`Lower::lifted`).
+    lifted: Option<usize>,
+    /// Calls of lifted functions: (index in `code`, callee in `Lower::lifted`).
+    calls: Vec<(usize, usize)>,
 }
 
 pub struct Lower<'g> {
@@ -266,6 +272,10 @@ pub struct Lower<'g> {
     cell_of: FxHashMap<Name, Name>,
     /// The function body about to be compiled is a `def-top-level-cram-function`'s.
     plan_entry: bool,
+    /// The lifted functions (local functions, branches) and the calls of them in finished
+    /// function bodies, whose captured variables `finish` adds (`lower/captures.rs`).
+    lifted: Vec<captures::Lifted>,
+    lifted_calls: Vec<captures::LiftedCall>,
 }
 
 impl<'g> Lower<'g> {
@@ -295,6 +305,8 @@ impl<'g> Lower<'g> {
             nil_globals: Vec::new(),
             cell_of: FxHashMap::default(),
             plan_entry: false,
+            lifted: Vec::new(),
+            lifted_calls: Vec::new(),
         }
     }
 
@@ -303,6 +315,7 @@ impl<'g> Lower<'g> {
         if resolve_labels(&mut top).is_err() && !failed {
             self.diag(Severity::Error, self.span, "internal: unresolved label".into());
         }
+        self.resolve_captures(&mut top, failed);
         let failed = failed || self.diags.iter().any(|d| d.severity == Severity::Error);
         let (functions, prologues) = self.functions.into_iter().unzip();
         let mut sources: Vec<(Name, Arc<str>)> = self.sources.into_iter().collect();

@@ -8,17 +8,9 @@ impl Lower<'_> {
         let Some((defs, body)) = args.split_first() else { return self.err(f, "expected function definitions") };
         let defs = defs.items();
         let fn_depth = self.local_fns.len();
-        // Lexical variables visible here (also those this function captured itself) are
-        // captured by value.
-        let mut captured: Vec<(String, Name)> = Vec::new();
-        for (lisp, b) in &self.body.scopes {
-            if let Binding::Lexical(n) | Binding::Captured(n) | Binding::Cell { r: n, .. } = b {
-                captured.retain(|(l, _)| l != lisp);
-                captured.push((lisp.clone(), *n));
-            }
-        }
         let mut compiled = Vec::new();
         let mut pending = Vec::new();
+        let mut fns = Vec::new();
         for d in &defs {
             let it = d.items();
             let (Some(name), Some(params)) = (it.first().and_then(|n| n.as_symbol()), it.get(1)) else {
@@ -34,30 +26,24 @@ impl Lower<'_> {
             self.counter += 1;
             let ipvl = format!("{}__{}_{}", self.fn_name, names::mangle(&name.name), self.counter);
             let sig = ll.signature(ipvl.clone());
-            pending.push((name.name.clone(), sig, ll, it[2..].to_vec(), d.clone()));
+            // The bindings visible here, which it may capture (by value; `lower/captures.rs`).
+            let id = self.new_lifted(&ipvl);
+            fns.push(LocalFn { lisp: name.name.clone(), sig, id });
+            pending.push((ll, it[2..].to_vec(), d.clone()));
         }
-        let register = |me: &mut Self, pending: &[(String, Signature, LambdaList, Vec<Form>, Form)]| {
-            for (lisp, sig, _, _, _) in pending {
-                me.local_fns.push(LocalFn {
-                    lisp: lisp.clone(),
-                    sig: sig.clone(),
-                    captured: captured.iter().map(|c| c.1).collect(),
-                });
-            }
-        };
+        let register = |me: &mut Self, fns: &[LocalFn]| me.local_fns.extend(fns.iter().cloned());
         if labels {
-            register(self, &pending);
+            register(self, &fns);
         }
         // The local functions see the blocks around the `flet` (as throw targets).
         let outer = self.outer_blocks.len();
         let visible: Vec<(String, Arc<str>)> =
             self.body.blocks.iter().filter_map(|b| b.tag.clone().map(|t| (b.name.clone(), t))).collect();
         self.outer_blocks.extend(visible);
-        for (lisp, sig, ll, fbody, d) in &pending {
+        for ((ll, fbody, d), l) in pending.iter().zip(&fns) {
             let (start, end) = self.rel(d);
             let loc = FormSpan { start, end };
-            let cap: Vec<(String, Name)> = captured.iter().map(|(l, n)| (l.clone(), *n)).collect();
-            let func = self.function_body(&sig.ipvl, ll, &cap, fbody, lisp, loc);
+            let func = self.function_body(&l.sig.ipvl, ll, Some(l.id), fbody, &l.lisp, loc);
             match func {
                 Ok(func) => compiled.push(func),
                 Err(()) => {
@@ -68,7 +54,7 @@ impl Lower<'_> {
         }
         self.outer_blocks.truncate(outer);
         if !labels {
-            register(self, &pending);
+            register(self, &fns);
         }
         self.functions.extend(compiled);
         let v = self.progn(body);
@@ -78,16 +64,14 @@ impl Lower<'_> {
 
     pub(super) fn local_call(&mut self, f: &Form, i: usize, args: &[Form]) -> R<Val> {
         let sig = self.local_fns[i].sig.clone();
-        let captured = self.local_fns[i].captured.clone();
+        let id = self.local_fns[i].id;
         let lisp = self.local_fns[i].lisp.clone();
+        // The captured arguments come after these (`resolve_captures`), so a mismatch stays one.
         let ops = match self.call_args(f, &sig, args)? {
-            CallArgs::Ok(mut ops) => {
-                ops.extend(captured.into_iter().map(Operand::Var));
-                ops
-            }
-            CallArgs::Mismatch(ops) => mismatched(ops, sig.ipvl_arity() + captured.len()),
+            CallArgs::Ok(ops) => ops,
+            CallArgs::Mismatch(ops) => mismatched(ops, sig.ipvl_arity()),
         };
-        Ok(self.call_user(&sig.ipvl, &lisp, ops))
+        Ok(self.call_lifted(&sig.ipvl, &lisp, id, ops))
     }
 
     /// A call of a user function `ipvl` (the plan's `lisp`), its value in a temporary.

@@ -112,27 +112,29 @@ impl Lower<'_> {
         let body = d.body();
         let loc = self.form_span();
         self.plan_entry = d.kind() == crate::syntax::ast::DefunKind::DefTopLevelCramFunction;
-        let func = self.function_body(&ipvl, &ll, &[], &body, &name.name, loc)?;
+        let func = self.function_body(&ipvl, &ll, None, &body, &name.name, loc)?;
         self.defun = Some(self.functions.len());
         self.functions.push(func);
         Ok(())
     }
 
-    /// Compiles a function body into an IPVL function. `captured` are lexical variables of an
-    /// enclosing scope (for lifted local functions), passed after the regular parameters.
+    /// Compiles a function body into an IPVL function. `lifted` is the lifted function (local
+    /// function or branch, `lower/captures.rs`) it is the body of: its captured variables come
+    /// after the regular parameters, once `finish` knows which they are.
     pub(super) fn function_body(
         &mut self,
         ipvl: &str,
         ll: &LambdaList,
-        captured: &[(String, Name)],
+        lifted: Option<usize>,
         body: &[Form],
         block: &str,
         loc: FormSpan,
     ) -> R<(Function<FormSpan>, usize)> {
         let branch = block == super::par::BRANCH_BLOCK;
-        let saved_body = std::mem::replace(&mut self.body, Body { in_fn: true, branch, ..Body::default() });
+        let saved_body = std::mem::replace(&mut self.body, Body { in_fn: true, branch, lifted, ..Body::default() });
         let saved_fn = std::mem::replace(&mut self.fn_name, ipvl.to_string());
-        let r = self.function_body_inner(ipvl, ll, captured, body, block, loc);
+        let captured = lifted.map(|id| self.visible_by_name(id)).unwrap_or_default();
+        let r = self.function_body_inner(ipvl, ll, &captured, body, block, loc);
         self.body = saved_body;
         self.fn_name = saved_fn;
         r
@@ -177,6 +179,7 @@ impl Lower<'_> {
         }
         let fname = self.name(ipvl);
         self.source(fname, block);
+        self.end_frame(fname, &code, prologue);
         let display = Some(Arc::from(block.to_lowercase().as_str()));
         Ok((Function { name: fname, display, params, body: code, loc }, prologue))
     }

@@ -307,8 +307,9 @@ impl Lower<'_> {
         Ok(Some(ops))
     }
 
-    /// Declares the IPVL parameters of a function with lambda list `ll` (plus the `captured`
-    /// variables of an enclosing function) and binds them in order: each default is evaluated
+    /// Declares the IPVL parameters of a function with lambda list `ll` (the `captured`
+    /// variables of enclosing scopes, visible by these names, are added to the parameters by
+    /// `Lower::resolve_captures`) and binds them in order: each default is evaluated
     /// with the parameters before it in scope, special parameters are bound dynamically (the
     /// global holds the value for the call; a cleanup restores it on every exit), then the
     /// `&aux` variables.
@@ -348,9 +349,7 @@ impl Lower<'_> {
         });
         // Captured variables come first in scope, so that parameters shadow them.
         for (l, n) in captured {
-            let p = self.name(&format!("{}", self.names[n.0 as usize]));
-            params.push(p);
-            let b = self.captured_binding(p);
+            let b = self.captured_binding(*n);
             self.body.scopes.push((l.clone(), b));
         }
         for (l, n) in &required {

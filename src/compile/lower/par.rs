@@ -155,13 +155,6 @@ impl Lower<'_> {
         if args.is_empty() {
             return Ok(Val::nil());
         }
-        let mut captured: Vec<(String, Name)> = Vec::new();
-        for (lisp, b) in &self.body.scopes {
-            if let Binding::Lexical(n) | Binding::Captured(n) | Binding::Cell { r: n, .. } = b {
-                captured.retain(|(l, _)| l != lisp);
-                captured.push((lisp.clone(), *n));
-            }
-        }
         let mut branches = Vec::new();
         let mut ok = true;
         for b in args {
@@ -170,10 +163,12 @@ impl Lower<'_> {
             let r = self.rel(b);
             let loc = FormSpan { start: r.0, end: r.1 };
             let ll = LambdaList::default();
-            match self.function_body(&ipvl, &ll, &captured, std::slice::from_ref(b), BRANCH_BLOCK, loc) {
+            // Its captured variables are added at `finish` (`lower/captures.rs`).
+            let id = self.new_lifted(&ipvl);
+            match self.function_body(&ipvl, &ll, Some(id), std::slice::from_ref(b), BRANCH_BLOCK, loc) {
                 Ok(func) => {
                     self.functions.push(func);
-                    branches.push(ipvl);
+                    branches.push((ipvl, id));
                 }
                 Err(()) => ok = false,
             }
@@ -181,16 +176,16 @@ impl Lower<'_> {
         if !ok {
             return Err(());
         }
-        let caps: Vec<Operand> = captured.iter().map(|(_, n)| Operand::Var(*n)).collect();
         let spawn_and_join = |me: &mut Self| {
             let k = Operand::Int(branches.len().into());
             let _ = me.call_builtin("par_spawn", vec![Operand::Int(kind.into()), k]);
             // Exactly one instruction per branch: the scheduler starts task `i` at the `i`-th.
-            for ipvl in &branches {
+            for (ipvl, id) in &branches {
                 let t = me.tmp();
                 let func = me.name(ipvl);
                 me.source(func, &format!("{} branch", name.to_lowercase()));
-                me.assign(t, Expr::Call(Call { func, target: None, args: caps.clone() }));
+                me.body.calls.push((me.body.code.len(), *id));
+                me.assign(t, Expr::Call(Call { func, target: None, args: vec![] }));
             }
             me.call_builtin("par_join", vec![])
         };
