@@ -197,7 +197,7 @@ fn resolve_static(
 
 /// The name of no function, standing for the defined name `n` where no definition is in force.
 fn undefined(prog: &mut Program, names: &mut Interner, n: Name) -> Name {
-    let u = names.intern(prog, &format!("{}__undefined", prog.names[n.0 as usize]));
+    let u = names.intern(prog, &format!("{}_UNDEF", prog.names[n.0 as usize]));
     if let Some(s) = prog.source_names.get(&n).cloned() {
         prog.source_names.insert(u, s);
     }

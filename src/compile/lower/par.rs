@@ -159,7 +159,7 @@ impl Lower<'_> {
         let mut ok = true;
         for b in args {
             self.counter += 1;
-            let ipvl = format!("{}__branch_{}", self.fn_name, self.counter);
+            let ipvl = format!("{}_B_{}", self.fn_name, self.counter); // `_B_` is in no mangled name (`names`)
             let r = self.rel(b);
             let loc = FormSpan { start: r.0, end: r.1 };
             let ll = LambdaList::default();
