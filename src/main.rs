@@ -388,7 +388,15 @@ fn verify(prog: &seecer::ipvl::Program, args: &RunArgs, plan: &str) -> u8 {
     };
     let show = opts.progress.is_some();
     let cancel = CancelToken::new();
-    let r = engine::run(prog, opts, &cancel);
+    // A bench option (issue 11): `SEECER_PROFILE_OPS=N` prints an instruction profile.
+    let r = match engine::profile::from_env() {
+        Some(top) => {
+            let (r, text) = engine::profile::run(prog, opts, &cancel, top);
+            eprint!("{text}");
+            r
+        }
+        None => engine::run(prog, opts, &cancel),
+    };
     if show && r.time.as_secs_f64() >= 1.0 {
         eprint!("\r\x1b[2K");
     }

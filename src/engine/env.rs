@@ -124,15 +124,25 @@ impl Env {
 
     #[inline]
     fn slot(&self, n: Name) -> Option<&Slot> {
-        match self.at(n) {
+        self.slot_at(self.at(n))
+    }
+
+    /// `n`'s slot for writing: copied first if shared with another state.
+    fn slot_mut(&mut self, n: Name) -> &mut Slot {
+        let at = self.at(n);
+        self.slot_mut_at(at)
+    }
+
+    #[inline]
+    fn slot_at(&self, at: At) -> Option<&Slot> {
+        match at {
             At::Local(i) => self.local.as_ref()?.get(i),
             At::Dense(c, o) => self.dense.as_ref()?.get(c)?.as_ref().map(|ch| &ch.0[o]),
         }
     }
 
-    /// `n`'s slot for writing: copied first if shared with another state.
-    fn slot_mut(&mut self, n: Name) -> &mut Slot {
-        match self.at(n) {
+    fn slot_mut_at(&mut self, at: At) -> &mut Slot {
+        match at {
             At::Local(i) => {
                 let len = self.layout.as_ref().map_or(0, |l| l.names.len());
                 let v = Arc::make_mut(self.local.get_or_insert_with(|| Arc::new(vec![Slot::default(); len])));
@@ -223,6 +233,18 @@ impl Env {
     #[inline]
     pub fn set(&mut self, n: Name, v: Value) {
         self.slot_mut(n).value = Some(v);
+    }
+    /// Replaces the innermost binding of `n` if `n` is bound (one slot look-up for the test
+    /// and the write: `State::assign`'s common case); gives `v` back if it is unbound.
+    #[inline]
+    pub fn set_bound(&mut self, n: Name, v: Value) -> Result<(), Value> {
+        let at = self.at(n);
+        if self.slot_at(at).is_some_and(|s| s.value.is_some()) {
+            self.slot_mut_at(at).value = Some(v);
+            Ok(())
+        } else {
+            Err(v)
+        }
     }
     /// Pushes a new binding that shadows any existing one.
     pub fn push(&mut self, n: Name, v: Value) {

@@ -91,6 +91,8 @@ pub struct Executor<'a> {
     merge_plan: Option<Arc<super::merge::MergePlan>>,
     /// Each function's frame slots (`env.rs`), by function index.
     layouts: Vec<Arc<super::env::Layout>>,
+    /// The argument vector `call` fills, kept empty between calls (its capacity is reused).
+    args: Vec<Value>,
 }
 
 /// Resident memory is polled once per this many instructions (a read of `/proc/self/statm`
@@ -148,6 +150,7 @@ impl<'a> Executor<'a> {
             fast: opts.fast,
             resolved: opts.fast.resolved.then(|| super::resolved::Resolved::new(prog)),
             layouts: prog.functions.iter().map(|f| Arc::new(super::env::Layout::of(f))).collect(),
+            args: Vec::new(),
         }
     }
 
@@ -296,6 +299,7 @@ impl<'a> Executor<'a> {
             }
             if let Some(o) = self.observer.as_deref_mut() {
                 o.on_instr(st.id, &body[st.ip].loc, &st.pc);
+                o.on_step(st.id, st.func, st.ip);
             }
             let mut flow = self.step(st);
             if !self.par_reads.is_empty() {
@@ -473,7 +477,9 @@ impl<'a> Executor<'a> {
 
     fn call(&mut self, st: &mut State, c: &Call) -> Flow {
         let prog = self.prog;
-        let mut args = Vec::with_capacity(c.args.len());
+        // The argument vector is reused from call to call (emptied after each: no value is
+        // held longer than the call), so a call allocates none.
+        let mut args = std::mem::take(&mut self.args);
         for a in &c.args {
             let Some(v) = self.operand(st, a) else {
                 return Flow::End;
@@ -495,6 +501,8 @@ impl<'a> Executor<'a> {
                 }
                 self.builtin(st, name, &args)
             };
+            args.clear();
+            self.args = args;
             return match found {
                 // Not a built-in (`builtin` answers `Some` for every name in `BUILTINS`).
                 None => {
@@ -544,11 +552,12 @@ impl<'a> Executor<'a> {
             self.incomplete(Incomplete::MaxDepth(self.max_depth));
             return Flow::End;
         }
-        let traced: Option<Arc<[Value]>> = (self.trace_fn == Some(f)).then(|| args.clone().into());
+        let traced: Option<Arc<[Value]>> = (self.trace_fn == Some(f)).then(|| args.to_vec().into());
         let mut env = self.layouts.get(f).map_or_else(Env::default, |l| Env::with_layout(l.clone()));
-        for (p, v) in func.params.iter().zip(args) {
+        for (p, v) in func.params.iter().zip(args.drain(..)) {
             env.push(*p, v);
         }
+        self.args = args;
         let caller = Frame { func: st.func, call_ip: st.ip, env: std::mem::replace(&mut st.env, env), traced };
         st.frames = st.frames.push(caller);
         st.func = Some(f);
@@ -558,11 +567,10 @@ impl<'a> Executor<'a> {
     }
 
     fn do_return(&mut self, st: &mut State, v: Value) -> Flow {
-        let Some((frame, rest)) = st.frames.pop() else {
+        let Some(frame) = st.frames.pop_owned() else {
             self.end_path(PathEnd::Finished);
             return Flow::End;
         };
-        st.frames = rest;
         if let Some(args) = frame.traced {
             st.trace = st.trace.push(TraceEvent { args, result: Some(v.clone()) });
         }
@@ -714,42 +722,52 @@ impl<'a> Executor<'a> {
         }
     }
 
+    #[inline]
     pub(super) fn operand(&mut self, st: &State, o: &Operand) -> Option<Value> {
-        // The fast paths first: a small integer from the table, any other constant as
-        // resolved at the start.
-        match o {
-            Operand::Var(_) | Operand::Bool(_) => {}
-            Operand::Int(i) if self.fast.concrete && Term::small_int(i).is_some() => {
-                return Term::small_int(i).map(Value::Scalar);
-            }
-            _ => {
-                if let Some(t) = self.resolved.as_ref().and_then(|r| r.constant(o)) {
-                    return Some(Value::Scalar(t.clone()));
+        // Variables first (most operands), constants out of line.
+        let Operand::Var(n) = o else { return Some(Value::Scalar(self.constant(o))) };
+        match st.lookup(*n) {
+            Some(v) => {
+                if super::sched::logging(st) && st.is_global(*n) {
+                    self.par_reads.push(*n);
                 }
+                Some(v.clone())
+            }
+            None => {
+                self.error(
+                    st,
+                    ViolationKind::UndefinedVariable,
+                    format!("undefined variable `{}`", self.prog.source_name(*n)),
+                );
+                None
             }
         }
-        Some(Value::Scalar(match o {
-            Operand::Var(n) => match st.lookup(*n) {
-                Some(v) => {
-                    if super::sched::logging(st) && st.is_global(*n) {
-                        self.par_reads.push(*n);
-                    }
-                    return Some(v.clone());
+    }
+
+    /// The term of a constant operand: a small integer from the table, any other constant as
+    /// resolved at the start (the fast paths), else made now.
+    #[inline(never)]
+    fn constant(&self, o: &Operand) -> Term {
+        match o {
+            Operand::Bool(b) => return Term::bool(*b),
+            Operand::Int(i) if self.fast.concrete => {
+                if let Some(t) = Term::small_int(i) {
+                    return t;
                 }
-                None => {
-                    self.error(
-                        st,
-                        ViolationKind::UndefinedVariable,
-                        format!("undefined variable `{}`", self.prog.source_name(*n)),
-                    );
-                    return None;
-                }
-            },
+            }
+            _ => {}
+        }
+        if let Some(t) = self.resolved.as_ref().and_then(|r| r.constant(o)) {
+            return t.clone();
+        }
+        match o {
             Operand::Int(i) => Term::int(i.clone()),
             Operand::Real(r) => Term::real(r.clone()),
             Operand::Bool(b) => Term::bool(*b),
             Operand::Str(s) => Term::string(s),
-        }))
+            // `operand` looks variables up itself; a variable is never a constant.
+            Operand::Var(_) => Term::bool(false),
+        }
     }
 
     /// A condition operand, which must be a Boolean.

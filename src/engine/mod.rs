@@ -19,6 +19,7 @@ pub use memory::{peak_bytes, reset_peak};
 pub mod observer;
 mod parallel;
 pub mod por;
+pub mod profile;
 mod resolved;
 pub mod sched;
 pub mod searcher;

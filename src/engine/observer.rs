@@ -33,6 +33,9 @@ pub enum PathEnd {
 pub trait Observer {
     /// Before `path` executes the instruction at `loc`, with its path condition so far.
     fn on_instr(&mut self, _path: PathId, _loc: &Loc, _pc: &PathCond) {}
+    /// Right after `on_instr`: which instruction it is (function, index in its body), for
+    /// profiles (`profile.rs`).
+    fn on_step(&mut self, _path: PathId, _func: Option<crate::ipvl::FuncId>, _ip: usize) {}
     /// `parent` forked; `child` is the new half (it shares the history before the fork).
     fn on_fork(&mut self, _parent: PathId, _child: PathId) {}
     /// `path` ended and will run no more.

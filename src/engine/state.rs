@@ -135,6 +135,21 @@ impl Frames {
     pub fn pop(&self) -> Option<(Frame, Frames)> {
         self.0.as_ref().map(|n| (n.0.clone(), n.1.clone()))
     }
+    /// Removes the innermost frame and returns it: moved out when this stack is its only
+    /// holder (a return on an unforked path), else cloned.
+    pub fn pop_owned(&mut self) -> Option<Frame> {
+        let n = self.0.take()?;
+        match Arc::try_unwrap(n) {
+            Ok((f, mut rest)) => {
+                self.0 = rest.0.take();
+                Some(f)
+            }
+            Err(n) => {
+                self.0 = n.1 .0.clone();
+                Some(n.0.clone())
+            }
+        }
+    }
     /// Rewrites every frame's variables with `f` (see [`Env::rewrite`]); the stack is
     /// rebuilt only if a frame changed.
     pub fn rewrite(&mut self, f: &mut impl FnMut(&Value) -> Option<Value>) {
@@ -224,18 +239,26 @@ impl State {
 
     #[inline]
     pub fn lookup(&self, n: Name) -> Option<&Value> {
-        match self.func.and(self.env.get(n)) {
-            Some(v) => Some(v),
-            None => self.globals.get(n),
+        if self.func.is_some() {
+            if let Some(v) = self.env.get(n) {
+                return Some(v);
+            }
         }
+        self.globals.get(n)
     }
 
     /// `n := v`: the innermost binding in this frame, else the top-level one, else a new
     /// binding in this frame.
     pub fn assign(&mut self, n: Name, v: Value) {
-        if self.frame_has(n) {
-            self.env.set(n, v)
-        } else if self.func.is_none() || self.globals.has(n) {
+        let v = if self.func.is_some() {
+            match self.env.set_bound(n, v) {
+                Ok(()) => return,
+                Err(v) => v,
+            }
+        } else {
+            v
+        };
+        if self.func.is_none() || self.globals.has(n) {
             super::sched::note_write(self, n);
             self.globals.set(n, v)
         } else {

@@ -187,7 +187,21 @@ static HOLLOW: std::sync::LazyLock<Arc<ListData>> =
 /// Nested lists (`(setq l (list l))` in a loop) are dropped with a worklist, not by a recursion
 /// as deep as the nesting: a list held only here is emptied into the worklist first.
 impl Drop for Value {
+    #[inline]
     fn drop(&mut self) {
+        // Scalars and symbols (most drops, one per overwritten variable) hold no list: only
+        // their fields' drop runs.
+        if matches!(self, Value::Scalar(_) | Value::Symbol(_)) {
+            return;
+        }
+        drop_nested(self);
+    }
+}
+
+/// The worklist drop of a list or designator (see `Drop for Value`).
+#[inline(never)]
+fn drop_nested(v: &mut Value) {
+    {
         let mut todo: Vec<Arc<ListData>> = Vec::new();
         let take = |v: &mut Value, todo: &mut Vec<Arc<ListData>>| match v {
             Value::List(List(l)) if Arc::strong_count(l) == 1 && !l.items.is_empty() => {
@@ -206,7 +220,7 @@ impl Drop for Value {
             }
             _ => {}
         };
-        take(self, &mut todo);
+        take(v, &mut todo);
         while let Some(mut l) = todo.pop() {
             if let Some(data) = Arc::get_mut(&mut l) {
                 for x in data.items.iter_mut() {
