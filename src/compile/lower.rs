@@ -266,6 +266,9 @@ pub struct Lower<'g> {
     cell_of: FxHashMap<Name, Name>,
     /// The function body about to be compiled is a `def-top-level-cram-function`'s.
     plan_entry: bool,
+    /// Set while the eager branch of a pure Boolean form is compiled, whose numeric operands
+    /// are known to be numbers (`control.rs`, `eager_bool`): `=` needs no `check_number`.
+    numbers_known: bool,
 }
 
 impl<'g> Lower<'g> {
@@ -295,6 +298,7 @@ impl<'g> Lower<'g> {
             nil_globals: Vec::new(),
             cell_of: FxHashMap::default(),
             plan_entry: false,
+            numbers_known: false,
         }
     }
 

@@ -36,6 +36,11 @@ const MAX_HOPS: usize = 64;
 /// `prog` with its bodies optimised (see the module doc).
 pub fn optimize(prog: &Program) -> Program {
     let mut out = prog.clone();
+    let spawns =
+        std::iter::once(&prog.top).chain(prog.functions.iter().map(|f| &f.body)).any(|b| calls(b, prog, "par_spawn"));
+    if !spawns {
+        flags::settle(&mut out);
+    }
     let top = top_names(prog);
     for f in out.functions.iter_mut() {
         let private =
@@ -477,18 +482,14 @@ fn remove_unused(body: &mut Vec<Instr>) -> bool {
     // (`Program::syms`, with its default value if never drawn).
     let mut remove: Vec<bool> =
         reached.iter().zip(body.iter()).map(|(r, i)| !r && !matches!(i.kind, InstrKind::Sym(..))).collect();
-    let mut targeted = vec![false; n];
-    for i in 0..n {
-        if let (false, InstrKind::If { target, .. } | InstrKind::Goto { target, .. }) = (remove[i], &body[i].kind) {
-            targeted[*target] = true;
-        }
-    }
     for i in 0..n {
         if remove[i] || i + 1 >= n || !same_span(&body[i], &body[i + 1]) {
             continue;
         }
         match body[i].kind {
-            InstrKind::Label(_) if !targeted[i] => remove[i] = true,
+            // Jumps to a label go to the instruction after it instead (`compact`): a label
+            // is a no-op, and that instruction has its span.
+            InstrKind::Label(_) => remove[i] = true,
             InstrKind::Goto { target, .. } if target == i + 1 => remove[i] = true,
             _ => {}
         }
@@ -496,8 +497,10 @@ fn remove_unused(body: &mut Vec<Instr>) -> bool {
     compact(body, &remove)
 }
 
-/// Drops the instructions marked in `remove` and renumbers the jumps (whose targets are
-/// never removed: a kept jump's target is reached and, if a label, targeted).
+/// Drops the instructions marked in `remove` and renumbers the jumps. A kept jump's target
+/// is reached, so it is removed only if it is a label or a jump to the next instruction
+/// (`remove_unused`), each of the span of the instruction after it: the jump goes to the
+/// next instruction kept, which a path would have run next with the same path condition.
 fn compact(body: &mut Vec<Instr>, remove: &[bool]) -> bool {
     if !remove.iter().any(|r| *r) {
         return false;
@@ -524,5 +527,6 @@ fn compact(body: &mut Vec<Instr>, remove: &[bool]) -> bool {
     true
 }
 
+mod flags;
 #[cfg(test)]
 mod tests;

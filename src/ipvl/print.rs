@@ -21,15 +21,33 @@ pub fn print(prog: &Program, locs: bool) -> String {
     for f in &prog.functions {
         let params: Vec<&str> = f.params.iter().map(|p| prog.name(*p)).collect();
         line(&mut out, prog, locs, f.loc, &format!("defun {}({})", prog.name(f.name), params.join(", ")));
-        for i in &f.body {
-            instr(&mut out, prog, locs, i, "  ");
-        }
+        body(&mut out, prog, locs, &f.body, "  ");
         out.push_str("end defun;\n");
     }
-    for i in &prog.top {
-        instr(&mut out, prog, locs, i, "");
-    }
+    body(&mut out, prog, locs, &prog.top, "");
     out
+}
+
+/// The instructions of one body. A jump whose target is not its label (the optimiser,
+/// `opt.rs`, drops a label whose next instruction has its span and points the jumps at that
+/// instruction) gets its label printed before the target, so the text parses back.
+fn body(out: &mut String, prog: &Program, locs: bool, body: &[Instr], indent: &str) {
+    let mut implicit: std::collections::BTreeMap<usize, Vec<Name>> = Default::default();
+    for i in body {
+        if let InstrKind::If { label, target, .. } | InstrKind::Goto { label, target } = &i.kind {
+            let at_label = matches!(body.get(*target).map(|t| &t.kind), Some(InstrKind::Label(l)) if l == label);
+            let names = implicit.entry(*target).or_default();
+            if !at_label && !names.contains(label) {
+                names.push(*label);
+            }
+        }
+    }
+    for (k, i) in body.iter().enumerate() {
+        for l in implicit.get(&k).into_iter().flatten() {
+            line(out, prog, locs, i.loc, &format!("{}:", prog.name(*l)));
+        }
+        instr(out, prog, locs, i, indent);
+    }
 }
 
 fn line(out: &mut String, prog: &Program, locs: bool, loc: Loc, text: &str) {

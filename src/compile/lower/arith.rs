@@ -241,6 +241,9 @@ impl Lower<'_> {
     /// `vals`, each checked to be a number (IPVL's `=` is structural; Lisp's `=` and `zerop`
     /// signal a type error on anything else). Numeric literals need no check.
     pub(super) fn numbers(&mut self, op: &str, vals: Vec<Val>) -> Vec<Val> {
+        if self.numbers_known {
+            return vals;
+        }
         vals.into_iter()
             .map(|v| match v.op {
                 Operand::Int(_) | Operand::Real(_) => v,

@@ -108,9 +108,11 @@ impl Lower<'_> {
         let mut guarded = Vec::new();
         numeric_vars(f, false, &mut guarded);
         guarded.sort_by_key(|g| g.range().start());
-        guarded.dedup_by(|a, b| a.text() == b.text());
+        // Each variable once (a variable read twice in a row has one value).
+        let mut seen = FxHashSet::default();
+        guarded.retain(|g| seen.insert(g.text().to_string()));
         if guarded.is_empty() {
-            let op = self.eager(f)?;
+            let op = self.eager_numbers(f)?;
             return Ok(Val::bool(op));
         }
         let mut ok: Option<Operand> = None;
@@ -131,10 +133,20 @@ impl Lower<'_> {
         self.assign(result, Expr::Operand(t));
         self.goto(end);
         self.place_label(fast);
-        let e = self.eager(f)?;
+        let e = self.eager_numbers(f)?;
         self.assign(result, Expr::Operand(e));
         self.place_label(end);
         Ok(Val::bool(Operand::Var(result)))
+    }
+
+    /// [`Self::eager`] where every variable under a numeric operator has been checked to be a
+    /// number (the other numeric operands are numerals or arithmetic of numbers, `pure_num`),
+    /// so the comparisons' own `check_number`s would never fail and are left out.
+    fn eager_numbers(&mut self, f: &Form) -> R<Operand> {
+        let was = std::mem::replace(&mut self.numbers_known, true);
+        let r = self.eager(f);
+        self.numbers_known = was;
+        r
     }
 
     pub(super) fn eager(&mut self, f: &Form) -> R<Operand> {

@@ -24,18 +24,23 @@ fn opt(src: &str) -> (Program, String) {
 fn optimize_text(src: &str) -> (Program, String) {
     let p = parse("t.ipvl", src).expect("test program parses");
     let o = optimize(&p);
-    // Jumps point at labels of the same name in the optimised body.
+    // Jumps point into the body: at a label of the same name, or (the label removed) at the
+    // instruction that followed it, which the printer precedes with that label.
     for body in std::iter::once(&o.top).chain(o.functions.iter().map(|f| &f.body)) {
         for i in body {
             if let crate::ipvl::InstrKind::If { label, target, .. } | crate::ipvl::InstrKind::Goto { label, target } =
                 &i.kind
             {
-                assert!(matches!(body[*target].kind, crate::ipvl::InstrKind::Label(l) if l == *label));
+                assert!(*target < body.len());
+                if let crate::ipvl::InstrKind::Label(l) = body[*target].kind {
+                    assert_eq!(l, *label);
+                }
             }
         }
     }
     let text = print(&o, false);
-    // The result parses back to itself (targets renumbered consistently).
+    // The result parses back to a program that prints the same (targets renumbered
+    // consistently), and runs the same.
     let again = parse("t.ipvl", &text).expect("optimised program parses");
     assert_eq!(print(&again, false), text);
     (o, text)
@@ -192,4 +197,96 @@ fn an_unreachable_sym_stays_for_the_counterexample() {
     let (o, t) = opt(src);
     assert!(t.contains("sym never int;"), "{t}");
     assert_eq!(o.syms().len(), 1);
+}
+
+#[test]
+fn a_targeted_label_goes_when_the_next_instruction_has_its_span() {
+    let src = "defun f(p) if p goto a; g := 1; a: g := 2; return g; end defun;\ng := 0;\ny := f(true);\n";
+    let (o, t) = opt(src);
+    let f = &o.functions[0].body;
+    // The label is gone; the jump lands on the instruction after it, printed with its label.
+    assert!(!f.iter().any(|i| matches!(i.kind, crate::ipvl::InstrKind::Label(_))), "{t}");
+    assert!(body_of(&t, "f").contains("a:\n  g := 2;"), "{t}");
+    // With its own span, the label stays (coverage of its form).
+    let (o2, _) = optimize_text(
+        "defun f(p)\nif p goto a;\ng := 1;\na:\ng := 2;\nreturn g;\nend defun;\ng := 0;\ny := f(true);\n",
+    );
+    assert!(o2.functions[0].body.iter().any(|i| matches!(i.kind, crate::ipvl::InstrKind::Label(_))));
+}
+
+/// The compiler's read of a special variable that may be unbound, in `f`, and its `defvar`.
+const FLAG_READ: &str = "defun f() if G goto ok; _t1 := U; ok: _t1 := g; return _t1; end defun;\n";
+const FLAG_SET: &str = "if G goto bound; g := 1; G := true; bound:\n";
+
+/// Verdicts and violations (kind, line) of `src` with every fast path and with none.
+fn runs_agree(src: &str) -> Vec<(crate::engine::ViolationKind, u32)> {
+    use crate::engine::{fast::FastPaths, run, Options};
+    let p = parse("t.ipvl", src).expect("test program parses");
+    let go = |fast| {
+        let r = run(&p, Options { fast, ..Options::default() }, &crate::cancel::CancelToken::new());
+        let mut v: Vec<_> = r.violations.iter().map(|v| (v.kind, v.loc.line)).collect();
+        v.sort();
+        (format!("{:?}", r.verdict), r.paths, v)
+    };
+    let (on, off) = (go(FastPaths::all()), go(FastPaths::none()));
+    assert_eq!(on, off, "{src}");
+    on.2
+}
+
+#[test]
+fn a_bound_flag_true_at_every_call_becomes_a_jump() {
+    let src = format!("{FLAG_READ}G := false;\ng := false;\n{FLAG_SET}y := f();\nz := f();\n");
+    let (_, t) = opt(&src);
+    let b = body_of(&t, "f");
+    assert!(!b.contains("if G") && !b.contains("U"), "{b}");
+    assert!(runs_agree(&one_span(&src)).is_empty());
+    // A function setting the flag again (a `setq`) keeps it settled, also through callers.
+    let src =
+        format!("defun h() G := true; y := f(); return y; end defun;\n{FLAG_READ}G := false;\n{FLAG_SET}y := h();\n");
+    assert!(!body_of(&opt(&src).1, "f").contains("if G"));
+}
+
+#[test]
+fn a_bound_flag_not_true_at_some_call_is_tested() {
+    // `f` runs once before the `defvar`: the undefined variable must be reported.
+    let src = format!("{FLAG_READ}G := false;\ng := false;\ny := f();\n{FLAG_SET}z := f();\n");
+    assert!(body_of(&opt(&src).1, "f").contains("if G goto ok;"));
+    let v = runs_agree(&src);
+    assert!(v.iter().any(|(k, _)| *k == crate::engine::ViolationKind::UndefinedVariable), "{v:?}");
+    // Reached through a caller that runs too early.
+    let src =
+        format!("defun h() y := f(); return y; end defun;\n{FLAG_READ}G := false;\ny := h();\n{FLAG_SET}z := f();\n");
+    assert!(body_of(&opt(&src).1, "f").contains("if G goto ok;"));
+    assert!(!runs_agree(&src).is_empty());
+    // Set only on one path to the call.
+    let src = format!("{FLAG_READ}G := false;\nsym c bool;\nif c goto skip;\nG := true;\nskip:\ny := f();\n");
+    assert!(body_of(&opt(&src).1, "f").contains("if G goto ok;"));
+    assert!(!runs_agree(&src).is_empty());
+}
+
+#[test]
+fn a_bound_flag_a_function_clears_or_rebinds_is_tested() {
+    for write in ["G := false;", "let G := true;", "G := c;", "sym G bool;"] {
+        let src = format!(
+            "defun h(c) {write} return 0; end defun;\n{FLAG_READ}G := false;\ng := 0;\n{FLAG_SET}x := h(false);\ny := f();\n"
+        );
+        assert!(body_of(&opt(&src).1, "f").contains("if G goto ok;"), "{write}");
+    }
+    // A parameter of that name is a frame variable, not the flag.
+    let src = format!("defun h(G) return G; end defun;\n{FLAG_READ}G := false;\n{FLAG_SET}y := f();\n");
+    assert!(body_of(&opt(&src).1, "f").contains("if G goto ok;"));
+    // After a top-level call, a flag that was not yet true is unknown (the function may set it).
+    let src = format!(
+        "defun h() G := true; return 0; end defun;\n{FLAG_READ}G := false;\ny := h();\nG := false;\nz := f();\n"
+    );
+    assert!(body_of(&opt(&src).1, "f").contains("if G goto ok;"));
+    assert!(!runs_agree(&src).is_empty());
+}
+
+#[test]
+fn a_spawning_program_keeps_its_bound_flags() {
+    let src = format!(
+        "defun p() _t1 := par_spawn(0, 0); return 0; end defun;\n{FLAG_READ}G := false;\ng := false;\n{FLAG_SET}y := f();\n"
+    );
+    assert!(body_of(&opt(&src).1, "f").contains("if G goto ok;"));
 }
