@@ -156,15 +156,23 @@ fn unsettled(prog: &Program, cand: &FxHashMap<Name, usize>) -> Option<Vec<Vec<bo
                 flow(i + 1, s, &mut inn, &mut work);
             }
             InstrKind::If { cond, target, .. } => {
+                // The edge a known value rules out is not taken (a defvar's test, once its
+                // flag is set, falls through never).
+                let known = match cond {
+                    Operand::Var(c) => cand.get(c).map(|&k| (k, s[k])),
+                    _ => None,
+                };
                 let mut taken = s.clone();
-                if let Operand::Var(c) = cond {
-                    if let Some(&k) = cand.get(c) {
-                        taken[k] = V::Known(true);
-                        s[k] = V::Known(false);
-                    }
+                if let Some((k, _)) = known {
+                    taken[k] = V::Known(true);
+                    s[k] = V::Known(false);
                 }
-                flow(*target, taken, &mut inn, &mut work);
-                flow(i + 1, s, &mut inn, &mut work);
+                if !matches!(known, Some((_, V::Known(false)))) {
+                    flow(*target, taken, &mut inn, &mut work);
+                }
+                if !matches!(known, Some((_, V::Known(true)))) {
+                    flow(i + 1, s, &mut inn, &mut work);
+                }
             }
             InstrKind::Goto { target, .. } => flow(*target, s, &mut inn, &mut work),
             InstrKind::Return(_) => {}

@@ -244,6 +244,11 @@ fn a_bound_flag_true_at_every_call_becomes_a_jump() {
     let src =
         format!("defun h() G := true; y := f(); return y; end defun;\n{FLAG_READ}G := false;\n{FLAG_SET}y := h();\n");
     assert!(!body_of(&opt(&src).1, "f").contains("if G"));
+    // The top-level code reading the variable after its `defvar` tests the flag too: its
+    // false branch is never taken, and the flag stays settled.
+    let src = format!("{FLAG_READ}G := false;\ng := false;\n{FLAG_SET}if G goto t; x := U; t: x := g;\ny := f();\n");
+    assert!(!body_of(&opt(&src).1, "f").contains("if G"));
+    assert!(runs_agree(&one_span(&src)).is_empty());
 }
 
 #[test]
