@@ -276,6 +276,9 @@ pub struct Lower<'g> {
     /// function bodies, whose captured variables `finish` adds (`lower/captures.rs`).
     lifted: Vec<captures::Lifted>,
     lifted_calls: Vec<captures::LiftedCall>,
+    /// Set while the eager branch of a pure Boolean form is compiled, whose numeric operands
+    /// are known to be numbers (`control.rs`, `eager_bool`): `=` needs no `check_number`.
+    numbers_known: bool,
 }
 
 impl<'g> Lower<'g> {
@@ -307,6 +310,7 @@ impl<'g> Lower<'g> {
             plan_entry: false,
             lifted: Vec::new(),
             lifted_calls: Vec::new(),
+            numbers_known: false,
         }
     }
 
