@@ -197,12 +197,22 @@
 (defmacro pursue (&body body) `(progn (require-plan pursue) ,(first body)))
 (defmacro seq (&body body) `(progn ,@body))
 (defmacro top-level (&body body) `(as-plan ,@body))
-(defmacro def-cram-function (name lambda-list &body body) `(defun ,name ,lambda-list ,@body))
-(defmacro def-top-level-cram-function (name lambda-list &body body)
-  ;; A docstring and declarations stay in front of the plan's body.
+(defun split-head (body)
+  "A docstring and declarations, which stay in front of a CRAM function's body, and the rest."
   (let ((head (loop while (or (and (stringp (car body)) (cdr body))
                               (and (consp (car body)) (eq (caar body) 'declare)))
                     collect (pop body))))
+    (values head body)))
+;; CRAM runs a def-cram-function as a task of the running plan: called while none runs, it
+;; signals a type-error (NIL is not a TASK-TREE-NODE). Its thread (which sees the global
+;; values of specials and not its caller's catch tags and blocks) is not modelled here.
+(defmacro def-cram-function (name lambda-list &body body)
+  (multiple-value-bind (head body) (split-head body)
+    `(defun ,name ,lambda-list ,@head
+       (unless *in-plan* (error 'type-error :datum nil :expected-type 'task-tree-node))
+       ,@body)))
+(defmacro def-top-level-cram-function (name lambda-list &body body)
+  (multiple-value-bind (head body) (split-head body)
     `(defun ,name ,lambda-list ,@head (as-plan ,@body))))
 
 ;;; Failure handling, as cram-language's failures.lisp defines it (without tasks, logging and

@@ -114,6 +114,39 @@ impl Lower<'_> {
         self.emit(InstrKind::Return(Operand::Bool(false)));
     }
 
+    /// A handler at the edge of a CRAM thread compiled in place (`top-level`'s body, see
+    /// `lower/par.rs`); its landing is [`Lower::leave_thread`].
+    pub(super) fn push_thread_handler(&mut self) -> Name {
+        let land = self.label("threadthrow");
+        self.body.handlers.push(Handler { label: land, cleanup_depth: self.body.cleanups.len() });
+        land
+    }
+
+    /// A throw reaches the edge of a CRAM thread run in place: as for a branch
+    /// ([`Lower::leave_branch`]), a plan failure (or a Lisp error a handler takes) goes on
+    /// outward, as CRAM hands the thread's failure to the caller; any other throw found no
+    /// catch in the thread, and a `catch` outside is in the caller's thread: SBCL's control
+    /// error "attempt to THROW to a tag that does not exist", a Lisp error of the thread,
+    /// which a handler outside may take.
+    pub(super) fn leave_thread(&mut self) {
+        let pass = self.label("threadpass");
+        if self.g.handles {
+            let own = self.fail_tag();
+            let tn = self.name(TAG);
+            let hit = self.call_builtin("eql", vec![own, Operand::Var(tn)]);
+            self.if_goto(hit, pass);
+        }
+        let tag = self.tmp();
+        let tn = self.name(TAG);
+        self.assign(tag, Expr::Operand(Operand::Var(tn)));
+        let fl = self.name(THROWING);
+        self.assign(fl, Expr::Operand(Operand::Bool(false)));
+        let msg = Operand::Str("throw to tag ~s: no catch is waiting".into());
+        self.lisp_error_args(vec![msg, Operand::Var(tag)]);
+        self.place_label(pass);
+        self.propagate();
+    }
+
     /// Starts a throw of `value` to `tag` (evaluated operands) and jumps to the innermost
     /// handler.
     pub(super) fn throw_to(&mut self, tag: Operand, value: Operand) {

@@ -69,8 +69,9 @@ pub struct Globals {
     /// Whether any form establishes a failure handler (`with-failure-handling`,
     /// `try-in-order`, `try-all`): then `fail` and `error` throw when one is active.
     pub handles: bool,
-    /// Whether any form mentions `par`, `pursue` or `try-all`: then special bindings are
-    /// counted, as CRAM's branches (threads) do not share them (`lower/par.rs`).
+    /// Whether any form mentions `par`, `pursue`, `try-all`, `top-level` or a CRAM function
+    /// definition: then special bindings are counted, as CRAM's threads (branches, those
+    /// bodies) do not share them (`lower/par.rs`).
     pub par: bool,
     /// The plan's `define-condition`s.
     pub conditions: super::conditions::Conditions,
@@ -225,6 +226,11 @@ struct Body {
     /// The body of a `par`/`pursue`/`try-all` branch (a thread in CRAM): a throw no catch of
     /// the branch takes is an error here, not a throw to the spawner (`control_flow.rs`).
     branch: bool,
+    /// The body of a `def-cram-function` or `def-top-level-cram-function` (a thread in CRAM).
+    cram_fn: bool,
+    /// Blocks below this index in `blocks` are outside the CRAM thread running here (a
+    /// `top-level`'s body, a `def-cram-function`'s): a `return-from` to one is an error.
+    block_barrier: usize,
     scopes: Vec<(String, Binding)>,
     blocks: Vec<Block>,
     cleanups: Vec<Cleanup>,
@@ -266,6 +272,9 @@ pub struct Lower<'g> {
     cell_of: FxHashMap<Name, Name>,
     /// The function body about to be compiled is a `def-top-level-cram-function`'s.
     plan_entry: bool,
+    /// The function body about to be compiled runs in a thread of its own in CRAM
+    /// (`def-cram-function`, `def-top-level-cram-function`; `lower/par.rs`).
+    thread_entry: bool,
 }
 
 impl<'g> Lower<'g> {
@@ -295,6 +304,7 @@ impl<'g> Lower<'g> {
             nil_globals: Vec::new(),
             cell_of: FxHashMap::default(),
             plan_entry: false,
+            thread_entry: false,
         }
     }
 

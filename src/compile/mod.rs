@@ -202,7 +202,10 @@ impl Compiler {
                     && (mentions(f, "RETURN-FROM") || mentions(f, "RETURN")));
             // A failure handler makes `fail` (and `error`) throw to it (`lower/failures.rs`).
             g.handles |= conditions::HANDLER_FORMS.iter().any(|h| mentions(f, h));
-            g.par |= ["PAR", "PURSUE", "TRY-ALL"].iter().any(|h| mentions(f, h));
+            // CRAM runs `top-level`'s and a CRAM function's body in threads too.
+            g.par |= ["PAR", "PURSUE", "TRY-ALL", "TOP-LEVEL", "DEF-CRAM-FUNCTION", "DEF-TOP-LEVEL-CRAM-FUNCTION"]
+                .iter()
+                .any(|h| mentions(f, h));
             if !f.is_list() {
                 continue;
             }

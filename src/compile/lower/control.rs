@@ -329,6 +329,11 @@ impl Lower<'_> {
             Some(x) => self.expr(x)?,
             None => Val::nil(),
         };
+        if bi < self.body.block_barrier {
+            // The block is outside the CRAM thread running here (`lower/par.rs`).
+            self.return_out_of_thread(name);
+            return Ok(Val::nil());
+        }
         let result = self.body.blocks[bi].result;
         self.assign(result, Expr::Operand(v.op));
         let top = self.body.cleanups.len();

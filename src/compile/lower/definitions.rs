@@ -111,7 +111,9 @@ impl Lower<'_> {
         // The docstring (a string followed by more forms) is left out; declarations are skipped.
         let body = d.body();
         let loc = self.form_span();
-        self.plan_entry = d.kind() == crate::syntax::ast::DefunKind::DefTopLevelCramFunction;
+        use crate::syntax::ast::DefunKind;
+        self.plan_entry = d.kind() == DefunKind::DefTopLevelCramFunction;
+        self.thread_entry = matches!(d.kind(), DefunKind::DefCramFunction | DefunKind::DefTopLevelCramFunction);
         let func = self.function_body(&ipvl, &ll, &[], &body, &name.name, loc)?;
         self.defun = Some(self.functions.len());
         self.functions.push(func);
@@ -129,8 +131,9 @@ impl Lower<'_> {
         block: &str,
         loc: FormSpan,
     ) -> R<(Function<FormSpan>, usize)> {
-        let branch = block == super::par::BRANCH_BLOCK;
-        let saved_body = std::mem::replace(&mut self.body, Body { in_fn: true, branch, ..Body::default() });
+        let cram_fn = std::mem::take(&mut self.thread_entry);
+        let branch = block == super::par::BRANCH_BLOCK || cram_fn;
+        let saved_body = std::mem::replace(&mut self.body, Body { in_fn: true, branch, cram_fn, ..Body::default() });
         let saved_fn = std::mem::replace(&mut self.fn_name, ipvl.to_string());
         let r = self.function_body_inner(ipvl, ll, captured, body, block, loc);
         self.body = saved_body;
@@ -147,14 +150,26 @@ impl Lower<'_> {
         block: &str,
         loc: FormSpan,
     ) -> R<(Function<FormSpan>, usize)> {
+        let plan = std::mem::take(&mut self.plan_entry);
+        if self.body.cram_fn {
+            // Before the parameters' bindings, which are the thread's own.
+            self.cram_fn_entry(block, plan);
+        }
         let params = self.bind_params(ll, captured)?;
-        if std::mem::take(&mut self.plan_entry) {
+        if plan {
             // A `def-top-level-cram-function` runs its body as a plan (as `top-level`).
             self.enter_plan();
         }
         // The function is an implicit block named after it (the parameters' bindings are
-        // undone once, below, on every way out).
-        let v = self.block(block, body, |me| me.progn(body))?;
+        // undone once, below, on every way out). A CRAM function's own block is outside
+        // its thread (`lower/par.rs`).
+        let thread = self.body.cram_fn;
+        let v = self.block(block, body, |me| {
+            if thread {
+                me.body.block_barrier = me.body.blocks.len();
+            }
+            me.progn(body)
+        })?;
         self.run_cleanups(0);
         self.emit(InstrKind::Return(v.op));
         // Prologue: declare every local in this frame (so that no assignment falls back to a

@@ -125,13 +125,90 @@ impl Lower<'_> {
         self.bind_true(n);
     }
 
-    /// `(top-level body…)`: the body as a plan.
+    /// `(top-level body…)`: the body as a plan, which CRAM runs in a thread of its own (the
+    /// root task's): see [`Lower::in_thread`].
     pub(super) fn top_level(&mut self, body: &[Form]) -> R<Val> {
+        self.no_special_bound("`top-level`", "its body");
         self.scoped(|me| {
             me.enter_plan();
-            let v = me.progn(body)?;
-            Ok(me.spill_var(v))
+            me.in_thread(|me| me.progn(body))
         })
+    }
+
+    /// Compiles `body` as code CRAM runs in another thread, waiting for it (`top-level`'s
+    /// body): a block outside is out of its reach (a `return-from` to one is an error,
+    /// `Body::block_barrier`), and a throw no catch inside takes is the uncaught-throw error
+    /// at its edge, but for failures, which go on outward (`Lower::leave_thread`).
+    fn in_thread(&mut self, body: impl FnOnce(&mut Self) -> R<Val>) -> R<Val> {
+        let saved = std::mem::replace(&mut self.body.block_barrier, self.body.blocks.len());
+        let land = self.g.throws.then(|| self.push_thread_handler());
+        let v = body(self);
+        if land.is_some() {
+            self.body.handlers.pop();
+        }
+        self.body.block_barrier = saved;
+        let v = self.spill_var(v?);
+        if let Some(land) = land {
+            let end = self.label("threadend");
+            self.goto(end);
+            self.place_label(land);
+            self.leave_thread();
+            self.place_label(end);
+        }
+        Ok(v)
+    }
+
+    /// At the entry of a `def-cram-function`'s or `def-top-level-cram-function`'s body
+    /// `name`, before its parameters are bound. CRAM runs it as a task in a thread of its
+    /// own: a special bound by the caller is invisible there (`unsupported`, as for `par`);
+    /// a `def-cram-function` called while no plan runs is CRAM's `type-error` (observed: "The
+    /// value NIL is not of type CRAM-LANGUAGE-IMPLEMENTATION:TASK-TREE-NODE"), reported as a
+    /// `type-error` violation no handler takes (CRAM's handlers could: a false alarm at
+    /// worst). Throws leaving the body are a branch's (`Body::branch`).
+    pub(super) fn cram_fn_entry(&mut self, name: &str, top_level: bool) {
+        let lisp = name.to_lowercase();
+        if !top_level {
+            let n = self.in_plan_flag();
+            let ok = self.label("inplan");
+            self.if_goto(Operand::Var(n), ok);
+            let msg = format!(
+                "`{lisp}`, a `def-cram-function`, is called while no plan runs: CRAM signals a type error (the value NIL is not of type TASK-TREE-NODE)"
+            );
+            self.call_builtin("type_error", vec![Operand::Str(Arc::from(msg.as_str()))]);
+            self.place_label(ok);
+        }
+        self.no_special_bound(&format!("a call of `{lisp}`"), "a CRAM function's body");
+    }
+
+    /// A `return-from`/`return` (`name`, the block's) from inside a CRAM thread to a block
+    /// outside it: CRAM's thread gets SBCL's control error "Attempt to RETURN-FROM a block
+    /// or GO to a tag that no longer exists" and its task fails, which the caller sees as
+    /// a `simple-error` (observed: a `handler-case` around the `top-level` took a
+    /// `SIMPLE-ERROR`).
+    pub(super) fn return_out_of_thread(&mut self, name: &str) {
+        let what =
+            if name == "NIL" { "`return`".to_string() } else { format!("`return-from {}`", name.to_lowercase()) };
+        self.signal_error(&format!(
+            "{what} leaves a CRAM thread (the body of `top-level` or of a `def-cram-function`): its block no longer exists there"
+        ));
+    }
+
+    /// `what` reached while a special is bound (in programs with concurrent forms or CRAM
+    /// threads): `unsupported`, since `where_` runs in a CRAM thread, which sees the
+    /// special's global value, and seecer's threads share the bindings.
+    fn no_special_bound(&mut self, what: &str, where_: &str) {
+        if !self.g.par {
+            return;
+        }
+        let n = self.name(SPECIALS);
+        let none = self.binop(BinOp::Le, Operand::Var(n), Operand::Int(0.into()));
+        let ok = self.label("nospecials");
+        self.if_goto(none, ok);
+        let msg = format!(
+            "{what} inside a binding of a special variable: CRAM runs {where_} in another thread, which sees its global value"
+        );
+        self.call_builtin("unsupported", vec![Operand::Str(Arc::from(msg.as_str()))]);
+        self.place_label(ok);
     }
 
     /// A concurrent form outside a plan is CRAM's error.
