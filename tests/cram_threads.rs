@@ -144,3 +144,166 @@ fn cleanups_that_ran_or_belong_to_the_spawner_are_no_problem() {
         }
     }
 }
+
+// ----- `top-level` and CRAM functions: threads too -----
+//
+// The real CRAM (`run-cpl --no-wrap`; hunt3's probes `/work/hunt3/cram/c0NN.lisp` and this
+// helper's) runs `top-level`'s body in the root task's thread ("[TOP-LEVEL]-5") and a
+// `def-cram-function`'s as a replaceable-function task in its own ("[REPLACEABLE-FUNCTION-CF]-3").
+// These plans are sequential: `--par` modes cannot differ, `run_one` uses the default.
+
+/// Definitions for the cases below: `cf` throws, `tl` throws as a plan, `rd` reads a special.
+const TPRE: &str = "(defun thr (x) (throw 'k x)) (defvar *s* :global) (defun rd () *s*)
+  (def-cram-function cf () (throw 'k :thrown)) (def-top-level-cram-function tl () (throw 'k :thrown))
+  (def-cram-function cfr () (rd)) (def-cram-function cfs () (setq *s* :set-in-cf))
+  (def-cram-function cfb () (let ((*s* :bound)) (cfr)))
+  (def-top-level-cram-function tlr () (rd))";
+
+fn run_one(text: &str) -> engine::RunResult {
+    run(&format!("{TPRE} {text}"), ParMode::All)
+}
+
+fn has(r: &engine::RunResult, kind: ViolationKind, msg: &str) -> bool {
+    r.violations.iter().any(|v| v.kind == kind && v.message.contains(msg))
+}
+
+#[test]
+fn a_throw_out_of_a_cram_thread_is_the_control_error() {
+    // CRAM: c020 (top-level), c028 (def-top-level-cram-function), c047 (def-cram-function):
+    // `SB-INT:SIMPLE-CONTROL-ERROR "attempt to THROW to a tag that does not exist: K"`.
+    let cases = [
+        "(catch 'k (top-level (throw 'k :thrown)) :normal)",
+        "(catch 'k (top-level (thr :thrown)) :normal)",
+        "(catch 'k (top-level (let ((y 1)) (unwind-protect (thr y) (setq *s* :clean)))) :normal)",
+        "(catch 'k (tl) :normal)",
+        "(top-level (catch 'k (cf) :normal))",
+        // Through a nested plan: `tl`'s body is a thread of its own (CRAM rejects the nesting).
+        "(top-level (catch 'k (tl) :normal))",
+        "(defun run () (catch 'k (top-level (thr 1)))) (run)",
+    ];
+    for c in cases {
+        let r = run_one(c);
+        assert_eq!(r.verdict, Verdict::Violated, "{c}");
+        assert!(has(&r, ViolationKind::Error, "throw to tag K: no catch is waiting"), "{c}: {:?}", r.violations);
+        assert!(r.violations.iter().all(|v| v.kind == ViolationKind::Error), "{c}: {:?}", r.violations);
+    }
+}
+
+#[test]
+fn inside_a_cram_thread_its_own_catches_blocks_and_bindings_work() {
+    // CRAM: `(top-level (catch 'k (throw 'k :in)))` :IN; `(block b (dolist … (return-from b x)))`
+    // inside top-level 2; a `block nil`/`return` inside a def-cram-function (c049) fine; a
+    // binding inside top-level's body seen by a defun :BOUND; a special parameter of a
+    // def-cram-function seen by a defun in its body :PARAM; a failure inside top-level handled
+    // around it :HANDLED (also c030, c031); a def-cram-function's failure handled around its
+    // call (c051).
+    let cases = [
+        "(assert (eq (top-level (catch 'k (throw 'k :in))) :in))",
+        "(assert (eq (top-level (catch 'k (thr :in))) :in))",
+        "(def-cram-function cc () (catch 'k (thr :in))) (assert (eq (top-level (cc)) :in))",
+        "(def-top-level-cram-function tc () (catch 'k (thr :in))) (assert (eq (tc) :in))",
+        "(assert (eql (top-level (block b (dolist (x (list 1 2)) (when (= x 2) (return-from b x))))) 2))",
+        "(def-cram-function bl (xs) (dolist (x xs) (when (> x 1) (return x)))) (assert (eql (top-level (bl (list 1 2 3))) 2))",
+        "(def-cram-function bb (x) (block b (when (> x 1) (return-from b :early)) :late)) (assert (equal (top-level (list (bb 5) (bb 0))) '(:early :late)))",
+        "(assert (eq (top-level (let ((*s* :bound)) (rd))) :bound))",
+        "(def-cram-function cp (*s*) (rd)) (assert (eq (top-level (cp :param)) :param))",
+        "(assert (eq (top-level (cfb)) :global) () \"cfb binds, but the call is inside the binding\")",
+        "(assert (eq (with-failure-handling ((plan-failure (e) (return :handled))) (top-level (fail \"x\"))) :handled))",
+        "(def-cram-function cff () (fail \"x\")) (assert (eq (top-level (with-failure-handling ((plan-failure (e) (return :handled))) (cff))) :handled))",
+        "(assert (eq (top-level (tlr)) :global))",
+        "(top-level (cfs)) (assert (eq *s* :set-in-cf))",
+    ];
+    for c in cases {
+        let r = run_one(c);
+        // `cfb` binds `*s*` around a call of `cfr`: unsupported, checked below.
+        if c.contains("(cfb)") {
+            assert!(has(&r, ViolationKind::Unsupported, "a call of `cfr` inside a binding"), "{c}: {:?}", r.violations);
+            continue;
+        }
+        assert_eq!(r.verdict, Verdict::Verified, "{c}: {:?}", r.violations);
+    }
+}
+
+#[test]
+fn a_return_out_of_a_cram_thread_is_an_error() {
+    // CRAM (c021, c037, c041, c045): the thread's "Attempt to RETURN-FROM a block or GO to a
+    // tag that no longer exists", then a SIMPLE-ERROR in the caller, `OUTCOME: FAILURE`.
+    let cases = [
+        ("(defun f () (top-level (return-from f :left)) :normal) (f)", "`return-from f` leaves a CRAM thread"),
+        ("(block nil (top-level (return :out)) :normal)", "`return` leaves a CRAM thread"),
+        ("(dolist (x (list 1 2)) (top-level (when (= x 1) (return :out))))", "`return` leaves a CRAM thread"),
+        ("(block b (top-level (top-level (return-from b 1))))", "`return-from b` leaves a CRAM thread"),
+        (
+            "(def-top-level-cram-function t2 (x) (when (> x 1) (return-from t2 :early)) :late) (list (t2 0) (t2 5))",
+            "`return-from t2` leaves a CRAM thread",
+        ),
+        (
+            "(def-cram-function c2 (x) (when (> x 1) (return-from c2 :early)) :late) (top-level (list (c2 0) (c2 5)))",
+            "`return-from c2` leaves a CRAM thread",
+        ),
+    ];
+    for (c, msg) in cases {
+        let r = run_one(c);
+        assert_eq!(r.verdict, Verdict::Violated, "{c}");
+        assert!(has(&r, ViolationKind::Error, msg), "{c}: {:?}", r.violations);
+        assert!(r.violations.iter().all(|v| v.kind == ViolationKind::Error), "{c}: {:?}", r.violations);
+    }
+    // Not reached: no error (c2 returns early only for x > 1).
+    let r = run_one(
+        "(def-cram-function c2 (x) (when (> x 1) (return-from c2 :early)) :late) (assert (eq (top-level (c2 0)) :late))",
+    );
+    assert_eq!(r.verdict, Verdict::Verified, "{:?}", r.violations);
+}
+
+#[test]
+fn a_handler_around_a_cram_thread_takes_its_errors() {
+    // CRAM: a `with-failure-handling` `error` clause around the `top-level` took the
+    // return-from's error (:ERR), and one around `(catch 'k (cf))` the throw's (:ERR).
+    let cases = [
+        "(defun f () (with-failure-handling ((error (e) (return :err))) (top-level (return-from f :left)))) (assert (eq (f) :err))",
+        "(assert (eq (top-level (with-failure-handling ((error (e) (return :err))) (catch 'k (cf)))) :err))",
+        "(assert (eq (with-failure-handling ((error (e) (return :err))) (catch 'k (top-level (thr 1)))) :err))",
+    ];
+    for c in cases {
+        let r = run_one(c);
+        assert_eq!(r.verdict, Verdict::Verified, "{c}: {:?}", r.violations);
+    }
+}
+
+#[test]
+fn a_special_bound_around_a_cram_thread_is_unsupported() {
+    // CRAM: c022, c026 (`SHOW r: :GLOBAL` for a binding around top-level, also through a
+    // function), c027 (def-top-level-cram-function), c029 (`setq` inside top-level sets the
+    // global: 5 after the binding), c046 (def-cram-function: :GLOBAL), c048 (its `setq`
+    // sets the global), and a def-cram-function binding around another's call (:GLOBAL).
+    let cases = [
+        ("(let ((*s* :bound)) (top-level (rd)))", "`top-level` inside a binding"),
+        ("(defun run () (top-level (rd))) (let ((*s* :bound)) (run))", "`top-level` inside a binding"),
+        ("(let ((*s* :bound)) (tlr))", "a call of `tlr` inside a binding"),
+        ("(let ((*s* 1)) (top-level (setq *s* 5)))", "`top-level` inside a binding"),
+        ("(top-level (let ((*s* :bound)) (cfr)))", "a call of `cfr` inside a binding"),
+        ("(top-level (let ((*s* :bound)) (cfs) *s*))", "a call of `cfs` inside a binding"),
+        ("(top-level (cfb))", "a call of `cfr` inside a binding"),
+        ("(top-level (let ((*s* :bound)) (tlr)))", "a call of `tlr` inside a binding"),
+    ];
+    for (c, msg) in cases {
+        let r = run_one(c);
+        assert_eq!(r.verdict, Verdict::Violated, "{c}");
+        assert!(has(&r, ViolationKind::Unsupported, msg), "{c}: {:?}", r.violations);
+    }
+}
+
+#[test]
+fn a_def_cram_function_outside_a_plan_is_a_type_error() {
+    // CRAM: `TYPE-ERROR "The value NIL is not of type CRAM-LANGUAGE-IMPLEMENTATION:TASK-TREE-NODE"`.
+    for c in ["(cfr)", "(defun via () (cfr)) (via)"] {
+        let r = run_one(c);
+        assert_eq!(r.verdict, Verdict::Violated, "{c}");
+        assert!(has(&r, ViolationKind::TypeError, "is called while no plan runs"), "{c}: {:?}", r.violations);
+    }
+    // Inside a plan, through a defun, fine; recursion too.
+    let r = run_one(
+        "(def-cram-function fact (n) (if (<= n 1) 1 (* n (fact (- n 1))))) (defun via () (fact 5)) (assert (= (top-level (via)) 120))",
+    );
+    assert_eq!(r.verdict, Verdict::Verified, "{:?}", r.violations);
+}
