@@ -211,6 +211,8 @@ fn inside_a_cram_thread_its_own_catches_blocks_and_bindings_work() {
         "(assert (eq (with-failure-handling ((plan-failure (e) (return :handled))) (top-level (fail \"x\"))) :handled))",
         "(def-cram-function cff () (fail \"x\")) (assert (eq (top-level (with-failure-handling ((plan-failure (e) (return :handled))) (cff))) :handled))",
         "(assert (eq (top-level (tlr)) :global))",
+        "(def-cram-function c4 () (block x (flet ((g () (return-from x 1))) (g)))) (assert (eql (top-level (c4)) 1))",
+        "(assert (eql (top-level (block x (flet ((g () (return-from x 1))) (g)))) 1))",
         "(top-level (cfs)) (assert (eq *s* :set-in-cf))",
     ];
     for c in cases {
@@ -233,6 +235,9 @@ fn a_return_out_of_a_cram_thread_is_an_error() {
         ("(block nil (top-level (return :out)) :normal)", "`return` leaves a CRAM thread"),
         ("(dolist (x (list 1 2)) (top-level (when (= x 1) (return :out))))", "`return` leaves a CRAM thread"),
         ("(block b (top-level (top-level (return-from b 1))))", "`return-from b` leaves a CRAM thread"),
+        // From a local function: a throw to the block's tag, which the thread does not see.
+        ("(block b (top-level (flet ((g () (return-from b 1))) (g))))", "no catch is waiting"),
+        ("(def-cram-function c3 () (flet ((g () (return-from c3 1))) (g)) 2) (top-level (c3))", "no catch is waiting"),
         (
             "(def-top-level-cram-function t2 (x) (when (> x 1) (return-from t2 :early)) :late) (list (t2 0) (t2 5))",
             "`return-from t2` leaves a CRAM thread",

@@ -164,12 +164,8 @@ impl Lower<'_> {
         // undone once, below, on every way out). A CRAM function's own block is outside
         // its thread (`lower/par.rs`).
         let thread = self.body.cram_fn;
-        let v = self.block(block, body, |me| {
-            if thread {
-                me.body.block_barrier = me.body.blocks.len();
-            }
-            me.progn(body)
-        })?;
+        let v =
+            self.block(block, body, |me| if thread { me.in_thread(|me| me.progn(body)) } else { me.progn(body) })?;
         self.run_cleanups(0);
         self.emit(InstrKind::Return(v.op));
         // Prologue: declare every local in this frame (so that no assignment falls back to a

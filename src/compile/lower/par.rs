@@ -136,10 +136,10 @@ impl Lower<'_> {
     }
 
     /// Compiles `body` as code CRAM runs in another thread, waiting for it (`top-level`'s
-    /// body): a block outside is out of its reach (a `return-from` to one is an error,
+    /// body, a CRAM function's inside its own block): a block outside is out of its reach (a `return-from` to one is an error,
     /// `Body::block_barrier`), and a throw no catch inside takes is the uncaught-throw error
     /// at its edge, but for failures, which go on outward (`Lower::leave_thread`).
-    fn in_thread(&mut self, body: impl FnOnce(&mut Self) -> R<Val>) -> R<Val> {
+    pub(super) fn in_thread(&mut self, body: impl FnOnce(&mut Self) -> R<Val>) -> R<Val> {
         let saved = std::mem::replace(&mut self.body.block_barrier, self.body.blocks.len());
         let land = self.g.throws.then(|| self.push_thread_handler());
         let v = body(self);
