@@ -187,6 +187,12 @@ fn a_throw_out_of_a_cram_thread_is_the_control_error() {
         assert!(has(&r, ViolationKind::Error, "throw to tag K: no catch is waiting"), "{c}: {:?}", r.violations);
         assert!(r.violations.iter().all(|v| v.kind == ViolationKind::Error), "{c}: {:?}", r.violations);
     }
+    // Reported at the throw.
+    let c = "(catch 'k (top-level (throw 'k :thrown)) :normal)";
+    let r = run_one(c);
+    let text = format!("{TPRE} {c}");
+    let at = |v: &engine::Violation| text.get(v.loc.start as usize..v.loc.end as usize) == Some("(throw 'k :thrown)");
+    assert!(r.violations.iter().any(at), "{c}: {:?}", r.violations);
 }
 
 #[test]

@@ -68,6 +68,7 @@ impl Lower<'_> {
             self.emit_cleanup(c);
         }
         match self.body.handlers.last() {
+            Some(h) if self.body.thread_edges.contains(&h.label) => self.leave_thread(),
             Some(h) => {
                 let l = h.label;
                 self.goto(l);
@@ -114,21 +115,31 @@ impl Lower<'_> {
         self.emit(InstrKind::Return(Operand::Bool(false)));
     }
 
-    /// A handler at the edge of a CRAM thread compiled in place (`top-level`'s body, see
-    /// `lower/par.rs`); its landing is [`Lower::leave_thread`].
-    pub(super) fn push_thread_handler(&mut self) -> Name {
-        let land = self.label("threadthrow");
-        self.body.handlers.push(Handler { label: land, cleanup_depth: self.body.cleanups.len() });
-        land
+    /// Marks the edge of a CRAM thread compiled in place (`top-level`'s body, see
+    /// `lower/par.rs`): a throw that reaches it leaves the thread ([`Lower::leave_thread`]).
+    /// Its handler's label is never placed: `propagate` handles the edge at the throw (so a
+    /// violation is reported there).
+    pub(super) fn push_thread_edge(&mut self) {
+        let edge = self.label("threadedge");
+        self.body.handlers.push(Handler { label: edge, cleanup_depth: self.body.cleanups.len() });
+        self.body.thread_edges.push(edge);
     }
 
-    /// A throw reaches the edge of a CRAM thread run in place: as for a branch
-    /// ([`Lower::leave_branch`]), a plan failure (or a Lisp error a handler takes) goes on
-    /// outward, as CRAM hands the thread's failure to the caller; any other throw found no
-    /// catch in the thread, and a `catch` outside is in the caller's thread: SBCL's control
-    /// error "attempt to THROW to a tag that does not exist", a Lisp error of the thread,
-    /// which a handler outside may take.
-    pub(super) fn leave_thread(&mut self) {
+    pub(super) fn pop_thread_edge(&mut self) {
+        self.body.handlers.pop();
+        self.body.thread_edges.pop();
+    }
+
+    /// A throw reaches the edge of a CRAM thread run in place (the bindings inside it are
+    /// undone already, by `propagate`): as for a branch ([`Lower::leave_branch`]), a plan
+    /// failure (or a Lisp error a handler takes) goes on outward, as CRAM hands the thread's
+    /// failure to the caller; any other throw found no catch in the thread, and a `catch`
+    /// outside is in the caller's thread: SBCL's control error "attempt to THROW to a tag
+    /// that does not exist", a Lisp error of the thread, which a handler outside may take.
+    fn leave_thread(&mut self) {
+        let Some(edge) = self.body.handlers.pop() else { return };
+        let mark = self.body.thread_edges.pop();
+        let inside = self.body.cleanups.split_off(edge.cleanup_depth.min(self.body.cleanups.len()));
         let pass = self.label("threadpass");
         if self.g.handles {
             let own = self.fail_tag();
@@ -145,6 +156,9 @@ impl Lower<'_> {
         self.lisp_error_args(vec![msg, Operand::Var(tag)]);
         self.place_label(pass);
         self.propagate();
+        self.body.cleanups.extend(inside);
+        self.body.handlers.push(edge);
+        self.body.thread_edges.extend(mark);
     }
 
     /// Starts a throw of `value` to `tag` (evaluated operands) and jumps to the innermost

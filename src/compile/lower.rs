@@ -231,6 +231,9 @@ struct Body {
     /// Blocks below this index in `blocks` are outside the CRAM thread running here (a
     /// `top-level`'s body, a `def-cram-function`'s): a `return-from` to one is an error.
     block_barrier: usize,
+    /// The labels of the handlers in `handlers` that are edges of CRAM threads compiled in
+    /// place (`control_flow.rs`).
+    thread_edges: Vec<Name>,
     scopes: Vec<(String, Binding)>,
     blocks: Vec<Block>,
     cleanups: Vec<Cleanup>,

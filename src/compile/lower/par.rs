@@ -138,24 +138,18 @@ impl Lower<'_> {
     /// Compiles `body` as code CRAM runs in another thread, waiting for it (`top-level`'s
     /// body, a CRAM function's inside its own block): a block outside is out of its reach (a `return-from` to one is an error,
     /// `Body::block_barrier`), and a throw no catch inside takes is the uncaught-throw error
-    /// at its edge, but for failures, which go on outward (`Lower::leave_thread`).
+    /// at its edge, but for failures, which go on outward (`control_flow.rs`).
     pub(super) fn in_thread(&mut self, body: impl FnOnce(&mut Self) -> R<Val>) -> R<Val> {
         let saved = std::mem::replace(&mut self.body.block_barrier, self.body.blocks.len());
-        let land = self.g.throws.then(|| self.push_thread_handler());
+        if self.g.throws {
+            self.push_thread_edge();
+        }
         let v = body(self);
-        if land.is_some() {
-            self.body.handlers.pop();
+        if self.g.throws {
+            self.pop_thread_edge();
         }
         self.body.block_barrier = saved;
-        let v = self.spill_var(v?);
-        if let Some(land) = land {
-            let end = self.label("threadend");
-            self.goto(end);
-            self.place_label(land);
-            self.leave_thread();
-            self.place_label(end);
-        }
-        Ok(v)
+        Ok(self.spill_var(v?))
     }
 
     /// At the entry of a `def-cram-function`'s or `def-top-level-cram-function`'s body
