@@ -70,8 +70,9 @@ pub struct Globals {
     /// Whether any form establishes a failure handler (`with-failure-handling`,
     /// `try-in-order`, `try-all`): then `fail` and `error` throw when one is active.
     pub handles: bool,
-    /// Whether any form mentions `par`, `pursue` or `try-all`: then special bindings are
-    /// counted, as CRAM's branches (threads) do not share them (`lower/par.rs`).
+    /// Whether any form mentions `par`, `pursue`, `try-all`, `top-level` or a CRAM function
+    /// definition: then special bindings are counted, as CRAM's threads (branches, those
+    /// bodies) do not share them (`lower/par.rs`).
     pub par: bool,
     /// The plan's `define-condition`s.
     pub conditions: super::conditions::Conditions,
@@ -227,6 +228,14 @@ struct Body {
     /// The body of a `par`/`pursue`/`try-all` branch (a thread in CRAM): a throw no catch of
     /// the branch takes is an error here, not a throw to the spawner (`control_flow.rs`).
     branch: bool,
+    /// The body of a `def-cram-function` or `def-top-level-cram-function` (a thread in CRAM).
+    cram_fn: bool,
+    /// Blocks below this index in `blocks` are outside the CRAM thread running here (a
+    /// `top-level`'s body, a `def-cram-function`'s): a `return-from` to one is an error.
+    block_barrier: usize,
+    /// The labels of the handlers in `handlers` that are edges of CRAM threads compiled in
+    /// place (`control_flow.rs`).
+    thread_edges: Vec<Name>,
     scopes: Vec<(String, Binding)>,
     blocks: Vec<Block>,
     cleanups: Vec<Cleanup>,
@@ -279,6 +288,9 @@ pub struct Lower<'g> {
     /// Set while the eager branch of a pure Boolean form is compiled, whose numeric operands
     /// are known to be numbers (`control.rs`, `eager_bool`): `=` needs no `check_number`.
     numbers_known: bool,
+    /// The function body about to be compiled runs in a thread of its own in CRAM
+    /// (`def-cram-function`, `def-top-level-cram-function`; `lower/par.rs`).
+    thread_entry: bool,
 }
 
 impl<'g> Lower<'g> {
@@ -311,6 +323,7 @@ impl<'g> Lower<'g> {
             lifted: Vec::new(),
             lifted_calls: Vec::new(),
             numbers_known: false,
+            thread_entry: false,
         }
     }
 
