@@ -928,7 +928,7 @@ fn declarations_are_only_accepted_where_a_body_begins() {
         "(defun f () (multiple-value-bind (q r) (truncate 7 2) (declare (ignore r)) q)) (assert (= (f) 3))",
         "(defun f (x) (flet ((g (y) \"doc\" (declare (ignore y)) x)) (declare (inline g)) (g 1))) (assert (= (f 2) 2))",
         "(defun f (x) (labels ((g (y) (declare (ignore y)) x)) (declare (notinline g)) (g 2))) (assert (= (f 1) 1))",
-        "(cpl:def-cram-function f (x) \"doc\" (declare (ignorable x)) 1) (assert (= (f 2) 1))",
+        "(cpl:def-cram-function f (x) \"doc\" (declare (ignorable x)) 1) (assert (= (cpl:top-level (f 2)) 1))",
         "(cpl:top-level (assert (= (cpl:with-failure-handling ((cpl:plan-failure (e) (declare (ignore e)) (return 1))) (cpl:fail \"x\")) 1)))",
         "(defun f (x) (cl:declare (cl:ignore x)) 1) (assert (= (f 1) 1))",
         "(proclaim (quote (special zz))) (setq zz 3) (defun g () zz) (assert (= (let ((zz 4)) (g)) 4))",
