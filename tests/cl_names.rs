@@ -174,3 +174,39 @@ fn type_declarations_are_not_in_the_subset() {
         assert!(out.program.is_some(), "{spec}: {:?}", out.diagnostics);
     }
 }
+
+/// `defvar`/`defparameter`/`defconstant` of a symbol of Common Lisp, a `setq` of one that is
+/// not bound lexically, and a `defvar` of a `defconstant`'s name are errors, as in SBCL (a
+/// package-lock error, or "Cannot proclaim a CONSTANT variable SPECIAL"); a lexical binding
+/// of a Common Lisp symbol is legal, and so is a `defconstant` of a `defvar`'s name.
+#[test]
+fn definitions_sbcl_refuses_are_errors() {
+    let refused = [
+        ("(defvar count 0)", "it is a symbol of Common Lisp"),
+        ("(defparameter list 5)", "it is a symbol of Common Lisp"),
+        ("(defconstant count 1)", "it is a symbol of Common Lisp"),
+        ("(setq list 5)", "cannot assign `list`"),
+        ("(defun f () (setq list 5)) (f)", "cannot assign `list`"),
+        ("(defvar t 3)", "it is a constant"),
+        ("(defvar pi 3)", "it is a constant"),
+        ("(defconstant +c+ 5) (defvar +c+ 6)", "it is a constant (`defconstant`)"),
+        ("(defconstant +c+ 5) (defparameter +c+ 5)", "it is a constant (`defconstant`)"),
+    ];
+    let dir = std::env::temp_dir().join(format!("seecer-cl-defs-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    for (i, (text, msg)) in refused.iter().enumerate() {
+        assert_error(text, msg);
+        let p = dir.join(format!("r{i}.lisp"));
+        std::fs::write(&p, text).unwrap();
+        let out = std::process::Command::new("sbcl").arg("--script").arg(&p).output().expect("SBCL is installed");
+        assert!(!out.status.success(), "SBCL accepts {text}");
+    }
+    for text in [
+        "(let ((list 1)) (setq list 5) (assert (= list 5)))",
+        "(defvar +d+ 5) (defconstant +d+ 5) (assert (= +d+ 5))",
+        "(defun f (list) (setq list 2) list) (assert (= (f 1) 2))",
+    ] {
+        let out = compile(text);
+        assert!(out.program.is_some(), "{text}: {:?}", out.diagnostics);
+    }
+}

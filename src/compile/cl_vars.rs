@@ -221,11 +221,20 @@ fn lock_errors(f: &Form) -> Vec<(TextRange, String)> {
             .map(|defs| defs.items().into_iter().filter_map(|d| d.items().into_iter().next()).collect())
             .unwrap_or_default(),
         Some("DEFVAR" | "DEFPARAMETER" | "DEFCONSTANT") => {
+            // SBCL: a constant cannot be proclaimed special, and any other symbol of
+            // `COMMON-LISP` is locked (`(defvar count 0)`, `(defparameter list 5)`).
             return items
                 .get(1)
-                .and_then(|n| n.as_symbol().filter(|s| int_constant(s).is_some()).map(|s| (n.range(), s)))
-                .map(|(r, s)| {
-                    (r, format!("cannot define `{}`: it is a constant of Common Lisp", s.name.to_lowercase()))
+                .and_then(|n| n.as_symbol().filter(in_cl).map(|s| (n.range(), s)))
+                .and_then(|(r, s)| {
+                    let n = s.name.to_lowercase();
+                    if int_constant(&s).is_some() || matches!(s.name.as_str(), "T" | "NIL") || OTHER_CONSTANTS.contains(&s.name.as_str()) {
+                        Some((r, format!("cannot define `{n}`: it is a constant of Common Lisp")))
+                    } else if super::packages::cl_external(&s.name) && !unmodelled(&s) {
+                        Some((r, format!("cannot define `{n}`: it is a symbol of Common Lisp (the package `COMMON-LISP` is locked)")))
+                    } else {
+                        None
+                    }
                 })
                 .into_iter()
                 .collect();

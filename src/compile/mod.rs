@@ -222,6 +222,15 @@ impl Compiler {
             }
             if let Some(d) = DefGlobal::cast(f.clone()) {
                 if let Some(s) = d.name_symbol() {
+                    if d.kind() != GlobalKind::Defconstant && defconstants.contains_key(&s.name) {
+                        // SBCL: "Cannot proclaim a CONSTANT variable SPECIAL".
+                        let msg = format!(
+                            "cannot define `{}` by `{}`: it is a constant (`defconstant`)",
+                            s.name.to_lowercase(),
+                            d.kind().keyword()
+                        );
+                        diags.push((it.file, f.range(), msg));
+                    }
                     match d.kind() {
                         GlobalKind::Defvar => g.defvars.insert(s.name.clone()),
                         GlobalKind::Defconstant => {

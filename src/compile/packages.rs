@@ -41,6 +41,11 @@ fn externals() -> &'static FxHashSet<(&'static str, &'static str)> {
     })
 }
 
+/// Whether `name` is an external symbol of `COMMON-LISP` (SBCL's export list).
+pub fn cl_external(name: &str) -> bool {
+    externals().contains(&("CL", name))
+}
+
 /// `Ok` if `s` is the plan's own symbol of its name (always, without a package prefix);
 /// otherwise why not, for the error at the symbol.
 pub fn plan_symbol(s: &Symbol) -> Result<(), String> {

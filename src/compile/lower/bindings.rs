@@ -227,6 +227,12 @@ impl Lower<'_> {
                 Some(Binding::Special) => self.global_name(&s.name),
                 None if self.g.specials.contains(&s.name) => self.global_name(&s.name),
                 None => {
+                    // SBCL's package lock: `(setq list 5)` of an unbound symbol of Common Lisp.
+                    if s.package.as_deref().is_none_or(|p| p == "CL" || p == "COMMON-LISP")
+                        && crate::compile::packages::cl_external(&s.name)
+                    {
+                        return self.err(place, format!("cannot assign `{}`: it is a symbol of Common Lisp (the package `COMMON-LISP` is locked)", s.name.to_lowercase()));
+                    }
                     self.write_undeclared(&s.name, v);
                     return Ok(());
                 }
