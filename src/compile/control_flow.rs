@@ -92,18 +92,7 @@ impl Lower<'_> {
     /// a branch, a handler around the form may take.
     fn leave_branch(&mut self) {
         let ret = self.label("branchfailure");
-        if self.g.handles {
-            let own = self.fail_tag();
-            let tn = self.name(TAG);
-            let hit = self.call_builtin("eql", vec![own, Operand::Var(tn)]);
-            self.if_goto(hit, ret);
-        }
-        let tag = self.tmp();
-        let tn = self.name(TAG);
-        self.assign(tag, Expr::Operand(Operand::Var(tn)));
-        let fl = self.name(THROWING);
-        self.assign(fl, Expr::Operand(Operand::Bool(false)));
-        let msg = Operand::Str("throw to tag ~s: no catch is waiting".into());
+        let (msg, tag) = self.throw_leaves_thread(ret);
         // The error's own throw (to a handler) leaves the branch by a plain return; the
         // branch's bindings are undone already (by the caller, `propagate`).
         let cleanups = std::mem::take(&mut self.body.cleanups);
@@ -113,6 +102,24 @@ impl Lower<'_> {
         self.body.cleanups = cleanups;
         self.place_label(ret);
         self.emit(InstrKind::Return(Operand::Bool(false)));
+    }
+
+    /// A throw in flight reaches a thread's edge: a plan failure (when handlers exist) jumps
+    /// to `failure`; any other throw stops (the flag is cleared) and becomes the uncaught-throw
+    /// error, whose format control and tag operand this returns for the caller to signal.
+    fn throw_leaves_thread(&mut self, failure: Name) -> (Operand, Name) {
+        if self.g.handles {
+            let own = self.fail_tag();
+            let tn = self.name(TAG);
+            let hit = self.call_builtin("eql", vec![own, Operand::Var(tn)]);
+            self.if_goto(hit, failure);
+        }
+        let tag = self.tmp();
+        let tn = self.name(TAG);
+        self.assign(tag, Expr::Operand(Operand::Var(tn)));
+        let fl = self.name(THROWING);
+        self.assign(fl, Expr::Operand(Operand::Bool(false)));
+        (Operand::Str("throw to tag ~s: no catch is waiting".into()), tag)
     }
 
     /// Marks the edge of a CRAM thread compiled in place (`top-level`'s body, see
@@ -141,18 +148,7 @@ impl Lower<'_> {
         let mark = self.body.thread_edges.pop();
         let inside = self.body.cleanups.split_off(edge.cleanup_depth.min(self.body.cleanups.len()));
         let pass = self.label("threadpass");
-        if self.g.handles {
-            let own = self.fail_tag();
-            let tn = self.name(TAG);
-            let hit = self.call_builtin("eql", vec![own, Operand::Var(tn)]);
-            self.if_goto(hit, pass);
-        }
-        let tag = self.tmp();
-        let tn = self.name(TAG);
-        self.assign(tag, Expr::Operand(Operand::Var(tn)));
-        let fl = self.name(THROWING);
-        self.assign(fl, Expr::Operand(Operand::Bool(false)));
-        let msg = Operand::Str("throw to tag ~s: no catch is waiting".into());
+        let (msg, tag) = self.throw_leaves_thread(pass);
         self.lisp_error_args(vec![msg, Operand::Var(tag)]);
         self.place_label(pass);
         self.propagate();
