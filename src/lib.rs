@@ -19,4 +19,6 @@ pub mod solver;
 pub mod switches;
 pub mod syntax;
 pub mod term;
+#[cfg(test)]
+mod test_rng;
 pub mod wumpus;

@@ -132,33 +132,20 @@ impl<S: Solver> Domain<S> {
         let mut possible = false;
         let mut repairs = 0;
         'tuples: loop {
-            let mut all_true = true;
-            let mut any_false = false;
-            for (r, pos) in &local_rels {
+            let rels = all3(local_rels.iter().map(|(r, pos)| {
                 for (j, &i) in pos.iter().enumerate() {
                     sub[j] = t[i];
                 }
-                match r.allows(&sub[..pos.len()]) {
-                    Some(true) => {}
-                    Some(false) => {
-                        any_false = true;
-                        break;
-                    }
-                    None => all_true = false,
-                }
-            }
-            if !any_false {
-                for e in std::iter::once(&qe).chain(local.iter()) {
-                    match e.eval(&t[..n], &mut regs) {
-                        Some(true) => {}
-                        Some(false) => {
-                            any_false = true;
-                            break;
-                        }
-                        None => all_true = false,
-                    }
-                }
-            }
+                r.allows(&sub[..pos.len()])
+            }));
+            let v = match rels {
+                Some(false) => Some(false),
+                _ => match all3(std::iter::once(&qe).chain(local.iter()).map(|e| e.eval(&t[..n], &mut regs))) {
+                    Some(true) => rels,
+                    other => other,
+                },
+            };
+            let (all_true, any_false) = (v == Some(true), v == Some(false));
             if !any_false {
                 possible = true;
                 if all_true && repairs < MAX_REPAIRS {
@@ -216,6 +203,20 @@ fn repair(hint: &Model, vq: &VarSet, t: &[i64], shared: &[Term], rels: &[&Relati
         }
     }
     shared.iter().all(|c| eval_bool(c, &out) == Some(true)).then_some(out)
+}
+
+/// Three-valued conjunction: `Some(false)` at the first false (the rest is not evaluated),
+/// `Some(true)` if every value is true, `None` (undefined somewhere) otherwise.
+fn all3(vals: impl Iterator<Item = Option<bool>>) -> Option<bool> {
+    let mut all = true;
+    for v in vals {
+        match v {
+            Some(false) => return Some(false),
+            None => all = false,
+            Some(true) => {}
+        }
+    }
+    all.then_some(true)
 }
 
 impl<S: Solver> Solver for Domain<S> {

@@ -12,21 +12,7 @@ use crate::term::{eval_bool, Const, Model, Sort, Term};
 use num::BigInt;
 use std::sync::Arc;
 
-struct Rng(u64);
-impl Rng {
-    fn next(&mut self) -> u64 {
-        self.0 ^= self.0 << 13;
-        self.0 ^= self.0 >> 7;
-        self.0 ^= self.0 << 17;
-        self.0
-    }
-    fn below(&mut self, n: u64) -> u64 {
-        self.next() % n
-    }
-    fn pick<'a, T>(&mut self, v: &'a [T]) -> &'a T {
-        &v[self.below(v.len() as u64) as usize]
-    }
-}
+use crate::test_rng::Rng;
 
 /// The box brute force enumerates: every Int variable's base bounds lie inside it.
 const LO: i64 = -1;

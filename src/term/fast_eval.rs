@@ -161,19 +161,7 @@ mod tests {
     use crate::term::{eval, Model};
     use num::BigInt;
 
-    /// A small deterministic generator (xorshift).
-    struct Rng(u64);
-    impl Rng {
-        fn next(&mut self) -> u64 {
-            self.0 ^= self.0 << 13;
-            self.0 ^= self.0 >> 7;
-            self.0 ^= self.0 << 17;
-            self.0
-        }
-        fn below(&mut self, n: u64) -> u64 {
-            self.next() % n
-        }
-    }
+    use crate::test_rng::Rng;
 
     fn int_term(r: &mut Rng, vars: &[Term], depth: u32) -> Term {
         let consts = [0i64, 1, -1, 2, 3, -7, 1 << 40, i64::MAX, i64::MIN];
