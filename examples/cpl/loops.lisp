@@ -13,4 +13,7 @@
   (let ((i 0))
     (loop while (< i n) do (incf i))
     (assert (= i n) () "while"))
+  (assert (equal (loop for i below n when (oddp i) collect i) (if (> n 2) '(1 3) (if (> n 1) '(1) nil)))
+          () "collect the odd numbers below n")
+  (assert (= (loop for x in '(3 1 2) maximize x) 3) () "maximize")
   (assert (< total 6) () "the total stays small"))

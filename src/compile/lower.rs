@@ -17,6 +17,7 @@ mod definitions;
 mod failures;
 mod lambda;
 mod lists;
+mod loop_clauses;
 mod loops;
 mod par;
 use par::BETWEEN;
