@@ -202,8 +202,10 @@ fn print_symbol(name: &str, escape: bool) -> String {
     }
 }
 
-/// SBCL's test for `|…|` around a symbol name: empty, all dots, a character that is not an
-/// upper-case constituent, or a token that could read as a number (CLHS 2.3.1.1).
+/// SBCL's test for `|…|` around a symbol name: empty, all dots, a character that does not read
+/// as itself unescaped (lower case, or changed by the reader's NFKC and `char-upcase`: `ß`
+/// stays bare, `Ⅰ` reads as `I` and gets bars; the reader's own table, `syntax::case`), or a
+/// token that could read as a number (CLHS 2.3.1.1).
 fn needs_bars(s: &str) -> bool {
     if s.is_empty() || s.chars().all(|c| c == '.') {
         return true;
@@ -212,7 +214,7 @@ fn needs_bars(s: &str) -> bool {
         c.is_ascii_uppercase()
             || c.is_ascii_digit()
             || "!$%&*+-./<=>?@[]^_{}~".contains(c)
-            || (!c.is_ascii() && !c.is_lowercase() && !c.is_whitespace())
+            || (!c.is_ascii() && !c.is_whitespace() && crate::syntax::reads_as_itself(c))
     };
     if !s.chars().all(plain) {
         return true;

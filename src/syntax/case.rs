@@ -60,6 +60,21 @@ pub(super) fn upcase_into(c: char, out: &mut String) {
     }
 }
 
+/// Whether the unescaped non-ASCII character `c` of a symbol token reads as itself (neither
+/// upcased, nor changed by NFKC, nor a digit or composing character): what `prin1` asks to
+/// decide whether a name needs `|…|` (so that the printed text reads back as the symbol).
+pub fn reads_as_itself(c: char) -> bool {
+    let t = table();
+    let u = c as u32;
+    if in_ranges(&t.digits, u) || in_ranges(&t.composing, u) {
+        return false;
+    }
+    match t.map.get(&u) {
+        Some(s) => s.chars().eq(std::iter::once(c)),
+        None => true,
+    }
+}
+
 /// The first unescaped character of the atom token `text` whose reading depends on more than
 /// itself (see the module comment), if any.
 pub fn unsupported_char(text: &str) -> Option<char> {

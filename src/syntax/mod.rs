@@ -10,6 +10,7 @@
 
 pub mod ast;
 mod case;
+pub use case::reads_as_itself;
 mod kind;
 mod lexer;
 mod parser;
