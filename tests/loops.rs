@@ -122,7 +122,7 @@ fn random_loop(r: &mut Rng) -> String {
     // Body clauses; the anonymous collector keeps one class (SBCL's rule).
     let mut anon: Option<usize> = None;
     let mut intos: Vec<String> = Vec::new();
-    let mut acc = |r: &mut Rng, vars: &[String], anon: &mut Option<usize>, intos: &mut Vec<String>| -> String {
+    let acc = |r: &mut Rng, vars: &[String], anon: &mut Option<usize>, intos: &mut Vec<String>| -> String {
         let kind = r.pick(&["collect", "sum", "count", "maximize", "minimize", "append"]);
         let e = match kind {
             "append" => format!("(list {})", expr(r, vars)),
@@ -221,7 +221,7 @@ fn sbcl_values(progs: &[String]) -> Vec<Option<Vec<String>>> {
 
 #[test]
 fn random_loops_agree_with_sbcl() {
-    let mut r = Rng(0x5eec_e4_100b);
+    let mut r = Rng(0x005e_ece4_100b);
     let progs: Vec<String> = (0..60).map(|_| random_loop(&mut r)).collect();
     let values = sbcl_values(&progs);
     let dir = std::env::temp_dir().join(format!("seecer-loops-{}", std::process::id()));
