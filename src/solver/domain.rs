@@ -24,7 +24,7 @@ use std::sync::Arc;
 /// At most this many tuples enumerated.
 const MAX_TUPLES: u64 = 1024;
 /// At most this many candidate models (hint plus a tuple) checked against the other conjuncts.
-const MAX_REPAIRS: usize = 16;
+pub(super) const MAX_REPAIRS: usize = 16;
 
 pub struct Domain<S> {
     inner: S,
@@ -72,117 +72,143 @@ impl<S: Solver> Domain<S> {
     /// `q`'s variables keep the hint's values).
     fn decide_one(&mut self, s: &Summary, q: &Term, hint: &Model) -> Option<SatResult> {
         let vq = self.vars.vars(q);
-        let n = vq.len();
-        if n == 0 || n > MAX_VARS || vq.iter().any(|v| !matches!(v.sort(), Sort::Int | Sort::Bool)) {
-            return None;
-        }
-        // Each variable's values: its interval from the bounds on the path.
-        let (mut lo, mut hi) = ([0i64; MAX_VARS], [0i64; MAX_VARS]);
-        let mut tuples: u64 = 1;
-        for (i, v) in vq.iter().enumerate() {
-            let (l, h) = s.interval(v)?;
-            if h < l {
-                return Some(SatResult::Unsat);
-            }
-            let w = (h as i128 - l as i128 + 1).min(MAX_TUPLES as i128 + 1) as u64;
-            tuples = tuples.saturating_mul(w);
-            if tuples > MAX_TUPLES {
-                return None;
-            }
-            (lo[i], hi[i]) = (l, h);
-        }
-        let ids: Vec<u64> = vq.iter().map(Term::id).collect();
-        // The relations over some of `q`'s variables only, with those variables' positions in
-        // the tuple (the subsets of at most four variables: at most fifteen look-ups).
-        let mut local_rels: Vec<(&Relation, Vec<usize>)> = Vec::new();
-        for mask in 1u32..(1 << n) {
-            let pos: Vec<usize> = (0..n).filter(|i| mask >> i & 1 == 1).collect();
-            if let Some(r) = RelKey::of(pos.iter().map(|&i| &vq[i])).and_then(|k| s.rel(&k)) {
-                local_rels.push((r, pos));
-            }
-        }
-        // The opaque conjuncts and relations that mention `q`'s variables: local (only
-        // them) or shared (with others, checked on the candidate model).
-        let mut local: Vec<TupleEval> = Vec::new();
-        let mut shared: Vec<Term> = Vec::new();
-        let mut shared_rels: Vec<&Relation> = Vec::new();
-        let mut seen: FxHashSet<u64> = FxHashSet::default();
-        let mut seen_rels: FxHashSet<RelKey> = FxHashSet::default();
-        for v in vq.iter() {
-            let Some(info) = s.var(v.id()) else { continue };
-            for (k, vk) in info.opaque.iter() {
-                if seen.insert(k.id()) {
-                    if vk.iter().all(|w| ids.binary_search(&w.id()).is_ok()) {
-                        local.push(TupleEval::new(k, &vq));
-                    } else {
-                        shared.push(k.clone());
-                    }
-                }
-            }
-            for key in info.rels.iter() {
-                if !key.within(&ids) && seen_rels.insert(*key) {
-                    shared_rels.extend(s.rel(key));
-                }
-            }
-        }
         let qe = TupleEval::new(q, &vq);
-        let mut regs = Vec::new();
-        let mut sub = [0i64; MAX_VARS];
-        let mut t = lo;
-        let mut possible = false;
+        let mut found: Option<Model> = None;
         let mut repairs = 0;
-        'tuples: loop {
-            let rels = all3(local_rels.iter().map(|(r, pos)| {
-                for (j, &i) in pos.iter().enumerate() {
-                    sub[j] = t[i];
-                }
-                r.allows(&sub[..pos.len()])
-            }));
-            let v = match rels {
-                Some(false) => Some(false),
-                _ => match all3(std::iter::once(&qe).chain(local.iter()).map(|e| e.eval(&t[..n], &mut regs))) {
-                    Some(true) => rels,
-                    other => other,
-                },
-            };
-            let (all_true, any_false) = (v == Some(true), v == Some(false));
-            if !any_false {
-                possible = true;
-                if all_true && repairs < MAX_REPAIRS {
-                    repairs += 1;
-                    if let Some(m) = repair(hint, &vq, &t[..n], &shared, &shared_rels) {
-                        self.sat += 1;
-                        return Some(SatResult::Sat(Arc::new(m)));
-                    }
-                }
-                if repairs >= MAX_REPAIRS {
-                    break 'tuples;
-                }
-            }
-            // The next tuple (odometer order).
-            let mut k = 0;
-            loop {
-                if k == n {
-                    break 'tuples;
-                }
-                if t[k] < hi[k] {
-                    t[k] += 1;
-                    break;
-                }
-                t[k] = lo[k];
-                k += 1;
-            }
+        let scan = scan(s, &vq, &qe, |t, sc| {
+            repairs += 1;
+            found = repair(hint, &vq, t, &sc.shared, &sc.shared_rels);
+            found.is_some() || repairs >= MAX_REPAIRS
+        })?;
+        if let Some(m) = found {
+            self.sat += 1;
+            return Some(SatResult::Sat(Arc::new(m)));
         }
-        if possible {
+        (!scan.possible).then_some(SatResult::Unsat)
+    }
+}
+
+/// The conjuncts and relations on a query's variables that also mention other variables: a
+/// tuple of the query's variables put into the hint must satisfy them too.
+pub(super) struct Shared {
+    pub shared: Vec<Term>,
+    pub shared_rels: Vec<Arc<Relation>>,
+}
+
+/// What [`scan`] found.
+pub(super) struct Scan {
+    /// Some tuple is not ruled out (no conjunct false on it; some maybe undefined).
+    pub possible: bool,
+    pub shared: Shared,
+}
+
+/// Enumerates the tuples of `vq` (the variables of the query `qe` evaluates, at most
+/// [`MAX_VARS`] bounded Int/Bool ones, else `None`) in odometer order, filtered by the
+/// summary's relations and opaque conjuncts over only those variables, and calls `on_true`
+/// with each tuple on which the query and all of them are true, until it returns true (stop).
+pub(super) fn scan(
+    s: &Summary,
+    vq: &VarSet,
+    qe: &TupleEval,
+    mut on_true: impl FnMut(&[i64], &Shared) -> bool,
+) -> Option<Scan> {
+    let n = vq.len();
+    if n == 0 || n > MAX_VARS || vq.iter().any(|v| !matches!(v.sort(), Sort::Int | Sort::Bool)) {
+        return None;
+    }
+    let empty = || Scan { possible: false, shared: Shared { shared: Vec::new(), shared_rels: Vec::new() } };
+    // Each variable's values: its interval from the bounds on the path.
+    let (mut lo, mut hi) = ([0i64; MAX_VARS], [0i64; MAX_VARS]);
+    let mut tuples: u64 = 1;
+    for (i, v) in vq.iter().enumerate() {
+        let (l, h) = s.interval(v)?;
+        if h < l {
+            return Some(empty());
+        }
+        let w = (h as i128 - l as i128 + 1).min(MAX_TUPLES as i128 + 1) as u64;
+        tuples = tuples.saturating_mul(w);
+        if tuples > MAX_TUPLES {
             return None;
         }
-        Some(SatResult::Unsat)
+        (lo[i], hi[i]) = (l, h);
     }
+    let ids: Vec<u64> = vq.iter().map(Term::id).collect();
+    // The relations over some of `q`'s variables only, with those variables' positions in
+    // the tuple (the subsets of at most four variables: at most fifteen look-ups).
+    let mut local_rels: Vec<(&Relation, Vec<usize>)> = Vec::new();
+    for mask in 1u32..(1 << n) {
+        let pos: Vec<usize> = (0..n).filter(|i| mask >> i & 1 == 1).collect();
+        if let Some(r) = RelKey::of(pos.iter().map(|&i| &vq[i])).and_then(|k| s.rel(&k)) {
+            local_rels.push((r, pos));
+        }
+    }
+    // The opaque conjuncts and relations that mention `q`'s variables: local (only
+    // them) or shared (with others, checked on the candidate model).
+    let mut local: Vec<TupleEval> = Vec::new();
+    let mut sh = Shared { shared: Vec::new(), shared_rels: Vec::new() };
+    let mut seen: FxHashSet<u64> = FxHashSet::default();
+    let mut seen_rels: FxHashSet<RelKey> = FxHashSet::default();
+    for v in vq.iter() {
+        let Some(info) = s.var(v.id()) else { continue };
+        for (k, vk) in info.opaque.iter() {
+            if seen.insert(k.id()) {
+                if vk.iter().all(|w| ids.binary_search(&w.id()).is_ok()) {
+                    local.push(TupleEval::new(k, vq));
+                } else {
+                    sh.shared.push(k.clone());
+                }
+            }
+        }
+        for key in info.rels.iter() {
+            if !key.within(&ids) && seen_rels.insert(*key) {
+                sh.shared_rels.extend(s.rel_arc(key).cloned());
+            }
+        }
+    }
+    let mut regs = Vec::new();
+    let mut sub = [0i64; MAX_VARS];
+    let mut t = lo;
+    let mut possible = false;
+    'tuples: loop {
+        let rels = all3(local_rels.iter().map(|(r, pos)| {
+            for (j, &i) in pos.iter().enumerate() {
+                sub[j] = t[i];
+            }
+            r.allows(&sub[..pos.len()])
+        }));
+        let v = match rels {
+            Some(false) => Some(false),
+            _ => match all3(std::iter::once(qe).chain(local.iter()).map(|e| e.eval(&t[..n], &mut regs))) {
+                Some(true) => rels,
+                other => other,
+            },
+        };
+        if v != Some(false) {
+            possible = true;
+            if v == Some(true) && on_true(&t[..n], &sh) {
+                break 'tuples;
+            }
+        }
+        // The next tuple (odometer order).
+        let mut k = 0;
+        loop {
+            if k == n {
+                break 'tuples;
+            }
+            if t[k] < hi[k] {
+                t[k] += 1;
+                break;
+            }
+            t[k] = lo[k];
+            k += 1;
+        }
+    }
+    Some(Scan { possible, shared: sh })
 }
 
 /// The hint with `vq` set to the tuple, if it satisfies every shared conjunct and relation
 /// (then it satisfies the whole path condition and the query).
-fn repair(hint: &Model, vq: &VarSet, t: &[i64], shared: &[Term], rels: &[&Relation]) -> Option<Model> {
+pub(super) fn repair(hint: &Model, vq: &VarSet, t: &[i64], shared: &[Term], rels: &[Arc<Relation>]) -> Option<Model> {
     let value = |w: &Term| match vq.iter().position(|v| v == w) {
         Some(i) => Some(t[i]),
         None => value_in(hint, w),

@@ -2,13 +2,15 @@
 //! behind it. The engine asks one question, "is `pc ∧ q` satisfiable, and if so give me a
 //! model", through [`Solver`]; the layers answer it as cheaply as they can, each one a
 //! [`Solver`] wrapping the next (KLEE's solver chain), each one switchable ([`Layers`]):
-//! [`ModelReuse`] (is the candidate model already a witness?), [`Independence`] (only the
+//! [`ModelReuse`] (is the candidate model already a witness?), [`Decide`] (the domain layer's
+//! decision, memoised, before anything else is built), [`Independence`] (only the
 //! constraints sharing variables with the query), [`Caches`] (query cache and counterexample
 //! cache), [`Domain`] (enumeration over a few bounded variables), then [`Z3Solver`] (incremental:
 //! it keeps the current path's constraints asserted and only pushes and pops the difference;
 //! optionally it names each constraint so that an `unsat` answer comes with a core).
 
 mod cache;
+mod decide;
 mod domain;
 mod independence;
 mod list;
@@ -17,6 +19,7 @@ mod vars;
 mod z3backend;
 
 pub use cache::Caches;
+pub use decide::Decide;
 pub use domain::Domain;
 pub use independence::Independence;
 pub use z3backend::Z3Solver;
@@ -189,6 +192,10 @@ pub struct SolverStats {
     pub query_cache_hits: u64,
     pub cex_unsat_hits: u64,
     pub cex_sat_hits: u64,
+    /// Queries the decide layer answered `unsat` / `sat`, and its scans reused from the memo.
+    pub decide_unsat: u64,
+    pub decide_sat: u64,
+    pub decide_memo_hits: u64,
 }
 
 impl SolverStats {
@@ -205,6 +212,9 @@ impl SolverStats {
         self.query_cache_hits += o.query_cache_hits;
         self.cex_unsat_hits += o.cex_unsat_hits;
         self.cex_sat_hits += o.cex_sat_hits;
+        self.decide_unsat += o.decide_unsat;
+        self.decide_sat += o.decide_sat;
+        self.decide_memo_hits += o.decide_memo_hits;
     }
 
     /// Queries some layer answered before Z3.
@@ -250,16 +260,36 @@ pub struct Layers {
     /// The finite-domain path: Z3 configured for linear integer arithmetic while every term
     /// is one (`Z3Solver::with_options`), the general configuration after.
     pub lia: bool,
+    /// The domain layer's decision first, memoised per disjunct and summary entries
+    /// ([`Decide`]); the domain layer itself is then not built (it would find nothing more).
+    pub decide: bool,
 }
 
 impl Layers {
-    pub const NAMES: [&'static str; 6] = ["domain", "independence", "query-cache", "cex-cache", "cores", "lia"];
+    pub const NAMES: [&'static str; 7] =
+        ["domain", "independence", "query-cache", "cex-cache", "cores", "lia", "decide"];
 
     pub fn all() -> Layers {
-        Layers { domain: true, independence: true, query_cache: true, cex_cache: true, cores: true, lia: true }
+        Layers {
+            domain: true,
+            independence: true,
+            query_cache: true,
+            cex_cache: true,
+            cores: true,
+            lia: true,
+            decide: true,
+        }
     }
     pub fn none() -> Layers {
-        Layers { domain: false, independence: false, query_cache: false, cex_cache: false, cores: false, lia: false }
+        Layers {
+            domain: false,
+            independence: false,
+            query_cache: false,
+            cex_cache: false,
+            cores: false,
+            lia: false,
+            decide: false,
+        }
     }
 
     fn flag(&mut self, name: &str) -> Option<&mut bool> {
@@ -270,6 +300,7 @@ impl Layers {
             "cex-cache" => &mut self.cex_cache,
             "cores" => &mut self.cores,
             "lia" => &mut self.lia,
+            "decide" => &mut self.decide,
             _ => return None,
         })
     }
@@ -348,12 +379,14 @@ impl<S: Solver> Solver for ModelReuse<S> {
     }
 }
 
-/// The stack with the given layers on: model reuse, independence, caches, domain, Z3. The
-/// caches sit above the domain layer because a cache hit is cheaper than an enumeration, and
-/// below independence so that the sets they key on are small and recur.
+/// The stack with the given layers on: model reuse, decide, independence, caches, domain, Z3.
+/// The caches sit above the domain layer because a cache hit is cheaper than an enumeration
+/// without a memo, and below independence so that the sets they key on are small and recur;
+/// the decide layer, the same enumeration memoised, is cheaper than either and comes first
+/// (and replaces the domain layer, which would scan the same summary again).
 pub fn stack(layers: Layers, cancel: &crate::cancel::CancelToken) -> ModelReuse<Box<dyn Solver>> {
     let mut s: Box<dyn Solver> = Box::new(Z3Solver::with_options(cancel, layers.cores && layers.cex_cache, layers.lia));
-    if layers.domain {
+    if layers.domain && !layers.decide {
         s = Box::new(Domain::new(s));
     }
     if layers.query_cache || layers.cex_cache {
@@ -361,6 +394,9 @@ pub fn stack(layers: Layers, cancel: &crate::cancel::CancelToken) -> ModelReuse<
     }
     if layers.independence {
         s = Box::new(Independence::new(s));
+    }
+    if layers.decide {
+        s = Box::new(Decide::new(s));
     }
     ModelReuse::new(s)
 }
@@ -370,5 +406,7 @@ pub fn default_solver(cancel: &crate::cancel::CancelToken) -> ModelReuse<Box<dyn
     stack(Layers::default(), cancel)
 }
 
+#[cfg(test)]
+mod decide_tests;
 #[cfg(test)]
 mod summary_tests;

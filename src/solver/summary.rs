@@ -103,6 +103,12 @@ pub struct Entry {
 /// What the summary knows about one variable.
 #[derive(Clone)]
 pub struct VarInfo {
+    /// Unique to this entry (a fresh one on every change, never reused): two summaries whose
+    /// entries for a set of variables have the same versions say the same about them — their
+    /// bounds, opaque conjuncts and every relation over some of them (a relation changes only
+    /// with a conjunct over all its variables, which gives each of them a new entry). The
+    /// decide layer memoises on it.
+    pub version: u64,
     pub lo: Option<i64>,
     pub hi: Option<i64>,
     /// Every constraint that mentions the variable, newest first.
@@ -115,8 +121,21 @@ pub struct VarInfo {
 
 impl VarInfo {
     fn new() -> VarInfo {
-        VarInfo { lo: None, hi: None, cons: List::default(), opaque: List::default(), rels: List::default() }
+        VarInfo {
+            version: 0,
+            lo: None,
+            hi: None,
+            cons: List::default(),
+            opaque: List::default(),
+            rels: List::default(),
+        }
     }
+}
+
+/// The next [`VarInfo::version`] (shared by every thread, so versions are unique process-wide).
+fn next_version() -> u64 {
+    static NEXT: std::sync::atomic::AtomicU64 = std::sync::atomic::AtomicU64::new(1);
+    NEXT.fetch_add(1, std::sync::atomic::Ordering::Relaxed)
 }
 
 /// A connected component of the constraints (two are connected when they share a variable):
@@ -146,6 +165,11 @@ impl Summary {
 
     pub fn rel(&self, key: &RelKey) -> Option<&Relation> {
         self.rels.get(key).map(|a| &**a)
+    }
+
+    /// The relation over `key`, shared (for a memo that outlives this summary).
+    pub fn rel_arc(&self, key: &RelKey) -> Option<&Arc<Relation>> {
+        self.rels.get(key)
     }
 
     /// The values `v` can take by its bounds: `[0, 1]` for a Boolean; `None` for an Int with
@@ -207,6 +231,7 @@ impl Summary {
     fn update(&mut self, v: &Term, f: impl FnOnce(&mut VarInfo)) {
         let mut info = self.vars.get(&v.id()).map_or_else(VarInfo::new, |a| (**a).clone());
         f(&mut info);
+        info.version = next_version();
         self.vars.insert(v.id(), Arc::new(info));
     }
 

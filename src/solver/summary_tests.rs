@@ -15,10 +15,10 @@ use std::sync::Arc;
 use crate::test_rng::Rng;
 
 /// The box brute force enumerates: every Int variable's base bounds lie inside it.
-const LO: i64 = -1;
-const HI: i64 = 4;
+pub(super) const LO: i64 = -1;
+pub(super) const HI: i64 = 4;
 
-fn constant(r: &mut Rng) -> Term {
+pub(super) fn constant(r: &mut Rng) -> Term {
     match r.below(8) {
         0 => Term::int(BigInt::from(1) << 70usize),
         1 => Term::int(-(BigInt::from(1) << 70usize)),
@@ -27,7 +27,7 @@ fn constant(r: &mut Rng) -> Term {
 }
 
 /// An atom: every comparison form with the constant on either side, or between variables.
-fn atom(r: &mut Rng, ints: &[Term], b: &Term) -> Term {
+pub(super) fn atom(r: &mut Rng, ints: &[Term], b: &Term) -> Term {
     let x = r.pick(ints).clone();
     let y = r.pick(ints).clone();
     let k = constant(r);
@@ -54,7 +54,7 @@ fn atom(r: &mut Rng, ints: &[Term], b: &Term) -> Term {
     }
 }
 
-fn formula(r: &mut Rng, ints: &[Term], b: &Term, depth: u32) -> Term {
+pub(super) fn formula(r: &mut Rng, ints: &[Term], b: &Term, depth: u32) -> Term {
     if depth == 0 || r.below(2) == 0 {
         return atom(r, ints, b);
     }
@@ -67,11 +67,11 @@ fn formula(r: &mut Rng, ints: &[Term], b: &Term, depth: u32) -> Term {
     }
 }
 
-fn holds(pc: &PathCond, q: &Term, m: &Model) -> bool {
+pub(super) fn holds(pc: &PathCond, q: &Term, m: &Model) -> bool {
     pc.iter().all(|c| eval_bool(c, m) == Some(true)) && eval_bool(q, m) == Some(true)
 }
 
-fn model(vars: &[Term], vals: &[i64]) -> Model {
+pub(super) fn model(vars: &[Term], vals: &[i64]) -> Model {
     let mut m = Model::default();
     for (v, &x) in vars.iter().zip(vals) {
         let name = match v.kind() {
@@ -85,7 +85,7 @@ fn model(vars: &[Term], vals: &[i64]) -> Model {
 }
 
 /// Every assignment of `vars` (Ints in the box, the Boolean 0/1) satisfying `pc ∧ q`.
-fn solutions(vars: &[Term], pc: &PathCond, q: &Term) -> Vec<Vec<i64>> {
+pub(super) fn solutions(vars: &[Term], pc: &PathCond, q: &Term) -> Vec<Vec<i64>> {
     let mut out = Vec::new();
     let mut t: Vec<i64> = vars.iter().map(|v| if v.sort() == Sort::Bool { 0 } else { LO }).collect();
     loop {
