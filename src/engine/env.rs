@@ -90,6 +90,19 @@ impl Layout {
     }
 }
 
+/// Frames' slot vectors kept for reuse (issue 11: a call allocated one and its return freed
+/// it, ~10 % of a run in malloc and free). Per function index; every slot of a kept vector is
+/// unbound and the vector unshared. At most [`FramePool::PER_FUNCTION`] a function, so the
+/// pool is bounded by the program, not by a recursion's depth.
+#[derive(Default)]
+pub struct FramePool {
+    spare: Vec<Vec<Arc<Vec<Slot>>>>,
+}
+
+impl FramePool {
+    const PER_FUNCTION: usize = 8;
+}
+
 /// Where a name's slot is.
 #[derive(Clone, Copy)]
 enum At {
@@ -111,6 +124,30 @@ impl Env {
     /// An empty frame of a function with `layout`.
     pub fn with_layout(layout: Arc<Layout>) -> Env {
         Env { layout: Some(layout), local: None, dense: None }
+    }
+
+    /// An empty frame of function `f` (with `layout`), its slots taken from `pool` if a
+    /// returned frame of `f` left some there (no allocation).
+    pub fn for_call(layout: Arc<Layout>, pool: &mut FramePool, f: usize) -> Env {
+        let local = pool.spare.get_mut(f).and_then(Vec::pop);
+        debug_assert!(local.as_ref().is_none_or(|v| v.len() == layout.names.len()));
+        Env { layout: Some(layout), local, dense: None }
+    }
+
+    /// Gives a returned frame of function `f` back: its slots, unbound, go to `pool` if no
+    /// other state shares them (otherwise they are dropped as before).
+    pub fn recycle(self, pool: &mut FramePool, f: usize) {
+        let Env { local: Some(mut local), .. } = self else { return };
+        let Some(slots) = Arc::get_mut(&mut local) else { return };
+        for s in slots.iter_mut() {
+            *s = Slot::default();
+        }
+        if pool.spare.len() <= f {
+            pool.spare.resize_with(f + 1, Vec::new);
+        }
+        if pool.spare[f].len() < FramePool::PER_FUNCTION {
+            pool.spare[f].push(local);
+        }
     }
 
     #[inline]

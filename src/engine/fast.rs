@@ -14,16 +14,22 @@ pub struct FastPaths {
     /// The program is optimised before the run (`ipvl::opt`: copy propagation, dead
     /// temporaries, jump threading): fewer instructions a path, the same observations.
     pub optimize: bool,
+    /// A returning call's frame slots and call-stack node are kept for the next call
+    /// (`env::FramePool`, `state::FrameNodes`) instead of freed and allocated again.
+    pub frames: bool,
+    /// With `optimize`: an instruction of another source span than the next one may go
+    /// too, the next one then counting its span for coverage (`ipvl::opt::optimize_with`).
+    pub spans: bool,
 }
 
 impl FastPaths {
-    pub const NAMES: [&'static str; 3] = ["concrete", "resolved", "optimize"];
+    pub const NAMES: [&'static str; 5] = ["concrete", "resolved", "optimize", "frames", "spans"];
 
     pub fn all() -> FastPaths {
-        FastPaths { concrete: true, resolved: true, optimize: true }
+        FastPaths { concrete: true, resolved: true, optimize: true, frames: true, spans: true }
     }
     pub fn none() -> FastPaths {
-        FastPaths { concrete: false, resolved: false, optimize: false }
+        FastPaths { concrete: false, resolved: false, optimize: false, frames: false, spans: false }
     }
 
     fn flag(&mut self, name: &str) -> Option<&mut bool> {
@@ -31,6 +37,8 @@ impl FastPaths {
             "concrete" => &mut self.concrete,
             "resolved" => &mut self.resolved,
             "optimize" => &mut self.optimize,
+            "frames" => &mut self.frames,
+            "spans" => &mut self.spans,
             _ => return None,
         })
     }
@@ -74,7 +82,7 @@ mod tests {
         assert_eq!(FastPaths::parse("none").unwrap(), FastPaths::none());
         assert_eq!(
             FastPaths::parse("all,-concrete").unwrap(),
-            FastPaths { concrete: false, resolved: true, optimize: true }
+            FastPaths { concrete: false, resolved: true, optimize: true, frames: true, spans: true }
         );
         assert_eq!(FastPaths::parse("resolved").unwrap().describe(), "resolved");
         assert!(FastPaths::parse("bogus").unwrap_err().contains("unknown fast path `bogus`"));

@@ -2,16 +2,18 @@
 //! its path ends or it forks at a branch whose condition is feasible both ways.
 
 use super::observer::{Observer, PathEnd, PathId};
-use super::state::{sym_key, Env, Frame, State, TraceEvent};
-use super::value::{equal, Value};
+use super::state::{sym_key, State};
+use super::value::Value;
 use super::{Incomplete, Options, StackEntry, Stats, Violation, ViolationKind};
 use crate::cancel::CancelToken;
-use crate::ipvl::{BinOp, Call, Expr, FuncId, InstrKind, Loc, Operand, Program, SymType, UnOp};
+use crate::ipvl::{Expr, FuncId, InstrKind, Loc, Program, SymType};
 use crate::solver::{SatResult, Solver};
 use crate::term::{eval_bool, Const, Model, Sort, Term};
 use rustc_hash::FxHashSet;
 use std::sync::Arc;
 
+mod calls;
+mod eval;
 mod par;
 mod violations;
 
@@ -93,6 +95,9 @@ pub struct Executor<'a> {
     layouts: Vec<Arc<super::env::Layout>>,
     /// The argument vector `call` fills, kept empty between calls (its capacity is reused).
     args: Vec<Value>,
+    /// With the `frames` fast path: returned frames' slots and call-stack nodes, reused.
+    frame_pool: super::env::FramePool,
+    frame_nodes: super::state::FrameNodes,
 }
 
 /// Resident memory is polled once per this many instructions (a read of `/proc/self/statm`
@@ -151,6 +156,8 @@ impl<'a> Executor<'a> {
             resolved: opts.fast.resolved.then(|| super::resolved::Resolved::new(prog)),
             layouts: prog.functions.iter().map(|f| Arc::new(super::env::Layout::of(f))).collect(),
             args: Vec::new(),
+            frame_pool: Default::default(),
+            frame_nodes: Default::default(),
         }
     }
 
@@ -298,6 +305,10 @@ impl<'a> Executor<'a> {
                 return Exit::End;
             }
             if let Some(o) = self.observer.as_deref_mut() {
+                // The spans of instructions `optimize` removed in front of this one first.
+                for l in self.prog.covered(st.func, st.ip) {
+                    o.on_instr(st.id, l, &st.pc);
+                }
                 o.on_instr(st.id, &body[st.ip].loc, &st.pc);
                 o.on_step(st.id, st.func, st.ip);
             }
@@ -473,125 +484,6 @@ impl<'a> Executor<'a> {
         }
     }
 
-    // ----- calls -----
-
-    fn call(&mut self, st: &mut State, c: &Call) -> Flow {
-        let prog = self.prog;
-        // The argument vector is reused from call to call (emptied after each: no value is
-        // held longer than the call), so a call allocates none.
-        let mut args = std::mem::take(&mut self.args);
-        for a in &c.args {
-            let Some(v) = self.operand(st, a) else {
-                return Flow::End;
-            };
-            args.push(v);
-        }
-        let Some(f) = c.target else {
-            let found = if let Some(r) = &self.resolved {
-                // Resolved when the run started: an index, no string comparison.
-                match r.builtin(c.func) {
-                    Some(name @ ("par_spawn" | "par_join")) => return self.par_builtin(st, name, &args),
-                    Some(name) => Some(self.builtin_body(st, name, &args)),
-                    None => None,
-                }
-            } else {
-                let name = prog.name(c.func);
-                if name == "par_spawn" || name == "par_join" {
-                    return self.par_builtin(st, name, &args);
-                }
-                self.builtin(st, name, &args)
-            };
-            args.clear();
-            self.args = args;
-            return match found {
-                // Not a built-in (`builtin` answers `Some` for every name in `BUILTINS`).
-                None => {
-                    let shown = prog.source_name(c.func);
-                    self.error(st, ViolationKind::UnknownFunction, format!("call of unknown function `{shown}`"));
-                    Flow::End
-                }
-                // A built-in whose argument check failed has reported its violation.
-                Some(None) => Flow::End,
-                Some(Some(v)) => {
-                    if let InstrKind::Assign { dst, is_let, .. } = &prog.body(st.func)[st.ip].kind {
-                        if *is_let {
-                            st.bind(*dst, v)
-                        } else {
-                            st.assign(*dst, v)
-                        }
-                    }
-                    Flow::Next
-                }
-            };
-        };
-        if st.sched.is_some() {
-            self.flush_reads(st);
-            let act = super::sched::at_call(st, Some(f) == self.perform_fn, self.par, &mut self.par_seen);
-            if let Some(flow) = self.sched_flow(st, act) {
-                return flow;
-            }
-        }
-        let func = &prog.functions[f];
-        if func.params.len() != args.len() {
-            // A compiled function's IPVL parameters (supplied flags, captured variables) are not
-            // its source parameters: name it as the plan does, without counts that would mislead.
-            let message = match &func.display {
-                Some(d) => format!("`{d}` was called with the wrong number of arguments"),
-                None => format!(
-                    "`{}` takes {} argument{} but was called with {}",
-                    prog.name(func.name),
-                    func.params.len(),
-                    if func.params.len() == 1 { "" } else { "s" },
-                    args.len()
-                ),
-            };
-            self.error(st, ViolationKind::Arity, message);
-            return Flow::End;
-        }
-        if st.depth >= self.max_depth {
-            self.incomplete(Incomplete::MaxDepth(self.max_depth));
-            return Flow::End;
-        }
-        let traced: Option<Arc<[Value]>> = (self.trace_fn == Some(f)).then(|| args.to_vec().into());
-        let mut env = self.layouts.get(f).map_or_else(Env::default, |l| Env::with_layout(l.clone()));
-        for (p, v) in func.params.iter().zip(args.drain(..)) {
-            env.push(*p, v);
-        }
-        self.args = args;
-        let caller = Frame { func: st.func, call_ip: st.ip, env: std::mem::replace(&mut st.env, env), traced };
-        st.frames = st.frames.push(caller);
-        st.func = Some(f);
-        st.ip = 0;
-        st.depth += 1;
-        Flow::Stay
-    }
-
-    fn do_return(&mut self, st: &mut State, v: Value) -> Flow {
-        let Some(frame) = st.frames.pop_owned() else {
-            self.end_path(PathEnd::Finished);
-            return Flow::End;
-        };
-        if let Some(args) = frame.traced {
-            st.trace = st.trace.push(TraceEvent { args, result: Some(v.clone()) });
-        }
-        st.func = frame.func;
-        st.env = frame.env;
-        st.ip = frame.call_ip;
-        st.depth -= 1;
-        if st.sched.as_ref().is_some_and(|s| s.task_base_depth() == st.depth) {
-            return self.task_end(st, v);
-        }
-        if let InstrKind::Assign { dst, is_let, .. } = &self.prog.body(st.func)[st.ip].kind {
-            if *is_let {
-                st.bind(*dst, v)
-            } else {
-                st.assign(*dst, v)
-            }
-        }
-        st.ip += 1;
-        Flow::Stay
-    }
-
     // ----- verification primitives -----
 
     /// Adds `c` to the path condition if feasible; false if the path is infeasible under it.
@@ -720,150 +612,6 @@ impl<'a> Executor<'a> {
             }
             (false, false) => Flow::End,
         }
-    }
-
-    #[inline]
-    pub(super) fn operand(&mut self, st: &State, o: &Operand) -> Option<Value> {
-        // Variables first (most operands), constants out of line.
-        let Operand::Var(n) = o else { return Some(Value::Scalar(self.constant(o))) };
-        match st.lookup(*n) {
-            Some(v) => {
-                if super::sched::logging(st) && st.is_global(*n) {
-                    self.par_reads.push(*n);
-                }
-                Some(v.clone())
-            }
-            None => {
-                self.error(
-                    st,
-                    ViolationKind::UndefinedVariable,
-                    format!("undefined variable `{}`", self.prog.source_name(*n)),
-                );
-                None
-            }
-        }
-    }
-
-    /// The term of a constant operand: a small integer from the table, any other constant as
-    /// resolved at the start (the fast paths), else made now.
-    #[inline(never)]
-    fn constant(&self, o: &Operand) -> Term {
-        match o {
-            Operand::Bool(b) => return Term::bool(*b),
-            Operand::Int(i) if self.fast.concrete => {
-                if let Some(t) = Term::small_int(i) {
-                    return t;
-                }
-            }
-            _ => {}
-        }
-        if let Some(t) = self.resolved.as_ref().and_then(|r| r.constant(o)) {
-            return t.clone();
-        }
-        match o {
-            Operand::Int(i) => Term::int(i.clone()),
-            Operand::Real(r) => Term::real(r.clone()),
-            Operand::Bool(b) => Term::bool(*b),
-            Operand::Str(s) => Term::string(s),
-            // `operand` looks variables up itself; a variable is never a constant.
-            Operand::Var(_) => Term::bool(false),
-        }
-    }
-
-    /// A condition operand, which must be a Boolean.
-    fn condition(&mut self, st: &State, o: &Operand, what: &str) -> Option<Term> {
-        let v = self.operand(st, o)?;
-        match v.scalar() {
-            Some(t) if t.sort() == Sort::Bool => Some(t.clone()),
-            _ => {
-                self.error(st, ViolationKind::TypeError, format!("`{what}` needs a bool, got {}", v.type_name()));
-                None
-            }
-        }
-    }
-
-    fn expr(&mut self, st: &mut State, e: &Expr) -> Option<Value> {
-        match e {
-            Expr::Operand(o) => self.operand(st, o),
-            Expr::Unary(op, o) => {
-                let v = self.operand(st, o)?;
-                match (op, v.scalar()) {
-                    (UnOp::Not, Some(t)) if v.is_bool() => Some(Value::Scalar(Term::not(t))),
-                    (UnOp::Neg, Some(t)) if v.is_number() => Some(Value::Scalar(Term::neg(t))),
-                    _ => {
-                        let sym = if *op == UnOp::Not { "not" } else { "-" };
-                        let want = if *op == UnOp::Not { "a bool" } else { "a number" };
-                        self.error(
-                            st,
-                            ViolationKind::TypeError,
-                            format!("`{sym}` needs {want}, got {}", v.type_name()),
-                        );
-                        None
-                    }
-                }
-            }
-            Expr::Binary(op, a, b) => {
-                let a = self.operand(st, a)?;
-                let b = self.operand(st, b)?;
-                self.binary(st, *op, &a, &b)
-            }
-            // Calls are executed by `call`, never evaluated in place.
-            Expr::Call(_) => None,
-        }
-    }
-
-    pub(super) fn binary(&mut self, st: &mut State, op: BinOp, a: &Value, b: &Value) -> Option<Value> {
-        let dummy = Term::bool(false);
-        let (x, y) = (a.scalar().unwrap_or(&dummy), b.scalar().unwrap_or(&dummy));
-        let numeric = a.is_number() && b.is_number();
-        let t = match op {
-            BinOp::Eq | BinOp::Ne => {
-                let same = equal(a, b);
-                if op == BinOp::Eq {
-                    same
-                } else {
-                    Term::not(&same)
-                }
-            }
-            BinOp::And | BinOp::Or if a.is_bool() && b.is_bool() => {
-                if op == BinOp::And {
-                    Term::and(x, y)
-                } else {
-                    Term::or(x, y)
-                }
-            }
-            BinOp::Add if numeric => Term::add(x, y),
-            BinOp::Sub if numeric => Term::sub(x, y),
-            BinOp::Mul if numeric => Term::mul(x, y),
-            BinOp::Lt if numeric => Term::lt(x, y),
-            BinOp::Le if numeric => Term::le(x, y),
-            BinOp::Gt if numeric => Term::lt(y, x),
-            BinOp::Ge if numeric => Term::le(y, x),
-            BinOp::Div | BinOp::IntDiv | BinOp::Mod if numeric => {
-                let nonzero = Term::not(&Term::eq(y, &Term::int(0)));
-                if !self.require(st, nonzero, ViolationKind::DivisionByZero, "division by zero") {
-                    return None;
-                }
-                match op {
-                    BinOp::Div => Term::div(x, y),
-                    BinOp::IntDiv => Term::floor_div(x, y),
-                    _ => Term::floor_mod(x, y),
-                }
-            }
-            _ => {
-                let want = match op {
-                    BinOp::And | BinOp::Or => "bools",
-                    _ => "numbers",
-                };
-                self.error(
-                    st,
-                    ViolationKind::TypeError,
-                    format!("`{}` needs {want}, got {} and {}", op.text(), a.type_name(), b.type_name()),
-                );
-                return None;
-            }
-        };
-        Some(Value::Scalar(t))
     }
 }
 

@@ -18,7 +18,7 @@ type PSet<T> = imbl::GenericHashSet<T, FxBuild, imbl::shared_ptr::DefaultSharedP
 pub use super::env::Env;
 
 /// A suspended caller: where to resume and its local variables.
-#[derive(Clone)]
+#[derive(Clone, Default)]
 pub struct Frame {
     pub func: Option<FuncId>,
     /// Index of the call instruction in the caller's body.
@@ -89,6 +89,16 @@ impl Trace {
     }
 }
 
+/// Call-stack nodes kept for reuse by [`Frames::push_reusing`] (issue 11: a call allocated
+/// one and its return freed it). Each holds an empty frame and no rest; at most
+/// [`FrameNodes::MAX`].
+#[derive(Default)]
+pub struct FrameNodes(Vec<Arc<(Frame, Frames)>>);
+
+impl FrameNodes {
+    const MAX: usize = 64;
+}
+
 /// A persistent call stack (innermost caller first).
 #[derive(Clone, Default)]
 pub struct Frames(Option<Arc<(Frame, Frames)>>);
@@ -145,6 +155,36 @@ impl Frames {
                 Some(f)
             }
             Err(n) => {
+                self.0 = n.1 .0.clone();
+                Some(n.0.clone())
+            }
+        }
+    }
+    /// Pushes `f`, in a node from `spare` if it has one (no allocation).
+    pub fn push_reusing(&mut self, f: Frame, spare: &mut FrameNodes) {
+        let rest = Frames(self.0.take());
+        if let Some(mut n) = spare.0.pop() {
+            if let Some(slot) = Arc::get_mut(&mut n) {
+                *slot = (f, rest);
+                self.0 = Some(n);
+                return;
+            }
+        }
+        self.0 = Some(Arc::new((f, rest)));
+    }
+    /// [`Self::pop_owned`], keeping the emptied node in `spare` for the next push.
+    pub fn pop_reusing(&mut self, spare: &mut FrameNodes) -> Option<Frame> {
+        let mut n = self.0.take()?;
+        match Arc::get_mut(&mut n) {
+            Some((f, rest)) => {
+                let f = std::mem::take(f);
+                self.0 = rest.0.take();
+                if spare.0.len() < FrameNodes::MAX {
+                    spare.0.push(n);
+                }
+                Some(f)
+            }
+            None => {
                 self.0 = n.1 .0.clone();
                 Some(n.0.clone())
             }

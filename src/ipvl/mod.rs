@@ -64,6 +64,50 @@ pub struct Program {
     /// The source-language name an IPVL name stands for (a compiled plan's `*world-size*` for
     /// `g_world_size`), for messages; names without an entry are shown as they are.
     pub source_names: std::collections::BTreeMap<Name, Arc<str>>,
+    /// The source spans each instruction stands for besides its own, by body (0: the
+    /// top-level code, `f + 1`: function `f`): what `opt` removed in front of it when the
+    /// removed instruction had another span. Observers see them before the instruction
+    /// (`engine::observer`), so coverage is the unoptimised program's. Empty when parsed or
+    /// compiled.
+    pub covers: Vec<Covers>,
+}
+
+/// One body's extra spans per instruction (see [`Program::covers`]), flattened: instruction
+/// `i`'s are `locs[start[i]..start[i + 1]]`; no entries at all when none has any.
+#[derive(Clone, Debug, Default)]
+pub struct Covers {
+    start: Vec<u32>,
+    locs: Vec<Loc>,
+}
+
+impl Covers {
+    /// From a list per instruction (empty if no instruction has one).
+    pub fn of(per_instr: &[Vec<Loc>]) -> Covers {
+        if per_instr.iter().all(Vec::is_empty) {
+            return Covers::default();
+        }
+        let mut c = Covers { start: Vec::with_capacity(per_instr.len() + 1), locs: Vec::new() };
+        for l in per_instr {
+            c.start.push(c.locs.len() as u32);
+            c.locs.extend_from_slice(l);
+        }
+        c.start.push(c.locs.len() as u32);
+        c
+    }
+
+    /// No instruction has extra spans.
+    pub fn is_empty(&self) -> bool {
+        self.locs.is_empty()
+    }
+
+    /// Instruction `ip`'s extra spans.
+    #[inline]
+    pub fn at(&self, ip: usize) -> &[Loc] {
+        match (self.start.get(ip), self.start.get(ip + 1)) {
+            (Some(&a), Some(&b)) => self.locs.get(a as usize..b as usize).unwrap_or(&[]),
+            _ => &[],
+        }
+    }
 }
 
 /// A function; `L` is the type of its positions (absolute [`Loc`]s in a program).
@@ -232,6 +276,13 @@ impl Program {
             None => &self.top,
             Some(i) => &self.functions[i].body,
         }
+    }
+
+    /// The extra spans instruction `ip` of body `f` stands for ([`Program::covers`]).
+    #[inline]
+    pub fn covered(&self, f: Option<FuncId>, ip: usize) -> &[Loc] {
+        let b = f.map_or(0, |f| f + 1);
+        self.covers.get(b).map_or(&[], |c| c.at(ip))
     }
 
     /// The counterexample name and type of every `sym` whose name is known statically, in

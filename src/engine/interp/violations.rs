@@ -3,6 +3,7 @@
 //! trace and globals a report carries.
 
 use super::*;
+use crate::engine::state::TraceEvent;
 
 impl<'a> Executor<'a> {
     pub(in crate::engine) fn solver_unknown(&mut self, why: String) {
