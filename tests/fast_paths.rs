@@ -28,6 +28,8 @@ fn configurations() -> Vec<(&'static str, FastPaths, Layers)> {
         ("-concrete", FastPaths::parse("all,-concrete").unwrap(), Layers::all()),
         ("-resolved", FastPaths::parse("all,-resolved").unwrap(), Layers::all()),
         ("-optimize", FastPaths::parse("all,-optimize").unwrap(), Layers::all()),
+        ("-frames", FastPaths::parse("all,-frames").unwrap(), Layers::all()),
+        ("-spans", FastPaths::parse("all,-spans").unwrap(), Layers::all()),
         ("-lia", FastPaths::all(), no_lia),
         ("none, -lia", FastPaths::none(), no_lia),
     ]

@@ -32,7 +32,7 @@ pub fn run(
     cancel: &crate::cancel::CancelToken,
     top: usize,
 ) -> (super::RunResult, String) {
-    let optimized = opts.fast.optimize.then(|| crate::ipvl::opt::optimize(prog));
+    let optimized = opts.fast.optimize.then(|| crate::ipvl::opt::optimize_with(prog, opts.fast.spans));
     let prog = optimized.as_ref().unwrap_or(prog);
     opts.fast.optimize = false;
     let mut solver = crate::solver::stack(opts.solver_layers, cancel);

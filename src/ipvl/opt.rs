@@ -25,7 +25,7 @@
 //! A body that calls `par_spawn` (whose branch calls run as tasks, by relative position)
 //! gets only the jump clean-ups, which keep relative order.
 
-use super::{Expr, Instr, InstrKind, Name, Operand, Program};
+use super::{Covers, Expr, Instr, InstrKind, Loc, Name, Operand, Program};
 use rustc_hash::{FxHashMap, FxHashSet};
 
 /// Rounds of the whole pass per body (each removes what the last one exposed).
@@ -33,8 +33,17 @@ const MAX_ROUNDS: usize = 16;
 /// Jumps followed when threading one jump.
 const MAX_HOPS: usize = 64;
 
-/// `prog` with its bodies optimised (see the module doc).
+/// `prog` with its bodies optimised (see the module doc), spans folded
+/// ([`optimize_with`]).
 pub fn optimize(prog: &Program) -> Program {
+    optimize_with(prog, true)
+}
+
+/// `prog` with its bodies optimised. With `fold_spans` (the `spans` fast path) an
+/// instruction of another span than the next one may go too, when every path into the next
+/// one came through it: the next one then stands for its span ([`Program::covers`], which
+/// observers see), so coverage stays the unoptimised program's.
+pub fn optimize_with(prog: &Program, fold_spans: bool) -> Program {
     let mut out = prog.clone();
     let spawns =
         std::iter::once(&prog.top).chain(prog.functions.iter().map(|f| &f.body)).any(|b| calls(b, prog, "par_spawn"));
@@ -42,12 +51,22 @@ pub fn optimize(prog: &Program) -> Program {
         flags::settle(&mut out);
     }
     let top = top_names(prog);
-    for f in out.functions.iter_mut() {
+    // The spans each instruction already stands for (a program optimised before).
+    let covered = |b: usize, body: &[Instr]| -> Vec<Vec<Loc>> {
+        (0..body.len()).map(|i| prog.covers.get(b).map_or(&[][..], |c| c.at(i)).to_vec()).collect()
+    };
+    let mut covers = vec![Covers::default(); prog.functions.len() + 1];
+    for (k, f) in out.functions.iter_mut().enumerate() {
         let private =
             if calls(&f.body, prog, "par_spawn") { Private::default() } else { Private::of(&f.body, &f.params, &top) };
-        optimize_body(&mut f.body, &private);
+        let mut extra = covered(k + 1, &f.body);
+        optimize_body(&mut f.body, &mut extra, &private, fold_spans);
+        covers[k + 1] = Covers::of(&extra);
     }
-    optimize_body(&mut out.top, &Private::default());
+    let mut extra = covered(0, &out.top);
+    optimize_body(&mut out.top, &mut extra, &Private::default(), fold_spans);
+    covers[0] = Covers::of(&extra);
+    out.covers = if covers.iter().all(Covers::is_empty) { Vec::new() } else { covers };
     out
 }
 
@@ -163,18 +182,60 @@ impl Private {
     }
 }
 
-fn optimize_body(body: &mut Vec<Instr>, p: &Private) {
+/// A body being optimised: its instructions and, per instruction, the spans it stands for
+/// besides its own (kept in step by [`compact`]).
+struct Body<'a> {
+    instrs: &'a mut Vec<Instr>,
+    extra: &'a mut Vec<Vec<Loc>>,
+    /// Whether an instruction of another span than its successor may go (`optimize_with`).
+    fold: bool,
+}
+
+fn optimize_body(body: &mut Vec<Instr>, extra: &mut Vec<Vec<Loc>>, p: &Private, fold: bool) {
+    let mut b = Body { instrs: body, extra, fold };
     for _ in 0..MAX_ROUNDS {
         let mut changed = false;
         if !p.index.is_empty() {
-            changed |= propagate_copies(body, p);
-            changed |= remove_dead(body, p);
+            changed |= propagate_copies(b.instrs, p);
+            changed |= remove_dead(&mut b, p);
         }
-        changed |= thread_jumps(body);
-        changed |= remove_unused(body);
+        changed |= thread_jumps(b.instrs, b.extra);
+        changed |= remove_unused(&mut b);
         if !changed {
             break;
         }
+    }
+}
+
+/// How many edges lead into each instruction (the body's entry counts for instruction 0).
+fn predecessors(body: &[Instr]) -> Vec<u32> {
+    let mut preds = vec![0u32; body.len()];
+    if let Some(p) = preds.first_mut() {
+        *p = 1;
+    }
+    for i in 0..body.len() {
+        for t in successors(body, i).into_iter().flatten() {
+            preds[t] = preds[t].saturating_add(1);
+        }
+    }
+    preds
+}
+
+impl Body<'_> {
+    /// Whether instruction `i`, whose only successor is `next`, may go as far as coverage
+    /// goes: its span is `next`'s and it stands for no other (`gets`: an instruction before
+    /// it goes in this pass and hands it its spans), or every path into `next` comes through
+    /// `i` (then `next` stands for its spans, [`compact`]). Marks `gets` for `next` in the
+    /// second case.
+    fn foldable(&self, preds: &[u32], gets: &mut [bool], i: usize, next: usize) -> bool {
+        if !gets[i] && self.extra[i].is_empty() && same_span(&self.instrs[i], &self.instrs[next]) {
+            return true;
+        }
+        if self.fold && next == i + 1 && preds[next] == 1 {
+            gets[next] = true;
+            return true;
+        }
+        false
     }
 }
 
@@ -341,8 +402,10 @@ fn set_bit(s: &mut Bits, k: usize, on: bool) {
 
 /// Removes assignments to private names nothing reads afterwards, when evaluating their
 /// value cannot fail or read a global, and the next instruction has their span.
-fn remove_dead(body: &mut Vec<Instr>, p: &Private) -> bool {
+fn remove_dead(bd: &mut Body, p: &Private) -> bool {
+    let body: &[Instr] = &bd.instrs[..];
     let n = body.len();
+    let preds = predecessors(body);
     let words = p.index.len().div_ceil(64).max(1);
     // Definitely bound private names before each instruction (must: intersection).
     let bound_transfer = |i: usize, s: &mut Bits| {
@@ -390,7 +453,8 @@ fn remove_dead(body: &mut Vec<Instr>, p: &Private) -> bool {
     if !settled {
         return false;
     }
-    let mut remove = vec![false; n];
+    let mut remove = vec![Removal::Keep; n];
+    let mut gets = vec![false; n];
     for i in 0..n {
         let InstrKind::Assign { dst, expr: Expr::Operand(o), is_let: false } = &body[i].kind else { continue };
         let Some(t) = p.get(*dst) else { continue };
@@ -407,11 +471,11 @@ fn remove_dead(body: &mut Vec<Instr>, p: &Private) -> bool {
             _ => true,
         };
         let [Some(next), None] = successors(body, i) else { continue };
-        if safe && same_span(&body[i], &body[next]) {
-            remove[i] = true;
+        if safe && bd.foldable(&preds, &mut gets, i, next) {
+            remove[i] = Removal::Fold;
         }
     }
-    compact(body, &remove)
+    compact(bd, &remove)
 }
 
 fn live_out(body: &[Instr], live_in: &[Bits], i: usize, words: usize) -> Bits {
@@ -425,8 +489,9 @@ fn live_out(body: &[Instr], live_in: &[Bits], i: usize, words: usize) -> Bits {
 }
 
 /// Points each jump whose target is a run of labels ending in a `goto` at that `goto`'s
-/// target, when every skipped instruction has the jump's span or its new landing's.
-fn thread_jumps(body: &mut [Instr]) -> bool {
+/// target, when every skipped instruction has the jump's span or its new landing's and
+/// stands for no other.
+fn thread_jumps(body: &mut [Instr], extra: &[Vec<Loc>]) -> bool {
     let mut changed = false;
     for j in 0..body.len() {
         let (InstrKind::If { target, .. } | InstrKind::Goto { target, .. }) = body[j].kind else { continue };
@@ -450,7 +515,10 @@ fn thread_jumps(body: &mut [Instr]) -> bool {
             at = *t;
         }
         let Some((label, t)) = land else { continue };
-        let ok = skipped.iter().all(|&s| same_span(&body[s], &body[j]) || same_span(&body[s], &body[t]));
+        // A skipped instruction that stands for other spans (`compact`) would lose them.
+        let ok = skipped
+            .iter()
+            .all(|&s| extra[s].is_empty() && (same_span(&body[s], &body[j]) || same_span(&body[s], &body[t])));
         if ok && t != target {
             match &mut body[j].kind {
                 InstrKind::If { label: l, target: tg, .. } | InstrKind::Goto { label: l, target: tg } => {
@@ -467,8 +535,10 @@ fn thread_jumps(body: &mut [Instr]) -> bool {
 
 /// Removes unreachable instructions but `sym`s, and (when the next instruction has their span) jumps
 /// to the next instruction and labels nothing jumps to.
-fn remove_unused(body: &mut Vec<Instr>) -> bool {
+fn remove_unused(b: &mut Body) -> bool {
+    let body: &[Instr] = &b.instrs[..];
     let n = body.len();
+    let preds = predecessors(body);
     let mut reached = vec![false; n];
     let mut work = vec![0usize];
     while let Some(i) = work.pop() {
@@ -480,51 +550,97 @@ fn remove_unused(body: &mut Vec<Instr>) -> bool {
     }
     // An unreachable `sym` stays: counterexamples list every statically named sym
     // (`Program::syms`, with its default value if never drawn).
-    let mut remove: Vec<bool> =
-        reached.iter().zip(body.iter()).map(|(r, i)| !r && !matches!(i.kind, InstrKind::Sym(..))).collect();
+    let mut remove: Vec<Removal> = reached
+        .iter()
+        .zip(body.iter())
+        .map(|(r, i)| if !r && !matches!(i.kind, InstrKind::Sym(..)) { Removal::Drop } else { Removal::Keep })
+        .collect();
+    let mut gets = vec![false; n];
     for i in 0..n {
-        if remove[i] || i + 1 >= n || !same_span(&body[i], &body[i + 1]) {
+        // Labels and jumps to the next instruction.
+        let removable = match body[i].kind {
+            InstrKind::Label(_) => true,
+            InstrKind::Goto { target, .. } => target == i + 1,
+            _ => false,
+        };
+        if !removable || remove[i] != Removal::Keep || i + 1 >= n || !b.foldable(&preds, &mut gets, i, i + 1) {
             continue;
         }
-        match body[i].kind {
-            // Jumps to a label go to the instruction after it instead (`compact`): a label
-            // is a no-op, and that instruction has its span.
-            InstrKind::Label(_) => remove[i] = true,
-            InstrKind::Goto { target, .. } if target == i + 1 => remove[i] = true,
-            _ => {}
-        }
+        // Jumps to a label go to the instruction after it instead (`compact`): a label is a
+        // no-op, and that instruction has (or stands for) its span.
+        remove[i] = Removal::Fold;
     }
-    compact(body, &remove)
+    compact(b, &remove)
+}
+
+/// What [`compact`] does with an instruction.
+#[derive(Clone, Copy, PartialEq, Eq)]
+enum Removal {
+    Keep,
+    /// Goes; a path that ran it runs the next instruction kept instead, which stands for its
+    /// span from now on.
+    Fold,
+    /// Goes and is never run (unreachable).
+    Drop,
 }
 
 /// Drops the instructions marked in `remove` and renumbers the jumps. A kept jump's target
 /// is reached, so it is removed only if it is a label or a jump to the next instruction
 /// (`remove_unused`), each of the span of the instruction after it: the jump goes to the
 /// next instruction kept, which a path would have run next with the same path condition.
-fn compact(body: &mut Vec<Instr>, remove: &[bool]) -> bool {
-    if !remove.iter().any(|r| *r) {
+///
+/// A folded instruction's spans (those it stood for, then its own) go to the next
+/// instruction kept, in front of that one's: a folded instruction's successor is the next
+/// one (`Body::foldable`), so every path that ran it runs that instruction next, with the
+/// same path condition (folded instructions never fork or constrain).
+fn compact(b: &mut Body, remove: &[Removal]) -> bool {
+    let body = &mut *b.instrs;
+    if remove.iter().all(|r| *r == Removal::Keep) {
         return false;
     }
     let mut new_index = vec![usize::MAX; body.len() + 1];
     let mut k = 0;
     for (i, r) in remove.iter().enumerate() {
         new_index[i] = k;
-        if !r {
+        if *r == Removal::Keep {
             k += 1;
         }
     }
     new_index[body.len()] = k;
     let old = std::mem::take(body);
-    for (i, mut ins) in old.into_iter().enumerate() {
-        if remove[i] {
-            continue;
+    let old_extra = std::mem::take(b.extra);
+    let mut pending: Vec<Loc> = Vec::new();
+    for ((i, mut ins), mut extra) in old.into_iter().enumerate().zip(old_extra) {
+        match remove[i] {
+            Removal::Drop => {
+                pending.clear();
+                continue;
+            }
+            Removal::Fold => {
+                pending.append(&mut extra);
+                if pending.last().is_none_or(|l| !same_loc_span(l, &ins.loc)) {
+                    pending.push(ins.loc);
+                }
+                continue;
+            }
+            Removal::Keep => {}
         }
         if let InstrKind::If { target, .. } | InstrKind::Goto { target, .. } = &mut ins.kind {
             *target = new_index[*target];
         }
+        pending.append(&mut extra);
+        // The instruction's own span is reached at it anyway.
+        while pending.last().is_some_and(|l| same_loc_span(l, &ins.loc)) {
+            pending.pop();
+        }
+        b.extra.push(std::mem::take(&mut pending));
         body.push(ins);
     }
     true
+}
+
+fn same_loc_span(a: &Loc, b: &Loc) -> bool {
+    (a.file, a.start, a.end) == (b.file, b.start, b.end)
 }
 
 mod flags;

@@ -75,12 +75,38 @@ fn constants_propagate_and_a_dead_initial_false_goes() {
 #[test]
 fn a_different_span_keeps_the_instruction() {
     // Each statement on its own line: removing `_t2 := _t1` would lose its span.
-    let (_, t) =
-        optimize_text("defun f(p)\n_t1 := car(p);\n_t2 := _t1;\nreturn _t2;\nend defun;\nq := list(1);\ny := f(q);\n");
+    let src = "defun f(p)\n_t1 := car(p);\n_t2 := _t1;\nreturn _t2;\nend defun;\nq := list(1);\ny := f(q);\n";
+    let p = parse("t.ipvl", src).unwrap();
+    let t = print(&super::optimize_with(&p, false), false);
     let b = body_of(&t, "f");
     assert!(b.contains("_t2 := _t1;"), "{b}");
     // The use is still rewritten (a use changes no span).
     assert!(b.contains("return _t1;"), "{b}");
+    assert!(super::optimize_with(&p, false).covers.is_empty());
+}
+
+#[test]
+fn a_folded_span_is_counted_by_the_next_instruction() {
+    // With spans folded, `_t2 := _t1` goes: `return` is reached only through it and stands
+    // for its span (line 3) from now on.
+    let src = "defun f(p)\n_t1 := car(p);\n_t2 := _t1;\nreturn _t2;\nend defun;\nq := list(1);\ny := f(q);\n";
+    let (o, t) = optimize_text(src);
+    let b = body_of(&t, "f");
+    assert!(!b.contains("_t2 := _t1;") && b.contains("return _t1;"), "{b}");
+    let ret = o.functions[0].body.iter().position(|i| matches!(i.kind, crate::ipvl::InstrKind::Return(_))).unwrap();
+    let lines: Vec<u32> = o.covered(Some(0), ret).iter().map(|l| l.line).collect();
+    assert_eq!(lines, vec![3], "{t}");
+    assert!(o.covered(Some(0), 0).is_empty());
+    // Not when another path reaches the next instruction without it: the instruction after
+    // `_t1 := 1` (line 3) is also the jump's landing, so the copy stays, and what stands for
+    // the label (line 4) does not stand for it.
+    let src = "defun f(p)\nif p goto a;\n_t1 := 1;\na:\nx := 2;\nreturn x;\nend defun;\ny := f(true);\n";
+    let (o, t) = optimize_text(src);
+    assert!(body_of(&t, "f").contains("_t1 := 1;"), "{t}");
+    let all: Vec<Vec<u32>> =
+        (0..o.functions[0].body.len()).map(|i| o.covered(Some(0), i).iter().map(|l| l.line).collect()).collect();
+    assert!(all.iter().any(|c| c.contains(&4)), "{t}: {all:?}");
+    assert!(!all.iter().any(|c| c.contains(&3)), "{t}: {all:?}");
 }
 
 #[test]
@@ -207,11 +233,16 @@ fn a_targeted_label_goes_when_the_next_instruction_has_its_span() {
     // The label is gone; the jump lands on the instruction after it, printed with its label.
     assert!(!f.iter().any(|i| matches!(i.kind, crate::ipvl::InstrKind::Label(_))), "{t}");
     assert!(body_of(&t, "f").contains("a:\n  g := 2;"), "{t}");
-    // With its own span, the label stays (coverage of its form).
-    let (o2, _) = optimize_text(
-        "defun f(p)\nif p goto a;\ng := 1;\na:\ng := 2;\nreturn g;\nend defun;\ng := 0;\ny := f(true);\n",
-    );
+    // With its own span, the label stays (coverage of its form) unless spans are folded:
+    // then `g := 2`, reached only through the label, stands for its span.
+    let src2 = "defun f(p)\nif p goto a;\ng := 1;\na:\ng := 2;\nreturn g;\nend defun;\ng := 0;\ny := f(true);\n";
+    let o2 = super::optimize_with(&parse("t.ipvl", src2).unwrap(), false);
     assert!(o2.functions[0].body.iter().any(|i| matches!(i.kind, crate::ipvl::InstrKind::Label(_))));
+    let (o3, t3) = optimize_text(src2);
+    let body = &o3.functions[0].body;
+    assert!(!body.iter().any(|i| matches!(i.kind, crate::ipvl::InstrKind::Label(_))), "{t3}");
+    let at = body.iter().position(|i| i.loc.line == 5).unwrap();
+    assert_eq!(o3.covered(Some(0), at).iter().map(|l| l.line).collect::<Vec<_>>(), vec![4]);
 }
 
 /// The compiler's read of a special variable that may be unbound, in `f`, and its `defvar`.
