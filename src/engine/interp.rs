@@ -307,7 +307,7 @@ impl<'a> Executor<'a> {
             if let Some(o) = self.observer.as_deref_mut() {
                 // The spans of instructions `optimize` removed in front of this one first.
                 for l in self.prog.covered(st.func, st.ip) {
-                    o.on_instr(st.id, l, &st.pc);
+                    o.on_covered(st.id, l, &st.pc);
                 }
                 o.on_instr(st.id, &body[st.ip].loc, &st.pc);
                 o.on_step(st.id, st.func, st.ip);

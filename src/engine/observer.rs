@@ -33,6 +33,11 @@ pub enum PathEnd {
 pub trait Observer {
     /// Before `path` executes the instruction at `loc`, with its path condition so far.
     fn on_instr(&mut self, _path: PathId, _loc: &Loc, _pc: &PathCond) {}
+    /// Before `on_instr`, once for each source span the instruction also stands for (what
+    /// `ipvl::opt` removed in front of it, `Program::covers`): a coverage observer counts
+    /// `loc` as reached here, with this path condition. Not an instruction executed, so
+    /// apart from `on_instr` (one call per instruction executed).
+    fn on_covered(&mut self, _path: PathId, _loc: &Loc, _pc: &PathCond) {}
     /// Right after `on_instr`: which instruction it is (function, index in its body), for
     /// profiles (`profile.rs`).
     fn on_step(&mut self, _path: PathId, _func: Option<crate::ipvl::FuncId>, _ip: usize) {}
@@ -166,6 +171,10 @@ impl Observer for RecordingObserver {
         if !live.reached.contains_key(&span) {
             live.reached.insert(span, pc.clone());
         }
+    }
+
+    fn on_covered(&mut self, path: PathId, loc: &Loc, pc: &PathCond) {
+        self.on_instr(path, loc, pc);
     }
 
     fn on_fork(&mut self, parent: PathId, child: PathId) {
