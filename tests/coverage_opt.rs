@@ -14,9 +14,9 @@ mod common;
 
 use common::corpus;
 
-/// Per span (file, start, end): paths reaching it, and its kept conditions as (term id of
-/// the conjunction, paths) sorted.
-type Coverage = BTreeMap<(u32, u32, u32), (u64, Vec<(u64, u64)>)>;
+/// Per span (file, start, end): paths reaching it, and its kept conditions as (the
+/// conjunction in Lisp syntax, paths) sorted.
+type Coverage = BTreeMap<(u32, u32, u32), (u64, Vec<(String, u64)>)>;
 
 fn coverage(prog: &Program, fast: FastPaths) -> (Coverage, u64) {
     let mut rec = RecordingObserver::new();
@@ -26,7 +26,8 @@ fn coverage(prog: &Program, fast: FastPaths) -> (Coverage, u64) {
     let r = engine::run_observed(prog, opts, &CancelToken::new(), &mut solver, Some(&mut rec));
     let mut out = Coverage::new();
     for (s, t) in rec.into_tallies() {
-        let mut kept: Vec<(u64, u64)> = t.kept.iter().map(|(c, n)| (c.conjunction().id(), *n)).collect();
+        // By text: term ids are not stable across runs (a term that died is made again).
+        let mut kept: Vec<(String, u64)> = t.kept.iter().map(|(c, n)| (c.conjunction().to_lisp(1 << 20), *n)).collect();
         kept.sort();
         out.insert((s.file, s.start, s.end), (t.paths, kept));
     }
