@@ -20,7 +20,10 @@
 //! condition when a path first reaches it. An instruction is removed only if the one that
 //! runs right after it (with the same path condition: removed instructions never fork) has
 //! its span, and a jump skips only instructions of its own span or its landing's; so every
-//! path reaches the same spans under the same conditions. Calls, branches, `sym`, `assume`,
+//! path reaches the same spans under the same conditions. With `fold_spans`
+//! ([`optimize_with`]) an instruction of another span goes too when every path into the
+//! next instruction comes through it; the next one then stands for its span
+//! ([`Program::covers`], which the engine reports to observers before that instruction). Calls, branches, `sym`, `assume`,
 //! `assert` and `return` are never removed, so violations, traces, stacks and forks stay.
 //! A body that calls `par_spawn` (whose branch calls run as tasks, by relative position)
 //! gets only the jump clean-ups, which keep relative order.
