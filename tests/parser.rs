@@ -29,6 +29,45 @@ fn negative_literals_and_reals_are_exact() {
 }
 
 #[test]
+fn float_literals_keep_their_format_and_round_trip() {
+    use ipvl::{BinOp, Expr, FloatFormat};
+    let text = "x := 1.5f0 + -2d3;\ny := x == 0.25D-1;\nz := 2e0 = 3F2;\n";
+    let p = parse("t.ipvl", text).unwrap();
+    let half = |n: i64, d: i64| num::BigRational::new(n.into(), d.into());
+    match &p.top[0].kind {
+        InstrKind::Assign { expr: Expr::Binary(BinOp::Add, Operand::Float(a, fa), Operand::Float(b, fb)), .. } => {
+            assert_eq!((a, *fa), (&half(3, 2), FloatFormat::Single));
+            assert_eq!((b, *fb), (&half(-2000, 1), FloatFormat::Double));
+        }
+        k => panic!("{k:?}"),
+    }
+    match &p.top[1].kind {
+        InstrKind::Assign { expr: Expr::Binary(BinOp::Eql, _, Operand::Float(c, FloatFormat::Double)), .. } => {
+            assert_eq!(c, &half(1, 40))
+        }
+        k => panic!("{k:?}"),
+    }
+    // `e` keeps a real a rational; `f` makes it a float.
+    match &p.top[2].kind {
+        InstrKind::Assign { expr: Expr::Binary(BinOp::Eq, Operand::Real(_), Operand::Float(_, FloatFormat::Single)), .. } => {}
+        k => panic!("{k:?}"),
+    }
+    let printed = ipvl::print(&p, false);
+    let q = parse("t.ipvl", &printed).unwrap_or_else(|d| panic!("{}\n{printed}", d[0]));
+    assert_eq!(printed, ipvl::print(&q, false));
+    for (a, b) in p.top.iter().zip(&q.top) {
+        match (&a.kind, &b.kind) {
+            (InstrKind::Assign { expr: Expr::Binary(o1, a1, b1), .. }, InstrKind::Assign { expr: Expr::Binary(o2, a2, b2), .. }) => {
+                assert_eq!((o1, a1, b1), (o2, a2, b2))
+            }
+            k => panic!("{k:?}"),
+        }
+    }
+    // A marker needs an exponent, as `e` does.
+    assert!(parse("t.ipvl", "x := 1.5f;\n").is_err());
+}
+
+#[test]
 fn printer_round_trips_every_example() {
     for n in 3..=7 {
         let f = format!("examples/ipvl/listing{n}.ipvl");

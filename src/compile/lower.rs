@@ -512,7 +512,7 @@ impl<'g> Lower<'g> {
         self.call_builtin("symbol", vec![Operand::Str(Arc::from(lisp_name))])
     }
 
-    fn real_operand(&mut self, r: &BigRational) -> Operand {
+    pub(super) fn real_operand(&mut self, r: &BigRational) -> Operand {
         // A decimal literal when exact, else numerator / denominator.
         let mut d = r.denom().clone();
         let two = BigInt::from(2);
@@ -563,7 +563,8 @@ impl<'g> Lower<'g> {
     fn expr_inner(&mut self, f: &Form) -> R<Val> {
         match f.kind() {
             FormKind::Atom(Atom::Int(i)) => Ok(Val::of(Operand::Int(i))),
-            FormKind::Atom(Atom::Ratio(r)) | FormKind::Atom(Atom::Float(r)) => Ok(Val::of(self.real_operand(&r))),
+            FormKind::Atom(Atom::Ratio(r)) => Ok(Val::of(self.real_operand(&r))),
+            FormKind::Atom(Atom::Float(r)) => Ok(Val::of(Operand::Float(r, float_format(&f.text().to_string())))),
             FormKind::Str(s) => Ok(Val::of(Operand::Str(Arc::from(s.as_str())))),
             FormKind::Char(c) => Ok(Val::of(Operand::Str(Arc::from(c.to_string().as_str())))),
             FormKind::Atom(Atom::Symbol(s)) => {
@@ -728,4 +729,14 @@ pub fn resolve_labels(code: &mut [Instr<FormSpan>]) -> Result<(), ()> {
         }
     }
     Ok(())
+}
+
+/// The format of a float literal, from its exponent marker as SBCL reads it (with
+/// `*read-default-float-format*` `single-float`): `d` and `l` make a double float; `e`, `f`,
+/// `s` or none a single one.
+pub(super) fn float_format(text: &str) -> crate::ipvl::FloatFormat {
+    match text.bytes().find(|b| b.is_ascii_alphabetic()) {
+        Some(b'd' | b'D' | b'l' | b'L') => crate::ipvl::FloatFormat::Double,
+        _ => crate::ipvl::FloatFormat::Single,
+    }
 }

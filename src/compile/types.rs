@@ -11,8 +11,27 @@ use std::sync::Arc;
 
 /// The atomic type specifiers the `typep` built-in knows.
 pub const ATOMIC_TYPES: &[&str] = &[
-    "T", "NIL", "INTEGER", "FIXNUM", "NUMBER", "REAL", "RATIONAL", "RATIO", "FLOAT", "STRING", "SYMBOL", "KEYWORD",
-    "LIST", "CONS", "NULL", "BOOLEAN", "ATOM",
+    "T",
+    "NIL",
+    "INTEGER",
+    "FIXNUM",
+    "NUMBER",
+    "REAL",
+    "RATIONAL",
+    "RATIO",
+    "FLOAT",
+    "SINGLE-FLOAT",
+    "DOUBLE-FLOAT",
+    "SHORT-FLOAT",
+    "LONG-FLOAT",
+    "STRING",
+    "SYMBOL",
+    "KEYWORD",
+    "LIST",
+    "CONS",
+    "NULL",
+    "BOOLEAN",
+    "ATOM",
 ];
 
 impl Lower<'_> {

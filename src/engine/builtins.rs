@@ -6,7 +6,7 @@
 use super::format::{format_term, FormatError, BAD_FORMAT};
 use super::interp::{concretize, Executor};
 use super::state::State;
-use super::value::{equal, Designator, Value};
+use super::value::{equal, Designator, FloatFormat, Value};
 use super::ViolationKind;
 use crate::term::{Const, Model, Sort, Term};
 use num::{ToPrimitive, Zero};
@@ -114,19 +114,18 @@ impl Executor<'_> {
                     Some(Const::Str(s)) => s.clone(),
                     _ => Arc::from("evenp"),
                 };
-                match self.integer_test(st, &op, x)? {
-                    true => x.clone(),
-                    false => {
-                        return self.fail(
-                            st,
-                            ViolationKind::TypeError,
-                            format!(
-                                "`{op}` needs an integer, got {}",
-                                if x.is_number() { x.to_string() } else { x.type_name().to_string() }
-                            ),
-                        )
+                let int = Self::integer_term(x).unwrap_or_else(|| Term::bool(false));
+                let msg = format!(
+                    "`{op}` needs an integer, got {}",
+                    match x {
+                        Value::Scalar(t) if x.is_number() && t.is_const() => x.to_string(),
+                        _ => x.type_name().to_string(),
                     }
+                );
+                if !self.require(st, int, ViolationKind::TypeError, &msg) {
+                    return None;
                 }
+                x.clone()
             }
             "typep" => Value::Scalar(self.typep(st, args)?),
             // An operation outside what seecer models, found at run time (`expt` with a
@@ -286,7 +285,7 @@ impl Executor<'_> {
                 let object = |v: &Value| match v {
                     Value::List(_) | Value::Desig(_) => true,
                     Value::Scalar(t) => t.sort() == Sort::Str,
-                    Value::Symbol(_) => false,
+                    Value::Symbol(_) | Value::Float(..) => false,
                 };
                 let (same, known) = match (a, b) {
                     (Value::List(x), Value::List(y)) => {
@@ -299,20 +298,9 @@ impl Executor<'_> {
                 if known {
                     return Some(Value::bool(same));
                 }
+                // Numbers: `equal` compares them as `eql` does (a float never equals a
+                // rational or a float of the other format).
                 let e = equal(a, b);
-                // Numbers: an int is never `eql` to a float, but is to an integer-valued ratio
-                // (`(/ 4 2)`), and a float is never `eql` to a ratio; seecer's exact reals do
-                // not record which they are, so a real that may equal the other number is
-                // an identity question too.
-                let real = |v: &Value| v.sort() == Some(Sort::Real);
-                let number = |v: &Value| matches!(v.sort(), Some(Sort::Int | Sort::Real));
-                if (real(a) || real(b)) && number(a) && number(b) && e.as_bool() != Some(false) {
-                    return self.fail(
-                        st,
-                        ViolationKind::Unsupported,
-                        format!("`{name}` of a real and a number it may equal: seecer does not model whether a real is a float or a ratio"),
-                    );
-                }
                 if object(a) && object(b) && !same && e.as_bool() != Some(false) {
                     let what = match a {
                         Value::List(_) => {
@@ -325,17 +313,38 @@ impl Executor<'_> {
                     };
                     return self.fail(st, ViolationKind::Unsupported, format!("`{name}` of {what}"));
                 }
-                if let (true, Value::Scalar(x), Value::Scalar(y)) = (name == "eq", a, b) {
-                    if x.sort() == Sort::Int && y.sort() == Sort::Int {
-                        let fixnum = Term::and(&Term::le(&fixnum_bound(false), x), &Term::le(x, &fixnum_bound(true)));
-                        let ok = Term::or(&Term::not(&Term::eq(x, y)), &fixnum);
-                        let msg = "`eq` of integers that may be equal and outside SBCL's fixnum range (-2^62 … 2^62-1): seecer does not model whether two bignums are one object";
-                        if !self.require(st, ok, ViolationKind::Unsupported, msg) {
-                            return None;
-                        }
-                    }
+                if name == "eq" {
+                    self.eq_numbers(st, a, b, &e)?;
                 }
                 Value::Scalar(if same { Term::bool(true) } else { e })
+            }
+            // `(float x)` (a single float) and `(float x proto)` (of `proto`'s format); a float
+            // without a prototype stays as it is.
+            "float" => {
+                let (x, proto) = match args {
+                    [x] => (x, None),
+                    [x, p] => (x, Some(p)),
+                    _ => return self.fail(st, ViolationKind::Arity, "`float` takes 1 or 2 arguments".into()),
+                };
+                let t = self.number_arg(st, name, x)?;
+                let f = match proto {
+                    None => x.float_format().unwrap_or(FloatFormat::Single),
+                    Some(p) => match p.float_format() {
+                        Some(f) => f,
+                        None => {
+                            return self.fail(
+                                st,
+                                ViolationKind::TypeError,
+                                format!("`float` needs a float as its prototype, got {}", p.type_name()),
+                            )
+                        }
+                    },
+                };
+                Value::float(&t, f)
+            }
+            "rational" => {
+                let [x] = self.arity(st, name, args)?;
+                Value::Scalar(self.number_arg(st, name, x)?)
             }
             "equal" => {
                 let [a, b] = self.arity(st, name, args)?;
@@ -390,9 +399,10 @@ impl Executor<'_> {
             }
             "abs" => {
                 let [x] = self.arity(st, name, args)?;
+                let v = x;
                 let x = self.number_arg(st, name, x)?;
                 let zero = Term::int(0);
-                Value::Scalar(Term::ite(&Term::lt(&x, &zero), &Term::neg(&x), &x))
+                v.contagion(v, Term::ite(&Term::lt(&x, &zero), &Term::neg(&x), &x))
             }
             "min" | "max" => {
                 let Some((first, rest)) = args.split_first() else {
@@ -402,19 +412,34 @@ impl Executor<'_> {
                         format!("`{}` needs at least one argument", shown(name)),
                     );
                 };
-                let mut acc = self.number_arg(st, name, first)?;
+                self.number_arg(st, name, first)?;
+                let mut acc = first.clone();
                 for a in rest {
                     let y = self.number_arg(st, name, a)?;
-                    let (p, q) = promote(&acc, &y);
+                    let Some(x) = acc.scalar().cloned() else { break };
+                    let (p, q) = promote(&x, &y);
                     let c = if name == "min" { Term::lt(&q, &p) } else { Term::lt(&p, &q) };
-                    acc = Term::ite(&c, &q, &p);
+                    // The result is one of the arguments as it is (SBCL: `(max 1 2.0)` is 2.0,
+                    // `(max 3 2.0)` is 3), so its kind is the chosen argument's.
+                    acc = match (c.as_bool(), acc.float_format() == a.float_format()) {
+                        (Some(true), _) => a.clone(),
+                        (Some(false), _) => acc,
+                        (None, true) => acc.contagion(a, Term::ite(&c, &q, &p)),
+                        (None, false) => {
+                            return self.fail(
+                                st,
+                                ViolationKind::Unsupported,
+                                format!("`{name}` of a float and a rational where which is greater depends on symbolic values: whether the result is a float would be symbolic"),
+                            )
+                        }
+                    };
                 }
-                Value::Scalar(acc)
+                acc
             }
             "truncate" | "rem" => {
-                let [a, b] = self.arity(st, name, args)?;
-                let a = self.number_arg(st, name, a)?;
-                let b = self.number_arg(st, name, b)?;
+                let [va, vb] = self.arity(st, name, args)?;
+                let a = self.number_arg(st, name, va)?;
+                let b = self.number_arg(st, name, vb)?;
                 let nonzero = Term::not(&Term::eq(&b, &Term::int(0)));
                 if !self.require(st, nonzero, ViolationKind::DivisionByZero, "division by zero") {
                     return None;
@@ -428,7 +453,7 @@ impl Executor<'_> {
                 if name == "truncate" {
                     Value::Scalar(tq)
                 } else {
-                    Value::Scalar(Term::sub(&a, &Term::mul(&b, &tq)))
+                    va.contagion(vb, Term::sub(&a, &Term::mul(&b, &tq)))
                 }
             }
             "format" | "format_later" => {
@@ -571,33 +596,64 @@ impl Executor<'_> {
         }
     }
 
-    /// Whether `v` is an integer: an `int` is, a non-number is not. seecer's reals are exact and
-    /// do not record whether they were floats (`2.0`) or exact quotients (`(/ 4 2)`, an integer
-    /// in Lisp), so a real that is not a concrete non-integer is an `unsupported` violation.
-    pub(super) fn integer_test(&mut self, st: &State, op: &str, v: &Value) -> Option<bool> {
-        match v.sort() {
-            Some(Sort::Int) => Some(true),
-            Some(Sort::Real) => match v.scalar().and_then(|t| t.as_real()) {
-                Some(r) if !r.is_integer() => Some(false),
-                _ => {
-                    self.error(
-                        st,
-                        ViolationKind::Unsupported,
-                        format!("`{op}` of a real: seecer does not model whether a real is an integer or a float"),
-                    );
-                    None
-                }
+    /// `eq` of two numbers whose `eql` is `e`: SBCL (x86-64) keeps fixnums and single floats
+    /// immediate, but boxes bignums, ratios and double floats, and two boxed numbers are `eq`
+    /// only if they are one object, which seecer does not model: where they may be `eql`,
+    /// that is an `unsupported` violation (on the paths where they can be, for integers).
+    fn eq_numbers(&mut self, st: &mut State, a: &Value, b: &Value, e: &Term) -> Option<()> {
+        if e.as_bool() == Some(false) {
+            return Some(());
+        }
+        let boxed = match (a, b) {
+            (Value::Scalar(x), Value::Scalar(y)) if x.sort() == Sort::Int && y.sort() == Sort::Int => {
+                let fixnum = Term::and(&Term::le(&fixnum_bound(false), x), &Term::le(x, &fixnum_bound(true)));
+                let ok = Term::or(&Term::not(e), &fixnum);
+                let msg = "`eq` of integers that may be equal and outside SBCL's fixnum range (-2^62 … 2^62-1): seecer does not model whether two bignums are one object";
+                return self.require(st, ok, ViolationKind::Unsupported, msg).then_some(());
+            }
+            (Value::Float(_, FloatFormat::Double), Value::Float(..)) => "two double floats",
+            (Value::Scalar(x), Value::Scalar(y))
+                if matches!((x.sort(), y.sort()), (Sort::Real, Sort::Int | Sort::Real) | (Sort::Int, Sort::Real)) =>
+            {
+                "a rational that may be a ratio and a number it may equal"
+            }
+            _ => return Some(()),
+        };
+        self.fail(
+            st,
+            ViolationKind::Unsupported,
+            format!(
+                "`eq` of {boxed}: SBCL boxes them, and seecer does not model whether two boxed numbers are one object"
+            ),
+        )
+        .map(|_| ())
+    }
+
+    /// Whether `v` is an integer, as a Boolean term, exactly: an `int` is; a float never is (a
+    /// property of the value); a rational is where its value is integral (`(/ 4 2)` is the
+    /// integer 2 in Lisp); `None` for a non-number.
+    pub(super) fn integer_term(v: &Value) -> Option<Term> {
+        match v {
+            Value::Float(..) => Some(Term::bool(false)),
+            Value::Scalar(t) => match t.sort() {
+                Sort::Int => Some(Term::bool(true)),
+                Sort::Real => Some(match t.as_real() {
+                    Some(r) => Term::bool(r.is_integer()),
+                    None => Term::eq(&crate::term::to_real(&Term::floor(t)), t),
+                }),
+                _ => None,
             },
-            _ => Some(false),
+            _ => None,
         }
     }
 
     /// `typep(x, TYPE)` and `typep(x, "INTEGER", LOW, HIGH)` (bounds an int or `"*"`): the
     /// atomic types of `compile::types`. Types are concrete, so the answer is a constant except
-    /// where it depends on a symbolic Boolean (nil is a list, t is not) or integer (ranges).
-    /// Exact reals cannot tell floats from ratios, so `rational`, `ratio` and `float` of a real
-    /// are `unsupported`, as is `string` of a one-character (or symbolic) string, which may
-    /// be a character (seecer represents characters as strings).
+    /// where it depends on a symbolic Boolean (nil is a list, t is not), integer (ranges) or
+    /// rational (whether its value is integral: an integer or a ratio). Whether a number is a
+    /// float is part of its value, so the number types are exact; `string` of a one-character
+    /// (or symbolic) string, which may be a character (seecer represents characters as
+    /// strings), is `unsupported`.
     fn typep(&mut self, st: &State, args: &[Value]) -> Option<Term> {
         let (x, ty) = match args {
             [x, ty] | [x, ty, _, _] => (x, ty),
@@ -631,26 +687,30 @@ impl Executor<'_> {
         };
         match (&**ty, x) {
             ("INTEGER" | "FIXNUM", _) => {
-                if !self.integer_test(st, "typep", x)? || !x.is_number() {
-                    return yes(false);
-                }
-                let Some(t) = x.scalar() else { return yes(false) };
-                if ty.as_ref() == "FIXNUM" {
+                let (Some(int), Some(t)) = (Self::integer_term(x), x.scalar()) else { return yes(false) };
+                let t = t.clone();
+                let bounds = if ty.as_ref() == "FIXNUM" {
                     let most = num::BigInt::from(i64::MAX >> 1);
                     let lo = Value::Scalar(Term::int(-most.clone() - 1));
-                    return Some(range(t, &lo, &Value::Scalar(Term::int(most))));
-                }
-                match args {
-                    [_, _, lo, hi] => Some(range(t, lo, hi)),
-                    _ => yes(true),
-                }
+                    range(&t, &lo, &Value::Scalar(Term::int(most)))
+                } else {
+                    match args {
+                        [_, _, lo, hi] => range(&t, lo, hi),
+                        _ => Term::bool(true),
+                    }
+                };
+                Some(Term::and(&int, &bounds))
             }
             ("NUMBER" | "REAL", _) => yes(x.is_number()),
-            ("RATIONAL" | "RATIO" | "FLOAT", _) => match x.sort() {
-                Some(Sort::Int) => yes(ty.as_ref() == "RATIONAL"),
-                Some(Sort::Real) => unsupported(self, "a real"),
-                _ => yes(false),
+            ("RATIONAL", _) => yes(x.is_number() && x.float_format().is_none()),
+            ("RATIO", Value::Scalar(_)) => match Self::integer_term(x) {
+                Some(int) => Some(Term::not(&int)),
+                None => yes(false),
             },
+            ("FLOAT", _) => yes(x.float_format().is_some()),
+            ("SINGLE-FLOAT" | "SHORT-FLOAT", _) => yes(x.float_format() == Some(FloatFormat::Single)),
+            ("DOUBLE-FLOAT" | "LONG-FLOAT", _) => yes(x.float_format() == Some(FloatFormat::Double)),
+            ("RATIO", _) => yes(false),
             ("STRING", _) => match (x.sort(), x.scalar().and_then(|t| t.as_const())) {
                 (Some(Sort::Str), Some(Const::Str(s))) if s.chars().count() != 1 => yes(true),
                 (Some(Sort::Str), _) => unsupported(self, "a one-character or symbolic string"),

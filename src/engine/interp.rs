@@ -3,7 +3,7 @@
 
 use super::observer::{Observer, PathEnd, PathId};
 use super::state::{sym_key, Env, Frame, State, TraceEvent};
-use super::value::{equal, Value};
+use super::value::{equal, equal_numbers, Value};
 use super::{Incomplete, Options, StackEntry, Stats, Violation, ViolationKind};
 use crate::cancel::CancelToken;
 use crate::ipvl::{BinOp, Call, Expr, FuncId, InstrKind, Loc, Operand, Program, SymType, UnOp};
@@ -725,7 +725,12 @@ impl<'a> Executor<'a> {
     #[inline]
     pub(super) fn operand(&mut self, st: &State, o: &Operand) -> Option<Value> {
         // Variables first (most operands), constants out of line.
-        let Operand::Var(n) = o else { return Some(Value::Scalar(self.constant(o))) };
+        let Operand::Var(n) = o else {
+            return Some(match o {
+                Operand::Float(_, f) => Value::Float(self.constant(o), *f),
+                _ => Value::Scalar(self.constant(o)),
+            });
+        };
         match st.lookup(*n) {
             Some(v) => {
                 if super::sched::logging(st) && st.is_global(*n) {
@@ -762,7 +767,7 @@ impl<'a> Executor<'a> {
         }
         match o {
             Operand::Int(i) => Term::int(i.clone()),
-            Operand::Real(r) => Term::real(r.clone()),
+            Operand::Real(r) | Operand::Float(r, _) => Term::real(r.clone()),
             Operand::Bool(b) => Term::bool(*b),
             Operand::Str(s) => Term::string(s),
             // `operand` looks variables up itself; a variable is never a constant.
@@ -789,7 +794,7 @@ impl<'a> Executor<'a> {
                 let v = self.operand(st, o)?;
                 match (op, v.scalar()) {
                     (UnOp::Not, Some(t)) if v.is_bool() => Some(Value::Scalar(Term::not(t))),
-                    (UnOp::Neg, Some(t)) if v.is_number() => Some(Value::Scalar(Term::neg(t))),
+                    (UnOp::Neg, Some(t)) if v.is_number() => Some(v.contagion(&v, Term::neg(t))),
                     _ => {
                         let sym = if *op == UnOp::Not { "not" } else { "-" };
                         let want = if *op == UnOp::Not { "a bool" } else { "a number" };
@@ -818,13 +823,14 @@ impl<'a> Executor<'a> {
         let numeric = a.is_number() && b.is_number();
         let t = match op {
             BinOp::Eq | BinOp::Ne => {
-                let same = equal(a, b);
+                let same = equal_numbers(a, b);
                 if op == BinOp::Eq {
                     same
                 } else {
                     Term::not(&same)
                 }
             }
+            BinOp::Eql => equal(a, b),
             BinOp::And | BinOp::Or if a.is_bool() && b.is_bool() => {
                 if op == BinOp::And {
                     Term::and(x, y)
@@ -832,9 +838,9 @@ impl<'a> Executor<'a> {
                     Term::or(x, y)
                 }
             }
-            BinOp::Add if numeric => Term::add(x, y),
-            BinOp::Sub if numeric => Term::sub(x, y),
-            BinOp::Mul if numeric => Term::mul(x, y),
+            BinOp::Add if numeric => return Some(a.contagion(b, Term::add(x, y))),
+            BinOp::Sub if numeric => return Some(a.contagion(b, Term::sub(x, y))),
+            BinOp::Mul if numeric => return Some(a.contagion(b, Term::mul(x, y))),
             BinOp::Lt if numeric => Term::lt(x, y),
             BinOp::Le if numeric => Term::le(x, y),
             BinOp::Gt if numeric => Term::lt(y, x),
@@ -844,11 +850,12 @@ impl<'a> Executor<'a> {
                 if !self.require(st, nonzero, ViolationKind::DivisionByZero, "division by zero") {
                     return None;
                 }
-                match op {
-                    BinOp::Div => Term::div(x, y),
-                    BinOp::IntDiv => Term::floor_div(x, y),
-                    _ => Term::floor_mod(x, y),
-                }
+                // `div` is `floor`'s quotient, an integer whatever the operands.
+                return Some(match op {
+                    BinOp::Div => a.contagion(b, Term::div(x, y)),
+                    BinOp::IntDiv => Value::Scalar(Term::floor_div(x, y)),
+                    _ => a.contagion(b, Term::floor_mod(x, y)),
+                });
             }
             _ => {
                 let want = match op {
@@ -881,6 +888,10 @@ pub fn concretize(v: &Value, m: &Model) -> Value {
     match v {
         Value::Scalar(t) => match crate::term::eval(t, m) {
             Some(c) => Value::Scalar(Term::constant(c)),
+            None => v.clone(),
+        },
+        Value::Float(t, f) => match crate::term::eval(t, m) {
+            Some(c) => Value::Float(Term::constant(c), *f),
             None => v.clone(),
         },
         Value::Symbol(_) => v.clone(),

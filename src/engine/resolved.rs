@@ -26,7 +26,7 @@ impl Resolved {
             let mut add = |o: &Operand| {
                 let t = match o {
                     Operand::Str(s) => Term::string(s),
-                    Operand::Real(r) => Term::real(r.clone()),
+                    Operand::Real(r) | Operand::Float(r, _) => Term::real(r.clone()),
                     Operand::Int(i) => Term::int(i.clone()),
                     Operand::Var(_) | Operand::Bool(_) => return,
                 };

@@ -9,14 +9,20 @@
 //! ([`super::cells`]): two list values holding one cell are views of the same Lisp object,
 //! so a destructive write is seen through both.
 
+pub use crate::ipvl::FloatFormat;
 use crate::term::{Sort, Term};
 use std::fmt;
 use std::sync::Arc;
 
 #[derive(Clone, Debug)]
 pub enum Value {
-    /// A Boolean, integer, real or string; its sort is the term's.
+    /// A Boolean, integer, rational or string; its sort is the term's. A `Real` term is a
+    /// Lisp rational: a ratio, or an integer where its value is one (`(/ 4 2)` is 2).
     Scalar(Term),
+    /// A Lisp float: its exact value (a `Real` term) and its format. Whether a number is a
+    /// float is concrete, a property of the value (never of a term): it comes from float
+    /// literals, `float`, and contagion (an operation with a float operand gives a float).
+    Float(Term, FloatFormat),
     /// A Lisp symbol, by its (upper-case) name; keywords keep their colon (`:TYPE`).
     Symbol(Arc<str>),
     /// A non-empty proper list.
@@ -97,16 +103,41 @@ impl Value {
                 Sort::Real => "real",
                 Sort::Str => "string",
             },
+            Value::Float(..) => "float",
             Value::Symbol(_) => "symbol",
             Value::List(_) => "list",
             Value::Desig(_) => "designator",
         }
     }
 
+    /// The term of a scalar, a float's included (its value).
     pub fn scalar(&self) -> Option<&Term> {
         match self {
-            Value::Scalar(t) => Some(t),
+            Value::Scalar(t) | Value::Float(t, _) => Some(t),
             _ => None,
+        }
+    }
+
+    /// A float of value `t` (an integer term is made a real one).
+    pub fn float(t: &Term, f: FloatFormat) -> Value {
+        Value::Float(crate::term::to_real(t), f)
+    }
+
+    /// The float format of a float, `None` for anything else.
+    pub fn float_format(&self) -> Option<FloatFormat> {
+        match self {
+            Value::Float(_, f) => Some(*f),
+            _ => None,
+        }
+    }
+
+    /// The number of value `t` with the kind an arithmetic operation on `self` and `o`
+    /// gives (float contagion): a float if either is one, else a rational (`t` as it is).
+    pub fn contagion(&self, o: &Value, t: Term) -> Value {
+        match (self.float_format(), o.float_format()) {
+            (None, None) => Value::Scalar(t),
+            (Some(f), None) | (None, Some(f)) => Value::float(&t, f),
+            (Some(f), Some(g)) => Value::float(&t, f.max(g)),
         }
     }
 
@@ -191,7 +222,7 @@ impl Drop for Value {
     fn drop(&mut self) {
         // Scalars and symbols (most drops, one per overwritten variable) hold no list: only
         // their fields' drop runs.
-        if matches!(self, Value::Scalar(_) | Value::Symbol(_)) {
+        if matches!(self, Value::Scalar(_) | Value::Float(..) | Value::Symbol(_)) {
             return;
         }
         drop_nested(self);
@@ -232,17 +263,42 @@ fn drop_nested(v: &mut Value) {
     }
 }
 
-/// Structural equality as a Boolean term: numbers by value (int and real alike), other
-/// scalars of one sort by value, symbols by name, lists element-wise, designators by identity
-/// of their contents. Values of different types are unequal.
-///
+/// Lisp's `equal` as a Boolean term: numbers as `eql` compares them (rationals by value, an
+/// integer and an integer-valued ratio alike; floats of one format by value; a float never
+/// equals a rational or a float of the other format), other scalars of one sort by value,
+/// symbols by name, lists element-wise, designators by identity of their contents. Values of
+/// different types are unequal.
+pub fn equal(a: &Value, b: &Value) -> Term {
+    equal_as(a, b, false)
+}
+
+/// [`equal`], but numbers by value whatever their kinds (`1` and `1.0` alike): IPVL's `=`,
+/// which Lisp's `=` compiles to.
+pub fn equal_numbers(a: &Value, b: &Value) -> Term {
+    equal_as(a, b, true)
+}
+
 /// Iterative (a worklist of pairs), so lists nested arbitrarily deep compare without a deep
 /// native stack.
-pub fn equal(a: &Value, b: &Value) -> Term {
+fn equal_as(a: &Value, b: &Value, by_value: bool) -> Term {
     let mut acc = Term::bool(true);
     let mut todo = vec![(a, b)];
     while let Some((a, b)) = todo.pop() {
         let t = match (a, b) {
+            (Value::Float(x, f), Value::Float(y, g)) => {
+                if by_value || f == g {
+                    Term::eq(x, y)
+                } else {
+                    Term::bool(false)
+                }
+            }
+            (Value::Float(x, _), Value::Scalar(y)) | (Value::Scalar(y), Value::Float(x, _)) => {
+                if by_value && matches!(y.sort(), Sort::Int | Sort::Real) {
+                    Term::eq(x, y)
+                } else {
+                    Term::bool(false)
+                }
+            }
             (Value::Scalar(x), Value::Scalar(y)) => {
                 let num = |s: Sort| matches!(s, Sort::Int | Sort::Real);
                 if x.sort() == y.sort() || (num(x.sort()) && num(y.sort())) {
@@ -311,6 +367,11 @@ impl fmt::Display for Value {
                     Some(false) => f.write_str("nil")?,
                     None => write!(f, "{t}")?,
                 },
+                // As Lisp prints it where that is exact (`0.5`, `1.0d0`), else the exact value.
+                Value::Float(t, fmt) => match t.as_real().and_then(|r| super::format::print_float(r, *fmt)) {
+                    Some(text) => f.write_str(&text)?,
+                    None => write!(f, "{t}")?,
+                },
                 Value::Symbol(s) => write!(f, "{}", s.to_lowercase())?,
                 Value::List(l) => {
                     f.write_str("(")?;
@@ -356,6 +417,10 @@ pub fn hash_value(v: &Value, h: &mut impl std::hash::Hasher, names: &mut super::
             Value::Scalar(t) => match t.as_const() {
                 Some(c) => (0u8, c).hash(h),
                 None => (4u8, t.structural_hash(&mut memo)).hash(h),
+            },
+            Value::Float(t, fmt) => match t.as_const() {
+                Some(c) => (5u8, fmt, c).hash(h),
+                None => (6u8, fmt, t.structural_hash(&mut memo)).hash(h),
             },
             Value::Symbol(s) => (1u8, &**s).hash(h),
             Value::List(xs) => {

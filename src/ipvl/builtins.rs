@@ -16,6 +16,8 @@ pub const BUILTINS: &[&str] = &[
     "append",
     "reverse",
     "equal",
+    "float",
+    "rational",
     "symbol",
     "designator",
     "desig_prop",

@@ -7,6 +7,7 @@ pub enum Tok {
     Ident(String),
     Int(BigInt),
     Real(BigRational),
+    Float(BigRational, super::FloatFormat),
     Str(String),
     Colon,
     Assign,
@@ -24,6 +25,7 @@ pub enum Tok {
     Ge,
     Eq,
     Ne,
+    EqEq,
     Eof,
 }
 
@@ -33,6 +35,7 @@ impl Tok {
             Tok::Ident(s) => format!("`{s}`"),
             Tok::Int(i) => format!("`{i}`"),
             Tok::Real(_) => "a real literal".into(),
+            Tok::Float(..) => "a float literal".into(),
             Tok::Str(_) => "a string".into(),
             Tok::Colon => "`:`".into(),
             Tok::Assign => "`:=`".into(),
@@ -50,6 +53,7 @@ impl Tok {
             Tok::Ge => "`>=`".into(),
             Tok::Eq => "`=`".into(),
             Tok::Ne => "`!=`".into(),
+            Tok::EqEq => "`==`".into(),
             Tok::Eof => "end of file".into(),
         }
     }
@@ -157,6 +161,7 @@ fn lex_inner(text: &str, comments: &mut Vec<(usize, String)>) -> Result<Vec<Toke
             (b'<', _) => (Tok::Lt, 1),
             (b'>', Some(b'=')) => (Tok::Ge, 2),
             (b'>', _) => (Tok::Gt, 1),
+            (b'=', Some(b'=')) => (Tok::EqEq, 2),
             (b'=', _) => (Tok::Eq, 1),
             (b'!', Some(b'=')) => (Tok::Ne, 2),
             _ => {
@@ -171,7 +176,8 @@ fn lex_inner(text: &str, comments: &mut Vec<(usize, String)>) -> Result<Vec<Toke
     Ok(out)
 }
 
-/// Reads an integer (`42`) or a decimal real (`3.8`, `1.5e-3`, `2e3`) exactly.
+/// Reads an integer (`42`) or a decimal real (`3.8`, `1.5e-3`, `2e3`) exactly; the exponent
+/// markers `f` and `d` (`1.5f0`, `2d3`) make it a single or double float of that exact value.
 fn number(text: &str, start: usize) -> Result<(Tok, usize), (usize, String)> {
     let b = text.as_bytes();
     let mut i = start;
@@ -191,7 +197,13 @@ fn number(text: &str, start: usize) -> Result<(Tok, usize), (usize, String)> {
         is_real = true;
     }
     let mut exp: i64 = 0;
-    if i < b.len() && (b[i] == b'e' || b[i] == b'E') {
+    let mut float = None;
+    if i < b.len() && matches!(b[i], b'e' | b'E' | b'f' | b'F' | b'd' | b'D') {
+        let marker = match b[i] {
+            b'f' | b'F' => Some(super::FloatFormat::Single),
+            b'd' | b'D' => Some(super::FloatFormat::Double),
+            _ => None,
+        };
         let mut j = i + 1;
         let neg = j < b.len() && b[j] == b'-';
         if j < b.len() && (b[j] == b'-' || b[j] == b'+') {
@@ -208,6 +220,7 @@ fn number(text: &str, start: usize) -> Result<(Tok, usize), (usize, String)> {
             }
             exp = if neg { -e } else { e };
             is_real = true;
+            float = marker;
             i = j;
         }
     }
@@ -228,5 +241,8 @@ fn number(text: &str, start: usize) -> Result<(Tok, usize), (usize, String)> {
         r /= BigRational::from_integer(num::pow(ten, (-scale) as usize));
     }
     debug_assert!(!r.denom().is_zero() && (r.denom().is_one() || !r.denom().is_zero()));
-    Ok((Tok::Real(r), i))
+    match float {
+        Some(f) => Ok((Tok::Float(r, f), i)),
+        None => Ok((Tok::Real(r), i)),
+    }
 }

@@ -146,9 +146,46 @@ pub struct Call {
 pub enum Operand {
     Var(Name),
     Int(BigInt),
+    /// An exact rational (a Lisp ratio, or an integer when its value is one).
     Real(BigRational),
+    /// A Lisp float, by its exact value: the text `1.5f0` (single) or `1.5d0` (double).
+    Float(BigRational, FloatFormat),
     Bool(bool),
     Str(Arc<str>),
+}
+
+/// Which float type a float is (Lisp's `single-float` or `double-float`; SBCL's short and
+/// long floats are these two). Part of the value, never of a term: `(eql 1.0 1.0d0)` is false.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub enum FloatFormat {
+    Single,
+    Double,
+}
+
+impl FloatFormat {
+    /// The format of the result of an operation on floats of formats `self` and `o` (float
+    /// contagion: the wider one).
+    pub fn max(self, o: FloatFormat) -> FloatFormat {
+        if self == FloatFormat::Double || o == FloatFormat::Double {
+            FloatFormat::Double
+        } else {
+            FloatFormat::Single
+        }
+    }
+    /// The exponent marker IPVL (and Lisp's printer) writes: `f` or `d`.
+    pub fn marker(self) -> char {
+        match self {
+            FloatFormat::Single => 'f',
+            FloatFormat::Double => 'd',
+        }
+    }
+    /// The Lisp type name (`SINGLE-FLOAT`, `DOUBLE-FLOAT`).
+    pub fn lisp_type(self) -> &'static str {
+        match self {
+            FloatFormat::Single => "SINGLE-FLOAT",
+            FloatFormat::Double => "DOUBLE-FLOAT",
+        }
+    }
 }
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
@@ -165,6 +202,9 @@ pub enum BinOp {
     Ge,
     Eq,
     Ne,
+    /// `==`: `=`, except that a float never equals a rational (Lisp's `eql` on numbers; `case`
+    /// keys). `=` compares numbers by value across kinds, as Lisp's `=`.
+    Eql,
     And,
     Or,
 }
@@ -190,6 +230,7 @@ impl BinOp {
             BinOp::Ge => ">=",
             BinOp::Eq => "=",
             BinOp::Ne => "!=",
+            BinOp::Eql => "==",
             BinOp::And => "and",
             BinOp::Or => "or",
         }

@@ -510,7 +510,7 @@ impl Parser<'_> {
                 self.bump();
                 return Ok((Expr::Unary(UnOp::Not, self.operand()?), None));
             }
-            Tok::Minus if !matches!(self.peek2(), Tok::Int(_) | Tok::Real(_)) => {
+            Tok::Minus if !matches!(self.peek2(), Tok::Int(_) | Tok::Real(_) | Tok::Float(..)) => {
                 self.bump();
                 return Ok((Expr::Unary(UnOp::Neg, self.operand()?), None));
             }
@@ -531,6 +531,7 @@ impl Parser<'_> {
             Tok::Ge => BinOp::Ge,
             Tok::Eq => BinOp::Eq,
             Tok::Ne => BinOp::Ne,
+            Tok::EqEq => BinOp::Eql,
             Tok::Ident(s) if s == "div" => BinOp::IntDiv,
             Tok::Ident(s) if s == "mod" => BinOp::Mod,
             Tok::Ident(s) if s == "and" => BinOp::And,
@@ -547,6 +548,7 @@ impl Parser<'_> {
         let o = match t {
             Tok::Int(i) => Operand::Int(i),
             Tok::Real(r) => Operand::Real(r),
+            Tok::Float(r, f) => Operand::Float(r, f),
             Tok::Str(s) => Operand::Str(Arc::from(s.as_str())),
             Tok::Minus => match self.peek2().clone() {
                 Tok::Int(i) => {
@@ -556,6 +558,10 @@ impl Parser<'_> {
                 Tok::Real(r) => {
                     self.bump();
                     Operand::Real(-r)
+                }
+                Tok::Float(r, f) => {
+                    self.bump();
+                    Operand::Float(-r, f)
                 }
                 _ => return Err(self.unexpected("an operand")),
             },

@@ -105,6 +105,7 @@ pub(crate) fn operand(prog: &Program, o: &Operand) -> String {
         Operand::Var(v) => prog.name(*v).to_string(),
         Operand::Int(i) => i.to_string(),
         Operand::Real(r) => decimal(r),
+        Operand::Float(r, f) => format!("{}{}0", decimal(r), f.marker()),
         Operand::Bool(b) => b.to_string(),
         Operand::Str(s) => string(s),
     }

@@ -122,12 +122,16 @@ impl G<'_> {
                 // Real division and a comparison on the real result.
                 let r = self.name("r");
                 let a = self.int_operand();
-                let b =
-                    if self.rng.chance(70) { self.rng.pick(&["2", "-3", "4"]).to_string() } else { self.int_operand() };
+                let b = if self.rng.chance(70) {
+                    self.rng.pick(&["2", "-3", "4", "2f0", "-0.5d0"]).to_string()
+                } else {
+                    self.int_operand()
+                };
                 self.line(&format!("{r} := {a} / {b};"));
                 let c = self.name("c");
                 let x = self.int_operand();
-                let op = *self.rng.pick(&["<", ">=", "="]);
+                // `==` tells the float quotients (of `2f0`, `-0.5d0`) from the integers.
+                let op = *self.rng.pick(&["<", ">=", "=", "=="]);
                 self.line(&format!("{c} := {r} {op} {x};"));
                 self.bools.push(c);
             }

@@ -4,25 +4,33 @@
 #![allow(dead_code)]
 
 use num::{BigInt, BigRational, Integer, Zero};
-use seecer::ipvl::{BinOp, Expr, FuncId, InstrKind, Name, Operand, Program, SymType, UnOp};
+use seecer::ipvl::{BinOp, Expr, FloatFormat, FuncId, InstrKind, Name, Operand, Program, SymType, UnOp};
 use std::collections::HashMap;
 
 #[derive(Clone, Debug, PartialEq)]
 pub enum CVal {
     Int(BigInt),
     Real(BigRational),
+    /// A float: its exact value and format (`1.5f0`, `2d0`).
+    Float(BigRational, FloatFormat),
     Bool(bool),
     Str(String),
 }
 
 impl CVal {
     fn type_ok_num(&self) -> bool {
-        matches!(self, CVal::Int(_) | CVal::Real(_))
+        matches!(self, CVal::Int(_) | CVal::Real(_) | CVal::Float(..))
+    }
+    fn format(&self) -> Option<FloatFormat> {
+        match self {
+            CVal::Float(_, f) => Some(*f),
+            _ => None,
+        }
     }
     fn real(&self) -> BigRational {
         match self {
             CVal::Int(i) => BigRational::from_integer(i.clone()),
-            CVal::Real(r) => r.clone(),
+            CVal::Real(r) | CVal::Float(r, _) => r.clone(),
             _ => BigRational::zero(),
         }
     }
@@ -95,6 +103,7 @@ pub fn run(prog: &Program, inputs: &HashMap<String, CVal>, max_steps: u64) -> Ou
                         },
                         Operand::Int(i) => CVal::Int(i.clone()),
                         Operand::Real(r) => CVal::Real(r.clone()),
+                        Operand::Float(r, f) => CVal::Float(r.clone(), *f),
                         Operand::Bool(b) => CVal::Bool(*b),
                         Operand::Str(s) => CVal::Str(s.to_string()),
                     }
@@ -158,6 +167,7 @@ pub fn run(prog: &Program, inputs: &HashMap<String, CVal>, max_steps: u64) -> Ou
                         Expr::Unary(UnOp::Neg, o) => match operand!(o) {
                             CVal::Int(i) => CVal::Int(-i),
                             CVal::Real(r) => CVal::Real(-r),
+                            CVal::Float(r, f) => CVal::Float(-r, f),
                             _ => viol!("type-error"),
                         },
                         Expr::Binary(op, a, b) => {
@@ -258,7 +268,23 @@ pub fn run(prog: &Program, inputs: &HashMap<String, CVal>, max_steps: u64) -> Ou
     }
 }
 
+/// `op` with float contagion: a float operand makes the result a float of the wider format.
 fn binary(op: BinOp, a: &CVal, b: &CVal) -> Result<CVal, &'static str> {
+    let r = exact(op, a, b)?;
+    let f = match (a.format(), b.format()) {
+        (Some(FloatFormat::Double), _) | (_, Some(FloatFormat::Double)) => FloatFormat::Double,
+        (Some(_), _) | (_, Some(_)) => FloatFormat::Single,
+        (None, None) => return Ok(r),
+    };
+    let floating = matches!(op, BinOp::Add | BinOp::Sub | BinOp::Mul | BinOp::Div | BinOp::Mod);
+    Ok(match r {
+        CVal::Int(i) if floating => CVal::Float(BigRational::from_integer(i), f),
+        CVal::Real(x) if floating => CVal::Float(x, f),
+        r => r,
+    })
+}
+
+fn exact(op: BinOp, a: &CVal, b: &CVal) -> Result<CVal, &'static str> {
     use CVal::*;
     let num = a.type_ok_num() && b.type_ok_num();
     let both_int = matches!((a, b), (Int(_), Int(_)));
@@ -267,6 +293,8 @@ fn binary(op: BinOp, a: &CVal, b: &CVal) -> Result<CVal, &'static str> {
             let same = if num { a.real() == b.real() } else { a == b };
             Bool(if op == BinOp::Eq { same } else { !same })
         }
+        // A float never equals a rational or a float of the other format.
+        BinOp::Eql => Bool(if num { a.format() == b.format() && a.real() == b.real() } else { a == b }),
         BinOp::And | BinOp::Or => match (a, b) {
             (Bool(x), Bool(y)) => Bool(if op == BinOp::And { *x && *y } else { *x || *y }),
             _ => return Err("type-error"),

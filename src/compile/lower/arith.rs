@@ -220,8 +220,10 @@ impl Lower<'_> {
             vec![Operand::Str(Arc::from("`expt` with an exponent that is not an integer ≥ 0 is not modelled"))],
         );
         self.place_label(fine);
+        // One in the type of the base (`(expt 2.0 0)` is 1.0): `(base - base) + 1`.
+        let zero = self.binop(BinOp::Sub, base.clone(), base.clone());
         let acc = self.tmp();
-        self.assign(acc, Expr::Operand(Operand::Int(1.into())));
+        self.assign(acc, Expr::Binary(BinOp::Add, zero, Operand::Int(1.into())));
         let i = self.tmp();
         self.assign(i, Expr::Operand(Operand::Int(0.into())));
         let head = self.label("expt");
@@ -246,7 +248,7 @@ impl Lower<'_> {
         }
         vals.into_iter()
             .map(|v| match v.op {
-                Operand::Int(_) | Operand::Real(_) => v,
+                Operand::Int(_) | Operand::Real(_) | Operand::Float(..) => v,
                 _ => Val::of(self.call_builtin("check_number", vec![v.op, Operand::Str(Arc::from(op))])),
             })
             .collect()

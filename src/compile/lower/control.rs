@@ -223,7 +223,9 @@ impl Lower<'_> {
                     },
                     CaseKey::Symbol(name) => Val::of(this.symbol_value(name)),
                 };
-                let c = this.binop(BinOp::Eq, k.clone(), kv.op);
+                // `==` is `eql` on numbers (a float key never matches a rational and the other
+                // way round), and as cheap as `=`.
+                let c = this.binop(BinOp::Eql, k.clone(), kv.op);
                 this.if_goto(c, hit);
             }
             this.goto(next);

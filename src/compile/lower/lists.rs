@@ -44,9 +44,12 @@ impl Lower<'_> {
             "NUMBERP" => ("numberp", Some(1), true),
             "SYMBOLP" => ("symbolp", Some(1), true),
             "STRINGP" => ("stringp", Some(1), true),
-            "INTEGERP" | "RATIONALP" | "REALP" => {
-                // As `(typep x 'integer)` etc. (see `types.rs`): `rationalp` of a non-integer
-                // real is `unsupported` (seecer's exact reals do not tell a ratio from a float).
+            // `(float x [proto])` and `(rational x)`: the number with its kind changed.
+            "FLOAT" => ("float", None, false),
+            "RATIONAL" => ("rational", Some(1), false),
+            "INTEGERP" | "RATIONALP" | "REALP" | "FLOATP" => {
+                // As `(typep x 'integer)` etc. (see `types.rs`), exact: whether a number is a
+                // float is part of its value.
                 let ty = &name[..name.len() - 1];
                 return Some((|| {
                     let [x] = self.n_args::<1>(f, args)?;

@@ -112,6 +112,7 @@ fn conj(cs: &[Term]) -> Term {
 fn same(a: &Value, b: &Value) -> bool {
     match (a, b) {
         (Value::Scalar(x), Value::Scalar(y)) => x == y,
+        (Value::Float(x, f), Value::Float(y, g)) => x == y && f == g,
         (Value::Symbol(x), Value::Symbol(y)) => x == y,
         (Value::List(x), Value::List(y)) => x.ptr_eq(y),
         (Value::Desig(x), Value::Desig(y)) => Arc::ptr_eq(x, y),
@@ -119,10 +120,13 @@ fn same(a: &Value, b: &Value) -> bool {
     }
 }
 
-/// `ite(c, a, b)` for two scalars of one sort; no other values have an `ite` form.
+/// `ite(c, a, b)` for two scalars of one sort, or two floats of one format; no other values
+/// have an `ite` form (a float and a rational are not merged: whether a number is a float is
+/// concrete, never a term).
 fn ite(c: &Term, a: &Value, b: &Value) -> Option<Value> {
     match (a, b) {
         (Value::Scalar(x), Value::Scalar(y)) if x.sort() == y.sort() => Some(Value::Scalar(Term::ite(c, x, y))),
+        (Value::Float(x, f), Value::Float(y, g)) if f == g => Some(Value::Float(Term::ite(c, x, y), *f)),
         _ => None,
     }
 }
