@@ -593,16 +593,22 @@ fn identity_comparisons_are_unsupported_not_guessed() {
         ("(assert (not (eql (list 1) (list 2))))", false),
         ("(assert (not (eql \"a\" 'a)))", false),
         ("(assert (member (list 1) (list (list 1)) :test #'equal))", false),
-        // A real may be a float (never eql an int) or an integer ratio (eql it).
-        ("(eql 1 1.0)", true),
-        ("(eql 2 (/ 4 2))", true),
-        ("(eql 1.5 1.5)", true),
+        // A float is never eql to a rational or a float of the other format; an integer-valued
+        // ratio is an integer (tests/cpl/590-…).
+        ("(assert (not (eql 1 1.0)))", false),
+        ("(assert (eql 2 (/ 4 2)))", false),
+        ("(assert (eql 1.5 1.5))", false),
+        ("(assert (not (eql 1.5 1.5d0)))", false),
+        // SBCL boxes double floats and ratios: their `eq` is identity.
+        ("(eq 1.5d0 1.5d0)", true),
+        ("(eq 1/2 (/ 2 4))", true),
+        ("(assert (eq 1.5 1.5))", false),
         ("(assert (not (eql 1 1.5)))", false),
         ("(assert (eql 1 1))", false),
         ("(catch '(1) (throw '(1) 2))", true),
         ("(let ((l (list 1))) (assert (= (catch (cdr (cons 0 l)) (throw l 2)) 2)))", false),
         ("(catch (format nil \"x\") (throw (format nil \"x\") 1))", true),
-        ("(catch 1.0 (throw 1 5))", true),
+        ("(assert (= (catch 1.0 (throw 1.0 5)) 5))", false),
         // The value form assigns the place's list variable: SBCL changes the old list only.
         (
             "(let* ((l (list 1 2)) (m l)) (setf (nth 0 l) (progn (setq l (list 9 9)) 5)) (assert (equal (list l m) '((9 9) (5 2)))))",

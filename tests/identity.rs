@@ -95,12 +95,18 @@ fn what_is_decided() {
 }
 
 #[test]
-fn eq_of_reals_and_ratios_is_unsupported() {
-    // seecer's reals do not record float or ratio: (eq 1.5 1.5) is T in SBCL (an immediate
-    // single-float), (eq 1/2 1/2) NIL (two ratios).
-    for c in ["(assert (eq 1.5 1.5))", "(assert (not (eq 1/2 1/2)))", "(let ((x (sym-real 'x))) (assert (eq x x)))"] {
+fn eq_of_ratios_and_double_floats_is_unsupported() {
+    // SBCL (x86-64) boxes ratios and double floats but not single floats: (eq 1/2 1/2) and
+    // (eq 1.5d0 1.5d0) depend on identity, (eq 1.5 1.5) is T (an immediate), (eq 1 1.0) NIL.
+    for (c, decided) in [
+        ("(assert (eq 1.5 1.5))", true),
+        ("(assert (not (eq 1 1.0)))", true),
+        ("(let ((x (sym-real 'x))) (assert (eq x x)))", true),
+        ("(assert (not (eq 1/2 1/2)))", false),
+        ("(assert (not (eq 1.5d0 1.5d0)))", false),
+    ] {
         let r = run(c);
-        if c.contains("sym-real") {
+        if decided {
             assert_eq!(r.verdict, Verdict::Verified, "{c}: {:?}", r.violations);
         } else {
             assert!(r.violations.iter().any(|v| v.kind == ViolationKind::Unsupported), "{c}: {:?}", r.violations);

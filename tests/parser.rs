@@ -49,7 +49,10 @@ fn float_literals_keep_their_format_and_round_trip() {
     }
     // `e` keeps a real a rational; `f` makes it a float.
     match &p.top[2].kind {
-        InstrKind::Assign { expr: Expr::Binary(BinOp::Eq, Operand::Real(_), Operand::Float(_, FloatFormat::Single)), .. } => {}
+        InstrKind::Assign {
+            expr: Expr::Binary(BinOp::Eq, Operand::Real(_), Operand::Float(_, FloatFormat::Single)),
+            ..
+        } => {}
         k => panic!("{k:?}"),
     }
     let printed = ipvl::print(&p, false);
@@ -57,7 +60,10 @@ fn float_literals_keep_their_format_and_round_trip() {
     assert_eq!(printed, ipvl::print(&q, false));
     for (a, b) in p.top.iter().zip(&q.top) {
         match (&a.kind, &b.kind) {
-            (InstrKind::Assign { expr: Expr::Binary(o1, a1, b1), .. }, InstrKind::Assign { expr: Expr::Binary(o2, a2, b2), .. }) => {
+            (
+                InstrKind::Assign { expr: Expr::Binary(o1, a1, b1), .. },
+                InstrKind::Assign { expr: Expr::Binary(o2, a2, b2), .. },
+            ) => {
                 assert_eq!((o1, a1, b1), (o2, a2, b2))
             }
             k => panic!("{k:?}"),

@@ -67,7 +67,7 @@ pub fn print(v: &Value, escape: bool, base: u32) -> Res<Term> {
                 Sort::Str => return unsupported(format!("`~s` of the symbolic string `{t}`")),
             },
         },
-        Value::Float(t, f) => match t.as_real().and_then(|r| print_float(r, *f)) {
+        Value::Float(t, f) => match t.as_real().and_then(|r| super::numbers::print_float(r, *f)) {
             Some(text) => Term::string(&text),
             None => {
                 return unsupported(format!(
@@ -146,76 +146,6 @@ fn print_const(c: &Const, escape: bool, base: u32) -> String {
         Const::Str(s) if escape => quote(s),
         Const::Str(s) => s.to_string(),
     }
-}
-
-/// A float as SBCL prints it (`princ` and `prin1` alike, in any base): `1.0`, `0.5`,
-/// `-2.25`, fixed for 10^-3 ≤ |x| < 10^7, else `1.0e7`, `1.5e-4`; a double float with the
-/// marker `d` (`1.5d0`, `1.0d7`), since SBCL reads floats as single by default. SBCL prints
-/// the shortest decimal that reads back as its binary float; seecer's value is exact, so the
-/// text is SBCL's only where the value is such a decimal: at most 6 (single) or 15 (double)
-/// significant digits, which those formats tell apart, and a modest exponent. `None`
-/// otherwise (printing it is then `unsupported`).
-pub fn print_float(r: &BigRational, f: crate::ipvl::FloatFormat) -> Option<String> {
-    use num::{Signed, Zero};
-    let (max_digits, max_exp) = match f {
-        crate::ipvl::FloatFormat::Single => (6usize, 30i64),
-        crate::ipvl::FloatFormat::Double => (15, 300),
-    };
-    let marker = f.marker();
-    let double = f == crate::ipvl::FloatFormat::Double;
-    if r.is_zero() {
-        return Some(if double { "0.0d0".into() } else { "0.0".into() });
-    }
-    let neg = r.is_negative();
-    let a = r.abs();
-    // a = m / 2^i 5^j has a finite decimal expansion; scale by 10 until integral (bounded).
-    let ten = BigInt::from(10);
-    let mut scaled = a.clone();
-    let mut frac_digits = 0i64;
-    while !scaled.is_integer() {
-        if frac_digits > max_exp + 20 {
-            return None;
-        }
-        scaled *= BigRational::from_integer(ten.clone());
-        frac_digits += 1;
-    }
-    let mut digits = scaled.to_integer().to_string();
-    // Strip trailing zeros into the exponent: value = digits × 10^(-frac_digits).
-    let mut exp10 = -frac_digits;
-    while digits.len() > 1 && digits.ends_with('0') {
-        digits.pop();
-        exp10 += 1;
-    }
-    if digits.len() > max_digits {
-        return None;
-    }
-    // Scientific exponent: value = d.ddd × 10^sci.
-    let sci = exp10 + digits.len() as i64 - 1;
-    if sci.abs() > max_exp {
-        return None;
-    }
-    let sign = if neg { "-" } else { "" };
-    let body = if (-3..7).contains(&sci) {
-        let point = digits.len() as i64 + exp10; // digits before the point
-        let text = if point <= 0 {
-            format!("0.{}{}", "0".repeat((-point) as usize), digits)
-        } else if point as usize >= digits.len() {
-            format!("{}{}.0", digits, "0".repeat(point as usize - digits.len()))
-        } else {
-            let (i, d) = digits.split_at(point as usize);
-            format!("{i}.{d}")
-        };
-        if double {
-            format!("{text}d0")
-        } else {
-            text
-        }
-    } else {
-        let (first, rest) = digits.split_at(1);
-        let rest = if rest.is_empty() { "0" } else { rest };
-        format!("{first}.{rest}{}{sci}", if double { marker } else { 'e' })
-    };
-    Some(format!("{sign}{body}"))
 }
 
 fn radix(i: &BigInt, base: u32) -> String {

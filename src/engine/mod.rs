@@ -15,6 +15,7 @@ pub use builtins::{format_string, BUILTINS};
 mod interp;
 pub mod memory;
 pub mod merge;
+mod numbers;
 pub use memory::{peak_bytes, reset_peak};
 pub mod observer;
 mod parallel;

@@ -368,7 +368,7 @@ impl fmt::Display for Value {
                     None => write!(f, "{t}")?,
                 },
                 // As Lisp prints it where that is exact (`0.5`, `1.0d0`), else the exact value.
-                Value::Float(t, fmt) => match t.as_real().and_then(|r| super::format::print_float(r, *fmt)) {
+                Value::Float(t, fmt) => match t.as_real().and_then(|r| super::numbers::print_float(r, *fmt)) {
                     Some(text) => f.write_str(&text)?,
                     None => write!(f, "{t}")?,
                 },

@@ -15,7 +15,7 @@
   (assert (same (equal (list x) '(2.0)) (not b)) () "equal of lists")
   (assert (same (member x '(1 2 3)) b) () "member of an integer list")
   (assert (eql (position x '(1 2.0 3 2)) (if b 3 1)) () "position")
-  (assert (same (assoc x '((2 . nil))) b) () "assoc")
+  (assert (same (assoc x '((2 x))) b) () "assoc")
   (assert (same (case x ((1 2 3) t)) b) () "case with integer keys")
   (assert (same (case x ((2.0) t)) (not b)) () "case with a float key")
   (assert (same (integerp (* x 3)) b) () "contagion")

@@ -96,6 +96,26 @@ fn values_without_an_ite_form_or_other_shapes_decline() {
     a.globals.set(w, Value::list(vec![Value::nil()]));
     b.globals.set(w, Value::list(vec![Value::nil()]));
     assert_eq!(merge(&a, &b, MergeMode::Always, &p).err(), Some(Declined::Value));
+    // A float and a rational of one value, or floats of two formats: never one `ite` (whether
+    // a number is a float is concrete); floats of one format merge into a float.
+    use crate::ipvl::FloatFormat::{Double, Single};
+    let one = Term::real(num::BigRational::from_integer(1.into()));
+    let two = Term::real(num::BigRational::from_integer(2.into()));
+    for (x, y) in [
+        (Value::Scalar(one.clone()), Value::Float(one.clone(), Single)),
+        (Value::Float(one.clone(), Single), Value::Float(one.clone(), Double)),
+        (Value::Float(one.clone(), Double), Value::Scalar(two.clone())),
+    ] {
+        let (mut a, mut b, _) = halves();
+        a.globals.set(w, x);
+        b.globals.set(w, y);
+        assert_eq!(merge(&a, &b, MergeMode::Always, &p).err(), Some(Declined::Value));
+    }
+    let (mut a, mut b, _) = halves();
+    a.globals.set(w, Value::Float(one, Double));
+    b.globals.set(w, Value::Float(two, Double));
+    let m = merge(&a, &b, MergeMode::Always, &p).unwrap();
+    assert!(matches!(m.globals.get(w), Some(Value::Float(t, Double)) if !t.is_const()));
     let (mut a, b, _) = halves();
     a.globals.set(w, Value::nil());
     assert_eq!(merge(&a, &b, MergeMode::Always, &p).err(), Some(Declined::Shape));

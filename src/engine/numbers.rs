@@ -1,0 +1,262 @@
+//! The kinds of Lisp numbers (docs/cpl.md "Numbers"): an integer, a rational (an integer where
+//! its value is integral, else a ratio) or a float of a format. Whether a number is a float is
+//! part of its [`Value`] (`Value::Float`), concrete, never a term, so `eq`, `typep` and the
+//! printer answer from it exactly; only whether a symbolic rational is integral is a term.
+
+use super::interp::Executor;
+use super::state::State;
+use super::value::{FloatFormat, Value};
+use super::ViolationKind;
+use crate::term::{Const, Sort, Term};
+use num::{BigInt, BigRational};
+
+/// SBCL's (x86-64) `most-positive-fixnum` (`upper`) or `most-negative-fixnum`.
+fn fixnum_bound(upper: bool) -> Term {
+    if upper {
+        Term::int64((1i64 << 62) - 1)
+    } else {
+        Term::int64(-(1i64 << 62))
+    }
+}
+
+impl Executor<'_> {
+    /// `eq` of two numbers whose `eql` is `e`: SBCL (x86-64) keeps fixnums and single floats
+    /// immediate, but boxes bignums, ratios and double floats, and two boxed numbers are `eq`
+    /// only if they are one object, which seecer does not model: where they may be `eql`,
+    /// that is an `unsupported` violation (on the paths where they can be, for integers).
+    pub(super) fn eq_numbers(&mut self, st: &mut State, a: &Value, b: &Value, e: &Term) -> Option<()> {
+        if e.as_bool() == Some(false) {
+            return Some(());
+        }
+        let boxed = match (a, b) {
+            (Value::Scalar(x), Value::Scalar(y)) if x.sort() == Sort::Int && y.sort() == Sort::Int => {
+                let fixnum = Term::and(&Term::le(&fixnum_bound(false), x), &Term::le(x, &fixnum_bound(true)));
+                let ok = Term::or(&Term::not(e), &fixnum);
+                let msg = "`eq` of integers that may be equal and outside SBCL's fixnum range (-2^62 … 2^62-1): seecer does not model whether two bignums are one object";
+                return self.require(st, ok, ViolationKind::Unsupported, msg).then_some(());
+            }
+            (Value::Float(_, FloatFormat::Double), Value::Float(..)) => "two double floats",
+            (Value::Scalar(x), Value::Scalar(y))
+                if matches!((x.sort(), y.sort()), (Sort::Real, Sort::Int | Sort::Real) | (Sort::Int, Sort::Real)) =>
+            {
+                "a rational that may be a ratio and a number it may equal"
+            }
+            _ => return Some(()),
+        };
+        self.fail(
+            st,
+            ViolationKind::Unsupported,
+            format!(
+                "`eq` of {boxed}: SBCL boxes them, and seecer does not model whether two boxed numbers are one object"
+            ),
+        )
+        .map(|_| ())
+    }
+
+    /// Whether `v` is an integer, as a Boolean term, exactly: an `int` is; a float never is (a
+    /// property of the value); a rational is where its value is integral (`(/ 4 2)` is the
+    /// integer 2 in Lisp); `None` for a non-number.
+    pub(super) fn integer_term(v: &Value) -> Option<Term> {
+        match v {
+            Value::Float(..) => Some(Term::bool(false)),
+            Value::Scalar(t) => match t.sort() {
+                Sort::Int => Some(Term::bool(true)),
+                Sort::Real => Some(match t.as_real() {
+                    Some(r) => Term::bool(r.is_integer()),
+                    None => Term::eq(&crate::term::to_real(&Term::floor(t)), t),
+                }),
+                _ => None,
+            },
+            _ => None,
+        }
+    }
+
+    /// `typep(x, TYPE)` and `typep(x, "INTEGER", LOW, HIGH)` (bounds an int or `"*"`): the
+    /// atomic types of `compile::types`. Types are concrete, so the answer is a constant except
+    /// where it depends on a symbolic Boolean (nil is a list, t is not), integer (ranges) or
+    /// rational (whether its value is integral: an integer or a ratio). Whether a number is a
+    /// float is part of its value, so the number types are exact; `string` of a one-character
+    /// (or symbolic) string, which may be a character (seecer represents characters as
+    /// strings), is `unsupported`.
+    pub(super) fn typep(&mut self, st: &State, args: &[Value]) -> Option<Term> {
+        let (x, ty) = match args {
+            [x, ty] | [x, ty, _, _] => (x, ty),
+            _ => {
+                self.fail(st, ViolationKind::Arity, "`typep` takes a value and a type".into());
+                return None;
+            }
+        };
+        let Some(Const::Str(ty)) = ty.scalar().and_then(|t| t.as_const()) else {
+            self.fail(st, ViolationKind::TypeError, "`typep` needs a type name".into());
+            return None;
+        };
+        let yes = |b: bool| Some(Term::bool(b));
+        let unsupported = |me: &mut Self, what: &str| {
+            me.fail(
+                st,
+                ViolationKind::Unsupported,
+                format!("`typep` of {what}: seecer's exact reals and strings do not model this type"),
+            );
+            None
+        };
+        let range = |x: &Term, lo: &Value, hi: &Value| {
+            let mut c = Term::bool(true);
+            if let Some(l) = lo.scalar().filter(|_| lo.sort() == Some(Sort::Int)) {
+                c = Term::and(&c, &Term::le(l, x));
+            }
+            if let Some(h) = hi.scalar().filter(|_| hi.sort() == Some(Sort::Int)) {
+                c = Term::and(&c, &Term::le(x, h));
+            }
+            c
+        };
+        match (&**ty, x) {
+            ("INTEGER" | "FIXNUM", _) => {
+                let (Some(int), Some(t)) = (Self::integer_term(x), x.scalar()) else { return yes(false) };
+                let t = t.clone();
+                let bounds = if ty.as_ref() == "FIXNUM" {
+                    let most = num::BigInt::from(i64::MAX >> 1);
+                    let lo = Value::Scalar(Term::int(-most.clone() - 1));
+                    range(&t, &lo, &Value::Scalar(Term::int(most)))
+                } else {
+                    match args {
+                        [_, _, lo, hi] => range(&t, lo, hi),
+                        _ => Term::bool(true),
+                    }
+                };
+                Some(Term::and(&int, &bounds))
+            }
+            ("NUMBER" | "REAL", _) => yes(x.is_number()),
+            ("RATIONAL", _) => yes(x.is_number() && x.float_format().is_none()),
+            ("RATIO", Value::Scalar(_)) => match Self::integer_term(x) {
+                Some(int) => Some(Term::not(&int)),
+                None => yes(false),
+            },
+            ("FLOAT", _) => yes(x.float_format().is_some()),
+            ("SINGLE-FLOAT" | "SHORT-FLOAT", _) => yes(x.float_format() == Some(FloatFormat::Single)),
+            ("DOUBLE-FLOAT" | "LONG-FLOAT", _) => yes(x.float_format() == Some(FloatFormat::Double)),
+            ("RATIO", _) => yes(false),
+            ("STRING", _) => match (x.sort(), x.scalar().and_then(|t| t.as_const())) {
+                (Some(Sort::Str), Some(Const::Str(s))) if s.chars().count() != 1 => yes(true),
+                (Some(Sort::Str), _) => unsupported(self, "a one-character or symbolic string"),
+                _ => yes(false),
+            },
+            ("SYMBOL", _) => yes(matches!(x, Value::Symbol(_)) || x.is_bool()),
+            ("KEYWORD", Value::Symbol(s)) => yes(s.starts_with(':')),
+            ("LIST", Value::Scalar(t)) if x.is_bool() => Some(Term::not(t)),
+            ("NULL", Value::Scalar(t)) if x.is_bool() => Some(Term::not(t)),
+            ("LIST" | "CONS", Value::List(_)) => yes(true),
+            ("BOOLEAN", _) => yes(x.is_bool()),
+            ("ATOM", _) => yes(!matches!(x, Value::List(_))),
+            ("KEYWORD" | "LIST" | "NULL" | "CONS", _) => yes(false),
+            _ => {
+                self.fail(st, ViolationKind::Unsupported, format!("`typep` of the type `{}`", ty.to_lowercase()));
+                None
+            }
+        }
+    }
+}
+
+/// A float as SBCL prints it (`princ` and `prin1` alike, in any base): `1.0`, `0.5`,
+/// `-2.25`, fixed for 10^-3 ≤ |x| < 10^7, else `1.0e7`, `1.5e-4`; a double float with the
+/// marker `d` (`1.5d0`, `1.0d7`), since SBCL reads floats as single by default. SBCL prints
+/// the shortest decimal that reads back as its binary float; seecer's value is exact, so the
+/// text is SBCL's only where the value is such a decimal: at most 6 (single) or 15 (double)
+/// significant digits, which those formats tell apart, and a modest exponent. `None`
+/// otherwise (printing it is then `unsupported`).
+pub fn print_float(r: &BigRational, f: FloatFormat) -> Option<String> {
+    use num::{Signed, Zero};
+    let (max_digits, max_exp) = match f {
+        FloatFormat::Single => (6usize, 30i64),
+        FloatFormat::Double => (15, 300),
+    };
+    let marker = f.marker();
+    let double = f == FloatFormat::Double;
+    if r.is_zero() {
+        return Some(if double { "0.0d0".into() } else { "0.0".into() });
+    }
+    let neg = r.is_negative();
+    let a = r.abs();
+    // a = m / 2^i 5^j has a finite decimal expansion; scale by 10 until integral (bounded).
+    let ten = BigInt::from(10);
+    let mut scaled = a.clone();
+    let mut frac_digits = 0i64;
+    while !scaled.is_integer() {
+        if frac_digits > max_exp + 20 {
+            return None;
+        }
+        scaled *= BigRational::from_integer(ten.clone());
+        frac_digits += 1;
+    }
+    let mut digits = scaled.to_integer().to_string();
+    // Strip trailing zeros into the exponent: value = digits × 10^(-frac_digits).
+    let mut exp10 = -frac_digits;
+    while digits.len() > 1 && digits.ends_with('0') {
+        digits.pop();
+        exp10 += 1;
+    }
+    if digits.len() > max_digits {
+        return None;
+    }
+    // Scientific exponent: value = d.ddd × 10^sci.
+    let sci = exp10 + digits.len() as i64 - 1;
+    if sci.abs() > max_exp {
+        return None;
+    }
+    let sign = if neg { "-" } else { "" };
+    let body = if (-3..7).contains(&sci) {
+        let point = digits.len() as i64 + exp10; // digits before the point
+        let text = if point <= 0 {
+            format!("0.{}{}", "0".repeat((-point) as usize), digits)
+        } else if point as usize >= digits.len() {
+            format!("{}{}.0", digits, "0".repeat(point as usize - digits.len()))
+        } else {
+            let (i, d) = digits.split_at(point as usize);
+            format!("{i}.{d}")
+        };
+        if double {
+            format!("{text}d0")
+        } else {
+            text
+        }
+    } else {
+        let (first, rest) = digits.split_at(1);
+        let rest = if rest.is_empty() { "0" } else { rest };
+        format!("{first}.{rest}{}{sci}", if double { marker } else { 'e' })
+    };
+    Some(format!("{sign}{body}"))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn floats_print_as_sbcl_prints_them_or_not_at_all() {
+        let r = |n: i64, d: i64| BigRational::new(n.into(), d.into());
+        let s = FloatFormat::Single;
+        let d = FloatFormat::Double;
+        // Each text is SBCL 2's `princ-to-string` of the float literal.
+        for (x, f, want) in [
+            (r(3, 2), d, "1.5d0"),
+            (r(1, 1), s, "1.0"),
+            (r(-9, 4), s, "-2.25"),
+            (r(3, 20000), s, "1.5e-4"),
+            (r(1, 10000), s, "1.0e-4"),
+            (r(10_000_000, 1), d, "1.0d7"),
+            (r(100, 1), s, "100.0"),
+            (r(2469, 2), d, "1234.5d0"),
+            (r(1, 100_000), d, "1.0d-5"),
+            (r(0, 1), s, "0.0"),
+            (r(0, 1), d, "0.0d0"),
+            (r(10_000_000_000, 1), s, "1.0e10"),
+            (r(123_456, 1), s, "123456.0"),
+            (r(-1, 1000), s, "-0.001"),
+        ] {
+            assert_eq!(print_float(&x, f).as_deref(), Some(want), "{x}");
+        }
+        // Not a short decimal: SBCL's digits come from binary rounding.
+        for (x, f) in [(r(1, 3), s), (r(1_234_567, 1), s), (r(1, 3), d), (r(1_234_567_890_123_456, 1), d)] {
+            assert_eq!(print_float(&x, f), None, "{x}");
+        }
+    }
+}
