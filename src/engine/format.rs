@@ -67,6 +67,14 @@ pub fn print(v: &Value, escape: bool, base: u32) -> Res<Term> {
                 Sort::Str => return unsupported(format!("`~s` of the symbolic string `{t}`")),
             },
         },
+        Value::Float(t, f) => match t.as_real().and_then(|r| super::numbers::print_float(r, *f)) {
+            Some(text) => Term::string(&text),
+            None => {
+                return unsupported(format!(
+                    "printing the float `{t}` (SBCL prints the nearest binary float, seecer's floats are exact)"
+                ))
+            }
+        },
         Value::Symbol(name) => Term::string(&print_symbol(name, escape)),
         // SBCL's pretty printer (on by default) abbreviates `(quote x)` and `(function f)`.
         Value::List(items) if items.len() == 2 && reader_macro(&items[0]).is_some() => {
