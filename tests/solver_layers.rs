@@ -57,7 +57,7 @@ fn holds(pc: &PathCond, q: &Term, m: &Model) -> bool {
 
 fn combos() -> Vec<Layers> {
     let mut v = Vec::new();
-    for bits in 0..64u32 {
+    for bits in 0..128u32 {
         v.push(Layers {
             domain: bits & 1 != 0,
             independence: bits & 2 != 0,
@@ -65,6 +65,7 @@ fn combos() -> Vec<Layers> {
             cex_cache: bits & 8 != 0,
             cores: bits & 16 != 0,
             lia: bits & 32 != 0,
+            fd: bits & 64 != 0,
         });
     }
     v

@@ -4,12 +4,14 @@
 //! [`Solver`] wrapping the next (KLEE's solver chain), each one switchable ([`Layers`]):
 //! [`ModelReuse`] (is the candidate model already a witness?), [`Independence`] (only the
 //! constraints sharing variables with the query), [`Caches`] (query cache and counterexample
-//! cache), [`Domain`] (enumeration over a few bounded variables), then [`Z3Solver`] (incremental:
+//! cache), [`Domain`] (enumeration over a few bounded variables), [`Fd`] (backtracking search
+//! over many bounded variables, with a budget), then [`Z3Solver`] (incremental:
 //! it keeps the current path's constraints asserted and only pushes and pops the difference;
 //! optionally it names each constraint so that an `unsat` answer comes with a core).
 
 mod cache;
 mod domain;
+mod fd;
 mod independence;
 mod list;
 pub mod summary;
@@ -18,6 +20,7 @@ mod z3backend;
 
 pub use cache::Caches;
 pub use domain::Domain;
+pub use fd::Fd;
 pub use independence::Independence;
 pub use z3backend::Z3Solver;
 
@@ -182,6 +185,11 @@ pub struct SolverStats {
     /// Queries the domain layer answered `unsat` / `sat`.
     pub domain_unsat: u64,
     pub domain_sat: u64,
+    /// Queries the finite-domain search answered `sat` / `unsat`, and those it passed on
+    /// (outside its scope, undefined somewhere, or over its budget).
+    pub fd_sat: u64,
+    pub fd_unsat: u64,
+    pub fd_passed: u64,
     /// Queries independence sent on with fewer constraints, and the constraints it dropped.
     pub sliced: u64,
     pub dropped: u64,
@@ -200,6 +208,9 @@ impl SolverStats {
         self.z3_time += o.z3_time;
         self.domain_unsat += o.domain_unsat;
         self.domain_sat += o.domain_sat;
+        self.fd_sat += o.fd_sat;
+        self.fd_unsat += o.fd_unsat;
+        self.fd_passed += o.fd_passed;
         self.sliced += o.sliced;
         self.dropped += o.dropped;
         self.query_cache_hits += o.query_cache_hits;
@@ -250,16 +261,34 @@ pub struct Layers {
     /// The finite-domain path: Z3 configured for linear integer arithmetic while every term
     /// is one (`Z3Solver::with_options`), the general configuration after.
     pub lia: bool,
+    /// Backtracking search over the bounded variables of a query ([`Fd`]), before Z3.
+    pub fd: bool,
 }
 
 impl Layers {
-    pub const NAMES: [&'static str; 6] = ["domain", "independence", "query-cache", "cex-cache", "cores", "lia"];
+    pub const NAMES: [&'static str; 7] = ["domain", "independence", "query-cache", "cex-cache", "cores", "lia", "fd"];
 
     pub fn all() -> Layers {
-        Layers { domain: true, independence: true, query_cache: true, cex_cache: true, cores: true, lia: true }
+        Layers {
+            domain: true,
+            independence: true,
+            query_cache: true,
+            cex_cache: true,
+            cores: true,
+            lia: true,
+            fd: true,
+        }
     }
     pub fn none() -> Layers {
-        Layers { domain: false, independence: false, query_cache: false, cex_cache: false, cores: false, lia: false }
+        Layers {
+            domain: false,
+            independence: false,
+            query_cache: false,
+            cex_cache: false,
+            cores: false,
+            lia: false,
+            fd: false,
+        }
     }
 
     fn flag(&mut self, name: &str) -> Option<&mut bool> {
@@ -270,6 +299,7 @@ impl Layers {
             "cex-cache" => &mut self.cex_cache,
             "cores" => &mut self.cores,
             "lia" => &mut self.lia,
+            "fd" => &mut self.fd,
             _ => return None,
         })
     }
@@ -348,11 +378,15 @@ impl<S: Solver> Solver for ModelReuse<S> {
     }
 }
 
-/// The stack with the given layers on: model reuse, independence, caches, domain, Z3. The
+/// The stack with the given layers on: model reuse, independence, caches, domain, the
+/// finite-domain search, Z3. The
 /// caches sit above the domain layer because a cache hit is cheaper than an enumeration, and
 /// below independence so that the sets they key on are small and recur.
 pub fn stack(layers: Layers, cancel: &crate::cancel::CancelToken) -> ModelReuse<Box<dyn Solver>> {
     let mut s: Box<dyn Solver> = Box::new(Z3Solver::with_options(cancel, layers.cores && layers.cex_cache, layers.lia));
+    if layers.fd {
+        s = Box::new(Fd::new(s));
+    }
     if layers.domain {
         s = Box::new(Domain::new(s));
     }
@@ -370,5 +404,7 @@ pub fn default_solver(cancel: &crate::cancel::CancelToken) -> ModelReuse<Box<dyn
     stack(Layers::default(), cancel)
 }
 
+#[cfg(test)]
+mod fd_tests;
 #[cfg(test)]
 mod summary_tests;

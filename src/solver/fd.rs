@@ -1,0 +1,643 @@
+//! A finite-domain search before Z3, for queries whose every variable is a bounded integer
+//! or a Boolean (the Wumpus World's coordinates: fourteen `sym-int`s of five to ten values,
+//! more than the domain layer's four). The query's conjuncts (the path condition's slice and
+//! `q`, split at `and`) are decided by backtracking over the variables' intervals from the
+//! path condition's [`Summary`](super::summary::Summary):
+//!
+//! - Variables joined by two-variable conjuncts (a pit's `x` and `y`) form a *block* whose
+//!   values are the tuples those conjuncts allow, enumerated once per query: the search
+//!   assigns a block at a time, so "not in this room" never splits into two guesses.
+//! - The block with the fewest values left goes first; after each assignment the conjuncts
+//!   on it are revised: one whose blocks are all fixed is evaluated, one with a single open
+//!   block filters that block's values (forward checking), and a disjunction with more open
+//!   blocks fails when no disjunct can still hold (each disjunct over at most one open block
+//!   is tried on that block's values), or filters the block of its only possible disjunct.
+//! - Every evaluation counts against a budget: when it is spent, the query goes to Z3
+//!   unchanged. A solution is a model of every variable, checked by evaluating the slice and
+//!   `q` on it before it is returned; an exhausted search is `Unsat` only if no evaluation on
+//!   the way was undefined (division by zero: the general evaluator's `None`), else the
+//!   query goes to Z3 too.
+
+use super::summary::{split, to_const, value_in, TupleEval};
+use super::vars::{collect, VarSet};
+use super::{PathCond, SatResult, Solver, SolverStats};
+use crate::term::{eval_bool, Kind, Model, Op, Sort, Term};
+use rustc_hash::FxHashMap;
+use std::sync::Arc;
+
+/// At most this many variables in a query the layer searches.
+const MAX_VARS: usize = 64;
+/// At most this many values per variable, and tuples per block.
+const MAX_BLOCK: u64 = 1024;
+/// At most this many conjuncts in a query.
+const MAX_CONJUNCTS: usize = 4096;
+/// At most this many evaluations per query (a few milliseconds); then Z3 answers.
+const MAX_EVALS: u64 = 60_000;
+/// Above this many cached constraints the cache starts over (it keeps the terms alive).
+const MAX_CACHED: usize = 100_000;
+
+/// A conjunct, compiled once (cached by term id across queries).
+struct Conjunct {
+    /// The conjunct's term id (the evaluator keeps the term alive).
+    id: u64,
+    eval: TupleEval,
+    vars: VarSet,
+    /// Its disjuncts when it is a disjunction of more than one, for the look-ahead.
+    disj: Vec<(TupleEval, VarSet)>,
+}
+
+pub struct Fd<S> {
+    inner: S,
+    /// A constraint's id → the constraint (kept so the id stays its own) and its conjuncts.
+    cache: FxHashMap<u64, (Term, Arc<[Arc<Conjunct>]>)>,
+    /// The last query was answered here (so any core is this layer's).
+    own_answer: bool,
+    /// After an own `Unsat`: the constraints the refutation used.
+    core: Option<Vec<u64>>,
+    sat: u64,
+    unsat: u64,
+    gave_up: u64,
+}
+
+impl<S: Solver> Fd<S> {
+    pub fn new(inner: S) -> Self {
+        Fd { inner, cache: FxHashMap::default(), own_answer: false, core: None, sat: 0, unsat: 0, gave_up: 0 }
+    }
+
+    fn conjuncts(&mut self, c: &Term) -> Arc<[Arc<Conjunct>]> {
+        if let Some((_, v)) = self.cache.get(&c.id()) {
+            return v.clone();
+        }
+        let v: Arc<[Arc<Conjunct>]> = split(c, Op::And)
+            .iter()
+            .map(|k| {
+                let vars = collect(k);
+                let ds = split(k, Op::Or);
+                let disj = if ds.len() > 1 {
+                    ds.iter()
+                        .map(|d| {
+                            let dv = collect(d);
+                            (TupleEval::new(d, &dv), dv)
+                        })
+                        .collect()
+                } else {
+                    Vec::new()
+                };
+                Arc::new(Conjunct { id: k.id(), eval: TupleEval::new(k, &vars), vars, disj })
+            })
+            .collect();
+        if self.cache.len() >= MAX_CACHED {
+            self.cache.clear();
+        }
+        self.cache.insert(c.id(), (c.clone(), v.clone()));
+        v
+    }
+
+    /// `Some(answer)` when the search decides `pc ∧ q`; `None` hands it to Z3.
+    fn decide(&mut self, pc: &PathCond, q: &Term, hint: Option<&Arc<Model>>) -> Option<SatResult> {
+        let mut cons: Vec<Arc<Conjunct>> = Vec::new();
+        // The constraint (term id) each conjunct came from, for the core.
+        let mut src: Vec<u64> = Vec::new();
+        let mut seen = rustc_hash::FxHashSet::default();
+        for c in pc.iter().chain(std::iter::once(q)) {
+            for k in self.conjuncts(c).iter() {
+                if seen.insert(k.id) {
+                    cons.push(k.clone());
+                    src.push(c.id());
+                }
+            }
+            if cons.len() > MAX_CONJUNCTS {
+                return None;
+            }
+        }
+        let summary = pc.summary();
+        let p = Problem::new(&cons, |v| summary.interval(v))?;
+        let mut s = Search::new(&p, hint.map(|h| &**h));
+        match s.run() {
+            Ok(Some(vals)) => {
+                let mut m = hint.map_or_else(Model::default, |h| (**h).clone());
+                for (v, &x) in p.vars.iter().zip(&vals) {
+                    if let Kind::Var(name) = v.kind() {
+                        m.values.insert(name.clone(), to_const(v.sort(), x));
+                    }
+                }
+                // The search's model, checked on the terms themselves.
+                let holds = pc.iter().chain(std::iter::once(q)).all(|c| eval_bool(c, &m) == Some(true));
+                holds.then(|| SatResult::Sat(Arc::new(m)))
+            }
+            Ok(None) if !s.incomplete => {
+                self.core = s.core(&cons, &src);
+                Some(SatResult::Unsat)
+            }
+            _ => None,
+        }
+    }
+}
+
+/// A conjunct over more than one block, with its variables' and disjuncts' positions.
+struct Con {
+    c: Arc<Conjunct>,
+    /// Its index in the query's conjuncts.
+    idx: usize,
+    /// Variable index of each of `c.vars`.
+    slots: Vec<usize>,
+    blocks: Vec<usize>,
+    /// Per disjunct: its variables' indices and its blocks.
+    disj: Vec<(Vec<usize>, Vec<usize>)>,
+}
+
+/// Variables assigned together: `tuples` holds one value per member, tuple after tuple.
+struct Block {
+    vars: Vec<usize>,
+    tuples: Vec<i64>,
+}
+
+/// The query as blocks of variables and the conjuncts between blocks.
+struct Problem {
+    vars: Vec<Term>,
+    block_of: Vec<usize>,
+    blocks: Vec<Block>,
+    cons: Vec<Con>,
+    /// Block → the conjuncts on it.
+    touching: Vec<Vec<usize>>,
+    /// A conjunct was undefined on some tuple of a block (the tuple was left out).
+    incomplete: bool,
+    /// A conjunct is constant false, or a variable's interval is empty.
+    empty: bool,
+    /// Per conjunct of the query: it removed a tuple of its block.
+    used: Vec<bool>,
+}
+
+impl Problem {
+    fn new(cons: &[Arc<Conjunct>], interval: impl Fn(&Term) -> Option<(i64, i64)>) -> Option<Problem> {
+        let mut vars: Vec<Term> = Vec::new();
+        let mut index: FxHashMap<u64, usize> = FxHashMap::default();
+        let mut ranges: Vec<(i64, u64)> = Vec::new();
+        for k in cons {
+            for v in k.vars.iter() {
+                if index.contains_key(&v.id()) {
+                    continue;
+                }
+                if vars.len() >= MAX_VARS || !matches!(v.sort(), Sort::Int | Sort::Bool) {
+                    return None;
+                }
+                let (lo, hi) = interval(v)?;
+                let width = hi as i128 - lo as i128 + 1;
+                if width > MAX_BLOCK as i128 {
+                    return None;
+                }
+                index.insert(v.id(), vars.len());
+                vars.push(v.clone());
+                ranges.push((lo, width.max(0) as u64));
+            }
+        }
+        let slots = |vs: &VarSet| -> Vec<usize> { vs.iter().filter_map(|v| index.get(&v.id()).copied()).collect() };
+        // Blocks: union–find over two-variable conjuncts while the product stays small.
+        let n = vars.len();
+        let mut parent: Vec<usize> = (0..n).collect();
+        let mut size: Vec<u64> = ranges.iter().map(|r| r.1).collect();
+        fn root(parent: &mut [usize], mut i: usize) -> usize {
+            while parent[i] != i {
+                parent[i] = parent[parent[i]];
+                i = parent[i];
+            }
+            i
+        }
+        for k in cons.iter().filter(|k| k.vars.len() == 2) {
+            let s = slots(&k.vars);
+            let (a, b) = (root(&mut parent, s[0]), root(&mut parent, s[1]));
+            if a != b && size[a].saturating_mul(size[b]) <= MAX_BLOCK {
+                parent[b] = a;
+                size[a] *= size[b];
+            }
+        }
+        let mut block_of = vec![usize::MAX; n];
+        let mut blocks: Vec<Block> = Vec::new();
+        for i in 0..n {
+            let r = root(&mut parent, i);
+            if block_of[r] == usize::MAX {
+                block_of[r] = blocks.len();
+                blocks.push(Block { vars: Vec::new(), tuples: Vec::new() });
+            }
+            block_of[i] = block_of[r];
+            blocks[block_of[i]].vars.push(i);
+        }
+        let mut p = Problem {
+            vars,
+            block_of,
+            blocks,
+            cons: Vec::new(),
+            touching: Vec::new(),
+            incomplete: false,
+            empty: false,
+            used: vec![false; cons.len()],
+        };
+        // Each conjunct: inside one block (filters its tuples) or between blocks.
+        let mut inside: Vec<Vec<(usize, &Conjunct, Vec<usize>)>> = (0..p.blocks.len()).map(|_| Vec::new()).collect();
+        for (idx, k) in cons.iter().enumerate() {
+            let s = slots(&k.vars);
+            let mut bs: Vec<usize> = s.iter().map(|&i| p.block_of[i]).collect();
+            bs.sort_unstable();
+            bs.dedup();
+            match bs.len() {
+                0 => {
+                    if k.eval.eval(&[], &mut Vec::new()) != Some(true) {
+                        p.empty = true;
+                    }
+                }
+                1 => inside[bs[0]].push((idx, k, s)),
+                _ => {
+                    let disj = k
+                        .disj
+                        .iter()
+                        .map(|(_, dv)| {
+                            let ds = slots(dv);
+                            let mut db: Vec<usize> = ds.iter().map(|&i| p.block_of[i]).collect();
+                            db.sort_unstable();
+                            db.dedup();
+                            (ds, db)
+                        })
+                        .collect();
+                    p.cons.push(Con { c: k.clone(), idx, slots: s, blocks: bs, disj });
+                }
+            }
+        }
+        let mut cur = vec![0i64; n];
+        let (mut buf, mut regs) = (Vec::new(), Vec::new());
+        for (b, ks) in inside.iter().enumerate() {
+            let members = p.blocks[b].vars.clone();
+            let mut t: Vec<u64> = vec![0; members.len()];
+            if members.iter().any(|&i| ranges[i].1 == 0) {
+                p.empty = true;
+                continue;
+            }
+            // Every tuple of the members' intervals (odometer order; at most MAX_BLOCK).
+            'tuples: loop {
+                for (j, &i) in members.iter().enumerate() {
+                    cur[i] = ranges[i].0 + t[j] as i64;
+                }
+                let mut keep = true;
+                for (idx, k, s) in ks {
+                    buf.clear();
+                    buf.extend(s.iter().map(|&i| cur[i]));
+                    match k.eval.eval(&buf, &mut regs) {
+                        Some(true) => {}
+                        Some(false) => (keep, p.used[*idx]) = (false, true),
+                        None => (keep, p.incomplete) = (false, true),
+                    }
+                    if !keep {
+                        break;
+                    }
+                }
+                if keep {
+                    p.blocks[b].tuples.extend(members.iter().map(|&i| cur[i]));
+                }
+                let mut j = 0;
+                loop {
+                    if j == members.len() {
+                        break 'tuples;
+                    }
+                    t[j] += 1;
+                    if t[j] < ranges[members[j]].1 {
+                        break;
+                    }
+                    t[j] = 0;
+                    j += 1;
+                }
+            }
+        }
+        p.touching = (0..p.blocks.len()).map(|_| Vec::new()).collect();
+        for (ci, c) in p.cons.iter().enumerate() {
+            for &b in &c.blocks {
+                p.touching[b].push(ci);
+            }
+        }
+        Some(p)
+    }
+
+    fn tuple_count(&self, b: usize) -> usize {
+        self.blocks[b].tuples.len() / self.blocks[b].vars.len().max(1)
+    }
+}
+
+/// The budget ran out.
+struct OutOfBudget;
+
+/// What revising a conjunct found.
+enum Revised {
+    Conflict,
+    Nothing,
+    Shrunk(usize),
+}
+
+/// Backtracking over the blocks' tuples (a block is fixed when one tuple is left).
+struct Search<'a> {
+    p: &'a Problem,
+    /// Each variable's value (meaningful for the variables of fixed blocks).
+    cur: Vec<i64>,
+    /// Each block's tuples left (indices into its `tuples`).
+    dom: Vec<Vec<u32>>,
+    /// Domains to restore on backtracking.
+    trail: Vec<(usize, Vec<u32>)>,
+    /// The hint's tuple index per block, tried first.
+    first: Vec<Option<u32>>,
+    evals: u64,
+    /// Some evaluation was undefined (so an exhausted search proves nothing).
+    incomplete: bool,
+    /// Per conjunct of the query: it removed a tuple or failed somewhere in the search.
+    used: Vec<bool>,
+    buf: Vec<i64>,
+    regs: Vec<i64>,
+}
+
+impl<'a> Search<'a> {
+    fn new(p: &'a Problem, hint: Option<&Model>) -> Search<'a> {
+        let dom: Vec<Vec<u32>> = (0..p.blocks.len()).map(|b| (0..p.tuple_count(b) as u32).collect()).collect();
+        let first = (0..p.blocks.len())
+            .map(|b| {
+                let h = hint?;
+                let want: Vec<i64> =
+                    p.blocks[b].vars.iter().map(|&i| value_in(h, &p.vars[i])).collect::<Option<_>>()?;
+                let w = want.len().max(1);
+                p.blocks[b].tuples.chunks(w).position(|t| t == want.as_slice()).map(|i| i as u32)
+            })
+            .collect();
+        Search {
+            p,
+            cur: vec![0; p.vars.len()],
+            dom,
+            trail: Vec::new(),
+            first,
+            evals: 0,
+            incomplete: p.incomplete,
+            used: p.used.clone(),
+            buf: Vec::new(),
+            regs: Vec::new(),
+        }
+    }
+
+    /// The variables' values of a solution, `None` if there is none.
+    fn run(&mut self) -> Result<Option<Vec<i64>>, OutOfBudget> {
+        if self.p.empty || self.dom.iter().any(Vec::is_empty) {
+            return Ok(None);
+        }
+        for b in 0..self.dom.len() {
+            if self.dom[b].len() == 1 {
+                self.set(b, self.dom[b][0]);
+            }
+        }
+        let all: Vec<usize> = (0..self.dom.len()).collect();
+        if !self.propagate(&all)? {
+            return Ok(None);
+        }
+        Ok(self.solve(0)?.then(|| self.cur.clone()))
+    }
+
+    /// After an exhausted search: the constraints (`src` per conjunct) of every conjunct that
+    /// removed a tuple or failed, and of every one-variable conjunct (the bounds the intervals
+    /// came from) on their variables. Every assignment inside the intervals was ruled out by a
+    /// used conjunct, so these constraints are unsatisfiable together. `None` when the
+    /// problem was empty from the start (an empty interval's reason is not tracked).
+    fn core(&self, cons: &[Arc<Conjunct>], src: &[u64]) -> Option<Vec<u64>> {
+        if self.p.empty {
+            return None;
+        }
+        let mut vars = rustc_hash::FxHashSet::default();
+        let mut out: Vec<u64> = Vec::new();
+        for (i, k) in cons.iter().enumerate() {
+            if self.used[i] {
+                out.push(src[i]);
+                vars.extend(k.vars.iter().map(Term::id));
+            }
+        }
+        for (i, k) in cons.iter().enumerate() {
+            if k.vars.len() == 1 && vars.contains(&k.vars[0].id()) {
+                out.push(src[i]);
+            }
+        }
+        out.sort_unstable();
+        out.dedup();
+        Some(out)
+    }
+
+    fn set(&mut self, b: usize, t: u32) {
+        let blk = &self.p.blocks[b];
+        let w = blk.vars.len();
+        for (j, &i) in blk.vars.iter().enumerate() {
+            self.cur[i] = blk.tuples[t as usize * w + j];
+        }
+    }
+
+    fn eval(&mut self, e: &TupleEval, slots: &[usize]) -> Result<Option<bool>, OutOfBudget> {
+        self.evals += 1;
+        if self.evals > MAX_EVALS {
+            return Err(OutOfBudget);
+        }
+        self.buf.clear();
+        self.buf.extend(slots.iter().map(|&i| self.cur[i]));
+        Ok(e.eval(&self.buf, &mut self.regs))
+    }
+
+    fn open(&self, b: usize) -> bool {
+        self.dom[b].len() > 1
+    }
+
+    /// Keeps the tuples of block `b` on which `e` holds (an undefined value drops the tuple
+    /// and makes the search incomplete).
+    fn filter(&mut self, idx: usize, b: usize, e: &TupleEval, slots: &[usize]) -> Result<Revised, OutOfBudget> {
+        let old = std::mem::take(&mut self.dom[b]);
+        let mut kept = Vec::with_capacity(old.len());
+        for &t in &old {
+            self.set(b, t);
+            match self.eval(e, slots) {
+                Ok(Some(true)) => kept.push(t),
+                Ok(Some(false)) => {}
+                Ok(None) => self.incomplete = true,
+                Err(x) => {
+                    self.dom[b] = old;
+                    return Err(x);
+                }
+            }
+        }
+        let shrunk = kept.len() < old.len();
+        self.dom[b] = kept;
+        if !shrunk {
+            return Ok(Revised::Nothing);
+        }
+        self.trail.push((b, old));
+        self.used[idx] = true;
+        match self.dom[b].len() {
+            0 => Ok(Revised::Conflict),
+            1 => {
+                self.set(b, self.dom[b][0]);
+                Ok(Revised::Shrunk(b))
+            }
+            _ => Ok(Revised::Shrunk(b)),
+        }
+    }
+
+    /// Revises conjunct `ci` against the current domains.
+    fn revise(&mut self, ci: usize) -> Result<Revised, OutOfBudget> {
+        let p = self.p;
+        let c = &p.cons[ci];
+        let mut open = c.blocks.iter().copied().filter(|&b| self.open(b));
+        match (open.next(), open.next()) {
+            (None, _) => Ok(match self.eval(&c.c.eval, &c.slots)? {
+                Some(true) => Revised::Nothing,
+                Some(false) => {
+                    self.used[c.idx] = true;
+                    Revised::Conflict
+                }
+                None => {
+                    self.incomplete = true;
+                    Revised::Conflict
+                }
+            }),
+            (Some(b), None) => self.filter(c.idx, b, &c.c.eval, &c.slots),
+            _ if c.disj.is_empty() => Ok(Revised::Nothing),
+            _ => {
+                // Which disjuncts can still hold: (index, its one open block) or unknown.
+                let mut possible: Option<(usize, Option<usize>)> = None;
+                let mut count = 0;
+                for (di, (ds, db)) in c.disj.iter().enumerate() {
+                    let e = &c.c.disj[di].0;
+                    let mut dopen = db.iter().copied().filter(|&b| self.open(b));
+                    let can = match (dopen.next(), dopen.next()) {
+                        (None, _) => match self.eval(e, ds)? {
+                            Some(true) => return Ok(Revised::Nothing),
+                            Some(false) => None,
+                            None => Some(None),
+                        },
+                        (Some(b), None) => {
+                            let mut any = false;
+                            for k in 0..self.dom[b].len() {
+                                let t = self.dom[b][k];
+                                self.set(b, t);
+                                if self.eval(e, ds)? != Some(false) {
+                                    any = true;
+                                    break;
+                                }
+                            }
+                            any.then_some(Some(b))
+                        }
+                        _ => Some(None),
+                    };
+                    if let Some(ob) = can {
+                        count += 1;
+                        possible = Some((di, ob));
+                        if count > 1 {
+                            return Ok(Revised::Nothing);
+                        }
+                    }
+                }
+                match possible {
+                    None => {
+                        self.used[c.idx] = true;
+                        Ok(Revised::Conflict)
+                    }
+                    // The only disjunct that can hold must: filter its open block by it.
+                    Some((di, Some(b))) => self.filter(c.idx, b, &c.c.disj[di].0, &c.disj[di].0),
+                    Some((_, None)) => Ok(Revised::Nothing),
+                }
+            }
+        }
+    }
+
+    /// Revises the conjuncts on the blocks `start` and on every block that shrinks meanwhile;
+    /// false on a conflict. Ends: each round takes a queued block, and a block is queued again
+    /// only when its domain shrank.
+    fn propagate(&mut self, start: &[usize]) -> Result<bool, OutOfBudget> {
+        let mut queue: Vec<usize> = start.to_vec();
+        let mut queued = vec![false; self.dom.len()];
+        for &b in start {
+            queued[b] = true;
+        }
+        while let Some(b) = queue.pop() {
+            queued[b] = false;
+            for &ci in &self.p.touching[b] {
+                match self.revise(ci)? {
+                    Revised::Conflict => return Ok(false),
+                    Revised::Nothing => {}
+                    Revised::Shrunk(s) => {
+                        if !queued[s] {
+                            queued[s] = true;
+                            queue.push(s);
+                        }
+                    }
+                }
+            }
+        }
+        Ok(true)
+    }
+
+    fn undo(&mut self, mark: usize) {
+        while self.trail.len() > mark {
+            if let Some((b, d)) = self.trail.pop() {
+                self.dom[b] = d;
+            }
+        }
+    }
+
+    /// Depth-first over the open blocks, fewest tuples first; at most one level per block.
+    fn solve(&mut self, depth: usize) -> Result<bool, OutOfBudget> {
+        let Some(b) = (0..self.dom.len()).filter(|&b| self.open(b)).min_by_key(|&b| self.dom[b].len()) else {
+            return Ok(true);
+        };
+        if depth > self.dom.len() {
+            return Ok(false);
+        }
+        let mut order = self.dom[b].clone();
+        if let Some(f) = self.first[b] {
+            if let Some(i) = order.iter().position(|&t| t == f) {
+                order[..=i].rotate_right(1);
+            }
+        }
+        for t in order {
+            let mark = self.trail.len();
+            let old = std::mem::replace(&mut self.dom[b], vec![t]);
+            self.trail.push((b, old));
+            self.set(b, t);
+            if self.propagate(&[b])? && self.solve(depth + 1)? {
+                return Ok(true);
+            }
+            self.undo(mark);
+        }
+        Ok(false)
+    }
+}
+
+impl<S: Solver> Solver for Fd<S> {
+    fn check(&mut self, pc: &PathCond, q: &Term, hint: Option<&Arc<Model>>) -> SatResult {
+        self.own_answer = true;
+        self.core = None;
+        match self.decide(pc, q, hint) {
+            Some(r) => {
+                match r {
+                    SatResult::Unsat => self.unsat += 1,
+                    _ => self.sat += 1,
+                }
+                r
+            }
+            None => {
+                self.gave_up += 1;
+                self.own_answer = false;
+                self.inner.check(pc, q, hint)
+            }
+        }
+    }
+
+    fn stats(&self) -> SolverStats {
+        let mut s = self.inner.stats();
+        s.fd_sat = self.sat;
+        s.fd_unsat = self.unsat;
+        s.fd_passed = self.gave_up;
+        s
+    }
+
+    fn take_core(&mut self) -> Option<Vec<u64>> {
+        if self.own_answer {
+            return self.core.take();
+        }
+        self.inner.take_core()
+    }
+}
