@@ -111,7 +111,8 @@ impl<S: Solver> Fd<S> {
             }
         }
         let summary = pc.summary();
-        let p = Problem::new(&cons, |v| summary.interval(v))?;
+        let in_q: Vec<bool> = src.iter().map(|&c| c == q.id()).collect();
+        let p = Problem::new(&cons, &in_q, |v| summary.interval(v))?;
         let mut s = Search::new(&p, hint.map(|h| &**h));
         match s.run() {
             Ok(Some(vals)) => {
@@ -166,10 +167,14 @@ struct Problem {
     empty: bool,
     /// Per conjunct of the query: it removed a tuple of its block.
     used: Vec<bool>,
+    /// Per block: a conjunct of `q` is on it. The path condition alone is satisfiable (the
+    /// hint), so a conflict involves `q`: its blocks are assigned first.
+    in_q: Vec<bool>,
 }
 
 impl Problem {
-    fn new(cons: &[Arc<Conjunct>], interval: impl Fn(&Term) -> Option<(i64, i64)>) -> Option<Problem> {
+    /// `in_q`: per conjunct, whether it is one of the query's.
+    fn new(cons: &[Arc<Conjunct>], in_q: &[bool], interval: impl Fn(&Term) -> Option<(i64, i64)>) -> Option<Problem> {
         let mut vars: Vec<Term> = Vec::new();
         let mut index: FxHashMap<u64, usize> = FxHashMap::default();
         let mut ranges: Vec<(i64, u64)> = Vec::new();
@@ -231,7 +236,9 @@ impl Problem {
             incomplete: false,
             empty: false,
             used: vec![false; cons.len()],
+            in_q: Vec::new(),
         };
+        p.in_q = vec![false; p.blocks.len()];
         // Each conjunct: inside one block (filters its tuples) or between blocks.
         let mut inside: Vec<Vec<(usize, &Conjunct, Vec<usize>)>> = (0..p.blocks.len()).map(|_| Vec::new()).collect();
         for (idx, k) in cons.iter().enumerate() {
@@ -239,6 +246,11 @@ impl Problem {
             let mut bs: Vec<usize> = s.iter().map(|&i| p.block_of[i]).collect();
             bs.sort_unstable();
             bs.dedup();
+            if in_q.get(idx).copied().unwrap_or(false) {
+                for &b in &bs {
+                    p.in_q[b] = true;
+                }
+            }
             match bs.len() {
                 0 => {
                     if k.eval.eval(&[], &mut Vec::new()) != Some(true) {
@@ -346,6 +358,8 @@ struct Search<'a> {
     incomplete: bool,
     /// Per conjunct of the query: it removed a tuple or failed somewhere in the search.
     used: Vec<bool>,
+    /// Per conjunct between blocks: 1 + the conflicts it caused (dom/wdeg ordering).
+    weight: Vec<u64>,
     buf: Vec<i64>,
     regs: Vec<i64>,
 }
@@ -371,6 +385,7 @@ impl<'a> Search<'a> {
             evals: 0,
             incomplete: p.incomplete,
             used: p.used.clone(),
+            weight: vec![1; p.cons.len()],
             buf: Vec::new(),
             regs: Vec::new(),
         }
@@ -556,7 +571,10 @@ impl<'a> Search<'a> {
             queued[b] = false;
             for &ci in &self.p.touching[b] {
                 match self.revise(ci)? {
-                    Revised::Conflict => return Ok(false),
+                    Revised::Conflict => {
+                        self.weight[ci] += 1;
+                        return Ok(false);
+                    }
                     Revised::Nothing => {}
                     Revised::Shrunk(s) => {
                         if !queued[s] {
@@ -578,9 +596,20 @@ impl<'a> Search<'a> {
         }
     }
 
-    /// Depth-first over the open blocks, fewest tuples first; at most one level per block.
+    /// The open block to assign next: the query's blocks first, then the fewest tuples per
+    /// weight of the conjuncts on it (dom/wdeg: blocks in many conflicts early, blocks on no
+    /// conjunct last, since any of their tuples will do).
+    fn pick(&self) -> Option<usize> {
+        (0..self.dom.len()).filter(|&b| self.open(b)).min_by_key(|&b| {
+            let wdeg: u64 = self.p.touching[b].iter().map(|&ci| self.weight[ci]).sum();
+            let ratio = if wdeg == 0 { u64::MAX } else { (self.dom[b].len() as u64) * 1024 / wdeg };
+            (!self.p.in_q[b], ratio)
+        })
+    }
+
+    /// Depth-first over the open blocks ([`Search::pick`]); at most one level per block.
     fn solve(&mut self, depth: usize) -> Result<bool, OutOfBudget> {
-        let Some(b) = (0..self.dom.len()).filter(|&b| self.open(b)).min_by_key(|&b| self.dom[b].len()) else {
+        let Some(b) = self.pick() else {
             return Ok(true);
         };
         if depth > self.dom.len() {
