@@ -122,8 +122,15 @@ impl<S: Solver> Fd<S> {
                         m.values.insert(name.clone(), to_const(v.sort(), x));
                     }
                 }
-                // The search's model, checked on the terms themselves.
-                let holds = pc.iter().chain(std::iter::once(q)).all(|c| eval_bool(c, &m) == Some(true));
+                // The search's model, checked on every conjunct (compiled, else the general
+                // evaluator: the same answers as `eval_bool` on the terms, much cheaper).
+                let (mut buf, mut regs) = (Vec::new(), Vec::new());
+                let holds = cons.iter().all(|k| {
+                    buf.clear();
+                    buf.extend(k.vars.iter().filter_map(|v| p.index.get(&v.id()).map(|&i| vals[i])));
+                    buf.len() == k.vars.len() && k.eval.eval(&buf, &mut regs) == Some(true)
+                });
+                debug_assert!(!holds || pc.iter().chain(std::iter::once(q)).all(|c| eval_bool(c, &m) == Some(true)));
                 holds.then(|| SatResult::Sat(Arc::new(m)))
             }
             Ok(None) if !s.incomplete => {
@@ -156,6 +163,8 @@ struct Block {
 /// The query as blocks of variables and the conjuncts between blocks.
 struct Problem {
     vars: Vec<Term>,
+    /// Variable id → its index in `vars`.
+    index: FxHashMap<u64, usize>,
     block_of: Vec<usize>,
     blocks: Vec<Block>,
     cons: Vec<Con>,
@@ -229,6 +238,7 @@ impl Problem {
         }
         let mut p = Problem {
             vars,
+            index: FxHashMap::default(),
             block_of,
             blocks,
             cons: Vec::new(),
@@ -239,6 +249,7 @@ impl Problem {
             in_q: Vec::new(),
         };
         p.in_q = vec![false; p.blocks.len()];
+        p.index = index.clone();
         // Each conjunct: inside one block (filters its tuples) or between blocks.
         let mut inside: Vec<Vec<(usize, &Conjunct, Vec<usize>)>> = (0..p.blocks.len()).map(|_| Vec::new()).collect();
         for (idx, k) in cons.iter().enumerate() {
