@@ -46,10 +46,13 @@ struct Conjunct {
     disj: Vec<(TupleEval, VarSet)>,
 }
 
+/// A constraint's conjuncts.
+type Conjuncts = Arc<[Arc<Conjunct>]>;
+
 pub struct Fd<S> {
     inner: S,
     /// A constraint's id → the constraint (kept so the id stays its own) and its conjuncts.
-    cache: FxHashMap<u64, (Term, Arc<[Arc<Conjunct>]>)>,
+    cache: FxHashMap<u64, (Term, Conjuncts)>,
     /// The last query was answered here (so any core is this layer's).
     own_answer: bool,
     /// After an own `Unsat`: the constraints the refutation used.
@@ -64,11 +67,11 @@ impl<S: Solver> Fd<S> {
         Fd { inner, cache: FxHashMap::default(), own_answer: false, core: None, sat: 0, unsat: 0, gave_up: 0 }
     }
 
-    fn conjuncts(&mut self, c: &Term) -> Arc<[Arc<Conjunct>]> {
+    fn conjuncts(&mut self, c: &Term) -> Conjuncts {
         if let Some((_, v)) = self.cache.get(&c.id()) {
             return v.clone();
         }
-        let v: Arc<[Arc<Conjunct>]> = split(c, Op::And)
+        let v: Conjuncts = split(c, Op::And)
             .iter()
             .map(|k| {
                 let vars = collect(k);
@@ -613,7 +616,7 @@ impl<'a> Search<'a> {
     fn pick(&self) -> Option<usize> {
         (0..self.dom.len()).filter(|&b| self.open(b)).min_by_key(|&b| {
             let wdeg: u64 = self.p.touching[b].iter().map(|&ci| self.weight[ci]).sum();
-            let ratio = if wdeg == 0 { u64::MAX } else { (self.dom[b].len() as u64) * 1024 / wdeg };
+            let ratio = ((self.dom[b].len() as u64) * 1024).checked_div(wdeg).unwrap_or(u64::MAX);
             (!self.p.in_q[b], ratio)
         })
     }
