@@ -5,13 +5,15 @@
 //! [`ModelReuse`] (is the candidate model already a witness?), [`Decide`] (the domain layer's
 //! decision, memoised, before anything else is built), [`Independence`] (only the
 //! constraints sharing variables with the query), [`Caches`] (query cache and counterexample
-//! cache), [`Domain`] (enumeration over a few bounded variables), then [`Z3Solver`] (incremental:
+//! cache), [`Domain`] (enumeration over a few bounded variables), [`Fd`] (backtracking search
+//! over many bounded variables, with a budget), then [`Z3Solver`] (incremental:
 //! it keeps the current path's constraints asserted and only pushes and pops the difference;
 //! optionally it names each constraint so that an `unsat` answer comes with a core).
 
 mod cache;
 mod decide;
 mod domain;
+mod fd;
 mod independence;
 mod list;
 pub mod summary;
@@ -21,6 +23,7 @@ mod z3backend;
 pub use cache::Caches;
 pub use decide::Decide;
 pub use domain::Domain;
+pub use fd::Fd;
 pub use independence::Independence;
 pub use z3backend::Z3Solver;
 
@@ -185,6 +188,11 @@ pub struct SolverStats {
     /// Queries the domain layer answered `unsat` / `sat`.
     pub domain_unsat: u64,
     pub domain_sat: u64,
+    /// Queries the finite-domain search answered `sat` / `unsat`, and those it passed on
+    /// (outside its scope, undefined somewhere, or over its budget).
+    pub fd_sat: u64,
+    pub fd_unsat: u64,
+    pub fd_passed: u64,
     /// Queries independence sent on with fewer constraints, and the constraints it dropped.
     pub sliced: u64,
     pub dropped: u64,
@@ -207,6 +215,9 @@ impl SolverStats {
         self.z3_time += o.z3_time;
         self.domain_unsat += o.domain_unsat;
         self.domain_sat += o.domain_sat;
+        self.fd_sat += o.fd_sat;
+        self.fd_unsat += o.fd_unsat;
+        self.fd_passed += o.fd_passed;
         self.sliced += o.sliced;
         self.dropped += o.dropped;
         self.query_cache_hits += o.query_cache_hits;
@@ -263,11 +274,13 @@ pub struct Layers {
     /// The domain layer's decision first, memoised per disjunct and summary entries
     /// ([`Decide`]); the domain layer itself is then not built (it would find nothing more).
     pub decide: bool,
+    /// Backtracking search over the bounded variables of a query ([`Fd`]), before Z3.
+    pub fd: bool,
 }
 
 impl Layers {
-    pub const NAMES: [&'static str; 7] =
-        ["domain", "independence", "query-cache", "cex-cache", "cores", "lia", "decide"];
+    pub const NAMES: [&'static str; 8] =
+        ["domain", "independence", "query-cache", "cex-cache", "cores", "lia", "decide", "fd"];
 
     pub fn all() -> Layers {
         Layers {
@@ -278,6 +291,7 @@ impl Layers {
             cores: true,
             lia: true,
             decide: true,
+            fd: true,
         }
     }
     pub fn none() -> Layers {
@@ -289,6 +303,7 @@ impl Layers {
             cores: false,
             lia: false,
             decide: false,
+            fd: false,
         }
     }
 
@@ -301,6 +316,7 @@ impl Layers {
             "cores" => &mut self.cores,
             "lia" => &mut self.lia,
             "decide" => &mut self.decide,
+            "fd" => &mut self.fd,
             _ => return None,
         })
     }
@@ -379,13 +395,17 @@ impl<S: Solver> Solver for ModelReuse<S> {
     }
 }
 
-/// The stack with the given layers on: model reuse, decide, independence, caches, domain, Z3.
-/// The caches sit above the domain layer because a cache hit is cheaper than an enumeration
-/// without a memo, and below independence so that the sets they key on are small and recur;
-/// the decide layer, the same enumeration memoised, is cheaper than either and comes first
-/// (and replaces the domain layer, which would scan the same summary again).
+/// The stack with the given layers on: model reuse, decide, independence, caches, domain, the
+/// finite-domain search, Z3. The caches sit above the domain layer because a cache hit is
+/// cheaper than an enumeration without a memo, and below independence so that the sets they
+/// key on are small and recur; the decide layer, the same enumeration memoised, is cheaper
+/// than either and comes first (and replaces the domain layer, which would scan the same
+/// summary again); the search takes what enumeration over a few variables cannot.
 pub fn stack(layers: Layers, cancel: &crate::cancel::CancelToken) -> ModelReuse<Box<dyn Solver>> {
     let mut s: Box<dyn Solver> = Box::new(Z3Solver::with_options(cancel, layers.cores && layers.cex_cache, layers.lia));
+    if layers.fd {
+        s = Box::new(Fd::new(s));
+    }
     if layers.domain && !layers.decide {
         s = Box::new(Domain::new(s));
     }
@@ -408,5 +428,7 @@ pub fn default_solver(cancel: &crate::cancel::CancelToken) -> ModelReuse<Box<dyn
 
 #[cfg(test)]
 mod decide_tests;
+#[cfg(test)]
+mod fd_tests;
 #[cfg(test)]
 mod summary_tests;
