@@ -1,6 +1,8 @@
 //! The CPL compiler: the paper's listings, incremental recompilation, `load`, `--set`, and a
 //! message and span for every unsupported form and compile error.
 
+mod common;
+
 use seecer::cancel::CancelToken;
 use seecer::compile::{Compiler, FileSet, Options, Output, Severity};
 use seecer::engine::{self, Verdict};
@@ -330,21 +332,7 @@ fn errors_have_messages_and_spans() {
         ("(an action (pose (when ?x (k ?x))))", "`when` in a designator is not in the verifiable subset yet", 1, 18),
         ("(an action (pose `(1 ,x)))", "this designator property value is not in the verifiable subset yet", 1, 18),
     ];
-    let mut failures = Vec::new();
-    for (src, msg, line, col) in cases {
-        let out = compile(src);
-        let errs: Vec<_> = out.errors().collect();
-        if out.program.is_some() {
-            failures.push(format!("{src:?}: an erroneous plan must not produce a program"));
-        }
-        match errs.iter().find(|e| e.message.contains(msg)) {
-            None => failures.push(format!("{src:?}: no error saying {msg:?}: {errs:?}")),
-            Some(e) if (e.line, e.col) != (*line, *col) => {
-                failures.push(format!("{src:?}: at {}:{}, not {line}:{col}: {e}", e.line, e.col))
-            }
-            Some(e) => assert!(e.span().end <= src.len(), "{src:?}: {e} at {:?}", e.range),
-        }
-    }
+    let failures = common::plan::error_table(cases);
     assert!(failures.is_empty(), "{}", failures.join("\n"));
 }
 

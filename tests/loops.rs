@@ -6,7 +6,6 @@
 
 mod common;
 
-use seecer::compile::{Compiler, FileSet, Options};
 use seecer::engine::Verdict;
 use std::process::Command;
 
@@ -285,22 +284,6 @@ fn loop_clause_errors_have_messages_and_spans() {
         ("(loop repeat)", "expected a count", 1, 7),
         ("(loop while)", "expected a condition", 1, 7),
     ];
-    let mut failures = Vec::new();
-    for (src, msg, line, col) in cases {
-        let mut fs = FileSet::new();
-        fs.insert("plan.lisp", src);
-        let out = Compiler::new().compile(&fs, "plan.lisp", &Options::default());
-        let errs: Vec<_> = out.errors().collect();
-        if out.program.is_some() {
-            failures.push(format!("{src:?}: an erroneous plan must not produce a program"));
-        }
-        match errs.iter().find(|e| e.message.contains(msg)) {
-            None => failures.push(format!("{src:?}: no error saying {msg:?}: {errs:?}")),
-            Some(e) if (e.line, e.col) != (*line, *col) => {
-                failures.push(format!("{src:?}: at {}:{}, not {line}:{col}: {e}", e.line, e.col))
-            }
-            Some(_) => {}
-        }
-    }
+    let failures = common::plan::error_table(cases);
     assert!(failures.is_empty(), "{}", failures.join("\n"));
 }

@@ -37,3 +37,28 @@ pub fn sets_of(text: &str) -> Vec<String> {
 pub fn skips_merge_always(text: &str) -> bool {
     text.lines().take_while(|l| l.starts_with(';')).any(|l| l.starts_with(";; merge-always: skip"))
 }
+
+/// Checks a table of erroneous plans `(text, part of the message, line, column)`: each must
+/// give no program and an error with that message at that position, inside the text. Returns
+/// the failures.
+pub fn error_table(cases: &[(&str, &str, u32, u32)]) -> Vec<String> {
+    let mut failures = Vec::new();
+    for (src, msg, line, col) in cases {
+        let mut fs = seecer::compile::FileSet::new();
+        fs.insert("plan.lisp", src);
+        let out = Compiler::new().compile(&fs, "plan.lisp", &Options::default());
+        let errs: Vec<_> = out.errors().collect();
+        if out.program.is_some() {
+            failures.push(format!("{src:?}: an erroneous plan must not produce a program"));
+        }
+        match errs.iter().find(|e| e.message.contains(msg)) {
+            None => failures.push(format!("{src:?}: no error saying {msg:?}: {errs:?}")),
+            Some(e) if (e.line, e.col) != (*line, *col) => {
+                failures.push(format!("{src:?}: at {}:{}, not {line}:{col}: {e}", e.line, e.col))
+            }
+            Some(e) if e.span().end > src.len() => failures.push(format!("{src:?}: {e} at {:?}", e.range)),
+            Some(_) => {}
+        }
+    }
+    failures
+}
