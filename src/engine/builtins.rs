@@ -466,7 +466,10 @@ impl Executor<'_> {
                     // SBCL's `format-error`; the message is the SBCL prelude's too.
                     // A condition's message (`fail "…"`, `error "…"`): Lisp formats it only when
                     // the condition is printed, so the error waits for that (`format.rs`).
-                    Err(FormatError::Error(_)) if name == "format_later" => Value::Symbol(Arc::from(BAD_FORMAT)),
+                    Err(FormatError::Error(_) | FormatError::Type(_)) if name == "format_later" => {
+                        Value::Symbol(Arc::from(BAD_FORMAT))
+                    }
+                    Err(FormatError::Type(m)) => return self.fail(st, ViolationKind::TypeError, m),
                     Err(FormatError::Error(_)) => {
                         return self.fail(st, ViolationKind::Error, format!("format error in control string: {f}"))
                     }
@@ -713,6 +716,6 @@ pub fn format_string(f: &str, args: &[Value]) -> String {
             (_, Some(false)) => fallback("SBCL's pretty printer breaks a list printed past column 80"),
             _ => fallback("it depends on symbolic values"),
         },
-        Err(FormatError::Unsupported(w)) | Err(FormatError::Error(w)) => fallback(&w),
+        Err(FormatError::Unsupported(w) | FormatError::Error(w) | FormatError::Type(w)) => fallback(&w),
     }
 }

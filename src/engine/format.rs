@@ -25,6 +25,8 @@ pub enum FormatError {
     Unsupported(String),
     /// Lisp signals an error (too few arguments, a malformed control string).
     Error(String),
+    /// Lisp signals a `type-error` (`~{` of something that is not a list).
+    Type(String),
 }
 
 type Res<T> = Result<T, FormatError>;
@@ -501,7 +503,17 @@ impl Formatter {
                     let v = args.next("~c")?;
                     match v.scalar().and_then(|t| t.as_const()) {
                         Some(Const::Str(s)) if s.chars().count() == 1 => self.emit(Term::string(s)),
-                        _ => return unsupported(format!("`~c` of a {}", v.type_name())),
+                        // A symbolic string may be one character (seecer's characters are
+                        // one-character strings); anything else is SBCL's `format-error`.
+                        None if matches!(v.scalar().map(|t| t.sort()), Some(Sort::Str)) => {
+                            return unsupported("`~c` of a symbolic string")
+                        }
+                        _ => {
+                            return Err(FormatError::Error(format!(
+                                "format: `~c` needs a character, got {}",
+                                v.type_name()
+                            )))
+                        }
                     }
                 }
                 Dir::Plural { back, ies } => {
@@ -548,7 +560,7 @@ impl Formatter {
                             Value::Scalar(t) => match t.as_const() {
                                 Some(crate::term::Const::Str(c)) => c.clone(),
                                 Some(_) => {
-                                    return Err(FormatError::Error(format!(
+                                    return Err(FormatError::Type(format!(
                                         "format: `~{{~}}` needs a control string, got {}",
                                         v.type_name()
                                     )))
@@ -556,7 +568,7 @@ impl Formatter {
                                 None => return unsupported("a `~{~}` whose control string is symbolic"),
                             },
                             _ => {
-                                return Err(FormatError::Error(format!(
+                                return Err(FormatError::Type(format!(
                                     "format: `~{{~}}` needs a control string, got {}",
                                     v.type_name()
                                 )))
@@ -576,7 +588,7 @@ impl Formatter {
                         match v.list_items() {
                             Some(items) => items,
                             None => {
-                                return Err(FormatError::Error(format!(
+                                return Err(FormatError::Type(format!(
                                     "format: `~{{` needs a list, got {}",
                                     v.type_name()
                                 )))
@@ -601,8 +613,8 @@ impl Formatter {
             if sub {
                 let v = it.next("~:{")?;
                 let Some(inner) = v.list_items() else {
-                    return Err(FormatError::Error(format!(
-                        "format: `~:{{` needs a list of lists, got a {}",
+                    return Err(FormatError::Type(format!(
+                        "format: `~:{{` needs a list of lists, got {}",
                         v.type_name()
                     )));
                 };

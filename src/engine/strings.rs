@@ -51,7 +51,7 @@ impl Executor<'_> {
                 };
                 match convert_case(&s, case) {
                     Ok(t) => Value::Scalar(t),
-                    Err(FormatError::Unsupported(m) | FormatError::Error(m)) => {
+                    Err(FormatError::Unsupported(m) | FormatError::Error(m) | FormatError::Type(m)) => {
                         return self.fail(st, ViolationKind::Unsupported, format!("`{}`: {m}", name.replace('_', "-")))
                     }
                 }
