@@ -175,7 +175,16 @@ fn random_loop(r: &mut Rng) -> String {
         body.push(c);
     }
     if anon.is_none() && r.chance(25) {
-        body.push(format!("{} {}", r.pick(&["always", "never", "thereis"]), test_form(r, &vars)));
+        let agg = format!("{} {}", r.pick(&["always", "never", "thereis"]), test_form(r, &vars));
+        // `always`/`never`/`thereis` are body clauses wherever they are written: before a
+        // trailing `repeat` (allowed after body code), that `repeat` still tests first.
+        match parts.last() {
+            Some(p) if p.starts_with("repeat") && r.chance(50) => {
+                let at = parts.len() - 1;
+                parts.insert(at, agg)
+            }
+            _ => body.push(agg),
+        }
     }
     let fin = if !intos.is_empty() && r.chance(70) {
         format!(" finally (return (list {}))", intos.join(" "))
@@ -249,6 +258,7 @@ fn random_loops_agree_with_sbcl() {
 #[test]
 fn loop_clause_errors_have_messages_and_spans() {
     let cases: &[(&str, &str, u32, u32)] = &[
+        ("(loop always t for x in l)", "iteration in `loop` follows body code", 1, 16),
         ("(loop for x across v do (f x))", "`for … across` is not in the verifiable subset yet", 1, 13),
         (
             "(loop for i from 1 to 3 nconc i)",

@@ -27,4 +27,7 @@
   (assert (equal (loop named outer for i below 5 do (when (= i k) (return-from outer (* i 2)))) (if (< k 5) (* 2 k) nil)))
   (assert (equal (loop for i below 5 when (and (oddp i) (* i i)) collect it) '(1 9)))
   (assert (equal (loop for i below 4 when (oddp i) collect i and sum i into s end finally (return s)) 4) () "finally return s")
+  ;; `always`/`thereis` are body clauses: the `repeat` written after them tests first
+  (assert (eq (loop for i from 0 always (< i (+ k 3)) repeat 3) t))
+  (assert (null (loop for i from 1 thereis (> i (+ k 2)) repeat 2)))
   (assert (< (loop for i below k sum i) 3) () "sum below 3"))

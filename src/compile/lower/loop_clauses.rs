@@ -1,8 +1,8 @@
 //! The extended `loop`'s clauses, read into a [`LoopSpec`] before any code is made. The
 //! structure is SBCL's (MIT `loop`): variable clauses (`with`, `for`/`as`, `repeat`) make
 //! bindings in the order written; each iteration runs the *stage* — every `for` clause's
-//! step and end test, `repeat`, and the `while`/`until`/`always`/`never`/`thereis` written
-//! before any body clause — in the order written, then the *body* (main clauses). SBCL calls a
+//! step and end test, `repeat`, and the `while`/`until` written before any body clause — in
+//! the order written, then the *body* (main clauses, `always`/`never`/`thereis` among them). SBCL calls a
 //! `for` clause after a body clause an error ("iteration in LOOP follows body code"), and so
 //! does this reader. Only the reading is here; `loops.rs` lowers the spec.
 
@@ -24,7 +24,7 @@ pub(super) enum Item {
     Repeat(Form),
     Initially(Vec<Form>),
     Finally(Vec<Form>),
-    /// A `while`, `until`, `always`, `never` or `thereis` written before any body clause.
+    /// A `while` or `until` written before any body clause.
     Stage(Main),
     Main(Main),
 }
@@ -230,15 +230,20 @@ impl<'a> Reader<'a> {
                 "REPEAT" => items.push(Item::Repeat(self.next_form(&key, "a count")?)),
                 "INITIALLY" => items.push(Item::Initially(self.progn(&key)?)),
                 "FINALLY" => items.push(Item::Finally(self.progn(&key)?)),
-                "WHILE" | "UNTIL" | "ALWAYS" | "NEVER" | "THEREIS" => {
+                "WHILE" | "UNTIL" => {
                     let test = self.next_form(&key, "a condition")?;
-                    let m = match k.as_str() {
-                        "WHILE" | "UNTIL" => Main::While { test, negate: k == "UNTIL" },
-                        "THEREIS" => Main::Thereis(test),
-                        _ => Main::Always { test, negate: k == "NEVER" },
-                    };
+                    let m = Main::While { test, negate: k == "UNTIL" };
                     // SBCL's "pseudo body": a stage item until a body clause was written.
                     items.push(if self.body_seen { Item::Main(m) } else { Item::Stage(m) });
+                }
+                "ALWAYS" | "NEVER" | "THEREIS" => {
+                    // Body clauses in SBCL (`loop-emit-body`), wherever they are written: a
+                    // later `repeat` or `for` test still runs before them each iteration.
+                    let test = self.next_form(&key, "a condition")?;
+                    let m =
+                        if k == "THEREIS" { Main::Thereis(test) } else { Main::Always { test, negate: k == "NEVER" } };
+                    self.body_seen = true;
+                    items.push(Item::Main(m));
                 }
                 "AND" | "ELSE" | "END" => {
                     return Err((key, format!("`{}` is misplaced at the top level of `loop`", k.to_lowercase())))
