@@ -135,22 +135,7 @@ impl<S: Solver> Decide<S> {
     fn decide(&mut self, pc: &PathCond, q: &Term, hint: &Model) -> Option<SatResult> {
         let s = pc.summary();
         let ds = self.disjuncts(q);
-        if ds.len() > 1 {
-            let mut all_unsat = true;
-            for d in ds.iter() {
-                match self.decide_one(&s, d, hint) {
-                    Some(SatResult::Unsat) => {}
-                    Some(sat @ SatResult::Sat(_)) => return Some(sat),
-                    _ => all_unsat = false,
-                }
-            }
-            if !all_unsat {
-                return None;
-            }
-            self.unsat += 1;
-            return Some(SatResult::Unsat);
-        }
-        let r = self.decide_one(&s, q, hint);
+        let r = super::domain::by_disjuncts(q, &ds[..], |d| self.decide_one(&s, d, hint));
         if matches!(r, Some(SatResult::Unsat)) {
             self.unsat += 1;
         }

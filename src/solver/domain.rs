@@ -40,27 +40,12 @@ impl<S: Solver> Domain<S> {
         Domain { inner, vars: VarCache::default(), own_answer: false, unsat: 0, sat: 0 }
     }
 
-    /// `Some(answer)` when the domains decide the query. A disjunction is unsatisfiable when
-    /// each of its disjuncts is, and each disjunct usually has fewer variables.
+    /// `Some(answer)` when the domains decide the query (by its disjuncts, which usually have
+    /// fewer variables each).
     fn decide(&mut self, pc: &PathCond, q: &Term, hint: &Model) -> Option<SatResult> {
         let s = pc.summary();
         let ds = split(q, Op::Or);
-        if ds.len() > 1 {
-            let mut all_unsat = true;
-            for d in &ds {
-                match self.decide_one(&s, d, hint) {
-                    Some(SatResult::Unsat) => {}
-                    Some(sat @ SatResult::Sat(_)) => return Some(sat),
-                    _ => all_unsat = false,
-                }
-            }
-            if !all_unsat {
-                return None;
-            }
-            self.unsat += 1;
-            return Some(SatResult::Unsat);
-        }
-        let r = self.decide_one(&s, q, hint);
+        let r = by_disjuncts(q, &ds, |d| self.decide_one(&s, d, hint));
         if matches!(r, Some(SatResult::Unsat)) {
             self.unsat += 1;
         }
@@ -243,6 +228,28 @@ fn all3(vals: impl Iterator<Item = Option<bool>>) -> Option<bool> {
         }
     }
     all.then_some(true)
+}
+
+/// A query's answer from its disjuncts `ds` (when there are several) or from itself, each
+/// answered by `one`: a disjunction is unsatisfiable when each disjunct is, satisfiable when
+/// one is. Shared by [`Domain`] and `Decide`, which must answer alike.
+pub(super) fn by_disjuncts(
+    q: &Term,
+    ds: &[Term],
+    mut one: impl FnMut(&Term) -> Option<SatResult>,
+) -> Option<SatResult> {
+    if ds.len() <= 1 {
+        return one(q);
+    }
+    let mut all_unsat = true;
+    for d in ds {
+        match one(d) {
+            Some(SatResult::Unsat) => {}
+            Some(sat @ SatResult::Sat(_)) => return Some(sat),
+            _ => all_unsat = false,
+        }
+    }
+    all_unsat.then_some(SatResult::Unsat)
 }
 
 impl<S: Solver> Solver for Domain<S> {
