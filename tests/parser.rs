@@ -73,6 +73,54 @@ fn float_literals_keep_their_format_and_round_trip() {
     assert!(parse("t.ipvl", "x := 1.5f;\n").is_err());
 }
 
+proptest! {
+    /// Every literal the compiler can emit (a denominator 2^a·5^b, here up to 2^200·5^200) prints
+    /// as text that reads back as the same value: `1d-45` and `2d-45` once printed alike (40
+    /// places), so `--emit-ipvl` did not read back and the server's fingerprint of two such
+    /// programs was equal.
+    #[test]
+    fn real_and_float_literals_print_exactly(n in -10_000_000i64..10_000_000, a in 0u32..200, b in 0u32..200,
+                                             kind in 0u8..3) {
+        let d = num::pow(num::BigInt::from(2), a as usize) * num::pow(num::BigInt::from(5), b as usize);
+        let r = num::BigRational::new(n.into(), d);
+        let lit = match kind {
+            0 => Operand::Real(r.clone()),
+            1 => Operand::Float(r.clone(), ipvl::FloatFormat::Single),
+            _ => Operand::Float(r.clone(), ipvl::FloatFormat::Double),
+        };
+        let p = parse("t.ipvl", "x := 0.5;\n").unwrap();
+        let mut p = p;
+        match &mut p.top[0].kind {
+            InstrKind::Assign { expr: ipvl::Expr::Operand(o), .. } => *o = lit.clone(),
+            k => panic!("{k:?}"),
+        }
+        let printed = ipvl::print(&p, false);
+        let q = parse("t.ipvl", &printed).unwrap_or_else(|d| panic!("{}\n{printed}", d[0]));
+        match &q.top[0].kind {
+            InstrKind::Assign { expr: ipvl::Expr::Operand(o), .. } => {
+                let same = match (o, &lit) {
+                    (Operand::Real(x), Operand::Real(y)) => x == y,
+                    (Operand::Float(x, f), Operand::Float(y, g)) => x == y && f == g,
+                    (Operand::Int(x), Operand::Real(y)) => y.is_integer() && &num::BigRational::from_integer(x.clone()) == y,
+                    _ => false,
+                };
+                prop_assert!(same, "{printed} read back as {o:?}, not {lit:?}");
+            }
+            k => panic!("{k:?}"),
+        }
+    }
+}
+
+#[test]
+fn tiny_literals_that_differ_print_differently() {
+    let a = parse("a.ipvl", "x := 1d-45;\ny := 1.0e-60;\n").unwrap();
+    let b = parse("b.ipvl", "x := 2d-45;\ny := 1.1e-60;\n").unwrap();
+    let (pa, pb) = (ipvl::print(&a, false), ipvl::print(&b, false));
+    for (la, lb) in pa.lines().zip(pb.lines()) {
+        assert_ne!(la, lb);
+    }
+}
+
 #[test]
 fn printer_round_trips_every_example() {
     for n in 3..=7 {

@@ -1,7 +1,7 @@
 //! [`Program`] → IPVL text that [`super::parse`] reads back to the same program.
 
 use super::*;
-use num::{BigInt, Integer, Signed, ToPrimitive, Zero};
+use num::{BigInt, Integer, One, Signed, ToPrimitive, Zero};
 use std::fmt::Write;
 
 /// Prints `prog` as IPVL. With `locs`, every instruction gets a `# file:line:col` comment
@@ -126,8 +126,11 @@ fn string(s: &str) -> String {
     out
 }
 
-/// Exact decimal text of a rational whose denominator has only the factors 2 and 5; other
-/// rationals are printed to 40 places (the compiler never emits them as literals).
+/// Exact decimal text of a rational whose denominator has only the factors 2 and 5 (every
+/// literal the compiler emits: `real_operand` divides the others out), so that printed IPVL
+/// reads back as the same program and two programs that differ only in a literal never print
+/// (or fingerprint) alike. A denominator 2^a·5^b needs max(a, b) places. Any other rational
+/// would need infinitely many; it is printed to 40 places (never emitted as a literal).
 fn decimal(r: &num::BigRational) -> String {
     let neg = r.is_negative();
     let r = r.abs();
@@ -137,8 +140,9 @@ fn decimal(r: &num::BigRational) -> String {
         s.push('0');
         return s;
     }
+    let places = decimal_places(r.denom()).unwrap_or(40);
     let ten = BigInt::from(10);
-    for _ in 0..40 {
+    for _ in 0..places {
         if rem.is_zero() {
             break;
         }
@@ -148,4 +152,21 @@ fn decimal(r: &num::BigRational) -> String {
         rem = r2;
     }
     s
+}
+
+/// max(a, b) for a denominator 2^a·5^b, or `None` when it has another prime factor. The loops
+/// are bounded by the denominator's bit length.
+fn decimal_places(d: &BigInt) -> Option<usize> {
+    let (two, five) = (BigInt::from(2), BigInt::from(5));
+    let mut d = d.clone();
+    let (mut a, mut b) = (0usize, 0usize);
+    while !d.is_zero() && (&d % &two).is_zero() {
+        d /= &two;
+        a += 1;
+    }
+    while !d.is_zero() && (&d % &five).is_zero() {
+        d /= &five;
+        b += 1;
+    }
+    d.is_one().then_some(a.max(b))
 }
