@@ -30,7 +30,8 @@ impl Resolved {
                     Operand::Int(i) => Term::int(i.clone()),
                     Operand::Var(_) | Operand::Bool(_) => return,
                 };
-                constants.insert(o as *const Operand as usize, t);
+                // Pinned: every worker clones these at every execution (`term/handle.rs`).
+                constants.insert(o as *const Operand as usize, t.pin());
             };
             match &i.kind {
                 InstrKind::Assign { expr, .. } => match expr {

@@ -45,7 +45,7 @@ pub(super) fn mk(sort: Sort, kind: Kind) -> Term {
     let node = match shard.buckets.get_mut(&hash) {
         Some(Bucket::One(w)) => {
             if let Some(n) = find(w, sort, &kind) {
-                return Term(n);
+                return Term::from_arc(n);
             }
             let node = new_node(sort, kind);
             if w.strong_count() == 0 {
@@ -58,7 +58,7 @@ pub(super) fn mk(sort: Sort, kind: Kind) -> Term {
         }
         Some(Bucket::Many(v)) => {
             if let Some(n) = v.iter().find_map(|w| find(w, sort, &kind)) {
-                return Term(n);
+                return Term::from_arc(n);
             }
             let node = new_node(sort, kind);
             v.retain(|w| w.strong_count() > 0);
@@ -81,11 +81,11 @@ pub(super) fn mk(sort: Sort, kind: Kind) -> Term {
         });
         shard.sweep_at = (shard.buckets.len() * 2).max(1024);
     }
-    Term(node)
+    Term::from_arc(node)
 }
 
 fn new_node(sort: Sort, kind: Kind) -> Arc<Node> {
-    Arc::new(Node { id: NEXT_ID.fetch_add(1, Ordering::Relaxed), sort, kind })
+    Arc::new(Node { id: NEXT_ID.fetch_add(1, Ordering::Relaxed), sort, kind, pinned: Default::default() })
 }
 
 #[cfg(test)]

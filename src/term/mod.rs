@@ -8,6 +8,7 @@
 
 mod eval;
 mod fast_eval;
+mod handle;
 mod intern;
 pub mod print;
 mod small;
@@ -15,6 +16,7 @@ mod strings;
 
 pub use eval::{eval, eval_bool, Model};
 pub use fast_eval::Compiled;
+pub use handle::{Term, MAX_PINNED};
 pub use small::{enabled as concrete_fast_path, set_enabled as set_concrete_fast_path};
 
 use num::{BigInt, BigRational, Integer, One, Signed, ToPrimitive, Zero};
@@ -164,21 +166,19 @@ pub struct Node {
     id: u64,
     sort: Sort,
     kind: Kind,
+    /// Set once, when the node is pinned (`handle.rs`): kept for good, handles uncounted.
+    pinned: std::sync::atomic::AtomicBool,
 }
-
-/// A hash-consed, immutable term. Cloning is a reference-count increment.
-#[derive(Clone)]
-pub struct Term(Arc<Node>);
 
 impl PartialEq for Term {
     fn eq(&self, other: &Self) -> bool {
-        self.0.id == other.0.id
+        self.node().id == other.node().id
     }
 }
 impl Eq for Term {}
 impl Hash for Term {
     fn hash<H: Hasher>(&self, state: &mut H) {
-        self.0.id.hash(state)
+        self.node().id.hash(state)
     }
 }
 impl fmt::Debug for Term {
@@ -222,16 +222,16 @@ impl Term {
 
     /// Unique id of this term; never reused within a process.
     pub fn id(&self) -> u64 {
-        self.0.id
+        self.node().id
     }
     pub fn sort(&self) -> Sort {
-        self.0.sort
+        self.node().sort
     }
     pub fn kind(&self) -> &Kind {
-        &self.0.kind
+        &self.node().kind
     }
     pub fn as_const(&self) -> Option<&Const> {
-        match &self.0.kind {
+        match &self.node().kind {
             Kind::Const(c) => Some(c),
             _ => None,
         }
@@ -255,10 +255,10 @@ impl Term {
         }
     }
     pub fn is_const(&self) -> bool {
-        matches!(self.0.kind, Kind::Const(_))
+        matches!(self.node().kind, Kind::Const(_))
     }
     fn args(&self) -> &[Term] {
-        match &self.0.kind {
+        match &self.node().kind {
             Kind::App(_, a) => a,
             _ => &[],
         }
@@ -661,8 +661,8 @@ impl Drop for Node {
         let mut todo: Vec<Term> = std::mem::take(args).into_vec();
         while let Some(t) = todo.pop() {
             // `into_inner` succeeds only for the last strong reference (weak interner
-            // entries do not count), so shared subterms are left alone.
-            if let Some(mut n) = Arc::into_inner(t.0) {
+            // entries do not count), so shared and pinned subterms are left alone.
+            if let Some(mut n) = t.into_arc().and_then(Arc::into_inner) {
                 if let Kind::App(_, a) = &mut n.kind {
                     todo.extend(std::mem::take(a).into_vec());
                 }

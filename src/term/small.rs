@@ -5,8 +5,9 @@
 //! such operation used to build its result through [`super::intern::mk`]: a `BigInt`
 //! allocation, a hash of it, a shard lock and a lookup — only to find the constant that was
 //! there already. Here the constants `false`, `true` and the integers [`LO`]`..=`[`HI`] are
-//! interned once, up front, and kept alive by a table; a constant in that range is an index
-//! into it (one reference-count increment). The table's terms are the interner's own nodes, so
+//! interned once, up front, and pinned (`handle.rs`); a constant in that range is an index
+//! into the table (a copy of a pointer, no reference count: two workers used to fight over
+//! these counts' cache lines). The table's terms are the interner's own nodes, so
 //! hash-consing still holds (a term built either way is the same node, with the same id).
 //!
 //! The path can be switched off per thread ([`set_enabled`], `--concrete-fast-path off`),
@@ -29,10 +30,10 @@ struct Table {
 
 static TABLE: LazyLock<Table> = LazyLock::new(|| Table {
     bools: [
-        intern::mk(Sort::Bool, Kind::Const(Const::Bool(false))),
-        intern::mk(Sort::Bool, Kind::Const(Const::Bool(true))),
+        intern::mk(Sort::Bool, Kind::Const(Const::Bool(false))).pin(),
+        intern::mk(Sort::Bool, Kind::Const(Const::Bool(true))).pin(),
     ],
-    ints: (LO..=HI).map(|i| intern::mk(Sort::Int, Kind::Const(Const::Int(i.into())))).collect(),
+    ints: (LO..=HI).map(|i| intern::mk(Sort::Int, Kind::Const(Const::Int(i.into()))).pin()).collect(),
 });
 
 thread_local! {

@@ -53,3 +53,58 @@ fn terms_are_send_and_sync() {
     fn check<T: Send + Sync>() {}
     check::<Term>();
 }
+
+/// A pinned handle is the same term as its ordinary handles (ids, equality, hash), the node
+/// outlives every ordinary handle, the interner hands out pinned handles for it afterwards, and
+/// a deep term over pinned leaves drops without touching them.
+#[test]
+fn pinned_handles_are_the_same_terms_and_outlive_their_counts() {
+    let x = Term::var("pin-test-x", Sort::Int);
+    let big = Term::add(&x, &Term::int(1_000_000_007i64));
+    let id = big.id();
+    let p = big.pin();
+    assert!(p.is_pinned_handle() && !big.is_pinned_handle());
+    assert_eq!(p, big);
+    assert_eq!(p.pin(), p);
+    drop(big);
+    drop(x);
+    let again = Term::add(&Term::var("pin-test-x", Sort::Int), &Term::int(1_000_000_007i64));
+    assert_eq!(again.id(), id, "the pinned node stays interned");
+    assert!(again.is_pinned_handle(), "the interner returns the pinned handle");
+    let q = p.clone();
+    drop(p);
+    assert_eq!(q.to_string(), again.to_string());
+    let mut chain = q.clone();
+    for k in 0..100_000 {
+        chain = Term::add(&Term::mul(&chain, &Term::var("pin-test-y", Sort::Int)), &Term::int(k));
+    }
+    drop(chain);
+    assert_eq!(q.id(), id);
+    assert!(Term::bool(true).is_pinned_handle() && Term::int(7).is_pinned_handle());
+}
+
+/// Threads cloning and dropping the same pinned and unpinned terms leave them intact.
+#[test]
+fn pinned_and_counted_handles_across_threads() {
+    let shared = Term::add(&Term::var("pin-test-z", Sort::Int), &Term::int(99_999));
+    let pinned = Term::mul(&Term::var("pin-test-z", Sort::Int), &Term::int(77_777)).pin();
+    let threads: Vec<_> = (0..4)
+        .map(|_| {
+            let (s, p) = (shared.clone(), pinned.clone());
+            std::thread::spawn(move || {
+                let mut keep = Vec::new();
+                for k in 0..20_000 {
+                    keep.push((s.clone(), p.clone()));
+                    if k % 3 == 0 {
+                        keep.clear();
+                    }
+                }
+                (s.id(), p.id())
+            })
+        })
+        .collect();
+    for t in threads {
+        assert_eq!(t.join().ok(), Some((shared.id(), pinned.id())));
+    }
+    assert_eq!(shared.to_string(), "(+ pin-test-z 99999)");
+}
