@@ -193,6 +193,7 @@ pub fn to_json_with(prog: &Program, r: &RunResult, p: &dyn Presenter) -> Value {
             "forks": r.stats.forks,
             "merges": r.stats.merges,
             "merges_declined": r.stats.merges_declined,
+            "merges_skipped": r.stats.merges_skipped,
             "states": r.paths - r.stats.merges,
             "queries": r.stats.solver.queries,
             "model_hits": r.stats.solver.model_hits,

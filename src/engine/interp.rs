@@ -91,6 +91,8 @@ pub struct Executor<'a> {
     /// State merging: the mode, and the program's joins and value flow (none when off).
     merge: super::merge::MergeMode,
     merge_plan: Option<Arc<super::merge::MergePlan>>,
+    /// Pairs of states already found unmergeable (`merge/group.rs`).
+    declines: super::merge::Declines,
     /// Each function's frame slots (`env.rs`), by function index.
     layouts: Vec<Arc<super::env::Layout>>,
     /// The argument vector `call` fills, kept empty between calls (its capacity is reused).
@@ -143,6 +145,7 @@ impl<'a> Executor<'a> {
             merge: opts.merge,
             merge_plan: (opts.merge != super::merge::MergeMode::Off)
                 .then(|| Arc::new(super::merge::MergePlan::new(prog))),
+            declines: Default::default(),
             perform_fn: prog.functions.iter().position(|f| prog.name(f.name) == "perform"),
             throw_names: {
                 let find = |s: &str| prog.names.iter().position(|n| &**n == s).map(|i| crate::ipvl::Name(i as u32));
@@ -246,27 +249,19 @@ impl<'a> Executor<'a> {
         exit
     }
 
-    /// Merges what it can of a group of states that met at a join (`merge`): each state is
-    /// merged into the first earlier result that accepts it. Returns the states that go on.
+    /// Merges what it can of a group of states that met at a join (`merge::merge_group`).
     pub fn merge_group(&mut self, group: Vec<State>) -> Vec<State> {
         let Some(plan) = self.merge_plan.clone() else { return group };
-        let mut out: Vec<State> = Vec::with_capacity(group.len());
-        'next: for s in group {
-            for o in out.iter_mut() {
-                match super::merge::states::merge(o, &s, self.merge, &plan) {
-                    Ok(m) => {
-                        *o = m;
-                        self.stats.merges += 1;
-                        if let Some(obs) = self.observer.as_deref_mut() {
-                            obs.on_path_end(s.id, PathEnd::Merged);
-                        }
-                        continue 'next;
-                    }
-                    Err(_) => self.stats.merges_declined += 1,
-                }
+        let mut gs = super::merge::group::GroupStats::default();
+        let obs = &mut self.observer;
+        let out = super::merge::merge_group(group, self.merge, &plan, &mut self.declines, &mut gs, |id| {
+            if let Some(o) = obs.as_deref_mut() {
+                o.on_path_end(id, PathEnd::Merged);
             }
-            out.push(s);
-        }
+        });
+        self.stats.merges += gs.merges;
+        self.stats.merges_declined += gs.declined;
+        self.stats.merges_skipped += gs.quick;
         out
     }
 

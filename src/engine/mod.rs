@@ -227,6 +227,9 @@ pub struct Stats {
     pub merges: u64,
     /// Pairs of states at a join that were not merged (see `merge::states::Declined`).
     pub merges_declined: u64,
+    /// Of `merges_declined`, the pairs declined by the variable that stopped them at an
+    /// earlier join alone, without comparing the whole states again (`merge/group.rs`).
+    pub merges_skipped: u64,
     pub solver: SolverStats,
 }
 

@@ -261,6 +261,7 @@ fn merge(results: Vec<Finished>) -> Finished {
         acc.stats.interleavings_pruned += f.stats.interleavings_pruned;
         acc.stats.merges += f.stats.merges;
         acc.stats.merges_declined += f.stats.merges_declined;
+        acc.stats.merges_skipped += f.stats.merges_skipped;
         acc.stats.solver.add(&f.stats.solver);
     }
     // Discovery order depends on scheduling; source order does not.

@@ -12,6 +12,7 @@
 //!   a join knows how many live states carry it and which have arrived. When every live state
 //!   of a join has arrived (the others ended), the arrived ones are merged and go on.
 
+pub mod group;
 pub mod plan;
 pub mod states;
 
@@ -20,6 +21,7 @@ use crate::ipvl::FuncId;
 use rustc_hash::FxHashMap;
 use std::sync::Arc;
 
+pub use group::{merge_group, Declines};
 pub use plan::MergePlan;
 
 /// `--merge`: when states that forked are merged where they meet again.

@@ -29,9 +29,25 @@ pub enum Declined {
     Feeds,
 }
 
+/// The variable a merge was declined for: its name and whether it is a binding of the frame
+/// (the function's, or at top level the globals) or of the other map. A pair declined for a
+/// variable is declined again while that variable still stops it ([`declined_for`]).
+pub type Witness = (Name, bool);
+
 /// `a` and `b` as one state, or why not. `a`'s identity, model and step count (the larger
 /// of both) are kept.
 pub fn merge(a: &State, b: &State, mode: MergeMode, plan: &MergePlan) -> Result<State, Declined> {
+    merge_why(a, b, mode, plan).map_err(|(d, _)| d)
+}
+
+/// [`merge`], also naming the variable that stopped it (for a decline of `Shape`, `Value` or
+/// `Feeds`).
+pub fn merge_why(
+    a: &State,
+    b: &State,
+    mode: MergeMode,
+    plan: &MergePlan,
+) -> Result<State, (Declined, Option<Witness>)> {
     if mode == MergeMode::Off
         || a.func != b.func
         || a.ip != b.ip
@@ -40,14 +56,11 @@ pub fn merge(a: &State, b: &State, mode: MergeMode, plan: &MergePlan) -> Result<
         || b.sched.is_some()
         || !a.frames.same(&b.frames)
     {
-        return Err(Declined::Position);
+        return Err((Declined::Position, None));
     }
     if a.sym_counts != b.sym_counts {
-        return Err(Declined::Syms);
+        return Err((Declined::Syms, None));
     }
-    let (prefix, ra, rb) = split(&a.pc, &b.pc);
-    let ca = conj(&ra);
-    let cb = conj(&rb);
     let (func, ip) = (a.func, a.ip);
     // `frame`: a binding of the function's frame (at top level, `globals` is the frame).
     let allow = |n: Name, frame: bool| -> Result<(), Declined> {
@@ -62,8 +75,16 @@ pub fn merge(a: &State, b: &State, mode: MergeMode, plan: &MergePlan) -> Result<
     let in_frame = func.is_some();
     let frame_live = |n: Name| plan.live(func, ip, n, in_frame);
     let top_live = |n: Name| plan.live(func, ip, n, !in_frame);
-    let env = merge_env(&a.env, &b.env, &ca, &|n| allow(n, in_frame), &frame_live)?;
-    let globals = merge_env(&a.globals, &b.globals, &ca, &|n| allow(n, !in_frame), &top_live)?;
+    // Both maps are checked before anything is built: a decline costs no `ite`.
+    let no = |(d, n): (Declined, Name), frame| (d, Some((n, frame)));
+    check_env(&a.env, &b.env, &|n| allow(n, in_frame), &frame_live).map_err(|e| no(e, true))?;
+    check_env(&a.globals, &b.globals, &|n| allow(n, !in_frame), &top_live).map_err(|e| no(e, false))?;
+    let (prefix, ra, rb) = split(&a.pc, &b.pc);
+    let ca = conj(&ra);
+    let cb = conj(&rb);
+    let env = merge_env(&a.env, &b.env, &ca, &|n| allow(n, in_frame), &frame_live).map_err(|e| no(e, true))?;
+    let globals =
+        merge_env(&a.globals, &b.globals, &ca, &|n| allow(n, !in_frame), &top_live).map_err(|e| no(e, false))?;
     let mut m = a.clone();
     m.env = env;
     m.globals = globals;
@@ -139,7 +160,7 @@ fn merge_env(
     c: &Term,
     allow: &dyn Fn(Name) -> Result<(), Declined>,
     live: &dyn Fn(Name) -> bool,
-) -> Result<Env, Declined> {
+) -> Result<Env, (Declined, Name)> {
     if a.same(b) {
         return Ok(a.clone());
     }
@@ -147,7 +168,7 @@ fn merge_env(
     for n in b.names() {
         if !a.has(n) {
             if live(n) {
-                return Err(Declined::Shape);
+                return Err((Declined::Shape, n));
             }
             let levels = b.levels(n).unwrap_or_default().into_iter().cloned().collect();
             out.set_levels(n, levels);
@@ -156,7 +177,7 @@ fn merge_env(
     for n in a.names() {
         let (Some(la), Some(lb)) = (a.levels(n), b.levels(n)) else {
             if live(n) {
-                return Err(Declined::Shape);
+                return Err((Declined::Shape, n));
             }
             continue;
         };
@@ -164,17 +185,100 @@ fn merge_env(
             continue;
         }
         if la.len() != lb.len() {
-            return Err(Declined::Shape);
+            return Err((Declined::Shape, n));
         }
         if la.iter().zip(&lb).all(|(x, y)| same(x, y)) {
             continue;
         }
-        allow(n)?;
+        allow(n).map_err(|d| (d, n))?;
         let mut levels = Vec::with_capacity(la.len());
         for (x, y) in la.iter().zip(&lb) {
-            levels.push(if same(x, y) { (*x).clone() } else { ite(c, x, y).ok_or(Declined::Value)? });
+            levels.push(if same(x, y) { (*x).clone() } else { ite(c, x, y).ok_or((Declined::Value, n))? });
         }
         out.set_levels(n, levels);
     }
     Ok(out)
+}
+
+/// The checks of [`merge_env`] without building anything: `Err` exactly when it would decline
+/// (it visits the same variables, with the same tests, and stops at the first failure).
+fn check_env(
+    a: &Env,
+    b: &Env,
+    allow: &dyn Fn(Name) -> Result<(), Declined>,
+    live: &dyn Fn(Name) -> bool,
+) -> Result<(), (Declined, Name)> {
+    if a.same(b) {
+        return Ok(());
+    }
+    for n in b.names() {
+        if !a.has(n) && live(n) {
+            return Err((Declined::Shape, n));
+        }
+    }
+    for n in a.names() {
+        check_var(a, b, n, allow, live)?;
+    }
+    Ok(())
+}
+
+/// Whether variable `n` alone stops the merge of `a`'s and `b`'s maps (`n` bound in `a`).
+fn check_var(
+    a: &Env,
+    b: &Env,
+    n: Name,
+    allow: &dyn Fn(Name) -> Result<(), Declined>,
+    live: &dyn Fn(Name) -> bool,
+) -> Result<(), (Declined, Name)> {
+    let (Some(la), Some(lb)) = (a.levels(n), b.levels(n)) else {
+        return if live(n) { Err((Declined::Shape, n)) } else { Ok(()) };
+    };
+    if !live(n) || la.len() == lb.len() && la.iter().zip(&lb).all(|(x, y)| same(x, y)) {
+        return Ok(());
+    }
+    if la.len() != lb.len() {
+        return Err((Declined::Shape, n));
+    }
+    allow(n).map_err(|d| (d, n))?;
+    if la.iter().zip(&lb).any(|(x, y)| !same(x, y) && !has_ite(x, y)) {
+        return Err((Declined::Value, n));
+    }
+    Ok(())
+}
+
+fn has_ite(a: &Value, b: &Value) -> bool {
+    match (a, b) {
+        (Value::Scalar(x), Value::Scalar(y)) => x.sort() == y.sort(),
+        (Value::Float(_, f), Value::Float(_, g)) => f == g,
+        _ => false,
+    }
+}
+
+/// Whether the variable `w` that stopped an earlier merge of `a` and `b` still stops it, at
+/// their current position: then [`merge`] would decline too (it declines when any one live
+/// variable does), so the whole comparison can be skipped. `false` says nothing.
+pub fn declined_for(a: &State, b: &State, mode: MergeMode, plan: &MergePlan, w: Witness) -> bool {
+    if mode == MergeMode::Off || a.func != b.func || a.ip != b.ip || a.depth != b.depth {
+        return false;
+    }
+    let (n, env_map) = w;
+    let (func, ip) = (a.func, a.ip);
+    let in_frame = func.is_some();
+    // As in `merge_why`: `env` is checked with the frame flag `in_frame`, `globals` with
+    // `!in_frame` (at top level the globals are the frame).
+    let (ea, eb, flag) = if env_map { (&a.env, &b.env, in_frame) } else { (&a.globals, &b.globals, !in_frame) };
+    let allow = |m: Name| -> Result<(), Declined> {
+        if plan.needs_concrete(func, m, flag) {
+            Err(Declined::Value)
+        } else if mode == MergeMode::Auto && plan.feeds_branch(func, m, flag) {
+            Err(Declined::Feeds)
+        } else {
+            Ok(())
+        }
+    };
+    let live = |m: Name| plan.live(func, ip, m, flag);
+    if !ea.has(n) {
+        return eb.has(n) && live(n);
+    }
+    check_var(ea, eb, n, &allow, &live).is_err()
 }

@@ -150,3 +150,98 @@ fn joins_release_when_every_live_state_arrived_or_ended() {
     assert!(g.iter().all(|s| s.joins.top().is_none()));
     assert_eq!(joins.held(), 0);
 }
+
+/// The quick decline of `merge/group.rs` is exact: over random pairs of states (values of
+/// every kind in `y` (feeds a branch), `z` (a built-in's argument), `w` (free) and an unknown
+/// name, bound or not, at either of two positions), whenever `declined_for` says a remembered
+/// variable still stops the merge, `merge` declines; and the variable `merge_why` names is one
+/// `declined_for` confirms at once.
+#[test]
+fn quick_declines_agree_with_the_full_merge() {
+    let src = "sym x int;\nc := y < 3;\nif c goto l;\nl:\nq := list(z);\nw := 1;\n";
+    let prog = crate::ipvl::parse("t.ipvl", src).unwrap();
+    let p = MergePlan::new(&prog);
+    let names = [name(&prog, "y"), name(&prog, "z"), name(&prog, "w"), Name(1_000)];
+    let mut rng = crate::test_rng::Rng(0x9e37_79b9_7f4a_7c15);
+    let value = |r: &mut crate::test_rng::Rng| -> Option<Value> {
+        match r.below(7) {
+            0 => None,
+            1 => Some(Value::Scalar(Term::int(r.below(3) as i64))),
+            2 => Some(Value::Scalar(Term::bool(r.below(2) == 0))),
+            3 => Some(Value::nil()),
+            4 => Some(Value::list(vec![Value::nil()])),
+            5 => Some(Value::Scalar(Term::var("x", Sort::Int))),
+            _ => Some(Value::Float(
+                Term::real(num::BigRational::from_integer(1.into())),
+                crate::ipvl::FloatFormat::Single,
+            )),
+        }
+    };
+    let (mut quick, mut declined) = (0, 0);
+    for _ in 0..4_000 {
+        let (mut a, mut b, _) = halves();
+        for n in names {
+            for s in [&mut a, &mut b] {
+                if let Some(v) = value(&mut rng) {
+                    s.globals.set(n, v);
+                }
+            }
+        }
+        if rng.below(2) == 0 {
+            a.ip = rng.below(6) as usize;
+            b.ip = a.ip;
+        }
+        for mode in [MergeMode::Always, MergeMode::Auto] {
+            let full = super::states::merge_why(&a, &b, mode, &p);
+            if let Err((_, Some(w))) = &full {
+                declined += 1;
+                assert!(super::states::declined_for(&a, &b, mode, &p, *w), "{w:?}");
+            }
+            for n in names {
+                for env_map in [true, false] {
+                    if super::states::declined_for(&a, &b, mode, &p, (n, env_map)) {
+                        quick += 1;
+                        assert!(full.is_err(), "{n:?} {env_map}: quick decline of a pair that merges");
+                    }
+                }
+            }
+        }
+    }
+    assert!(quick > 1_000 && declined > 1_000, "{quick} {declined}");
+}
+
+/// `merge_group` with the remembered declines merges exactly what it merges without them, on
+/// groups that meet at a join again and again (the K-clause `case`).
+#[test]
+fn remembered_declines_change_no_merge() {
+    let src = "sym x int;\nc := y < 3;\nif c goto l;\nl:\nq := list(z);\nw := 1;\n";
+    let prog = crate::ipvl::parse("t.ipvl", src).unwrap();
+    let p = MergePlan::new(&prog);
+    let names = [name(&prog, "y"), name(&prog, "z"), name(&prog, "w")];
+    let mut rng = crate::test_rng::Rng(0x2545_f491_4f6c_dd1d);
+    let mut quick = 0;
+    for mode in [MergeMode::Always, MergeMode::Auto] {
+        let mut memo = super::Declines::default();
+        let mut group: Vec<State> = Vec::new();
+        for round in 0..40u64 {
+            let (mut a, _, _) = halves();
+            a.id = 100 + round;
+            for n in names {
+                a.globals.set(n, Value::Scalar(Term::int(rng.below(4) as i64)));
+            }
+            group.push(a);
+            let mut fresh = super::Declines::default();
+            let (mut s1, mut s2) = (super::group::GroupStats::default(), super::group::GroupStats::default());
+            let plain = super::merge_group(group.clone(), mode, &p, &mut fresh, &mut s1, |_| {});
+            let with = super::merge_group(group.clone(), mode, &p, &mut memo, &mut s2, |_| {});
+            let ids = |v: &[State]| v.iter().map(|s| s.id).collect::<Vec<_>>();
+            assert_eq!(ids(&plain), ids(&with));
+            assert_eq!((s1.merges, s1.declined), (s2.merges, s2.declined));
+            let vals = |s: &State| names.map(|n| format!("{:?}", s.globals.get(n)));
+            assert!(plain.iter().zip(&with).all(|(x, y)| vals(x) == vals(y)));
+            quick += s2.quick;
+            group = with;
+        }
+    }
+    assert!(quick > 100, "{quick}");
+}
