@@ -107,11 +107,44 @@ impl Lower<'_> {
     /// `(the type form)` checks its value as SBCL does at its default safety (a `type-error`
     /// when the value is not of the type): ignoring it would verify plans that crash. Of a
     /// `(values t1 …)` type the primary value is checked against `t1`.
+    /// `(the ty form)` of a form whose values are all known: each value checked against its
+    /// type in `(values t1 t2 …)` (a missing value is NIL, as SBCL sees it), or the primary one
+    /// against a plain type.
+    pub(super) fn the_values(&mut self, vals: Vec<Val>, ty: &Form) -> R<Vec<Val>> {
+        let Some(types) = values_types(ty) else {
+            let mut vals = vals;
+            let first = if vals.is_empty() { Val::nil() } else { vals.remove(0) };
+            let first = self.the_check(first, ty)?;
+            vals.insert(0, first);
+            return Ok(vals);
+        };
+        let mut out = Vec::with_capacity(vals.len());
+        let n = vals.len().max(types.req.len());
+        let mut vals = vals.into_iter();
+        for i in 0..n {
+            let v = vals.next();
+            let t = if i < types.req.len() {
+                types.req.get(i)
+            } else {
+                types.opt.get(i - types.req.len()).or(types.rest.as_ref())
+            };
+            match (t, v) {
+                // A missing required value is NIL; a missing optional one is not checked.
+                (Some(t), None) if i < types.req.len() => {
+                    self.the_check(Val::nil(), t)?;
+                }
+                (Some(t), Some(v)) => out.push(self.the_check(v, t)?),
+                (_, v) => out.extend(v),
+            }
+        }
+        Ok(out)
+    }
+
     pub(super) fn the_check(&mut self, v: Val, ty: &Form) -> R<Val> {
-        let spec = if head_name(ty).as_deref() == Some("VALUES") {
-            match ty.items().get(1) {
-                Some(t) if !t.as_symbol().is_some_and(|s| s.name.starts_with('&')) => t.clone(),
-                _ => return Ok(v),
+        let spec = if let Some(vt) = values_types(ty) {
+            match vt.req.first().or(vt.opt.first()).or(vt.rest.as_ref()) {
+                Some(t) => t.clone(),
+                None => return Ok(v),
             }
         } else {
             ty.clone()
@@ -148,4 +181,44 @@ impl Lower<'_> {
             Ok(())
         })
     }
+}
+
+/// A `(values …)` type: the types of the required values, of the `&optional` ones and of the
+/// `&rest` (SBCL checks each value that has a type; a missing required value is NIL, a missing
+/// optional one is not checked). After another lambda-list keyword nothing is checked.
+pub(crate) struct ValuesType {
+    pub req: Vec<Form>,
+    pub opt: Vec<Form>,
+    pub rest: Option<Form>,
+}
+
+impl ValuesType {
+    /// How many values have a type of their own (the required and optional ones).
+    pub fn positional(&self) -> usize {
+        self.req.len() + self.opt.len()
+    }
+}
+
+/// The parts of a `(values …)` type, or `None` for a type that is not one.
+pub(crate) fn values_types(ty: &Form) -> Option<ValuesType> {
+    if head_name(ty).as_deref() != Some("VALUES") {
+        return None;
+    }
+    let mut out = ValuesType { req: Vec::new(), opt: Vec::new(), rest: None };
+    let mut mode = 0; // 0 required, 1 optional, 2 rest, 3 unchecked
+    for t in ty.items().iter().skip(1) {
+        let name = t.as_symbol().map(|s| s.name.clone());
+        match name.as_deref() {
+            Some("&OPTIONAL") => mode = 1,
+            Some("&REST") => mode = 2,
+            Some(k) if k.starts_with('&') => mode = 3,
+            _ => match mode {
+                0 => out.req.push(t.clone()),
+                1 => out.opt.push(t.clone()),
+                2 if out.rest.is_none() => out.rest = Some(t.clone()),
+                _ => {}
+            },
+        }
+    }
+    Some(out)
 }

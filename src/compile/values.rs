@@ -79,7 +79,7 @@ impl Lower<'_> {
     }
 
     /// Every value of `f`, or an error if they are not known at compile time.
-    fn all_values(&mut self, who: &str, f: &Form) -> R<Vec<Val>> {
+    pub(super) fn all_values(&mut self, who: &str, f: &Form) -> R<Vec<Val>> {
         let head = if f.is_list() { head_name(f) } else { None };
         let items = f.items();
         let args = if items.is_empty() { &[][..] } else { &items[1..] };
@@ -89,7 +89,10 @@ impl Lower<'_> {
                 let vals = self.args(args)?;
                 Ok(vals.into_iter().map(|v| self.spill_var(v)).collect())
             }
-            Some("THE") if args.len() == 2 => self.all_values(who, &args[1]),
+            Some("THE") if args.len() == 2 => {
+                let vals = self.all_values(who, &args[1])?;
+                self.the_values(vals, &args[0])
+            }
             Some("PROGN") if !args.is_empty() => {
                 self.each(&args[..args.len() - 1], false)?;
                 self.all_values(who, &args[args.len() - 1])

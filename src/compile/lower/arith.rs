@@ -98,8 +98,10 @@ impl Lower<'_> {
                     _ => BinOp::Ge,
                 };
                 if vals.len() == 1 {
-                    // (< x) is true for any number; keep the number check.
-                    let t = self.binop(BinOp::Eq, vals[0].op.clone(), vals[0].op.clone());
+                    // (< x) is true for any number and a type-error for anything else (hunt6
+                    // 011b: IPVL's `=` is structural, so `x = x` did not check).
+                    let checked = self.numbers(name, vals);
+                    let t = self.binop(BinOp::Eq, checked[0].op.clone(), checked[0].op.clone());
                     return Ok(Val::bool(t));
                 }
                 let pairs: Vec<(usize, usize)> = if op == BinOp::Ne {

@@ -298,6 +298,8 @@ impl Lower<'_> {
         self.if_goto(nn, fine);
         self.call_builtin("unsupported", vec![Operand::Str(Arc::from("`nthcdr` of a negative index"))]);
         self.place_label(fine);
+        // The list is checked even for index 0, as SBCL does (hunt6 011).
+        let l = self.call_builtin("check_list", vec![l, Operand::Str(Arc::from("nthcdr"))]);
         let rest = self.tmp();
         self.assign(rest, Expr::Operand(l));
         let i = self.tmp();

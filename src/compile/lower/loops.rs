@@ -12,6 +12,8 @@ impl Lower<'_> {
         };
         let var = self.binding_variable(var)?;
         let n = self.expr(count)?;
+        // The count must be an integer (SBCL: a type-error for `5/2` or `2.5`, hunt6 010).
+        let n = Val::of(self.call_builtin("check_integer", vec![n.op, Operand::Str(Arc::from("dotimes"))]));
         let n = self.spill(n);
         self.block("NIL", body, |me| {
             me.scoped(|me| {
@@ -318,7 +320,9 @@ impl Lower<'_> {
             }
             ForKind::On { list, cdrs } => {
                 let l = self.expr(list)?;
-                self.bind(var, l.op);
+                // SBCL declares the variable a list: a non-list start is a type-error (hunt6 011).
+                let l = self.call_builtin("check_list", vec![l.op, Operand::Str(Arc::from("loop for … on"))]);
+                self.bind(var, l);
                 Stage::On { var: var.to_string(), cdrs: *cdrs }
             }
             ForKind::Equals { init, then } => {

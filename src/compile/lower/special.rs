@@ -94,6 +94,12 @@ const SPECIAL_FORMS: &[(&str, Handler)] = &[
     }),
     ("THE", |me, f, _, a| {
         let [ty, x] = me.n_args::<2>(f, a)?;
+        if super::types::values_types(&ty).is_some_and(|t| t.positional() > 1 || t.rest.is_some()) {
+            // SBCL checks every value that has a type (hunt6 005), so all of them are needed.
+            let vals = me.all_values("the", &x)?;
+            let vals = me.the_values(vals, &ty)?;
+            return Ok(vals.into_iter().next().unwrap_or_else(Val::nil));
+        }
         let v = me.expr(&x)?;
         me.the_check(v, &ty)
     }),
