@@ -12,6 +12,7 @@ mod bindings;
 mod calls;
 mod captures;
 mod cells;
+mod chars;
 mod control;
 mod definitions;
 mod failures;
@@ -567,7 +568,7 @@ impl<'g> Lower<'g> {
             FormKind::Atom(Atom::Ratio(r)) => Ok(Val::of(self.real_operand(&r))),
             FormKind::Atom(Atom::Float(r)) => Ok(Val::of(Operand::Float(r, float_format(&f.text().to_string())))),
             FormKind::Str(s) => Ok(Val::of(Operand::Str(Arc::from(s.as_str())))),
-            FormKind::Char(c) => Ok(Val::of(Operand::Str(Arc::from(c.to_string().as_str())))),
+            FormKind::Char(c) => Ok(self.char_literal(c)),
             FormKind::Atom(Atom::Symbol(s)) => {
                 if s.keyword {
                     return Ok(Val::of(self.symbol_value(&format!(":{}", s.name))));

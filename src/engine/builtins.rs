@@ -276,7 +276,7 @@ impl Executor<'_> {
                 let object = |v: &Value| match v {
                     Value::List(_) | Value::Desig(_) => true,
                     Value::Scalar(t) => t.sort() == Sort::Str,
-                    Value::Symbol(_) | Value::Float(..) => false,
+                    Value::Symbol(_) | Value::Float(..) | Value::Char(_) => false,
                 };
                 let (same, known) = match (a, b) {
                     (Value::List(x), Value::List(y)) => {

@@ -6,7 +6,7 @@
 //! symbolic real, `~x` of a symbolic integer, a directive outside the subset below — is
 //! [`FormatError::Unsupported`].
 //!
-//! Directives: `~a ~s ~d ~b ~o ~x ~c ~p ~% ~& ~~ ~*`, `~` + newline, case conversion
+//! Directives: `~a ~s ~d ~b ~o ~x ~c ~:c ~@c ~p ~% ~& ~~ ~*`, `~` + newline, case conversion
 //! `~( … ~)` (all four variants), iteration `~{ … ~}` / `~@{ … ~}` / `~:{ … ~}` with `~^`.
 //! No prefix parameters (`~5d`) and no modifiers other than those named.
 //!
@@ -14,6 +14,7 @@
 //! ratios as `1/2`); the lower-case `Display` of `Value` stays the one used in seecer's own
 //! messages.
 
+use super::chars::{print_char, CharStyle};
 use super::value::{equal, Value};
 use crate::term::{Const, Kind, Op, Sort, Term};
 use num::{BigInt, BigRational, One};
@@ -77,6 +78,13 @@ pub fn print(v: &Value, escape: bool, base: u32) -> Res<Term> {
                 ))
             }
         },
+        Value::Char(t) => {
+            let style = if escape { CharStyle::Prin1 } else { CharStyle::Princ };
+            match print_char(t, style) {
+                Some(text) => text,
+                None => return unsupported(format!("printing the character {v} (SBCL prints it by its Unicode name)")),
+            }
+        }
         Value::Symbol(name) => Term::string(&print_symbol(name, escape)),
         // SBCL's pretty printer (on by default) abbreviates `(quote x)` and `(function f)`.
         Value::List(items) if items.len() == 2 && reader_macro(&items[0]).is_some() => {
@@ -262,7 +270,8 @@ enum Dir {
         escape: bool,
         base: u32,
     },
-    Char,
+    /// `~c`, `~:c`, `~@c`.
+    Char(CharStyle),
     /// `~p`: `back` reuses the previous argument, `ies` prints y/ies.
     Plural {
         back: bool,
@@ -338,6 +347,9 @@ fn parse_seq(cs: &[char], pos: &mut usize, depth: usize) -> Res<(Vec<Dir>, Optio
         }
         let plain = !colon && !at;
         let dir = match d.to_ascii_lowercase() {
+            // `~:c` names a non-graphic character, `~@c` prints it as `prin1` does.
+            'c' if colon && !at => Dir::Char(CharStyle::Name),
+            'c' if at && !colon => Dir::Char(CharStyle::Prin1),
             'a' | 's' | 'd' | 'b' | 'o' | 'x' | 'c' | '%' | '&' | '~' | '*' | '^' if !plain => {
                 return unsupported(format!("the format directive `{directive}`"))
             }
@@ -347,7 +359,7 @@ fn parse_seq(cs: &[char], pos: &mut usize, depth: usize) -> Res<(Vec<Dir>, Optio
             'b' => Dir::Print { escape: false, base: 2 },
             'o' => Dir::Print { escape: false, base: 8 },
             'x' => Dir::Print { escape: false, base: 16 },
-            'c' => Dir::Char,
+            'c' => Dir::Char(CharStyle::Princ),
             'p' => Dir::Plural { back: colon, ies: at },
             '%' => Dir::Text("\n".into()),
             '&' => Dir::FreshLine,
@@ -499,15 +511,14 @@ impl Formatter {
                     }
                     self.emit(t);
                 }
-                Dir::Char => {
+                Dir::Char(style) => {
                     let v = args.next("~c")?;
-                    match v.scalar().and_then(|t| t.as_const()) {
-                        Some(Const::Str(s)) if s.chars().count() == 1 => self.emit(Term::string(s)),
-                        // A symbolic string may be one character (seecer's characters are
-                        // one-character strings); anything else is SBCL's `format-error`.
-                        None if matches!(v.scalar().map(|t| t.sort()), Some(Sort::Str)) => {
-                            return unsupported("`~c` of a symbolic string")
-                        }
+                    match v {
+                        Value::Char(t) => match print_char(t, *style) {
+                            Some(text) => self.emit(text),
+                            None => return unsupported(format!("`~c` of the character {v}")),
+                        },
+                        // Anything else is SBCL's `format-error`.
                         _ => {
                             return Err(FormatError::Error(format!(
                                 "format: `~c` needs a character, got {}",

@@ -635,6 +635,10 @@ pub fn concretize(v: &Value, m: &Model) -> Value {
             Some(c) => Value::Float(Term::constant(c), *f),
             None => v.clone(),
         },
+        Value::Char(t) => match crate::term::eval(t, m) {
+            Some(c) => Value::Char(Term::constant(c)),
+            None => v.clone(),
+        },
         Value::Symbol(_) => v.clone(),
         Value::List(l) => Value::List(l.with_items(l.iter().map(|x| concretize(x, m)).collect())),
         Value::Desig(d) => Value::Desig(Arc::new(super::value::Designator {

@@ -6,6 +6,7 @@
 //! does no I/O (progress goes to a callback).
 
 mod builtins;
+mod chars;
 pub mod cells;
 mod diagnostic;
 pub mod env;

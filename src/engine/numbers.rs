@@ -75,9 +75,8 @@ impl Executor<'_> {
     /// atomic types of `compile::types`. Types are concrete, so the answer is a constant except
     /// where it depends on a symbolic Boolean (nil is a list, t is not), integer (ranges) or
     /// rational (whether its value is integral: an integer or a ratio). Whether a number is a
-    /// float is part of its value, so the number types are exact; `string` of a one-character
-    /// (or symbolic) string, which may be a character (seecer represents characters as
-    /// strings), is `unsupported`.
+    /// float is part of its value, so the number types are exact; so are `string` and the
+    /// character types (`chars.rs`).
     pub(super) fn typep(&mut self, st: &State, args: &[Value]) -> Option<Term> {
         let (x, ty) = match args {
             [x, ty] | [x, ty, _, _] => (x, ty),
@@ -91,14 +90,6 @@ impl Executor<'_> {
             return None;
         };
         let yes = |b: bool| Some(Term::bool(b));
-        let unsupported = |me: &mut Self, what: &str| {
-            me.fail(
-                st,
-                ViolationKind::Unsupported,
-                format!("`typep` of {what}: seecer's exact reals and strings do not model this type"),
-            );
-            None
-        };
         let range = |x: &Term, lo: &Value, hi: &Value| {
             let mut c = Term::bool(true);
             if let Some(l) = lo.scalar().filter(|_| lo.sort() == Some(Sort::Int)) {
@@ -135,11 +126,9 @@ impl Executor<'_> {
             ("SINGLE-FLOAT" | "SHORT-FLOAT", _) => yes(x.float_format() == Some(FloatFormat::Single)),
             ("DOUBLE-FLOAT" | "LONG-FLOAT", _) => yes(x.float_format() == Some(FloatFormat::Double)),
             ("RATIO", _) => yes(false),
-            ("STRING", _) => match (x.sort(), x.scalar().and_then(|t| t.as_const())) {
-                (Some(Sort::Str), Some(Const::Str(s))) if s.chars().count() != 1 => yes(true),
-                (Some(Sort::Str), _) => unsupported(self, "a one-character or symbolic string"),
-                _ => yes(false),
-            },
+            // A character is never a string (`Value::Char`).
+            ("STRING", _) => yes(x.sort() == Some(Sort::Str)),
+            ("CHARACTER" | "BASE-CHAR" | "STANDARD-CHAR", _) => Self::char_typep(ty, x),
             ("SYMBOL", _) => yes(matches!(x, Value::Symbol(_)) || x.is_bool()),
             ("KEYWORD", Value::Symbol(s)) => yes(s.starts_with(':')),
             ("LIST", Value::Scalar(t)) if x.is_bool() => Some(Term::not(t)),

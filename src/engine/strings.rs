@@ -1,7 +1,7 @@
 //! The string built-ins behind `string=`, `string<`, `string-upcase`, `concatenate 'string`
-//! and friends. They accept Lisp's string designators (strings, symbols, `nil`/`t`) and work
-//! on symbolic strings through the string terms; the one thing without an exact term — the
-//! mismatch index of two symbolic strings — is `unsupported`.
+//! and friends. They accept Lisp's string designators (strings, symbols, `nil`/`t`,
+//! characters) and work on symbolic strings through the string terms; the one thing without
+//! an exact term — the mismatch index of two symbolic strings — is `unsupported`.
 
 use super::builtins::R;
 use super::format::{convert_case, print, Case, FormatError};
@@ -63,6 +63,12 @@ impl Executor<'_> {
                         Value::Scalar(t) if t.sort() == Sort::Str => parts.push(t.clone()),
                         // nil is the empty sequence.
                         Value::Scalar(t) if t.as_bool() == Some(false) => {}
+                        // A list of characters is a sequence of them.
+                        Value::List(l) if l.iter().all(|x| matches!(x, Value::Char(_))) => {
+                            for x in l.iter() {
+                                parts.push(self.char_text_arg(st, "concatenate", x)?);
+                            }
+                        }
                         _ => {
                             return self.fail(
                                 st,
@@ -74,15 +80,32 @@ impl Executor<'_> {
                 }
                 Value::Scalar(Term::str_concat(&parts))
             }
-            _ => return self.fail(st, ViolationKind::UnknownFunction, format!("call of unknown function `{name}`")),
+            _ => return self.char_builtin(st, name, args),
         };
         Some(v)
     }
 
-    /// A string designator (string, symbol, `nil`, `t`) as a string term.
+    /// A character's one-character string; `unsupported` where it has no exact text (a
+    /// symbolic code that is no `ite` of constants, a surrogate code).
+    fn char_text_arg(&mut self, st: &State, name: &str, v: &Value) -> Option<Term> {
+        match super::chars::char_string(v) {
+            Some(t) => Some(t),
+            None => {
+                self.error(
+                    st,
+                    ViolationKind::Unsupported,
+                    format!("`{}` of the character {v}: its text depends on a symbolic code", name.replace('_', "-")),
+                );
+                None
+            }
+        }
+    }
+
+    /// A string designator (string, symbol, `nil`, `t`, character) as a string term.
     fn designator_arg(&mut self, st: &State, name: &str, v: &Value) -> Option<Term> {
         match v {
             Value::Scalar(t) if t.sort() == Sort::Str => Some(t.clone()),
+            Value::Char(_) => self.char_text_arg(st, name, v),
             Value::Symbol(_) => print(v, false, 10).ok(),
             Value::Scalar(t) if t.sort() == Sort::Bool => print(v, false, 10).ok(),
             _ => {

@@ -23,6 +23,10 @@ pub enum Value {
     /// float is concrete, a property of the value (never of a term): it comes from float
     /// literals, `float`, and contagion (an operation with a float operand gives a float).
     Float(Term, FloatFormat),
+    /// A Lisp character, by its code point (an `Int` term, symbolic where the character is:
+    /// `(code-char n)`, `(char s i)` at a symbolic index). Never a string: `stringp`, `eql`,
+    /// `equal` and `case` tell `#\a` from `"a"`, as Lisp does (`engine/chars.rs`).
+    Char(Term),
     /// A Lisp symbol, by its (upper-case) name; keywords keep their colon (`:TYPE`).
     Symbol(Arc<str>),
     /// A non-empty proper list.
@@ -104,6 +108,7 @@ impl Value {
                 Sort::Str => "string",
             },
             Value::Float(..) => "float",
+            Value::Char(_) => "character",
             Value::Symbol(_) => "symbol",
             Value::List(_) => "list",
             Value::Desig(_) => "designator",
@@ -222,7 +227,7 @@ impl Drop for Value {
     fn drop(&mut self) {
         // Scalars and symbols (most drops, one per overwritten variable) hold no list: only
         // their fields' drop runs.
-        if matches!(self, Value::Scalar(_) | Value::Float(..) | Value::Symbol(_)) {
+        if matches!(self, Value::Scalar(_) | Value::Float(..) | Value::Char(_) | Value::Symbol(_)) {
             return;
         }
         drop_nested(self);
@@ -308,6 +313,8 @@ fn equal_as(a: &Value, b: &Value, by_value: bool) -> Term {
                 }
             }
             (Value::Symbol(x), Value::Symbol(y)) => Term::bool(x == y),
+            // Characters are immediate: `eql`, `equal` (and `eq`) compare their codes.
+            (Value::Char(x), Value::Char(y)) => Term::eq(x, y),
             (Value::List(x), Value::List(y)) => {
                 if x.len() != y.len() {
                     return Term::bool(false);
@@ -372,6 +379,7 @@ impl fmt::Display for Value {
                     Some(text) => f.write_str(&text)?,
                     None => write!(f, "{t}")?,
                 },
+                Value::Char(t) => f.write_str(&super::chars::display(t))?,
                 Value::Symbol(s) => write!(f, "{}", s.to_lowercase())?,
                 Value::List(l) => {
                     f.write_str("(")?;
@@ -421,6 +429,10 @@ pub fn hash_value(v: &Value, h: &mut impl std::hash::Hasher, names: &mut super::
             Value::Float(t, fmt) => match t.as_const() {
                 Some(c) => (5u8, fmt, c).hash(h),
                 None => (6u8, fmt, t.structural_hash(&mut memo)).hash(h),
+            },
+            Value::Char(t) => match t.as_const() {
+                Some(c) => (7u8, c).hash(h),
+                None => (8u8, t.structural_hash(&mut memo)).hash(h),
             },
             Value::Symbol(s) => (1u8, &**s).hash(h),
             Value::List(xs) => {

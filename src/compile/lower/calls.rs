@@ -103,6 +103,9 @@ impl Lower<'_> {
         if let Some(v) = self.string_builtin(f, name, args) {
             return v;
         }
+        if let Some(v) = self.char_builtin(f, name, args) {
+            return v;
+        }
         match self.g.functions.get(name).cloned() {
             Some(sig) => {
                 let ops = match self.call_args(f, &sig, args)? {

@@ -14,9 +14,6 @@ impl Lower<'_> {
             "LENGTH" => ("length", Some(1), false),
             "APPEND" => ("append", None, false),
             "REVERSE" => ("reverse", Some(1), false),
-            // Characters are compiled as one-character strings but are immediate objects in
-            // Lisp: `eql` to a character literal compares by value.
-            "EQ" | "EQL" if args.iter().any(|a| matches!(a.kind(), FormKind::Char(_))) => ("equal", Some(2), true),
             // One variable read twice is one object, whatever its value (a string, a bignum):
             // nothing runs between the two reads.
             "EQ" | "EQL" if matches!(args, [a, b] if same_variable(a, b)) => {
