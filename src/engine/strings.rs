@@ -85,11 +85,29 @@ impl Executor<'_> {
         Some(v)
     }
 
-    /// A character's one-character string; `unsupported` where it has no exact text (a
-    /// symbolic code that is no `ite` of constants, a surrogate code).
-    fn char_text_arg(&mut self, st: &State, name: &str, v: &Value) -> Option<Term> {
+    /// A character's one-character string. A symbolic code that is no `ite` of constants
+    /// gives an `ite` over the 128 ASCII codes, where it is one of them (else `unsupported`);
+    /// a surrogate code is `unsupported` too.
+    fn char_text_arg(&mut self, st: &mut State, name: &str, v: &Value) -> Option<Term> {
         match super::chars::char_string(v) {
             Some(t) => Some(t),
+            None if matches!(v, Value::Char(c) if !c.is_const()) => {
+                let Value::Char(c) = v else { return None };
+                let ascii = Term::lt(c, &Term::int(128));
+                let msg = format!(
+                    "`{}` of a symbolic character that may be outside ASCII",
+                    name.replace('_', "-")
+                );
+                if !self.require(st, ascii, ViolationKind::Unsupported, &msg) {
+                    return None;
+                }
+                let mut t = Term::string("\u{7f}");
+                for code in (0u8..127).rev() {
+                    let text = char::from(code).to_string();
+                    t = Term::ite(&Term::eq(c, &Term::int(code)), &Term::string(&text), &t);
+                }
+                Some(t)
+            }
             None => {
                 self.error(
                     st,
@@ -102,7 +120,7 @@ impl Executor<'_> {
     }
 
     /// A string designator (string, symbol, `nil`, `t`, character) as a string term.
-    fn designator_arg(&mut self, st: &State, name: &str, v: &Value) -> Option<Term> {
+    fn designator_arg(&mut self, st: &mut State, name: &str, v: &Value) -> Option<Term> {
         match v {
             Value::Scalar(t) if t.sort() == Sort::Str => Some(t.clone()),
             Value::Char(_) => self.char_text_arg(st, name, v),
