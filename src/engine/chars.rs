@@ -169,11 +169,8 @@ fn digit(c: &Term, radix: u32) -> (Term, Term) {
         let up = in_range(c, 65, 65 + radix - 11);
         let low = in_range(c, 97, 97 + radix - 11);
         has = Term::or(&has, &Term::or(&up, &low));
-        weight = Term::ite(
-            &dec,
-            &weight,
-            &Term::ite(&up, &Term::sub(c, &Term::int(55)), &Term::sub(c, &Term::int(87))),
-        );
+        weight =
+            Term::ite(&dec, &weight, &Term::ite(&up, &Term::sub(c, &Term::int(55)), &Term::sub(c, &Term::int(87))));
     }
     (weight, has)
 }
@@ -270,7 +267,11 @@ impl Executor<'_> {
                     (_, None) => match class(&which, &c) {
                         Some(t) => Value::Scalar(t),
                         None => {
-                            return self.fail(st, ViolationKind::UnknownFunction, format!("unknown character test `{which}`"))
+                            return self.fail(
+                                st,
+                                ViolationKind::UnknownFunction,
+                                format!("unknown character test `{which}`"),
+                            )
                         }
                     },
                 }
@@ -349,7 +350,11 @@ impl Executor<'_> {
             }
         };
         let Some(idx) = i.scalar().filter(|_| i.sort() == Some(crate::term::Sort::Int)).cloned() else {
-            return self.fail(st, ViolationKind::TypeError, format!("`{which}` needs an integer index, got {}", i.type_name()));
+            return self.fail(
+                st,
+                ViolationKind::TypeError,
+                format!("`{which}` needs an integer index, got {}", i.type_name()),
+            );
         };
         let codes: Vec<u32> = text.chars().map(u32::from).collect();
         if codes.len() > MAX_LEAVES && !idx.is_const() {

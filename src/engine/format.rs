@@ -82,7 +82,11 @@ pub fn print(v: &Value, escape: bool, base: u32) -> Res<Term> {
             let style = if escape { CharStyle::Prin1 } else { CharStyle::Princ };
             match print_char(t, style) {
                 Some(text) => text,
-                None => return unsupported(format!("printing the character {v} (SBCL prints it by its Unicode name)")),
+                None => {
+                    return unsupported(format!(
+                        "printing the character {v} (its code is symbolic, or SBCL prints it by its Unicode name)"
+                    ))
+                }
             }
         }
         Value::Symbol(name) => Term::string(&print_symbol(name, escape)),

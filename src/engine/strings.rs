@@ -94,10 +94,7 @@ impl Executor<'_> {
             None if matches!(v, Value::Char(c) if !c.is_const()) => {
                 let Value::Char(c) = v else { return None };
                 let ascii = Term::lt(c, &Term::int(128));
-                let msg = format!(
-                    "`{}` of a symbolic character that may be outside ASCII",
-                    name.replace('_', "-")
-                );
+                let msg = format!("`{}` of a symbolic character that may be outside ASCII", name.replace('_', "-"));
                 if !self.require(st, ascii, ViolationKind::Unsupported, &msg) {
                     return None;
                 }

@@ -1,0 +1,102 @@
+//! Characters where seecer's answer is not SBCL's run (so `tests/cpl/775-…` to `778-…`, which
+//! the SBCL differential checks, cannot hold them): what is `unsupported` (SBCL's Unicode
+//! tables, symbolic strings) stays so on exactly the paths where it must, and the errors are
+//! the kinds the engine reports.
+
+use std::process::Command;
+
+/// `seecer verify --json` of `plan`: the verdict and each violation's (kind, message).
+fn verify(plan: &str) -> (String, Vec<(String, String)>) {
+    static NEXT: std::sync::atomic::AtomicUsize = std::sync::atomic::AtomicUsize::new(0);
+    let dir = std::env::temp_dir().join(format!("seecer-chars-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let path = dir.join(format!("p{}.lisp", NEXT.fetch_add(1, std::sync::atomic::Ordering::Relaxed)));
+    std::fs::write(&path, plan).unwrap();
+    let o =
+        Command::new(env!("CARGO_BIN_EXE_seecer")).args(["verify", path.to_str().unwrap(), "--json"]).output().unwrap();
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap_or_else(|e| panic!("{plan}: {e}"));
+    let kinds = v["violations"]
+        .as_array()
+        .map(|a| {
+            a.iter()
+                .map(|x| {
+                    (x["kind"].as_str().unwrap_or("").to_string(), x["message"].as_str().unwrap_or("").to_string())
+                })
+                .collect()
+        })
+        .unwrap_or_default();
+    (v["verdict"].as_str().unwrap_or("").to_string(), kinds)
+}
+
+#[test]
+fn outside_ascii_is_unsupported_only_where_it_may_be() {
+    // Codes 0 … 200: the ASCII paths are answered (the assertion fails for a non-letter), the
+    // others are `unsupported`, never a guess.
+    let (verdict, v) = verify("(let ((n (sym-int 'n 0 200))) (assert (alpha-char-p (code-char n))))");
+    assert_eq!(verdict, "violated");
+    let kinds: Vec<&str> = v.iter().map(|(k, _)| k.as_str()).collect();
+    assert_eq!(kinds.len(), 2, "{v:?}");
+    assert!(kinds.contains(&"assert") && kinds.contains(&"unsupported"), "{v:?}");
+    // Within ASCII nothing is unsupported.
+    let (verdict, v) =
+        verify("(let ((n (sym-int 'n 0 127))) (assert (eq (alpha-char-p (code-char n)) (both-case-p (code-char n)))))");
+    assert_eq!((verdict.as_str(), v.len()), ("verified", 0), "{v:?}");
+}
+
+#[test]
+fn unicode_tables_and_symbolic_strings_are_unsupported() {
+    for plan in [
+        "(char-upcase #\\é)",
+        "(upper-case-p (code-char 955))",
+        "(format nil \"~s\" #\\é)",
+        "(format nil \"~:c\" #\\λ)",
+        "(let ((n (sym-int 'n 0 9))) (char (format nil \"~a\" n) 0))",
+        "(let ((n (sym-int 'n 0 300))) (format nil \"~a\" (code-char n)))",
+    ] {
+        let (verdict, v) = verify(plan);
+        assert_eq!(verdict, "violated", "{plan}");
+        assert!(v.iter().all(|(k, _)| k == "unsupported"), "{plan}: {v:?}");
+        assert!(!v.is_empty(), "{plan}");
+    }
+}
+
+#[test]
+fn errors_are_reported_with_their_kinds() {
+    for (plan, kind, words) in [
+        ("(char \"abc\" 3)", "error", "invalid index 3"),
+        ("(let ((i (sym-int 'i 0 3))) (char \"abc\" i))", "error", "invalid index"),
+        ("(code-char 1114112)", "type-error", "code-char"),
+        ("(char-code \"a\")", "type-error", "needs a character, got string"),
+        ("(char< #\\a 1)", "type-error", "needs a character"),
+        ("(char 'abc 0)", "type-error", "needs a string"),
+        ("(format nil \"~c\" \"a\")", "error", "format error"),
+        ("(assert (stringp #\\a))", "assert", "stringp"),
+    ] {
+        let (verdict, v) = verify(plan);
+        assert_eq!(verdict, "violated", "{plan}");
+        assert_eq!(v.len(), 1, "{plan}: {v:?}");
+        assert_eq!(v[0].0, kind, "{plan}: {v:?}");
+        assert!(v[0].1.contains(words), "{plan}: {v:?}");
+    }
+}
+
+#[test]
+fn a_symbolic_ascii_character_prints_and_converts() {
+    // `string` of a character with a symbolic code: an `ite` over the ASCII codes.
+    let (verdict, v) = verify(
+        "(let* ((n (sym-int 'n 0 127)) (s (string (code-char n))))
+           (assert (= (length s) 1))
+           (assert (char= (char s 0) (code-char n))))",
+    );
+    // `char` of the symbolic string is unsupported; `length` is exact.
+    assert_eq!(verdict, "violated");
+    assert!(v.iter().all(|(k, m)| k == "unsupported" && m.contains("symbolic string")), "{v:?}");
+    let (verdict, v) = verify(
+        "(let* ((n (sym-int 'n 0 127)) (s (string (code-char n))))
+           (assert (= (length s) 1))
+           (assert (string= s (string-upcase (string-downcase s))) () \"not for letters\"))",
+    );
+    assert_eq!(verdict, "violated");
+    assert_eq!(v.len(), 1, "{v:?}");
+    assert_eq!(v[0].0, "assert", "{v:?}");
+}
