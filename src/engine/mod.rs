@@ -6,8 +6,8 @@
 //! does no I/O (progress goes to a callback).
 
 mod builtins;
-mod chars;
 pub mod cells;
+mod chars;
 mod diagnostic;
 pub mod env;
 pub mod fast;
