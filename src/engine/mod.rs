@@ -7,6 +7,7 @@
 
 mod builtins;
 pub mod cells;
+mod chars;
 mod diagnostic;
 pub mod env;
 pub mod fast;
