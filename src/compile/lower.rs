@@ -565,7 +565,13 @@ impl<'g> Lower<'g> {
         match f.kind() {
             FormKind::Atom(Atom::Int(i)) => Ok(Val::of(Operand::Int(i))),
             FormKind::Atom(Atom::Ratio(r)) => Ok(Val::of(self.real_operand(&r))),
-            FormKind::Atom(Atom::Float(r)) => Ok(Val::of(Operand::Float(r, float_format(&f.text().to_string())))),
+            FormKind::Atom(Atom::Float(r)) => {
+                let text = f.text().to_string();
+                match float_literal(&r, &text) {
+                    Ok(op) => Ok(Val::of(op)),
+                    Err(msg) => self.err(f, msg),
+                }
+            }
             FormKind::Str(s) => Ok(Val::of(Operand::Str(Arc::from(s.as_str())))),
             FormKind::Char(c) => Ok(Val::of(Operand::Str(Arc::from(c.to_string().as_str())))),
             FormKind::Atom(Atom::Symbol(s)) => {
@@ -730,6 +736,25 @@ pub fn resolve_labels(code: &mut [Instr<FormSpan>]) -> Result<(), ()> {
         }
     }
     Ok(())
+}
+
+/// The float a literal denotes: its decimal value rounded to the nearest binary value of its
+/// format, as SBCL's reader rounds it (`0.1` is 13421773/134217728). SBCL's reader signals a
+/// `reader-error` past the greatest float; below the least normal one its value is not
+/// always the nearest (it reads `1e-45` as `0.0`), and seecer has no `-0.0`: errors.
+pub(super) fn float_literal(r: &BigRational, text: &str) -> Result<Operand, String> {
+    use crate::engine::floats::{round, Rounded};
+    let f = float_format(text);
+    match round(r, f) {
+        Rounded::Overflow => Err(format!("reader-error: the float `{text}` is too large (SBCL's floating-point-overflow)")),
+        Rounded::Finite { tiny: true, .. } if !r.is_zero() => Err(format!(
+            "the float `{text}` is below the least normal float, where SBCL's reader does not give the nearest binary value: not in the verifiable subset"
+        )),
+        Rounded::Finite { value, .. } if value.is_zero() && text.trim_start().starts_with('-') => {
+            Err(format!("the float `{text}` is -0.0: seecer does not model negative zero"))
+        }
+        Rounded::Finite { value, .. } => Ok(Operand::Float(value, f)),
+    }
 }
 
 /// The format of a float literal, from its exponent marker as SBCL reads it (with

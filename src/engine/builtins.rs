@@ -87,6 +87,21 @@ impl Executor<'_> {
                 self.number_arg(st, &op, x)?;
                 x.clone()
             }
+            // Before `round` by a divisor and `expt` (the compiler's arithmetic for them
+            // would not round as SBCL does): `float_ops.rs`.
+            "float_check" => {
+                let [what, a, b] = self.arity(st, name, args)?;
+                let what = match what.scalar().and_then(|t| t.as_const()) {
+                    Some(Const::Str(s)) => s.clone(),
+                    _ => Arc::from("round"),
+                };
+                if &*what == "expt" {
+                    self.float_expt_ok(st, a, b)?;
+                } else if !self.float_division_ok(st, &what, a, b, true) {
+                    return None;
+                }
+                Value::nil()
+            }
             // A list argument of a function the compiler inlines (`endp`): its value if it is
             // a list, else a type error naming that function.
             "check_list" => {
@@ -317,7 +332,7 @@ impl Executor<'_> {
                     [x, p] => (x, Some(p)),
                     _ => return self.fail(st, ViolationKind::Arity, "`float` takes 1 or 2 arguments".into()),
                 };
-                let t = self.number_arg(st, name, x)?;
+                self.number_arg(st, name, x)?;
                 let f = match proto {
                     None => x.float_format().unwrap_or(FloatFormat::Single),
                     Some(p) => match p.float_format() {
@@ -331,7 +346,7 @@ impl Executor<'_> {
                         }
                     },
                 };
-                Value::float(&t, f)
+                self.to_float(st, x, f)?
             }
             "rational" => {
                 let [x] = self.arity(st, name, args)?;
@@ -433,6 +448,9 @@ impl Executor<'_> {
                 let b = self.number_arg(st, name, vb)?;
                 let nonzero = Term::not(&Term::eq(&b, &Term::int(0)));
                 if !self.require(st, nonzero, ViolationKind::DivisionByZero, "division by zero") {
+                    return None;
+                }
+                if !self.float_division_ok(st, name, va, vb, false) {
                     return None;
                 }
                 // truncate = floor, plus one when the quotient is negative and inexact.

@@ -69,7 +69,7 @@ pub fn print(v: &Value, escape: bool, base: u32) -> Res<Term> {
                 Sort::Str => return unsupported(format!("`~s` of the symbolic string `{t}`")),
             },
         },
-        Value::Float(t, f) => match t.as_real().and_then(|r| super::numbers::print_float(r, *f)) {
+        Value::Float(t, f) => match t.as_real().and_then(|r| super::floats::print_float(r, *f)) {
             Some(text) => Term::string(&text),
             None => {
                 return unsupported(format!(

@@ -10,6 +10,8 @@ pub mod cells;
 mod diagnostic;
 pub mod env;
 pub mod fast;
+pub mod float_ops;
+pub mod floats;
 pub mod format;
 pub use builtins::{format_string, BUILTINS};
 mod interp;

@@ -8,7 +8,6 @@ use super::state::State;
 use super::value::{FloatFormat, Value};
 use super::ViolationKind;
 use crate::term::{Const, Sort, Term};
-use num::{BigInt, BigRational};
 
 /// SBCL's (x86-64) `most-positive-fixnum` (`upper`) or `most-negative-fixnum`.
 fn fixnum_bound(upper: bool) -> Term {
@@ -152,111 +151,6 @@ impl Executor<'_> {
                 self.fail(st, ViolationKind::Unsupported, format!("`typep` of the type `{}`", ty.to_lowercase()));
                 None
             }
-        }
-    }
-}
-
-/// A float as SBCL prints it (`princ` and `prin1` alike, in any base): `1.0`, `0.5`,
-/// `-2.25`, fixed for 10^-3 ≤ |x| < 10^7, else `1.0e7`, `1.5e-4`; a double float with the
-/// marker `d` (`1.5d0`, `1.0d7`), since SBCL reads floats as single by default. SBCL prints
-/// the shortest decimal that reads back as its binary float; seecer's value is exact, so the
-/// text is SBCL's only where the value is such a decimal: at most 6 (single) or 15 (double)
-/// significant digits, which those formats tell apart, and a modest exponent. `None`
-/// otherwise (printing it is then `unsupported`).
-pub fn print_float(r: &BigRational, f: FloatFormat) -> Option<String> {
-    use num::{Signed, Zero};
-    let (max_digits, max_exp) = match f {
-        FloatFormat::Single => (6usize, 30i64),
-        FloatFormat::Double => (15, 300),
-    };
-    let marker = f.marker();
-    let double = f == FloatFormat::Double;
-    if r.is_zero() {
-        return Some(if double { "0.0d0".into() } else { "0.0".into() });
-    }
-    let neg = r.is_negative();
-    let a = r.abs();
-    // a = m / 2^i 5^j has a finite decimal expansion; scale by 10 until integral (bounded).
-    let ten = BigInt::from(10);
-    let mut scaled = a.clone();
-    let mut frac_digits = 0i64;
-    while !scaled.is_integer() {
-        if frac_digits > max_exp + 20 {
-            return None;
-        }
-        scaled *= BigRational::from_integer(ten.clone());
-        frac_digits += 1;
-    }
-    let mut digits = scaled.to_integer().to_string();
-    // Strip trailing zeros into the exponent: value = digits × 10^(-frac_digits).
-    let mut exp10 = -frac_digits;
-    while digits.len() > 1 && digits.ends_with('0') {
-        digits.pop();
-        exp10 += 1;
-    }
-    if digits.len() > max_digits {
-        return None;
-    }
-    // Scientific exponent: value = d.ddd × 10^sci.
-    let sci = exp10 + digits.len() as i64 - 1;
-    if sci.abs() > max_exp {
-        return None;
-    }
-    let sign = if neg { "-" } else { "" };
-    let body = if (-3..7).contains(&sci) {
-        let point = digits.len() as i64 + exp10; // digits before the point
-        let text = if point <= 0 {
-            format!("0.{}{}", "0".repeat((-point) as usize), digits)
-        } else if point as usize >= digits.len() {
-            format!("{}{}.0", digits, "0".repeat(point as usize - digits.len()))
-        } else {
-            let (i, d) = digits.split_at(point as usize);
-            format!("{i}.{d}")
-        };
-        if double {
-            format!("{text}d0")
-        } else {
-            text
-        }
-    } else {
-        let (first, rest) = digits.split_at(1);
-        let rest = if rest.is_empty() { "0" } else { rest };
-        format!("{first}.{rest}{}{sci}", if double { marker } else { 'e' })
-    };
-    Some(format!("{sign}{body}"))
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn floats_print_as_sbcl_prints_them_or_not_at_all() {
-        let r = |n: i64, d: i64| BigRational::new(n.into(), d.into());
-        let s = FloatFormat::Single;
-        let d = FloatFormat::Double;
-        // Each text is SBCL 2's `princ-to-string` of the float literal.
-        for (x, f, want) in [
-            (r(3, 2), d, "1.5d0"),
-            (r(1, 1), s, "1.0"),
-            (r(-9, 4), s, "-2.25"),
-            (r(3, 20000), s, "1.5e-4"),
-            (r(1, 10000), s, "1.0e-4"),
-            (r(10_000_000, 1), d, "1.0d7"),
-            (r(100, 1), s, "100.0"),
-            (r(2469, 2), d, "1234.5d0"),
-            (r(1, 100_000), d, "1.0d-5"),
-            (r(0, 1), s, "0.0"),
-            (r(0, 1), d, "0.0d0"),
-            (r(10_000_000_000, 1), s, "1.0e10"),
-            (r(123_456, 1), s, "123456.0"),
-            (r(-1, 1000), s, "-0.001"),
-        ] {
-            assert_eq!(print_float(&x, f).as_deref(), Some(want), "{x}");
-        }
-        // Not a short decimal: SBCL's digits come from binary rounding.
-        for (x, f) in [(r(1, 3), s), (r(1_234_567, 1), s), (r(1, 3), d), (r(1_234_567_890_123_456, 1), d)] {
-            assert_eq!(print_float(&x, f), None, "{x}");
         }
     }
 }

@@ -123,6 +123,10 @@ impl Value {
         Value::Float(crate::term::to_real(t), f)
     }
 
+    pub fn is_float(&self) -> bool {
+        matches!(self, Value::Float(..))
+    }
+
     /// The float format of a float, `None` for anything else.
     pub fn float_format(&self) -> Option<FloatFormat> {
         match self {
@@ -368,7 +372,7 @@ impl fmt::Display for Value {
                     None => write!(f, "{t}")?,
                 },
                 // As Lisp prints it where that is exact (`0.5`, `1.0d0`), else the exact value.
-                Value::Float(t, fmt) => match t.as_real().and_then(|r| super::numbers::print_float(r, *fmt)) {
+                Value::Float(t, fmt) => match t.as_real().and_then(|r| super::floats::print_float(r, *fmt)) {
                     Some(text) => f.write_str(&text)?,
                     None => write!(f, "{t}")?,
                 },

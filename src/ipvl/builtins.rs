@@ -36,6 +36,7 @@ pub const BUILTINS: &[&str] = &[
     "stringp",
     "type_error",
     "check_number",
+    "float_check",
     "check_integer",
     "typep",
     "eql",

@@ -334,6 +334,22 @@ impl Parser<'_> {
         let r = range(at as u32, (at + len) as u32);
         Diagnostic::in_text(self.prog.files[0].clone(), self.text, self.index, r, Severity::Error, message)
     }
+    /// A float literal denotes the nearest binary value of its format (docs/ipvl.md); past
+    /// the greatest one, or a negative zero (not modelled), it is an error.
+    fn float(&self, r: num::BigRational, f: super::FloatFormat, negated: bool) -> Result<Operand, Diagnostic> {
+        use crate::engine::floats::{round, Rounded};
+        use num::Zero;
+        match round(&r, f) {
+            Rounded::Finite { value, .. } if negated && value.is_zero() => {
+                Err(self.err(self.at(), "a negative zero float literal: not modelled".into()))
+            }
+            Rounded::Finite { value, .. } => Ok(Operand::Float(value, f)),
+            Rounded::Overflow => {
+                Err(self.err(self.at(), "a float literal past the greatest float of its format".into()))
+            }
+        }
+    }
+
     fn unexpected(&self, wanted: &str) -> Diagnostic {
         self.err(self.at(), format!("expected {wanted}, found {}", self.peek().describe()))
     }
@@ -548,7 +564,7 @@ impl Parser<'_> {
         let o = match t {
             Tok::Int(i) => Operand::Int(i),
             Tok::Real(r) => Operand::Real(r),
-            Tok::Float(r, f) => Operand::Float(r, f),
+            Tok::Float(r, f) => self.float(r, f, false)?,
             Tok::Str(s) => Operand::Str(Arc::from(s.as_str())),
             Tok::Minus => match self.peek2().clone() {
                 Tok::Int(i) => {
@@ -561,7 +577,7 @@ impl Parser<'_> {
                 }
                 Tok::Float(r, f) => {
                     self.bump();
-                    Operand::Float(-r, f)
+                    self.float(-r, f, true)?
                 }
                 _ => return Err(self.unexpected("an operand")),
             },

@@ -31,10 +31,13 @@ impl Lower<'_> {
                 let op = if name == "-" { BinOp::Sub } else { BinOp::Div };
                 match vals.len() {
                     0 => self.err(f, format!("`{}` needs at least one argument", name)),
-                    1 => {
-                        let unit = Operand::Int(if name == "-" { 0 } else { 1 }.into());
-                        Ok(Val::of(self.binop(op, unit, vals[0].op.clone())))
+                    // (- x) negates: for 0.0 that is -0.0 in SBCL, where (- 0 0.0) is 0.0.
+                    1 if name == "-" => {
+                        let t = self.tmp();
+                        self.assign(t, Expr::Unary(UnOp::Neg, vals[0].op.clone()));
+                        Ok(Val::of(Operand::Var(t)))
                     }
+                    1 => Ok(Val::of(self.binop(op, Operand::Int(1.into()), vals[0].op.clone()))),
                     _ => {
                         let mut acc = vals[0].op.clone();
                         for (i, v) in vals[1..].iter().enumerate() {
@@ -167,8 +170,14 @@ impl Lower<'_> {
                 let q = self.binop(BinOp::IntDiv, na, b);
                 self.binop(BinOp::Sub, Operand::Int(0.into()), q)
             }
-            // Round to the nearest integer, halves to the even one (CLHS `round`).
+            // Round to the nearest integer, halves to the even one (CLHS `round`). Of floats
+            // by another divisor than 1, SBCL rounds by the truncated float quotient's
+            // remainder, not the rounded quotient: `float_check` makes sure they agree.
             _ => {
+                if !matches!(&b, Operand::Int(i) if *i == 1.into()) {
+                    let what = Operand::Str(Arc::from("round"));
+                    self.call_builtin("float_check", vec![what, a.clone(), b.clone()]);
+                }
                 let x = self.binop(BinOp::Div, a, b);
                 let x = self.spill_var(Val::of(x)).op;
                 let fl = self.binop(BinOp::IntDiv, x.clone(), Operand::Int(1.into()));
@@ -220,6 +229,9 @@ impl Lower<'_> {
             vec![Operand::Str(Arc::from("`expt` with an exponent that is not an integer ≥ 0 is not modelled"))],
         );
         self.place_label(fine);
+        // Of a float base, SBCL multiplies by repeated squaring: the same value only where
+        // every partial product is exact.
+        self.call_builtin("float_check", vec![Operand::Str(Arc::from("expt")), base.clone(), power.clone()]);
         // One in the type of the base (`(expt 2.0 0)` is 1.0): `(base - base) + 1`.
         let zero = self.binop(BinOp::Sub, base.clone(), base.clone());
         let acc = self.tmp();

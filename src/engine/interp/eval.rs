@@ -2,6 +2,7 @@
 //! IPVL operators on values.
 
 use super::Executor;
+use crate::engine::float_ops::FloatOp;
 use crate::engine::state::State;
 use crate::engine::value::{equal, equal_numbers, Value};
 use crate::engine::ViolationKind;
@@ -81,7 +82,10 @@ impl<'a> Executor<'a> {
                 let v = self.operand(st, o)?;
                 match (op, v.scalar()) {
                     (UnOp::Not, Some(t)) if v.is_bool() => Some(Value::Scalar(Term::not(t))),
-                    (UnOp::Neg, Some(t)) if v.is_number() => Some(v.contagion(&v, Term::neg(t))),
+                    (UnOp::Neg, Some(t)) if v.is_number() => match v.float_format() {
+                        Some(f) => self.float_neg(st, &v, f),
+                        None => Some(Value::Scalar(Term::neg(t))),
+                    },
                     _ => {
                         let sym = if *op == UnOp::Not { "not" } else { "-" };
                         let want = if *op == UnOp::Not { "a bool" } else { "a number" };
@@ -125,9 +129,18 @@ impl<'a> Executor<'a> {
                     Term::or(x, y)
                 }
             }
-            BinOp::Add if numeric => return Some(a.contagion(b, Term::add(x, y))),
-            BinOp::Sub if numeric => return Some(a.contagion(b, Term::sub(x, y))),
-            BinOp::Mul if numeric => return Some(a.contagion(b, Term::mul(x, y))),
+            // A float operand: SBCL's rounded result (`float_ops.rs`).
+            BinOp::Add | BinOp::Sub | BinOp::Mul if numeric && (a.is_float() || b.is_float()) => {
+                let fop = match op {
+                    BinOp::Add => FloatOp::Add,
+                    BinOp::Sub => FloatOp::Sub,
+                    _ => FloatOp::Mul,
+                };
+                return self.float_binary(st, fop, a, b);
+            }
+            BinOp::Add if numeric => return Some(Value::Scalar(Term::add(x, y))),
+            BinOp::Sub if numeric => return Some(Value::Scalar(Term::sub(x, y))),
+            BinOp::Mul if numeric => return Some(Value::Scalar(Term::mul(x, y))),
             BinOp::Lt if numeric => Term::lt(x, y),
             BinOp::Le if numeric => Term::le(x, y),
             BinOp::Gt if numeric => Term::lt(y, x),
@@ -137,9 +150,18 @@ impl<'a> Executor<'a> {
                 if !self.require(st, nonzero, ViolationKind::DivisionByZero, "division by zero") {
                     return None;
                 }
+                if a.is_float() || b.is_float() {
+                    if op == BinOp::Div {
+                        return self.float_binary(st, FloatOp::Div, a, b);
+                    }
+                    let name = if op == BinOp::Mod { "mod" } else { "floor" };
+                    if !self.float_division_ok(st, name, a, b, false) {
+                        return None;
+                    }
+                }
                 // `div` is `floor`'s quotient, an integer whatever the operands.
                 return Some(match op {
-                    BinOp::Div => a.contagion(b, Term::div(x, y)),
+                    BinOp::Div => Value::Scalar(Term::div(x, y)),
                     BinOp::IntDiv => Value::Scalar(Term::floor_div(x, y)),
                     _ => a.contagion(b, Term::floor_mod(x, y)),
                 });
