@@ -182,6 +182,12 @@ pub fn expt_exact(base: &BigRational, power: u32, f: FloatFormat) -> Option<BigR
     floats::representable(&r, f).then_some(r)
 }
 
+/// Whether `v` is ±2^k.
+fn power_of_two(v: &BigRational) -> bool {
+    let m = v.numer().abs() * v.denom();
+    (v.numer().abs().is_one() || v.denom().is_one()) && !m.is_zero() && (&m & (&m - BigInt::one())).is_zero()
+}
+
 /// `|t|` within `2^p` and integral: a number every format-`f` rounding leaves as it is.
 fn small_integer(t: &Term, f: FloatFormat) -> Term {
     let (p, _, _) = floats::params(f);
@@ -244,7 +250,18 @@ impl Executor<'_> {
         let (y, cy) = self.exact_conversion(b, f);
         let zero = Term::real(BigRational::zero());
         let is = |t: &Term, v: i64| Term::eq(t, &Term::real(BigRational::from_integer(v.into())));
-        let unit = |t: &Term| Term::or(&is(t, 1), &is(t, -1));
+        // x·2^k is exact for a concrete power of two k, where the result stays normal (or is
+        // zero: its sign is checked apart).
+        let normal = |r: &Term| {
+            let lo = Term::real(floats::least_normal(f));
+            let hi = Term::real(BigRational::from_integer(BigInt::one() << (floats::params(f).2 as usize)));
+            let abs = Term::ite(&Term::lt(r, &zero), &Term::neg(r), r);
+            Term::or(&is(r, 0), &Term::and(&Term::le(&lo, &abs), &Term::le(&abs, &hi)))
+        };
+        let scale = |t: &Term, r: &Term| match t.as_real().map(power_of_two) {
+            Some(true) => normal(r),
+            _ => Term::bool(false),
+        };
         let nonneg = |t: &Term| Term::le(&zero, t);
         let (r, exact) = match op {
             FloatOp::Add | FloatOp::Sub => {
@@ -264,13 +281,13 @@ impl Executor<'_> {
             }
             FloatOp::Mul => {
                 let r = Term::mul(&x, &y);
-                let c = Term::or(&Term::or(&small_integer(&r, f), &unit(&x)), &Term::or(&unit(&y), &is(&r, 0)));
+                let c = Term::or(&Term::or(&small_integer(&r, f), &scale(&x, &r)), &Term::or(&scale(&y, &r), &is(&r, 0)));
                 let sign = Term::or(&Term::not(&is(&r, 0)), &Term::and(&nonneg(&x), &nonneg(&y)));
                 (r, Term::and(&c, &sign))
             }
             FloatOp::Div => {
                 let r = Term::div(&x, &y);
-                let c = Term::or(&Term::or(&small_integer(&r, f), &unit(&y)), &is(&x, 0));
+                let c = Term::or(&Term::or(&small_integer(&r, f), &scale(&y, &r)), &is(&x, 0));
                 let sign = Term::or(&Term::not(&is(&x, 0)), &Term::lt(&zero, &y));
                 (r, Term::and(&c, &sign))
             }

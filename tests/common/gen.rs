@@ -127,7 +127,21 @@ impl G<'_> {
                 } else {
                     self.int_operand()
                 };
-                self.line(&format!("{r} := {a} / {b};"));
+                if self.rng.chance(40) {
+                    // Float arithmetic on an integer: exact in binary (products by powers of
+                    // two, integer sums), so seecer computes it also for symbolic integers;
+                    // `* -0.5d0` of 0 is -0.0, which seecer reports as unsupported.
+                    let op = *self.rng.pick(&["*", "+", "-"]);
+                    let lit = if op == "*" {
+                        *self.rng.pick(&["2f0", "0.5f0", "-0.5d0", "-4d0"])
+                    } else {
+                        *self.rng.pick(&["1f0", "-3d0", "0.5f0"])
+                    };
+                    let lit = if op == "*" || lit != "0.5f0" { lit } else { "2f0" };
+                    self.line(&format!("{r} := {a} {op} {lit};"));
+                } else {
+                    self.line(&format!("{r} := {a} / {b};"));
+                }
                 let c = self.name("c");
                 let x = self.int_operand();
                 // `==` tells the float quotients (of `2f0`, `-0.5d0`) from the integers.

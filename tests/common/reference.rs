@@ -167,6 +167,8 @@ pub fn run(prog: &Program, inputs: &HashMap<String, CVal>, max_steps: u64) -> Ou
                         Expr::Unary(UnOp::Neg, o) => match operand!(o) {
                             CVal::Int(i) => CVal::Int(-i),
                             CVal::Real(r) => CVal::Real(-r),
+                            // seecer has no -0.0 (SBCL's `(- 0.0)`).
+                            CVal::Float(r, _) if r.is_zero() => viol!("unsupported"),
                             CVal::Float(r, f) => CVal::Float(-r, f),
                             _ => viol!("type-error"),
                         },
@@ -268,7 +270,78 @@ pub fn run(prog: &Program, inputs: &HashMap<String, CVal>, max_steps: u64) -> Ou
     }
 }
 
-/// `op` with float contagion: a float operand makes the result a float of the wider format.
+/// The nearest `f64` to `r`, independently of seecer's rounding: `r`'s decimal expansion
+/// (exact for a dyadic rational, else cut after 1200 digits with a sticky `1` after them, so
+/// no tie is made or lost) parsed by Rust's correctly rounded parser.
+pub fn nearest_f64(r: &BigRational) -> f64 {
+    decimal(r).parse().unwrap_or(f64::NAN)
+}
+
+/// As [`nearest_f64`] for `f32` (parsed directly: no double rounding).
+pub fn nearest_f32(r: &BigRational) -> f32 {
+    decimal(r).parse().unwrap_or(f32::NAN)
+}
+
+fn decimal(r: &BigRational) -> String {
+    use num::Signed;
+    let mut out = if r.is_negative() { "-".to_string() } else { String::new() };
+    let a = r.abs();
+    let (int, mut rem) = a.numer().div_rem(a.denom());
+    out.push_str(&int.to_string());
+    out.push('.');
+    let ten = BigInt::from(10);
+    for _ in 0..1200 {
+        if rem.is_zero() {
+            break;
+        }
+        rem *= &ten;
+        let (d, r2) = rem.div_rem(a.denom());
+        out.push_str(&d.to_string());
+        rem = r2;
+    }
+    if !rem.is_zero() {
+        out.push('1');
+    }
+    out.push('0');
+    out
+}
+
+/// A float operation as the hardware computes it (each operand first converted to the wider
+/// format, as SBCL does): an infinity is SBCL's `floating-point-overflow` (`error`), a
+/// negative zero seecer's `unsupported`.
+fn hardware(op: BinOp, a: &CVal, b: &CVal, f: FloatFormat) -> Result<CVal, &'static str> {
+    let (x, y) = (a.real(), b.real());
+    let r = match f {
+        FloatFormat::Double => {
+            let (x, y) = (nearest_f64(&x), nearest_f64(&y));
+            match op {
+                BinOp::Add => x + y,
+                BinOp::Sub => x - y,
+                BinOp::Mul => x * y,
+                _ => x / y,
+            }
+        }
+        FloatFormat::Single => {
+            let (x, y) = (nearest_f32(&x), nearest_f32(&y));
+            f64::from(match op {
+                BinOp::Add => x + y,
+                BinOp::Sub => x - y,
+                BinOp::Mul => x * y,
+                _ => x / y,
+            })
+        }
+    };
+    if !r.is_finite() {
+        return Err("error");
+    }
+    if r == 0.0 && r.is_sign_negative() {
+        return Err("unsupported");
+    }
+    Ok(CVal::Float(BigRational::from_float(r).unwrap_or_default(), f))
+}
+
+/// `op` with float contagion: a float operand makes the result a float of the wider format,
+/// computed in that format's binary arithmetic.
 fn binary(op: BinOp, a: &CVal, b: &CVal) -> Result<CVal, &'static str> {
     let r = exact(op, a, b)?;
     let f = match (a.format(), b.format()) {
@@ -276,6 +349,9 @@ fn binary(op: BinOp, a: &CVal, b: &CVal) -> Result<CVal, &'static str> {
         (Some(_), _) | (_, Some(_)) => FloatFormat::Single,
         (None, None) => return Ok(r),
     };
+    if matches!(op, BinOp::Add | BinOp::Sub | BinOp::Mul | BinOp::Div) {
+        return hardware(op, a, b, f);
+    }
     let floating = matches!(op, BinOp::Add | BinOp::Sub | BinOp::Mul | BinOp::Div | BinOp::Mod);
     Ok(match r {
         CVal::Int(i) if floating => CVal::Float(BigRational::from_integer(i), f),
