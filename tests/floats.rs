@@ -207,7 +207,11 @@ fn the_data_is_what_sbcl_prints() {
     }
     let d = data();
     let stored: Vec<&String> = d.iter().map(|(e, _)| e).collect();
-    assert_eq!(stored, exprs.iter().collect::<Vec<_>>(), "the data's expressions are not this test's (SEECER_REGEN_FLOATS=1)");
+    assert_eq!(
+        stored,
+        exprs.iter().collect::<Vec<_>>(),
+        "the data's expressions are not this test's (SEECER_REGEN_FLOATS=1)"
+    );
     if Command::new("sbcl").arg("--version").output().is_err() {
         eprintln!("SBCL is not installed: the data is not checked against it");
         return;
@@ -228,7 +232,9 @@ fn seecer(e: &str, want: &str) -> Result<&'static str, String> {
     let prog = match common::plan::compile_text("floats", &plan) {
         Ok(p) => p,
         Err(d) if d.contains("too large") => return Ok("reader-error"),
-        Err(d) if d.contains("not in the verifiable subset") || d.contains("negative zero") => return Ok("unsupported"),
+        Err(d) if d.contains("not in the verifiable subset") || d.contains("negative zero") => {
+            return Ok("unsupported")
+        }
         Err(d) => return Err(format!("does not compile: {d}")),
     };
     let r = engine::run(&prog, Options::default(), &CancelToken::new());

@@ -346,7 +346,7 @@ impl Executor<'_> {
                         }
                     },
                 };
-                self.to_float(st, x, f)?
+                self.coerce_float(st, x, f)?
             }
             "rational" => {
                 let [x] = self.arity(st, name, args)?;

@@ -281,7 +281,8 @@ impl Executor<'_> {
             }
             FloatOp::Mul => {
                 let r = Term::mul(&x, &y);
-                let c = Term::or(&Term::or(&small_integer(&r, f), &scale(&x, &r)), &Term::or(&scale(&y, &r), &is(&r, 0)));
+                let c =
+                    Term::or(&Term::or(&small_integer(&r, f), &scale(&x, &r)), &Term::or(&scale(&y, &r), &is(&r, 0)));
                 let sign = Term::or(&Term::not(&is(&r, 0)), &Term::and(&nonneg(&x), &nonneg(&y)));
                 (r, Term::and(&c, &sign))
             }
@@ -325,7 +326,7 @@ impl Executor<'_> {
     }
 
     /// `(float x)` in format `f`: SBCL's `coerce`.
-    pub(in crate::engine) fn to_float(&mut self, st: &mut State, x: &Value, f: FloatFormat) -> Option<Value> {
+    pub(in crate::engine) fn coerce_float(&mut self, st: &mut State, x: &Value, f: FloatFormat) -> Option<Value> {
         let t = x.scalar()?;
         if let Some(l) = leaves(t) {
             let mut cases = Vec::new();
