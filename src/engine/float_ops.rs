@@ -14,6 +14,7 @@ use super::interp::Executor;
 use super::state::State;
 use super::value::{FloatFormat, Value};
 use super::ViolationKind;
+use crate::solver::SatResult;
 use crate::term::{Kind, Op, Sort, Term};
 use num::{BigInt, BigRational, One, Signed, Zero};
 
@@ -223,29 +224,12 @@ impl Executor<'_> {
                 }))
             }
         };
-        if let (Some(lx), Some(ly)) = (leaves(x), leaves(y)) {
-            if lx.len() * ly.len() <= MAX_LEAVES {
-                let mut cases = Vec::new();
-                for (cx, vx) in &lx {
-                    for (cy, vy) in &ly {
-                        let c = Term::and(cx, cy);
-                        if c.as_bool() == Some(false) {
-                            continue;
-                        }
-                        match compute(op, vx, fa, vy, fb, f) {
-                            Ok(v) => cases.push((c, v)),
-                            Err((kind, msg)) => {
-                                if !self.require(st, Term::not(&c), kind, &msg) {
-                                    return None;
-                                }
-                            }
-                        }
-                    }
-                }
-                return Some(Value::Float(ite_of(cases)?, f));
-            }
+        let compute2 = |v: &[BigRational]| compute(op, &v[0], fa, &v[1], fb, f);
+        if let Some(combos) = combos(&[x, y]) {
+            return Some(Value::Float(self.by_cases(st, combos, compute2)?, f));
         }
         // Symbolic: the exact result, where rounding provably does nothing.
+        let (x_orig, y_orig) = (x, y);
         let (x, cx) = self.exact_conversion(a, f);
         let (y, cy) = self.exact_conversion(b, f);
         let zero = Term::real(BigRational::zero());
@@ -294,6 +278,11 @@ impl Executor<'_> {
             }
         };
         let ok = Term::and(&Term::and(&cx, &cy), &exact);
+        if !self.proved(st, &ok) {
+            if let Some(combos) = self.values_of(st, &[x_orig, y_orig]) {
+                return Some(Value::Float(self.by_cases(st, combos, compute2)?, f));
+            }
+        }
         let msg = format!(
             "`{}` of symbolic floats where SBCL's rounding may change the exact value (seecer rounds concrete floats only) or give -0.0",
             op.name()
@@ -328,21 +317,18 @@ impl Executor<'_> {
     /// `(float x)` in format `f`: SBCL's `coerce`.
     pub(in crate::engine) fn coerce_float(&mut self, st: &mut State, x: &Value, f: FloatFormat) -> Option<Value> {
         let t = x.scalar()?;
-        if let Some(l) = leaves(t) {
-            let mut cases = Vec::new();
-            for (c, v) in l {
-                match convert(&v, x.float_format(), f) {
-                    Ok(v) => cases.push((c, v)),
-                    Err((kind, msg)) => {
-                        if !self.require(st, Term::not(&c), kind, &msg) {
-                            return None;
-                        }
-                    }
-                }
-            }
-            return Some(Value::Float(ite_of(cases)?, f));
+        let from = x.float_format();
+        let conv = |v: &[BigRational]| convert(&v[0], from, f);
+        if let Some(combos) = combos(&[t]) {
+            return Some(Value::Float(self.by_cases(st, combos, conv)?, f));
         }
-        let (t, ok) = self.exact_conversion(x, f);
+        let (t2, ok) = self.exact_conversion(x, f);
+        if !self.proved(st, &ok) {
+            if let Some(combos) = self.values_of(st, &[t]) {
+                return Some(Value::Float(self.by_cases(st, combos, conv)?, f));
+            }
+        }
+        let t = t2;
         let msg = format!(
             "`float` of a symbolic number that may not be an integer within 2^{} (SBCL rounds it; seecer rounds concrete numbers only)",
             floats::params(f).0
@@ -376,29 +362,29 @@ impl Executor<'_> {
         let msg = format!(
             "`{name}` of floats where SBCL's rounded quotient or remainder may differ from the exact one (seecer models it only where they agree)"
         );
-        if let (Some(lx), Some(ly)) = (leaves(x), leaves(y)) {
-            if lx.len() * ly.len() <= MAX_LEAVES {
-                for (cx, vx) in &lx {
-                    for (cy, vy) in &ly {
-                        let c = Term::and(cx, cy);
-                        let fine = match (convert(vx, fa, f), convert(vy, fb, f)) {
-                            (Ok(cvx), Ok(cvy)) => &cvx == vx && &cvy == vy && quotient_exact(vx, vy, f, quotient),
-                            _ => false,
-                        };
-                        if !fine
-                            && c.as_bool() != Some(false)
-                            && !self.require(st, Term::not(&c), ViolationKind::Unsupported, &msg)
-                        {
-                            return false;
-                        }
-                    }
-                }
-                return true;
+        let fine = |v: &[BigRational]| -> Result<BigRational, Failure> {
+            let exact = match (convert(&v[0], fa, f), convert(&v[1], fb, f)) {
+                (Ok(cx), Ok(cy)) => cx == v[0] && cy == v[1] && quotient_exact(&v[0], &v[1], f, quotient),
+                _ => false,
+            };
+            if exact {
+                Ok(BigRational::zero())
+            } else {
+                Err(unsupported(msg.clone()))
             }
-        }
+        };
         let (_, cx) = self.exact_conversion(a, f);
         let one = Term::eq(y, &Term::real(BigRational::one()));
-        self.require(st, Term::and(&cx, &one), ViolationKind::Unsupported, &msg)
+        let ok = Term::and(&cx, &one);
+        let cases = match combos(&[x, y]) {
+            Some(c) => Some(c),
+            None if !self.proved(st, &ok) => self.values_of(st, &[x, y]),
+            None => return true,
+        };
+        if let Some(cases) = cases {
+            return self.by_cases(st, cases, fine).is_some();
+        }
+        self.require(st, ok, ViolationKind::Unsupported, &msg)
     }
 }
 
@@ -435,6 +421,94 @@ impl Executor<'_> {
         }
         Some(())
     }
+}
+
+impl Executor<'_> {
+    /// Whether `ok` holds on every path through this state (no violation reported).
+    fn proved(&mut self, st: &State, ok: &Term) -> bool {
+        ok.as_bool() == Some(true)
+            || st.known.contains(ok)
+            || matches!(self.solver.check(&st.pc, &Term::not(ok), Some(&st.model)), SatResult::Unsat)
+    }
+
+    /// The values `ts` take together on this path, if there are at most `MAX_LEAVES`
+    /// combinations (a symbolic integer of a small range): a model, then another excluding
+    /// the values found, until none is left. Each with its condition (the terms equal those
+    /// values): the conditions partition the path.
+    fn values_of(&mut self, st: &State, ts: &[&Term]) -> Option<Vec<(Term, Vec<BigRational>)>> {
+        let mut out = Vec::new();
+        let mut excluded = Term::bool(true);
+        while out.len() <= MAX_LEAVES {
+            match self.solver.check(&st.pc, &excluded, Some(&st.model)) {
+                SatResult::Sat(m) => {
+                    let mut vals = Vec::new();
+                    let mut same = Term::bool(true);
+                    for t in ts {
+                        let v = crate::term::eval(t, &m).and_then(|c| rational(&Term::constant(c)))?;
+                        let k = match t.sort() {
+                            Sort::Int => Term::int(v.to_integer()),
+                            _ => Term::real(v.clone()),
+                        };
+                        same = Term::and(&same, &Term::eq(t, &k));
+                        vals.push(v);
+                    }
+                    excluded = Term::and(&excluded, &Term::not(&same));
+                    out.push((same, vals));
+                }
+                SatResult::Unsat => return Some(out),
+                SatResult::Unknown(_) => return None,
+            }
+        }
+        None
+    }
+
+    /// `compute` on each combination of values (under its condition); a failure is reported
+    /// where its condition may hold. The result as one term (an ite of the values).
+    fn by_cases(
+        &mut self,
+        st: &mut State,
+        combos: Vec<(Term, Vec<BigRational>)>,
+        compute: impl Fn(&[BigRational]) -> Result<BigRational, Failure>,
+    ) -> Option<Term> {
+        let mut cases = Vec::new();
+        for (c, vals) in combos {
+            if c.as_bool() == Some(false) {
+                continue;
+            }
+            match compute(&vals) {
+                Ok(v) => cases.push((c, v)),
+                Err((kind, msg)) => {
+                    if !self.require(st, Term::not(&c), kind, &msg) {
+                        return None;
+                    }
+                }
+            }
+        }
+        ite_of(cases)
+    }
+}
+
+/// The combinations of the leaves of `ts` ([`leaves`]), each with its condition, if each is a
+/// constant or an ite tree of constants and there are at most `MAX_LEAVES` combinations.
+fn combos(ts: &[&Term]) -> Option<Vec<(Term, Vec<BigRational>)>> {
+    let mut out = vec![(Term::bool(true), Vec::new())];
+    for t in ts {
+        let l = leaves(t)?;
+        if out.len() * l.len() > MAX_LEAVES {
+            return None;
+        }
+        out = out
+            .iter()
+            .flat_map(|(c, vs)| {
+                l.iter().map(move |(d, v)| {
+                    let mut vs = vs.clone();
+                    vs.push(v.clone());
+                    (Term::and(c, d), vs)
+                })
+            })
+            .collect();
+    }
+    Some(out)
 }
 
 /// One term for the cases (conditions that partition the feasible paths, each with a value):

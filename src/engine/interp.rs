@@ -52,7 +52,7 @@ pub struct Executor<'a> {
     max_memory: u64,
     first: bool,
     cancel: &'a CancelToken,
-    solver: &'a mut dyn Solver,
+    pub(super) solver: &'a mut dyn Solver,
     syms: Vec<(Arc<str>, SymType)>,
     reported: FxHashSet<(ViolationKind, Loc)>,
     /// With `--jobs`: what the workers share (violations reported, the stop flag).
