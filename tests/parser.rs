@@ -43,7 +43,8 @@ fn float_literals_keep_their_format_and_round_trip() {
     }
     match &p.top[1].kind {
         InstrKind::Assign { expr: Expr::Binary(BinOp::Eql, _, Operand::Float(c, FloatFormat::Double)), .. } => {
-            assert_eq!(c, &half(1, 40))
+            // 0.025 rounded to the nearest binary64 value (IPVL float literals are binary).
+            assert_eq!(c, &num::BigRational::from_float(0.025f64).unwrap_or_default())
         }
         k => panic!("{k:?}"),
     }
@@ -83,10 +84,15 @@ proptest! {
                                              kind in 0u8..3) {
         let d = num::pow(num::BigInt::from(2), a as usize) * num::pow(num::BigInt::from(5), b as usize);
         let r = num::BigRational::new(n.into(), d);
+        // A float literal is a binary value of its format (the compiler rounds it): that one.
+        let binary = |f| match seecer::engine::floats::round(&r, f) {
+            seecer::engine::floats::Rounded::Finite { value, .. } => value,
+            seecer::engine::floats::Rounded::Overflow => r.clone(),
+        };
         let lit = match kind {
             0 => Operand::Real(r.clone()),
-            1 => Operand::Float(r.clone(), ipvl::FloatFormat::Single),
-            _ => Operand::Float(r.clone(), ipvl::FloatFormat::Double),
+            1 => Operand::Float(binary(ipvl::FloatFormat::Single), ipvl::FloatFormat::Single),
+            _ => Operand::Float(binary(ipvl::FloatFormat::Double), ipvl::FloatFormat::Double),
         };
         let p = parse("t.ipvl", "x := 0.5;\n").unwrap();
         let mut p = p;
