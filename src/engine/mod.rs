@@ -11,6 +11,8 @@ mod chars;
 mod diagnostic;
 pub mod env;
 pub mod fast;
+pub mod float_ops;
+pub mod floats;
 pub mod format;
 pub use builtins::{format_string, BUILTINS};
 mod interp;
