@@ -44,13 +44,30 @@ impl Chunk {
 
 /// The local slot of each name one function can bind in its frame.
 pub struct Layout {
-    /// Slot of name `base + i` at `index[i]` (`NONE`: not local); empty if the names are
-    /// spread too far for a table (then `names` is searched).
-    base: u32,
-    index: Vec<u32>,
+    /// Runs of nearby name indices, each a table: the slot of name `base + i` is `index[i]`
+    /// (`NONE`: not local). A function's names are interned in a few clusters (the compiler's
+    /// temporaries `_t1…`, shared by every function, and the function's own names), so a
+    /// handful of small tables find every local without a search (session 7: one table
+    /// over the whole spread was too large for most functions, which then searched).
+    runs: Vec<Run>,
+    /// Local names past the last run's (only when there are [`MAX_RUNS`]), with their slots,
+    /// sorted: searched.
+    rest: Vec<(u32, u32)>,
     /// The local names, sorted by index; slot `i` is `names[i]`'s.
     names: Vec<Name>,
 }
+
+/// One table of [`Layout`].
+struct Run {
+    base: u32,
+    index: Vec<u32>,
+}
+
+/// A gap between two local names' indices wider than this starts a new run (so a run's table
+/// has at most this many empty entries per name).
+const RUN_GAP: u32 = 64;
+/// At most this many runs (the look-up's cost); names after them are searched.
+const MAX_RUNS: usize = 8;
 
 impl Layout {
     /// The names `f` can bind in its frame: parameters and the targets of its assignments
@@ -67,26 +84,33 @@ impl Layout {
         }
         names.sort_by_key(|n| n.0);
         names.dedup();
-        let base = names.first().map_or(0, |n| n.0);
-        let span = names.last().map_or(0, |n| (n.0 - base) as usize + 1);
-        let mut index = Vec::new();
-        // A table no larger than a few words a name: a function's names are interned together.
-        if span <= 4 * names.len() + 256 {
-            index = vec![NONE; span];
-            for (i, n) in names.iter().enumerate() {
-                index[(n.0 - base) as usize] = i as u32;
+        let mut runs: Vec<Run> = Vec::new();
+        let mut rest = Vec::new();
+        for (i, n) in names.iter().enumerate() {
+            let slot = i as u32;
+            if let Some(r) = runs.last_mut().filter(|r| n.0 - (r.base + r.index.len() as u32 - 1) <= RUN_GAP) {
+                r.index.resize((n.0 - r.base) as usize + 1, NONE);
+                r.index[(n.0 - r.base) as usize] = slot;
+            } else if runs.len() < MAX_RUNS {
+                runs.push(Run { base: n.0, index: vec![slot] });
+            } else {
+                rest.push((n.0, slot));
             }
         }
-        Layout { base, index, names }
+        Layout { runs, rest, names }
     }
 
     #[inline]
     fn local(&self, n: Name) -> Option<usize> {
-        if self.index.is_empty() {
-            return self.names.binary_search_by_key(&n.0, |m| m.0).ok();
+        for r in &self.runs {
+            if let Some(&i) = r.index.get(n.0.wrapping_sub(r.base) as usize) {
+                return (i != NONE).then_some(i as usize);
+            }
         }
-        let i = *self.index.get(n.0.wrapping_sub(self.base) as usize)?;
-        (i != NONE).then_some(i as usize)
+        if self.rest.is_empty() {
+            return None;
+        }
+        self.rest.binary_search_by_key(&n.0, |&(m, _)| m).ok().map(|k| self.rest[k].1 as usize)
     }
 }
 

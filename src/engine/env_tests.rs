@@ -33,12 +33,14 @@ fn hash(e: &Env) -> u64 {
 }
 
 /// Every map shape: the globals' (no layout), a compact frame, a frame whose names are
-/// spread too far for a table (binary search), and one whose names are outside its layout.
+/// spread over two runs, one with more runs than `MAX_RUNS` (the rest searched), and one
+/// whose names are outside its layout.
 fn shapes() -> Vec<Env> {
     vec![
         Env::default(),
         Env::with_layout(layout(&[3, 5, 40, 70])),
         Env::with_layout(layout(&[3, 5, 40, 70, 100_000])),
+        Env::with_layout(layout(&(0..12).map(|k| 3 + 1000 * k).collect::<Vec<_>>())),
         Env::with_layout(layout(&[1000])),
     ]
 }
@@ -172,4 +174,30 @@ fn globals_created_at_top_level_later() {
     assert!(st.unbind(x));
     assert!(st.is_global(x));
     assert_eq!(get_int(&st.globals, 7), Some(3));
+}
+
+/// `Layout::local` against its definition (slot `i` is the `i`-th smallest local name; any
+/// other name has none) over runs, gaps at and past `RUN_GAP`, and more runs than `MAX_RUNS`.
+#[test]
+fn layout_finds_every_local_and_nothing_else() {
+    let sets: Vec<Vec<u32>> = vec![
+        vec![],
+        vec![0],
+        vec![7, 8, 9],
+        vec![1, 1 + RUN_GAP, 1 + 2 * RUN_GAP + 1, 500, 501, 90_000],
+        (0..40).map(|k| k * k * 37 % 5000).collect(),
+        (0..30).map(|k| 2 + k * (RUN_GAP + 1)).collect(),
+    ];
+    for set in sets {
+        let l = layout(&set);
+        let mut sorted = set.clone();
+        sorted.sort();
+        sorted.dedup();
+        let max = sorted.last().copied().unwrap_or(0) + 2 * RUN_GAP;
+        for n in 0..=max {
+            let want = sorted.iter().position(|&m| m == n);
+            assert_eq!(l.local(Name(n)), want, "name {n} in {sorted:?}");
+        }
+        assert_eq!(l.local(Name(u32::MAX)), None);
+    }
 }

@@ -396,8 +396,8 @@ impl<'a> Executor<'a> {
                 let base: Arc<str> = match display {
                     None => prog.names[n.0 as usize].clone(),
                     Some(o) => {
-                        let Some(v) = self.operand(st, o) else { return Flow::End };
-                        match &v {
+                        let Some(v) = self.operand_ref(st, o) else { return Flow::End };
+                        match &*v {
                             // Names are lower case, whether written or computed (a `~a`
                             // of a symbol prints it upper case): "pit-1-x", as in docs/cpl.md.
                             Value::Scalar(t) => match t.as_const() {
@@ -443,12 +443,21 @@ impl<'a> Executor<'a> {
                 let Some(c) = self.condition(st, cond, "if") else {
                     return Flow::End;
                 };
+                // A concrete condition jumps without a term cloned.
+                if let Some(b) = c.as_bool() {
+                    return if b { Flow::Jump(*target) } else { Flow::Next };
+                }
+                let c = c.into_owned();
                 self.branch(st, c, *target)
             }
             InstrKind::Assume(o) => {
                 let Some(c) = self.condition(st, o, "assume") else {
                     return Flow::End;
                 };
+                if c.as_bool() == Some(true) {
+                    return Flow::Next;
+                }
+                let c = c.into_owned();
                 if self.assume(st, c) {
                     Flow::Next
                 } else {
@@ -460,6 +469,11 @@ impl<'a> Executor<'a> {
                 let Some(c) = self.condition(st, o, "assert") else {
                     return Flow::End;
                 };
+                // A concrete `true` (most): no term cloned, no message made.
+                if c.as_bool() == Some(true) {
+                    return Flow::Next;
+                }
+                let c = c.into_owned();
                 let message = match msg {
                     Some(m) => m.to_string(),
                     None => format!("assertion `{}` may fail", crate::ipvl::print_operand(prog, o)),

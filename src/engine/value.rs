@@ -279,35 +279,14 @@ pub fn equal_numbers(a: &Value, b: &Value) -> Term {
 }
 
 /// Iterative (a worklist of pairs), so lists nested arbitrarily deep compare without a deep
-/// native stack.
+/// native stack. Two non-lists (nearly every comparison: numbers, symbols) are compared at
+/// once, without the worklist's allocation.
 fn equal_as(a: &Value, b: &Value, by_value: bool) -> Term {
+    let (Value::List(_), Value::List(_)) = (a, b) else { return equal_leaf(a, b, by_value) };
     let mut acc = Term::bool(true);
     let mut todo = vec![(a, b)];
     while let Some((a, b)) = todo.pop() {
         let t = match (a, b) {
-            (Value::Float(x, f), Value::Float(y, g)) => {
-                if by_value || f == g {
-                    Term::eq(x, y)
-                } else {
-                    Term::bool(false)
-                }
-            }
-            (Value::Float(x, _), Value::Scalar(y)) | (Value::Scalar(y), Value::Float(x, _)) => {
-                if by_value && matches!(y.sort(), Sort::Int | Sort::Real) {
-                    Term::eq(x, y)
-                } else {
-                    Term::bool(false)
-                }
-            }
-            (Value::Scalar(x), Value::Scalar(y)) => {
-                let num = |s: Sort| matches!(s, Sort::Int | Sort::Real);
-                if x.sort() == y.sort() || (num(x.sort()) && num(y.sort())) {
-                    Term::eq(x, y)
-                } else {
-                    Term::bool(false)
-                }
-            }
-            (Value::Symbol(x), Value::Symbol(y)) => Term::bool(x == y),
             (Value::List(x), Value::List(y)) => {
                 if x.len() != y.len() {
                     return Term::bool(false);
@@ -319,17 +298,7 @@ fn equal_as(a: &Value, b: &Value, by_value: bool) -> Term {
                 todo.extend(x.iter().zip(y.iter()).rev());
                 continue;
             }
-            // A designator is an object (a CLOS instance in CRAM, a structure in the SBCL
-            // prelude), which `equal` compares with `eq`. Each evaluation of `(a …)` makes a
-            // new one, and a designator value is only ever passed on (shared), never copied
-            // on a path, so the same object is the same `Arc`.
-            (Value::Desig(x), Value::Desig(y)) => {
-                if Arc::ptr_eq(x, y) {
-                    continue;
-                }
-                return Term::bool(false);
-            }
-            _ => Term::bool(false),
+            _ => equal_leaf(a, b, by_value),
         };
         acc = Term::and(&acc, &t);
         if acc.as_bool() == Some(false) {
@@ -337,6 +306,41 @@ fn equal_as(a: &Value, b: &Value, by_value: bool) -> Term {
         }
     }
     acc
+}
+
+/// [`equal_as`] of two values that are not both lists.
+fn equal_leaf(a: &Value, b: &Value, by_value: bool) -> Term {
+    match (a, b) {
+        (Value::Float(x, f), Value::Float(y, g)) => {
+            if by_value || f == g {
+                Term::eq(x, y)
+            } else {
+                Term::bool(false)
+            }
+        }
+        (Value::Float(x, _), Value::Scalar(y)) | (Value::Scalar(y), Value::Float(x, _)) => {
+            if by_value && matches!(y.sort(), Sort::Int | Sort::Real) {
+                Term::eq(x, y)
+            } else {
+                Term::bool(false)
+            }
+        }
+        (Value::Scalar(x), Value::Scalar(y)) => {
+            let num = |s: Sort| matches!(s, Sort::Int | Sort::Real);
+            if x.sort() == y.sort() || (num(x.sort()) && num(y.sort())) {
+                Term::eq(x, y)
+            } else {
+                Term::bool(false)
+            }
+        }
+        (Value::Symbol(x), Value::Symbol(y)) => Term::bool(Arc::ptr_eq(x, y) || x == y),
+        // A designator is an object (a CLOS instance in CRAM, a structure in the SBCL
+        // prelude), which `equal` compares with `eq`. Each evaluation of `(a …)` makes a
+        // new one, and a designator value is only ever passed on (shared), never copied
+        // on a path, so the same object is the same `Arc`.
+        (Value::Desig(x), Value::Desig(y)) => Term::bool(Arc::ptr_eq(x, y)),
+        _ => Term::bool(false),
+    }
 }
 
 /// Lisp printing, iterative (an explicit stack), so a list nested arbitrarily deep prints

@@ -7,23 +7,61 @@ use crate::engine::value::{equal, equal_numbers, Value};
 use crate::engine::ViolationKind;
 use crate::ipvl::{BinOp, Expr, Operand, UnOp};
 use crate::term::{Sort, Term};
+use std::borrow::Cow;
+
+/// An operand's value for reading: a variable's borrowed from the state (no reference
+/// count touched), a constant's made. Most operands are only read (operators, conditions),
+/// and cloning a `Value` and dropping the clone cost two atomic reference-count updates.
+pub(in crate::engine) enum Opnd<'s> {
+    Ref(&'s Value),
+    Own(Value),
+}
+
+impl std::ops::Deref for Opnd<'_> {
+    type Target = Value;
+    #[inline]
+    fn deref(&self) -> &Value {
+        match self {
+            Opnd::Ref(v) => v,
+            Opnd::Own(v) => v,
+        }
+    }
+}
+
+impl Opnd<'_> {
+    /// The value, owned (a variable's cloned).
+    #[inline]
+    pub(in crate::engine) fn into_value(self) -> Value {
+        match self {
+            Opnd::Ref(v) => v.clone(),
+            Opnd::Own(v) => v,
+        }
+    }
+}
 
 impl<'a> Executor<'a> {
+    /// An operand's value, owned (to store it or pass it on).
     #[inline]
     pub(in crate::engine) fn operand(&mut self, st: &State, o: &Operand) -> Option<Value> {
+        self.operand_ref(st, o).map(Opnd::into_value)
+    }
+
+    /// An operand's value for reading; `None` after reporting an undefined variable.
+    #[inline]
+    pub(in crate::engine) fn operand_ref<'s>(&mut self, st: &'s State, o: &Operand) -> Option<Opnd<'s>> {
         // Variables first (most operands), constants out of line.
         let Operand::Var(n) = o else {
-            return Some(match o {
+            return Some(Opnd::Own(match o {
                 Operand::Float(_, f) => Value::Float(self.constant(o), *f),
                 _ => Value::Scalar(self.constant(o)),
-            });
+            }));
         };
         match st.lookup(*n) {
             Some(v) => {
                 if crate::engine::sched::logging(st) && st.is_global(*n) {
                     self.par_reads.push(*n);
                 }
-                Some(v.clone())
+                Some(Opnd::Ref(v))
             }
             None => {
                 self.error(
@@ -62,15 +100,17 @@ impl<'a> Executor<'a> {
         }
     }
 
-    /// A condition operand, which must be a Boolean.
-    pub(super) fn condition(&mut self, st: &State, o: &Operand, what: &str) -> Option<Term> {
-        let v = self.operand(st, o)?;
-        match v.scalar() {
-            Some(t) if t.sort() == Sort::Bool => Some(t.clone()),
-            _ => {
-                self.error(st, ViolationKind::TypeError, format!("`{what}` needs a bool, got {}", v.type_name()));
-                None
-            }
+    /// A condition operand, which must be a Boolean: borrowed from the state (most are
+    /// concrete and decided without touching a reference count).
+    pub(super) fn condition<'s>(&mut self, st: &'s State, o: &Operand, what: &str) -> Option<Cow<'s, Term>> {
+        let v = self.operand_ref(st, o)?;
+        if !matches!(&*v, Value::Scalar(t) if t.sort() == Sort::Bool) {
+            self.error(st, ViolationKind::TypeError, format!("`{what}` needs a bool, got {}", v.type_name()));
+            return None;
+        }
+        match v {
+            Opnd::Ref(Value::Scalar(t)) => Some(Cow::Borrowed(t)),
+            other => other.scalar().cloned().map(Cow::Owned),
         }
     }
 
@@ -78,7 +118,7 @@ impl<'a> Executor<'a> {
         match e {
             Expr::Operand(o) => self.operand(st, o),
             Expr::Unary(op, o) => {
-                let v = self.operand(st, o)?;
+                let v = self.operand_ref(st, o)?;
                 match (op, v.scalar()) {
                     (UnOp::Not, Some(t)) if v.is_bool() => Some(Value::Scalar(Term::not(t))),
                     (UnOp::Neg, Some(t)) if v.is_number() => Some(v.contagion(&v, Term::neg(t))),
@@ -94,9 +134,15 @@ impl<'a> Executor<'a> {
                     }
                 }
             }
-            Expr::Binary(op, a, b) => {
+            Expr::Binary(op @ (BinOp::Div | BinOp::IntDiv | BinOp::Mod), a, b) => {
+                // A division may constrain the path (`require`): the operands are owned.
                 let a = self.operand(st, a)?;
                 let b = self.operand(st, b)?;
+                self.division(st, *op, &a, &b)
+            }
+            Expr::Binary(op, a, b) => {
+                let a = self.operand_ref(st, a)?;
+                let b = self.operand_ref(st, b)?;
                 self.binary(st, *op, &a, &b)
             }
             // Calls are executed by `call`, never evaluated in place.
@@ -104,10 +150,8 @@ impl<'a> Executor<'a> {
         }
     }
 
-    pub(in crate::engine) fn binary(&mut self, st: &mut State, op: BinOp, a: &Value, b: &Value) -> Option<Value> {
-        let dummy = Term::bool(false);
-        let (x, y) = (a.scalar().unwrap_or(&dummy), b.scalar().unwrap_or(&dummy));
-        let numeric = a.is_number() && b.is_number();
+    /// A binary operator other than a division (which may constrain the path: `division`).
+    pub(in crate::engine) fn binary(&mut self, st: &State, op: BinOp, a: &Value, b: &Value) -> Option<Value> {
         let t = match op {
             BinOp::Eq | BinOp::Ne => {
                 let same = equal_numbers(a, b);
@@ -118,45 +162,59 @@ impl<'a> Executor<'a> {
                 }
             }
             BinOp::Eql => equal(a, b),
-            BinOp::And | BinOp::Or if a.is_bool() && b.is_bool() => {
-                if op == BinOp::And {
-                    Term::and(x, y)
-                } else {
-                    Term::or(x, y)
-                }
-            }
-            BinOp::Add if numeric => return Some(a.contagion(b, Term::add(x, y))),
-            BinOp::Sub if numeric => return Some(a.contagion(b, Term::sub(x, y))),
-            BinOp::Mul if numeric => return Some(a.contagion(b, Term::mul(x, y))),
-            BinOp::Lt if numeric => Term::lt(x, y),
-            BinOp::Le if numeric => Term::le(x, y),
-            BinOp::Gt if numeric => Term::lt(y, x),
-            BinOp::Ge if numeric => Term::le(y, x),
-            BinOp::Div | BinOp::IntDiv | BinOp::Mod if numeric => {
-                let nonzero = Term::not(&Term::eq(y, &Term::int(0)));
-                if !self.require(st, nonzero, ViolationKind::DivisionByZero, "division by zero") {
-                    return None;
-                }
-                // `div` is `floor`'s quotient, an integer whatever the operands.
-                return Some(match op {
-                    BinOp::Div => a.contagion(b, Term::div(x, y)),
-                    BinOp::IntDiv => Value::Scalar(Term::floor_div(x, y)),
-                    _ => a.contagion(b, Term::floor_mod(x, y)),
-                });
-            }
             _ => {
-                let want = match op {
-                    BinOp::And | BinOp::Or => "bools",
-                    _ => "numbers",
-                };
-                self.error(
-                    st,
-                    ViolationKind::TypeError,
-                    format!("`{}` needs {want}, got {} and {}", op.text(), a.type_name(), b.type_name()),
-                );
-                return None;
+                let numeric = a.is_number() && b.is_number();
+                match (a.scalar(), b.scalar()) {
+                    (Some(x), Some(y)) if a.is_bool() && b.is_bool() && op == BinOp::And => Term::and(x, y),
+                    (Some(x), Some(y)) if a.is_bool() && b.is_bool() && op == BinOp::Or => Term::or(x, y),
+                    (Some(x), Some(y)) if numeric => match op {
+                        BinOp::Add => return Some(a.contagion(b, Term::add(x, y))),
+                        BinOp::Sub => return Some(a.contagion(b, Term::sub(x, y))),
+                        BinOp::Mul => return Some(a.contagion(b, Term::mul(x, y))),
+                        BinOp::Lt => Term::lt(x, y),
+                        BinOp::Le => Term::le(x, y),
+                        BinOp::Gt => Term::lt(y, x),
+                        BinOp::Ge => Term::le(y, x),
+                        _ => return self.operand_types(st, op, a, b),
+                    },
+                    _ => return self.operand_types(st, op, a, b),
+                }
             }
         };
         Some(Value::Scalar(t))
+    }
+
+    /// The type error of a binary operator's operands.
+    #[inline(never)]
+    fn operand_types(&mut self, st: &State, op: BinOp, a: &Value, b: &Value) -> Option<Value> {
+        let want = match op {
+            BinOp::And | BinOp::Or => "bools",
+            _ => "numbers",
+        };
+        self.error(
+            st,
+            ViolationKind::TypeError,
+            format!("`{}` needs {want}, got {} and {}", op.text(), a.type_name(), b.type_name()),
+        );
+        None
+    }
+
+    /// `/`, `div`, `mod`: the divisor is required to be non-zero (a `division-by-zero`
+    /// violation where it can be zero, the path going on under it).
+    pub(in crate::engine) fn division(&mut self, st: &mut State, op: BinOp, a: &Value, b: &Value) -> Option<Value> {
+        let (Some(x), Some(y)) = (a.scalar(), b.scalar()) else { return self.binary(st, op, a, b) };
+        if !(a.is_number() && b.is_number()) {
+            return self.binary(st, op, a, b);
+        }
+        let nonzero = Term::not(&Term::eq(y, &Term::int(0)));
+        if !self.require(st, nonzero, ViolationKind::DivisionByZero, "division by zero") {
+            return None;
+        }
+        // `div` is `floor`'s quotient, an integer whatever the operands.
+        Some(match op {
+            BinOp::Div => a.contagion(b, Term::div(x, y)),
+            BinOp::IntDiv => Value::Scalar(Term::floor_div(x, y)),
+            _ => a.contagion(b, Term::floor_mod(x, y)),
+        })
     }
 }
