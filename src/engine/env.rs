@@ -1,10 +1,11 @@
 //! Variable maps as slots (issue 11). A state executes ~10⁴ instructions between forks, so
-//! its variables are mutable arrays written in place while unshared and copied only when a
-//! forked state writes (copy on write), not persistent hash maps that allocate a node on
-//! every write. A name finds its slot without hashing:
+//! its variables are mutable arrays written in place, not persistent hash maps that allocate
+//! a node on every write. A name finds its slot without hashing:
 //!
 //! - a function's frame has one slot per name its body can bind in the frame (parameters,
-//!   assignment and `let` targets, `sym` targets), by a [`Layout`] built once per run;
+//!   assignment and `let` targets, `sym` targets), by a [`Layout`] built once per run, in a
+//!   vector the frame owns (a fork copies the current frame's; callers' frames are shared
+//!   through the call stack's nodes and copied only when a shared one is popped);
 //! - every other name (all globals, and anything a frame binds outside its layout) has the
 //!   slot of its IPVL name index in chunks of [`CHUNK`] slots, each behind its own `Arc`:
 //!   a fork is O(1) and a write after it copies one chunk and the chunk table.
@@ -120,7 +121,7 @@ impl Layout {
 /// pool is bounded by the program, not by a recursion's depth.
 #[derive(Default)]
 pub struct FramePool {
-    spare: Vec<Vec<Arc<Vec<Slot>>>>,
+    spare: Vec<Vec<Vec<Slot>>>,
 }
 
 impl FramePool {
@@ -138,8 +139,11 @@ enum At {
 #[derive(Clone, Default)]
 pub struct Env {
     layout: Option<Arc<Layout>>,
-    /// One slot per layout name (made at the first write).
-    local: Option<Arc<Vec<Slot>>>,
+    /// One slot per layout name (made at the first write; empty before). Owned, not behind
+    /// an `Arc`: a clone (a fork) copies it, so a write is a plain store instead of
+    /// `Arc::make_mut`'s atomic uniqueness test on every assignment (session 7: ~10 000
+    /// writes between two forks, against one copy of a few dozen slots at the fork).
+    local: Vec<Slot>,
     /// Chunk `i` holds names `i * CHUNK ..`; `None` where none was ever bound.
     dense: Option<Arc<Vec<Option<Arc<Chunk>>>>>,
 }
@@ -147,23 +151,25 @@ pub struct Env {
 impl Env {
     /// An empty frame of a function with `layout`.
     pub fn with_layout(layout: Arc<Layout>) -> Env {
-        Env { layout: Some(layout), local: None, dense: None }
+        Env { layout: Some(layout), local: Vec::new(), dense: None }
     }
 
     /// An empty frame of function `f` (with `layout`), its slots taken from `pool` if a
     /// returned frame of `f` left some there (no allocation).
     pub fn for_call(layout: Arc<Layout>, pool: &mut FramePool, f: usize) -> Env {
-        let local = pool.spare.get_mut(f).and_then(Vec::pop);
-        debug_assert!(local.as_ref().is_none_or(|v| v.len() == layout.names.len()));
+        let local = pool.spare.get_mut(f).and_then(Vec::pop).unwrap_or_default();
+        debug_assert!(local.is_empty() || local.len() == layout.names.len());
         Env { layout: Some(layout), local, dense: None }
     }
 
     /// Gives a returned frame of function `f` back: its slots, unbound, go to `pool` if no
     /// other state shares them (otherwise they are dropped as before).
     pub fn recycle(self, pool: &mut FramePool, f: usize) {
-        let Env { local: Some(mut local), .. } = self else { return };
-        let Some(slots) = Arc::get_mut(&mut local) else { return };
-        for s in slots.iter_mut() {
+        let Env { mut local, .. } = self;
+        if local.is_empty() {
+            return;
+        }
+        for s in local.iter_mut() {
             *s = Slot::default();
         }
         if pool.spare.len() <= f {
@@ -197,7 +203,7 @@ impl Env {
     #[inline]
     fn slot_at(&self, at: At) -> Option<&Slot> {
         match at {
-            At::Local(i) => self.local.as_ref()?.get(i),
+            At::Local(i) => self.local.get(i),
             At::Dense(c, o) => self.dense.as_ref()?.get(c)?.as_ref().map(|ch| &ch.0[o]),
         }
     }
@@ -206,8 +212,10 @@ impl Env {
         match at {
             At::Local(i) => {
                 let len = self.layout.as_ref().map_or(0, |l| l.names.len());
-                let v = Arc::make_mut(self.local.get_or_insert_with(|| Arc::new(vec![Slot::default(); len])));
-                &mut v[i]
+                if self.local.is_empty() {
+                    self.local.resize(len, Slot::default());
+                }
+                &mut self.local[i]
             }
             At::Dense(c, o) => {
                 let d = Arc::make_mut(self.dense.get_or_insert_with(Default::default));
@@ -222,7 +230,7 @@ impl Env {
     /// Every bound slot (locals in layout order, then by name index).
     fn slots(&self) -> impl Iterator<Item = (Name, &Slot)> {
         let names = self.layout.as_ref().map_or(&[][..], |l| &l.names[..]);
-        let local = self.local.as_ref().map_or(&[][..], |v| &v[..]);
+        let local = &self.local[..];
         let dense = self.dense.as_ref().map_or(&[][..], |v| &v[..]);
         let dense = dense.iter().enumerate().flat_map(|(c, ch)| {
             ch.iter().flat_map(move |ch| ch.0.iter().enumerate().map(move |(o, s)| (Name((c * CHUNK + o) as u32), s)))
@@ -279,7 +287,8 @@ impl Env {
         s.shadowed = value.as_ref().and(shadowed);
         s.value = value;
     }
-    /// The same map (shared, so equal).
+    /// The same map (shared, so equal): no local slots (those are never shared) and the same
+    /// globals' chunks.
     pub fn same(&self, other: &Env) -> bool {
         fn eq<T>(a: &Option<Arc<T>>, b: &Option<Arc<T>>) -> bool {
             match (a, b) {
@@ -288,7 +297,7 @@ impl Env {
                 _ => false,
             }
         }
-        eq(&self.layout, &other.layout) && eq(&self.local, &other.local) && eq(&self.dense, &other.dense)
+        eq(&self.layout, &other.layout) && self.local.is_empty() && other.local.is_empty() && eq(&self.dense, &other.dense)
     }
     /// Replaces the innermost binding of `n` (or binds `n` if it is unbound).
     #[inline]

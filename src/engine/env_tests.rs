@@ -79,7 +79,9 @@ fn copy_on_write_after_fork() {
         }
         a.push(Name(40), int(-40));
         let mut b = a.clone();
-        assert!(a.same(&b));
+        // Only the globals' chunks are shared (a frame's local slots are copied).
+        assert_eq!(a.same(&b), a.local.is_empty());
+        assert_eq!(hash(&a), hash(&b));
         b.set(Name(3), int(33));
         b.set(Name(32), int(320));
         b.set(Name(2000), int(1));
@@ -134,7 +136,8 @@ fn rewrite_keeps_unchanged_maps_shared() {
         a.set(Name(40), int(5));
         let b = a.clone();
         assert!(!a.rewrite(&mut |_| None));
-        assert!(a.same(&b));
+        assert_eq!(a.same(&b), a.local.is_empty());
+        assert_eq!(hash(&a), hash(&b));
         let two = int(2);
         assert!(a.rewrite(&mut |v| super::super::por::same_value(v, &two).then(|| int(20))));
         assert_eq!(get_int(&a, 3), Some(20));
