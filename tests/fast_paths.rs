@@ -30,6 +30,7 @@ fn configurations() -> Vec<(&'static str, FastPaths, Layers)> {
         ("-optimize", FastPaths::parse("all,-optimize").unwrap(), Layers::all()),
         ("-frames", FastPaths::parse("all,-frames").unwrap(), Layers::all()),
         ("-spans", FastPaths::parse("all,-spans").unwrap(), Layers::all()),
+        ("-globals", FastPaths::parse("all,-globals").unwrap(), Layers::all()),
         ("-lia", FastPaths::all(), no_lia),
         ("none, -lia", FastPaths::none(), no_lia),
     ]

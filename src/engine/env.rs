@@ -297,7 +297,10 @@ impl Env {
                 _ => false,
             }
         }
-        eq(&self.layout, &other.layout) && self.local.is_empty() && other.local.is_empty() && eq(&self.dense, &other.dense)
+        eq(&self.layout, &other.layout)
+            && self.local.is_empty()
+            && other.local.is_empty()
+            && eq(&self.dense, &other.dense)
     }
     /// Replaces the innermost binding of `n` (or binds `n` if it is unbound).
     #[inline]

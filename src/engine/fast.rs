@@ -20,16 +20,20 @@ pub struct FastPaths {
     /// With `optimize`: an instruction of another source span than the next one may go
     /// too, the next one then counting its span for coverage (`ipvl::opt::optimize_with`).
     pub spans: bool,
+    /// With `optimize`: in a function, a global bound whenever the function runs (and that no
+    /// function unbinds) may be a copy's source too, so `_t := g; x := _t` reads `g` once
+    /// (`ipvl::opt::optimize_full`; the compiler copies every global it reads).
+    pub globals: bool,
 }
 
 impl FastPaths {
-    pub const NAMES: [&'static str; 5] = ["concrete", "resolved", "optimize", "frames", "spans"];
+    pub const NAMES: [&'static str; 6] = ["concrete", "resolved", "optimize", "frames", "spans", "globals"];
 
     pub fn all() -> FastPaths {
-        FastPaths { concrete: true, resolved: true, optimize: true, frames: true, spans: true }
+        FastPaths { concrete: true, resolved: true, optimize: true, frames: true, spans: true, globals: true }
     }
     pub fn none() -> FastPaths {
-        FastPaths { concrete: false, resolved: false, optimize: false, frames: false, spans: false }
+        FastPaths { concrete: false, resolved: false, optimize: false, frames: false, spans: false, globals: false }
     }
 
     fn flag(&mut self, name: &str) -> Option<&mut bool> {
@@ -39,6 +43,7 @@ impl FastPaths {
             "optimize" => &mut self.optimize,
             "frames" => &mut self.frames,
             "spans" => &mut self.spans,
+            "globals" => &mut self.globals,
             _ => return None,
         })
     }
@@ -82,7 +87,7 @@ mod tests {
         assert_eq!(FastPaths::parse("none").unwrap(), FastPaths::none());
         assert_eq!(
             FastPaths::parse("all,-concrete").unwrap(),
-            FastPaths { concrete: false, resolved: true, optimize: true, frames: true, spans: true }
+            FastPaths { concrete: false, resolved: true, optimize: true, frames: true, spans: true, globals: true }
         );
         assert_eq!(FastPaths::parse("resolved").unwrap().describe(), "resolved");
         assert!(FastPaths::parse("bogus").unwrap_err().contains("unknown fast path `bogus`"));

@@ -32,7 +32,8 @@ pub fn run(
     cancel: &crate::cancel::CancelToken,
     top: usize,
 ) -> (super::RunResult, String) {
-    let optimized = opts.fast.optimize.then(|| crate::ipvl::opt::optimize_with(prog, opts.fast.spans));
+    let optimized =
+        opts.fast.optimize.then(|| crate::ipvl::opt::optimize_full(prog, opts.fast.spans, opts.fast.globals));
     let prog = optimized.as_ref().unwrap_or(prog);
     opts.fast.optimize = false;
     let mut solver = crate::solver::stack(opts.solver_layers, cancel);

@@ -47,6 +47,15 @@ pub fn optimize(prog: &Program) -> Program {
 /// one came through it: the next one then stands for its span ([`Program::covers`], which
 /// observers see), so coverage stays the unoptimised program's.
 pub fn optimize_with(prog: &Program, fold_spans: bool) -> Program {
+    optimize_full(prog, fold_spans, false)
+}
+
+/// [`optimize_with`], and with `globals` (the `globals` fast path) a global bound whenever a
+/// function runs, that no function unbinds and this one does not rebind (`bound.rs`), is a
+/// copy source in that function as a never-rebound parameter is, except that calls end its
+/// copies (any call may assign it, or rewrite a list it holds): reading it cannot fail, so no
+/// `undefined variable` check moves or goes.
+pub fn optimize_full(prog: &Program, fold_spans: bool, globals: bool) -> Program {
     let mut out = prog.clone();
     let spawns =
         std::iter::once(&prog.top).chain(prog.functions.iter().map(|f| &f.body)).any(|b| calls(b, prog, "par_spawn"));
@@ -54,14 +63,19 @@ pub fn optimize_with(prog: &Program, fold_spans: bool) -> Program {
         flags::settle(&mut out);
     }
     let top = top_names(prog);
+    let bound = if globals && !spawns { bound::globals(&out, &top) } else { None };
     // The spans each instruction already stands for (a program optimised before).
     let covered = |b: usize, body: &[Instr]| -> Vec<Vec<Loc>> {
         (0..body.len()).map(|i| prog.covers.get(b).map_or(&[][..], |c| c.at(i)).to_vec()).collect()
     };
     let mut covers = vec![Covers::default(); prog.functions.len() + 1];
     for (k, f) in out.functions.iter_mut().enumerate() {
-        let private =
-            if calls(&f.body, prog, "par_spawn") { Private::default() } else { Private::of(&f.body, &f.params, &top) };
+        let stable_globals = bound.as_ref().and_then(|b| b.get(k));
+        let private = if calls(&f.body, prog, "par_spawn") {
+            Private::default()
+        } else {
+            Private::of(&f.body, &f.params, &top, stable_globals)
+        };
         let mut extra = covered(k + 1, &f.body);
         optimize_body(&mut f.body, &mut extra, &private, fold_spans);
         covers[k + 1] = Covers::of(&extra);
@@ -135,16 +149,18 @@ fn uses(k: &InstrKind, f: &mut dyn FnMut(Name)) {
     }
 }
 
-/// A body's private names (by dense index) and the names a copy may read (private names
-/// and parameters never rebound).
+/// A body's private names (by dense index) and the names a copy may read (private names,
+/// parameters never rebound, and with the `globals` fast path globals bound whenever the
+/// function runs that it never rebinds: `globals`, whose copies end at calls).
 #[derive(Default)]
 struct Private {
     index: FxHashMap<Name, usize>,
     stable: FxHashMap<Name, ()>,
+    globals: FxHashSet<Name>,
 }
 
 impl Private {
-    fn of(body: &[Instr], params: &[Name], top: &FxHashSet<Name>) -> Private {
+    fn of(body: &[Instr], params: &[Name], top: &FxHashSet<Name>, bound: Option<&FxHashSet<Name>>) -> Private {
         let mut rebound: FxHashMap<Name, ()> = FxHashMap::default();
         for i in body {
             match &i.kind {
@@ -167,6 +183,12 @@ impl Private {
         for n in params {
             if !rebound.contains_key(n) {
                 p.stable.insert(*n, ());
+            }
+        }
+        for n in bound.into_iter().flatten() {
+            if !params.contains(n) && !rebound.contains_key(n) && !p.index.contains_key(n) {
+                p.stable.insert(*n, ());
+                p.globals.insert(*n);
             }
         }
         p
@@ -322,7 +344,16 @@ fn propagate_copies(body: &mut [Instr], p: &Private) -> bool {
     }
     let src_name: Vec<Option<Name>> =
         sources.iter().map(|s| if let Operand::Var(n) = s { Some(*n) } else { None }).collect();
+    let src_global: Vec<bool> = src_name.iter().map(|n| n.is_some_and(|n| p.globals.contains(&n))).collect();
     let transfer = |i: usize, s: &mut Vec<u32>| {
+        // A call may change a global (assign it, or rewrite a list it holds): its copies end.
+        if let InstrKind::Call(_) | InstrKind::Assign { expr: Expr::Call(_), .. } = &body[i].kind {
+            for v in s.iter_mut() {
+                if *v >= 2 && src_global[(*v - 2) as usize] {
+                    *v = UNKNOWN;
+                }
+            }
+        }
         let written = match &body[i].kind {
             InstrKind::Unlet(n) => Some(*n),
             k => def(k),
@@ -646,6 +677,7 @@ fn same_loc_span(a: &Loc, b: &Loc) -> bool {
     (a.file, a.start, a.end) == (b.file, b.start, b.end)
 }
 
+mod bound;
 mod flags;
 #[cfg(test)]
 mod tests;

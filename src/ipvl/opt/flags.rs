@@ -225,7 +225,7 @@ fn unsettled(prog: &Program, cand: &FxHashMap<Name, usize>) -> Option<Vec<Vec<bo
 }
 
 /// The function an instruction calls, if it calls one (by index; `None` for built-ins).
-fn callee(k: &InstrKind) -> Option<usize> {
+pub(super) fn callee(k: &InstrKind) -> Option<usize> {
     match k {
         InstrKind::Call(c) | InstrKind::Assign { expr: Expr::Call(c), .. } => c.target,
         _ => None,

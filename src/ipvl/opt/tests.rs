@@ -326,3 +326,58 @@ fn a_spawning_program_keeps_its_bound_flags() {
     );
     assert!(body_of(&opt(&src).1, "f").contains("if G goto ok;"));
 }
+
+/// [`super::optimize_full`] with the `globals` fast path on (and spans folded) or off, of
+/// `src` with one span: the body of `f`.
+fn globals_body(src: &str, globals: bool) -> String {
+    let p = parse("t.ipvl", &one_span(src)).expect("test program parses");
+    let o = super::optimize_full(&p, true, globals);
+    let text = print(&o, false);
+    let again = parse("t.ipvl", &text).expect("optimised program parses");
+    assert_eq!(print(&again, false), text);
+    body_of(&text, "f")
+}
+
+#[test]
+fn a_global_bound_at_every_call_is_read_where_its_copy_was_used() {
+    let src = "defun f(p) _t1 := g; _t2 := _t1 + p; return _t2; end defun;\ng := 1;\ny := f(2);\nz := f(3);\n";
+    let on = globals_body(src, true);
+    assert!(on.contains("_t2 := g + p;") && !on.contains("_t1 := g;"), "{on}");
+    // Off: the copy stays (the pass cannot know `g` is bound).
+    let off = globals_body(src, false);
+    assert!(off.contains("_t1 := g;") && off.contains("_t2 := _t1 + p;"), "{off}");
+}
+
+#[test]
+fn a_global_copy_stays_where_the_global_may_be_unbound_or_change() {
+    // Called once before `g` is bound: reading `g` in `f` may fail there.
+    let before = "defun f(p) _t1 := g; _t2 := _t1 + p; return _t2; end defun;\ny := f(2);\ng := 1;\nz := f(3);\n";
+    assert!(globals_body(before, true).contains("_t1 := g;"));
+    // Called from a function that an unbound call site enters (the fixed point over calls).
+    let via = "defun f(p) _t1 := g; _t2 := _t1 + p; return _t2; end defun;\ndefun h() _t3 := f(1); return _t3; end defun;\ny := h();\ng := 1;\n";
+    assert!(globals_body(via, true).contains("_t1 := g;"));
+    // A function unbinds `g` somewhere: no function may rely on it.
+    let unlet = "defun f(p) _t1 := g; _t2 := _t1 + p; return _t2; end defun;\ndefun h() unlet g; return 0; end defun;\ng := 1;\ny := f(2);\nz := h();\n";
+    assert!(globals_body(unlet, true).contains("_t1 := g;"));
+    // Unbound at top level before the call.
+    let top_unlet = "defun f(p) _t1 := g; _t2 := _t1 + p; return _t2; end defun;\nlet g := 1;\nunlet g;\ny := f(2);\n";
+    assert!(globals_body(top_unlet, true).contains("_t1 := g;"));
+    // A call between the copy and its use may change `g` (a built-in too: `set_nth`).
+    let call = "defun f(p) _t1 := g; _t3 := k(); _t2 := _t1 + p; return _t2; end defun;\ndefun k() g := 5; return 0; end defun;\ng := 1;\ny := f(2);\n";
+    let b = globals_body(call, true);
+    assert!(b.contains("_t1 := g;") && b.contains("_t2 := _t1 + p;"), "{b}");
+    // Written in the body between the copy and its use.
+    let write = "defun f(p) _t1 := g; g := 7; _t2 := _t1 + p; return _t2; end defun;\ng := 1;\ny := f(2);\n";
+    assert!(globals_body(write, true).contains("_t2 := _t1 + p;"));
+    // Rebound by the function itself (`let`): the frame's binding may be popped.
+    let rebound =
+        "defun f(p) let g := 2; _t1 := g; unlet g; _t2 := _t1 + p; return _t2; end defun;\ng := 1;\ny := f(2);\n";
+    assert!(globals_body(rebound, true).contains("_t2 := _t1 + p;"));
+}
+
+#[test]
+fn globals_are_left_alone_in_programs_that_spawn_branches() {
+    let src =
+        "defun f(p) _t1 := g; _t2 := _t1 + p; _t9 := par_spawn(1, 0); return _t2; end defun;\ng := 1;\ny := f(2);\n";
+    assert!(globals_body(src, true).contains("_t1 := g;"));
+}
