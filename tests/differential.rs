@@ -194,12 +194,24 @@ fn random_programs_agree_with_reference_bfs() {
 }
 
 /// The interpreter's fast paths (concrete values without terms, built-ins and constants
-/// resolved at the start, the program optimised by `ipvl::opt`, also with spans folded,
-/// frames reused) each alone, and none: the same violations as the reference. (The other
+/// resolved at the start, the program optimised by `ipvl::opt`, also with spans folded or
+/// bound globals as copy sources, frames reused) each alone, and none: the same violations as the reference. (The other
 /// tests run with all of them on.)
 #[test]
 fn random_programs_agree_with_reference_fast_paths_off() {
-    for (k, fast) in ["none", "resolved", "concrete", "optimize", "optimize,spans", "frames"].iter().enumerate() {
+    for (k, fast) in [
+        "none",
+        "resolved",
+        "concrete",
+        "optimize",
+        "optimize,spans",
+        "frames",
+        "optimize,globals",
+        "optimize,spans,globals",
+    ]
+    .iter()
+    .enumerate()
+    {
         let from = 20_000 + 100 * k as u64;
         run_range_with(
             from,
