@@ -1,10 +1,11 @@
 //! Variable maps as slots (issue 11). A state executes ~10⁴ instructions between forks, so
-//! its variables are mutable arrays written in place while unshared and copied only when a
-//! forked state writes (copy on write), not persistent hash maps that allocate a node on
-//! every write. A name finds its slot without hashing:
+//! its variables are mutable arrays written in place, not persistent hash maps that allocate
+//! a node on every write. A name finds its slot without hashing:
 //!
 //! - a function's frame has one slot per name its body can bind in the frame (parameters,
-//!   assignment and `let` targets, `sym` targets), by a [`Layout`] built once per run;
+//!   assignment and `let` targets, `sym` targets), by a [`Layout`] built once per run, in a
+//!   vector the frame owns (a fork copies the current frame's; callers' frames are shared
+//!   through the call stack's nodes and copied only when a shared one is popped);
 //! - every other name (all globals, and anything a frame binds outside its layout) has the
 //!   slot of its IPVL name index in chunks of [`CHUNK`] slots, each behind its own `Arc`:
 //!   a fork is O(1) and a write after it copies one chunk and the chunk table.
@@ -44,13 +45,30 @@ impl Chunk {
 
 /// The local slot of each name one function can bind in its frame.
 pub struct Layout {
-    /// Slot of name `base + i` at `index[i]` (`NONE`: not local); empty if the names are
-    /// spread too far for a table (then `names` is searched).
-    base: u32,
-    index: Vec<u32>,
+    /// Runs of nearby name indices, each a table: the slot of name `base + i` is `index[i]`
+    /// (`NONE`: not local). A function's names are interned in a few clusters (the compiler's
+    /// temporaries `_t1…`, shared by every function, and the function's own names), so a
+    /// handful of small tables find every local without a search (session 7: one table
+    /// over the whole spread was too large for most functions, which then searched).
+    runs: Vec<Run>,
+    /// Local names past the last run's (only when there are [`MAX_RUNS`]), with their slots,
+    /// sorted: searched.
+    rest: Vec<(u32, u32)>,
     /// The local names, sorted by index; slot `i` is `names[i]`'s.
     names: Vec<Name>,
 }
+
+/// One table of [`Layout`].
+struct Run {
+    base: u32,
+    index: Vec<u32>,
+}
+
+/// A gap between two local names' indices wider than this starts a new run (so a run's table
+/// has at most this many empty entries per name).
+const RUN_GAP: u32 = 64;
+/// At most this many runs (the look-up's cost); names after them are searched.
+const MAX_RUNS: usize = 8;
 
 impl Layout {
     /// The names `f` can bind in its frame: parameters and the targets of its assignments
@@ -67,26 +85,33 @@ impl Layout {
         }
         names.sort_by_key(|n| n.0);
         names.dedup();
-        let base = names.first().map_or(0, |n| n.0);
-        let span = names.last().map_or(0, |n| (n.0 - base) as usize + 1);
-        let mut index = Vec::new();
-        // A table no larger than a few words a name: a function's names are interned together.
-        if span <= 4 * names.len() + 256 {
-            index = vec![NONE; span];
-            for (i, n) in names.iter().enumerate() {
-                index[(n.0 - base) as usize] = i as u32;
+        let mut runs: Vec<Run> = Vec::new();
+        let mut rest = Vec::new();
+        for (i, n) in names.iter().enumerate() {
+            let slot = i as u32;
+            if let Some(r) = runs.last_mut().filter(|r| n.0 - (r.base + r.index.len() as u32 - 1) <= RUN_GAP) {
+                r.index.resize((n.0 - r.base) as usize + 1, NONE);
+                r.index[(n.0 - r.base) as usize] = slot;
+            } else if runs.len() < MAX_RUNS {
+                runs.push(Run { base: n.0, index: vec![slot] });
+            } else {
+                rest.push((n.0, slot));
             }
         }
-        Layout { base, index, names }
+        Layout { runs, rest, names }
     }
 
     #[inline]
     fn local(&self, n: Name) -> Option<usize> {
-        if self.index.is_empty() {
-            return self.names.binary_search_by_key(&n.0, |m| m.0).ok();
+        for r in &self.runs {
+            if let Some(&i) = r.index.get(n.0.wrapping_sub(r.base) as usize) {
+                return (i != NONE).then_some(i as usize);
+            }
         }
-        let i = *self.index.get(n.0.wrapping_sub(self.base) as usize)?;
-        (i != NONE).then_some(i as usize)
+        if self.rest.is_empty() {
+            return None;
+        }
+        self.rest.binary_search_by_key(&n.0, |&(m, _)| m).ok().map(|k| self.rest[k].1 as usize)
     }
 }
 
@@ -96,7 +121,7 @@ impl Layout {
 /// pool is bounded by the program, not by a recursion's depth.
 #[derive(Default)]
 pub struct FramePool {
-    spare: Vec<Vec<Arc<Vec<Slot>>>>,
+    spare: Vec<Vec<Vec<Slot>>>,
 }
 
 impl FramePool {
@@ -114,8 +139,11 @@ enum At {
 #[derive(Clone, Default)]
 pub struct Env {
     layout: Option<Arc<Layout>>,
-    /// One slot per layout name (made at the first write).
-    local: Option<Arc<Vec<Slot>>>,
+    /// One slot per layout name (made at the first write; empty before). Owned, not behind
+    /// an `Arc`: a clone (a fork) copies it, so a write is a plain store instead of
+    /// `Arc::make_mut`'s atomic uniqueness test on every assignment (session 7: ~10 000
+    /// writes between two forks, against one copy of a few dozen slots at the fork).
+    local: Vec<Slot>,
     /// Chunk `i` holds names `i * CHUNK ..`; `None` where none was ever bound.
     dense: Option<Arc<Vec<Option<Arc<Chunk>>>>>,
 }
@@ -123,23 +151,25 @@ pub struct Env {
 impl Env {
     /// An empty frame of a function with `layout`.
     pub fn with_layout(layout: Arc<Layout>) -> Env {
-        Env { layout: Some(layout), local: None, dense: None }
+        Env { layout: Some(layout), local: Vec::new(), dense: None }
     }
 
     /// An empty frame of function `f` (with `layout`), its slots taken from `pool` if a
     /// returned frame of `f` left some there (no allocation).
     pub fn for_call(layout: Arc<Layout>, pool: &mut FramePool, f: usize) -> Env {
-        let local = pool.spare.get_mut(f).and_then(Vec::pop);
-        debug_assert!(local.as_ref().is_none_or(|v| v.len() == layout.names.len()));
+        let local = pool.spare.get_mut(f).and_then(Vec::pop).unwrap_or_default();
+        debug_assert!(local.is_empty() || local.len() == layout.names.len());
         Env { layout: Some(layout), local, dense: None }
     }
 
     /// Gives a returned frame of function `f` back: its slots, unbound, go to `pool` if no
     /// other state shares them (otherwise they are dropped as before).
     pub fn recycle(self, pool: &mut FramePool, f: usize) {
-        let Env { local: Some(mut local), .. } = self else { return };
-        let Some(slots) = Arc::get_mut(&mut local) else { return };
-        for s in slots.iter_mut() {
+        let Env { mut local, .. } = self;
+        if local.is_empty() {
+            return;
+        }
+        for s in local.iter_mut() {
             *s = Slot::default();
         }
         if pool.spare.len() <= f {
@@ -173,7 +203,7 @@ impl Env {
     #[inline]
     fn slot_at(&self, at: At) -> Option<&Slot> {
         match at {
-            At::Local(i) => self.local.as_ref()?.get(i),
+            At::Local(i) => self.local.get(i),
             At::Dense(c, o) => self.dense.as_ref()?.get(c)?.as_ref().map(|ch| &ch.0[o]),
         }
     }
@@ -182,8 +212,10 @@ impl Env {
         match at {
             At::Local(i) => {
                 let len = self.layout.as_ref().map_or(0, |l| l.names.len());
-                let v = Arc::make_mut(self.local.get_or_insert_with(|| Arc::new(vec![Slot::default(); len])));
-                &mut v[i]
+                if self.local.is_empty() {
+                    self.local.resize(len, Slot::default());
+                }
+                &mut self.local[i]
             }
             At::Dense(c, o) => {
                 let d = Arc::make_mut(self.dense.get_or_insert_with(Default::default));
@@ -198,7 +230,7 @@ impl Env {
     /// Every bound slot (locals in layout order, then by name index).
     fn slots(&self) -> impl Iterator<Item = (Name, &Slot)> {
         let names = self.layout.as_ref().map_or(&[][..], |l| &l.names[..]);
-        let local = self.local.as_ref().map_or(&[][..], |v| &v[..]);
+        let local = &self.local[..];
         let dense = self.dense.as_ref().map_or(&[][..], |v| &v[..]);
         let dense = dense.iter().enumerate().flat_map(|(c, ch)| {
             ch.iter().flat_map(move |ch| ch.0.iter().enumerate().map(move |(o, s)| (Name((c * CHUNK + o) as u32), s)))
@@ -255,7 +287,8 @@ impl Env {
         s.shadowed = value.as_ref().and(shadowed);
         s.value = value;
     }
-    /// The same map (shared, so equal).
+    /// The same map (shared, so equal): no local slots (those are never shared) and the same
+    /// globals' chunks.
     pub fn same(&self, other: &Env) -> bool {
         fn eq<T>(a: &Option<Arc<T>>, b: &Option<Arc<T>>) -> bool {
             match (a, b) {
@@ -264,7 +297,10 @@ impl Env {
                 _ => false,
             }
         }
-        eq(&self.layout, &other.layout) && eq(&self.local, &other.local) && eq(&self.dense, &other.dense)
+        eq(&self.layout, &other.layout)
+            && self.local.is_empty()
+            && other.local.is_empty()
+            && eq(&self.dense, &other.dense)
     }
     /// Replaces the innermost binding of `n` (or binds `n` if it is unbound).
     #[inline]
