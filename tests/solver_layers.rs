@@ -55,8 +55,11 @@ fn holds(pc: &PathCond, q: &Term, m: &Model) -> bool {
     pc.iter().all(|c| eval_bool(c, m) == Some(true)) && eval_bool(q, m) == Some(true)
 }
 
+/// Every combination of the eight layers that decide what is asked of whom; the two that only
+/// make a layer cheaper (`cex-fast`, `fd-setup`) vary with the bits (on in about half of the
+/// combinations with their layer on, both on in `all`), and `all` without each is added.
 fn combos() -> Vec<Layers> {
-    let mut v = Vec::new();
+    let mut v = vec![Layers { cex_fast: false, ..Layers::all() }, Layers { fd_setup: false, ..Layers::all() }];
     for bits in 0..256u32 {
         v.push(Layers {
             domain: bits & 1 != 0,
@@ -67,6 +70,8 @@ fn combos() -> Vec<Layers> {
             lia: bits & 32 != 0,
             decide: bits & 64 != 0,
             fd: bits & 128 != 0,
+            cex_fast: bits.count_ones() % 2 == 0,
+            fd_setup: bits % 3 != 1,
         });
     }
     v

@@ -8,7 +8,18 @@
 //!   evaluation, so a hit is always a real witness).
 //!
 //! Keys are term ids, which are never reused, so a dead term's entries simply never match.
+//!
+//! With `fast` (layer `cex-fast`), each stored model remembers the last constraint (or query)
+//! it was false or undefined on, and is skipped without evaluation while a query contains that
+//! term: evaluation is deterministic, so the model would fail there again. Across sibling paths
+//! the refuting constraint is usually the branch where the paths parted, which every later
+//! query of the subtree contains. The other models are checked by compiled evaluation
+//! ([`ModelEval`], the general evaluator's answers). Without it each lookup evaluated up to
+//! twenty models on every constraint of the path with the general evaluator (a quarter of
+//! Column-wise 6×6/5's instructions). Answers are the same with and without it: the same
+//! models are tried in the same order and each gets the same truth values.
 
+use super::model_eval::ModelEval;
 use super::{PathCond, SatResult, Solver, SolverStats};
 use crate::term::{eval_bool, Model, Term};
 use rustc_hash::FxHashMap;
@@ -22,28 +33,66 @@ const PER_QUERY: usize = 16;
 /// Models of recent queries tried on any query.
 const RECENT_MODELS: usize = 4;
 
+/// A stored model and the term it was last found false (or undefined) on.
+struct Stored {
+    m: Arc<Model>,
+    refuted: Option<u64>,
+}
+
+impl Stored {
+    fn new(m: &Arc<Model>) -> Stored {
+        Stored { m: m.clone(), refuted: None }
+    }
+
+    /// Whether the model satisfies `q` and every constraint in `cs` (`ids`: their sorted ids).
+    /// With `fast` (an evaluator), a model whose refuting term is among them is not evaluated
+    /// again, and the others are evaluated by compiled code.
+    fn satisfies(&mut self, cs: &[&Term], ids: &[u64], q: &Term, fast: Option<&mut ModelEval>) -> bool {
+        let m = &*self.m;
+        let failed = match fast {
+            Some(me) => {
+                if let Some(r) = self.refuted {
+                    if r == q.id() || ids.binary_search(&r).is_ok() {
+                        return false;
+                    }
+                }
+                std::iter::once(q).chain(cs.iter().copied()).find(|c| me.eval(c, m) != Some(true))
+            }
+            None => std::iter::once(q).chain(cs.iter().copied()).find(|c| eval_bool(c, m) != Some(true)),
+        };
+        if let Some(c) = failed {
+            self.refuted = Some(c.id());
+        }
+        failed.is_none()
+    }
+}
+
 pub struct Caches<S> {
     inner: S,
     query_cache: bool,
     cex_cache: bool,
+    /// Stored models remember what refuted them and are checked by compiled evaluation
+    /// ([`Stored::satisfies`]); `None` when that is off.
+    fast: Option<ModelEval>,
     /// `[q, sorted constraint ids…]` → answer.
     exact: FxHashMap<Box<[u64]>, SatResult>,
     /// Query term id → sorted constraint-id sets known unsatisfiable together with it.
     unsat: FxHashMap<u64, VecDeque<Box<[u64]>>>,
     /// Query term id → models that satisfied a query with it.
-    models: FxHashMap<u64, VecDeque<Arc<Model>>>,
-    recent: VecDeque<Arc<Model>>,
+    models: FxHashMap<u64, VecDeque<Stored>>,
+    recent: VecDeque<Stored>,
     query_hits: u64,
     cex_unsat_hits: u64,
     cex_sat_hits: u64,
 }
 
 impl<S: Solver> Caches<S> {
-    pub fn new(inner: S, query_cache: bool, cex_cache: bool) -> Self {
+    pub fn new(inner: S, query_cache: bool, cex_cache: bool, fast: bool) -> Self {
         Caches {
             inner,
             query_cache,
             cex_cache,
+            fast: fast.then(ModelEval::default),
             exact: FxHashMap::default(),
             unsat: FxHashMap::default(),
             models: FxHashMap::default(),
@@ -54,16 +103,16 @@ impl<S: Solver> Caches<S> {
         }
     }
 
-    fn cex_lookup(&self, cs: &[&Term], ids: &[u64], q: &Term) -> Option<SatResult> {
+    fn cex_lookup(&mut self, cs: &[&Term], ids: &[u64], q: &Term) -> Option<SatResult> {
         if let Some(sets) = self.unsat.get(&q.id()) {
             if sets.iter().any(|s| is_subset(s, ids)) {
                 return Some(SatResult::Unsat);
             }
         }
-        let by_q = self.models.get(&q.id()).into_iter().flatten();
-        for m in by_q.chain(self.recent.iter()) {
-            if eval_bool(q, m) == Some(true) && cs.iter().all(|c| eval_bool(c, m) == Some(true)) {
-                return Some(SatResult::Sat(m.clone()));
+        let by_q = self.models.get_mut(&q.id()).into_iter().flatten();
+        for e in by_q.chain(self.recent.iter_mut()) {
+            if e.satisfies(cs, ids, q, self.fast.as_mut()) {
+                return Some(SatResult::Sat(e.m.clone()));
             }
         }
         None
@@ -100,9 +149,9 @@ impl<S: Solver> Caches<S> {
             }
             SatResult::Sat(m) => {
                 let e = self.models.entry(q.id()).or_default();
-                e.push_front(m.clone());
+                e.push_front(Stored::new(m));
                 e.truncate(PER_QUERY);
-                self.recent.push_front(m.clone());
+                self.recent.push_front(Stored::new(m));
                 self.recent.truncate(RECENT_MODELS);
             }
             SatResult::Unknown(_) => {}

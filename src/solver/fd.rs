@@ -6,19 +6,24 @@
 //!
 //! - Variables joined by two-variable conjuncts (a pit's `x` and `y`) form a *block* whose
 //!   values are the tuples those conjuncts allow, enumerated once per query: the search
-//!   assigns a block at a time, so "not in this room" never splits into two guesses.
-//! - The block with the fewest values left goes first; after each assignment the conjuncts
+//!   assigns a block at a time, so "not in this room" never splits into two guesses. The
+//!   path condition's bounds are not evaluated on the tuples (with `skip_bounds`, layer
+//!   `fd-setup`): the tuples come from the intervals those bounds make, so they all hold.
+//! - The query's blocks go first, then the fewest tuples left per conflict weight of the
+//!   conjuncts on a block (dom/wdeg); after each assignment the conjuncts
 //!   on it are revised: one whose blocks are all fixed is evaluated, one with a single open
 //!   block filters that block's values (forward checking), and a disjunction with more open
 //!   blocks fails when no disjunct can still hold (each disjunct over at most one open block
 //!   is tried on that block's values), or filters the block of its only possible disjunct.
-//! - Every evaluation counts against a budget: when it is spent, the query goes to Z3
+//! - Every evaluation counts against a budget, the set-up's (one per tuple enumerated and
+//!   per conjunct evaluated on it) as the search's: when it is spent, the query goes to Z3
 //!   unchanged. A solution is a model of every variable, checked by evaluating the slice and
 //!   `q` on it before it is returned; an exhausted search is `Unsat` only if no evaluation on
 //!   the way was undefined (division by zero: the general evaluator's `None`), else the
 //!   query goes to Z3 too.
 
-use super::summary::{split, to_const, value_in, TupleEval};
+use super::fd_memo::{BlockMemo, BlockTuples};
+use super::summary::{is_bound, split, to_const, value_in, TupleEval};
 use super::vars::{collect, VarSet};
 use super::{PathCond, SatResult, Solver, SolverStats};
 use crate::term::{eval_bool, Kind, Model, Op, Sort, Term};
@@ -42,6 +47,8 @@ struct Conjunct {
     id: u64,
     eval: TupleEval,
     vars: VarSet,
+    /// A bound the summary makes an interval of ([`is_bound`]).
+    bound: bool,
     /// Its disjuncts when it is a disjunction of more than one, for the look-ahead.
     disj: Vec<(TupleEval, VarSet)>,
 }
@@ -55,6 +62,11 @@ pub struct Fd<S> {
     cache: FxHashMap<u64, (Term, Conjuncts)>,
     /// The last query was answered here (so any core is this layer's).
     own_answer: bool,
+    /// Leave the path condition's bounds out of the blocks' filtering (they hold on every
+    /// tuple of the intervals they make).
+    skip_bounds: bool,
+    /// Blocks' tuples by their members' intervals and inside conjuncts (with `skip_bounds`).
+    blocks: Option<BlockMemo>,
     /// After an own `Unsat`: the constraints the refutation used.
     core: Option<Vec<u64>>,
     sat: u64,
@@ -63,8 +75,18 @@ pub struct Fd<S> {
 }
 
 impl<S: Solver> Fd<S> {
-    pub fn new(inner: S) -> Self {
-        Fd { inner, cache: FxHashMap::default(), own_answer: false, core: None, sat: 0, unsat: 0, gave_up: 0 }
+    pub fn new(inner: S, skip_bounds: bool) -> Self {
+        Fd {
+            inner,
+            cache: FxHashMap::default(),
+            own_answer: false,
+            skip_bounds,
+            blocks: skip_bounds.then(BlockMemo::default),
+            core: None,
+            sat: 0,
+            unsat: 0,
+            gave_up: 0,
+        }
     }
 
     fn conjuncts(&mut self, c: &Term) -> Conjuncts {
@@ -86,7 +108,8 @@ impl<S: Solver> Fd<S> {
                 } else {
                     Vec::new()
                 };
-                Arc::new(Conjunct { id: k.id(), eval: TupleEval::new(k, &vars), vars, disj })
+                let bound = is_bound(k, &vars);
+                Arc::new(Conjunct { id: k.id(), eval: TupleEval::new(k, &vars), vars, bound, disj })
             })
             .collect();
         if self.cache.len() >= MAX_CACHED {
@@ -115,7 +138,11 @@ impl<S: Solver> Fd<S> {
         }
         let summary = pc.summary();
         let in_q: Vec<bool> = src.iter().map(|&c| c == q.id()).collect();
-        let p = Problem::new(&cons, &in_q, |v| summary.interval(v))?;
+        // The path's bounds hold on every tuple of the summary's intervals (the query's are
+        // not in the summary).
+        let skip: Vec<bool> = cons.iter().zip(&in_q).map(|(k, &q)| self.skip_bounds && k.bound && !q).collect();
+        let memo = self.blocks.as_mut();
+        let p = Problem::new(&cons, &in_q, &skip, |v| summary.interval(v), memo)?;
         let mut s = Search::new(&p, hint.map(|h| &**h));
         match s.run() {
             Ok(Some(vals)) => {
@@ -182,11 +209,21 @@ struct Problem {
     /// Per block: a conjunct of `q` is on it. The path condition alone is satisfiable (the
     /// hint), so a conflict involves `q`: its blocks are assigned first.
     in_q: Vec<bool>,
+    /// Evaluations the set-up spent (the search's budget starts from them).
+    evals: u64,
 }
 
 impl Problem {
-    /// `in_q`: per conjunct, whether it is one of the query's.
-    fn new(cons: &[Arc<Conjunct>], in_q: &[bool], interval: impl Fn(&Term) -> Option<(i64, i64)>) -> Option<Problem> {
+    /// `in_q`: per conjunct, whether it is one of the query's; `skip`: conjuncts known to hold
+    /// on every tuple (not evaluated). `None` when the query is outside the layer's scope or
+    /// the set-up alone spends the budget.
+    fn new(
+        cons: &[Arc<Conjunct>],
+        in_q: &[bool],
+        skip: &[bool],
+        interval: impl Fn(&Term) -> Option<(i64, i64)>,
+        mut memo: Option<&mut BlockMemo>,
+    ) -> Option<Problem> {
         let mut vars: Vec<Term> = Vec::new();
         let mut index: FxHashMap<u64, usize> = FxHashMap::default();
         let mut ranges: Vec<(i64, u64)> = Vec::new();
@@ -250,6 +287,7 @@ impl Problem {
             empty: false,
             used: vec![false; cons.len()],
             in_q: Vec::new(),
+            evals: 0,
         };
         p.in_q = vec![false; p.blocks.len()];
         p.index = index.clone();
@@ -271,6 +309,7 @@ impl Problem {
                         p.empty = true;
                     }
                 }
+                1 if skip.get(idx).copied().unwrap_or(false) => {}
                 1 => inside[bs[0]].push((idx, k, s)),
                 _ => {
                     let disj = k
@@ -292,45 +331,46 @@ impl Problem {
         let (mut buf, mut regs) = (Vec::new(), Vec::new());
         for (b, ks) in inside.iter().enumerate() {
             let members = p.blocks[b].vars.clone();
-            let mut t: Vec<u64> = vec![0; members.len()];
             if members.iter().any(|&i| ranges[i].1 == 0) {
                 p.empty = true;
                 continue;
             }
-            // Every tuple of the members' intervals (odometer order; at most MAX_BLOCK).
-            'tuples: loop {
-                for (j, &i) in members.iter().enumerate() {
-                    cur[i] = ranges[i].0 + t[j] as i64;
+            // The block's tuples depend only on its members' intervals and the conjuncts inside
+            // it, in order: memoised on exactly that (the same tuples, used conjuncts and
+            // evaluation count as enumerating them again).
+            let key = memo.as_ref().map(|_| {
+                let mut key: Vec<i64> = Vec::with_capacity(3 * members.len() + ks.len() + 1);
+                key.push(members.len() as i64);
+                for &i in &members {
+                    key.extend([p.vars[i].id() as i64, ranges[i].0, ranges[i].1 as i64]);
                 }
-                let mut keep = true;
-                for (idx, k, s) in ks {
-                    buf.clear();
-                    buf.extend(s.iter().map(|&i| cur[i]));
-                    match k.eval.eval(&buf, &mut regs) {
-                        Some(true) => {}
-                        Some(false) => (keep, p.used[*idx]) = (false, true),
-                        None => (keep, p.incomplete) = (false, true),
+                key.extend(ks.iter().map(|(_, k, _)| k.id as i64));
+                key
+            });
+            let found = match (&key, memo.as_deref()) {
+                (Some(key), Some(m)) => m.get(key),
+                _ => None,
+            };
+            let bt = match found {
+                Some(bt) => bt,
+                None => {
+                    let budget = MAX_EVALS.saturating_sub(p.evals);
+                    let bt = Arc::new(enumerate(&members, &ranges, ks, budget, &mut cur, &mut buf, &mut regs)?);
+                    if let (Some(key), Some(m)) = (key, memo.as_deref_mut()) {
+                        m.insert(key, bt.clone());
                     }
-                    if !keep {
-                        break;
-                    }
+                    bt
                 }
-                if keep {
-                    p.blocks[b].tuples.extend(members.iter().map(|&i| cur[i]));
-                }
-                let mut j = 0;
-                loop {
-                    if j == members.len() {
-                        break 'tuples;
-                    }
-                    t[j] += 1;
-                    if t[j] < ranges[members[j]].1 {
-                        break;
-                    }
-                    t[j] = 0;
-                    j += 1;
-                }
+            };
+            p.evals += bt.evals;
+            if p.evals > MAX_EVALS {
+                return None;
             }
+            p.incomplete |= bt.incomplete;
+            for &j in &bt.used {
+                p.used[ks[j].0] = true;
+            }
+            p.blocks[b].tuples = bt.tuples.clone();
         }
         p.touching = (0..p.blocks.len()).map(|_| Vec::new()).collect();
         for (ci, c) in p.cons.iter().enumerate() {
@@ -344,6 +384,64 @@ impl Problem {
     fn tuple_count(&self, b: usize) -> usize {
         self.blocks[b].tuples.len() / self.blocks[b].vars.len().max(1)
     }
+}
+
+/// The tuples of a block's intervals (`members`' `ranges`, odometer order; at most
+/// `MAX_BLOCK`) on which every conjunct of `ks` holds, with the positions in `ks` of the
+/// conjuncts that removed one (the first false on each removed tuple); `None` past `budget`
+/// evaluations (one per tuple, one per conjunct evaluated on it).
+fn enumerate(
+    members: &[usize],
+    ranges: &[(i64, u64)],
+    ks: &[(usize, &Conjunct, Vec<usize>)],
+    budget: u64,
+    cur: &mut [i64],
+    buf: &mut Vec<i64>,
+    regs: &mut Vec<i64>,
+) -> Option<BlockTuples> {
+    let mut out = BlockTuples { tuples: Vec::new(), used: Vec::new(), incomplete: false, evals: 0 };
+    let mut used = vec![false; ks.len()];
+    let mut t: Vec<u64> = vec![0; members.len()];
+    'tuples: loop {
+        for (j, &i) in members.iter().enumerate() {
+            cur[i] = ranges[i].0 + t[j] as i64;
+        }
+        out.evals += 1;
+        let mut keep = true;
+        for (j, (_, k, s)) in ks.iter().enumerate() {
+            out.evals += 1;
+            buf.clear();
+            buf.extend(s.iter().map(|&i| cur[i]));
+            match k.eval.eval(buf, regs) {
+                Some(true) => {}
+                Some(false) => (keep, used[j]) = (false, true),
+                None => (keep, out.incomplete) = (false, true),
+            }
+            if !keep {
+                break;
+            }
+        }
+        if out.evals > budget {
+            return None;
+        }
+        if keep {
+            out.tuples.extend(members.iter().map(|&i| cur[i]));
+        }
+        let mut j = 0;
+        loop {
+            if j == members.len() {
+                break 'tuples;
+            }
+            t[j] += 1;
+            if t[j] < ranges[members[j]].1 {
+                break;
+            }
+            t[j] = 0;
+            j += 1;
+        }
+    }
+    out.used = (0..ks.len()).filter(|&j| used[j]).collect();
+    Some(out)
 }
 
 /// The budget ran out.
@@ -396,7 +494,7 @@ impl<'a> Search<'a> {
             dom,
             trail: Vec::new(),
             first,
-            evals: 0,
+            evals: p.evals,
             incomplete: p.incomplete,
             used: p.used.clone(),
             weight: vec![1; p.cons.len()],

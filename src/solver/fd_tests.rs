@@ -102,7 +102,9 @@ fn brute(pc: &PathCond, q: &Term, vars: &[Term], n: i64) -> bool {
 fn random_paths(seed: u64, runs: usize, npits: usize, n: i64, brute_max: u64) -> (u64, u64) {
     let cancel = CancelToken::new();
     let mut oracle = Z3Solver::new(&cancel);
-    let mut fd = Fd::new(Refuse);
+    let mut fd = Fd::new(Refuse, true);
+    // The same layer evaluating the path's bounds on every tuple: the same answers.
+    let mut fd_all = Fd::new(Refuse, false);
     let mut r = Rng(seed);
     let (mut answered, mut total) = (0, 0);
     for run in 0..runs {
@@ -131,6 +133,13 @@ fn random_paths(seed: u64, runs: usize, npits: usize, n: i64, brute_max: u64) ->
             let q = constraint(&mut r, &pits, &flag, n);
             let want = oracle.check(&pc, &q, Some(&model));
             let got = fd.check(&pc, &q, Some(&model));
+            let core = fd.take_core();
+            match (&got, fd_all.check(&pc, &q, Some(&model))) {
+                (SatResult::Sat(a), SatResult::Sat(b)) => assert_eq!(a, &b, "{q}: another model with fd-setup"),
+                (SatResult::Unsat, SatResult::Unsat) => assert_eq!(core, fd_all.take_core(), "{q}: another core"),
+                (SatResult::Unknown(_), SatResult::Unknown(_)) => {}
+                (a, b) => panic!("{q}: fd-setup on {a:?}, off {b:?}"),
+            }
             total += 1;
             let truth = (space <= brute_max).then(|| brute(&pc, &q, &vars, n));
             match (&got, &want) {
@@ -195,7 +204,7 @@ fn a_search_over_budget_goes_to_the_inner_solver() {
             q = Term::and(&q, &Term::not(&Term::eq(&vs[i], &vs[j])));
         }
     }
-    let mut fd = Fd::new(Refuse);
+    let mut fd = Fd::new(Refuse, true);
     assert!(matches!(fd.check(&pc, &q, None), SatResult::Unknown(_)));
     assert_eq!(fd.stats().fd_passed, 1);
     // Nine pigeons fit: the layer finds the witness itself.
@@ -214,10 +223,42 @@ fn unbounded_or_real_variables_go_to_the_inner_solver() {
     let x = Term::var("fd-free", Sort::Int);
     let y = Term::var("fd-bounded", Sort::Int);
     let pc = PathCond::new().and(Term::le(&k(0), &y)).and(Term::le(&y, &k(3)));
-    let mut fd = Fd::new(Refuse);
+    let mut fd = Fd::new(Refuse, true);
     assert!(matches!(fd.check(&pc, &Term::lt(&x, &y), None), SatResult::Unknown(_)));
     let r = Term::var("fd-real", Sort::Real);
     let q = Term::lt(&crate::term::to_real(&y), &r);
     assert!(matches!(fd.check(&pc, &q, None), SatResult::Unknown(_)));
     assert!(matches!(fd.check(&pc, &Term::lt(&k(3), &y), None), SatResult::Unsat));
+}
+
+/// The set-up counts against the budget: a block of 1 024 tuples filtered by a hundred
+/// conjuncts (not bounds, so evaluated on each tuple) is over it before the search starts, and
+/// the query goes to the inner solver instead of costing what the input makes it cost.
+#[test]
+fn the_set_up_counts_against_the_budget() {
+    let x = Term::var("fd-wide-x", Sort::Int);
+    let y = Term::var("fd-wide-y", Sort::Int);
+    let mut pc = PathCond::new();
+    for v in [&x, &y] {
+        pc = pc.and(Term::le(&k(0), v)).and(Term::le(v, &k(31)));
+    }
+    for i in 0..100 {
+        pc = pc.and(Term::not(&Term::eq(&Term::add(&x, &y), &k(100 + i))));
+    }
+    let q = Term::not(&Term::eq(&x, &y));
+    let mut fd = Fd::new(Refuse, true);
+    assert!(matches!(fd.check(&pc, &q, None), SatResult::Unknown(_)));
+    assert_eq!(fd.stats().fd_passed, 1);
+    // A few such conjuncts fit the budget, and the layer answers.
+    let mut small = PathCond::new();
+    for v in [&x, &y] {
+        small = small.and(Term::le(&k(0), v)).and(Term::le(v, &k(31)));
+    }
+    for i in 0..5 {
+        small = small.and(Term::not(&Term::eq(&Term::add(&x, &y), &k(100 + i))));
+    }
+    match fd.check(&small, &q, None) {
+        SatResult::Sat(m) => assert!(holds(&small, &q, &m)),
+        other => panic!("a small block: {other:?}"),
+    }
 }

@@ -14,8 +14,10 @@ mod cache;
 mod decide;
 mod domain;
 mod fd;
+mod fd_memo;
 mod independence;
 mod list;
+mod model_eval;
 pub mod summary;
 mod vars;
 mod z3backend;
@@ -273,14 +275,23 @@ pub struct Layers {
     pub lia: bool,
     /// The domain layer's decision first, memoised per disjunct and summary entries
     /// ([`Decide`]); the domain layer itself is then not built (it would find nothing more).
+    /// It is the domain reasoning, moved: with `domain` off it is not built either, so
+    /// `all,-domain` measures the stack without finite-domain enumeration.
     pub decide: bool,
     /// Backtracking search over the bounded variables of a query ([`Fd`]), before Z3.
     pub fd: bool,
+    /// The counterexample cache's model checks made cheap ([`Caches`]): a stored model
+    /// remembers the constraint that refuted it and is not evaluated again on a query that
+    /// contains it; the others are evaluated by compiled code.
+    pub cex_fast: bool,
+    /// The fd layer leaves the path's bounds out of its set-up: they hold on every tuple of
+    /// the intervals they make ([`Fd`]).
+    pub fd_setup: bool,
 }
 
 impl Layers {
-    pub const NAMES: [&'static str; 8] =
-        ["domain", "independence", "query-cache", "cex-cache", "cores", "lia", "decide", "fd"];
+    pub const NAMES: [&'static str; 10] =
+        ["domain", "independence", "query-cache", "cex-cache", "cores", "lia", "decide", "fd", "cex-fast", "fd-setup"];
 
     pub fn all() -> Layers {
         Layers {
@@ -292,6 +303,8 @@ impl Layers {
             lia: true,
             decide: true,
             fd: true,
+            cex_fast: true,
+            fd_setup: true,
         }
     }
     pub fn none() -> Layers {
@@ -304,6 +317,8 @@ impl Layers {
             lia: false,
             decide: false,
             fd: false,
+            cex_fast: false,
+            fd_setup: false,
         }
     }
 
@@ -317,6 +332,8 @@ impl Layers {
             "lia" => &mut self.lia,
             "decide" => &mut self.decide,
             "fd" => &mut self.fd,
+            "cex-fast" => &mut self.cex_fast,
+            "fd-setup" => &mut self.fd_setup,
             _ => return None,
         })
     }
@@ -404,18 +421,18 @@ impl<S: Solver> Solver for ModelReuse<S> {
 pub fn stack(layers: Layers, cancel: &crate::cancel::CancelToken) -> ModelReuse<Box<dyn Solver>> {
     let mut s: Box<dyn Solver> = Box::new(Z3Solver::with_options(cancel, layers.cores && layers.cex_cache, layers.lia));
     if layers.fd {
-        s = Box::new(Fd::new(s));
+        s = Box::new(Fd::new(s, layers.fd_setup));
     }
     if layers.domain && !layers.decide {
         s = Box::new(Domain::new(s));
     }
     if layers.query_cache || layers.cex_cache {
-        s = Box::new(Caches::new(s, layers.query_cache, layers.cex_cache));
+        s = Box::new(Caches::new(s, layers.query_cache, layers.cex_cache, layers.cex_fast));
     }
     if layers.independence {
         s = Box::new(Independence::new(s));
     }
-    if layers.decide {
+    if layers.decide && layers.domain {
         s = Box::new(Decide::new(s));
     }
     ModelReuse::new(s)

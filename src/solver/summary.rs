@@ -336,6 +336,12 @@ impl Summary {
     }
 }
 
+/// Whether conjunct `k` over its variables `vars` is one the summary turns into an interval
+/// (so every value inside the interval satisfies it).
+pub fn is_bound(k: &Term, vars: &[Term]) -> bool {
+    vars.len() == 1 && bound(&vars[0], k).is_some()
+}
+
 /// `(lo, hi)` if conjunct `k` is exactly a bound on the Int variable `v` (a side `None` when
 /// it bounds only the other); `None` if it is anything else or its constant is outside `i64`.
 fn bound(v: &Term, k: &Term) -> Option<(Option<i64>, Option<i64>)> {
@@ -412,6 +418,20 @@ impl TupleEval {
     pub fn new(t: &Term, vars: &VarSet) -> TupleEval {
         let code = Compiled::new(t, |id| vars.iter().position(|v| v.id() == id));
         TupleEval { term: t.clone(), vars: vars.clone(), code }
+    }
+
+    /// Whether the term compiled (else every evaluation goes to the general evaluator).
+    pub fn is_compiled(&self) -> bool {
+        self.code.is_some()
+    }
+
+    /// [`TupleEval::eval`] where the caller has the whole model `m` that `vals` came from: the
+    /// fall-back evaluates on it directly instead of building one.
+    pub fn eval_with(&self, vals: &[i64], regs: &mut Vec<i64>, m: &Model) -> Option<bool> {
+        match self.code.as_ref().and_then(|c| c.run(vals, regs)) {
+            Some(v) => Some(v != 0),
+            None => eval_bool(&self.term, m),
+        }
     }
 
     pub fn eval(&self, vals: &[i64], regs: &mut Vec<i64>) -> Option<bool> {
