@@ -327,40 +327,48 @@ impl Problem {
                 }
             }
         }
-        let mut cur = vec![0i64; n];
-        let (mut buf, mut regs) = (Vec::new(), Vec::new());
+        let mut scratch = Scratch { cur: vec![0i64; n], buf: Vec::new(), regs: Vec::new(), tuples: Vec::new() };
+        for ks in inside.iter_mut() {
+            // Oldest first: the path's conjuncts were collected newest first, the query's last.
+            let npc = ks.iter().take_while(|(idx, _, _)| !in_q.get(*idx).copied().unwrap_or(false)).count();
+            ks[..npc].reverse();
+        }
         for (b, ks) in inside.iter().enumerate() {
             let members = p.blocks[b].vars.clone();
             if members.iter().any(|&i| ranges[i].1 == 0) {
                 p.empty = true;
                 continue;
             }
-            // The block's tuples depend only on its members' intervals and the conjuncts inside
-            // it, in order: memoised on exactly that (the same tuples, used conjuncts and
-            // evaluation count as enumerating them again).
-            let key = memo.as_ref().map(|_| {
-                let mut key: Vec<i64> = Vec::with_capacity(3 * members.len() + ks.len() + 1);
-                key.push(members.len() as i64);
-                for &i in &members {
-                    key.extend([p.vars[i].id() as i64, ranges[i].0, ranges[i].1 as i64]);
-                }
-                key.extend(ks.iter().map(|(_, k, _)| k.id as i64));
-                key
-            });
-            let found = match (&key, memo.as_deref()) {
-                (Some(key), Some(m)) => m.get(key),
-                _ => None,
-            };
-            let bt = match found {
-                Some(bt) => bt,
-                None => {
-                    let budget = MAX_EVALS.saturating_sub(p.evals);
-                    let bt = Arc::new(enumerate(&members, &ranges, ks, budget, &mut cur, &mut buf, &mut regs)?);
-                    if let (Some(key), Some(m)) = (key, memo.as_deref_mut()) {
-                        m.insert(key, bt.clone());
+            // The path's conjuncts (oldest first) before the query's: a block's tuples after the
+            // path's part depend only on its members' intervals and those conjuncts, and the
+            // part of a longer path extends the part of its prefix (the memo's entries).
+            let npc = ks.iter().take_while(|(idx, _, _)| !in_q.get(*idx).copied().unwrap_or(false)).count();
+            let budget = MAX_EVALS.saturating_sub(p.evals);
+            let path_part = match memo.as_deref_mut() {
+                Some(m) => {
+                    let mut key: Vec<i64> = Vec::with_capacity(3 * members.len());
+                    for &i in &members {
+                        key.extend([p.vars[i].id() as i64, ranges[i].0, ranges[i].1 as i64]);
                     }
-                    bt
+                    let ids: Vec<u64> = ks[..npc].iter().map(|(_, k, _)| k.id).collect();
+                    match m.longest_prefix(&key, &ids) {
+                        Some((n, bt)) if n == npc => bt,
+                        found => {
+                            let (from, base) = found.map_or((0, None), |(n, bt)| (n, Some(bt)));
+                            let bt =
+                                filter_block(&members, &ranges, ks, base.as_deref(), from..npc, budget, &mut scratch)?;
+                            let bt = Arc::new(bt);
+                            m.insert(key, ids, bt.clone());
+                            bt
+                        }
+                    }
                 }
+                None => Arc::new(filter_block(&members, &ranges, ks, None, 0..npc, budget, &mut scratch)?),
+            };
+            let bt = if npc < ks.len() {
+                Arc::new(filter_block(&members, &ranges, ks, Some(&path_part), npc..ks.len(), budget, &mut scratch)?)
+            } else {
+                path_part
             };
             p.evals += bt.evals;
             if p.evals > MAX_EVALS {
@@ -386,33 +394,72 @@ impl Problem {
     }
 }
 
-/// The tuples of a block's intervals (`members`' `ranges`, odometer order; at most
-/// `MAX_BLOCK`) on which every conjunct of `ks` holds, with the positions in `ks` of the
-/// conjuncts that removed one (the first false on each removed tuple); `None` past `budget`
-/// evaluations (one per tuple, one per conjunct evaluated on it).
-fn enumerate(
+/// Buffers for [`filter_block`].
+struct Scratch {
+    cur: Vec<i64>,
+    buf: Vec<i64>,
+    regs: Vec<i64>,
+    tuples: Vec<i64>,
+}
+
+/// The tuples of `base` (else of the members' intervals, odometer order; at most `MAX_BLOCK`)
+/// on which the conjuncts `ks[range]` hold, with the positions in `ks` of the conjuncts that
+/// removed one (the first false on each removed tuple) added to `base`'s. When `base` is the
+/// result for `ks[..range.start]`, this is the result of filtering every tuple by `ks[..range.end]`
+/// in order, its count of evaluations included (one per tuple, one per conjunct evaluated on
+/// it); `None` past `budget` of them.
+fn filter_block(
     members: &[usize],
     ranges: &[(i64, u64)],
     ks: &[(usize, &Conjunct, Vec<usize>)],
+    base: Option<&BlockTuples>,
+    range: std::ops::Range<usize>,
     budget: u64,
-    cur: &mut [i64],
-    buf: &mut Vec<i64>,
-    regs: &mut Vec<i64>,
+    sc: &mut Scratch,
 ) -> Option<BlockTuples> {
-    let mut out = BlockTuples { tuples: Vec::new(), used: Vec::new(), incomplete: false, evals: 0 };
-    let mut used = vec![false; ks.len()];
-    let mut t: Vec<u64> = vec![0; members.len()];
-    'tuples: loop {
-        for (j, &i) in members.iter().enumerate() {
-            cur[i] = ranges[i].0 + t[j] as i64;
+    let w = members.len().max(1);
+    sc.tuples.clear();
+    let mut out = match base {
+        Some(b) => {
+            sc.tuples.extend_from_slice(&b.tuples);
+            BlockTuples { tuples: Vec::new(), used: b.used.clone(), incomplete: b.incomplete, evals: b.evals }
         }
-        out.evals += 1;
+        None => {
+            let mut t: Vec<u64> = vec![0; members.len()];
+            'tuples: loop {
+                sc.tuples.extend(members.iter().enumerate().map(|(j, &i)| ranges[i].0 + t[j] as i64));
+                let mut j = 0;
+                loop {
+                    if j == members.len() {
+                        break 'tuples;
+                    }
+                    t[j] += 1;
+                    if t[j] < ranges[members[j]].1 {
+                        break;
+                    }
+                    t[j] = 0;
+                    j += 1;
+                }
+            }
+            BlockTuples { tuples: Vec::new(), used: Vec::new(), incomplete: false, evals: (sc.tuples.len() / w) as u64 }
+        }
+    };
+    if out.evals > budget {
+        return None;
+    }
+    let mut used = vec![false; ks.len()];
+    let all = std::mem::take(&mut sc.tuples);
+    for tuple in all.chunks(w) {
+        for (&i, &x) in members.iter().zip(tuple) {
+            sc.cur[i] = x;
+        }
         let mut keep = true;
-        for (j, (_, k, s)) in ks.iter().enumerate() {
+        for j in range.clone() {
+            let (_, k, s) = &ks[j];
             out.evals += 1;
-            buf.clear();
-            buf.extend(s.iter().map(|&i| cur[i]));
-            match k.eval.eval(buf, regs) {
+            sc.buf.clear();
+            sc.buf.extend(s.iter().map(|&i| sc.cur[i]));
+            match k.eval.eval(&sc.buf, &mut sc.regs) {
                 Some(true) => {}
                 Some(false) => (keep, used[j]) = (false, true),
                 None => (keep, out.incomplete) = (false, true),
@@ -425,22 +472,11 @@ fn enumerate(
             return None;
         }
         if keep {
-            out.tuples.extend(members.iter().map(|&i| cur[i]));
-        }
-        let mut j = 0;
-        loop {
-            if j == members.len() {
-                break 'tuples;
-            }
-            t[j] += 1;
-            if t[j] < ranges[members[j]].1 {
-                break;
-            }
-            t[j] = 0;
-            j += 1;
+            out.tuples.extend_from_slice(tuple);
         }
     }
-    out.used = (0..ks.len()).filter(|&j| used[j]).collect();
+    sc.tuples = all;
+    out.used.extend(range.filter(|&j| used[j]));
     Some(out)
 }
 

@@ -1,20 +1,25 @@
-//! The fd layer's memo of blocks' tuples. Along a path and across sibling paths most of a
-//! query's blocks have the same members, intervals and inside conjuncts as at the previous
-//! query (a new constraint is about one pit, or between blocks), and enumerating them anew
-//! was most of the layer's set-up (about 4 000 evaluations a query on Column-wise 6×6/5).
-//! The key is exact — member variables, their intervals, the inside conjuncts' term ids in
-//! the order they are evaluated — so a hit gives what the enumeration would: the same tuples,
-//! the same conjuncts marked as having removed one (the core), the same undefinedness and the
-//! same count of evaluations against the budget. Term ids are never reused, so an entry of
-//! dead terms never matches.
+//! The fd layer's memo of blocks' tuples. Along a path and across sibling paths a query's
+//! blocks are filtered by the conjuncts of the previous query's path and a few more (each
+//! visited room adds "no pit here" to every pit's block), and enumerating them anew was most
+//! of the layer's set-up (about 4 000 evaluations a query on Column-wise 6×6/5). So the
+//! tuples left after a block's path conjuncts (oldest first) are kept per block — member
+//! variables and their intervals — and a longer path starts from the entry whose conjuncts
+//! are the longest prefix of its own: filtering in order, a tuple a prefix removed was
+//! removed by the same first false conjunct, so the result (tuples, the conjuncts that
+//! removed one for the core, undefinedness, and the count of evaluations a full enumeration
+//! would spend, which the budget counts) is the full enumeration's. Term ids are never
+//! reused, so an entry of dead terms never matches.
 
 use rustc_hash::FxHashMap;
+use std::collections::VecDeque;
 use std::sync::Arc;
 
 /// Above this many entries the memo starts over (an entry holds up to 1 024 tuples).
 const MAX_ENTRIES: usize = 20_000;
+/// Entries kept per block (newest first): the current path's and its recent siblings'.
+const PER_BLOCK: usize = 8;
 
-/// A block's enumeration.
+/// A block's tuples after some conjuncts.
 pub struct BlockTuples {
     /// One value per member, tuple after tuple.
     pub tuples: Vec<i64>,
@@ -22,24 +27,38 @@ pub struct BlockTuples {
     pub used: Vec<usize>,
     /// Some conjunct was undefined on some tuple (the tuple was left out).
     pub incomplete: bool,
-    /// Evaluations the enumeration cost.
+    /// Evaluations an enumeration from scratch costs.
     pub evals: u64,
 }
 
 #[derive(Default)]
 pub struct BlockMemo {
-    map: FxHashMap<Vec<i64>, Arc<BlockTuples>>,
+    /// Members and intervals → (the conjuncts' ids, oldest first; the tuples after them).
+    map: FxHashMap<Vec<i64>, VecDeque<(Vec<u64>, Arc<BlockTuples>)>>,
+    entries: usize,
 }
 
 impl BlockMemo {
-    pub fn get(&self, key: &[i64]) -> Option<Arc<BlockTuples>> {
-        self.map.get(key).cloned()
+    /// The entry for block `key` whose conjuncts are the longest prefix of `ids`, with its length.
+    pub fn longest_prefix(&self, key: &[i64], ids: &[u64]) -> Option<(usize, Arc<BlockTuples>)> {
+        let es = self.map.get(key)?;
+        es.iter()
+            .filter(|(e, _)| e.len() <= ids.len() && ids[..e.len()] == e[..])
+            .max_by_key(|(e, _)| e.len())
+            .map(|(e, bt)| (e.len(), bt.clone()))
     }
 
-    pub fn insert(&mut self, key: Vec<i64>, t: Arc<BlockTuples>) {
-        if self.map.len() >= MAX_ENTRIES {
+    pub fn insert(&mut self, key: Vec<i64>, ids: Vec<u64>, t: Arc<BlockTuples>) {
+        if self.entries >= MAX_ENTRIES {
             self.map.clear();
+            self.entries = 0;
         }
-        self.map.insert(key, t);
+        let es = self.map.entry(key).or_default();
+        es.push_front((ids, t));
+        self.entries += 1;
+        if es.len() > PER_BLOCK {
+            es.truncate(PER_BLOCK);
+            self.entries -= 1;
+        }
     }
 }
