@@ -5,10 +5,11 @@
 //! path condition's [`Summary`](super::summary::Summary):
 //!
 //! - Variables joined by two-variable conjuncts (a pit's `x` and `y`) form a *block* whose
-//!   values are the tuples those conjuncts allow, enumerated once per query: the search
-//!   assigns a block at a time, so "not in this room" never splits into two guesses. The
-//!   path condition's bounds are not evaluated on the tuples (with `skip_bounds`, layer
-//!   `fd-setup`): the tuples come from the intervals those bounds make, so they all hold.
+//!   values are the tuples those conjuncts allow: the search assigns a block at a time, so
+//!   "not in this room" never splits into two guesses. With `skip_bounds` (layer
+//!   `fd-setup`) the path condition's bounds are not evaluated on the tuples (they come from
+//!   the intervals those bounds make, so they all hold), and a block's tuples after the path's
+//!   conjuncts are extended from a memo of its prefix's ([`BlockMemo`]).
 //! - The query's blocks go first, then the fewest tuples left per conflict weight of the
 //!   conjuncts on a block (dom/wdeg); after each assignment the conjuncts
 //!   on it are revised: one whose blocks are all fixed is evaluated, one with a single open
@@ -22,7 +23,7 @@
 //!   the way was undefined (division by zero: the general evaluator's `None`), else the
 //!   query goes to Z3 too.
 
-use super::fd_memo::{BlockMemo, BlockTuples};
+use super::fd_memo::{filter_block, BlockMemo, Scratch};
 use super::summary::{is_bound, split, to_const, value_in, TupleEval};
 use super::vars::{collect, VarSet};
 use super::{PathCond, SatResult, Solver, SolverStats};
@@ -42,10 +43,10 @@ const MAX_EVALS: u64 = 60_000;
 const MAX_CACHED: usize = 100_000;
 
 /// A conjunct, compiled once (cached by term id across queries).
-struct Conjunct {
+pub(super) struct Conjunct {
     /// The conjunct's term id (the evaluator keeps the term alive).
     id: u64,
-    eval: TupleEval,
+    pub(super) eval: TupleEval,
     vars: VarSet,
     /// A bound the summary makes an interval of ([`is_bound`]).
     bound: bool,
@@ -121,19 +122,31 @@ impl<S: Solver> Fd<S> {
 
     /// `Some(answer)` when the search decides `pc ∧ q`; `None` hands it to Z3.
     fn decide(&mut self, pc: &PathCond, q: &Term, hint: Option<&Arc<Model>>) -> Option<SatResult> {
-        let mut cons: Vec<Arc<Conjunct>> = Vec::new();
-        // The constraint (term id) each conjunct came from, for the core.
-        let mut src: Vec<u64> = Vec::new();
-        let mut seen = rustc_hash::FxHashSet::default();
-        for c in pc.iter().chain(std::iter::once(q)) {
-            for k in self.conjuncts(c).iter() {
-                if seen.insert(k.id) {
-                    cons.push(k.clone());
-                    src.push(c.id());
-                }
+        // Each conjunct once, attributed to its oldest constraint (the query's last), so that a
+        // path's conjuncts in oldest-first order extend its prefix's (the block memo); listed
+        // newest first, the query's last.
+        let lists: Vec<(u64, Conjuncts)> =
+            pc.iter().chain(std::iter::once(q)).map(|c| (c.id(), self.conjuncts(c))).collect();
+        let npc = lists.len() - 1;
+        let mut owner: FxHashMap<u64, usize> = FxHashMap::default();
+        for ci in (0..npc).rev().chain(std::iter::once(npc)) {
+            for k in lists[ci].1.iter() {
+                owner.entry(k.id).or_insert(ci);
             }
-            if cons.len() > MAX_CONJUNCTS {
+            if owner.len() > MAX_CONJUNCTS {
                 return None;
+            }
+        }
+        let mut cons: Vec<Arc<Conjunct>> = Vec::with_capacity(owner.len());
+        // The constraint (term id) each conjunct came from, for the core.
+        let mut src: Vec<u64> = Vec::with_capacity(owner.len());
+        for (ci, (cid, ks)) in lists.iter().enumerate() {
+            for k in ks.iter() {
+                if owner.get(&k.id) == Some(&ci) {
+                    owner.remove(&k.id);
+                    cons.push(k.clone());
+                    src.push(*cid);
+                }
             }
         }
         let summary = pc.summary();
@@ -392,92 +405,6 @@ impl Problem {
     fn tuple_count(&self, b: usize) -> usize {
         self.blocks[b].tuples.len() / self.blocks[b].vars.len().max(1)
     }
-}
-
-/// Buffers for [`filter_block`].
-struct Scratch {
-    cur: Vec<i64>,
-    buf: Vec<i64>,
-    regs: Vec<i64>,
-    tuples: Vec<i64>,
-}
-
-/// The tuples of `base` (else of the members' intervals, odometer order; at most `MAX_BLOCK`)
-/// on which the conjuncts `ks[range]` hold, with the positions in `ks` of the conjuncts that
-/// removed one (the first false on each removed tuple) added to `base`'s. When `base` is the
-/// result for `ks[..range.start]`, this is the result of filtering every tuple by `ks[..range.end]`
-/// in order, its count of evaluations included (one per tuple, one per conjunct evaluated on
-/// it); `None` past `budget` of them.
-fn filter_block(
-    members: &[usize],
-    ranges: &[(i64, u64)],
-    ks: &[(usize, &Conjunct, Vec<usize>)],
-    base: Option<&BlockTuples>,
-    range: std::ops::Range<usize>,
-    budget: u64,
-    sc: &mut Scratch,
-) -> Option<BlockTuples> {
-    let w = members.len().max(1);
-    sc.tuples.clear();
-    let mut out = match base {
-        Some(b) => {
-            sc.tuples.extend_from_slice(&b.tuples);
-            BlockTuples { tuples: Vec::new(), used: b.used.clone(), incomplete: b.incomplete, evals: b.evals }
-        }
-        None => {
-            let mut t: Vec<u64> = vec![0; members.len()];
-            'tuples: loop {
-                sc.tuples.extend(members.iter().enumerate().map(|(j, &i)| ranges[i].0 + t[j] as i64));
-                let mut j = 0;
-                loop {
-                    if j == members.len() {
-                        break 'tuples;
-                    }
-                    t[j] += 1;
-                    if t[j] < ranges[members[j]].1 {
-                        break;
-                    }
-                    t[j] = 0;
-                    j += 1;
-                }
-            }
-            BlockTuples { tuples: Vec::new(), used: Vec::new(), incomplete: false, evals: (sc.tuples.len() / w) as u64 }
-        }
-    };
-    if out.evals > budget {
-        return None;
-    }
-    let mut used = vec![false; ks.len()];
-    let all = std::mem::take(&mut sc.tuples);
-    for tuple in all.chunks(w) {
-        for (&i, &x) in members.iter().zip(tuple) {
-            sc.cur[i] = x;
-        }
-        let mut keep = true;
-        for j in range.clone() {
-            let (_, k, s) = &ks[j];
-            out.evals += 1;
-            sc.buf.clear();
-            sc.buf.extend(s.iter().map(|&i| sc.cur[i]));
-            match k.eval.eval(&sc.buf, &mut sc.regs) {
-                Some(true) => {}
-                Some(false) => (keep, used[j]) = (false, true),
-                None => (keep, out.incomplete) = (false, true),
-            }
-            if !keep {
-                break;
-            }
-        }
-        if out.evals > budget {
-            return None;
-        }
-        if keep {
-            out.tuples.extend_from_slice(tuple);
-        }
-    }
-    sc.tuples = all;
-    out.used.extend(range.filter(|&j| used[j]));
-    Some(out)
 }
 
 /// The budget ran out.

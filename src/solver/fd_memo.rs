@@ -10,6 +10,7 @@
 //! would spend, which the budget counts) is the full enumeration's. Term ids are never
 //! reused, so an entry of dead terms never matches.
 
+use super::fd::Conjunct;
 use rustc_hash::FxHashMap;
 use std::collections::VecDeque;
 use std::sync::Arc;
@@ -61,4 +62,90 @@ impl BlockMemo {
             self.entries -= 1;
         }
     }
+}
+
+/// Buffers for [`filter_block`].
+pub struct Scratch {
+    pub cur: Vec<i64>,
+    pub buf: Vec<i64>,
+    pub regs: Vec<i64>,
+    pub tuples: Vec<i64>,
+}
+
+/// The tuples of `base` (else of the members' intervals, odometer order; at most `MAX_BLOCK`)
+/// on which the conjuncts `ks[range]` hold, with the positions in `ks` of the conjuncts that
+/// removed one (the first false on each removed tuple) added to `base`'s. When `base` is the
+/// result for `ks[..range.start]`, this is the result of filtering every tuple by `ks[..range.end]`
+/// in order, its count of evaluations included (one per tuple, one per conjunct evaluated on
+/// it); `None` past `budget` of them.
+pub(super) fn filter_block(
+    members: &[usize],
+    ranges: &[(i64, u64)],
+    ks: &[(usize, &Conjunct, Vec<usize>)],
+    base: Option<&BlockTuples>,
+    range: std::ops::Range<usize>,
+    budget: u64,
+    sc: &mut Scratch,
+) -> Option<BlockTuples> {
+    let w = members.len().max(1);
+    sc.tuples.clear();
+    let mut out = match base {
+        Some(b) => {
+            sc.tuples.extend_from_slice(&b.tuples);
+            BlockTuples { tuples: Vec::new(), used: b.used.clone(), incomplete: b.incomplete, evals: b.evals }
+        }
+        None => {
+            let mut t: Vec<u64> = vec![0; members.len()];
+            'tuples: loop {
+                sc.tuples.extend(members.iter().enumerate().map(|(j, &i)| ranges[i].0 + t[j] as i64));
+                let mut j = 0;
+                loop {
+                    if j == members.len() {
+                        break 'tuples;
+                    }
+                    t[j] += 1;
+                    if t[j] < ranges[members[j]].1 {
+                        break;
+                    }
+                    t[j] = 0;
+                    j += 1;
+                }
+            }
+            BlockTuples { tuples: Vec::new(), used: Vec::new(), incomplete: false, evals: (sc.tuples.len() / w) as u64 }
+        }
+    };
+    if out.evals > budget {
+        return None;
+    }
+    let mut used = vec![false; ks.len()];
+    let all = std::mem::take(&mut sc.tuples);
+    for tuple in all.chunks(w) {
+        for (&i, &x) in members.iter().zip(tuple) {
+            sc.cur[i] = x;
+        }
+        let mut keep = true;
+        for j in range.clone() {
+            let (_, k, s) = &ks[j];
+            out.evals += 1;
+            sc.buf.clear();
+            sc.buf.extend(s.iter().map(|&i| sc.cur[i]));
+            match k.eval.eval(&sc.buf, &mut sc.regs) {
+                Some(true) => {}
+                Some(false) => (keep, used[j]) = (false, true),
+                None => (keep, out.incomplete) = (false, true),
+            }
+            if !keep {
+                break;
+            }
+        }
+        if out.evals > budget {
+            return None;
+        }
+        if keep {
+            out.tuples.extend_from_slice(tuple);
+        }
+    }
+    sc.tuples = all;
+    out.used.extend(range.filter(|&j| used[j]));
+    Some(out)
 }
