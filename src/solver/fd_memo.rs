@@ -32,10 +32,13 @@ pub struct BlockTuples {
     pub evals: u64,
 }
 
+/// A block's entries, newest first: the conjuncts' ids (oldest first) and the tuples after them.
+type Entries = VecDeque<(Vec<u64>, Arc<BlockTuples>)>;
+
 #[derive(Default)]
 pub struct BlockMemo {
     /// Members and intervals → (the conjuncts' ids, oldest first; the tuples after them).
-    map: FxHashMap<Vec<i64>, VecDeque<(Vec<u64>, Arc<BlockTuples>)>>,
+    map: FxHashMap<Vec<i64>, Entries>,
     entries: usize,
 }
 
