@@ -5,20 +5,26 @@
 //! path condition's [`Summary`](super::summary::Summary):
 //!
 //! - Variables joined by two-variable conjuncts (a pit's `x` and `y`) form a *block* whose
-//!   values are the tuples those conjuncts allow, enumerated once per query: the search
-//!   assigns a block at a time, so "not in this room" never splits into two guesses.
-//! - The block with the fewest values left goes first; after each assignment the conjuncts
+//!   values are the tuples those conjuncts allow: the search assigns a block at a time, so
+//!   "not in this room" never splits into two guesses. With `skip_bounds` (layer
+//!   `fd-setup`) the path condition's bounds are not evaluated on the tuples (they come from
+//!   the intervals those bounds make, so they all hold), and a block's tuples after the path's
+//!   conjuncts are extended from a memo of its prefix's ([`BlockMemo`]).
+//! - The query's blocks go first, then the fewest tuples left per conflict weight of the
+//!   conjuncts on a block (dom/wdeg); after each assignment the conjuncts
 //!   on it are revised: one whose blocks are all fixed is evaluated, one with a single open
 //!   block filters that block's values (forward checking), and a disjunction with more open
 //!   blocks fails when no disjunct can still hold (each disjunct over at most one open block
 //!   is tried on that block's values), or filters the block of its only possible disjunct.
-//! - Every evaluation counts against a budget: when it is spent, the query goes to Z3
+//! - Every evaluation counts against a budget, the set-up's (one per tuple enumerated and
+//!   per conjunct evaluated on it) as the search's: when it is spent, the query goes to Z3
 //!   unchanged. A solution is a model of every variable, checked by evaluating the slice and
 //!   `q` on it before it is returned; an exhausted search is `Unsat` only if no evaluation on
 //!   the way was undefined (division by zero: the general evaluator's `None`), else the
 //!   query goes to Z3 too.
 
-use super::summary::{split, to_const, value_in, TupleEval};
+use super::fd_memo::{filter_block, BlockMemo, Scratch};
+use super::summary::{is_bound, split, to_const, value_in, TupleEval};
 use super::vars::{collect, VarSet};
 use super::{PathCond, SatResult, Solver, SolverStats};
 use crate::term::{eval_bool, Kind, Model, Op, Sort, Term};
@@ -37,11 +43,13 @@ const MAX_EVALS: u64 = 60_000;
 const MAX_CACHED: usize = 100_000;
 
 /// A conjunct, compiled once (cached by term id across queries).
-struct Conjunct {
+pub(super) struct Conjunct {
     /// The conjunct's term id (the evaluator keeps the term alive).
     id: u64,
-    eval: TupleEval,
+    pub(super) eval: TupleEval,
     vars: VarSet,
+    /// A bound the summary makes an interval of ([`is_bound`]).
+    bound: bool,
     /// Its disjuncts when it is a disjunction of more than one, for the look-ahead.
     disj: Vec<(TupleEval, VarSet)>,
 }
@@ -55,6 +63,11 @@ pub struct Fd<S> {
     cache: FxHashMap<u64, (Term, Conjuncts)>,
     /// The last query was answered here (so any core is this layer's).
     own_answer: bool,
+    /// Leave the path condition's bounds out of the blocks' filtering (they hold on every
+    /// tuple of the intervals they make).
+    skip_bounds: bool,
+    /// Blocks' tuples by their members' intervals and inside conjuncts (with `skip_bounds`).
+    blocks: Option<BlockMemo>,
     /// After an own `Unsat`: the constraints the refutation used.
     core: Option<Vec<u64>>,
     sat: u64,
@@ -63,8 +76,18 @@ pub struct Fd<S> {
 }
 
 impl<S: Solver> Fd<S> {
-    pub fn new(inner: S) -> Self {
-        Fd { inner, cache: FxHashMap::default(), own_answer: false, core: None, sat: 0, unsat: 0, gave_up: 0 }
+    pub fn new(inner: S, skip_bounds: bool) -> Self {
+        Fd {
+            inner,
+            cache: FxHashMap::default(),
+            own_answer: false,
+            skip_bounds,
+            blocks: skip_bounds.then(BlockMemo::default),
+            core: None,
+            sat: 0,
+            unsat: 0,
+            gave_up: 0,
+        }
     }
 
     fn conjuncts(&mut self, c: &Term) -> Conjuncts {
@@ -86,7 +109,8 @@ impl<S: Solver> Fd<S> {
                 } else {
                     Vec::new()
                 };
-                Arc::new(Conjunct { id: k.id(), eval: TupleEval::new(k, &vars), vars, disj })
+                let bound = is_bound(k, &vars);
+                Arc::new(Conjunct { id: k.id(), eval: TupleEval::new(k, &vars), vars, bound, disj })
             })
             .collect();
         if self.cache.len() >= MAX_CACHED {
@@ -98,24 +122,40 @@ impl<S: Solver> Fd<S> {
 
     /// `Some(answer)` when the search decides `pc ∧ q`; `None` hands it to Z3.
     fn decide(&mut self, pc: &PathCond, q: &Term, hint: Option<&Arc<Model>>) -> Option<SatResult> {
-        let mut cons: Vec<Arc<Conjunct>> = Vec::new();
-        // The constraint (term id) each conjunct came from, for the core.
-        let mut src: Vec<u64> = Vec::new();
-        let mut seen = rustc_hash::FxHashSet::default();
-        for c in pc.iter().chain(std::iter::once(q)) {
-            for k in self.conjuncts(c).iter() {
-                if seen.insert(k.id) {
-                    cons.push(k.clone());
-                    src.push(c.id());
-                }
+        // Each conjunct once, attributed to its oldest constraint (the query's last), so that a
+        // path's conjuncts in oldest-first order extend its prefix's (the block memo); listed
+        // newest first, the query's last.
+        let lists: Vec<(u64, Conjuncts)> =
+            pc.iter().chain(std::iter::once(q)).map(|c| (c.id(), self.conjuncts(c))).collect();
+        let npc = lists.len() - 1;
+        let mut owner: FxHashMap<u64, usize> = FxHashMap::default();
+        for ci in (0..npc).rev().chain(std::iter::once(npc)) {
+            for k in lists[ci].1.iter() {
+                owner.entry(k.id).or_insert(ci);
             }
-            if cons.len() > MAX_CONJUNCTS {
+            if owner.len() > MAX_CONJUNCTS {
                 return None;
+            }
+        }
+        let mut cons: Vec<Arc<Conjunct>> = Vec::with_capacity(owner.len());
+        // The constraint (term id) each conjunct came from, for the core.
+        let mut src: Vec<u64> = Vec::with_capacity(owner.len());
+        for (ci, (cid, ks)) in lists.iter().enumerate() {
+            for k in ks.iter() {
+                if owner.get(&k.id) == Some(&ci) {
+                    owner.remove(&k.id);
+                    cons.push(k.clone());
+                    src.push(*cid);
+                }
             }
         }
         let summary = pc.summary();
         let in_q: Vec<bool> = src.iter().map(|&c| c == q.id()).collect();
-        let p = Problem::new(&cons, &in_q, |v| summary.interval(v))?;
+        // The path's bounds hold on every tuple of the summary's intervals (the query's are
+        // not in the summary).
+        let skip: Vec<bool> = cons.iter().zip(&in_q).map(|(k, &q)| self.skip_bounds && k.bound && !q).collect();
+        let memo = self.blocks.as_mut();
+        let p = Problem::new(&cons, &in_q, &skip, |v| summary.interval(v), memo)?;
         let mut s = Search::new(&p, hint.map(|h| &**h));
         match s.run() {
             Ok(Some(vals)) => {
@@ -182,11 +222,21 @@ struct Problem {
     /// Per block: a conjunct of `q` is on it. The path condition alone is satisfiable (the
     /// hint), so a conflict involves `q`: its blocks are assigned first.
     in_q: Vec<bool>,
+    /// Evaluations the set-up spent (the search's budget starts from them).
+    evals: u64,
 }
 
 impl Problem {
-    /// `in_q`: per conjunct, whether it is one of the query's.
-    fn new(cons: &[Arc<Conjunct>], in_q: &[bool], interval: impl Fn(&Term) -> Option<(i64, i64)>) -> Option<Problem> {
+    /// `in_q`: per conjunct, whether it is one of the query's; `skip`: conjuncts known to hold
+    /// on every tuple (not evaluated). `None` when the query is outside the layer's scope or
+    /// the set-up alone spends the budget.
+    fn new(
+        cons: &[Arc<Conjunct>],
+        in_q: &[bool],
+        skip: &[bool],
+        interval: impl Fn(&Term) -> Option<(i64, i64)>,
+        mut memo: Option<&mut BlockMemo>,
+    ) -> Option<Problem> {
         let mut vars: Vec<Term> = Vec::new();
         let mut index: FxHashMap<u64, usize> = FxHashMap::default();
         let mut ranges: Vec<(i64, u64)> = Vec::new();
@@ -250,6 +300,7 @@ impl Problem {
             empty: false,
             used: vec![false; cons.len()],
             in_q: Vec::new(),
+            evals: 0,
         };
         p.in_q = vec![false; p.blocks.len()];
         p.index = index.clone();
@@ -271,6 +322,7 @@ impl Problem {
                         p.empty = true;
                     }
                 }
+                1 if skip.get(idx).copied().unwrap_or(false) => {}
                 1 => inside[bs[0]].push((idx, k, s)),
                 _ => {
                     let disj = k
@@ -288,49 +340,58 @@ impl Problem {
                 }
             }
         }
-        let mut cur = vec![0i64; n];
-        let (mut buf, mut regs) = (Vec::new(), Vec::new());
+        let mut scratch = Scratch { cur: vec![0i64; n], buf: Vec::new(), regs: Vec::new(), tuples: Vec::new() };
+        for ks in inside.iter_mut() {
+            // Oldest first: the path's conjuncts were collected newest first, the query's last.
+            let npc = ks.iter().take_while(|(idx, _, _)| !in_q.get(*idx).copied().unwrap_or(false)).count();
+            ks[..npc].reverse();
+        }
         for (b, ks) in inside.iter().enumerate() {
             let members = p.blocks[b].vars.clone();
-            let mut t: Vec<u64> = vec![0; members.len()];
             if members.iter().any(|&i| ranges[i].1 == 0) {
                 p.empty = true;
                 continue;
             }
-            // Every tuple of the members' intervals (odometer order; at most MAX_BLOCK).
-            'tuples: loop {
-                for (j, &i) in members.iter().enumerate() {
-                    cur[i] = ranges[i].0 + t[j] as i64;
-                }
-                let mut keep = true;
-                for (idx, k, s) in ks {
-                    buf.clear();
-                    buf.extend(s.iter().map(|&i| cur[i]));
-                    match k.eval.eval(&buf, &mut regs) {
-                        Some(true) => {}
-                        Some(false) => (keep, p.used[*idx]) = (false, true),
-                        None => (keep, p.incomplete) = (false, true),
+            // The path's conjuncts (oldest first) before the query's: a block's tuples after the
+            // path's part depend only on its members' intervals and those conjuncts, and the
+            // part of a longer path extends the part of its prefix (the memo's entries).
+            let npc = ks.iter().take_while(|(idx, _, _)| !in_q.get(*idx).copied().unwrap_or(false)).count();
+            let budget = MAX_EVALS.saturating_sub(p.evals);
+            let path_part = match memo.as_deref_mut() {
+                Some(m) => {
+                    let mut key: Vec<i64> = Vec::with_capacity(3 * members.len());
+                    for &i in &members {
+                        key.extend([p.vars[i].id() as i64, ranges[i].0, ranges[i].1 as i64]);
                     }
-                    if !keep {
-                        break;
+                    let ids: Vec<u64> = ks[..npc].iter().map(|(_, k, _)| k.id).collect();
+                    match m.longest_prefix(&key, &ids) {
+                        Some((n, bt)) if n == npc => bt,
+                        found => {
+                            let (from, base) = found.map_or((0, None), |(n, bt)| (n, Some(bt)));
+                            let bt =
+                                filter_block(&members, &ranges, ks, base.as_deref(), from..npc, budget, &mut scratch)?;
+                            let bt = Arc::new(bt);
+                            m.insert(key, ids, bt.clone());
+                            bt
+                        }
                     }
                 }
-                if keep {
-                    p.blocks[b].tuples.extend(members.iter().map(|&i| cur[i]));
-                }
-                let mut j = 0;
-                loop {
-                    if j == members.len() {
-                        break 'tuples;
-                    }
-                    t[j] += 1;
-                    if t[j] < ranges[members[j]].1 {
-                        break;
-                    }
-                    t[j] = 0;
-                    j += 1;
-                }
+                None => Arc::new(filter_block(&members, &ranges, ks, None, 0..npc, budget, &mut scratch)?),
+            };
+            let bt = if npc < ks.len() {
+                Arc::new(filter_block(&members, &ranges, ks, Some(&path_part), npc..ks.len(), budget, &mut scratch)?)
+            } else {
+                path_part
+            };
+            p.evals += bt.evals;
+            if p.evals > MAX_EVALS {
+                return None;
             }
+            p.incomplete |= bt.incomplete;
+            for &j in &bt.used {
+                p.used[ks[j].0] = true;
+            }
+            p.blocks[b].tuples = bt.tuples.clone();
         }
         p.touching = (0..p.blocks.len()).map(|_| Vec::new()).collect();
         for (ci, c) in p.cons.iter().enumerate() {
@@ -396,7 +457,7 @@ impl<'a> Search<'a> {
             dom,
             trail: Vec::new(),
             first,
-            evals: 0,
+            evals: p.evals,
             incomplete: p.incomplete,
             used: p.used.clone(),
             weight: vec![1; p.cons.len()],
