@@ -100,3 +100,31 @@ fn a_symbolic_ascii_character_prints_and_converts() {
     assert_eq!(v.len(), 1, "{v:?}");
     assert_eq!(v[0].0, "assert", "{v:?}");
 }
+
+/// `string-upcase`/`-downcase`/`-capitalize` and `~(` of a string with a non-ASCII character
+/// are `unsupported` (SBCL's case pairs and `alphanumericp` are not Unicode's: hunt6 006,
+/// 007), and so is printing a list with a newline in an element (SBCL's pretty printer breaks
+/// the line after it: hunt6 009); ASCII strings and newline-free lists are still answered.
+#[test]
+fn case_conversion_outside_ascii_and_lists_with_newlines_are_unsupported() {
+    for plan in [
+        "(string-upcase \"µm\")",
+        "(string-downcase \"Ω\")",
+        "(string-capitalize \"xy²ab\")",
+        "(format nil \"~:@(~a~)\" \"ſ\")",
+        "(format nil \"~a\" (list (format nil \"a~%b\") 1))",
+        "(format nil \"~s\" (list \"q\nx\" 2))",
+    ] {
+        let (verdict, v) = verify(&format!("(let ((n (sym-int 'n 0 1))) (assert (or (= n 0) (stringp {plan}))))"));
+        assert_eq!(verdict, "violated", "{plan}: {v:?}");
+        assert!(v.iter().all(|(k, _)| k == "unsupported") && !v.is_empty(), "{plan}: {v:?}");
+    }
+    for plan in [
+        "(string= (string-upcase \"abc-d1\") \"ABC-D1\")",
+        "(string= (string-capitalize \"hello WORLD a1b\") \"Hello World A1b\")",
+        "(string= (format nil \"~a\" (list 1 \"ab\" n)) (format nil \"(1 ab ~a)\" n))",
+    ] {
+        let (verdict, v) = verify(&format!("(let ((n (sym-int 'n 0 1))) (assert {plan}))"));
+        assert_eq!((verdict.as_str(), v.len()), ("verified", 0), "{plan}: {v:?}");
+    }
+}

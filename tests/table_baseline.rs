@@ -75,9 +75,9 @@ fn ablation_runs_every_configuration_with_the_same_verdict() {
     let s = String::from_utf8_lossy(&out.stdout);
     for plan in ["column-wise 3×3, 1 pits", "slalom-faulty 3×3, 1 pits"] {
         let rows: Vec<&str> = s.lines().filter(|l| l.contains(plan)).collect();
-        // Every layer on, each of the 8 off, none; each of the 5 fast paths off, none; the two
+        // Every layer on, each of the 10 off, none; each of the 6 fast paths off, none; the two
         // merge modes besides the default; --jobs.
-        assert_eq!(rows.len(), 19, "{s}");
+        assert_eq!(rows.len(), 22, "{s}");
         let want = if plan.starts_with("slalom-faulty") { "| violated |" } else { "| verified |" };
         assert!(rows.iter().all(|r| r.contains(want)), "{s}");
         for label in [
@@ -88,11 +88,14 @@ fn ablation_runs_every_configuration_with_the_same_verdict() {
             "without lia",
             "without decide",
             "without fd",
+            "without cex-fast",
+            "without fd-setup",
             "without fast path concrete",
             "without fast path resolved",
             "without fast path optimize",
             "without fast path frames",
             "without fast path spans",
+            "without fast path globals",
             "no fast paths",
             "--merge off",
             "--merge always",

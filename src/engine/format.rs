@@ -509,6 +509,11 @@ impl Formatter {
                 Dir::Print { escape, base } => {
                     let v = args.next(if *escape { "~s" } else { "~a" })?;
                     let t = print(v, *escape, *base)?;
+                    // SBCL's pretty printer also breaks a list after an element whose text has a
+                    // newline (`"(a\nb\n 1)"`, hunt6 009), which seecer does not model.
+                    if has_list(v) && may_have_newline(&t) {
+                        return unsupported("printing a list with a newline in an element (SBCL's pretty printer breaks the line there)");
+                    }
                     if has_long_list(v) {
                         let fits = self.fits_line(&t);
                         self.fits = Term::and(&self.fits, &fits);
@@ -661,6 +666,25 @@ const RIGHT_MARGIN: usize = 80;
 
 /// Whether printing `v` prints a list of two or more elements (one the pretty printer can
 /// break).
+fn has_list(v: &Value) -> bool {
+    match v {
+        Value::List(_) => true,
+        Value::Desig(d) => d.props.iter().any(|(_, x)| has_list(x)),
+        _ => false,
+    }
+}
+
+/// Whether the string `t` may contain a newline (false only where it surely does not).
+fn may_have_newline(t: &Term) -> bool {
+    match t.kind() {
+        Kind::Const(Const::Str(s)) => s.contains('\n'),
+        Kind::App(Op::IntToDec, _) => false,
+        Kind::App(Op::Ite, a) => may_have_newline(&a[1]) || may_have_newline(&a[2]),
+        Kind::App(Op::StrConcat, a) => a.iter().any(may_have_newline),
+        _ => true,
+    }
+}
+
 fn has_long_list(v: &Value) -> bool {
     match v {
         Value::List(items) => items.len() > 1 || items.iter().any(has_long_list),
@@ -697,6 +721,13 @@ fn ends_in_newline(t: &Term) -> Option<Option<bool>> {
 /// the conversion does not depend on the neighbours (lower and upper case only).
 pub fn convert_case(t: &Term, case: Case) -> Res<Term> {
     if let Some(Const::Str(s)) = t.as_const() {
+        // SBCL's case pairs and its `alphanumericp` (word boundaries) differ from Unicode's
+        // outside ASCII (`µ`, `ı`, `ς`, `ẞ`, `²`, `½`…: hunt6 006, 007) and are not modelled.
+        if let Some(c) = s.chars().find(|c| !c.is_ascii()) {
+            return unsupported(format!(
+                "case conversion of the non-ASCII character `{c}` (SBCL's Unicode case tables are not modelled)"
+            ));
+        }
         return Ok(Term::string(&case_string(s, case)));
     }
     if matches!(case, Case::Words | Case::First) {
