@@ -9,26 +9,7 @@ mod common;
 use seecer::engine::Verdict;
 use std::process::Command;
 
-/// A small deterministic generator (xorshift64*), so a failure names its seed.
-struct Rng(u64);
-
-impl Rng {
-    fn next(&mut self) -> u64 {
-        self.0 ^= self.0 >> 12;
-        self.0 ^= self.0 << 25;
-        self.0 ^= self.0 >> 27;
-        self.0.wrapping_mul(0x2545_f491_4f6c_dd1d)
-    }
-    fn below(&mut self, n: usize) -> usize {
-        (self.next() % n as u64) as usize
-    }
-    fn chance(&mut self, p: u32) -> bool {
-        self.below(100) < p as usize
-    }
-    fn pick<'a>(&mut self, xs: &[&'a str]) -> &'a str {
-        xs[self.below(xs.len())]
-    }
-}
+use common::rng::Rng;
 
 fn expr(r: &mut Rng, vars: &[String]) -> String {
     let mut all: Vec<&str> = vars.iter().map(|s| s.as_str()).collect();

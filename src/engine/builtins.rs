@@ -499,6 +499,20 @@ impl Executor<'_> {
                 return self.fail(st, ViolationKind::TypeError, msg);
             }
             "error" => {
+                // A number, character or list is no condition designator: SBCL signals a
+                // type-error (hunt6 013).
+                let bad = match args.first() {
+                    Some(Value::Scalar(t)) => matches!(t.sort(), Sort::Int | Sort::Real),
+                    Some(Value::Float(..) | Value::Char(_) | Value::List(_)) => true,
+                    _ => false,
+                };
+                if bad {
+                    let msg = format!(
+                        "the value {} is not of type (OR STRING SYMBOL CONDITION)",
+                        message(&args[..1], &st.model)
+                    );
+                    return self.fail(st, ViolationKind::TypeError, msg);
+                }
                 let msg = if args.is_empty() { "error".to_string() } else { message(args, &st.model) };
                 return self.fail(st, ViolationKind::Error, msg);
             }

@@ -7,7 +7,7 @@
 use super::{MergeMode, MergePlan};
 use crate::engine::state::{Env, State};
 use crate::engine::value::Value;
-use crate::ipvl::Name;
+use crate::ipvl::{FuncId, Name};
 use crate::solver::PathCond;
 use crate::term::Term;
 use std::sync::Arc;
@@ -63,15 +63,7 @@ pub fn merge_why(
     }
     let (func, ip) = (a.func, a.ip);
     // `frame`: a binding of the function's frame (at top level, `globals` is the frame).
-    let allow = |n: Name, frame: bool| -> Result<(), Declined> {
-        if plan.needs_concrete(func, n, frame) {
-            Err(Declined::Value)
-        } else if mode == MergeMode::Auto && plan.feeds_branch(func, n, frame) {
-            Err(Declined::Feeds)
-        } else {
-            Ok(())
-        }
-    };
+    let allow = |n: Name, frame: bool| allowed(plan, mode, func, n, frame);
     let in_frame = func.is_some();
     let frame_live = |n: Name| plan.live(func, ip, n, in_frame);
     let top_live = |n: Name| plan.live(func, ip, n, !in_frame);
@@ -267,18 +259,22 @@ pub fn declined_for(a: &State, b: &State, mode: MergeMode, plan: &MergePlan, w: 
     // As in `merge_why`: `env` is checked with the frame flag `in_frame`, `globals` with
     // `!in_frame` (at top level the globals are the frame).
     let (ea, eb, flag) = if env_map { (&a.env, &b.env, in_frame) } else { (&a.globals, &b.globals, !in_frame) };
-    let allow = |m: Name| -> Result<(), Declined> {
-        if plan.needs_concrete(func, m, flag) {
-            Err(Declined::Value)
-        } else if mode == MergeMode::Auto && plan.feeds_branch(func, m, flag) {
-            Err(Declined::Feeds)
-        } else {
-            Ok(())
-        }
-    };
+    let allow = |m: Name| allowed(plan, mode, func, m, flag);
     let live = |m: Name| plan.live(func, ip, m, flag);
     if !ea.has(n) {
         return eb.has(n) && live(n);
     }
     check_var(ea, eb, n, &allow, &live).is_err()
+}
+
+/// Whether variable `n` (a binding of the frame when `frame`) may differ in a merge: not when
+/// it reaches a built-in needing a concrete value, nor, with `auto`, when it feeds a branch.
+fn allowed(plan: &MergePlan, mode: MergeMode, func: Option<FuncId>, n: Name, frame: bool) -> Result<(), Declined> {
+    if plan.needs_concrete(func, n, frame) {
+        Err(Declined::Value)
+    } else if mode == MergeMode::Auto && plan.feeds_branch(func, n, frame) {
+        Err(Declined::Feeds)
+    } else {
+        Ok(())
+    }
 }
