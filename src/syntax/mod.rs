@@ -139,7 +139,10 @@ impl Form {
     pub fn kind(&self) -> FormKind {
         match &self.0 {
             NodeOrToken::Node(n) => match n.kind() {
-                SyntaxKind::LIST => FormKind::List,
+                SyntaxKind::LIST => match written_out_prefix(n) {
+                    Some(k) => FormKind::Prefixed(k),
+                    None => FormKind::List,
+                },
                 SyntaxKind::VECTOR => FormKind::Vector,
                 k @ (SyntaxKind::QUOTE
                 | SyntaxKind::QUASIQUOTE
@@ -163,9 +166,13 @@ impl Form {
         }
     }
 
-    /// The elements of a list or vector, or the form after a prefix.
+    /// The elements of a list or vector, or the form after a prefix (also of `(quote x)` and
+    /// `(function f)` written out, which [`Form::kind`] reports as prefixed).
     pub fn items(&self) -> Vec<Form> {
         match &self.0 {
+            NodeOrToken::Node(n) if n.kind() == SyntaxKind::LIST && written_out_prefix(n).is_some() => {
+                forms_of(n).into_iter().skip(1).collect()
+            }
             NodeOrToken::Node(n) => forms_of(n),
             NodeOrToken::Token(_) => Vec::new(),
         }
@@ -197,6 +204,28 @@ impl Form {
     pub fn symbol_name(&self) -> Option<String> {
         self.as_symbol().filter(|s| !s.keyword).map(|s| s.name)
     }
+}
+
+/// `(quote x)` and `(function f)` are what the reader makes of `'x` and `#'f`: the same form to
+/// every later stage, so no stage can accept one spelling and reject the other (hunt6 008).
+/// `cl:quote`/`common-lisp:function` too; a malformed `(quote)` or `(quote a b)` stays a list
+/// (and is reported as such).
+fn written_out_prefix(n: &SyntaxNode) -> Option<SyntaxKind> {
+    let head = n.children_with_tokens().find(|c| !c.kind().is_trivia() && c.kind() != SyntaxKind::L_PAREN)?;
+    let NodeOrToken::Token(t) = &head else { return None };
+    if t.kind() != SyntaxKind::ATOM {
+        return None;
+    }
+    let Some(Atom::Symbol(s)) = classify(t.text()) else { return None };
+    if s.keyword || s.uninterned || !s.package.as_deref().is_none_or(|p| p == "CL" || p == "COMMON-LISP") {
+        return None;
+    }
+    let k = match s.name.as_str() {
+        "QUOTE" => SyntaxKind::QUOTE,
+        "FUNCTION" => SyntaxKind::FUNCTION,
+        _ => return None,
+    };
+    (forms_of(n).len() == 2).then_some(k)
 }
 
 fn forms_of(n: &SyntaxNode) -> Vec<Form> {

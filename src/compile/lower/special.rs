@@ -10,10 +10,8 @@ pub(super) type Handler = fn(&mut Lower<'_>, &Form, &str, &[Form]) -> R<Val>;
 
 /// Every head with a handler. Looked up by [`handler`]; a name appears once.
 const SPECIAL_FORMS: &[(&str, Handler)] = &[
-    ("QUOTE", |me, f, _, a| match a.first() {
-        Some(q) => me.quoted(q),
-        None => me.err(f, "`quote` needs a form"),
-    }),
+    // `(quote x)` itself reads as `'x` (`Form::kind`); what reaches here is malformed.
+    ("QUOTE", |me, f, _, a| me.err(f, format!("`quote` takes 1 argument, got {}", a.len()))),
     ("PROGN", |me, _, _, a| me.progn(a)),
     ("SEQ", |me, _, _, a| me.progn(a)),
     ("TOP-LEVEL", |me, _, _, a| me.top_level(a)),
@@ -113,7 +111,11 @@ const SPECIAL_FORMS: &[(&str, Handler)] = &[
         Ok(Val::nil())
     }),
     ("LAMBDA", |me, f, _, _| me.err(f, "lambda expressions are not in the verifiable subset yet")),
-    ("FUNCTION", |me, f, _, _| me.err(f, "lambda expressions are not in the verifiable subset yet")),
+    // `(function f)` reads as `#'f`; `(function (lambda …))` and malformed ones reach here.
+    ("FUNCTION", |me, f, _, a| match a {
+        [x] if x.kind() == FormKind::List => me.err(f, "lambda expressions are not in the verifiable subset yet"),
+        _ => me.err(f, format!("`function` takes 1 argument, got {}", a.len())),
+    }),
 ];
 
 /// The handler of head `name`, if the compiler handles it itself.

@@ -10,6 +10,12 @@ use crate::syntax::{Form, FormKind, SyntaxKind};
 impl Lower<'_> {
     /// `None` if `name` is not one of the string functions.
     pub(super) fn string_builtin(&mut self, f: &Form, name: &str, args: &[Form]) -> Option<R<Val>> {
+        if let Some(k) = bounding_keyword(name, args) {
+            return Some(self.err(
+                k,
+                format!("`{}` with `:start`/`:end` bounds is not in the verifiable subset yet", name.to_lowercase()),
+            ));
+        }
         let r = match name {
             "STRING=" | "STRING/=" | "STRING<" | "STRING>" | "STRING<=" | "STRING>=" => (|| {
                 let [a, b] = self.n_args::<2>(f, args)?;
@@ -69,4 +75,20 @@ impl Lower<'_> {
         };
         Some(r)
     }
+}
+
+/// The first `:start…`/`:end…` keyword argument of a string function that takes them (SBCL's
+/// lambda lists), so that a plan using them hears that bounds are not supported rather than
+/// a wrong argument count (hunt6 002).
+fn bounding_keyword<'a>(name: &str, args: &'a [Form]) -> Option<&'a Form> {
+    let (fixed, keys): (usize, &[&str]) = match name {
+        "STRING=" | "STRING/=" | "STRING<" | "STRING>" | "STRING<=" | "STRING>=" => {
+            (2, &["START1", "END1", "START2", "END2"])
+        }
+        "STRING-UPCASE" | "STRING-DOWNCASE" | "STRING-CAPITALIZE" => (1, &["START", "END"]),
+        _ => return None,
+    };
+    args.iter().skip(fixed).step_by(2).find(|a| {
+        a.as_symbol().is_some_and(|s| s.keyword && keys.contains(&s.name.as_str()))
+    })
 }
