@@ -183,6 +183,24 @@ pub fn expt_exact(base: &BigRational, power: u32, f: FloatFormat) -> Option<BigR
     floats::representable(&r, f).then_some(r)
 }
 
+/// Where the remainder of a binary float `x` by 1 is itself a binary value of `x`'s format, as
+/// a condition on `x` (a real term). `x - trunc(x)` (`truncate`, `rem`) and `x - round(x)`
+/// (`round`, within ±1/2) only drop integer bits, so they always are. `x - floor(x)` (`mod`,
+/// and through it `floor`'s and `ceiling`'s second values) is `1 + x` for `x` in (−1/2, 0),
+/// which needs bits below `x`'s: SBCL rounds it (`(mod -1e-9 1)` is 1.0); outside that
+/// interval, or for an integral `x`, it is exact (for `x` ≤ −1/2 the result lies in (0, 1/2],
+/// on a grid as fine as `x`'s). `floor`'s quotient is an integer and always exact.
+/// (review7 F1: `mod` of a symbolic float was taken as exact.)
+fn remainder_exact_by_one(name: &str, x: &Term) -> Term {
+    let half = Term::real(BigRational::new(1.into(), 2.into()));
+    let zero = Term::real(BigRational::zero());
+    let integral = Term::eq(&crate::term::to_real(&Term::floor(x)), x);
+    match name {
+        "mod" => Term::or(&Term::or(&Term::le(&zero, x), &Term::le(x, &Term::neg(&half))), &integral),
+        _ => Term::bool(true),
+    }
+}
+
 /// Whether `v` is ±2^k.
 fn power_of_two(v: &BigRational) -> bool {
     let m = v.numer().abs() * v.denom();
@@ -342,8 +360,9 @@ impl Executor<'_> {
     /// Before `floor`, `ceiling`, `truncate`, `round`, `mod`, `rem` of `a` by `b` where either
     /// is a float: whether the exact quotient and remainder are SBCL's ([`quotient_exact`];
     /// `quotient`: the exact quotient must be a binary value too). Symbolic operands only with
-    /// the divisor 1 (the one-argument forms), where everything is exact. False if the path
-    /// ended (an `unsupported` violation everywhere).
+    /// the divisor 1 (the one-argument forms) and where the remainder by 1 is exact
+    /// ([`remainder_exact_by_one`]). False if the path ended (an `unsupported` violation
+    /// everywhere).
     pub(in crate::engine) fn float_division_ok(
         &mut self,
         st: &mut State,
@@ -373,9 +392,9 @@ impl Executor<'_> {
                 Err(unsupported(msg.clone()))
             }
         };
-        let (_, cx) = self.exact_conversion(a, f);
+        let (xr, cx) = self.exact_conversion(a, f);
         let one = Term::eq(y, &Term::real(BigRational::one()));
-        let ok = Term::and(&cx, &one);
+        let ok = Term::and(&Term::and(&cx, &one), &remainder_exact_by_one(name, &xr));
         let cases = match combos(&[x, y]) {
             Some(c) => Some(c),
             None if !self.proved(st, &ok) => self.values_of(st, &[x, y]),

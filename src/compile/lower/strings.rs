@@ -88,7 +88,8 @@ fn bounding_keyword<'a>(name: &str, args: &'a [Form]) -> Option<&'a Form> {
         "STRING-UPCASE" | "STRING-DOWNCASE" | "STRING-CAPITALIZE" => (1, &["START", "END"]),
         _ => return None,
     };
-    args.iter().skip(fixed).step_by(2).find(|a| {
-        a.as_symbol().is_some_and(|s| s.keyword && keys.contains(&s.name.as_str()))
-    })
+    args.iter()
+        .skip(fixed)
+        .step_by(2)
+        .find(|a| a.as_symbol().is_some_and(|s| s.keyword && keys.contains(&s.name.as_str())))
 }
