@@ -280,17 +280,27 @@ fn same_span(a: &Instr, b: &Instr) -> bool {
     (a.loc.file, a.loc.start, a.loc.end) == (b.loc.file, b.loc.start, b.loc.end)
 }
 
+/// The most words the states of one data-flow problem may take (one state per instruction):
+/// 2^23 words, 64 MiB. A body of N instructions over N names (10 000 `defvar`s) would
+/// otherwise take N² words; past the bound the fast path is not applied, which is always sound.
+pub(crate) const MAX_DATAFLOW_WORDS: usize = 1 << 23;
+
 /// Runs a forward data-flow problem to its fixed point: `entry` at instruction 0, `None`
 /// for instructions not reached yet, `transfer` in place, `meet` into the first argument
-/// (true if it changed). `None` if it did not settle within the bound (then nothing is
+/// (true if it changed). `None` if it did not settle within the bound, or if one state per
+/// instruction of `words` words each exceeds [`MAX_DATAFLOW_WORDS`] (then nothing is
 /// rewritten).
 fn forward<S: Clone>(
     body: &[Instr],
     entry: S,
+    words: usize,
     transfer: &dyn Fn(usize, &mut S),
     meet: &dyn Fn(&mut S, &S) -> bool,
 ) -> Option<Vec<Option<S>>> {
     let n = body.len();
+    if n.saturating_mul(words.max(1)) > MAX_DATAFLOW_WORDS {
+        return None;
+    }
     let mut inn: Vec<Option<S>> = vec![None; n];
     if n == 0 {
         return Some(inn);
@@ -382,7 +392,7 @@ fn propagate_copies(body: &mut [Instr], p: &Private) -> bool {
         }
         changed
     };
-    let Some(inn) = forward(body, vec![UNKNOWN; p.index.len()], &transfer, &meet) else {
+    let Some(inn) = forward(body, vec![UNKNOWN; p.index.len()], p.index.len().div_ceil(2), &transfer, &meet) else {
         return false;
     };
     let mut changed = false;
@@ -456,7 +466,7 @@ fn remove_dead(bd: &mut Body, p: &Private) -> bool {
         }
         changed
     };
-    let Some(bound) = forward(body, vec![0u64; words], &bound_transfer, &bound_meet) else {
+    let Some(bound) = forward(body, vec![0u64; words], words, &bound_transfer, &bound_meet) else {
         return false;
     };
     // Live private names after each instruction (may: union), by backward passes.

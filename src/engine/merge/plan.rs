@@ -319,9 +319,14 @@ fn kill(k: &InstrKind) -> Option<Name> {
 /// the body backwards; a pass that changes nothing ends it, and the passes are bounded by
 /// the body's length plus two (each pass that changes something settles at least one more
 /// instruction along the longest loop-free chain).
+/// Empty (every name live: merges only decline more) where one bit set per instruction would
+/// exceed the optimiser's data-flow bound: N instructions over N names is N² bits.
 fn liveness(body: &[crate::ipvl::Instr], names: usize, at: &FxHashSet<usize>) -> Vec<(usize, Vec<u64>)> {
     let words = names.div_ceil(64).max(1);
     let n = body.len();
+    if (n + 1).saturating_mul(words) > crate::ipvl::opt::MAX_DATAFLOW_WORDS {
+        return Vec::new();
+    }
     let mut live_in: Vec<Vec<u64>> = vec![vec![0; words]; n + 1];
     for _ in 0..n + 2 {
         let mut changed = false;

@@ -60,7 +60,7 @@ pub(super) fn globals(prog: &Program, top: &FxHashSet<Name>) -> Option<Vec<FxHas
         }
         changed
     };
-    let inn = forward(body, vec![0u64; words], &transfer, &meet)?;
+    let inn = forward(body, vec![0u64; words], words, &transfer, &meet)?;
     // Bound in `f`: every candidate at first (a function never called never runs), then
     // intersected with what holds at each call that can enter it.
     let nf = prog.functions.len();
