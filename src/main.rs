@@ -47,7 +47,7 @@ struct RunArgs {
     #[arg(long, value_parser = ["dfs", "bfs"], default_value = "dfs")]
     strategy: String,
     /// Solver layers in front of Z3: `all`, `none`, or a list such as `all,-cex-cache`
-    /// (domain, independence, query-cache, cex-cache, cores, lia, decide).
+    /// (domain, independence, query-cache, cex-cache, cores, lia, decide, fd, fd-setup, cex-fast).
     #[arg(long, value_name = "LIST")]
     solver_layers: Option<String>,
     /// The interpreter's fast paths: `all`, `none`, or a list such as `all,-concrete`

@@ -259,3 +259,23 @@ fn set_values_are_checked() {
     let (out, _) = seecer(&["verify", &p, "--set", " scale = (- 3 2) "]);
     assert_eq!(out.status.code(), Some(0));
 }
+
+/// A query Z3 cannot decide (nonlinear integer arithmetic, hunt7 006: this plan ran for 400 s
+/// with growing memory) ends as `unknown` with the reason once one query has taken
+/// `SEECER_QUERY_TIMEOUT_MS` (30 s by default; 1 s here), instead of never.
+#[test]
+fn an_undecidable_query_ends_unknown() {
+    let d = tmp("nonlinear");
+    let plan =
+        write(&d.join("plan.lisp"), "(let ((n (sym-int 'n 0 4000)))\n  (assert (numberp (+ (* n 2.0) (* n n)))))\n");
+    let t = Instant::now();
+    let out = Command::new(env!("CARGO_BIN_EXE_seecer"))
+        .args(["verify", &plan])
+        .env("SEECER_QUERY_TIMEOUT_MS", "1000")
+        .output()
+        .expect("runs seecer");
+    let text = String::from_utf8_lossy(&out.stdout);
+    assert_eq!(out.status.code(), Some(2), "{text}{}", String::from_utf8_lossy(&out.stderr));
+    assert!(text.contains("no answer to one query within 1000 ms"), "{text}");
+    assert!(t.elapsed() < Duration::from_secs(60), "{:?}", t.elapsed());
+}

@@ -91,8 +91,26 @@ fn lia_solver() -> z3::Solver {
     let s = z3::Solver::new_for_logic("QF_LIA").unwrap_or_default();
     let mut p = z3::Params::new();
     p.set_u32("arith.solver", 2);
+    p.set_u32("timeout", query_timeout_ms());
     s.set_params(&p);
     s
+}
+
+/// The general solver, with the per-query bound.
+fn general_solver() -> z3::Solver {
+    let s = z3::Solver::new();
+    let mut p = z3::Params::new();
+    p.set_u32("timeout", query_timeout_ms());
+    s.set_params(&p);
+    s
+}
+
+/// How long Z3 may spend on one query: 30 s, or `SEECER_QUERY_TIMEOUT_MS`. Nonlinear integer
+/// arithmetic (`(* n n)` of a sym) is undecidable and Z3 may never answer (hunt7 006: a plan
+/// SBCL checks in 3 s ran for 400 s with growing memory); past the bound the query is
+/// `unknown` and so is the verdict, with the reason, instead of a run that never ends.
+fn query_timeout_ms() -> u32 {
+    std::env::var("SEECER_QUERY_TIMEOUT_MS").ok().and_then(|s| s.parse().ok()).unwrap_or(30_000)
 }
 
 /// Whether `t`'s own operator leaves linear integer arithmetic (its arguments are checked
@@ -128,7 +146,7 @@ impl Z3Solver {
         let ctx = z3::Context::thread_local();
         let raw = SendCtx(ctx.get_z3_context());
         let slot = cancel.register(Box::new(move || raw.interrupt()));
-        let solver = if lia { lia_solver() } else { z3::Solver::new() };
+        let solver = if lia { lia_solver() } else { general_solver() };
         Z3Solver {
             solver,
             ctx,
@@ -157,7 +175,7 @@ impl Z3Solver {
     /// query asserts its whole path condition again). Translations stay valid (one context).
     fn leave_lia(&mut self) {
         self.lia = false;
-        self.solver = z3::Solver::new();
+        self.solver = general_solver();
         self.stack.clear();
         self.lits.clear();
     }
@@ -526,7 +544,16 @@ impl Solver for Z3Solver {
                 self.check(pc, q, _hint)
             }
             z3::SatResult::Unknown => {
-                SatResult::Unknown(self.solver.get_reason_unknown().unwrap_or_else(|| "unknown".into()))
+                let why = self.solver.get_reason_unknown().unwrap_or_else(|| "unknown".into());
+                // Z3 4.8 reports its own timeout as "canceled".
+                if (why.contains("timeout") || why.contains("canceled")) && !self.cancel.is_cancelled() {
+                    SatResult::Unknown(format!(
+                        "Z3 gave no answer to one query within {} ms (nonlinear arithmetic?)",
+                        query_timeout_ms()
+                    ))
+                } else {
+                    SatResult::Unknown(why)
+                }
             }
         }
     }
