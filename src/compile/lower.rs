@@ -739,14 +739,15 @@ pub fn resolve_labels(code: &mut [Instr<FormSpan>]) -> Result<(), ()> {
     Ok(())
 }
 
-/// The float a literal denotes: its decimal value rounded to the nearest binary value of its
-/// format, as SBCL's reader rounds it (`0.1` is 13421773/134217728). SBCL's reader signals a
+/// The float a literal denotes: its decimal value converted to its format as SBCL's reader
+/// converts it (`floats::from_rational`: the nearest binary value but for some values just
+/// above a tie; `0.1` is 13421773/134217728). SBCL's reader signals a
 /// `reader-error` past the greatest float; below the least normal one its value is not
 /// always the nearest (it reads `1e-45` as `0.0`), and seecer has no `-0.0`: errors.
 pub(super) fn float_literal(r: &BigRational, text: &str) -> Result<Operand, String> {
-    use crate::engine::floats::{round, Rounded};
+    use crate::engine::floats::{from_rational, Rounded};
     let f = float_format(text);
-    match round(r, f) {
+    match from_rational(r, f) {
         Rounded::Overflow => Err(format!("reader-error: the float `{text}` is too large (SBCL's floating-point-overflow)")),
         Rounded::Finite { tiny: true, .. } if !r.is_zero() => Err(format!(
             "the float `{text}` is below the least normal float, where SBCL's reader does not give the nearest binary value: not in the verifiable subset"

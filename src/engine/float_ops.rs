@@ -92,7 +92,9 @@ pub fn convert(x: &BigRational, from: Option<FloatFormat>, f: FloatFormat) -> Re
     if from == Some(f) || (from == Some(FloatFormat::Single) && f == FloatFormat::Double) {
         return Ok(x.clone());
     }
-    match floats::round(x, f) {
+    // A double to single is the hardware's nearest; a rational is SBCL's `float-ratio`.
+    let rounded = if from.is_some() { floats::round(x, f) } else { floats::from_rational(x, f) };
+    match rounded {
         Rounded::Overflow => Err((
             ViolationKind::Error,
             format!("floating-point-overflow: {x} is too large for a {}", format_name(f)),

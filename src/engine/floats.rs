@@ -68,6 +68,61 @@ pub fn round(r: &BigRational, f: FloatFormat) -> Rounded {
     Rounded::Finite { value, tiny }
 }
 
+/// A rational converted to format `f` as SBCL converts it (`coerce`, `float`, contagion, and
+/// its reader for a literal): an integer to the nearest value ([`round`]), a ratio by SBCL's
+/// `float-ratio` (src/code/float.lisp), which is *not* always the nearest. It strips the
+/// denominator's factors of two, shifts the numerator so the integer quotient has one guard
+/// bit past the significand, and rounds on the guard bit and the division's remainder — but a
+/// negative first shift, or the extra shift when the estimate gave one bit too many, drops
+/// low bits without counting them, so a value just above a tie can round as a tie, to even:
+/// one ulp low (`(float 53687091/536870912)` is 0.099999994, hunt7 003). Results below the
+/// least normal value go through [`round`] (flagged `tiny`: callers treat an inexact one as
+/// unsupported, since SBCL's denormalisation is not modelled).
+pub fn from_rational(r: &BigRational, f: FloatFormat) -> Rounded {
+    if r.is_integer() {
+        return round(r, f);
+    }
+    let (p, emin, emax) = params(f);
+    let digits = p as i64;
+    let num = r.numer().abs();
+    let den = r.denom().abs();
+    let twos = den.trailing_zeros().unwrap_or(0);
+    let den = &den >> (twos as usize);
+    let delta = den.bits() as i64 - num.bits() as i64;
+    let mut scale = -(twos as i64) - delta;
+    let shift = 1 + delta + digits;
+    let mut shifted = if shift >= 0 { num << (shift as usize) } else { num >> ((-shift) as usize) };
+    // The estimate is off by at most one bit: the loop runs at most twice.
+    for _ in 0..4 {
+        let (q, rem) = shifted.div_rem(&den);
+        let extra = q.bits() as i64 - digits;
+        if extra > 1 {
+            shifted >>= 1usize;
+            scale += 1;
+            continue;
+        }
+        if extra < 1 {
+            break;
+        }
+        let guarded = if q.is_odd() && (!rem.is_zero() || (&q >> 1usize).is_odd()) { q + 1 } else { q };
+        let mut bits = guarded >> 1usize;
+        if bits.bits() as i64 > digits {
+            bits >>= 1usize;
+            scale += 1;
+        }
+        // `bits` has `digits` bits: the value lies in [2^(scale-1), 2^scale).
+        if scale - 1 < emin {
+            break;
+        }
+        if scale - 1 > emax {
+            return Rounded::Overflow;
+        }
+        let value = scaled(if r.is_negative() { -bits } else { bits }, scale - digits);
+        return Rounded::Finite { value, tiny: false };
+    }
+    round(r, f)
+}
+
 /// Whether `r` is exactly a value of format `f` (a finite binary value, subnormals included).
 pub fn representable(r: &BigRational, f: FloatFormat) -> bool {
     matches!(round(r, f), Rounded::Finite { ref value, .. } if value == r)
