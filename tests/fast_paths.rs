@@ -31,6 +31,8 @@ fn configurations() -> Vec<(&'static str, FastPaths, Layers)> {
         ("-frames", FastPaths::parse("all,-frames").unwrap(), Layers::all()),
         ("-spans", FastPaths::parse("all,-spans").unwrap(), Layers::all()),
         ("-globals", FastPaths::parse("all,-globals").unwrap(), Layers::all()),
+        ("-builtins", FastPaths::parse("all,-builtins").unwrap(), Layers::all()),
+        ("-inline", FastPaths::parse("all,-inline").unwrap(), Layers::all()),
         ("-lia", FastPaths::all(), no_lia),
         ("none, -lia", FastPaths::none(), no_lia),
     ]

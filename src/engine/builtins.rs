@@ -36,6 +36,17 @@ fn shown(name: &str) -> &str {
 const SEQUENCE_FUNCTIONS: &[&str] =
     &["length", "reverse", "find", "position", "count", "remove", "elt", "subseq", "every", "some", "reduce"];
 
+/// `car` (or else `cdr`) of list value `l`, whose elements are `items`: the one place that
+/// says what they give (the `builtins` fast path calls it too).
+pub(super) fn car_cdr(car: bool, items: &[Value], l: &Value) -> Value {
+    match (car, items.first(), l) {
+        (_, None, _) => Value::nil(),
+        (true, Some(x), _) => x.clone(),
+        (false, _, Value::List(l)) => Value::list_of(l[1..].to_vec(), l.cells()[1..].to_vec()),
+        _ => Value::nil(),
+    }
+}
+
 impl Executor<'_> {
     /// Runs built-in `name`; `None` if there is no such built-in, `Some(None)` if the path
     /// ended (a violation was reported). The check for the name comes first and apart from
@@ -180,12 +191,7 @@ impl Executor<'_> {
             "car" | "cdr" => {
                 let [l] = self.arity(st, name, args)?;
                 let items = self.list_arg(st, name, l)?;
-                match (name, items.first(), l) {
-                    (_, None, _) => Value::nil(),
-                    ("car", Some(x), _) => x.clone(),
-                    (_, _, Value::List(l)) => Value::list_of(l[1..].to_vec(), l.cells()[1..].to_vec()),
-                    _ => Value::nil(),
-                }
+                car_cdr(name == "car", items, l)
             }
             "nth" => {
                 let [i, l] = self.arity(st, name, args)?;

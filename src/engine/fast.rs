@@ -24,16 +24,45 @@ pub struct FastPaths {
     /// function unbinds) may be a copy's source too, so `_t := g; x := _t` reads `g` once
     /// (`ipvl::opt::optimize_full`; the compiler copies every global it reads).
     pub globals: bool,
+    /// The hottest built-in calls (`null`, `truthy`, `numberp`, `check_number` of a number,
+    /// `car`, `cdr`, and `symbol` of a constant name, the compiler's quoted symbols) run
+    /// without an argument vector or a look-up by name, a quoted symbol made once per run
+    /// (`resolved::Hot`, `interp/hot.rs`); any other case takes the general call.
+    pub builtins: bool,
+    /// With `optimize` and `globals`: a call of a function without parameters whose body is
+    /// `return` of a constant or of a global bound whenever it runs (a getter such as the
+    /// Wumpus model's `env-agent-x`) is replaced by that copy (`ipvl::opt::inline`); the copy
+    /// stands for the callee's spans, so coverage is the same.
+    pub inline: bool,
 }
 
 impl FastPaths {
-    pub const NAMES: [&'static str; 6] = ["concrete", "resolved", "optimize", "frames", "spans", "globals"];
+    pub const NAMES: [&'static str; 8] =
+        ["concrete", "resolved", "optimize", "frames", "spans", "globals", "builtins", "inline"];
 
     pub fn all() -> FastPaths {
-        FastPaths { concrete: true, resolved: true, optimize: true, frames: true, spans: true, globals: true }
+        FastPaths {
+            concrete: true,
+            resolved: true,
+            optimize: true,
+            frames: true,
+            spans: true,
+            globals: true,
+            builtins: true,
+            inline: true,
+        }
     }
     pub fn none() -> FastPaths {
-        FastPaths { concrete: false, resolved: false, optimize: false, frames: false, spans: false, globals: false }
+        FastPaths {
+            concrete: false,
+            resolved: false,
+            optimize: false,
+            frames: false,
+            spans: false,
+            globals: false,
+            builtins: false,
+            inline: false,
+        }
     }
 
     fn flag(&mut self, name: &str) -> Option<&mut bool> {
@@ -44,6 +73,8 @@ impl FastPaths {
             "frames" => &mut self.frames,
             "spans" => &mut self.spans,
             "globals" => &mut self.globals,
+            "builtins" => &mut self.builtins,
+            "inline" => &mut self.inline,
             _ => return None,
         })
     }
@@ -52,6 +83,12 @@ impl FastPaths {
     /// (`all,-concrete`); items apply left to right, from `none` (as `--solver-layers`).
     pub fn parse(s: &str) -> Result<FastPaths, String> {
         crate::switches::parse(s, FastPaths::all(), FastPaths::none(), FastPaths::flag, "fast path", &FastPaths::NAMES)
+    }
+
+    /// `prog` as the `optimize` fast path runs it, with the passes the others switch on
+    /// (`trace`: the traced function, whose calls stay calls).
+    pub fn optimized(&self, prog: &crate::ipvl::Program, trace: Option<&str>) -> crate::ipvl::Program {
+        crate::ipvl::opt::optimize_inline(prog, self.spans, self.globals, self.inline, trace)
     }
 
     /// The names of the paths that are on, comma-separated (`none` if none).
@@ -85,10 +122,7 @@ mod tests {
     fn lists_parse() {
         assert_eq!(FastPaths::parse("all").unwrap(), FastPaths::all());
         assert_eq!(FastPaths::parse("none").unwrap(), FastPaths::none());
-        assert_eq!(
-            FastPaths::parse("all,-concrete").unwrap(),
-            FastPaths { concrete: false, resolved: true, optimize: true, frames: true, spans: true, globals: true }
-        );
+        assert_eq!(FastPaths::parse("all,-concrete").unwrap(), FastPaths { concrete: false, ..FastPaths::all() });
         assert_eq!(FastPaths::parse("resolved").unwrap().describe(), "resolved");
         assert!(FastPaths::parse("bogus").unwrap_err().contains("unknown fast path `bogus`"));
     }

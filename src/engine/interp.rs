@@ -14,6 +14,7 @@ use std::sync::Arc;
 
 mod calls;
 mod eval;
+mod hot;
 mod par;
 mod violations;
 
@@ -88,6 +89,8 @@ pub struct Executor<'a> {
     fast: super::fast::FastPaths,
     /// With the `resolved` fast path: built-ins and constant operands, resolved at the start.
     resolved: Option<super::resolved::Resolved>,
+    /// With the `builtins` fast path: the calls `interp/hot.rs` runs, decoded at the start.
+    hot: Option<Box<super::resolved::HotCalls>>,
     /// State merging: the mode, and the program's joins and value flow (none when off).
     merge: super::merge::MergeMode,
     merge_plan: Option<Arc<super::merge::MergePlan>>,
@@ -157,6 +160,7 @@ impl<'a> Executor<'a> {
             unwinding_name: prog.names.iter().position(|n| &**n == "_unwinding").map(|i| crate::ipvl::Name(i as u32)),
             fast: opts.fast,
             resolved: opts.fast.resolved.then(|| super::resolved::Resolved::new(prog)),
+            hot: opts.fast.builtins.then(|| Box::new(super::resolved::HotCalls::new(prog))),
             layouts: prog.functions.iter().map(|f| Arc::new(super::env::Layout::of(f))).collect(),
             args: Vec::new(),
             frame_pool: Default::default(),
@@ -363,6 +367,14 @@ impl<'a> Executor<'a> {
             InstrKind::Label(_) => Flow::Next,
             InstrKind::Assign { dst, expr, is_let } => {
                 if let Expr::Call(c) = expr {
+                    if let Some(table) = self.hot.take() {
+                        // Taken out for the call (a move, no reference count touched).
+                        let flow = table.at(st.func, st.ip).and_then(|h| self.hot_call(st, h, c, *dst, *is_let));
+                        self.hot = Some(table);
+                        if let Some(flow) = flow {
+                            return flow;
+                        }
+                    }
                     return self.call(st, c);
                 }
                 let Some(v) = self.expr(st, expr) else {

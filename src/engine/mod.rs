@@ -390,8 +390,7 @@ impl Options {
 /// Explores every path of `prog` with the options' solver stack, on `opts.jobs` workers.
 pub fn run(prog: &Program, mut opts: Options, cancel: &CancelToken) -> RunResult {
     opts.jobs = opts.jobs.clamp(1, MAX_JOBS);
-    let optimized =
-        opts.fast.optimize.then(|| crate::ipvl::opt::optimize_full(prog, opts.fast.spans, opts.fast.globals));
+    let optimized = opts.fast.optimize.then(|| opts.fast.optimized(prog, opts.trace.as_deref()));
     let prog = optimized.as_ref().unwrap_or(prog);
     // `run_observed` must not optimise it again.
     opts.fast.optimize = false;
@@ -429,8 +428,7 @@ pub fn run_observed(
         None => None,
     };
     let solver: &mut dyn Solver = &mut *solver;
-    let optimized =
-        opts.fast.optimize.then(|| crate::ipvl::opt::optimize_full(prog, opts.fast.spans, opts.fast.globals));
+    let optimized = opts.fast.optimize.then(|| opts.fast.optimized(prog, opts.trace.as_deref()));
     let prog = optimized.as_ref().unwrap_or(prog);
     let start = Instant::now();
     if let Some(t) = opts.timeout {

@@ -32,8 +32,7 @@ pub fn run(
     cancel: &crate::cancel::CancelToken,
     top: usize,
 ) -> (super::RunResult, String) {
-    let optimized =
-        opts.fast.optimize.then(|| crate::ipvl::opt::optimize_full(prog, opts.fast.spans, opts.fast.globals));
+    let optimized = opts.fast.optimize.then(|| opts.fast.optimized(prog, opts.trace.as_deref()));
     let prog = optimized.as_ref().unwrap_or(prog);
     opts.fast.optimize = false;
     let mut solver = crate::solver::stack(opts.solver_layers, cancel);

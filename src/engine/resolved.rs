@@ -64,3 +64,55 @@ impl Resolved {
         self.constants.get(&(o as *const Operand as usize))
     }
 }
+
+/// A built-in call the `builtins` fast path runs without the general call (`interp/hot.rs`):
+/// its arguments are read in place instead of cloned into a vector, and the built-in is known
+/// without a look-up by name. Only calls whose argument count is the built-in's are decoded,
+/// so a wrong count still gets the general path's `arity` violation.
+pub enum Hot {
+    /// `symbol("NAME")`: the compiler's quoted symbol (`'foo`, `:key`, a `case` key), made
+    /// once per run.
+    Const(crate::engine::value::Value),
+    Null,
+    Truthy,
+    Numberp,
+    /// `check_number(x, "op")`; a non-number takes the general path (which reports it).
+    CheckNumber,
+    Car,
+    Cdr,
+}
+
+/// The [`Hot`] call of each instruction, by body (0: top level, `k + 1`: function `k`) and
+/// instruction index.
+pub struct HotCalls(Vec<Vec<Option<Hot>>>);
+
+impl HotCalls {
+    pub fn new(prog: &Program) -> HotCalls {
+        let decode = |i: &crate::ipvl::Instr| -> Option<Hot> {
+            let InstrKind::Assign { expr: Expr::Call(c), .. } = &i.kind else { return None };
+            if c.target.is_some() {
+                return None;
+            }
+            let name = prog.name(c.func);
+            Some(match (name, &c.args[..]) {
+                ("symbol", [Operand::Str(s)]) => Hot::Const(crate::engine::value::Value::Symbol(s.clone())),
+                ("null", [_]) => Hot::Null,
+                ("truthy", [_]) => Hot::Truthy,
+                ("numberp", [_]) => Hot::Numberp,
+                ("check_number", [_, Operand::Str(_)]) => Hot::CheckNumber,
+                ("car", [_]) => Hot::Car,
+                ("cdr", [_]) => Hot::Cdr,
+                _ => return None,
+            })
+        };
+        let bodies = std::iter::once(&prog.top).chain(prog.functions.iter().map(|f| &f.body));
+        HotCalls(bodies.map(|b| b.iter().map(decode).collect()).collect())
+    }
+
+    /// The hot call at instruction `ip` of function `f` (`None`: the top level), if any.
+    #[inline]
+    pub fn at(&self, f: Option<crate::ipvl::FuncId>, ip: usize) -> Option<&Hot> {
+        let b = f.map_or(0, |k| k + 1);
+        self.0.get(b)?.get(ip)?.as_ref()
+    }
+}

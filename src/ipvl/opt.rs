@@ -56,6 +56,13 @@ pub fn optimize_with(prog: &Program, fold_spans: bool) -> Program {
 /// copies (any call may assign it, or rewrite a list it holds): reading it cannot fail, so no
 /// `undefined variable` check moves or goes.
 pub fn optimize_full(prog: &Program, fold_spans: bool, globals: bool) -> Program {
+    optimize_inline(prog, fold_spans, globals, false, None)
+}
+
+/// [`optimize_full`], and with `inline` (the `inline` fast path; it needs `fold_spans` and
+/// `globals`) calls of getters replaced by the copy they amount to (`inline.rs`), except of
+/// the function named `keep` (the traced one, whose calls the trace records).
+pub fn optimize_inline(prog: &Program, fold_spans: bool, globals: bool, inline: bool, keep: Option<&str>) -> Program {
     let mut out = prog.clone();
     let spawns =
         std::iter::once(&prog.top).chain(prog.functions.iter().map(|f| &f.body)).any(|b| calls(b, prog, "par_spawn"));
@@ -68,21 +75,40 @@ pub fn optimize_full(prog: &Program, fold_spans: bool, globals: bool) -> Program
     let covered = |b: usize, body: &[Instr]| -> Vec<Vec<Loc>> {
         (0..body.len()).map(|i| prog.covers.get(b).map_or(&[][..], |c| c.at(i)).to_vec()).collect()
     };
-    let mut covers = vec![Covers::default(); prog.functions.len() + 1];
-    for (k, f) in out.functions.iter_mut().enumerate() {
-        let stable_globals = bound.as_ref().and_then(|b| b.get(k));
-        let private = if calls(&f.body, prog, "par_spawn") {
+    let private_of = |k: usize, f: &super::Function| {
+        if calls(&f.body, prog, "par_spawn") {
             Private::default()
         } else {
-            Private::of(&f.body, &f.params, &top, stable_globals)
-        };
+            Private::of(&f.body, &f.params, &top, bound.as_ref().and_then(|b| b.get(k)))
+        }
+    };
+    // Of the bodies as they come (what they may ever bind).
+    let keeps = if inline && fold_spans { keeping_builtins(prog) } else { FxHashSet::default() };
+    let privates: Vec<Private> =
+        out.functions.iter().enumerate().map(|(k, f)| Private { keeps: keeps.clone(), ..private_of(k, f) }).collect();
+    let mut extras: Vec<Vec<Vec<Loc>>> = Vec::with_capacity(prog.functions.len());
+    for (k, f) in out.functions.iter_mut().enumerate() {
         let mut extra = covered(k + 1, &f.body);
-        optimize_body(&mut f.body, &mut extra, &private, fold_spans);
-        covers[k + 1] = Covers::of(&extra);
+        optimize_body(&mut f.body, &mut extra, &privates[k], fold_spans);
+        extras.push(extra);
     }
-    let mut extra = covered(0, &out.top);
-    optimize_body(&mut out.top, &mut extra, &Private::default(), fold_spans);
-    covers[0] = Covers::of(&extra);
+    let mut top_extra = covered(0, &out.top);
+    if let (true, true, Some(b)) = (inline, fold_spans, &bound) {
+        let getters = inline::getters(&out, b, &extras, keep);
+        for (k, f) in out.functions.iter_mut().enumerate() {
+            if inline::inline_calls(&mut f.body, &mut extras[k], &getters) {
+                // Copies the call kept apart may now propagate.
+                optimize_body(&mut f.body, &mut extras[k], &privates[k], fold_spans);
+            }
+        }
+        inline::inline_calls(&mut out.top, &mut top_extra, &getters);
+    }
+    let mut covers = vec![Covers::default(); prog.functions.len() + 1];
+    for (k, extra) in extras.iter().enumerate() {
+        covers[k + 1] = Covers::of(extra);
+    }
+    optimize_body(&mut out.top, &mut top_extra, &Private::default(), fold_spans);
+    covers[0] = Covers::of(&top_extra);
     out.covers = if covers.iter().all(Covers::is_empty) { Vec::new() } else { covers };
     out
 }
@@ -157,6 +183,16 @@ struct Private {
     index: FxHashMap<Name, usize>,
     stable: FxHashMap<Name, ()>,
     globals: FxHashSet<Name>,
+    /// Built-ins (by IPVL name) whose calls keep the copies of `globals`: every built-in but
+    /// `set_nth` (which rewrites lists wherever the state holds them, globals too) and the
+    /// scheduler's; none without the `inline` fast path. No other built-in writes a global.
+    keeps: FxHashSet<Name>,
+}
+
+/// The IPVL names of the built-ins that never write a global (`Private::keeps`).
+fn keeping_builtins(prog: &Program) -> FxHashSet<Name> {
+    let keeps = |n: &str| super::builtins::BUILTINS.contains(&n) && !matches!(n, "set_nth" | "par_spawn" | "par_join");
+    (0..prog.names.len()).map(|i| Name(i as u32)).filter(|n| keeps(prog.name(*n))).collect()
 }
 
 impl Private {
@@ -346,11 +382,14 @@ fn propagate_copies(body: &mut [Instr], p: &Private) -> bool {
         sources.iter().map(|s| if let Operand::Var(n) = s { Some(*n) } else { None }).collect();
     let src_global: Vec<bool> = src_name.iter().map(|n| n.is_some_and(|n| p.globals.contains(&n))).collect();
     let transfer = |i: usize, s: &mut Vec<u32>| {
-        // A call may change a global (assign it, or rewrite a list it holds): its copies end.
-        if let InstrKind::Call(_) | InstrKind::Assign { expr: Expr::Call(_), .. } = &body[i].kind {
-            for v in s.iter_mut() {
-                if *v >= 2 && src_global[(*v - 2) as usize] {
-                    *v = UNKNOWN;
+        // A call may change a global (assign it, or rewrite a list it holds): its copies end,
+        // except at a built-in that never writes one (with `inline`, `Private::keeps`).
+        if let InstrKind::Call(c) | InstrKind::Assign { expr: Expr::Call(c), .. } = &body[i].kind {
+            if c.target.is_some() || !p.keeps.contains(&c.func) {
+                for v in s.iter_mut() {
+                    if *v >= 2 && src_global[(*v - 2) as usize] {
+                        *v = UNKNOWN;
+                    }
                 }
             }
         }
@@ -679,5 +718,6 @@ fn same_loc_span(a: &Loc, b: &Loc) -> bool {
 
 mod bound;
 mod flags;
+mod inline;
 #[cfg(test)]
 mod tests;
