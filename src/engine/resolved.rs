@@ -80,6 +80,9 @@ pub enum Hot {
     CheckNumber,
     Car,
     Cdr,
+    /// `eq`/`eql` of two symbols or Booleans (`equal` of them; anything else, whose identity
+    /// or boxing the general call checks, takes the general path).
+    Eq,
 }
 
 /// The [`Hot`] call of each instruction, by body (0: top level, `k + 1`: function `k`) and
@@ -102,6 +105,7 @@ impl HotCalls {
                 ("check_number", [_, Operand::Str(_)]) => Hot::CheckNumber,
                 ("car", [_]) => Hot::Car,
                 ("cdr", [_]) => Hot::Cdr,
+                ("eq" | "eql", [_, _]) => Hot::Eq,
                 _ => return None,
             })
         };

@@ -9,7 +9,7 @@ use super::{Executor, Flow};
 use crate::engine::builtins::car_cdr;
 use crate::engine::resolved::Hot;
 use crate::engine::state::State;
-use crate::engine::value::Value;
+use crate::engine::value::{equal, Value};
 use crate::ipvl::{Call, Name};
 use crate::term::Term;
 
@@ -26,6 +26,16 @@ impl<'a> Executor<'a> {
                     // An undefined variable, reported as the general call would.
                     return Some(Flow::End);
                 };
+                if let Hot::Eq = h {
+                    let plain = |v: &Value| matches!(v, Value::Symbol(_)) || v.is_bool();
+                    let b = c.args.get(1)?;
+                    let Some(y) = self.operand_ref(st, b) else { return Some(Flow::End) };
+                    if !(plain(&x) && plain(&y)) {
+                        return None;
+                    }
+                    let v = Value::Scalar(equal(&x, &y));
+                    return Some(self.hot_store(st, dst, is_let, v));
+                }
                 match h {
                     Hot::Null => Value::Scalar(Term::not(&x.truthy())),
                     Hot::Truthy => Value::Scalar(x.truthy()),
@@ -39,11 +49,16 @@ impl<'a> Executor<'a> {
                 }
             }
         };
+        Some(self.hot_store(st, dst, is_let, v))
+    }
+
+    #[inline]
+    fn hot_store(&mut self, st: &mut State, dst: Name, is_let: bool, v: Value) -> Flow {
         if is_let {
             st.bind(dst, v)
         } else {
             st.assign(dst, v)
         }
-        Some(Flow::Next)
+        Flow::Next
     }
 }

@@ -381,3 +381,57 @@ fn globals_are_left_alone_in_programs_that_spawn_branches() {
         "defun f(p) _t1 := g; _t2 := _t1 + p; _t9 := par_spawn(1, 0); return _t2; end defun;\ng := 1;\ny := f(2);\n";
     assert!(globals_body(src, true).contains("_t1 := g;"));
 }
+
+/// Function `f` of `src` (one span) optimised with `globals`, and getters inlined or not;
+/// the program too.
+fn inline_body(src: &str, inline: bool, keep: Option<&str>) -> (Program, String) {
+    let p = parse("t.ipvl", &one_span(src)).expect("test program parses");
+    let o = super::optimize_inline(&p, true, true, inline, keep);
+    let text = print(&o, false);
+    let again = parse("t.ipvl", &text).expect("optimised program parses");
+    assert_eq!(print(&again, false), text);
+    let b = body_of(&text, "f");
+    (o, b)
+}
+
+#[test]
+fn a_getter_of_a_bound_global_is_inlined_and_stands_for_its_span() {
+    let src = "defun get() return g; end defun;\ndefun f(p) _t1 := get(); _t2 := _t1 + p; return _t2; end defun;\ng := 1;\ny := f(2);\n";
+    let (o, on) = inline_body(src, true, None);
+    assert!(on.contains("_t2 := g + p;") && !on.contains("get("), "{on}");
+    // The copy that replaced the call stands for the getter's `return`.
+    let f = o.functions.iter().position(|f| o.name(f.name) == "f").expect("f");
+    let ret = o.functions[o.functions.iter().position(|f| o.name(f.name) == "get").expect("get")].body[0].loc;
+    assert!((0..o.functions[f].body.len()).any(|i| o.covers.get(f + 1).is_some_and(|c| c.at(i).contains(&ret))));
+    let (_, off) = inline_body(src, false, None);
+    assert!(off.contains("_t1 := get();"), "{off}");
+    // A constant getter too.
+    let (_, k) = inline_body("defun get() return 7; end defun;\ndefun f(p) _t1 := get(); _t2 := _t1 + p; return _t2; end defun;\ny := f(2);\n", true, None);
+    assert!(k.contains("_t2 := 7 + p;"), "{k}");
+}
+
+#[test]
+fn a_getter_stays_a_call_where_it_may_fail_or_is_traced() {
+    // `g` may be unbound when `get` runs (`f` is called before it is bound).
+    let before = "defun get() return g; end defun;\ndefun f(p) _t1 := get(); _t2 := _t1 + p; return _t2; end defun;\ny := f(2);\ng := 1;\nz := f(3);\n";
+    assert!(inline_body(before, true, None).1.contains("_t1 := get();"));
+    // The traced function's calls are the trace.
+    let src = "defun get() return g; end defun;\ndefun f(p) _t1 := get(); _t2 := _t1 + p; return _t2; end defun;\ng := 1;\ny := f(2);\n";
+    assert!(inline_body(src, true, Some("get")).1.contains("_t1 := get();"));
+    // Parameters, or more than a `return`: not a getter.
+    let param = "defun get(q) return g; end defun;\ndefun f(p) _t1 := get(p); _t2 := _t1 + p; return _t2; end defun;\ng := 1;\ny := f(2);\n";
+    assert!(inline_body(param, true, None).1.contains("get(p)"));
+    let two = "defun get() assert g; return g; end defun;\ndefun f(p) _t1 := get(); _t2 := _t1 + p; return _t2; end defun;\ng := true;\ny := f(2);\n";
+    assert!(inline_body(two, true, None).1.contains("_t1 := get();"));
+}
+
+#[test]
+fn built_in_calls_keep_global_copies_but_set_nth_and_user_calls_end_them() {
+    let keep = "defun f(p) _t1 := g; _t3 := null(p); _t2 := _t1 + p; return _t2; end defun;\ng := 1;\ny := f(2);\n";
+    assert!(inline_body(keep, true, None).1.contains("_t2 := g + p;"));
+    assert!(inline_body(keep, false, None).1.contains("_t1 := g;"));
+    let write = "defun f(p) _t1 := g; _t3 := set_nth(0, l, p); _t2 := _t1 + p; return _t2; end defun;\ng := 1;\nl := list(1);\ny := f(2);\n";
+    assert!(inline_body(write, true, None).1.contains("_t1 := g;"));
+    let user = "defun h() g := 5; return 0; end defun;\ndefun f(p) _t1 := g; _t3 := h(); _t2 := _t1 + p; return _t2; end defun;\ng := 1;\ny := f(2);\n";
+    assert!(inline_body(user, true, None).1.contains("_t1 := g;"));
+}
