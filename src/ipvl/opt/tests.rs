@@ -382,10 +382,12 @@ fn globals_are_left_alone_in_programs_that_spawn_branches() {
     assert!(globals_body(src, true).contains("_t1 := g;"));
 }
 
-/// Function `f` of `src` (one span) optimised with `globals`, and getters inlined or not;
+/// Function `f` of `src` (one span, but the getters' `return g`) optimised with `globals`, and getters inlined or not;
 /// the program too.
 fn inline_body(src: &str, inline: bool, keep: Option<&str>) -> (Program, String) {
-    let p = parse("t.ipvl", &one_span(src)).expect("test program parses");
+    // A getter's `return g` in a span of its own (another file).
+    let text = one_span(src).replace("return g;    # t.lisp:1:1", "return g;    # u.lisp:2:1");
+    let p = parse("t.ipvl", &text).expect("test program parses");
     let o = super::optimize_inline(&p, true, true, inline, keep);
     let text = print(&o, false);
     let again = parse("t.ipvl", &text).expect("optimised program parses");
