@@ -194,6 +194,7 @@ pub fn to_json_with(prog: &Program, r: &RunResult, p: &dyn Presenter) -> Value {
             "merges": r.stats.merges,
             "merges_declined": r.stats.merges_declined,
             "merges_skipped": r.stats.merges_skipped,
+            "workers": r.stats.workers,
             "states": r.paths - r.stats.merges,
             "queries": r.stats.solver.queries,
             "model_hits": r.stats.solver.model_hits,

@@ -18,8 +18,15 @@ fn run(prog: &Program, jobs: usize, first: bool) -> RunResult {
     run_par(prog, jobs, first, ParMode::All)
 }
 
+/// Every worker from the start: with `lazy-jobs` (the default) these short runs would stay on
+/// worker 0 (`tests/jobs_lazy.rs` checks that path).
+fn eager(o: Options) -> Options {
+    let f = engine::fast::FastPaths { lazy_jobs: false, ..o.fast };
+    o.fast(f)
+}
+
 fn run_merging(prog: &Program, jobs: usize, first: bool, merge: engine::MergeMode) -> RunResult {
-    let opts = Options::default().jobs(jobs).first(first).max_steps(2_000_000).merge(merge);
+    let opts = eager(Options::default().jobs(jobs).first(first).max_steps(2_000_000).merge(merge));
     engine::run(prog, opts, &CancelToken::new())
 }
 
@@ -27,7 +34,7 @@ fn run_par(prog: &Program, jobs: usize, first: bool, par: ParMode) -> RunResult 
     // Without merging: its path count is an estimate (`RunResult::paths`); merging is compared
     // separately below.
     let opts = Options::default().jobs(jobs).first(first).max_steps(2_000_000).par(par).merge(engine::MergeMode::Off);
-    engine::run(prog, opts, &CancelToken::new())
+    engine::run(prog, eager(opts), &CancelToken::new())
 }
 
 /// Does the program run a `par`, `pursue` or `try-all`? With sleep sets a sleeping task

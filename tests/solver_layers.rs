@@ -59,7 +59,11 @@ fn holds(pc: &PathCond, q: &Term, m: &Model) -> bool {
 /// make a layer cheaper (`cex-fast`, `fd-setup`) vary with the bits (on in about half of the
 /// combinations with their layer on, both on in `all`), and `all` without each is added.
 fn combos() -> Vec<Layers> {
-    let mut v = vec![Layers { cex_fast: false, ..Layers::all() }, Layers { fd_setup: false, ..Layers::all() }];
+    let mut v = vec![
+        Layers { cex_fast: false, ..Layers::all() },
+        Layers { fd_setup: false, ..Layers::all() },
+        Layers { lazy_z3: false, ..Layers::all() },
+    ];
     for bits in 0..256u32 {
         v.push(Layers {
             domain: bits & 1 != 0,
@@ -72,6 +76,7 @@ fn combos() -> Vec<Layers> {
             fd: bits & 128 != 0,
             cex_fast: bits.count_ones() % 2 == 0,
             fd_setup: bits % 3 != 1,
+            lazy_z3: bits % 5 != 2,
         });
     }
     v

@@ -21,7 +21,7 @@ use super::sched::{Outcome, Pos, Task};
 use super::state::State;
 use super::value::{Designator, List, Value};
 use rustc_hash::FxHashMap;
-use std::sync::atomic::{AtomicU64, Ordering};
+use std::sync::atomic::AtomicU64;
 use std::sync::Arc;
 
 /// A cons cell's identity: unique in a run (ids come from one counter); the low bit marks a
@@ -37,10 +37,11 @@ impl Cell {
 }
 
 static NEXT: AtomicU64 = AtomicU64::new(1);
+thread_local! { static CELLS: crate::term::ids::Local = const { std::cell::Cell::new((0, 0)) }; }
 
-/// `n` newly allocated cells.
+/// `n` newly allocated cells (numbers unique process-wide, taken in blocks per thread).
 pub fn fresh(n: usize, literal: bool) -> Vec<Cell> {
-    let base = NEXT.fetch_add(n as u64, Ordering::Relaxed);
+    let base = crate::term::ids::take(&NEXT, &CELLS, n as u64);
     (0..n as u64).map(|i| Cell(((base + i) << 1) | u64::from(literal))).collect()
 }
 

@@ -24,16 +24,42 @@ pub struct FastPaths {
     /// function unbinds) may be a copy's source too, so `_t := g; x := _t` reads `g` once
     /// (`ipvl::opt::optimize_full`; the compiler copies every global it reads).
     pub globals: bool,
+    /// With `--jobs N`: the other workers start once worker 0 has run
+    /// `parallel::HELPER_INSTRUCTIONS` and a state waits for them, not at once, so that a
+    /// short run (the first counterexample, the editor's runs) pays no start-up.
+    pub lazy_jobs: bool,
+    /// Terms that a second thread uses are pinned (`term/handle.rs`): the `--jobs` workers
+    /// copy their handles without touching a count both cores write.
+    pub share_pin: bool,
 }
 
 impl FastPaths {
-    pub const NAMES: [&'static str; 6] = ["concrete", "resolved", "optimize", "frames", "spans", "globals"];
+    pub const NAMES: [&'static str; 8] =
+        ["concrete", "resolved", "optimize", "frames", "spans", "globals", "lazy-jobs", "share-pin"];
 
     pub fn all() -> FastPaths {
-        FastPaths { concrete: true, resolved: true, optimize: true, frames: true, spans: true, globals: true }
+        FastPaths {
+            concrete: true,
+            resolved: true,
+            optimize: true,
+            frames: true,
+            spans: true,
+            globals: true,
+            lazy_jobs: true,
+            share_pin: true,
+        }
     }
     pub fn none() -> FastPaths {
-        FastPaths { concrete: false, resolved: false, optimize: false, frames: false, spans: false, globals: false }
+        FastPaths {
+            concrete: false,
+            resolved: false,
+            optimize: false,
+            frames: false,
+            spans: false,
+            globals: false,
+            lazy_jobs: false,
+            share_pin: false,
+        }
     }
 
     fn flag(&mut self, name: &str) -> Option<&mut bool> {
@@ -44,6 +70,8 @@ impl FastPaths {
             "frames" => &mut self.frames,
             "spans" => &mut self.spans,
             "globals" => &mut self.globals,
+            "lazy-jobs" => &mut self.lazy_jobs,
+            "share-pin" => &mut self.share_pin,
             _ => return None,
         })
     }
@@ -85,10 +113,7 @@ mod tests {
     fn lists_parse() {
         assert_eq!(FastPaths::parse("all").unwrap(), FastPaths::all());
         assert_eq!(FastPaths::parse("none").unwrap(), FastPaths::none());
-        assert_eq!(
-            FastPaths::parse("all,-concrete").unwrap(),
-            FastPaths { concrete: false, resolved: true, optimize: true, frames: true, spans: true, globals: true }
-        );
+        assert_eq!(FastPaths::parse("all,-concrete").unwrap(), FastPaths { concrete: false, ..FastPaths::all() });
         assert_eq!(FastPaths::parse("resolved").unwrap().describe(), "resolved");
         assert!(FastPaths::parse("bogus").unwrap_err().contains("unknown fast path `bogus`"));
     }

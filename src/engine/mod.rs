@@ -233,6 +233,9 @@ pub struct Stats {
     /// Of `merges_declined`, the pairs declined by the variable that stopped them at an
     /// earlier join alone, without comparing the whole states again (`merge/group.rs`).
     pub merges_skipped: u64,
+    /// Workers that explored paths: 1 on one thread; with `--jobs N` and `lazy-jobs`, the
+    /// others start only in a run that lasts (`parallel::HELPER_INSTRUCTIONS`).
+    pub workers: u64,
     pub solver: SolverStats,
 }
 
@@ -405,6 +408,7 @@ pub fn run(prog: &Program, mut opts: Options, cancel: &CancelToken) -> RunResult
         let finished = parallel::run(prog, &opts, cancel, opts.jobs, progress, start);
         return conclude(finished, &opts, cancel, start);
     }
+    crate::term::set_share_pinning(opts.fast.share_pin);
     let mut solver = crate::solver::stack(opts.solver_layers, cancel);
     run_with(prog, opts, cancel, &mut solver)
 }
@@ -508,6 +512,7 @@ pub fn run_observed(
 
 /// The run's result from what the executor (or the workers) found.
 fn conclude(mut finished: interp::Finished, opts: &Options, cancel: &CancelToken, start: Instant) -> RunResult {
+    finished.stats.workers = finished.stats.workers.max(1);
     if cancel.is_cancelled() && finished.reason.is_none() {
         finished.reason = Some(match cancel.reason() {
             Some(StopReason::Timeout) => Incomplete::Timeout(opts.timeout.unwrap_or(0.0)),

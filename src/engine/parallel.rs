@@ -70,7 +70,21 @@ impl Frontier {
     }
 }
 
-/// Explores `prog` with `jobs` workers; the caller has set up the timeout.
+/// How much a run does on one worker before the others start (`lazy-jobs`): a worker's
+/// start-up (its executor's tables, its solver stack) and the cache lines two busy workers
+/// pass back and forth cost more than they save in a short run (the first counterexample of
+/// Slalom-faulty 10×10 with 5 pits, 112 000 instructions: 72 ms alone, 148 ms with a second
+/// worker from the start). Counted in IPVL instructions, so that a loaded machine, which
+/// stretches the wall time, does not change the decision; [`HELPER_WAIT`] bounds the wait of
+/// a run whose paths spend their time in the solver instead.
+pub const HELPER_INSTRUCTIONS: u64 = 250_000;
+/// The longest worker 0 runs alone when a state waits for the others (`lazy-jobs`).
+pub const HELPER_WAIT: Duration = Duration::from_secs(1);
+
+/// Explores `prog` with `jobs` workers; the caller has set up the timeout. Worker 0 runs on
+/// the calling thread; the others start at once, or (`lazy-jobs`) once worker 0 has run
+/// [`HELPER_INSTRUCTIONS`] (or [`HELPER_WAIT`]) and a state waits for them, so a short run
+/// never starts them.
 pub(super) fn run(
     prog: &Program,
     opts: &Options,
@@ -92,16 +106,27 @@ pub(super) fn run(
     let violations = AtomicUsize::new(0);
     let results: Vec<Finished> = std::thread::scope(|scope| {
         let (shared, frontier, paths, violations) = (&shared, &frontier, &paths, &violations);
-        let handles: Vec<_> = (1..jobs)
-            .map(|w| {
+        let progress = &progress;
+        let handles = Mutex::new(Vec::new());
+        let start_helpers = || {
+            let mut hs = handles.lock();
+            if !hs.is_empty() {
+                return;
+            }
+            for w in 1..jobs {
                 let o = copy(opts);
                 let p = progress.as_ref().map(|p| (p, start));
-                scope.spawn(move || worker(w, prog, &o, cancel, shared, frontier, paths, violations, p))
-            })
-            .collect();
+                hs.push(scope.spawn(move || worker(w, prog, &o, cancel, shared, frontier, paths, violations, p, None)));
+            }
+        };
+        let lazy = opts.fast.lazy_jobs;
+        if !lazy {
+            start_helpers();
+        }
         let p = progress.as_ref().map(|p| (p, start));
-        let mut out = vec![worker(0, prog, opts, cancel, shared, frontier, paths, violations, p)];
-        for h in handles {
+        let later = lazy.then_some((&start_helpers as &dyn Fn(), start + HELPER_WAIT));
+        let mut out = vec![worker(0, prog, opts, cancel, shared, frontier, paths, violations, p, later)];
+        for h in handles.into_inner() {
             match h.join() {
                 Ok(f) => out.push(f),
                 Err(e) => std::panic::resume_unwind(e),
@@ -145,8 +170,10 @@ fn worker(
     paths: &AtomicU64,
     violations: &AtomicUsize,
     progress: Option<(&Mutex<(super::ProgressFn, Instant)>, Instant)>,
+    mut helpers: Option<(&dyn Fn(), Instant)>,
 ) -> Finished {
     let _stop_on_panic = StopOnPanic(shared);
+    crate::term::set_share_pinning(opts.fast.share_pin);
     let mut solver = crate::solver::stack(opts.solver_layers, cancel);
     let mut ex = Executor::new(prog, opts, cancel, &mut solver, None);
     ex.share(shared);
@@ -177,6 +204,14 @@ fn worker(
             continue;
         };
         idle = 0;
+        // Worker 0 starts the others once the run is long enough and has a state for them.
+        if let Some((start_them, at)) = helpers {
+            let long = ex.stats().instructions >= HELPER_INSTRUCTIONS || Instant::now() >= at;
+            if long && frontier.waiting.load(Ordering::Relaxed) > 0 {
+                start_them();
+                helpers = None;
+            }
+        }
         if let Some(m) = opts.max_paths {
             if paths.load(Ordering::Relaxed) + shared.merges.load(Ordering::Relaxed) >= m {
                 ex.incomplete(Incomplete::MaxPaths(m));
@@ -229,7 +264,9 @@ fn worker(
         paths.fetch_add(ex.paths - before, Ordering::Relaxed);
         violations.fetch_add(ex.violations.len() - vbefore, Ordering::Relaxed);
     }
-    ex.finish()
+    let mut f = ex.finish();
+    f.stats.workers = 1;
+    f
 }
 
 /// Stops every worker when this one panics: the others would otherwise wait for ever on the
@@ -262,6 +299,7 @@ fn merge(results: Vec<Finished>) -> Finished {
         acc.stats.merges += f.stats.merges;
         acc.stats.merges_declined += f.stats.merges_declined;
         acc.stats.merges_skipped += f.stats.merges_skipped;
+        acc.stats.workers += f.stats.workers;
         acc.stats.solver.add(&f.stats.solver);
     }
     // Discovery order depends on scheduling; source order does not.

@@ -27,7 +27,7 @@ pub use decide::Decide;
 pub use domain::Domain;
 pub use fd::Fd;
 pub use independence::Independence;
-pub use z3backend::Z3Solver;
+pub use z3backend::{LazyZ3, Z3Solver};
 
 use crate::term::{eval_bool, Model, Term};
 use std::sync::{Arc, OnceLock};
@@ -287,11 +287,25 @@ pub struct Layers {
     /// The fd layer leaves the path's bounds out of its set-up: they hold on every tuple of
     /// the intervals they make ([`Fd`]).
     pub fd_setup: bool,
+    /// Z3's context and solver are made at the first query that reaches Z3 ([`LazyZ3`]),
+    /// not when the stack is: a run (or a `--jobs` worker) that Z3 never sees pays nothing.
+    pub lazy_z3: bool,
 }
 
 impl Layers {
-    pub const NAMES: [&'static str; 10] =
-        ["domain", "independence", "query-cache", "cex-cache", "cores", "lia", "decide", "fd", "cex-fast", "fd-setup"];
+    pub const NAMES: [&'static str; 11] = [
+        "domain",
+        "independence",
+        "query-cache",
+        "cex-cache",
+        "cores",
+        "lia",
+        "decide",
+        "fd",
+        "cex-fast",
+        "fd-setup",
+        "lazy-z3",
+    ];
 
     pub fn all() -> Layers {
         Layers {
@@ -305,6 +319,7 @@ impl Layers {
             fd: true,
             cex_fast: true,
             fd_setup: true,
+            lazy_z3: true,
         }
     }
     pub fn none() -> Layers {
@@ -319,6 +334,7 @@ impl Layers {
             fd: false,
             cex_fast: false,
             fd_setup: false,
+            lazy_z3: false,
         }
     }
 
@@ -334,6 +350,7 @@ impl Layers {
             "fd" => &mut self.fd,
             "cex-fast" => &mut self.cex_fast,
             "fd-setup" => &mut self.fd_setup,
+            "lazy-z3" => &mut self.lazy_z3,
             _ => return None,
         })
     }
@@ -419,7 +436,12 @@ impl<S: Solver> Solver for ModelReuse<S> {
 /// than either and comes first (and replaces the domain layer, which would scan the same
 /// summary again); the search takes what enumeration over a few variables cannot.
 pub fn stack(layers: Layers, cancel: &crate::cancel::CancelToken) -> ModelReuse<Box<dyn Solver>> {
-    let mut s: Box<dyn Solver> = Box::new(Z3Solver::with_options(cancel, layers.cores && layers.cex_cache, layers.lia));
+    let cores = layers.cores && layers.cex_cache;
+    let mut s: Box<dyn Solver> = if layers.lazy_z3 {
+        Box::new(LazyZ3::new(cancel, cores, layers.lia))
+    } else {
+        Box::new(Z3Solver::with_options(cancel, cores, layers.lia))
+    };
     if layers.fd {
         s = Box::new(Fd::new(s, layers.fd_setup));
     }

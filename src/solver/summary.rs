@@ -135,7 +135,8 @@ impl VarInfo {
 /// The next [`VarInfo::version`] (shared by every thread, so versions are unique process-wide).
 fn next_version() -> u64 {
     static NEXT: std::sync::atomic::AtomicU64 = std::sync::atomic::AtomicU64::new(1);
-    NEXT.fetch_add(1, std::sync::atomic::Ordering::Relaxed)
+    thread_local! { static LOCAL: crate::term::ids::Local = const { std::cell::Cell::new((0, 0)) }; }
+    crate::term::ids::take(&NEXT, &LOCAL, 1)
 }
 
 /// A connected component of the constraints (two are connected when they share a variable):

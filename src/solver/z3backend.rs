@@ -545,3 +545,40 @@ impl Drop for Z3Solver {
         self.cancel.unregister(self.slot);
     }
 }
+
+/// A [`Z3Solver`] made at the first query that reaches it (layer `lazy-z3`). Why: a worker's
+/// Z3 context costs milliseconds and about 15 MB to make, and most runs of the plans never ask
+/// Z3 anything (the layers in front answer every query), so a second worker or a short run
+/// would pay it for nothing.
+pub struct LazyZ3 {
+    cancel: CancelToken,
+    cores: bool,
+    lia: bool,
+    inner: Option<Z3Solver>,
+}
+
+impl LazyZ3 {
+    pub fn new(cancel: &CancelToken, cores: bool, lia: bool) -> LazyZ3 {
+        LazyZ3 { cancel: cancel.clone(), cores, lia, inner: None }
+    }
+
+    /// Whether the solver has been made (for tests).
+    pub fn is_made(&self) -> bool {
+        self.inner.is_some()
+    }
+}
+
+impl Solver for LazyZ3 {
+    fn check(&mut self, pc: &PathCond, q: &Term, hint: Option<&Arc<Model>>) -> SatResult {
+        let (cancel, cores, lia) = (&self.cancel, self.cores, self.lia);
+        self.inner.get_or_insert_with(|| Z3Solver::with_options(cancel, cores, lia)).check(pc, q, hint)
+    }
+
+    fn stats(&self) -> SolverStats {
+        self.inner.as_ref().map(Z3Solver::stats).unwrap_or_default()
+    }
+
+    fn take_core(&mut self) -> Option<Vec<u64>> {
+        self.inner.as_mut()?.take_core()
+    }
+}

@@ -2,13 +2,15 @@
 //! verifications, an editor and a CLI run) rarely meet on a lock: 64 shards chosen by the
 //! node's hash, each behind its own mutex; ids come from one atomic counter. Entries are weak,
 //! so terms no path refers to any more are freed; a shard sweeps its dead entries when it has
-//! doubled since its last sweep.
+//! doubled since its last sweep. Each shard has its own cache lines (two threads locking
+//! neighbouring shards would otherwise pass one line back and forth), and each thread takes
+//! ids in blocks (`ids.rs`).
 
 use super::{Kind, Node, Sort, Term};
 use parking_lot::Mutex;
 use rustc_hash::{FxHashMap, FxHasher};
 use std::hash::{Hash, Hasher};
-use std::sync::atomic::{AtomicU64, Ordering};
+use std::sync::atomic::AtomicU64;
 use std::sync::{Arc, Weak};
 
 const SHARDS: usize = 64;
@@ -26,8 +28,13 @@ struct Shard {
     sweep_at: usize,
 }
 
-static SHARD_TABLE: [Mutex<Option<Shard>>; SHARDS] = [const { Mutex::new(None) }; SHARDS];
+/// A shard alone on its cache lines (128 bytes: the adjacent-line prefetcher pairs lines).
+#[repr(align(128))]
+struct Padded(Mutex<Option<Shard>>);
+
+static SHARD_TABLE: [Padded; SHARDS] = [const { Padded(Mutex::new(None)) }; SHARDS];
 static NEXT_ID: AtomicU64 = AtomicU64::new(0);
+thread_local! { static IDS: super::ids::Local = const { std::cell::Cell::new((0, 0)) }; }
 
 fn find(w: &Weak<Node>, sort: Sort, kind: &Kind) -> Option<Arc<Node>> {
     let n = w.upgrade()?;
@@ -35,17 +42,24 @@ fn find(w: &Weak<Node>, sort: Sort, kind: &Kind) -> Option<Arc<Node>> {
 }
 
 pub(super) fn mk(sort: Sort, kind: Kind) -> Term {
+    // Operands made by another thread are used by this one too: pinned (`handle::share`).
+    let tag = super::handle::thread_tag();
+    if let Kind::App(_, args) = &kind {
+        for a in args.iter() {
+            super::handle::share_ref(a, tag);
+        }
+    }
     let mut h = FxHasher::default();
     sort.hash(&mut h);
     kind.hash(&mut h);
     let hash = h.finish();
     // The high bits pick the shard (the map uses the low ones).
-    let mut guard = SHARD_TABLE[(hash >> 58) as usize % SHARDS].lock();
+    let mut guard = SHARD_TABLE[(hash >> 58) as usize % SHARDS].0.lock();
     let shard = guard.get_or_insert_with(|| Shard { buckets: FxHashMap::default(), sweep_at: 1024 });
     let node = match shard.buckets.get_mut(&hash) {
         Some(Bucket::One(w)) => {
             if let Some(n) = find(w, sort, &kind) {
-                return Term::from_arc(n);
+                return super::handle::share(Term::from_arc(n), tag);
             }
             let node = new_node(sort, kind);
             if w.strong_count() == 0 {
@@ -58,7 +72,7 @@ pub(super) fn mk(sort: Sort, kind: Kind) -> Term {
         }
         Some(Bucket::Many(v)) => {
             if let Some(n) = v.iter().find_map(|w| find(w, sort, &kind)) {
-                return Term::from_arc(n);
+                return super::handle::share(Term::from_arc(n), tag);
             }
             let node = new_node(sort, kind);
             v.retain(|w| w.strong_count() > 0);
@@ -85,7 +99,8 @@ pub(super) fn mk(sort: Sort, kind: Kind) -> Term {
 }
 
 fn new_node(sort: Sort, kind: Kind) -> Arc<Node> {
-    Arc::new(Node { id: NEXT_ID.fetch_add(1, Ordering::Relaxed), sort, kind, pinned: Default::default() })
+    let id = super::ids::take(&NEXT_ID, &IDS, 1);
+    Arc::new(Node { id, sort, kind, pinned: Default::default(), owner: super::handle::thread_tag() })
 }
 
 #[cfg(test)]

@@ -9,6 +9,7 @@
 mod eval;
 mod fast_eval;
 mod handle;
+pub(crate) mod ids;
 mod intern;
 pub mod print;
 mod small;
@@ -16,7 +17,7 @@ mod strings;
 
 pub use eval::{eval, eval_bool, Model};
 pub use fast_eval::Compiled;
-pub use handle::{Term, MAX_PINNED};
+pub use handle::{set_share_pinning, Term, MAX_PINNED, MAX_SHARED_PINNED};
 pub use small::{enabled as concrete_fast_path, set_enabled as set_concrete_fast_path};
 
 use num::{BigInt, BigRational, Integer, One, Signed, ToPrimitive, Zero};
@@ -161,13 +162,18 @@ pub enum Kind {
     App(Op, Box<[Term]>),
 }
 
+/// In this order (`repr(C)`): the flags that a clone reads sit next to the `Arc`'s counts,
+/// on the same cache line.
 #[derive(Debug)]
+#[repr(C)]
 pub struct Node {
-    id: u64,
-    sort: Sort,
-    kind: Kind,
+    /// The thread that made it (`handle::thread_tag`): another thread using it pins it.
+    owner: u32,
     /// Set once, when the node is pinned (`handle.rs`): kept for good, handles uncounted.
     pinned: std::sync::atomic::AtomicBool,
+    sort: Sort,
+    id: u64,
+    kind: Kind,
 }
 
 impl PartialEq for Term {
