@@ -359,7 +359,7 @@ impl Executor<'_> {
             "symbol" => {
                 let [s] = self.arity(st, name, args)?;
                 let text = self.string_arg(st, name, s)?;
-                Value::Symbol(text)
+                Value::symbol(&text)
             }
             "designator" => {
                 let Some((kind, props)) = args.split_first() else {

@@ -99,6 +99,34 @@ impl Value {
         Value::bool(false)
     }
 
+    /// The symbol named `name`. With shared pinning on (`share-pin`), the name is this
+    /// thread's copy: a symbol made from a program's string constant would otherwise share
+    /// that constant's count with every `--jobs` worker, bumped at each copy of the value.
+    pub fn symbol(name: &str) -> Value {
+        if !crate::term::share_pinning() {
+            return Value::Symbol(Arc::from(name));
+        }
+        NAMES.with(|n| {
+            let mut n = n.borrow_mut();
+            if let Some(a) = n.get(name) {
+                return Value::Symbol(a.clone());
+            }
+            let a: Arc<str> = Arc::from(name);
+            if n.len() < MAX_THREAD_SYMBOLS {
+                n.insert(a.clone());
+            }
+            Value::Symbol(a)
+        })
+    }
+
+    /// A symbol's name; `None` for anything else.
+    pub fn as_symbol(&self) -> Option<&str> {
+        match self {
+            Value::Symbol(s) => Some(s),
+            _ => None,
+        }
+    }
+
     pub fn type_name(&self) -> &'static str {
         match self {
             Value::Scalar(t) => match t.sort() {
@@ -219,10 +247,21 @@ impl Value {
     }
 }
 
-/// The empty list data that a dropped list's place is taken by (shared, so taking costs no
-/// allocation).
-static HOLLOW: std::sync::LazyLock<Arc<ListData>> =
-    std::sync::LazyLock::new(|| Arc::new(ListData { items: Vec::new(), cells: Vec::new() }));
+thread_local! {
+    /// The empty list data that a dropped list's place is taken by (shared, so taking costs
+    /// no allocation). One per thread: a process-wide one had its count bumped by every
+    /// `--jobs` worker at every list dropped, one cache line for both cores.
+    static HOLLOW: Arc<ListData> = Arc::new(ListData { items: Vec::new(), cells: Vec::new() });
+    /// This thread's symbol names ([`Value::symbol`]), at most [`MAX_THREAD_SYMBOLS`].
+    static NAMES: std::cell::RefCell<rustc_hash::FxHashSet<Arc<str>>> = Default::default();
+}
+
+/// The most symbol names a thread keeps ([`Value::symbol`]; past it, a name of its own).
+pub const MAX_THREAD_SYMBOLS: usize = 4096;
+
+fn hollow() -> Arc<ListData> {
+    HOLLOW.with(Arc::clone)
+}
 
 /// Nested lists (`(setq l (list l))` in a loop) are dropped with a worklist, not by a recursion
 /// as deep as the nesting: a list held only here is emptied into the worklist first.
@@ -245,14 +284,14 @@ fn drop_nested(v: &mut Value) {
         let mut todo: Vec<Arc<ListData>> = Vec::new();
         let take = |v: &mut Value, todo: &mut Vec<Arc<ListData>>| match v {
             Value::List(List(l)) if Arc::strong_count(l) == 1 && !l.items.is_empty() => {
-                todo.push(std::mem::replace(l, HOLLOW.clone()));
+                todo.push(std::mem::replace(l, hollow()));
             }
             Value::Desig(d) => {
                 if let Some(d) = Arc::get_mut(d) {
                     for (_, x) in d.props.iter_mut() {
                         if let Value::List(List(l)) = x {
                             if Arc::strong_count(l) == 1 && !l.items.is_empty() {
-                                todo.push(std::mem::replace(l, HOLLOW.clone()));
+                                todo.push(std::mem::replace(l, hollow()));
                             }
                         }
                     }

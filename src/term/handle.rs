@@ -59,6 +59,11 @@ pub fn set_share_pinning(on: bool) -> bool {
     SHARE_PIN.with(|c| c.replace(on))
 }
 
+/// Whether shared pinning is on for this thread.
+pub fn share_pinning() -> bool {
+    SHARE_PIN.with(Cell::get)
+}
+
 /// Whether `t` should be pinned as shared: shared pinning is on and its node, not pinned yet,
 /// was made by another thread than the caller (`tag`).
 #[inline]

@@ -17,7 +17,7 @@ mod strings;
 
 pub use eval::{eval, eval_bool, Model};
 pub use fast_eval::Compiled;
-pub use handle::{set_share_pinning, Term, MAX_PINNED, MAX_SHARED_PINNED};
+pub use handle::{set_share_pinning, share_pinning, Term, MAX_PINNED, MAX_SHARED_PINNED};
 pub use small::{enabled as concrete_fast_path, set_enabled as set_concrete_fast_path};
 
 use num::{BigInt, BigRational, Integer, One, Signed, ToPrimitive, Zero};
