@@ -358,8 +358,10 @@ impl Executor<'_> {
             }
             "symbol" => {
                 let [s] = self.arity(st, name, args)?;
-                let text = self.string_arg(st, name, s)?;
-                Value::symbol(&text)
+                match s.scalar().and_then(|t| t.as_const()) {
+                    Some(Const::Str(text)) => Value::symbol_in(text),
+                    _ => Value::Symbol(self.string_arg(st, name, s)?),
+                }
             }
             "designator" => {
                 let Some((kind, props)) = args.split_first() else {

@@ -103,15 +103,26 @@ impl Value {
     /// thread's copy: a symbol made from a program's string constant would otherwise share
     /// that constant's count with every `--jobs` worker, bumped at each copy of the value.
     pub fn symbol(name: &str) -> Value {
+        Value::symbol_named(name, || Arc::from(name))
+    }
+
+    /// [`Value::symbol`] of a name already held (a string constant's): without shared
+    /// pinning, that very name, as before; with it, no count of `name` is touched when this
+    /// thread has the name already.
+    pub fn symbol_in(name: &Arc<str>) -> Value {
+        Value::symbol_named(name, || name.clone())
+    }
+
+    fn symbol_named(name: &str, make: impl FnOnce() -> Arc<str>) -> Value {
         if !crate::term::share_pinning() {
-            return Value::Symbol(Arc::from(name));
+            return Value::Symbol(make());
         }
         NAMES.with(|n| {
             let mut n = n.borrow_mut();
             if let Some(a) = n.get(name) {
                 return Value::Symbol(a.clone());
             }
-            let a: Arc<str> = Arc::from(name);
+            let a = make();
             if n.len() < MAX_THREAD_SYMBOLS {
                 n.insert(a.clone());
             }
