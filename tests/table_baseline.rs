@@ -75,9 +75,9 @@ fn ablation_runs_every_configuration_with_the_same_verdict() {
     let s = String::from_utf8_lossy(&out.stdout);
     for plan in ["column-wise 3×3, 1 pits", "slalom-faulty 3×3, 1 pits"] {
         let rows: Vec<&str> = s.lines().filter(|l| l.contains(plan)).collect();
-        // Every layer on, each of the 10 off, none; each of the 6 fast paths off, none; the two
+        // Every layer on, each of the 11 off, none; each of the 8 fast paths off, none; the two
         // merge modes besides the default; --jobs.
-        assert_eq!(rows.len(), 22, "{s}");
+        assert_eq!(rows.len(), 25, "{s}");
         let want = if plan.starts_with("slalom-faulty") { "| violated |" } else { "| verified |" };
         assert!(rows.iter().all(|r| r.contains(want)), "{s}");
         for label in [
@@ -90,12 +90,15 @@ fn ablation_runs_every_configuration_with_the_same_verdict() {
             "without fd",
             "without cex-fast",
             "without fd-setup",
+            "without lazy-z3",
             "without fast path concrete",
             "without fast path resolved",
             "without fast path optimize",
             "without fast path frames",
             "without fast path spans",
             "without fast path globals",
+            "without fast path lazy-jobs",
+            "without fast path share-pin",
             "no fast paths",
             "--merge off",
             "--merge always",
