@@ -34,11 +34,29 @@ pub struct FastPaths {
     /// Wumpus model's `env-agent-x`) is replaced by that copy (`ipvl::opt::inline`); the copy
     /// stands for the callee's spans, so coverage is the same.
     pub inline: bool,
+
+    /// With `--jobs N`: the other workers start once worker 0 has run
+    /// `parallel::HELPER_INSTRUCTIONS` and a state waits for them, not at once, so that a
+    /// short run (the first counterexample, the editor's runs) pays no start-up.
+    pub lazy_jobs: bool,
+    /// Terms that a second thread uses are pinned (`term/handle.rs`): the `--jobs` workers
+    /// copy their handles without touching a count both cores write.
+    pub share_pin: bool,
 }
 
 impl FastPaths {
-    pub const NAMES: [&'static str; 8] =
-        ["concrete", "resolved", "optimize", "frames", "spans", "globals", "builtins", "inline"];
+    pub const NAMES: [&'static str; 10] = [
+        "concrete",
+        "resolved",
+        "optimize",
+        "frames",
+        "spans",
+        "globals",
+        "builtins",
+        "inline",
+        "lazy-jobs",
+        "share-pin",
+    ];
 
     pub fn all() -> FastPaths {
         FastPaths {
@@ -50,6 +68,9 @@ impl FastPaths {
             globals: true,
             builtins: true,
             inline: true,
+
+            lazy_jobs: true,
+            share_pin: true,
         }
     }
     pub fn none() -> FastPaths {
@@ -62,6 +83,9 @@ impl FastPaths {
             globals: false,
             builtins: false,
             inline: false,
+
+            lazy_jobs: false,
+            share_pin: false,
         }
     }
 
@@ -75,6 +99,9 @@ impl FastPaths {
             "globals" => &mut self.globals,
             "builtins" => &mut self.builtins,
             "inline" => &mut self.inline,
+
+            "lazy-jobs" => &mut self.lazy_jobs,
+            "share-pin" => &mut self.share_pin,
             _ => return None,
         })
     }
