@@ -521,6 +521,28 @@ impl Executor<'_> {
                     );
                     return self.fail(st, ViolationKind::TypeError, msg);
                 }
+                // A symbol reaches here only computed at run time (the compiler takes a quoted
+                // condition type itself, and its own calls pass a control string). A keyword,
+                // `nil` or `t` names no condition class: SBCL's type-error (hunt7 001). Another
+                // symbol might name one, which is not modelled.
+                let symbol = match args.first() {
+                    Some(Value::Symbol(s)) => Some((s.to_string(), s.starts_with(':'))),
+                    Some(Value::Scalar(t)) if t.sort() == Sort::Bool => {
+                        t.as_bool().map(|b| (if b { "T" } else { "NIL" }.to_string(), true))
+                    }
+                    _ => None,
+                };
+                if let Some((name, keyword_or_constant)) = symbol {
+                    if !keyword_or_constant {
+                        return self.fail(
+                            st,
+                            ViolationKind::Unsupported,
+                            format!("`error` of the symbol {name} computed at run time (it may name a condition type)"),
+                        );
+                    }
+                    let msg = format!("{} does not designate a condition class.", name.to_uppercase());
+                    return self.fail(st, ViolationKind::TypeError, msg);
+                }
                 let msg = if args.is_empty() { "error".to_string() } else { message(args, &st.model) };
                 return self.fail(st, ViolationKind::Error, msg);
             }
