@@ -121,6 +121,12 @@ impl Lower<'_> {
             vals.insert(0, first);
             return Ok(vals);
         };
+        if types.bounded && vals.len() > types.positional() {
+            // More values than `(values … &optional …)` allows: known here, so always an error.
+            let msg = format!("~a values are more than the type {} allows", ty.text().to_uppercase());
+            let count = Operand::Int((vals.len() as i64).into());
+            self.call_builtin("type_error", vec![Operand::Str(Arc::from(msg.as_str())), count]);
+        }
         let mut out = Vec::with_capacity(vals.len());
         let n = vals.len().max(types.req.len());
         let mut vals = vals.into_iter();
@@ -193,12 +199,22 @@ pub(crate) struct ValuesType {
     pub req: Vec<Form>,
     pub opt: Vec<Form>,
     pub rest: Option<Form>,
+    /// Written with `&optional` and without `&rest`: at most [`ValuesType::positional`] values
+    /// (SBCL signals a type-error for more, hunt7 005); without `&optional` the list is loose.
+    pub bounded: bool,
 }
 
 impl ValuesType {
     /// How many values have a type of their own (the required and optional ones).
     pub fn positional(&self) -> usize {
         self.req.len() + self.opt.len()
+    }
+
+    /// Whether checking it needs every value of the form, not only the primary one: several
+    /// typed values, a `&rest` type, a bound on their number, or a first value that is
+    /// optional (a missing one is not checked, so whether it is there matters).
+    pub fn needs_all_values(&self) -> bool {
+        self.positional() > 1 || self.rest.is_some() || self.bounded || (self.req.is_empty() && !self.opt.is_empty())
     }
 }
 
@@ -207,14 +223,24 @@ pub(crate) fn values_types(ty: &Form) -> Option<ValuesType> {
     if head_name(ty).as_deref() != Some("VALUES") {
         return None;
     }
-    let mut out = ValuesType { req: Vec::new(), opt: Vec::new(), rest: None };
+    let mut out = ValuesType { req: Vec::new(), opt: Vec::new(), rest: None, bounded: false };
     let mut mode = 0; // 0 required, 1 optional, 2 rest, 3 unchecked
+    let (mut optional, mut open) = (false, false);
     for t in ty.items().iter().skip(1) {
         let name = t.as_symbol().map(|s| s.name.clone());
         match name.as_deref() {
-            Some("&OPTIONAL") => mode = 1,
-            Some("&REST") => mode = 2,
-            Some(k) if k.starts_with('&') => mode = 3,
+            Some("&OPTIONAL") => {
+                mode = 1;
+                optional = true;
+            }
+            Some("&REST") => {
+                mode = 2;
+                open = true;
+            }
+            Some(k) if k.starts_with('&') => {
+                mode = 3;
+                open = true;
+            }
             _ => match mode {
                 0 => out.req.push(t.clone()),
                 1 => out.opt.push(t.clone()),
@@ -223,5 +249,6 @@ pub(crate) fn values_types(ty: &Form) -> Option<ValuesType> {
             },
         }
     }
+    out.bounded = optional && !open;
     Some(out)
 }

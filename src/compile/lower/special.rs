@@ -92,7 +92,7 @@ const SPECIAL_FORMS: &[(&str, Handler)] = &[
     }),
     ("THE", |me, f, _, a| {
         let [ty, x] = me.n_args::<2>(f, a)?;
-        if super::types::values_types(&ty).is_some_and(|t| t.positional() > 1 || t.rest.is_some()) {
+        if super::types::values_types(&ty).is_some_and(|t| t.needs_all_values()) {
             // SBCL checks every value that has a type (hunt6 005), so all of them are needed.
             let vals = me.all_values("the", &x)?;
             let vals = me.the_values(vals, &ty)?;
