@@ -128,6 +128,18 @@ fn malformed_input_unknown_methods_and_documents_get_errors_not_crashes() {
     let body = b"{this is not json";
     c.send_raw(format!("Content-Length: {}\r\n\r\n", body.len()).as_bytes());
     c.send_raw(body);
+    // Ids tower-lsp-server cannot decode (editor7 F1: each one ended the server), in a
+    // request and in a response.
+    for id in ["1.5", "1.0", "1e3", "-0", "9223372036854775808"] {
+        let body = format!(r#"{{"jsonrpc":"2.0","id":{id},"method":"seecer/noSuchMethod"}}"#);
+        c.send_raw(format!("Content-Length: {}\r\n\r\n{body}", body.len()).as_bytes());
+        let body = format!(r#"{{"jsonrpc":"2.0","id":{id},"result":null}}"#);
+        c.send_raw(format!("Content-Length: {}\r\n\r\n{body}", body.len()).as_bytes());
+    }
+    // A `$/` request is answered MethodNotFound (editor7 F9); a `$/` notification ignored.
+    let id = c.send_request("$/foo", json!({}));
+    assert_eq!(c.response(id, Duration::from_secs(10))["error"]["code"], -32601);
+    c.notify("$/bar", json!({}));
     // Unknown method.
     let id = c.send_request("seecer/noSuchMethod", json!({}));
     let r = c.response(id, Duration::from_secs(10));
@@ -424,6 +436,69 @@ fn every_plan_of_the_sbcl_suite_is_an_entry() {
         let r = c.result(&u);
         assert_ne!(r["verdict"], "off", "{}: {r}", p.display());
         c.notify("textDocument/didClose", json!({"textDocument": {"uri": u}}));
+    }
+    assert!(c.shutdown().success());
+}
+
+/// A `seecer/status` notification for `uri` in `state` at `version`.
+fn status_is<'a>(uri: &'a str, state: &'static str, version: i64) -> impl Fn(&Value) -> bool + 'a {
+    move |n: &Value| {
+        n["method"] == "seecer/status"
+            && n["params"]["uri"] == uri
+            && n["params"]["state"] == state
+            && n["params"]["version"] == version
+    }
+}
+
+#[test]
+fn plans_that_do_not_compile_say_so_in_the_status_and_at_the_load_of_a_broken_model() {
+    let dir = tmp("errstatus");
+    std::fs::write(dir.join("model.lisp"), "(defun f () 2\n").unwrap();
+    let mut c = Client::spawn();
+    c.initialize(&dir, json!({"seecer": {"debounceMs": 0}}), json!({}));
+    // A plan that verifies, then stops parsing (editor7 F8): the status must not stay `verified`.
+    let u = c.open(&dir.join("good.lisp"), "(assert (= 1 1))\n");
+    assert!(c.wait_note(Duration::from_secs(30), status_is(&u, "verified", 1)).is_some());
+    c.change(&u, 2, None, "(assert (= 1 1)))\n");
+    assert!(c.wait_note(Duration::from_secs(10), status_is(&u, "error", 2)).is_some());
+    // A plan whose model does not parse (editor7 F3): an error status from the start, and an
+    // Error at its `load`, since editors do not show diagnostics of files they do not visit.
+    let pu = c.open(&dir.join("plan.lisp"), "(load \"model.lisp\")\n(assert (= (f) 2))\n");
+    assert!(c.wait_note(Duration::from_secs(10), status_is(&pu, "error", 1)).is_some());
+    assert_eq!(c.result(&pu)["verdict"], "error");
+    let d = c.latest_diags(&pu);
+    assert_eq!(d.len(), 1, "{d:?}");
+    assert_eq!(d[0]["severity"], 1);
+    assert_eq!(d[0]["range"], range(0, 0, 0, 19));
+    let m = d[0]["message"].as_str().unwrap();
+    assert!(m.starts_with("model.lisp does not compile: unclosed") && m.ends_with("at 1:1"), "{m}");
+    // Fixed in an open buffer: the plan's error goes, the status follows.
+    let mu = c.open(&dir.join("model.lisp"), "(defun f () 2)\n");
+    assert!(c.wait_note(Duration::from_secs(30), status_is(&pu, "verified", 1)).is_some());
+    assert!(c.latest_diags(&pu).is_empty());
+    c.change(&mu, 2, None, "(defun f () 2\n");
+    assert!(c.wait_note(Duration::from_secs(10), status_is(&pu, "error", 1)).is_some());
+    assert!(c.shutdown().success());
+}
+
+#[test]
+fn documents_that_are_no_local_files_get_diagnostics_at_their_own_uri() {
+    let dir = tmp("untitled");
+    let mut c = Client::spawn();
+    c.initialize(&dir, json!({"seecer": {"debounceMs": 0}}), json!({}));
+    // VS Code's unsaved documents, another scheme, and a file on another host (editor7 F4).
+    for u in ["untitled:Untitled-1", "inmemory://model/1", "file://host/x.lisp"] {
+        c.notify(
+            "textDocument/didOpen",
+            json!({"textDocument": {"uri": u, "languageId": "commonlisp", "version": 1, "text": "(assert (= 1 2))\n"}}),
+        );
+        let r = c.result(u);
+        assert_eq!((r["uri"].as_str(), r["verdict"].as_str()), (Some(u), Some("violated")), "{r}");
+        let d = c.latest_diags(u);
+        assert_eq!(d.len(), 1, "{u}: {d:?}");
+    }
+    for aliased in ["file:///1", "file:///x.lisp", "Untitled-1"] {
+        assert!(!c.diags.contains_key(aliased), "published for {aliased}");
     }
     assert!(c.shutdown().success());
 }

@@ -68,7 +68,31 @@ pub fn compile_context<'b>(
         inner.open(p, t);
     }
     let src = Recording { inner, read: Mutex::new(Vec::new()) };
-    let out = loader::compile(compiler, &src, plan, &opts);
+    let mut out = loader::compile(compiler, &src, plan, &opts);
+    // The editor's `seecer.set` is one setting for every plan (editor7 F5): a name this plan
+    // does not define, which the CLI's `--set` rejects, is dropped for this plan with an
+    // Information diagnostic, and the plan compiled again without it.
+    let undefined = |n: &str, d: &crate::diag::Diagnostic| {
+        d.severity == crate::diag::Severity::Error && d.message.starts_with(&format!("--set {n}: the plan defines no "))
+    };
+    let unknown: Vec<String> = settings
+        .set
+        .iter()
+        .filter(|(n, _)| out.diagnostics.iter().any(|d| undefined(n, d)))
+        .map(|(n, _)| n.clone())
+        .collect();
+    if !unknown.is_empty() {
+        let set = settings.set.iter().filter(|(n, _)| !unknown.contains(n)).cloned().collect();
+        out = loader::compile(compiler, &src, plan, &compile::Options { root: opts.root.clone(), set });
+        for n in &unknown {
+            let lisp = format!("*{}*", n.trim_matches('*').to_lowercase());
+            out.diagnostics.push(crate::diag::Diagnostic::whole_file(
+                crate::diag::FileId::new(plan),
+                crate::diag::Severity::Information,
+                format!("seecer.set {n} ignored: this plan defines no `{lisp}`"),
+            ));
+        }
+    }
     let mut texts = src.read.into_inner();
     let mut seen = std::collections::HashSet::new();
     texts.retain(|(p, _)| seen.insert(p.clone()));

@@ -8,7 +8,7 @@ use crate::compile;
 use crate::diag;
 use crate::ipvl::{Loc, Program};
 use crate::syntax;
-use std::collections::BTreeMap;
+use std::collections::{BTreeMap, HashMap};
 use std::path::Path;
 use std::sync::Arc;
 
@@ -100,8 +100,63 @@ fn file_of(prog: &Program, loc: Loc) -> String {
     compile::normalize(Path::new(prog.file(loc)))
 }
 
-fn loc_range(texts: &BTreeMap<String, Text>, prog: &Program, loc: Loc, enc: Encoding) -> Range {
-    match texts.get(&file_of(prog, loc)) {
+/// Byte offsets of the texts a stale result was computed on, moved to where the same text
+/// is now. Per file the old and new texts differ in one span found as their common prefix
+/// and suffix (however many edits made it): an offset before the span stays, one after it
+/// moves by the span's change in length, one inside goes to the span's start. (Where the
+/// inserted text repeats the text next to it the split is ambiguous, and a diagnostic there
+/// may land on the repeated copy: the same text, one copy over.)
+#[derive(Default)]
+pub struct Moved(HashMap<String, (usize, usize, usize)>);
+
+impl Moved {
+    pub fn new(old: &[(String, Arc<str>)], new: &[(String, Arc<str>)]) -> Moved {
+        let mut m = HashMap::new();
+        for (path, o) in old {
+            let Some((_, n)) = new.iter().find(|(p, _)| p == path) else { continue };
+            if Arc::ptr_eq(o, n) || o == n {
+                continue;
+            }
+            let (ob, nb) = (o.as_bytes(), n.as_bytes());
+            let mut p = ob.iter().zip(nb).take_while(|(a, b)| a == b).count();
+            let most = ob.len().min(nb.len()) - p;
+            let mut s = ob.iter().rev().zip(nb.iter().rev()).take(most).take_while(|(a, b)| a == b).count();
+            // Whole characters only (the prefix and suffix are the same bytes in both texts).
+            while !o.is_char_boundary(p) {
+                p -= 1;
+            }
+            while !o.is_char_boundary(o.len() - s) {
+                s -= 1;
+            }
+            m.insert(path.clone(), (p, o.len() - s, n.len() - s));
+        }
+        Moved(m)
+    }
+
+    /// Where offset `o` of `file`'s old text is in its new text. At a pure insertion
+    /// point a range's start goes after the inserted text and its end before it.
+    pub fn offset(&self, file: &str, o: u32, end: bool) -> u32 {
+        let Some(&(p, old_end, new_end)) = self.0.get(file) else { return o };
+        let o = o as usize;
+        let at = if o < p || (end && o == p) {
+            o
+        } else if o >= old_end {
+            o - old_end + new_end
+        } else {
+            p
+        };
+        u32::try_from(at).unwrap_or(u32::MAX)
+    }
+
+    fn range(&self, file: &str, r: diag::TextRange) -> diag::TextRange {
+        diag::range(self.offset(file, r.start().into(), false), self.offset(file, r.end().into(), true))
+    }
+}
+
+fn loc_range(texts: &BTreeMap<String, Text>, prog: &Program, loc: Loc, enc: Encoding, moved: &Moved) -> Range {
+    let file = file_of(prog, loc);
+    let loc = Loc { start: moved.offset(&file, loc.start, false), end: moved.offset(&file, loc.end, true), ..loc };
+    match texts.get(&file) {
         Some(t) if diag::position_only(diag::range(loc.start, loc.end), loc.line, loc.col) => {
             let o = t.offset_of_line_col(loc.line, loc.col);
             t.range(o, o, enc)
@@ -121,14 +176,20 @@ pub fn violations(
     path: &str,
     r: &VerifyResult,
     texts: &BTreeMap<String, Text>,
-    stale: bool,
+    stale: Option<&Moved>,
     enc: Encoding,
     out: &mut Vec<EditorDiagnostic>,
 ) {
     let prog = &r.program;
-    let suffix = if stale { " (stale)" } else { "" };
+    let suffix = if stale.is_some() { " (stale)" } else { "" };
+    let none = Moved::default();
+    let moved = stale.unwrap_or(&none);
     for (i, v) in r.run.violations.iter().enumerate() {
-        let d = normalized(&v.diagnostic(prog));
+        let mut d = normalized(&v.diagnostic(prog));
+        d.range = moved.range(d.file.as_str(), d.range);
+        for e in &mut d.related {
+            e.range = moved.range(e.file.as_str(), e.range);
+        }
         let vfile = d.file.to_string();
         let data = ViolationRef { violation: i, entry: root.to_string(), version: r.version };
         let ed = EditorDiagnostic::of(&d, texts, enc);
@@ -143,7 +204,8 @@ pub fn violations(
         }
         // Elsewhere: the innermost form of the failing path in this file, or the `load`
         // that brought the failing code in.
-        let at = v.stack.iter().find(|e| file_of(prog, e.loc) == path).map(|e| loc_range(texts, prog, e.loc, enc));
+        let at =
+            v.stack.iter().find(|e| file_of(prog, e.loc) == path).map(|e| loc_range(texts, prog, e.loc, enc, moved));
         let at = at.or_else(|| {
             let t = texts.get(path)?;
             let (s, e) = load_bringing(path, &vfile, texts)?;
@@ -193,6 +255,42 @@ pub fn violations(
                 data: None,
             });
         }
+    }
+}
+
+/// For each file `root` loads that has compile errors, one Error at the `(load …)` form of
+/// `root` that brings it in, naming the file and its first error: editors show only the
+/// diagnostics of files they visit, and the author edits the plan, not the model.
+pub fn loaded_errors(
+    root: &str,
+    diags: &[diag::Diagnostic],
+    texts: &BTreeMap<String, Text>,
+    enc: Encoding,
+    out: &mut Vec<EditorDiagnostic>,
+) {
+    let mut seen = std::collections::BTreeSet::new();
+    for d in diags.iter().filter(|d| d.severity == Severity::Error) {
+        let d = normalized(d);
+        let file = d.file.to_string();
+        if file == root || !seen.insert(file.clone()) {
+            continue;
+        }
+        let Some(t) = texts.get(root) else { return };
+        let range = match load_bringing(root, &file, texts) {
+            Some((s, e)) => t.range(s, e, enc),
+            None => first_form(t).map(|(s, e)| t.range(s, e, enc)).unwrap_or_default(),
+        };
+        let mut ed = EditorDiagnostic::new(
+            range,
+            Severity::Error,
+            format!("{} does not compile: {} at {}:{}", short(&file), d.message, d.line, d.col),
+        );
+        ed.related = vec![EditorRelated {
+            path: file.clone(),
+            range: EditorDiagnostic::of(&d, texts, enc).range,
+            message: d.message.clone(),
+        }];
+        out.push(ed);
     }
 }
 

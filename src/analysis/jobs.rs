@@ -76,6 +76,8 @@ impl Analysis {
             let (Some(prog), Some(fp)) = (c.compiled.as_ref().and_then(|x| x.program.clone()), c.fingerprint) else {
                 continue;
             };
+            let texts: Arc<[(String, Arc<str>)]> =
+                c.compiled.as_ref().map_or_else(|| Arc::from([]), |x| x.texts.clone().into());
             if let Some(j) = c.job.take() {
                 j.cancel.cancel();
                 c.cancelling.insert(j.id, now);
@@ -83,7 +85,8 @@ impl Analysis {
             let id = self.next_job;
             self.next_job += 1;
             let cancel = CancelToken::new();
-            let job = Job { id, gen: c.gen, cancel: cancel.clone(), fingerprint: fp, program: prog.clone(), paths: 0 };
+            let job =
+                Job { id, gen: c.gen, cancel: cancel.clone(), fingerprint: fp, program: prog.clone(), texts, paths: 0 };
             let notify = self.notify.clone();
             let settings = self.settings.clone();
             let entry = root.clone();
@@ -157,14 +160,17 @@ impl Analysis {
                     gen: j.gen,
                     version: self.docs.get(&entry).map(|d| d.version),
                     program: j.program.clone(),
+                    texts: j.texts.clone(),
                     run: Arc::from(result),
                     reused: false,
                     fingerprint: j.fingerprint,
                     coverage: coverage.map(Arc::new),
                 };
-                if let Some(prog) = c.compiled.as_ref().and_then(|x| x.program.clone()) {
-                    if c.fingerprint == Some(j.fingerprint) && !Arc::ptr_eq(&prog, &j.program) {
-                        remap(&mut r, &prog);
+                if let Some(x) = c.compiled.as_ref() {
+                    if let Some(prog) = x.program.clone() {
+                        if c.fingerprint == Some(j.fingerprint) && !Arc::ptr_eq(&prog, &j.program) {
+                            remap(&mut r, &prog, &x.texts);
+                        }
                     }
                 }
                 c.result = Some(r);

@@ -70,6 +70,8 @@ struct Job {
     cancel: CancelToken,
     fingerprint: u64,
     program: Arc<Program>,
+    /// The texts `program`'s locations refer to.
+    texts: Arc<[(String, Arc<str>)]>,
     paths: u64,
 }
 
@@ -78,6 +80,9 @@ pub struct VerifyResult {
     pub gen: u64,
     pub version: Option<i32>,
     pub program: Arc<Program>,
+    /// The texts `program`'s (and so the run's) byte locations refer to: a stale result's
+    /// locations are mapped from these to the current texts (`diagnostics::Moved`).
+    pub texts: Arc<[(String, Arc<str>)]>,
     pub run: Arc<RunResult>,
     pub reused: bool,
     pub fingerprint: u64,

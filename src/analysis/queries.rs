@@ -30,6 +30,9 @@ impl Analysis {
             {
                 out.push(diagnostics::compile_diag(d, &c.texts, self.encoding));
             }
+            if *root == path {
+                diagnostics::loaded_errors(root, &compiled.diagnostics, &c.texts, self.encoding, &mut out);
+            }
             if let Some(cfg) = &self.config_error {
                 if *root == path {
                     out.push(EditorDiagnostic::new(Range::default(), Severity::Warning, cfg.clone()));
@@ -39,8 +42,8 @@ impl Analysis {
                 out.push(EditorDiagnostic::new(Range::default(), Severity::Error, m.clone()));
             }
             if let Some(r) = &c.result {
-                let stale = r.gen != c.gen;
-                diagnostics::violations(root, &path, r, &c.texts, stale, self.encoding, &mut out);
+                let moved = (r.gen != c.gen).then(|| diagnostics::Moved::new(&r.texts, &compiled.texts));
+                diagnostics::violations(root, &path, r, &c.texts, moved.as_ref(), self.encoding, &mut out);
             }
         }
         let mut seen = std::collections::HashSet::new();

@@ -252,3 +252,97 @@ fn a_model_that_runs_code_is_an_entry_only_while_no_open_plan_loads_it() {
     assert_eq!(a.entries(), vec!["w/model.lisp".to_string()]);
     assert_eq!(a.verification_result("w/model.lisp").unwrap().verdict, Verdict::Verified);
 }
+
+const FORM_PLAN: &str = "(defvar *k* 1)\n\n(defun run ()\n  (let ((y (+ *k* 0)))\n    (setq y (+ y 0))\n    (assert (= y 2) () \"y is not 2\")))\n\n(run)\n";
+const ASSERT: &str = "(assert (= y 2) () \"y is not 2\")";
+
+/// One range edit: start (line, column), end, replacement.
+type E = ((u32, u32), (u32, u32), &'static str);
+
+/// The oracle: `edits` applied to an ASCII text by line and column, independently of `Text`.
+fn edited(text: &str, edits: &[E]) -> String {
+    let mut t = text.to_string();
+    for &((l1, c1), (l2, c2), ins) in edits {
+        let at = |l: u32, c: u32| t.split_inclusive('\n').take(l as usize).map(str::len).sum::<usize>() + c as usize;
+        let (s, e) = (at(l1, c1), at(l2, c2));
+        t.replace_range(s..e, ins);
+    }
+    t
+}
+
+/// Where `needle` is in `text`, as the editor's range (ASCII: columns are bytes).
+fn place(text: &str, needle: &str) -> Range {
+    let o = text.find(needle).expect("the diagnosed text is still there");
+    let pos = |o: usize| {
+        let before = &text[..o];
+        let line = before.matches('\n').count() as u32;
+        Pos { line, character: (o - before.rfind('\n').map_or(0, |n| n + 1)) as u32 }
+    };
+    Range { start: pos(o), end: pos(o + needle.len()) }
+}
+
+#[test]
+fn stale_diagnostics_follow_the_diagnosed_text_through_edits_of_earlier_lines() {
+    let cases: [(&str, Vec<E>); 6] = [
+        ("insert on an earlier line of the form", vec![((4, 4), (4, 4), "(+ 1 2) ")]),
+        ("delete on an earlier line of the form", vec![((4, 4), (4, 20), "")]),
+        ("insert with newlines", vec![((4, 4), (4, 4), "(setq y (* y 1))\n    (setq y (- y 0))\n    ")]),
+        ("delete a newline", vec![((3, 22), (4, 4), " ")]),
+        (
+            "several changes in one didChange",
+            vec![((4, 4), (4, 20), "(setq y (* y 1))"), ((0, 12), (0, 13), "12"), ((3, 2), (3, 2), "\n  ")],
+        ),
+        ("delete then insert the same", vec![((4, 4), (4, 6), ""), ((4, 4), (4, 4), "(s")]),
+    ];
+    for (what, edits) in cases {
+        let (mut a, rx) = setup(&[]);
+        a.open("w/plan.lisp", FORM_PLAN, 1);
+        settle(&mut a, &rx);
+        let before = errors(&a, "w/plan.lisp");
+        assert_eq!(before.len(), 1, "{before:?}");
+        assert_eq!(before[0].range, place(FORM_PLAN, ASSERT));
+        let want = edited(FORM_PLAN, &edits);
+        let es: Vec<Edit> = edits
+            .iter()
+            .map(|&((l1, c1), (l2, c2), t)| Edit {
+                range: Some(Range { start: Pos { line: l1, character: c1 }, end: Pos { line: l2, character: c2 } }),
+                text: t.to_string(),
+            })
+            .collect();
+        assert!(a.change("w/plan.lisp", 2, &es));
+        assert_eq!(a.document_text("w/plan.lisp").map(|(_, t)| t), Some(want.clone()), "{what}");
+        a.update(Instant::now());
+        let after = errors(&a, "w/plan.lisp");
+        assert_eq!(after.len(), 1, "{what}: {after:?}");
+        assert_eq!(after[0].range, place(&want, ASSERT), "{what}");
+        let code_changed = ["insert on", "delete on", "insert with", "several"].iter().any(|p| what.starts_with(p));
+        assert_eq!(after[0].message.ends_with("(stale)"), code_changed, "{what}: {}", after[0].message);
+    }
+}
+
+#[test]
+fn moved_offsets_keep_a_pure_insertion_outside_the_range() {
+    let old: Vec<(String, Arc<str>)> = vec![("f".into(), Arc::from("ab(x)cd"))];
+    let new: Vec<(String, Arc<str>)> = vec![("f".into(), Arc::from("ab(x)ZZcd"))];
+    let m = diagnostics::Moved::new(&old, &new);
+    // A range ending where text was inserted does not grow; one starting there moves.
+    assert_eq!(m.offset("f", 5, true), 5);
+    assert_eq!(m.offset("f", 5, false), 7);
+    assert_eq!(m.offset("f", 2, false), 2);
+    assert_eq!(m.offset("other", 9, false), 9);
+}
+
+#[test]
+fn a_client_set_of_a_global_the_plan_does_not_define_is_ignored_with_a_note() {
+    let (mut a, rx) = setup(&[]);
+    let set = vec![("world-size".to_string(), "4".to_string()), ("k".to_string(), "2".to_string())];
+    a.set_client_settings(Settings { debounce_ms: 0, set, ..Settings::default() });
+    a.open("w/plan.lisp", FORM_PLAN, 1);
+    settle(&mut a, &rx);
+    // `*k*` is set (so the assert holds), `world-size` is not the plan's and only noted.
+    assert_eq!(a.verification_result("w/plan.lisp").expect("done").verdict, Verdict::Verified);
+    let d = a.diagnostics("w/plan.lisp");
+    assert_eq!(d.len(), 1, "{d:?}");
+    assert_eq!(d[0].severity, Severity::Information);
+    assert_eq!(d[0].message, "seecer.set world-size ignored: this plan defines no `*world-size*`");
+}

@@ -100,6 +100,7 @@ impl Analysis {
         c.lints = if too_big { Vec::new() } else { diagnostics::redefinitions(root, &compiled.texts) };
         c.fingerprint = fp;
         let prog = compiled.program.clone();
+        let new_texts = compiled.texts.clone();
         c.compiled = Some(compiled);
         if !c.entry {
             return;
@@ -122,7 +123,7 @@ impl Analysis {
                 if let Some(r) = c.result.as_mut().filter(|r| r.fingerprint == fp) {
                     // Same IPVL: the result holds, at the new positions.
                     if !Arc::ptr_eq(&r.program, &prog) {
-                        remap(r, &prog);
+                        remap(r, &prog, &new_texts);
                     }
                     if r.gen != gen {
                         r.reused = true;
@@ -140,7 +141,7 @@ impl Analysis {
 }
 
 /// Moves a result's locations to `prog`'s (same IPVL, other positions).
-pub(super) fn remap(r: &mut VerifyResult, prog: &Arc<Program>) {
+pub(super) fn remap(r: &mut VerifyResult, prog: &Arc<Program>, texts: &[(String, Arc<str>)]) {
     let f = adapter::loc_map(&r.program, prog);
     let mut run = (*r.run).clone();
     for v in &mut run.violations {
@@ -158,4 +159,5 @@ pub(super) fn remap(r: &mut VerifyResult, prog: &Arc<Program>) {
         r.coverage = Some(Arc::new(c));
     }
     r.program = prog.clone();
+    r.texts = texts.into();
 }

@@ -64,6 +64,10 @@ struct Driver {
     next_token: u64,
     dirty: bool,
     touched: Vec<String>,
+    /// Entries that do not compile, with the version whose `error` status was sent: a plan
+    /// that stops compiling runs no verification, so nothing else would replace the last
+    /// status (`verified`) the editor shows.
+    errored: HashMap<String, Option<i32>>,
 }
 
 /// Starts the analysis thread; returns its queue.
@@ -84,6 +88,7 @@ pub fn spawn(source: Arc<dyn FileSource>, out: tokio::sync::mpsc::UnboundedSende
         next_token: 1,
         dirty: false,
         touched: Vec::new(),
+        errored: HashMap::new(),
     };
     if let Err(e) =
         std::thread::Builder::new().name("seecer-analysis".into()).stack_size(64 << 20).spawn(move || d.run(rx))
@@ -283,6 +288,21 @@ impl Driver {
                 self.published.insert(p, (version, diags));
             } else {
                 self.published.remove(&p);
+            }
+        }
+        let entries = self.a.entries();
+        self.errored.retain(|e, _| entries.contains(e));
+        for e in entries {
+            match self.a.status(&e) {
+                Some(s) if s.state == State::Error => {
+                    if self.errored.get(&e) != Some(&s.version) {
+                        self.errored.insert(e.clone(), s.version);
+                        self.status(&e, false);
+                    }
+                }
+                _ => {
+                    self.errored.remove(&e);
+                }
             }
         }
         let ms = t0.elapsed();

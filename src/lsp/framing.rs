@@ -17,7 +17,9 @@ fn clean(body: &[u8]) -> Value {
         Ok(v) => v,
         Err(e) => return json!({"jsonrpc": "2.0", "method": "seecer/parseError", "params": {"message": e.to_string()}}),
     };
-    let id_ok = |id: &Value| id.is_number() || id.is_string();
+    // tower-lsp-server decodes an id as i64 or string and ends the stream on anything else
+    // (1.5, 1.0, 1e3, -0, 2^63): such ids are invalid here, for requests and responses.
+    let id_ok = |id: &Value| id.as_i64().is_some() || id.is_string();
     let invalid = |v: &Value, why: &str| match v.get("id").filter(|i| id_ok(i)) {
         Some(id) => json!({"jsonrpc": "2.0", "id": id, "method": "seecer/invalidRequest", "params": {"message": why}}),
         None => json!({"jsonrpc": "2.0", "method": "seecer/parseError", "params": {"message": why}}),
@@ -25,6 +27,12 @@ fn clean(body: &[u8]) -> Value {
     let Some(o) = v.as_object() else { return invalid(&v, "not a JSON-RPC object") };
     match o.get("method") {
         Some(Value::String(m)) => {
+            // tower-lsp-server drops every `$/` message; LSP asks a `$/` *request* to be
+            // answered MethodNotFound (only `$/` notifications may be ignored).
+            if let (true, Some(id)) = (m.starts_with("$/") && m != "$/cancelRequest", o.get("id").filter(|i| id_ok(i)))
+            {
+                return json!({"jsonrpc": "2.0", "id": id, "method": "seecer/methodNotFound", "params": {"message": m}});
+            }
             let mut out = json!({"jsonrpc": "2.0", "method": m});
             match o.get("id") {
                 None => {}
@@ -40,7 +48,12 @@ fn clean(body: &[u8]) -> Value {
             out
         }
         Some(_) => invalid(&v, "method must be a string"),
-        None if o.contains_key("result") || o.contains_key("error") => v,
+        None if o.contains_key("result") || o.contains_key("error") => match o.get("id") {
+            Some(id) if id_ok(id) || id.is_null() => v,
+            _ => {
+                json!({"jsonrpc": "2.0", "method": "seecer/parseError", "params": {"message": "a response with a bad id (dropped)"}})
+            }
+        },
         None => invalid(&v, "neither a request nor a response"),
     }
 }
@@ -112,5 +125,22 @@ mod tests {
         let ok = clean(br#"{"jsonrpc":"2.0","id":"a","method":"m","params":{"p":1}}"#);
         assert_eq!(ok, json!({"jsonrpc":"2.0","id":"a","method":"m","params":{"p":1}}));
         assert_eq!(clean(br#"{"jsonrpc":"2.0","id":1,"result":null}"#)["result"], json!(null));
+        assert_eq!(clean(br#"{"jsonrpc":"2.0","id":2,"method":"$/foo"}"#)["method"], "seecer/methodNotFound");
+        assert_eq!(clean(br#"{"jsonrpc":"2.0","method":"$/foo"}"#)["method"], "$/foo");
+    }
+
+    #[test]
+    fn ids_tower_cannot_decode_never_reach_it() {
+        for id in ["1.5", "1.0", "1e3", "-0", "9223372036854775808", "-9223372036854775809", "18446744073709551615"] {
+            let req = format!(r#"{{"jsonrpc":"2.0","id":{id},"method":"initialize","params":{{}}}}"#);
+            let r = clean(req.as_bytes());
+            assert!(r.get("id").is_none(), "{id}: {r}");
+            let resp = format!(r#"{{"jsonrpc":"2.0","id":{id},"result":null}}"#);
+            assert_eq!(clean(resp.as_bytes())["method"], "seecer/parseError", "{id}");
+        }
+        for id in ["9223372036854775807", "-9223372036854775808", "2147483648", r#""""#] {
+            let req = format!(r#"{{"jsonrpc":"2.0","id":{id},"method":"m"}}"#);
+            assert_eq!(clean(req.as_bytes())["method"], "m", "{id}");
+        }
     }
 }

@@ -79,6 +79,13 @@ impl Backend {
         Err(e)
     }
 
+    /// A `$/` request (see `framing`): answered MethodNotFound, as LSP asks.
+    async fn method_not_found(&self, p: Value) -> Result<Value> {
+        let mut e = Error::method_not_found();
+        e.message = format!("unknown method {}", p["message"].as_str().unwrap_or("?")).into();
+        Err(e)
+    }
+
     /// `seecer/documentText`: the server's copy of a buffer (for tests of text sync).
     async fn document_text(&self, p: DocParams) -> Result<Value> {
         let path = convert::path_of(&p.text_document.uri);
@@ -373,6 +380,7 @@ pub fn run_stdio() -> i32 {
         .custom_method("seecer/documentText", Backend::document_text)
         .custom_method("seecer/parseError", Backend::parse_error)
         .custom_method("seecer/invalidRequest", Backend::invalid_request)
+        .custom_method("seecer/methodNotFound", Backend::method_not_found)
         .finish();
         let on_exit = Arc::new(tokio::sync::Notify::new());
         let svc = ordered::Ordered { inner: service, tx, on_exit: on_exit.clone() };
