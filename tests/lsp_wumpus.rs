@@ -98,7 +98,8 @@ fn faulty_slalom_diagnostics_hover_counterexample_then_fix_then_break_the_agent(
     );
     let acts = acts.as_array().unwrap();
     assert_eq!(acts.len(), 2);
-    assert_eq!(acts[0]["title"], "Show counterexample world");
+    let title = acts[0]["title"].as_str().unwrap();
+    assert_eq!(title, format!("Show counterexample world: {}", step["message"].as_str().unwrap()));
     let cmd = acts[0]["command"].clone();
     assert_eq!(cmd["command"], "seecer.showCounterexample");
     let w = c.request("workspace/executeCommand", json!({"command": cmd["command"], "arguments": cmd["arguments"]}));
@@ -234,6 +235,7 @@ fn an_edit_cancels_a_long_verification() {
         c.wait_note(Duration::from_secs(10), |n| n["method"] == "seecer/status" && n["params"]["state"] == "cancelled");
     let wall = t0.elapsed();
     let cancelled = cancelled.expect("no cancellation reported");
+    assert_eq!(cancelled["params"]["version"], 2, "the version the status speaks for");
     let ms = cancelled["params"]["cancelMs"].as_f64().unwrap();
     eprintln!("cancel: the run stopped {ms:.1} ms after the cancel; the client heard of it after {:?}", t0.elapsed());
     assert!(ms < 3000.0, "the run stopped {ms} ms after the cancel");

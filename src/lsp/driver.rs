@@ -218,7 +218,7 @@ impl Driver {
                     super::log::log(&format!(
                         "cancelled the verification of {entry}: stopped {ms:.1} ms after the cancel"
                     ));
-                    let _ = self.out.send(Out::Status(super::wire::cancelled(&entry, ms)));
+                    let _ = self.out.send(Out::Status(super::wire::cancelled(&entry, self.a.version(&entry), ms)));
                 }
                 for e in o.status {
                     self.status(&e, progress);

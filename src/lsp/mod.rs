@@ -297,19 +297,18 @@ impl LanguageServer for Backend {
             let Some(data) = &d.data else { continue };
             let Some(i) = data.get("violation").and_then(Value::as_u64) else { continue };
             let args = vec![wire::command_arguments(&doc, data.get("uri"), i, data.get("version"))];
+            // Two violations at one form get told apart by their messages (editor7 F10).
+            let what: String = d.message.trim_end_matches(" (stale)").chars().take(100).collect();
             for (title, cmd) in [
                 ("Show counterexample world", "seecer.showCounterexample"),
                 ("Copy counterexample as a test", "seecer.copyCounterexampleAsTest"),
             ] {
+                let title = format!("{title}: {what}");
                 out.push(ls::CodeActionOrCommand::CodeAction(ls::CodeAction {
-                    title: title.into(),
+                    title: title.clone(),
                     kind: Some(ls::CodeActionKind::QUICKFIX),
                     diagnostics: Some(vec![d.clone()]),
-                    command: Some(ls::Command {
-                        title: title.into(),
-                        command: cmd.into(),
-                        arguments: Some(args.clone()),
-                    }),
+                    command: Some(ls::Command { title, command: cmd.into(), arguments: Some(args.clone()) }),
                     ..Default::default()
                 }));
             }

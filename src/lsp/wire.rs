@@ -66,8 +66,8 @@ pub fn status(s: &Status) -> Value {
 }
 
 /// The `seecer/status` notification when an edit cancelled a run, `ms` after the cancel.
-pub fn cancelled(entry: &str, ms: f64) -> Value {
-    json!({"uri": uri_string(entry), "state": "cancelled", "cancelMs": ms,
+pub fn cancelled(entry: &str, version: Option<i32>, ms: f64) -> Value {
+    json!({"uri": uri_string(entry), "version": version, "state": "cancelled", "cancelMs": ms,
            "message": format!("verification cancelled ({ms:.0} ms)")})
 }
 

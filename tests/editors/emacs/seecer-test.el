@@ -104,7 +104,7 @@ out of its process filter), and the final diagnostics come with the answer."
                                             (mapcar (lambda (d) (alist-get 'eglot-lsp-diag (flymake-diagnostic-data d)))
                                                     (flymake-diagnostics (line-beginning-position)
                                                                          (line-end-position))))))))
-                     (show (cl-find-if (lambda (a) (equal (plist-get a :title) "Show counterexample world"))
+                     (show (cl-find-if (lambda (a) (string-prefix-p "Show counterexample world: " (plist-get a :title)))
                                        actions))
                      (cmd (or (plist-get show :command) show)))
                 (should show)
@@ -113,7 +113,7 @@ out of its process filter), and the final diagnostics come with the answer."
                 (with-current-buffer "*seecer counterexample*"
                   (should (string-match-p (regexp-quote "+----+----+----+----+\n") (buffer-string))))
                 ;; "Copy counterexample as a test": the world's forms on the kill ring.
-                (let* ((copy (cl-find-if (lambda (a) (equal (plist-get a :title) "Copy counterexample as a test"))
+                (let* ((copy (cl-find-if (lambda (a) (string-prefix-p "Copy counterexample as a test: " (plist-get a :title)))
                                          actions))
                        (cmd (or (plist-get copy :command) copy)))
                   (should copy)

@@ -132,7 +132,7 @@ live_test("faulty slalom: diagnostic, counterexample, fix", function()
   }, TIMEOUT, bufnr)
   local show
   for _, a in ipairs(resp and resp.result or {}) do
-    if a.title == "Show counterexample world" then
+    if vim.startswith(a.title, "Show counterexample world: ") then
       show = a.command and type(a.command) == "table" and a.command or a
     end
   end
@@ -148,7 +148,7 @@ live_test("faulty slalom: diagnostic, counterexample, fix", function()
   -- "Copy counterexample as a test": the world's forms in the unnamed register.
   local copy
   for _, a in ipairs(resp.result) do
-    if a.title == "Copy counterexample as a test" then
+    if vim.startswith(a.title, "Copy counterexample as a test: ") then
       copy = type(a.command) == "table" and a.command or a
     end
   end
