@@ -153,6 +153,10 @@ pub fn folding(src: &str, t: &Text) -> Vec<FoldRange> {
             out.push(FoldRange { start_line: a, end_line: b });
         }
     }
+    // Nested lists spanning the same lines (an unclosed `(defun f (` ends both at the end of
+    // the file) are one fold to the editor.
+    let mut seen = std::collections::HashSet::new();
+    out.retain(|f| seen.insert((f.start_line, f.end_line)));
     out
 }
 
@@ -350,6 +354,14 @@ pub fn coverage_parts(s: Option<&super::coverage::SpanCoverage>) -> Vec<HoverPar
 mod tests {
     use super::*;
     use crate::analysis::coverage::{Coverage, CoveredSpan, SpanCoverage};
+
+    #[test]
+    fn nested_lists_on_the_same_lines_fold_once() {
+        let src = "(defun ok ()\n  1)\n(defun broken (\n  x\n";
+        let f = super::folding(src, &super::Text::new(src));
+        let pairs: Vec<(u32, u32)> = f.iter().map(|r| (r.start_line, r.end_line)).collect();
+        assert_eq!(pairs, vec![(0, 1), (2, 4)]);
+    }
 
     #[test]
     fn coverage_is_shown_innermost_and_cut() {
