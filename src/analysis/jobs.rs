@@ -69,7 +69,7 @@ impl Analysis {
     pub fn start_due(&mut self, now: Instant) -> Vec<String> {
         let mut started = Vec::new();
         for (root, c) in self.contexts.iter_mut() {
-            if c.due.is_none_or(|d| d > now) || self.settings.verify == VerifyMode::Off {
+            if c.due.is_none_or(|d| d > now) || (self.settings.verify == VerifyMode::Off && !c.forced) {
                 continue;
             }
             c.due = None;

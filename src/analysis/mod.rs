@@ -109,6 +109,9 @@ struct Context {
     lints: Vec<crate::diag::Diagnostic>,
     /// A verification of this generation that crashed, with its message.
     failure: Option<(u64, String)>,
+    /// `seecer.verifyNow` asked for a verification: it runs, and its result is shown, even
+    /// with `verify` "off" (then the one way to verify).
+    forced: bool,
 }
 
 /// The analysis state; owned by one thread (the server's analysis thread, or a test).
@@ -241,6 +244,7 @@ impl Analysis {
             if c.entry && (c.texts.contains_key(&path)) {
                 c.result = None;
                 c.due = Some(now);
+                c.forced = true;
             }
         }
     }

@@ -188,7 +188,7 @@ impl Analysis {
         let version = self.docs.get(entry).map(|d| d.version);
         let (state, paths, violations, message) = if let Some(j) = &c.job {
             (State::Verifying, j.paths, 0, format!("Verifying {name}: {} paths", j.paths))
-        } else if self.settings.verify == VerifyMode::Off {
+        } else if self.settings.verify == VerifyMode::Off && !c.forced {
             (State::Off, 0, 0, format!("{name}: verification off"))
         } else if c.compiled.as_ref().is_some_and(|x| x.program.is_none()) {
             (State::Error, 0, 0, format!("{name}: does not compile"))
@@ -231,7 +231,7 @@ impl Analysis {
         if c.compiled.as_ref().is_some_and(|x| x.program.is_none()) {
             return base(Verdict::Error, Some("the plan does not compile"));
         }
-        if self.settings.verify == VerifyMode::Off {
+        if self.settings.verify == VerifyMode::Off && !c.forced {
             return base(Verdict::Off, None);
         }
         if let Some((g, m)) = &c.failure {

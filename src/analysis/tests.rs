@@ -215,6 +215,12 @@ fn verify_off_and_bounds_are_reported() {
     a.set_client_settings(Settings { max_paths: Some(1), verify: VerifyMode::Off, ..Settings::default() });
     a.update(Instant::now());
     assert_eq!(a.verification_result("w/p.lisp").unwrap().verdict, Verdict::Off);
+    // With verification off, "verify now" still verifies (editor7 F12).
+    assert_eq!(a.status("w/p.lisp").unwrap().state, State::Off);
+    a.verify_now("w/p.lisp", Instant::now());
+    settle(&mut a, &rx);
+    assert_eq!(a.verification_result("w/p.lisp").unwrap().verdict, Verdict::Unknown);
+    assert_eq!(a.status("w/p.lisp").unwrap().state, State::Incomplete);
 }
 
 #[test]

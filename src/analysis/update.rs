@@ -47,6 +47,7 @@ impl Analysis {
                     result: None,
                     lints: Vec::new(),
                     failure: None,
+                    forced: false,
                 });
                 if c.dirty {
                     touched.extend(c.texts.keys().cloned());
