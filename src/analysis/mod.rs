@@ -70,6 +70,8 @@ struct Job {
     cancel: CancelToken,
     fingerprint: u64,
     program: Arc<Program>,
+    /// The texts `program`'s locations refer to.
+    texts: Arc<[(String, Arc<str>)]>,
     paths: u64,
 }
 
@@ -78,6 +80,9 @@ pub struct VerifyResult {
     pub gen: u64,
     pub version: Option<i32>,
     pub program: Arc<Program>,
+    /// The texts `program`'s (and so the run's) byte locations refer to: a stale result's
+    /// locations are mapped from these to the current texts (`diagnostics::Moved`).
+    pub texts: Arc<[(String, Arc<str>)]>,
     pub run: Arc<RunResult>,
     pub reused: bool,
     pub fingerprint: u64,
@@ -104,6 +109,9 @@ struct Context {
     lints: Vec<crate::diag::Diagnostic>,
     /// A verification of this generation that crashed, with its message.
     failure: Option<(u64, String)>,
+    /// `seecer.verifyNow` asked for a verification: it runs, and its result is shown, even
+    /// with `verify` "off" (then the one way to verify).
+    forced: bool,
 }
 
 /// The analysis state; owned by one thread (the server's analysis thread, or a test).
@@ -236,6 +244,7 @@ impl Analysis {
             if c.entry && (c.texts.contains_key(&path)) {
                 c.result = None;
                 c.due = Some(now);
+                c.forced = true;
             }
         }
     }

@@ -79,6 +79,13 @@ impl Backend {
         Err(e)
     }
 
+    /// A `$/` request (see `framing`): answered MethodNotFound, as LSP asks.
+    async fn method_not_found(&self, p: Value) -> Result<Value> {
+        let mut e = Error::method_not_found();
+        e.message = format!("unknown method {}", p["message"].as_str().unwrap_or("?")).into();
+        Err(e)
+    }
+
     /// `seecer/documentText`: the server's copy of a buffer (for tests of text sync).
     async fn document_text(&self, p: DocParams) -> Result<Value> {
         let path = convert::path_of(&p.text_document.uri);
@@ -290,19 +297,18 @@ impl LanguageServer for Backend {
             let Some(data) = &d.data else { continue };
             let Some(i) = data.get("violation").and_then(Value::as_u64) else { continue };
             let args = vec![wire::command_arguments(&doc, data.get("uri"), i, data.get("version"))];
+            // Two violations at one form get told apart by their messages (editor7 F10).
+            let what: String = d.message.trim_end_matches(" (stale)").chars().take(100).collect();
             for (title, cmd) in [
                 ("Show counterexample world", "seecer.showCounterexample"),
                 ("Copy counterexample as a test", "seecer.copyCounterexampleAsTest"),
             ] {
+                let title = format!("{title}: {what}");
                 out.push(ls::CodeActionOrCommand::CodeAction(ls::CodeAction {
-                    title: title.into(),
+                    title: title.clone(),
                     kind: Some(ls::CodeActionKind::QUICKFIX),
                     diagnostics: Some(vec![d.clone()]),
-                    command: Some(ls::Command {
-                        title: title.into(),
-                        command: cmd.into(),
-                        arguments: Some(args.clone()),
-                    }),
+                    command: Some(ls::Command { title, command: cmd.into(), arguments: Some(args.clone()) }),
                     ..Default::default()
                 }));
             }
@@ -373,6 +379,7 @@ pub fn run_stdio() -> i32 {
         .custom_method("seecer/documentText", Backend::document_text)
         .custom_method("seecer/parseError", Backend::parse_error)
         .custom_method("seecer/invalidRequest", Backend::invalid_request)
+        .custom_method("seecer/methodNotFound", Backend::method_not_found)
         .finish();
         let on_exit = Arc::new(tokio::sync::Notify::new());
         let svc = ordered::Ordered { inner: service, tx, on_exit: on_exit.clone() };
