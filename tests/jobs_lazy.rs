@@ -94,3 +94,18 @@ fn lazy_z3_is_made_only_for_a_query_and_answers_as_z3() {
     assert!(lazy.is_made());
     assert_eq!(lazy.stats().z3_checks, z3.stats().z3_checks);
 }
+
+/// A path that runs long between forks (each step a Z3 check: `i = k·a` against a constant)
+/// never brings worker 0 back to where it looks at the clock: the helper starts by itself once
+/// `HELPER_WAIT` has passed with a state waiting, and ends the states worker 0 left behind.
+/// (The first lazy start waited for worker 0, so these states waited for good: 0 paths.)
+#[test]
+fn a_long_path_does_not_keep_the_helper_out() {
+    let text = "sym a int;\ni := 0;\nl:\ni := i + a;\nc := i != 12345678;\nif c goto l;\n";
+    let prog = seecer::ipvl::parse("t.ipvl", text).unwrap_or_else(|d| panic!("{}", d[0]));
+    let opts = Options::default().jobs(2).merge(engine::MergeMode::Off).timeout(Some(3.0));
+    let r = engine::run(&prog, opts, &CancelToken::new());
+    assert_eq!(r.verdict, Verdict::Unknown);
+    assert_eq!(r.stats.workers, 2, "the helper never started");
+    assert!(r.paths >= 1, "no waiting state was explored: {}", r.paths);
+}

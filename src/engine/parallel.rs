@@ -104,29 +104,25 @@ pub(super) fn run(
     frontier.push(0, State::initial());
     let paths = AtomicU64::new(0);
     let violations = AtomicUsize::new(0);
+    let gate = AtomicBool::new(false);
     let results: Vec<Finished> = std::thread::scope(|scope| {
         let (shared, frontier, paths, violations) = (&shared, &frontier, &paths, &violations);
         let progress = &progress;
-        let handles = Mutex::new(Vec::new());
-        let start_helpers = || {
-            let mut hs = handles.lock();
-            if !hs.is_empty() {
-                return;
-            }
-            for w in 1..jobs {
-                let o = copy(opts);
-                let p = progress.as_ref().map(|p| (p, start));
-                hs.push(scope.spawn(move || worker(w, prog, &o, cancel, shared, frontier, paths, violations, p, None)));
-            }
-        };
+        // `lazy-jobs`: the helpers' threads start now but wait at `gate` before they build
+        // anything (see `helper_may_start`).
         let lazy = opts.fast.lazy_jobs;
-        if !lazy {
-            start_helpers();
+        let gate = &gate;
+        let mut handles = Vec::new();
+        for w in 1..jobs {
+            let o = copy(opts);
+            let p = progress.as_ref().map(|p| (p, start));
+            let g = lazy.then_some((gate, start));
+            handles.push(scope.spawn(move || worker(w, prog, &o, cancel, shared, frontier, paths, violations, p, g)));
         }
         let p = progress.as_ref().map(|p| (p, start));
-        let later = lazy.then_some((&start_helpers as &dyn Fn(), start + HELPER_WAIT));
-        let mut out = vec![worker(0, prog, opts, cancel, shared, frontier, paths, violations, p, later)];
-        for h in handles.into_inner() {
+        let g = lazy.then_some((gate, start));
+        let mut out = vec![worker(0, prog, opts, cancel, shared, frontier, paths, violations, p, g)];
+        for h in handles {
             match h.join() {
                 Ok(f) => out.push(f),
                 Err(e) => std::panic::resume_unwind(e),
@@ -170,9 +166,25 @@ fn worker(
     paths: &AtomicU64,
     violations: &AtomicUsize,
     progress: Option<(&Mutex<(super::ProgressFn, Instant)>, Instant)>,
-    mut helpers: Option<(&dyn Fn(), Instant)>,
+    lazy: Option<(&AtomicBool, Instant)>,
 ) -> Finished {
     let _stop_on_panic = StopOnPanic(shared);
+    if w > 0 {
+        if let Some((gate, start)) = lazy {
+            if !helper_may_start(gate, start, shared, frontier, paths, violations, progress) {
+                return Finished {
+                    paths: 0,
+                    ended: 0,
+                    pruned: 0,
+                    reason: None,
+                    violations: Vec::new(),
+                    stats: super::Stats::default(),
+                };
+            }
+        }
+    }
+    // Worker 0 opens the gate once the run is long enough and has a state for the others.
+    let mut helpers = lazy.filter(|_| w == 0).map(|(gate, start)| (gate, start + HELPER_WAIT));
     crate::term::set_share_pinning(opts.fast.share_pin);
     let mut solver = crate::solver::stack(opts.solver_layers, cancel);
     let mut ex = Executor::new(prog, opts, cancel, &mut solver, None);
@@ -205,10 +217,10 @@ fn worker(
         };
         idle = 0;
         // Worker 0 starts the others once the run is long enough and has a state for them.
-        if let Some((start_them, at)) = helpers {
+        if let Some((gate, at)) = helpers {
             let long = ex.stats().instructions >= HELPER_INSTRUCTIONS || Instant::now() >= at;
             if long && frontier.waiting.load(Ordering::Relaxed) > 0 {
-                start_them();
+                gate.store(true, Ordering::Release);
                 helpers = None;
             }
         }
@@ -267,6 +279,43 @@ fn worker(
     let mut f = ex.finish();
     f.stats.workers = 1;
     f
+}
+
+/// A lazy helper's wait (`lazy-jobs`): true once worker 0 opened the gate, or [`HELPER_WAIT`]
+/// has passed with a state waiting (worker 0 looks at the clock only between states, and a
+/// path that runs long between forks, its time in the solver, would otherwise keep the
+/// helpers out for good); false if the run ended first. It reports progress while it waits,
+/// for the same reason.
+fn helper_may_start(
+    gate: &AtomicBool,
+    start: Instant,
+    shared: &Shared,
+    frontier: &Frontier,
+    paths: &AtomicU64,
+    violations: &AtomicUsize,
+    progress: Option<(&Mutex<(super::ProgressFn, Instant)>, Instant)>,
+) -> bool {
+    loop {
+        if shared.stopped() || frontier.pending.load(Ordering::Acquire) == 0 {
+            return false;
+        }
+        let waiting = frontier.waiting.load(Ordering::Relaxed);
+        if gate.load(Ordering::Acquire) || (start.elapsed() >= HELPER_WAIT && waiting > 0) {
+            return true;
+        }
+        if let Some((m, start)) = progress {
+            if let Some(mut g) = m.try_lock().filter(|g| g.1.elapsed() >= Duration::from_millis(200)) {
+                g.1 = Instant::now();
+                (g.0)(&Progress {
+                    paths: paths.load(Ordering::Relaxed),
+                    waiting,
+                    elapsed: start.elapsed(),
+                    violations: violations.load(Ordering::Relaxed),
+                });
+            }
+        }
+        std::thread::sleep(Duration::from_millis(5));
+    }
 }
 
 /// Stops every worker when this one panics: the others would otherwise wait for ever on the
