@@ -628,6 +628,10 @@ impl<'g> Lower<'g> {
             }
             FormKind::Prefixed(_) => self.err(f, "a comma outside of a backquote"),
             FormKind::Vector => self.err(f, "vectors (`#(…)`) are not in the verifiable subset yet"),
+            FormKind::Error if f.syntax_kind() == SyntaxKind::CHAR => self.err(
+                f,
+                format!("the character `{}` is not known here (Unicode character names are not in the verifiable subset; write `#\\U+hex`)", f.text()),
+            ),
             FormKind::Error => self.err(f, "this does not read as a Lisp form"),
             FormKind::List => {
                 if f.is_unclosed() {

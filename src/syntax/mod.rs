@@ -485,18 +485,67 @@ pub fn char_value(t: &str) -> Option<char> {
     if cs.next().is_none() {
         return Some(first);
     }
-    Some(match body.to_ascii_lowercase().as_str() {
-        "space" => ' ',
-        "newline" | "linefeed" => '\n',
-        "tab" => '\t',
-        "return" => '\r',
-        "page" => '\x0c',
-        "backspace" => '\x08',
-        "rubout" => '\x7f',
-        "nul" | "null" => '\0',
-        "escape" | "esc" => '\x1b',
-        _ => return None,
-    })
+    let lower = body.to_ascii_lowercase();
+    // `#\U41`, `#\U+41`: SBCL's code-point names.
+    if let Some(hex) = lower.strip_prefix("u+").or_else(|| lower.strip_prefix('u')) {
+        if !hex.is_empty() && hex.len() <= 6 && hex.bytes().all(|b| b.is_ascii_hexdigit()) {
+            return u32::from_str_radix(hex, 16).ok().and_then(char::from_u32);
+        }
+    }
+    // The names SBCL prints for the control characters (`(char-name (code-char 11))` is
+    // "Vt", hunt7 004) and the aliases its reader takes. Unicode names (`#\LATIN_SMALL_LETTER_A`,
+    // `#\Bell`, which SBCL reads as U+1F514) are not known here.
+    const NAMES: &[(&str, u32)] = &[
+        ("nul", 0),
+        ("null", 0),
+        ("soh", 1),
+        ("stx", 2),
+        ("etx", 3),
+        ("eot", 4),
+        ("enq", 5),
+        ("ack", 6),
+        ("bel", 7),
+        ("backspace", 8),
+        ("bs", 8),
+        ("tab", 9),
+        ("ht", 9),
+        ("newline", 10),
+        ("linefeed", 10),
+        ("lf", 10),
+        ("nl", 10),
+        ("vt", 11),
+        ("page", 12),
+        ("ff", 12),
+        ("formfeed", 12),
+        ("return", 13),
+        ("cr", 13),
+        ("so", 14),
+        ("si", 15),
+        ("dle", 16),
+        ("dc1", 17),
+        ("dc2", 18),
+        ("dc3", 19),
+        ("dc4", 20),
+        ("nak", 21),
+        ("syn", 22),
+        ("etb", 23),
+        ("can", 24),
+        ("em", 25),
+        ("sub", 26),
+        ("esc", 27),
+        ("escape", 27),
+        ("altmode", 27),
+        ("fs", 28),
+        ("gs", 29),
+        ("rs", 30),
+        ("us", 31),
+        ("space", 32),
+        ("sp", 32),
+        ("rubout", 127),
+        ("del", 127),
+        ("delete", 127),
+    ];
+    NAMES.iter().find(|(n, _)| *n == lower).and_then(|&(_, c)| char::from_u32(c))
 }
 
 /// The `load` targets of a file's top-level `(load "…")` forms, for callers that gather the
