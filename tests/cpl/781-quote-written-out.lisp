@@ -14,4 +14,4 @@
     (6 (assert (typep (quote a) (quote symbol))))
     (7 (assert (equal (quote (quote x)) (list 'quote 'x))))
     (8 (assert (= (funcall (cl:function 1+) n) (+ n 1))))
-    (t (assert (equal (cl:quote (a b)) (quote (a c)))))))
+    (t (assert (equal (cl:quote (a b)) (quote (a c))) () "lists differ"))))
