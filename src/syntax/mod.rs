@@ -216,7 +216,15 @@ fn written_out_prefix(n: &SyntaxNode) -> Option<SyntaxKind> {
     if t.kind() != SyntaxKind::ATOM {
         return None;
     }
-    let Some(Atom::Symbol(s)) = classify(t.text()) else { return None };
+    // Every list's kind asks this: rule most heads out by their text before `classify`
+    // allocates a symbol (escapes, `|QUOTE|`, go the long way).
+    let text = t.text();
+    let bare = text.rsplit(':').next().unwrap_or(text);
+    let plain = !text.contains(['|', '\\']);
+    if plain && !bare.eq_ignore_ascii_case("quote") && !bare.eq_ignore_ascii_case("function") {
+        return None;
+    }
+    let Some(Atom::Symbol(s)) = classify(text) else { return None };
     if s.keyword || s.uninterned || !s.package.as_deref().is_none_or(|p| p == "CL" || p == "COMMON-LISP") {
         return None;
     }
