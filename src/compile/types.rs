@@ -107,12 +107,11 @@ impl Lower<'_> {
         }
     }
 
-    /// `(the type form)` checks its value as SBCL does at its default safety (a `type-error`
-    /// when the value is not of the type): ignoring it would verify plans that crash. Of a
-    /// `(values t1 …)` type the primary value is checked against `t1`.
-    /// `(the ty form)` of a form whose values are all known: each value checked against its
-    /// type in `(values t1 t2 …)` (a missing value is NIL, as SBCL sees it), or the primary one
-    /// against a plain type.
+    /// `(the ty form)` of a form whose values are all known, checked as SBCL does at its
+    /// default safety (a `type-error`; ignoring it would verify plans that crash): each value
+    /// against its type in `(values t1 t2 …)` (a missing required value is NIL, a missing
+    /// optional one is not checked, more values than a `&optional` list without `&rest`
+    /// allows is an error), or the primary one against a plain type.
     pub(super) fn the_values(&mut self, vals: Vec<Val>, ty: &Form) -> R<Vec<Val>> {
         let Some(types) = values_types(ty) else {
             let mut vals = vals;
