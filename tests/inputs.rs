@@ -262,7 +262,7 @@ fn set_values_are_checked() {
 
 /// A query Z3 cannot decide (nonlinear integer arithmetic, hunt7 006: this plan ran for 400 s
 /// with growing memory) ends as `unknown` with the reason once one query has taken
-/// `SEECER_QUERY_TIMEOUT_MS` (30 s by default; 1 s here), instead of never.
+/// `SEECER_QUERY_TIMEOUT_MS` (30 s by default; 1 s here) or Z3 gives up on it, instead of never.
 #[test]
 fn an_undecidable_query_ends_unknown() {
     let d = tmp("nonlinear");
@@ -276,6 +276,11 @@ fn an_undecidable_query_ends_unknown() {
         .expect("runs seecer");
     let text = String::from_utf8_lossy(&out.stdout);
     assert_eq!(out.status.code(), Some(2), "{text}{}", String::from_utf8_lossy(&out.stderr));
-    assert!(text.contains("no answer to one query within 1000 ms"), "{text}");
+    // Z3 either runs out of its 1 s on a query or, on a faster machine, gives up on its own
+    // ("incomplete (theory arithmetic)", seen in CI): both are `unknown` with the solver's reason.
+    assert!(
+        text.contains("no answer to one query within 1000 ms") || text.contains("reason: solver: Z3 answered unknown"),
+        "{text}"
+    );
     assert!(t.elapsed() < Duration::from_secs(60), "{:?}", t.elapsed());
 }
