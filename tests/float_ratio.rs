@@ -3,7 +3,8 @@
 //! `floats::from_rational` must give SBCL's value for every ratio — the ones it gets wrong
 //! (power-of-two denominators with long numerators, long numerators over short odd
 //! denominators, values just above a tie), the ones it gets right, both formats, both signs —
-//! and its literals (`0.09999999776482582092285156251` reads as 0.099999994).
+//! and its literals (`0.09999999776482582092285156251` reads as 0.099999994). Integers too:
+//! SBCL's `bignum-to-float` rounds some just above a tie down (hunt8 001).
 
 mod common;
 
@@ -50,6 +51,35 @@ fn ratios() -> Vec<(BigInt, BigInt)> {
         };
         let n = if r.chance(30) { -n } else { n };
         out.push((n, d));
+    }
+    out
+}
+
+/// Integers around ties at every length from 60 to 1 030 bits, as `(n, 1)`: SBCL's
+/// `bignum-to-float` skips some of the bits it shifts out in its tie test (hunt8 001).
+fn integers() -> Vec<(BigInt, BigInt)> {
+    let mut r = Rng(0x1e57_b19a_0f10);
+    let mut out = Vec::new();
+    for len in 60..1030usize {
+        for p in [24usize, 53] {
+            if len <= p + 1 {
+                continue;
+            }
+            // A random significand, the tie bit below it, then a few low bits (or none).
+            let mut m = BigInt::one();
+            for _ in 1..p {
+                m = (m << 1usize) + BigInt::from(r.below(2));
+            }
+            let tie = ((m << 1usize) + 1u32) << (len - p - 1);
+            let low = match r.below(6) {
+                0 => BigInt::zero(),
+                1..=3 => BigInt::from(1 + r.below(3)),
+                2 => BigInt::one() << r.below(len - p - 1),
+                _ => -BigInt::from(1 + r.below(3)),
+            };
+            let n = tie + low;
+            out.push((if r.chance(30) { -n } else { n }, BigInt::one()));
+        }
     }
     out
 }
@@ -123,9 +153,10 @@ fn ours(r: &BigRational, f: FloatFormat) -> Option<String> {
 
 #[test]
 fn ratios_convert_as_sbcl_converts_them() {
-    let rs = ratios();
+    let mut rs = ratios();
+    rs.extend(integers());
     let want = sbcl(&rs);
-    let (mut failures, mut nearest_differs) = (Vec::new(), 0);
+    let (mut failures, mut nearest_differs, mut integers_differ) = (Vec::new(), 0, 0);
     for ((n, d), w) in rs.iter().zip(&want) {
         let r = BigRational::new(n.clone(), d.clone());
         for (k, f) in [FloatFormat::Single, FloatFormat::Double].into_iter().enumerate() {
@@ -133,10 +164,13 @@ fn ratios_convert_as_sbcl_converts_them() {
             if got != w[k] {
                 failures.push(format!("{n}/{d} as {f:?}: SBCL {}, seecer {got}", w[k]));
             }
-            nearest_differs += usize::from(from_rational(&r, f) != seecer::engine::floats::round(&r, f));
+            let differs = from_rational(&r, f) != seecer::engine::floats::round(&r, f);
+            nearest_differs += usize::from(differs);
+            integers_differ += usize::from(differs && r.is_integer());
         }
     }
     assert!(failures.is_empty(), "{} differ:\n{}", failures.len(), failures[..failures.len().min(20)].join("\n"));
     // Not vacuous: the sample holds ratios where SBCL's value is not the nearest.
     assert!(nearest_differs >= 50, "only {nearest_differs} conversions where SBCL is not the nearest");
+    assert!(integers_differ >= 15, "only {integers_differ} integers where SBCL is not the nearest");
 }

@@ -69,7 +69,8 @@ pub fn round(r: &BigRational, f: FloatFormat) -> Rounded {
 }
 
 /// A rational converted to format `f` as SBCL converts it (`coerce`, `float`, contagion, and
-/// its reader for a literal): an integer to the nearest value ([`round`]), a ratio by SBCL's
+/// its reader for a literal): an integer by SBCL's `bignum-to-float` ([`from_integer`]: the
+/// nearest value but for some integers longer than 64 bits past the significand), a ratio by SBCL's
 /// `float-ratio` (src/code/float.lisp), which is *not* always the nearest. It strips the
 /// denominator's factors of two, shifts the numerator so the integer quotient has one guard
 /// bit past the significand, and rounds on the guard bit and the division's remainder — but a
@@ -80,7 +81,7 @@ pub fn round(r: &BigRational, f: FloatFormat) -> Rounded {
 /// unsupported, since SBCL's denormalisation is not modelled).
 pub fn from_rational(r: &BigRational, f: FloatFormat) -> Rounded {
     if r.is_integer() {
-        return round(r, f);
+        return from_integer(r.numer(), f);
     }
     let (p, emin, emax) = params(f);
     let digits = p as i64;
@@ -121,6 +122,50 @@ pub fn from_rational(r: &BigRational, f: FloatFormat) -> Rounded {
         return Rounded::Finite { value, tiny: false };
     }
     round(r, f)
+}
+
+/// An integer converted to format `f` as SBCL converts it: the nearest value while it has at
+/// most `keep` = significand + 64 bits (fixnums and words go through the hardware; bignums of
+/// that length lose nothing in SBCL's `bignum-to-float`, src/code/bignum.lisp). A longer one is
+/// shifted right to `keep` bits first, and the bits shifted out count only where its tie test
+/// looks: the 64-bit digits below the top two of the magnitude's normalised bignum
+/// (`floor(len/64) + 1` digits, a sign digit included). A value just above a tie whose extra
+/// bits lie in the digit it skips rounds as a tie, to even: one ulp low
+/// (`(float (+ (expt 2 88) (expt 2 64) 1))` is 2^88; hunt8 001).
+fn from_integer(x: &BigInt, f: FloatFormat) -> Rounded {
+    const DIGIT: u64 = 64;
+    let (p, _, emax) = params(f);
+    let keep = p + DIGIT;
+    let a = x.abs();
+    let len = a.bits();
+    if len <= keep {
+        return round(&BigRational::from_integer(x.clone()), f);
+    }
+    let cut = len - keep;
+    let shifted: BigInt = &a >> (cut as usize);
+    let low: BigInt = &shifted & ((BigInt::one() << DIGIT as usize) - 1u32);
+    let round_bit = BigInt::one() << (DIGIT as usize - 1);
+    let mut m: BigInt = &shifted >> (DIGIT as usize);
+    let round_up = if (&low & &round_bit).is_zero() {
+        false
+    } else if low == round_bit {
+        // SBCL's tie test: the digits below the top two of `a` are zero.
+        let digits = len / DIGIT + 1;
+        let checked = digits.saturating_sub(2) * DIGIT;
+        let tie = checked == 0 || (&a & ((BigInt::one() << checked as usize) - 1u32)).is_zero();
+        !tie || m.is_odd()
+    } else {
+        true
+    };
+    if round_up {
+        m += 1u32;
+    }
+    let value = scaled(m, (cut + DIGIT) as i64);
+    // A magnitude of 2^(emax+1) or more has no finite value (`check-exponent`).
+    if value.numer().bits() as i64 - 1 > emax {
+        return Rounded::Overflow;
+    }
+    Rounded::Finite { value: if x.is_negative() { -value } else { value }, tiny: false }
 }
 
 /// Whether `r` is exactly a value of format `f` (a finite binary value, subnormals included).
