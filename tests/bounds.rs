@@ -165,3 +165,23 @@ fn vacuous_plans_say_so_in_text_and_json() {
     let out = Command::new(env!("CARGO_BIN_EXE_seecer")).args(["verify", &fine]).output().unwrap();
     assert!(String::from_utf8_lossy(&out.stdout).contains("verdict: verified\n"));
 }
+
+/// A `cond` of K tests (hunt8 002): every test's join holds the states of the clauses so far,
+/// none of which merge (each holds another result, compared by the assert). Merging compared
+/// each pair again at each of the K joins, K³/6 comparisons (29 s at K = 401); now only pairs
+/// whose decider keys agree are compared, so the full comparisons stay far below K².
+#[test]
+fn a_long_cond_compares_few_pairs_when_merging() {
+    let k: i64 = 201;
+    let clauses: String = (0..k).map(|i| format!("\n    ((= n {}) {})", i - 100, 3 * (i - 100))).collect();
+    let plan = write_temp(
+        "cond.lisp",
+        &format!("(let ((n (sym-int 'n -100 100)))\n  (assert (equal (* n 3) (cond {clauses}))))\n"),
+    );
+    let (j, code, _, _) = run_measured(&["verify", &plan, "--jobs", "1"]);
+    assert_eq!(code, Some(0), "{j}");
+    let s = &j["stats"];
+    let full = s["merges_declined"].as_u64().unwrap_or(0) - s["merges_skipped"].as_u64().unwrap_or(0);
+    assert!(s["merges_declined"].as_u64().unwrap_or(0) > 1_000_000, "{s}");
+    assert!(full < 10 * k as u64, "{full} full comparisons for {k} clauses: {s}");
+}

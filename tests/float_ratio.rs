@@ -74,7 +74,7 @@ fn integers() -> Vec<(BigInt, BigInt)> {
             let low = match r.below(6) {
                 0 => BigInt::zero(),
                 1..=3 => BigInt::from(1 + r.below(3)),
-                2 => BigInt::one() << r.below(len - p - 1),
+                4 => BigInt::one() << r.below(len - p - 1),
                 _ => -BigInt::from(1 + r.below(3)),
             };
             let n = tie + low;

@@ -9,12 +9,20 @@
 //! stops the merge the pair is declined without looking further. That test is one of the
 //! checks `merge` makes (it declines when any live variable does), so what merges, and every
 //! verdict, is exactly as before; only the work of a repeated decline changes.
+//!
+//! The memo still leaves K² pair tests at each of K joins (hunt8 002: a 401-clause `cond`, 29 s
+//! against 0.2 s unmerged). In a large group, a pair is tested only when both states hash alike
+//! on the variables that may not differ ([`states::decider_key`]); different keys decline for
+//! sure, and are counted as quick declines.
 
 use super::states;
 use super::{MergeMode, MergePlan};
 use crate::engine::observer::PathId;
 use crate::engine::state::State;
 use rustc_hash::FxHashMap;
+
+/// Groups of this many states or more compare only pairs with equal decider keys.
+const KEYED_FROM: usize = 16;
 
 /// Pairs remembered before the memory is dropped (it only saves work).
 const MAX_ENTRIES: usize = 1 << 16;
@@ -49,8 +57,19 @@ pub fn merge_group(
         memo.witness.clear();
     }
     let mut out: Vec<State> = Vec::with_capacity(group.len());
+    // A large group (a `cond` of K tests, hunt8 002: each join holds the states of every
+    // clause so far) compares a pair only when their decider keys agree: the other pairs
+    // decline for sure, so what merges is the same, without K² comparisons at each of K joins.
+    let keyed = group.len() >= KEYED_FROM;
+    let mut keys: Vec<u64> = Vec::new();
     'next: for s in group {
-        for o in out.iter_mut() {
+        let sk = if keyed { states::decider_key(&s, mode, plan) } else { 0 };
+        for (i, o) in out.iter_mut().enumerate() {
+            if keyed && keys[i] != sk {
+                stats.declined += 1;
+                stats.quick += 1;
+                continue;
+            }
             let key = (o.id, s.id);
             if let Some(&w) = memo.witness.get(&key) {
                 if states::declined_for(o, &s, mode, plan, w) {
@@ -62,6 +81,9 @@ pub fn merge_group(
             match states::merge_why(o, &s, mode, plan) {
                 Ok(m) => {
                     *o = m;
+                    if keyed {
+                        keys[i] = states::decider_key(o, mode, plan);
+                    }
                     stats.merges += 1;
                     merged_away(s.id);
                     continue 'next;
@@ -75,6 +97,7 @@ pub fn merge_group(
                 }
             }
         }
+        keys.push(sk);
         out.push(s);
     }
     out

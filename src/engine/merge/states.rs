@@ -278,3 +278,38 @@ fn allowed(plan: &MergePlan, mode: MergeMode, func: Option<FuncId>, n: Name, fra
         Ok(())
     }
 }
+
+/// A key two states at one join share whenever they may merge: a hash of the live variables
+/// that may not differ ([`allowed`] refuses them), each with its binding stack as [`same`]
+/// compares it. Two states whose keys differ differ in such a variable (or one has it and the
+/// other not), so [`merge`] declines them; equal keys say nothing. Values `same` compares by
+/// identity (lists, designators) and characters count by kind only, which keeps the key
+/// coarser than `same`, never finer. Combined by addition, so the maps' order does not matter.
+pub fn decider_key(s: &State, mode: MergeMode, plan: &MergePlan) -> u64 {
+    use std::hash::{Hash, Hasher};
+    let (func, ip) = (s.func, s.ip);
+    let in_frame = func.is_some();
+    let mut key = 0u64;
+    for (env, flag) in [(&s.env, in_frame), (&s.globals, !in_frame)] {
+        for n in env.names() {
+            if !plan.live(func, ip, n, flag) || allowed(plan, mode, func, n, flag).is_ok() {
+                continue;
+            }
+            let Some(levels) = env.levels(n) else { continue };
+            let mut h = rustc_hash::FxHasher::default();
+            (n, flag, levels.len()).hash(&mut h);
+            for v in levels {
+                match v {
+                    Value::Scalar(t) => (0u8, t).hash(&mut h),
+                    Value::Float(t, f) => (1u8, t, f).hash(&mut h),
+                    Value::Symbol(x) => (2u8, x).hash(&mut h),
+                    Value::Char(_) => 3u8.hash(&mut h),
+                    Value::List(_) => 4u8.hash(&mut h),
+                    Value::Desig(_) => 5u8.hash(&mut h),
+                }
+            }
+            key = key.wrapping_add(h.finish());
+        }
+    }
+    key
+}

@@ -177,7 +177,7 @@ fn quick_declines_agree_with_the_full_merge() {
             )),
         }
     };
-    let (mut quick, mut declined) = (0, 0);
+    let (mut quick, mut declined, mut separated) = (0, 0, 0);
     for _ in 0..4_000 {
         let (mut a, mut b, _) = halves();
         for n in names {
@@ -197,6 +197,10 @@ fn quick_declines_agree_with_the_full_merge() {
                 declined += 1;
                 assert!(super::states::declined_for(&a, &b, mode, &p, *w), "{w:?}");
             }
+            if super::states::decider_key(&a, mode, &p) != super::states::decider_key(&b, mode, &p) {
+                separated += 1;
+                assert!(full.is_err(), "decider keys differ for a pair that merges");
+            }
             for n in names {
                 for env_map in [true, false] {
                     if super::states::declined_for(&a, &b, mode, &p, (n, env_map)) {
@@ -207,11 +211,12 @@ fn quick_declines_agree_with_the_full_merge() {
             }
         }
     }
-    assert!(quick > 1_000 && declined > 1_000, "{quick} {declined}");
+    assert!(quick > 1_000 && declined > 1_000 && separated > 500, "{quick} {declined} {separated}");
 }
 
-/// `merge_group` with the remembered declines merges exactly what it merges without them, on
-/// groups that meet at a join again and again (the K-clause `case`).
+/// `merge_group` with the remembered declines (and, from 16 states, the decider keys) merges
+/// exactly what it merges without them, and what first-fit pairwise merging does, on groups
+/// that meet at a join again and again (the K-clause `case`).
 #[test]
 fn remembered_declines_change_no_merge() {
     let src = "sym x int;\nc := y < 3;\nif c goto l;\nl:\nq := list(z);\nw := 1;\n";
@@ -219,23 +224,36 @@ fn remembered_declines_change_no_merge() {
     let p = MergePlan::new(&prog);
     let names = [name(&prog, "y"), name(&prog, "z"), name(&prog, "w")];
     let mut rng = crate::test_rng::Rng(0x2545_f491_4f6c_dd1d);
-    let mut quick = 0;
+    let (mut quick, mut keyed_rounds) = (0, 0);
     for mode in [MergeMode::Always, MergeMode::Auto] {
         let mut memo = super::Declines::default();
         let mut group: Vec<State> = Vec::new();
-        for round in 0..40u64 {
+        for round in 0..60u64 {
             let (mut a, _, _) = halves();
             a.id = 100 + round;
             for n in names {
-                a.globals.set(n, Value::Scalar(Term::int(rng.below(4) as i64)));
+                a.globals.set(n, Value::Scalar(Term::int(rng.below(6) as i64)));
             }
             group.push(a);
+            keyed_rounds += usize::from(group.len() >= 16);
             let mut fresh = super::Declines::default();
             let (mut s1, mut s2) = (super::group::GroupStats::default(), super::group::GroupStats::default());
             let plain = super::merge_group(group.clone(), mode, &p, &mut fresh, &mut s1, |_| {});
             let with = super::merge_group(group.clone(), mode, &p, &mut memo, &mut s2, |_| {});
             let ids = |v: &[State]| v.iter().map(|s| s.id).collect::<Vec<_>>();
             assert_eq!(ids(&plain), ids(&with));
+            // And as first-fit merging pair by pair, with no memo and no decider keys.
+            let mut naive: Vec<State> = Vec::new();
+            'next: for s in group.clone() {
+                for o in naive.iter_mut() {
+                    if let Ok(m) = super::states::merge(o, &s, mode, &p) {
+                        *o = m;
+                        continue 'next;
+                    }
+                }
+                naive.push(s);
+            }
+            assert_eq!(ids(&naive), ids(&with));
             assert_eq!((s1.merges, s1.declined), (s2.merges, s2.declined));
             let vals = |s: &State| names.map(|n| format!("{:?}", s.globals.get(n)));
             assert!(plain.iter().zip(&with).all(|(x, y)| vals(x) == vals(y)));
@@ -243,5 +261,5 @@ fn remembered_declines_change_no_merge() {
             group = with;
         }
     }
-    assert!(quick > 100, "{quick}");
+    assert!(quick > 100 && keyed_rounds > 5, "{quick} {keyed_rounds}");
 }
