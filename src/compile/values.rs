@@ -114,6 +114,12 @@ impl Lower<'_> {
                     None => Operand::Int(1.into()),
                 };
                 let q = self.quotient(op, a.clone(), b.clone());
+                // Lisp takes `a - q*b` after the operands' contagion: a single divisor of a
+                // double is widened before the product (hunt8 003). An integer divisor stays.
+                let b = match b {
+                    Operand::Int(_) => b,
+                    b => self.call_builtin("float_widen", vec![b, a.clone()]),
+                };
                 let qb = self.binop(BinOp::Mul, q.clone(), b);
                 let r = self.binop(BinOp::Sub, a, qb);
                 Ok(vec![Val::of(q), Val::of(r)])

@@ -113,6 +113,18 @@ impl Executor<'_> {
                 }
                 Value::nil()
             }
+            // `float_widen(y, x)`: `y` in the format Lisp's contagion gives `x` and `y` when
+            // both are floats and `x`'s is the wider (a single to a double is exact: the value
+            // stays, the format changes); else `y` itself. The remainder of `floor` and its
+            // kin is `x - q*y` after that contagion (hunt8 003: `(truncate 6d0 0.3)` rounded
+            // `q*y` to single first).
+            "float_widen" => {
+                let [y, x] = self.arity(st, name, args)?;
+                match (y, x.float_format()) {
+                    (Value::Float(t, fy), Some(fx)) if fx > *fy => Value::Float(t.clone(), fx),
+                    _ => y.clone(),
+                }
+            }
             // A list argument of a function the compiler inlines (`endp`): its value if it is
             // a list, else a type error naming that function.
             "check_list" => {

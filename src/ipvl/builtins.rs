@@ -37,6 +37,7 @@ pub const BUILTINS: &[&str] = &[
     "type_error",
     "check_number",
     "float_check",
+    "float_widen",
     "check_integer",
     "typep",
     "eql",
