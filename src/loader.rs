@@ -188,7 +188,7 @@ pub fn compile(compiler: &mut Compiler, source: &dyn FileSource, plan: &str, opt
     let mut work: std::collections::VecDeque<(String, usize)> = Default::default();
     if let Ok(t) = &plan_read {
         budget.charge(t);
-        push_targets(&mut work, plan, t, 2);
+        push_targets(compiler, &mut work, plan, t, 2);
     }
     files.insert_read(plan, plan_read);
     let mut tried: HashSet<String> = HashSet::new();
@@ -201,7 +201,7 @@ pub fn compile(compiler: &mut Compiler, source: &dyn FileSource, plan: &str, opt
             let read = read_within(source, &path, &root, &mut budget);
             if let Ok(t) = &read {
                 if depth < compile::MAX_LOAD_DEPTH {
-                    push_targets(&mut work, &path, t, depth + 1);
+                    push_targets(compiler, &mut work, &path, t, depth + 1);
                 }
             }
             files.insert_read(&path, read);
@@ -246,8 +246,17 @@ fn read_within(source: &dyn FileSource, path: &str, root: &str, budget: &mut Bud
 }
 
 /// Queues the files `text` (the file `from`) loads, resolved as the compiler resolves them.
-fn push_targets(work: &mut std::collections::VecDeque<(String, usize)>, from: &str, text: &str, depth: usize) {
-    for t in crate::syntax::load_targets(&crate::syntax::parse(text)) {
+/// The compiler's parse cache reads the text, so an unchanged file is not read again and a
+/// changed one once (editor7 F7: the language server compiles on every keystroke).
+fn push_targets(
+    compiler: &mut Compiler,
+    work: &mut std::collections::VecDeque<(String, usize)>,
+    from: &str,
+    text: &str,
+    depth: usize,
+) {
+    let parse = compiler.parse_text(&crate::diag::FileId::normalized(from), text);
+    for t in crate::syntax::load_targets(&parse) {
         work.push_back((compile::resolve_load(&compile::normalize(Path::new(from)), &t), depth));
     }
 }

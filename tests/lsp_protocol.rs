@@ -502,3 +502,60 @@ fn documents_that_are_no_local_files_get_diagnostics_at_their_own_uri() {
     }
     assert!(c.shutdown().success());
 }
+
+/// editor7 F9 and F11: a message without a usable id is answered with `id: null` (-32700 for
+/// what is not JSON, -32600 for JSON that is no request), and after a badly framed message
+/// the next well-formed ones are read (the reader resynchronises at the next
+/// `Content-Length:`, wherever it starts). Before, none of these got an answer and ids
+/// 102–106 were lost; the server stays up throughout.
+#[test]
+fn messages_without_a_usable_id_are_answered_and_framing_resynchronises() {
+    let dir = tmp("resync");
+    let mut c = Client::spawn();
+    c.initialize(&dir, json!({}), json!({}));
+    let bodies: [&[u8]; 7] = [
+        b"{\"jsonrpc\":\"2.0\",\"id\":5,\"method\":\"x\"",
+        b"[]",
+        b"null",
+        b"42",
+        br#"{"jsonrpc":"2.0","id":null,"method":"textDocument/hover"}"#,
+        br#"{"jsonrpc":"2.0","id":{"a":1},"method":"textDocument/hover"}"#,
+        br#"{"jsonrpc":"2.0","id":1e400,"method":"textDocument/hover"}"#,
+    ];
+    for b in bodies {
+        c.send_raw(format!("Content-Length: {}\r\n\r\n", b.len()).as_bytes());
+        c.send_raw(b);
+    }
+    let id = c.send_request("seecer/noSuchMethod", json!({}));
+    assert_eq!(c.response(id, Duration::from_secs(10))["error"]["code"], -32601);
+    let codes: Vec<i64> = c
+        .unmatched
+        .iter()
+        .inspect(|r| assert_eq!(r["id"], Value::Null, "{r}"))
+        .map(|r| r["error"]["code"].as_i64().unwrap_or(0))
+        .collect();
+    assert_eq!(codes, vec![-32700, -32600, -32600, -32600, -32600, -32600, -32700]);
+    // Badly framed requests, each followed by a good one: every good one is answered.
+    let req = |id: i64| {
+        serde_json::to_vec(&json!({"jsonrpc": "2.0", "id": id, "method": "seecer/documentText", "params": {"textDocument": {"uri": "file:///nope.lisp"}}})).unwrap()
+    };
+    let mut next = 100;
+    let lens: [fn(usize) -> String; 4] =
+        [|n| (n - 5).to_string(), |n| (n + 10).to_string(), |_| "many".to_string(), |_| (300usize << 20).to_string()];
+    for len in lens {
+        let bad = req(next);
+        c.send_raw(format!("Content-Length: {}\r\n\r\n", len(bad.len())).as_bytes());
+        c.send_raw(&bad);
+        for k in 1..=2 {
+            c.send_raw(&frame(&serde_json::from_slice::<Value>(&req(next + k)).unwrap()));
+        }
+        for k in 1..=2 {
+            let r = c.response(next + k, Duration::from_secs(10));
+            assert!(r["error"]["message"].as_str().is_some_and(|m| m.contains("unknown document")), "{r}");
+        }
+        next += 10;
+    }
+    let s = c.request("textDocument/documentSymbol", json!({"textDocument": {"uri": "file:///nope.lisp"}}));
+    assert!(s.is_array());
+    assert!(c.shutdown().success());
+}

@@ -82,7 +82,9 @@ fn faulty_slalom_diagnostics_hover_counterexample_then_fix_then_break_the_agent(
         c.request("textDocument/hover", json!({"textDocument": {"uri": pu}, "position": {"line": 16, "character": 3}}));
     let hv = h["contents"]["value"].as_str().unwrap();
     assert!(
-        hv.contains(&format!("reached on {all} explored paths, under:\n\n(and (not (and (= gold-x pit-1-x)")),
+        hv.contains(&format!(
+            "reached on {all} forked paths (each fork of the run counts one, pruned and merged ones too), under:\n\n(and (not (and (= gold-x pit-1-x)"
+        )),
         "{hv}"
     );
     // Hover over a symbol: its signature and docstring, from the file that defines it.

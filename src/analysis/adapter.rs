@@ -50,42 +50,50 @@ pub struct Compiled {
     pub texts: Vec<(String, Arc<str>)>,
     pub compiled_forms: usize,
     pub reused_forms: usize,
+    /// What `--set` can set in this program (`compile::Output::settable`).
+    pub settable: Option<Vec<String>>,
 }
 
 /// Compiles `plan` with the loader (the CLI's `load` resolution, root confinement, file
-/// caps), over the open `buffers` (path, text) on top of `source`.
+/// caps), over the open `buffers` (path, text, its parse) on top of `source`. `settable` is
+/// what the last compile of this context could `--set` (a guess, so that a `seecer.set` name
+/// the plan does not define costs no second compile per keystroke).
+#[allow(clippy::too_many_arguments)]
 pub fn compile_context<'b>(
     compiler: &mut Compiler,
     plan: &str,
-    buffers: impl Iterator<Item = (&'b str, &'b str)>,
+    buffers: impl Iterator<Item = (&'b str, &'b str, &'b Arc<crate::syntax::Parse>)>,
     source: &dyn FileSource,
     root: Option<String>,
     settings: &Settings,
+    settable: Option<&[String]>,
 ) -> Compiled {
-    let opts = compile::Options { root, set: settings.set.clone() };
+    // The editor's `seecer.set` is one setting for every plan (editor7 F5): a name this plan
+    // does not define (which the CLI's `--set` rejects) is dropped for this plan with an
+    // Information diagnostic. The compiler says which names the plan defines; a guess from the
+    // last compile that proves wrong compiles once more (the names do not depend on `set`).
+    let pick = |names: Option<&[String]>| -> Vec<(String, String)> {
+        let defined = |n: &str| names.is_none_or(|s| s.binary_search(&compile::set_target(n)).is_ok());
+        settings.set.iter().filter(|(n, _)| defined(n)).cloned().collect()
+    };
+    let mut opts = compile::Options { root, set: pick(settable) };
     let mut inner = loader::OverlaySource::new(Base(source));
-    for (p, t) in buffers {
+    for (p, t, parse) in buffers {
         inner.open(p, t);
+        if t.len() <= super::MAX_COMPILED_BYTES {
+            compiler.prime_parse(p, t, parse.clone());
+        }
     }
     let src = Recording { inner, read: Mutex::new(Vec::new()) };
     let mut out = loader::compile(compiler, &src, plan, &opts);
-    // The editor's `seecer.set` is one setting for every plan (editor7 F5): a name this plan
-    // does not define, which the CLI's `--set` rejects, is dropped for this plan with an
-    // Information diagnostic, and the plan compiled again without it.
-    let undefined = |n: &str, d: &crate::diag::Diagnostic| {
-        d.severity == crate::diag::Severity::Error && d.message.starts_with(&format!("--set {n}: the plan defines no "))
-    };
-    let unknown: Vec<String> = settings
-        .set
-        .iter()
-        .filter(|(n, _)| out.diagnostics.iter().any(|d| undefined(n, d)))
-        .map(|(n, _)| n.clone())
-        .collect();
-    if !unknown.is_empty() {
-        let set = settings.set.iter().filter(|(n, _)| !unknown.contains(n)).cloned().collect();
-        out = loader::compile(compiler, &src, plan, &compile::Options { root: opts.root.clone(), set });
-        for n in &unknown {
-            let lisp = format!("*{}*", n.trim_matches('*').to_lowercase());
+    if let Some(names) = out.settable.clone() {
+        let right = pick(Some(&names));
+        if right != opts.set {
+            opts.set = right;
+            out = loader::compile(compiler, &src, plan, &opts);
+        }
+        for (n, _) in settings.set.iter().filter(|(n, _)| !opts.set.iter().any(|(m, _)| m == n)) {
+            let lisp = compile::set_target(n).to_lowercase();
             out.diagnostics.push(crate::diag::Diagnostic::whole_file(
                 crate::diag::FileId::new(plan),
                 crate::diag::Severity::Information,
@@ -102,6 +110,7 @@ pub fn compile_context<'b>(
         texts,
         compiled_forms: out.compiled_forms,
         reused_forms: out.reused_forms,
+        settable: out.settable,
     }
 }
 

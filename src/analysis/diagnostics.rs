@@ -358,10 +358,14 @@ impl LoadGraph {
 
 /// Warnings where `root` redefines (`defvar`, `defparameter`, `defconstant`) a global that
 /// a file it loads defines.
-pub fn redefinitions(root: &str, texts: &[(String, Arc<str>)]) -> Vec<diag::Diagnostic> {
-    let defs = |t: &str| -> Vec<(String, diag::TextRange, String)> {
-        let p = syntax::parse(t);
-        p.forms()
+pub fn redefinitions(
+    root: &str,
+    texts: &[(String, Arc<str>)],
+    parsed: &dyn Fn(&str, &Arc<str>) -> Arc<syntax::Parse>,
+) -> Vec<diag::Diagnostic> {
+    let defs = |p: &str, t: &Arc<str>| -> Vec<(String, diag::TextRange, String)> {
+        parsed(p, t)
+            .forms()
             .iter()
             .filter(|f| f.is_list())
             .filter_map(|f| {
@@ -376,21 +380,26 @@ pub fn redefinitions(root: &str, texts: &[(String, Arc<str>)]) -> Vec<diag::Diag
     };
     let Some((_, rt)) = texts.iter().find(|(p, _)| p == root) else { return Vec::new() };
     let file = diag::SourceFile::new(diag::FileId::new(root), rt.clone());
-    let mine = defs(rt);
+    let mine = defs(root, rt);
+    if mine.is_empty() {
+        return Vec::new();
+    }
+    // Each loaded file read once (not once per definition of the plan).
+    let theirs: Vec<(&String, Vec<String>)> = texts
+        .iter()
+        .filter(|(p, _)| p != root)
+        .map(|(p, t)| (p, defs(p, t).into_iter().map(|(n, ..)| n).collect()))
+        .collect();
     let mut out = Vec::new();
     for (name, at, head) in mine {
-        for (p, t) in texts.iter().filter(|(p, _)| p != root) {
-            if defs(t).iter().any(|(n, ..)| *n == name) {
-                let what = if head == "defvar" {
-                    "has no effect (a defvar keeps the value it has)".to_string()
-                } else {
-                    "changes the value the loaded code sees".to_string()
-                };
-                let message =
-                    format!("`{}` is already defined in `{}`: this {head} {what}", name.to_lowercase(), short(p));
-                out.push(file.diagnostic(at, Severity::Warning, message));
-                break;
-            }
+        if let Some((p, _)) = theirs.iter().find(|(_, names)| names.contains(&name)) {
+            let what = if head == "defvar" {
+                "has no effect (a defvar keeps the value it has)".to_string()
+            } else {
+                "changes the value the loaded code sees".to_string()
+            };
+            let message = format!("`{}` is already defined in `{}`: this {head} {what}", name.to_lowercase(), short(p));
+            out.push(file.diagnostic(at, Severity::Warning, message));
         }
     }
     out

@@ -1,7 +1,7 @@
 //! Which open files are entries (verified as plans), and which contexts the open documents
 //! need.
 
-use super::{Analysis, Doc, MAX_COMPILED_BYTES};
+use super::{Analysis, Doc};
 use crate::compile;
 use std::path::Path;
 
@@ -24,28 +24,60 @@ const DEFINING: &[&str] = &[
     "DEFTYPE",
 ];
 
-/// Does a top-level form of `text` run code (`top-level`, a call, `assert`, a `let`, …)?
-/// Such a file is an entry unless another open entry loads it (a model run by its plans).
-pub(super) fn is_entry_text(text: &str) -> bool {
-    if text.len() > MAX_COMPILED_BYTES {
-        return false;
-    }
-    let p = crate::syntax::parse(text);
+/// A text's [`is_entry_parse`] (the text read here).
+#[cfg(test)]
+fn is_entry_text(text: &str) -> bool {
+    text.len() <= super::MAX_COMPILED_BYTES && is_entry_parse(&crate::syntax::parse(text))
+}
+
+/// Does a top-level form of the parsed text run code (`top-level`, a call, `assert`, a
+/// `let`, …)? Such a file is an entry unless another open entry loads it (a model run by its
+/// plans).
+pub(super) fn is_entry_parse(p: &crate::syntax::Parse) -> bool {
     p.forms().iter().any(|f| f.is_list() && compile::head_name(f).is_some_and(|h| !DEFINING.contains(&h.as_str())))
 }
 
 impl Analysis {
+    /// The path an `entries` item names (relative to the workspace root).
+    fn entry_path(&self, e: &str) -> String {
+        let e = match &self.root {
+            Some(r) if !e.starts_with('/') => format!("{r}/{e}"),
+            _ => e.to_string(),
+        };
+        compile::normalize(Path::new(&e))
+    }
+
     fn is_entry(&self, path: &str, d: &Doc) -> bool {
         match &self.settings.entries {
-            Some(list) => list.iter().any(|e| {
-                let e = match &self.root {
-                    Some(r) if !e.starts_with('/') => format!("{r}/{e}"),
-                    _ => e.clone(),
-                };
-                compile::normalize(Path::new(&e)) == path
-            }),
+            Some(list) => list.iter().any(|e| self.entry_path(e) == path),
             None => d.entry,
         }
+    }
+
+    /// `seecer.toml`'s `entries` naming a file that is neither open nor on disk (a renamed
+    /// plan): said at 1:1 of every plan, as other `seecer.toml` mistakes are (editor7 F12),
+    /// instead of verification silently off. Checked again after a file or setting changed.
+    pub(super) fn check_entries(&mut self) -> bool {
+        if self.entries_checked {
+            return false;
+        }
+        self.entries_checked = true;
+        let missing: Vec<String> = self
+            .file_config
+            .entries
+            .iter()
+            .flatten()
+            .filter(|e| {
+                let p = self.entry_path(e);
+                !self.docs.contains_key(&p)
+                    && matches!(self.source.read(&p, None), Err(crate::loader::ReadError::NotFound))
+            })
+            .map(|e| format!("`{e}`"))
+            .collect();
+        let err = (!missing.is_empty()).then(|| format!("seecer.toml: entries: no such file {}", missing.join(", ")));
+        let changed = err != self.entries_error;
+        self.entries_error = err;
+        changed
     }
 
     /// Which contexts the open documents need: (root, entry).

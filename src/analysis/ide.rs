@@ -66,8 +66,14 @@ fn range_of(f: &Form, t: &Text, enc: Encoding) -> Range {
     t.range(f.range().start().into(), f.range().end().into(), enc)
 }
 
-pub fn symbols(src: &str, t: &Text, enc: Encoding) -> Vec<Symbol> {
-    let p = syntax::parse(src);
+/// The definitions of a parsed file (`t` its text).
+pub fn symbols(p: &syntax::Parse, t: &Text, enc: Encoding) -> Vec<Symbol> {
+    definitions(p, t, enc, None)
+}
+
+/// The definitions of a parsed file, or (`only`) those of one reader-folded name: a hover
+/// looks one name up in a large file without describing every definition in it.
+pub fn definitions(p: &syntax::Parse, t: &Text, enc: Encoding, only: Option<&str>) -> Vec<Symbol> {
     let mut out = Vec::new();
     for f in p.forms() {
         if !f.is_list() {
@@ -78,6 +84,9 @@ pub fn symbols(src: &str, t: &Text, enc: Encoding) -> Vec<Symbol> {
         let items = f.items();
         let Some(name_form) = items.get(1) else { continue };
         let Some(sym) = name_form.as_symbol() else { continue };
+        if only.is_some_and(|n| n != sym.name) {
+            continue;
+        }
         let written = name_form.text();
         let doc_at = 3;
         let doc = match items.get(doc_at).map(|d| d.kind()) {
@@ -115,8 +124,8 @@ pub fn symbols(src: &str, t: &Text, enc: Encoding) -> Vec<Symbol> {
 }
 
 /// The symbol (reader-folded name) at byte `off`.
-pub fn symbol_at(src: &str, off: usize) -> Option<String> {
-    let root = syntax::parse(src).root();
+pub fn symbol_at(p: &syntax::Parse, off: usize) -> Option<String> {
+    let root = p.root();
     let tok = atom_at(&root, off)?;
     match syntax::classify(tok.text())? {
         Atom::Symbol(s) if !s.keyword => Some(s.name),
@@ -139,8 +148,8 @@ fn atom_at(root: &SyntaxNode, off: usize) -> Option<syntax::SyntaxToken> {
     best
 }
 
-pub fn folding(src: &str, t: &Text) -> Vec<FoldRange> {
-    let root = syntax::parse(src).root();
+pub fn folding(p: &syntax::Parse, t: &Text) -> Vec<FoldRange> {
+    let root = p.root();
     let mut out = Vec::new();
     for n in root.descendants().take(1_000_000) {
         if !matches!(n.kind(), SyntaxKind::LIST | SyntaxKind::VECTOR) {
@@ -160,8 +169,8 @@ pub fn folding(src: &str, t: &Text) -> Vec<FoldRange> {
     out
 }
 
-pub fn semantic_tokens(src: &str, t: &Text, enc: Encoding) -> Vec<SemToken> {
-    let root = syntax::parse(src).root();
+pub fn semantic_tokens(p: &syntax::Parse, t: &Text, enc: Encoding) -> Vec<SemToken> {
+    let root = p.root();
     let mut out = Vec::new();
     for n in root.descendants().take(1_000_000) {
         if n.kind() != SyntaxKind::LIST {
@@ -196,20 +205,21 @@ pub enum HoverPart {
     Text(String),
 }
 
-/// Hover at byte `off` of `path`: the definition of the symbol there, and the violations
-/// whose form (or failing path) covers it.
+/// Hover at byte `off` of `path` (read as `parse`, its text `t`): the definition of the
+/// symbol there, and the violations whose form (or failing path) covers it. `parsed` reads
+/// another file of the context (an open buffer's parse is shared, not read again).
 pub fn hover(
     path: &str,
-    src: &str,
+    parse: &syntax::Parse,
     t: &Text,
     off: usize,
     enc: Encoding,
     ctx: Option<(&str, &Context)>,
-    text_of: &dyn Fn(&str) -> Option<Arc<str>>,
+    parsed: &dyn Fn(&str) -> Option<(Arc<syntax::Parse>, Text)>,
 ) -> Option<(Range, Vec<HoverPart>)> {
     let mut parts = Vec::new();
     let mut range = None;
-    let root = syntax::parse(src).root();
+    let root = parse.root();
     if let Some(tok) = atom_at(&root, off) {
         if let Some(Atom::Symbol(s)) = syntax::classify(tok.text()) {
             let mut files = vec![path.to_string()];
@@ -217,9 +227,10 @@ pub fn hover(
                 files.extend(c.texts.keys().filter(|f| *f != path).cloned());
             }
             for f in files {
-                let Some(ft) = text_of(&f) else { continue };
-                let idx = Text::new(&ft);
-                if let Some(d) = symbols(&ft, &idx, enc).into_iter().find(|d| d.lisp_name == s.name && !s.keyword) {
+                let Some((fp, idx)) = parsed(&f) else { continue };
+                if let Some(d) =
+                    definitions(&fp, &idx, enc, Some(&s.name)).into_iter().find(|d| d.lisp_name == s.name && !s.keyword)
+                {
                     parts.push(HoverPart::Code(format!(
                         "({} {}{})",
                         d.head,
@@ -325,12 +336,16 @@ pub fn hover(
 /// Characters of the failing path's condition in a hover.
 const FAILING_CONDITION_CHARS: usize = 800;
 
-/// The hover lines for a span's coverage: on how many explored paths it is reached, and the
+/// The hover lines for a span's coverage: on how many forked paths it is reached, and the
 /// disjunction of their conditions, cut to [`super::coverage::SHOWN_CONDITIONS`] disjuncts.
+/// The count is of the recording's paths: each fork adds one, also a path an `assume` later
+/// pruned or a merge joined, so it may exceed the run's path count (which counts neither
+/// pruned paths nor, with merging, the forks merged away twice): editor7 F12 saw 2 138 on a
+/// run of 53 paths, and the hover says what it counts.
 pub fn coverage_parts(s: Option<&super::coverage::SpanCoverage>) -> Vec<HoverPart> {
-    let Some(s) = s else { return vec![HoverPart::Text("not reached on any explored path".into())] };
+    let Some(s) = s else { return vec![HoverPart::Text("not reached on any forked path".into())] };
     let mut out = vec![HoverPart::Text(format!(
-        "reached on {} explored path{}, under:",
+        "reached on {} forked path{} (each fork of the run counts one, pruned and merged ones too), under:",
         s.paths,
         if s.paths == 1 { "" } else { "s" }
     ))];
@@ -358,7 +373,7 @@ mod tests {
     #[test]
     fn nested_lists_on_the_same_lines_fold_once() {
         let src = "(defun ok ()\n  1)\n(defun broken (\n  x\n";
-        let f = super::folding(src, &super::Text::new(src));
+        let f = super::folding(&syntax::parse(src), &super::Text::new(src));
         let pairs: Vec<(u32, u32)> = f.iter().map(|r| (r.start_line, r.end_line)).collect();
         assert_eq!(pairs, vec![(0, 1), (2, 4)]);
     }
@@ -384,7 +399,10 @@ mod tests {
         assert_eq!(
             p,
             vec![
-                HoverPart::Text("reached on 1 explored path, under:".into()),
+                HoverPart::Text(
+                    "reached on 1 forked path (each fork of the run counts one, pruned and merged ones too), under:"
+                        .into()
+                ),
                 HoverPart::Code("(= wumpus-x 0)".into())
             ]
         );
@@ -394,6 +412,6 @@ mod tests {
             matches!(&p[1], HoverPart::Code(c) if c.starts_with("(or \n    (= wumpus-x 0)") && c.ends_with("(= wumpus-x 3))"))
         );
         assert_eq!(p[2], HoverPart::Text("… and 40 more paths".into()));
-        assert_eq!(coverage_parts(None), vec![HoverPart::Text("not reached on any explored path".into())]);
+        assert_eq!(coverage_parts(None), vec![HoverPart::Text("not reached on any forked path".into())]);
     }
 }

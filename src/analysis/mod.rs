@@ -46,7 +46,7 @@ use crate::cancel::CancelToken;
 use crate::compile::{self, Compiler};
 use crate::engine::RunResult;
 use crate::ipvl::Program;
-use entries::is_entry_text;
+use entries::is_entry_parse;
 use std::collections::{BTreeMap, HashMap};
 use std::path::Path;
 use std::sync::Arc;
@@ -60,7 +60,23 @@ struct Doc {
     text: Text,
     version: i32,
     snapshot: Arc<str>,
+    /// `snapshot` read once per version, shared by the entry check, the compiler
+    /// (`Compiler::prime_parse`) and the queries, instead of a parse each (editor7 F7).
+    parse: Arc<crate::syntax::Parse>,
     entry: bool,
+}
+
+impl Doc {
+    fn new(path: &str, text: Text, version: i32) -> Doc {
+        let snapshot: Arc<str> = Arc::from(text.to_text());
+        let parse = Arc::new(if snapshot.len() > MAX_COMPILED_BYTES {
+            crate::syntax::parse("")
+        } else {
+            crate::syntax::parse_file(&crate::diag::FileId::normalized(path), &snapshot)
+        });
+        let entry = snapshot.len() <= MAX_COMPILED_BYTES && is_entry_parse(&parse);
+        Doc { text, version, snapshot, parse, entry }
+    }
 }
 
 /// A verification in flight.
@@ -112,6 +128,8 @@ struct Context {
     /// `seecer.verifyNow` asked for a verification: it runs, and its result is shown, even
     /// with `verify` "off" (then the one way to verify).
     forced: bool,
+    /// Its program compiled once: in `onSave` mode the first one is verified (on open).
+    opened: bool,
 }
 
 /// The analysis state; owned by one thread (the server's analysis thread, or a test).
@@ -123,6 +141,10 @@ pub struct Analysis {
     client: Settings,
     file_config: config::FileConfig,
     config_error: Option<String>,
+    /// `seecer.toml`'s `entries` that name no file, said as `config_error` is; `None` in
+    /// `entries_checked` until files or settings change.
+    entries_error: Option<String>,
+    entries_checked: bool,
     settings: Settings,
     root: Option<String>,
     pub encoding: Encoding,
@@ -139,6 +161,8 @@ impl Analysis {
             client: Settings::default(),
             file_config: config::FileConfig::default(),
             config_error: None,
+            entries_error: None,
+            entries_checked: false,
             settings: Settings::default(),
             root: None,
             encoding: Encoding::Utf16,
@@ -185,6 +209,7 @@ impl Analysis {
     }
 
     fn apply_settings(&mut self) {
+        self.entries_checked = false;
         let s = config::merge(&self.client, &self.file_config);
         if s != self.settings {
             self.settings = s;
@@ -196,8 +221,7 @@ impl Analysis {
 
     pub fn open(&mut self, path: &str, text: &str, version: i32) {
         let path = compile::normalize(Path::new(path));
-        let entry = is_entry_text(text);
-        self.docs.insert(path.clone(), Doc { text: Text::new(text), version, snapshot: Arc::from(text), entry });
+        self.docs.insert(path.clone(), Doc::new(&path, Text::new(text), version));
         self.touch(&path);
     }
 
@@ -209,9 +233,7 @@ impl Analysis {
         for e in edits {
             d.text.apply(e, enc);
         }
-        d.version = version;
-        d.snapshot = Arc::from(d.text.to_text());
-        d.entry = is_entry_text(&d.snapshot);
+        *d = Doc::new(&path, std::mem::take(&mut d.text), version);
         self.touch(&path);
         true
     }
@@ -242,7 +264,10 @@ impl Analysis {
         let path = compile::normalize(Path::new(path));
         for c in self.contexts.values_mut() {
             if c.entry && (c.texts.contains_key(&path)) {
-                c.result = None;
+                // A new generation (the run asked for is the one `verificationResult` waits
+                // for); the last result stays, shown stale, so its counterexamples are still
+                // served for the unchanged text until the new run replaces it (editor7 F12).
+                c.gen += 1;
                 c.due = Some(now);
                 c.forced = true;
             }
@@ -257,6 +282,7 @@ impl Analysis {
 
     /// Marks every context that reads `path` as needing a recompile.
     fn touch(&mut self, path: &str) {
+        self.entries_checked = false;
         for (root, c) in self.contexts.iter_mut() {
             if root == path || c.texts.contains_key(path) {
                 c.dirty = true;

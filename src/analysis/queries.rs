@@ -4,6 +4,7 @@
 use super::{cex, diagnostics, ide, Analysis, CounterexampleView, EditorDiagnostic, FoldRange, HoverPart, Pos, Range};
 use super::{SemToken, Severity, Symbol, Text, VerifyResult};
 use crate::compile;
+use crate::syntax;
 use std::path::Path;
 use std::sync::Arc;
 
@@ -33,7 +34,7 @@ impl Analysis {
             if *root == path {
                 diagnostics::loaded_errors(root, &compiled.diagnostics, &c.texts, self.encoding, &mut out);
             }
-            if let Some(cfg) = &self.config_error {
+            for cfg in self.config_error.iter().chain(&self.entries_error) {
                 if *root == path {
                     out.push(EditorDiagnostic::new(Range::default(), Severity::Warning, cfg.clone()));
                 }
@@ -61,20 +62,28 @@ impl Analysis {
             .find_map(|c| c.compiled.as_ref()?.texts.iter().find(|(p, _)| p == path).map(|(_, t)| t.clone()))
     }
 
+    /// `path` read, with its text indexed: an open buffer's parse of its version, else a
+    /// parse of the text a context read.
+    fn parsed(&self, path: &str) -> Option<(Arc<syntax::Parse>, Text)> {
+        if let Some(d) = self.docs.get(path) {
+            return Some((d.parse.clone(), d.text.clone()));
+        }
+        let t = self.text_of(path)?;
+        Some((Arc::new(syntax::parse(&t)), Text::new(&t)))
+    }
+
     pub fn hover(&self, path: &str, pos: Pos) -> Option<(Range, Vec<HoverPart>)> {
         let path = compile::normalize(Path::new(path));
         let d = self.docs.get(&path)?;
         let off = d.text.offset(pos, self.encoding);
         let ctx = self.context_for(&path).or_else(|| self.contexts.get_key_value(&path));
-        ide::hover(&path, &d.snapshot, &d.text, off, self.encoding, ctx.map(|(r, c)| (r.as_str(), c)), &|p| {
-            self.text_of(p)
-        })
+        ide::hover(&path, &d.parse, &d.text, off, self.encoding, ctx.map(|(r, c)| (r.as_str(), c)), &|p| self.parsed(p))
     }
 
     pub fn symbols(&self, path: &str) -> Vec<Symbol> {
         let path = compile::normalize(Path::new(path));
         let Some(d) = self.docs.get(&path) else { return Vec::new() };
-        ide::symbols(&d.snapshot, &d.text, self.encoding)
+        ide::symbols(&d.parse, &d.text, self.encoding)
     }
 
     /// Where the symbol at `pos` is defined: (path, range), in the files of its contexts.
@@ -82,7 +91,7 @@ impl Analysis {
         let path = compile::normalize(Path::new(path));
         let Some(d) = self.docs.get(&path) else { return Vec::new() };
         let off = d.text.offset(pos, self.encoding);
-        let Some(name) = ide::symbol_at(&d.snapshot, off) else { return Vec::new() };
+        let Some(name) = ide::symbol_at(&d.parse, off) else { return Vec::new() };
         let mut files: Vec<String> = vec![path.clone()];
         for c in self.contexts.values() {
             if c.texts.contains_key(&path) {
@@ -93,9 +102,8 @@ impl Analysis {
         files.dedup();
         let mut out = Vec::new();
         for f in files {
-            let Some(t) = self.text_of(&f) else { continue };
-            let idx = Text::new(&t);
-            for s in ide::symbols(&t, &idx, self.encoding) {
+            let Some((p, idx)) = self.parsed(&f) else { continue };
+            for s in ide::symbols(&p, &idx, self.encoding) {
                 if s.lisp_name == name {
                     out.push((f.clone(), s.selection));
                 }
@@ -107,13 +115,13 @@ impl Analysis {
     pub fn folding(&self, path: &str) -> Vec<FoldRange> {
         let path = compile::normalize(Path::new(path));
         let Some(d) = self.docs.get(&path) else { return Vec::new() };
-        ide::folding(&d.snapshot, &d.text)
+        ide::folding(&d.parse, &d.text)
     }
 
     pub fn semantic_tokens(&self, path: &str) -> Vec<SemToken> {
         let path = compile::normalize(Path::new(path));
         let Some(d) = self.docs.get(&path) else { return Vec::new() };
-        ide::semantic_tokens(&d.snapshot, &d.text, self.encoding)
+        ide::semantic_tokens(&d.parse, &d.text, self.encoding)
     }
 
     /// The violation `index` of the entry `entry`, with its program; `version`, if given, is

@@ -229,8 +229,12 @@ fn on_save_mode_verifies_only_on_save() {
     a.set_client_settings(Settings { verify: VerifyMode::OnSave, debounce_ms: 0, ..Settings::default() });
     a.open("w/plan.lisp", PLAN, 1);
     a.update(Instant::now());
-    assert!(a.next_deadline().is_none());
-    assert_eq!(a.verification_result("w/plan.lisp").unwrap().verdict, Verdict::Unknown);
+    // A plan just opened is verified once (editor7 F12: else no result until a save).
+    assert!(a.next_deadline().is_some(), "verified on open");
+    settle(&mut a, &rx);
+    assert_eq!(a.verification_result("w/plan.lisp").unwrap().verdict, Verdict::Violated);
+    a.update(Instant::now());
+    assert!(a.next_deadline().is_none(), "once");
     a.save("w/plan.lisp", Instant::now());
     assert!(a.next_deadline().is_some());
     settle(&mut a, &rx);
@@ -351,4 +355,78 @@ fn a_client_set_of_a_global_the_plan_does_not_define_is_ignored_with_a_note() {
     assert_eq!(d.len(), 1, "{d:?}");
     assert_eq!(d[0].severity, Severity::Information);
     assert_eq!(d[0].message, "seecer.set world-size ignored: this plan defines no `*world-size*`");
+}
+
+/// editor7 F5 at depth: which names `seecer.set` may set comes from the compiler
+/// (`Output::settable`), not from its error text; a name the plan comes to define is set
+/// from then on, and one it stops defining is dropped again.
+#[test]
+fn the_names_a_plan_can_set_follow_its_definitions() {
+    let (mut a, rx) = setup(&[]);
+    let set = vec![("n".to_string(), "2".to_string())];
+    a.set_client_settings(Settings { debounce_ms: 0, set, ..Settings::default() });
+    let without = "(defvar *k* 2)\n(assert (= *k* 2))\n";
+    a.open("w/p.lisp", without, 1);
+    settle(&mut a, &rx);
+    assert_eq!(a.verification_result("w/p.lisp").unwrap().verdict, Verdict::Verified);
+    let notes = |a: &Analysis| -> Vec<String> { a.diagnostics("w/p.lisp").into_iter().map(|d| d.message).collect() };
+    assert_eq!(notes(&a), vec!["seecer.set n ignored: this plan defines no `*n*`".to_string()]);
+    // Now the plan defines `*n*`: the setting applies (the assert holds only with n = 2).
+    let with = "(defvar *n* 0)\n(assert (= *n* 2))\n";
+    a.change("w/p.lisp", 2, &[Edit { range: None, text: with.into() }]);
+    settle(&mut a, &rx);
+    assert_eq!(a.verification_result("w/p.lisp").unwrap().verdict, Verdict::Verified);
+    assert!(notes(&a).is_empty(), "{:?}", notes(&a));
+    // And back: no `*n*`, no error, the note again.
+    a.change("w/p.lisp", 3, &[Edit { range: None, text: without.into() }]);
+    settle(&mut a, &rx);
+    assert_eq!(a.verification_result("w/p.lisp").unwrap().verdict, Verdict::Verified);
+    assert_eq!(notes(&a).len(), 1);
+    // The compiler itself says what `--set` can set.
+    let mut files = crate::compile::FileSet::new();
+    files.insert("w/q.lisp", "(defvar *a* 1)\n(defparameter b 2)\n(declaim (special *c*))\n(defun f () 1)\n");
+    let out = Compiler::new().compile(&files, "w/q.lisp", &compile::Options::default());
+    let names = out.settable.expect("read");
+    assert!(names.contains(&"*A*".to_string()) && names.contains(&"*C*".to_string()), "{names:?}");
+    assert!(!names.iter().any(|n| n.contains('F')), "{names:?}");
+}
+
+/// editor7 F12: right after "verify now" on unchanged text the counterexample commands still
+/// answer from the last result (before, the result was dropped: "no such violation").
+#[test]
+fn verify_now_keeps_serving_the_last_result_until_the_new_one() {
+    let (mut a, rx) = setup(&[("w/model.lisp", MODEL)]);
+    a.open("w/plan.lisp", PLAN, 1);
+    settle(&mut a, &rx);
+    assert!(a.show_counterexample("w/plan.lisp", 0, Some(Some(1))).is_ok());
+    a.verify_now("w/plan.lisp", Instant::now());
+    a.update(Instant::now());
+    assert!(a.verification_result("w/plan.lisp").is_none(), "waits for the run asked for");
+    let c = a.show_counterexample("w/plan.lisp", 0, Some(Some(1)));
+    assert!(c.is_ok(), "{:?}", c.err());
+    assert!(a.counterexample_as_test("w/plan.lisp", 0, Some(Some(1))).is_ok());
+    settle(&mut a, &rx);
+    let r = a.verification_result("w/plan.lisp").expect("done");
+    assert_eq!(r.verdict, Verdict::Violated);
+    assert!(a.show_counterexample("w/plan.lisp", 0, Some(Some(1))).is_ok());
+}
+
+/// editor7 F12: a `seecer.toml` whose `entries` names a file that does not exist is said at
+/// 1:1 of the plan, as its other mistakes are, instead of verification silently off.
+#[test]
+fn a_missing_entry_of_seecer_toml_is_reported_at_the_plan() {
+    let (mut a, rx) =
+        setup(&[("/w/seecer.toml", "entries = [\"nope.lisp\", \"plan.lisp\"]\n"), ("/w/model.lisp", MODEL)]);
+    a.set_root(Some("/w".into()));
+    a.open("/w/plan.lisp", PLAN, 1);
+    settle(&mut a, &rx);
+    let warn: Vec<EditorDiagnostic> =
+        a.diagnostics("/w/plan.lisp").into_iter().filter(|d| d.severity == Severity::Warning).collect();
+    assert_eq!(warn.len(), 1, "{warn:?}");
+    assert_eq!(warn[0].message, "seecer.toml: entries: no such file `nope.lisp`");
+    assert_eq!(warn[0].range, Range::default());
+    // Opening it (a new, unsaved plan) is enough.
+    a.open("/w/nope.lisp", "(assert t)\n", 1);
+    settle(&mut a, &rx);
+    assert!(a.diagnostics("/w/plan.lisp").iter().all(|d| d.severity != Severity::Warning));
 }

@@ -14,6 +14,9 @@ impl Analysis {
     /// diagnostics may have changed. Fast (no verification runs here).
     pub fn update(&mut self, now: Instant) -> Vec<String> {
         let mut touched: Vec<String> = Vec::new();
+        if self.check_entries() {
+            touched.extend(self.contexts.keys().cloned());
+        }
         // Entries first (a non-entry is a context of its own only if no open entry loads
         // it, which needs the entries compiled), so two rounds.
         for _ in 0..2 {
@@ -48,6 +51,7 @@ impl Analysis {
                     lints: Vec::new(),
                     failure: None,
                     forced: false,
+                    opened: false,
                 });
                 if c.dirty {
                     touched.extend(c.texts.keys().cloned());
@@ -57,6 +61,10 @@ impl Analysis {
                     }
                 }
             }
+        }
+        if self.entries_error.is_some() {
+            // Contexts made in this update show it too.
+            touched.extend(self.contexts.keys().cloned());
         }
         touched.sort();
         touched.dedup();
@@ -82,10 +90,12 @@ impl Analysis {
                 texts: vec![(root.to_string(), overlay(root).unwrap_or_else(|| Arc::from("")))],
                 compiled_forms: 0,
                 reused_forms: 0,
+                settable: None,
             }
         } else {
-            let buffers = docs.iter().map(|(p, d)| (p.as_str(), &*d.snapshot));
-            adapter::compile_context(&mut c.compiler, root, buffers, &*self.source, load_root, &settings)
+            let buffers = docs.iter().map(|(p, d)| (p.as_str(), &*d.snapshot, &d.parse));
+            let settable = c.compiled.as_ref().and_then(|x| x.settable.as_deref());
+            adapter::compile_context(&mut c.compiler, root, buffers, &*self.source, load_root, &settings, settable)
         };
         let changed = c.compiled.as_ref().is_none_or(|old| {
             old.texts != compiled.texts
@@ -97,8 +107,22 @@ impl Analysis {
         if changed || c.compiled.is_none() || (fp.is_some() && c.fingerprint != fp) {
             c.gen += 1;
         }
-        c.texts = compiled.texts.iter().map(|(p, t)| (p.clone(), Text::new(t))).collect();
-        c.lints = if too_big { Vec::new() } else { diagnostics::redefinitions(root, &compiled.texts) };
+        // An open buffer's index of the text compiled is shared (a rope clone is cheap).
+        c.texts = compiled
+            .texts
+            .iter()
+            .map(|(p, t)| {
+                let idx = docs.get(p).filter(|d| d.snapshot == *t).map_or_else(|| Text::new(t), |d| d.text.clone());
+                (p.clone(), idx)
+            })
+            .collect();
+        // An open buffer's parse of the text compiled is shared; other files are read here.
+        let parsed = |p: &str, t: &Arc<str>| {
+            docs.get(p)
+                .filter(|d| d.snapshot == *t)
+                .map_or_else(|| Arc::new(crate::syntax::parse(t)), |d| d.parse.clone())
+        };
+        c.lints = if too_big { Vec::new() } else { diagnostics::redefinitions(root, &compiled.texts, &parsed) };
         c.fingerprint = fp;
         let prog = compiled.program.clone();
         let new_texts = compiled.texts.clone();
@@ -134,7 +158,12 @@ impl Analysis {
                     c.due = None;
                 } else if c.job.is_none() && settings.verify == VerifyMode::OnChange {
                     c.due = Some(now + Duration::from_millis(settings.debounce_ms));
+                } else if c.job.is_none() && settings.verify == VerifyMode::OnSave && !c.opened {
+                    // onSave: a plan just opened is verified once (editor7 F12), else the
+                    // author sees no result for a saved file until they save it again.
+                    c.due = Some(now);
                 }
+                c.opened = true;
             }
             _ => c.due = None,
         }

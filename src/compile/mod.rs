@@ -117,6 +117,16 @@ pub struct Output {
     /// Top-level forms compiled this time (the rest came from the cache).
     pub compiled_forms: usize,
     pub reused_forms: usize,
+    /// The globals the program defines (`defvar`, `defparameter`, `defconstant`, proclaimed
+    /// specials), as [`set_target`] names them, sorted: what `--set` can set. `None` if the
+    /// plan could not be read. The language server drops an editor's `seecer.set` name that
+    /// is not here (one setting for every plan), where the CLI's `--set` is an error.
+    pub settable: Option<Vec<String>>,
+}
+
+/// The global `--set NAME=…` sets: `*NAME*` in upper case (earmuffs optional).
+pub fn set_target(name: &str) -> String {
+    format!("*{}*", name.trim_matches('*').to_uppercase())
 }
 
 impl Output {
@@ -130,6 +140,54 @@ impl Output {
 pub struct Compiler {
     parses: FxHashMap<FileId, (u64, Arc<syntax::Parse>)>,
     cache: FxHashMap<u64, Arc<Frag>>,
+    /// Per top-level form's text, what the whole-program passes need of it ([`Facts`]).
+    facts: FxHashMap<u64, Arc<Facts>>,
+    /// Per (form text, the program's specials), `local_special_errors` (relative ranges).
+    special_errors: FxHashMap<(u64, u64), Arc<Vec<(TextRange, String)>>>,
+}
+
+/// What the whole-program passes need of one top-level form that depends on its text alone,
+/// cached by that text, so that an edit of one form of a large file walks that form only
+/// instead of every form (editor7 F7: ~0.13 ms a form per keystroke).
+struct Facts {
+    /// The names of the symbols it contains, sorted, once each (`mentions`, `form_key`).
+    syms: Vec<String>,
+    /// Type declaration and package-lock errors, at byte ranges relative to the form's start.
+    errors: Vec<(TextRange, String)>,
+}
+
+impl Facts {
+    fn of(f: &Form) -> Facts {
+        let mut syms: Vec<String> = Vec::new();
+        if let rowan::NodeOrToken::Node(n) = f.syntax() {
+            for t in n.descendants_with_tokens().filter_map(|e| e.into_token()) {
+                if t.kind() == SyntaxKind::ATOM {
+                    if let Some(syntax::Atom::Symbol(s)) = syntax::classify(t.text()) {
+                        syms.push(s.name);
+                    }
+                }
+            }
+        }
+        syms.sort();
+        syms.dedup();
+        let base = f.range().start();
+        let errors = declarations::type_declaration_errors(f)
+            .into_iter()
+            .chain(cl_vars::errors(f))
+            .map(|(r, m)| (relative(r, base), m))
+            .collect();
+        Facts { syms, errors }
+    }
+
+    /// Whether the form contains the symbol `name` (in any package): [`mentions`].
+    fn mentions(&self, name: &str) -> bool {
+        self.syms.binary_search_by(|s| s.as_str().cmp(name)).is_ok()
+    }
+}
+
+/// `r` (inside a form starting at `base`) relative to `base`.
+fn relative(r: TextRange, base: syntax::TextSize) -> TextRange {
+    TextRange::new(r.start().checked_sub(base).unwrap_or_default(), r.end().checked_sub(base).unwrap_or_default())
 }
 
 /// A top-level form to compile, with its file.
@@ -147,15 +205,39 @@ impl Compiler {
     }
 
     fn parse(&mut self, file: &SourceFile) -> Arc<syntax::Parse> {
-        let h = hash_of(&*file.text);
-        if let Some((hh, p)) = self.parses.get(&file.id) {
+        self.parse_text(&file.id, &file.text)
+    }
+
+    /// `text` (the file `id`) read, from the cache if it was read before: the loader scans a
+    /// file for its `load`s with the parse the compiler then uses.
+    pub fn parse_text(&mut self, id: &FileId, text: &str) -> Arc<syntax::Parse> {
+        let h = hash_of(text);
+        if let Some((hh, p)) = self.parses.get(id) {
             if *hh == h {
                 return p.clone();
             }
         }
-        let p = Arc::new(syntax::parse_file(&file.id, &file.text));
-        self.parses.insert(file.id.clone(), (h, p.clone()));
+        let p = Arc::new(syntax::parse_file(id, text));
+        self.parses.insert(id.clone(), (h, p.clone()));
         p
+    }
+
+    /// The hash of `f`'s text and its [`Facts`], from the cache when the text was seen.
+    fn facts_of(&mut self, f: &Form) -> (u64, Arc<Facts>) {
+        let text = hash_of(&f.text());
+        let fx = self.facts.entry(text).or_insert_with(|| Arc::new(Facts::of(f))).clone();
+        (text, fx)
+    }
+
+    /// Hands the compiler a parse of `text` (the file `path`) made elsewhere, e.g. by the
+    /// language server for the buffer it holds, so that compiling does not read it again.
+    /// `parse` must be `syntax::parse_file` of `text` under the id `path` normalises to.
+    pub fn prime_parse(&mut self, path: &str, text: &str, parse: Arc<syntax::Parse>) {
+        let id = FileId::normalized(path);
+        if self.parses.get(&id).is_some_and(|(_, p)| Arc::ptr_eq(p, &parse)) {
+            return;
+        }
+        self.parses.insert(id, (hash_of(text), parse));
     }
 
     /// Compiles the plan `plan` (a path in `files`) and everything it loads.
@@ -193,19 +275,20 @@ impl Compiler {
         g.constants.extend(cl_vars::INT_CONSTANTS.iter().map(|(n, _)| n.to_string()));
         let mut diags = Vec::new();
         let mut defconstants: FxHashMap<String, Option<Form>> = FxHashMap::default();
-        for it in &st.items {
+        let facts: Vec<(u64, Arc<Facts>)> = st.items.iter().map(|it| self.facts_of(&it.form)).collect();
+        for (it, (_, fx)) in st.items.iter().zip(&facts) {
             let f = &it.form;
             // A `return-from`/`return` from a local function to a block around it is a throw to
             // that block (see `lower/control.rs`).
-            g.throws |= mentions(f, "THROW")
-                || ((mentions(f, "FLET") || mentions(f, "LABELS"))
-                    && (mentions(f, "RETURN-FROM") || mentions(f, "RETURN")));
+            g.throws |= fx.mentions("THROW")
+                || ((fx.mentions("FLET") || fx.mentions("LABELS"))
+                    && (fx.mentions("RETURN-FROM") || fx.mentions("RETURN")));
             // A failure handler makes `fail` (and `error`) throw to it (`lower/failures.rs`).
-            g.handles |= conditions::HANDLER_FORMS.iter().any(|h| mentions(f, h));
+            g.handles |= conditions::HANDLER_FORMS.iter().any(|h| fx.mentions(h));
             // CRAM runs `top-level`'s and a CRAM function's body in threads too.
             g.par |= ["PAR", "PURSUE", "TRY-ALL", "TOP-LEVEL", "DEF-CRAM-FUNCTION", "DEF-TOP-LEVEL-CRAM-FUNCTION"]
                 .iter()
-                .any(|h| mentions(f, h));
+                .any(|h| fx.mentions(h));
             if !f.is_list() {
                 continue;
             }
@@ -268,22 +351,39 @@ impl Compiler {
             }
         }
         g.throws |= g.handles;
-        for it in &st.items {
-            for (range, msg) in declarations::local_special_errors(&it.form, &g.specials) {
-                diags.push((it.file, range, msg));
-            }
-            for (range, msg) in declarations::type_declaration_errors(&it.form) {
-                diags.push((it.file, range, msg));
-            }
-            for (range, msg) in cl_vars::errors(&it.form) {
-                diags.push((it.file, range, msg));
+        // The specials as a set, independent of their order (the key of `special_errors`).
+        let specials_key = g.specials.iter().fold(0u64, |h, s| h.wrapping_add(hash_of(s)));
+        let mut live_specials = FxHashSet::default();
+        for (it, (text, fx)) in st.items.iter().zip(&facts) {
+            let base = it.form.range().start();
+            let key = (*text, specials_key);
+            live_specials.insert(key);
+            let local = match self.special_errors.get(&key) {
+                Some(e) => e.clone(),
+                None => {
+                    let e: Vec<(TextRange, String)> = declarations::local_special_errors(&it.form, &g.specials)
+                        .into_iter()
+                        .map(|(r, m)| (relative(r, base), m))
+                        .collect();
+                    let e = Arc::new(e);
+                    self.special_errors.insert(key, e.clone());
+                    e
+                }
+            };
+            for (range, msg) in local.iter().chain(&fx.errors) {
+                diags.push((it.file, *range + base, msg.clone()));
             }
         }
+        self.special_errors.retain(|k, _| live_specials.contains(k));
+        let live_facts: FxHashSet<u64> = facts.iter().map(|(t, _)| *t).collect();
+        self.facts.retain(|k, _| live_facts.contains(k));
         for (file, range, msg) in diags {
             st.diag(file, range, Severity::Error, msg);
         }
+        let mut settable: Vec<String> = g.specials.iter().cloned().collect();
+        settable.sort();
         for (name, value) in &opts.set {
-            let lisp = format!("*{}*", name.trim_matches('*').to_uppercase());
+            let lisp = set_target(name);
             if !g.specials.contains(&lisp) {
                 // About the plan as a whole (file 0): at its start.
                 st.diag(
@@ -300,7 +400,11 @@ impl Compiler {
         let mut frags = Vec::new();
         let (mut compiled, mut reused) = (0, 0);
         let items = std::mem::take(&mut st.items);
-        let keys: Vec<u64> = items.iter().map(|it| form_key(&st.files[it.file as usize].id, &it.form, &g)).collect();
+        let keys: Vec<u64> = items
+            .iter()
+            .zip(&facts)
+            .map(|(it, (text, fx))| form_key(&st.files[it.file as usize].id, *text, &fx.syms, &g))
+            .collect();
         for (it, &key) in items.iter().zip(&keys) {
             if it.broken {
                 continue;
@@ -348,7 +452,9 @@ impl Compiler {
             }
             Some(prog)
         };
-        st.output(program, compiled, reused)
+        let mut out = st.output(program, compiled, reused);
+        out.settable = Some(settable);
+        out
     }
 
     /// Appends the top-level forms of `path` to `st.items`, expanding `(load …)` in place.
@@ -439,28 +545,16 @@ fn hash_of<T: Hash + ?Sized>(t: &T) -> u64 {
     h.finish()
 }
 
-/// The cache key of a form: its file and text, plus what its compilation depends on.
-fn form_key(file: &str, f: &Form, g: &Globals) -> u64 {
+/// The cache key of a form: its file and text (`text`, its hash), plus what its compilation
+/// depends on (through `syms`, the symbols it contains: [`Facts`]).
+fn form_key(file: &str, text: u64, syms: &[String], g: &Globals) -> u64 {
     let mut h = FxHasher::default();
     file.hash(&mut h);
-    let text = f.text();
     text.hash(&mut h);
-    let mut syms: Vec<String> = Vec::new();
-    if let rowan::NodeOrToken::Node(n) = f.syntax() {
-        for t in n.descendants_with_tokens().filter_map(|e| e.into_token()) {
-            if t.kind() == SyntaxKind::ATOM {
-                if let Some(syntax::Atom::Symbol(s)) = syntax::classify(t.text()) {
-                    syms.push(s.name);
-                }
-            }
-        }
-    }
-    syms.sort();
-    syms.dedup();
     g.throws.hash(&mut h);
     g.handles.hash(&mut h);
     g.par.hash(&mut h);
-    for s in &syms {
+    for s in syms {
         g.conditions.get(s).hash(&mut h);
         conditions::ancestors(&g.conditions, s).hash(&mut h);
         conditions::reader(&g.conditions, s).hash(&mut h);
@@ -521,6 +615,7 @@ impl Assembly {
             missing: self.missing,
             compiled_forms: compiled,
             reused_forms: reused,
+            settable: None,
         }
     }
 

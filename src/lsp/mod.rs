@@ -8,6 +8,7 @@ mod driver;
 mod framing;
 pub mod log;
 mod ordered;
+mod output;
 pub mod settings;
 mod wire;
 
@@ -63,13 +64,6 @@ impl Backend {
         let path = convert::path_of(&p.text_document.uri);
         self.tx.send(Msg::WaitResult { path, reply: tx }).map_err(|_| Error::internal_error())?;
         rx.await.map_err(|_| Error::internal_error())
-    }
-
-    /// A message that was not JSON (see `framing`): logged, the server goes on.
-    async fn parse_error(&self, p: Value) {
-        let m = format!("malformed JSON-RPC message ignored: {}", p["message"].as_str().unwrap_or("?"));
-        log::log(&m);
-        self.client.log_message(ls::MessageType::WARNING, m).await;
     }
 
     /// An invalid request with an id (see `framing`): answered with -32600.
@@ -333,7 +327,13 @@ impl LanguageServer for Backend {
             return Err(Error::invalid_params(format!("unknown command `{cmd}`")));
         }
         let Some(doc) = doc.or(entry.clone()) else {
-            return Err(Error::invalid_params("arguments: [{\"uri\": …, \"violation\": N}]"));
+            // Each command's own argument shape (editor7 F12: verifyNow takes no violation).
+            let shape = if cmd == "seecer.verifyNow" {
+                "arguments: [{\"uri\": …}]"
+            } else {
+                "arguments: [{\"uri\": …, \"violation\": N, \"version\": V}]"
+            };
+            return Err(Error::invalid_params(shape));
         };
         let r = self
             .query(move |a| {
@@ -377,18 +377,20 @@ pub fn run_stdio() -> i32 {
         })
         .custom_method("seecer/verificationResult", Backend::verification_result)
         .custom_method("seecer/documentText", Backend::document_text)
-        .custom_method("seecer/parseError", Backend::parse_error)
         .custom_method("seecer/invalidRequest", Backend::invalid_request)
         .custom_method("seecer/methodNotFound", Backend::method_not_found)
         .finish();
         let on_exit = Arc::new(tokio::sync::Notify::new());
-        let svc = ordered::Ordered { inner: service, tx, on_exit: on_exit.clone() };
+        let svc = ordered::Ordered { inner: service, tx, on_exit: on_exit.clone(), initialized: false };
         let (input, feed) = tokio::io::duplex(1 << 16);
         let rt = tokio::runtime::Handle::current();
+        let (frames, frames_rx) = tokio::sync::mpsc::unbounded_channel();
+        tokio::spawn(output::write_stdout(frames_rx));
+        let replies = frames.clone();
         let _ = std::thread::Builder::new()
             .name("seecer-stdin".into())
-            .spawn(move || framing::pump(std::io::stdin(), feed, rt));
-        let server = Server::new(input, tokio::io::stdout(), socket).serve(svc);
+            .spawn(move || framing::pump(std::io::stdin(), feed, rt, replies));
+        let server = Server::new(input, output::Output::new(frames), socket).serve(svc);
         tokio::select! {
             _ = server => log::log("the client closed the connection"),
             _ = on_exit.notified() => {

@@ -19,6 +19,9 @@ pub struct Ordered<S> {
     pub tx: Sender<Msg>,
     /// Told when `exit` arrives (the binary exits without waiting for pending requests).
     pub on_exit: Arc<tokio::sync::Notify>,
+    /// `initialize` has arrived: document notifications before it are dropped, as LSP asks
+    /// of every notification but `exit` (tower drops the others itself).
+    pub initialized: bool,
 }
 
 fn params<T: serde::de::DeserializeOwned>(req: &Request) -> Option<T> {
@@ -67,9 +70,15 @@ where
     }
 
     fn call(&mut self, req: Request) -> Self::Future {
+        if req.method() == "initialize" {
+            self.initialized = true;
+        }
         if req.id().is_none() {
             if let Some(msg) = Self::document_msg(&req) {
                 match msg {
+                    Some(_) if !self.initialized => {
+                        super::log::log(&format!("ignored {} before initialize", req.method()))
+                    }
                     Some(m) => {
                         let _ = self.tx.send(m);
                     }

@@ -17,6 +17,8 @@ pub struct Client {
     pub notes: Vec<Value>,
     /// Every `publishDiagnostics` by URI, latest last.
     pub diags: std::collections::HashMap<String, Vec<Value>>,
+    /// Responses met while waiting for another one (e.g. errors with `id: null`), in order.
+    pub unmatched: Vec<Value>,
 }
 
 pub fn frame(v: &Value) -> Vec<u8> {
@@ -80,7 +82,7 @@ impl Client {
                 }
             }
         });
-        Client { child, stdin, rx, next_id: 1, notes: Vec::new(), diags: Default::default() }
+        Client { child, stdin, rx, next_id: 1, notes: Vec::new(), diags: Default::default(), unmatched: Vec::new() }
     }
 
     pub fn send_raw(&mut self, bytes: &[u8]) {
@@ -135,6 +137,7 @@ impl Client {
                 if v["id"] == json!(id) {
                     return v;
                 }
+                self.unmatched.push(v);
             }
         }
     }
