@@ -69,11 +69,8 @@ struct Doc {
 impl Doc {
     fn new(path: &str, text: Text, version: i32) -> Doc {
         let snapshot: Arc<str> = Arc::from(text.to_text());
-        let parse = Arc::new(if snapshot.len() > MAX_COMPILED_BYTES {
-            crate::syntax::parse("")
-        } else {
-            crate::syntax::parse_file(&crate::diag::FileId::normalized(path), &snapshot)
-        });
+        // Also a file too large to compile: its symbols and folds are still shown.
+        let parse = Arc::new(crate::syntax::parse_file(&crate::diag::FileId::normalized(path), &snapshot));
         let entry = snapshot.len() <= MAX_COMPILED_BYTES && is_entry_parse(&parse);
         Doc { text, version, snapshot, parse, entry }
     }
