@@ -205,6 +205,9 @@ pub enum HoverPart {
     Text(String),
 }
 
+/// Reads a file of a context: its parse and indexed text.
+pub type ParsedFile<'a> = dyn Fn(&str) -> Option<(Arc<syntax::Parse>, Text)> + 'a;
+
 /// Hover at byte `off` of `path` (read as `parse`, its text `t`): the definition of the
 /// symbol there, and the violations whose form (or failing path) covers it. `parsed` reads
 /// another file of the context (an open buffer's parse is shared, not read again).
@@ -215,7 +218,7 @@ pub fn hover(
     off: usize,
     enc: Encoding,
     ctx: Option<(&str, &Context)>,
-    parsed: &dyn Fn(&str) -> Option<(Arc<syntax::Parse>, Text)>,
+    parsed: &ParsedFile,
 ) -> Option<(Range, Vec<HoverPart>)> {
     let mut parts = Vec::new();
     let mut range = None;

@@ -143,8 +143,11 @@ pub struct Compiler {
     /// Per top-level form's text, what the whole-program passes need of it ([`Facts`]).
     facts: FxHashMap<u64, Arc<Facts>>,
     /// Per (form text, the program's specials), `local_special_errors` (relative ranges).
-    special_errors: FxHashMap<(u64, u64), Arc<Vec<(TextRange, String)>>>,
+    special_errors: FxHashMap<(u64, u64), Arc<FormErrors>>,
 }
+
+/// Errors found in one form: byte ranges relative to its start, messages.
+type FormErrors = Vec<(TextRange, String)>;
 
 /// What the whole-program passes need of one top-level form that depends on its text alone,
 /// cached by that text, so that an edit of one form of a large file walks that form only
