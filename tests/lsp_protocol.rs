@@ -461,6 +461,13 @@ fn plans_that_do_not_compile_say_so_in_the_status_and_at_the_load_of_a_broken_mo
     assert!(c.wait_note(Duration::from_secs(30), status_is(&u, "verified", 1)).is_some());
     c.change(&u, 2, None, "(assert (= 1 1)))\n");
     assert!(c.wait_note(Duration::from_secs(10), status_is(&u, "error", 2)).is_some());
+    // Fixed again (an undo): the text compiles to the program already verified, so no run
+    // starts, but the status must leave `error` (editor8 G1).
+    c.change(&u, 3, None, "(assert (= 1 1))\n");
+    assert!(c.wait_note(Duration::from_secs(10), status_is(&u, "verified", 3)).is_some());
+    // Emptied: no longer an entry, shown as `off` rather than the last verdict.
+    c.change(&u, 4, None, "; nothing yet\n");
+    assert!(c.wait_note(Duration::from_secs(10), status_is(&u, "off", 4)).is_some());
     // A plan whose model does not parse (editor7 F3): an error status from the start, and an
     // Error at its `load`, since editors do not show diagnostics of files they do not visit.
     let pu = c.open(&dir.join("plan.lisp"), "(load \"model.lisp\")\n(assert (= (f) 2))\n");

@@ -64,10 +64,12 @@ struct Driver {
     next_token: u64,
     dirty: bool,
     touched: Vec<String>,
-    /// Entries that do not compile, with the version whose `error` status was sent: a plan
-    /// that stops compiling runs no verification, so nothing else would replace the last
-    /// status (`verified`) the editor shows.
-    errored: HashMap<String, Option<i32>>,
+    /// The state and version of the last `seecer/status` sent for each entry. A version can
+    /// end without a run (it does not compile; it compiles to a program already verified, as
+    /// after an undo; verification was switched off; the file stopped being an entry), and
+    /// the editor shows the last status until another comes: `flush` sends one whenever the
+    /// entry's settled state differs from this (editor7 F8, editor8 G1).
+    shown: HashMap<String, (State, Option<i32>)>,
 }
 
 /// Starts the analysis thread; returns its queue.
@@ -88,7 +90,7 @@ pub fn spawn(source: Arc<dyn FileSource>, out: tokio::sync::mpsc::UnboundedSende
         next_token: 1,
         dirty: false,
         touched: Vec::new(),
-        errored: HashMap::new(),
+        shown: HashMap::new(),
     };
     if let Err(e) =
         std::thread::Builder::new().name("seecer-analysis".into()).stack_size(64 << 20).spawn(move || d.run(rx))
@@ -219,6 +221,11 @@ impl Driver {
                         "cancelled the verification of {entry}: stopped {ms:.1} ms after the cancel"
                     ));
                     let _ = self.out.send(Out::Status(super::wire::cancelled(&entry, self.a.version(&entry), ms)));
+                    // The edit that cancelled the run has a status of its own by now (a new
+                    // run's `verifying`, or a result kept for its text): it follows, so the
+                    // editor does not keep showing `cancelled` (editor8 G1).
+                    self.shown.remove(&entry);
+                    self.status(&entry, false);
                 }
                 for e in o.status {
                     self.status(&e, progress);
@@ -246,6 +253,7 @@ impl Driver {
             }
         }
         let _ = self.out.send(Out::Status(super::wire::status(&s)));
+        self.shown.insert(entry.to_string(), (s.state, s.version));
     }
 
     fn begin(&mut self, entry: &str) {
@@ -291,18 +299,29 @@ impl Driver {
             }
         }
         let entries = self.a.entries();
-        self.errored.retain(|e, _| entries.contains(e));
+        // A file that is no entry any more (emptied, or its plan closed) shows `off`.
+        let gone: Vec<String> = self.shown.keys().filter(|e| !entries.contains(e)).cloned().collect();
+        for e in gone {
+            if self.shown.remove(&e).is_some_and(|(st, _)| st != State::Off) {
+                let name = std::path::Path::new(&e).file_name().map(|s| s.to_string_lossy().to_string());
+                let s = crate::analysis::Status {
+                    path: e.clone(),
+                    version: self.a.version(&e),
+                    state: State::Off,
+                    paths: 0,
+                    violations: 0,
+                    message: format!("{}: not verified (no plan runs it)", name.unwrap_or_default()),
+                };
+                let _ = self.out.send(Out::Status(super::wire::status(&s)));
+            }
+        }
         for e in entries {
-            match self.a.status(&e) {
-                Some(s) if s.state == State::Error => {
-                    if self.errored.get(&e) != Some(&s.version) {
-                        self.errored.insert(e.clone(), s.version);
-                        self.status(&e, false);
-                    }
-                }
-                _ => {
-                    self.errored.remove(&e);
-                }
+            let Some(s) = self.a.status(&e) else { continue };
+            // `verifying` and `stale` are sent by the run's start and end; a settled state
+            // nothing else announces is sent here.
+            let settled = !matches!(s.state, State::Verifying | State::Stale);
+            if settled && self.shown.get(&e) != Some(&(s.state, s.version)) {
+                self.status(&e, false);
             }
         }
         let ms = t0.elapsed();
