@@ -47,7 +47,8 @@ struct RunArgs {
     #[arg(long, value_parser = ["dfs", "bfs"], default_value = "dfs")]
     strategy: String,
     /// Solver layers in front of Z3: `all`, `none`, or a list such as `all,-cex-cache`
-    /// (domain, independence, query-cache, cex-cache, cores, lia, decide, fd, fd-setup, cex-fast).
+    /// (domain, independence, query-cache, cex-cache, cores, lia, decide, fd, fd-setup, cex-fast,
+    /// lazy-z3, intervals).
     #[arg(long, value_name = "LIST")]
     solver_layers: Option<String>,
     /// The interpreter's fast paths: `all`, `none`, or a list such as `all,-concrete`

@@ -3,6 +3,8 @@
 //! tables, symbolic strings) stays so on exactly the paths where it must, and the errors are
 //! the kinds the engine reports.
 
+mod common;
+
 use std::process::Command;
 
 /// `seecer verify --json` of `plan`: the verdict and each violation's (kind, message).
@@ -127,4 +129,101 @@ fn case_conversion_outside_ascii_and_lists_with_newlines_are_unsupported() {
         let (verdict, v) = verify(&format!("(let ((n (sym-int 'n 0 1))) (assert {plan}))"));
         assert_eq!((verdict.as_str(), v.len()), ("verified", 0), "{plan}: {v:?}");
     }
+}
+
+/// `seecer verify --json PATH ARGS…`: the verdict, the violations as (kind, line, column,
+/// message), sorted, and the states explored (`stats.states`).
+fn verify_path(path: &std::path::Path, args: &[&str]) -> (String, Vec<(String, u64, u64, String)>, u64) {
+    let o = Command::new(env!("CARGO_BIN_EXE_seecer"))
+        .arg("verify")
+        .arg(path)
+        .args(["--json", "--jobs", "1"])
+        .args(args)
+        .args(common::plan::sets_of(&std::fs::read_to_string(path).unwrap()).iter().flat_map(|s| ["--set", s.as_str()]))
+        .output()
+        .unwrap();
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+    let mut vs: Vec<_> = v["violations"]
+        .as_array()
+        .map(|a| {
+            a.iter()
+                .map(|x| {
+                    (
+                        x["kind"].as_str().unwrap_or("").to_string(),
+                        x["line"].as_u64().unwrap_or(0),
+                        x["column"].as_u64().unwrap_or(0),
+                        x["message"].as_str().unwrap_or("").to_string(),
+                    )
+                })
+                .collect()
+        })
+        .unwrap_or_default();
+    vs.sort();
+    (v["verdict"].as_str().unwrap_or("").to_string(), vs, v["stats"]["states"].as_u64().unwrap_or(0))
+}
+
+/// review7 2: a variable holding a character no longer stops merging — ten calls that branch
+/// and set a global to the same character on both sides explore 11 states, not 1024 — and
+/// over every character plan of `tests/cpl/` merging changes no verdict or violation.
+#[test]
+fn characters_merge_and_merging_keeps_every_answer() {
+    let dir = std::env::temp_dir().join(format!("seecer-chars-merge-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let plan = dir.join("f2.lisp");
+    std::fs::write(
+        &plan,
+        "(defvar *c* #\\a)\n\
+         (defun step1 (x) (if (sym-bool 'b) (progn (setq *c* #\\a) (+ x 1)) (progn (setq *c* (code-char 97)) (+ x 2))))\n\
+         (let ((x 0))\n\
+           (dotimes (i 10) (setq x (step1 x)))\n\
+           (assert (char= *c* #\\a))\n\
+           (assert (<= x 20)))\n",
+    )
+    .unwrap();
+    let (v_off, _, off) = verify_path(&plan, &["--merge", "off"]);
+    let (v_auto, _, auto) = verify_path(&plan, &["--merge", "auto"]);
+    assert_eq!((v_off.as_str(), v_auto.as_str()), ("verified", "verified"));
+    assert_eq!(off, 1024);
+    assert!(auto <= 11, "{auto} states explored with --merge auto");
+    // Two different characters on the two sides: an ite of codes, read by `char=` and `char<`.
+    std::fs::write(
+        &plan,
+        "(defvar *c* #\\a)\n\
+         (defun step1 (x) (if (sym-bool 'b) (progn (setq *c* #\\a) (+ x 1)) (progn (setq *c* #\\b) (+ x 2))))\n\
+         (let ((x 0))\n\
+           (dotimes (i 10) (setq x (step1 x)))\n\
+           (assert (char< *c* #\\c))\n\
+           (assert (char= *c* #\\a) () \"the last side set b\"))\n",
+    )
+    .unwrap();
+    let (v_off, viol_off, _) = verify_path(&plan, &["--merge", "off"]);
+    let (v_always, viol_always, always) = verify_path(&plan, &["--merge", "always"]);
+    assert_eq!((v_off.as_str(), v_always.as_str()), ("violated", "violated"));
+    assert_eq!(viol_off, viol_always);
+    assert!(always <= 11, "{always} states explored with --merge always");
+    let cpl = std::path::Path::new(concat!(env!("CARGO_MANIFEST_DIR"), "/tests/cpl"));
+    let mut plans: Vec<_> = std::fs::read_dir(cpl)
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .filter(|p| p.extension().is_some_and(|e| e == "lisp"))
+        .filter(|p| std::fs::read_to_string(p).is_ok_and(|t| t.contains("#\\") || t.contains("char")))
+        .collect();
+    plans.sort();
+    assert!(plans.len() >= 10, "only {} character plans", plans.len());
+    let mut failures = Vec::new();
+    for p in &plans {
+        let text = std::fs::read_to_string(p).unwrap();
+        let (v, viol, _) = verify_path(p, &["--merge", "off"]);
+        let mut modes = vec!["auto"];
+        if !common::plan::skips_merge_always(&text) {
+            modes.push("always");
+        }
+        for m in modes {
+            let (w, wiol, _) = verify_path(p, &["--merge", m]);
+            if (&v, &viol) != (&w, &wiol) {
+                failures.push(format!("{} --merge {m}: {w} {wiol:?}, off: {v} {viol:?}", p.display()));
+            }
+        }
+    }
+    assert!(failures.is_empty(), "{}", failures.join("\n"));
 }

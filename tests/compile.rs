@@ -190,6 +190,22 @@ fn errors_have_messages_and_spans() {
             7,
         ),
         ("(setq t 1)", "cannot assign to a constant", 1, 7),
+        // hunt7 002: SBCL takes `ctypecase`'s key as a place (a `case` key does not compile there).
+        (
+            "(let ((n 0))\n  (ctypecase (case n (0 1.0) (t 2)) (real 'r)))",
+            "`ctypecase` takes its key as a place",
+            2,
+            14,
+        ),
+        ("(let ((n 0)) (ctypecase (let ((m n)) m) (real 'r)))", "`ctypecase` takes its key as a place", 1, 25),
+        ("(ctypecase (if t 1 (error \"x\")) (real 'r))", "`ctypecase` takes its key as a place", 1, 12),
+        ("(ctypecase 'x (symbol 's))", "`ctypecase` takes its key as a place", 1, 12),
+        ("(ctypecase (+ 1 2) (real 'r))", "`ctypecase` takes its key as a place", 1, 12),
+        // review7 6: past every format's range at once (`1e123456` was read as a symbol).
+        ("(list 1e99999)", "reader-error: the float `1e99999` is too large", 1, 7),
+        ("(list 1d123456)", "reader-error: the float `1d123456` is too large", 1, 7),
+        ("(list 1e1234567890123456789012)", "reader-error: the float", 1, 7),
+        ("(list -1e-99999)", "is -0.0: seecer does not model negative zero", 1, 7),
         ("(setq x)", "`setq`/`setf` need place/value pairs", 1, 1),
         ("(if)", "`if` takes 2 or 3 arguments, got 0", 1, 1),
         ("(return-from nowhere 1)", "no enclosing block named `nowhere`", 1, 1),

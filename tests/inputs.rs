@@ -260,14 +260,18 @@ fn set_values_are_checked() {
     assert_eq!(out.status.code(), Some(0));
 }
 
-/// A query Z3 cannot decide (nonlinear integer arithmetic, hunt7 006: this plan ran for 400 s
-/// with growing memory) ends as `unknown` with the reason once one query has taken
-/// `SEECER_QUERY_TIMEOUT_MS` (30 s by default; 1 s here) or Z3 gives up on it, instead of never.
+/// A query Z3 cannot decide (nonlinear integer arithmetic: hunt7 006's plan ran for 400 s
+/// with growing memory; the interval layer decides that one now, so here the bound on `n·n`
+/// comes from an assumption the intervals do not see) ends as `unknown` with the reason once
+/// one query has taken `SEECER_QUERY_TIMEOUT_MS` (30 s by default; 1 s here) or Z3 gives up on
+/// it, instead of never.
 #[test]
 fn an_undecidable_query_ends_unknown() {
     let d = tmp("nonlinear");
-    let plan =
-        write(&d.join("plan.lisp"), "(let ((n (sym-int 'n 0 4000)))\n  (assert (numberp (+ (* n 2.0) (* n n)))))\n");
+    let plan = write(
+        &d.join("plan.lisp"),
+        "(let ((n (sym-int 'n 0 100000)))\n  (assume (<= (* n n) 16000000))\n  (assert (numberp (+ (* n 2.0) (* n n)))))\n",
+    );
     let t = Instant::now();
     let out = Command::new(env!("CARGO_BIN_EXE_seecer"))
         .args(["verify", &plan])

@@ -63,6 +63,7 @@ fn combos() -> Vec<Layers> {
         Layers { cex_fast: false, ..Layers::all() },
         Layers { fd_setup: false, ..Layers::all() },
         Layers { lazy_z3: false, ..Layers::all() },
+        Layers { intervals: false, ..Layers::all() },
     ];
     for bits in 0..256u32 {
         v.push(Layers {
@@ -77,6 +78,7 @@ fn combos() -> Vec<Layers> {
             cex_fast: bits.count_ones() % 2 == 0,
             fd_setup: bits % 3 != 1,
             lazy_z3: bits % 5 != 2,
+            intervals: bits % 7 != 3,
         });
     }
     v

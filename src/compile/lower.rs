@@ -39,7 +39,7 @@ pub use crate::syntax::ast::head_name;
 use crate::syntax::{Atom, Form, FormKind, SyntaxKind};
 use lambda::CallArgs;
 pub use lambda::{lambda_list, LambdaList};
-use num::{BigInt, BigRational, Zero};
+use num::{BigInt, BigRational, One, Signed, Zero};
 use rustc_hash::{FxHashMap, FxHashSet};
 use std::sync::Arc;
 
@@ -747,10 +747,15 @@ pub fn resolve_labels(code: &mut [Instr<FormSpan>]) -> Result<(), ()> {
 /// converts it (`floats::from_rational`: the nearest binary value but for some values just
 /// above a tie; `0.1` is 13421773/134217728). SBCL's reader signals a
 /// `reader-error` past the greatest float; below the least normal one its value is not
-/// always the nearest (it reads `1e-45` as `0.0`), and seecer has no `-0.0`: errors.
+/// always the nearest (it reads `1e-45` and even `1.4e-45` as `0.0`), and seecer has no
+/// `-0.0`: errors; but under half the least subnormal value (`1e-99999`, `1d-400`) SBCL's
+/// reader gives `0.0` as correct rounding does, so seecer reads those as `0.0` too.
 pub(super) fn float_literal(r: &BigRational, text: &str) -> Result<Operand, String> {
-    use crate::engine::floats::{from_rational, Rounded};
+    use crate::engine::floats::{from_rational, params, Rounded};
     let f = float_format(text);
+    let (p, emin, _) = params(f);
+    let half_least = BigRational::new(BigInt::one(), BigInt::one() << ((p as i64 - emin) as usize));
+    let r = &if !r.is_zero() && r.abs() < half_least { BigRational::zero() } else { r.clone() };
     match from_rational(r, f) {
         Rounded::Overflow => Err(format!("reader-error: the float `{text}` is too large (SBCL's floating-point-overflow)")),
         Rounded::Finite { tiny: true, .. } if !r.is_zero() => Err(format!(

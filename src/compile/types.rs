@@ -173,6 +173,14 @@ impl Lower<'_> {
         let Some((key, clauses)) = args.split_first() else {
             return self.err(f, format!("`{}` needs a key form", name.to_lowercase()));
         };
+        if name == "CTYPECASE" && !ctypecase_key_ok(key) {
+            return self.err(
+                key,
+                "`ctypecase` takes its key as a place (SBCL evaluates every subform of any other form, \
+                 even `(if t 1 (error …))`, or cannot compile it, `(case …)`, `(let …)`): only an atom, a \
+                 variable or `(car l)`, `(first l)`, `(second l)`, `(third l)`, `(nth i l)` are in the verifiable subset",
+            );
+        }
         let shape = ClauseShape {
             labels: ("endtypecase", "nexttype"),
             bad_clause: "a `typecase` clause must be a list `(type form…)`",
@@ -188,6 +196,26 @@ impl Lower<'_> {
             this.if_goto(Operand::Var(nc), next);
             Ok(())
         })
+    }
+}
+
+/// Whether `ctypecase`'s key is a place SBCL reads as seecer evaluates it (hunt7 002): an atom
+/// (SBCL defers the store until the correction, which is not modelled) or one of the accessor
+/// places `setf` supports. For any other form SBCL's `get-setf-expansion` treats it as a call and
+/// evaluates each subform first: wrong for macros and special forms, an error for `let`/`case`.
+/// A quoted form is a call of `quote` to SBCL here: `(ctypecase 'x …)` evaluates `x`.
+fn ctypecase_key_ok(key: &Form) -> bool {
+    match key.kind() {
+        FormKind::Atom(_) | FormKind::Str(_) | FormKind::Char(_) => true,
+        FormKind::List => {
+            let items = key.items();
+            items.is_empty()
+                || matches!(
+                    (head_name(key).as_deref(), items.len()),
+                    (Some("CAR" | "FIRST" | "SECOND" | "THIRD"), 2) | (Some("NTH"), 3)
+                )
+        }
+        _ => false,
     }
 }
 

@@ -16,6 +16,7 @@ mod domain;
 mod fd;
 mod fd_memo;
 mod independence;
+mod intervals;
 mod list;
 mod model_eval;
 pub mod summary;
@@ -206,6 +207,8 @@ pub struct SolverStats {
     pub decide_unsat: u64,
     pub decide_sat: u64,
     pub decide_memo_hits: u64,
+    /// Queries the interval layer answered `unsat` (it answers nothing else).
+    pub interval_unsat: u64,
 }
 
 impl SolverStats {
@@ -228,6 +231,7 @@ impl SolverStats {
         self.decide_unsat += o.decide_unsat;
         self.decide_sat += o.decide_sat;
         self.decide_memo_hits += o.decide_memo_hits;
+        self.interval_unsat += o.interval_unsat;
     }
 
     /// Queries some layer answered before Z3.
@@ -290,10 +294,14 @@ pub struct Layers {
     /// Z3's context and solver are made at the first query that reaches Z3 ([`LazyZ3`]),
     /// not when the stack is: a run (or a `--jobs` worker) that Z3 never sees pays nothing.
     pub lazy_z3: bool,
+    /// Queries false on every point of their variables' bounds answered `unsat` before the
+    /// finite-domain search and Z3 ([`intervals::Intervals`]): float side conditions over
+    /// products of bounded integers, which Z3 may never decide.
+    pub intervals: bool,
 }
 
 impl Layers {
-    pub const NAMES: [&'static str; 11] = [
+    pub const NAMES: [&'static str; 12] = [
         "domain",
         "independence",
         "query-cache",
@@ -305,6 +313,7 @@ impl Layers {
         "cex-fast",
         "fd-setup",
         "lazy-z3",
+        "intervals",
     ];
 
     pub fn all() -> Layers {
@@ -320,6 +329,7 @@ impl Layers {
             cex_fast: true,
             fd_setup: true,
             lazy_z3: true,
+            intervals: true,
         }
     }
     pub fn none() -> Layers {
@@ -335,6 +345,7 @@ impl Layers {
             cex_fast: false,
             fd_setup: false,
             lazy_z3: false,
+            intervals: false,
         }
     }
 
@@ -351,6 +362,7 @@ impl Layers {
             "cex-fast" => &mut self.cex_fast,
             "fd-setup" => &mut self.fd_setup,
             "lazy-z3" => &mut self.lazy_z3,
+            "intervals" => &mut self.intervals,
             _ => return None,
         })
     }
@@ -429,8 +441,8 @@ impl<S: Solver> Solver for ModelReuse<S> {
     }
 }
 
-/// The stack with the given layers on: model reuse, decide, independence, caches, domain, the
-/// finite-domain search, Z3. The caches sit above the domain layer because a cache hit is
+/// The stack with the given layers on: model reuse, decide, independence, caches, domain,
+/// intervals, the finite-domain search, Z3. The caches sit above the domain layer because a cache hit is
 /// cheaper than an enumeration without a memo, and below independence so that the sets they
 /// key on are small and recur; the decide layer, the same enumeration memoised, is cheaper
 /// than either and comes first (and replaces the domain layer, which would scan the same
@@ -444,6 +456,9 @@ pub fn stack(layers: Layers, cancel: &crate::cancel::CancelToken) -> ModelReuse<
     };
     if layers.fd {
         s = Box::new(Fd::new(s, layers.fd_setup));
+    }
+    if layers.intervals {
+        s = Box::new(intervals::Intervals::new(s));
     }
     if layers.domain && !layers.decide {
         s = Box::new(Domain::new(s));

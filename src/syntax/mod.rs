@@ -441,10 +441,11 @@ fn number(t: &str) -> Option<Atom> {
                 Some(b'+') => (false, &e[1..]),
                 _ => (false, e),
             };
-            if !digits(ed) || ed.len() > 5 {
+            if !digits(ed) {
                 return None;
             }
-            let v: i64 = ed.parse().ok()?;
+            // Past 18 digits the exponent only says "beyond every format": saturate.
+            let v: i64 = if ed.len() > 18 { 1 << 40 } else { ed.parse().ok()? };
             if en {
                 -v
             } else {
@@ -453,17 +454,93 @@ fn number(t: &str) -> Option<Atom> {
         }
         None => 0,
     };
-    let m: BigInt = format!("{ip}{fp}").parse().ok()?;
-    let scale = e - fp.len() as i64;
-    let ten = BigInt::from(10);
-    let mut r = BigRational::from_integer(sign(m));
-    if scale > 0 {
-        r *= BigRational::from_integer(num::pow(ten, scale as usize));
-    } else if scale < 0 {
-        r /= BigRational::from_integer(num::pow(ten, (-scale) as usize));
+    Some(Atom::Float(float_value(neg, ip, fp, e)))
+}
+
+/// The decimal exponent past which (in magnitude) a float literal's value lies outside every
+/// format: above it every format overflows, below it every format's value is zero (under half
+/// the least subnormal double, 2^-1075 ≈ 2.5e-324, which SBCL's reader reads as `0.0`).
+const FLOAT_EXPONENT_LIMIT: i64 = 400;
+
+/// The exact value of the float literal `±ip.fp × 10^e`, built in time linear in its digits:
+/// trailing zeros are dropped, the common factors of 2 and 5 with the power of ten are
+/// counted instead of found by a gcd (num's binary gcd is quadratic: `1e99999` took 10–20 s),
+/// and a value outside every format is replaced by one that rounds the same in every format
+/// (`10^401`: overflow; `10^-401`: zero), so no power of ten beyond ~10^(400 + digits) is made.
+fn float_value(neg: bool, ip: &str, fp: &str, e: i64) -> BigRational {
+    use num::Integer;
+    let all = format!("{ip}{fp}");
+    let sig = all.trim_start_matches('0');
+    let trimmed = sig.trim_end_matches('0');
+    if trimmed.is_empty() {
+        return BigRational::zero();
     }
-    debug_assert!(!r.denom().is_zero() && r.denom() >= &BigInt::one());
-    Some(Atom::Float(r))
+    // value = trimmed × 10^scale; its leading digit has the decimal exponent `lead`.
+    let scale = e.saturating_sub(fp.len() as i64).saturating_add((sig.len() - trimmed.len()) as i64);
+    let lead = scale.saturating_add(trimmed.len() as i64 - 1);
+    let sign = |x: BigInt| if neg { -x } else { x };
+    let ten = BigInt::from(10);
+    if lead > FLOAT_EXPONENT_LIMIT {
+        return BigRational::from_integer(sign(num::pow(ten, FLOAT_EXPONENT_LIMIT as usize + 1)));
+    }
+    if lead < -FLOAT_EXPONENT_LIMIT {
+        let den = num::pow(ten, FLOAT_EXPONENT_LIMIT as usize + 1);
+        return BigRational::new_raw(sign(BigInt::one()), den);
+    }
+    let Ok(mut m) = trimmed.parse::<BigInt>() else {
+        return BigRational::zero();
+    };
+    if scale >= 0 {
+        return BigRational::from_integer(sign(m * num::pow(ten, scale as usize)));
+    }
+    // m × 10^-k with m not a multiple of 10: at most one of 2 and 5 divides m.
+    let k = (-scale) as usize;
+    let mut twos = k;
+    let mut fives = k;
+    if m.is_even() {
+        let t = (m.trailing_zeros().unwrap_or(0) as usize).min(k);
+        m >>= t;
+        twos -= t;
+    } else if (&m % 5u32).is_zero() {
+        let f = strip_fives(&mut m, k);
+        fives -= f;
+    }
+    let den = num::pow(BigInt::from(5), fives) << twos;
+    BigRational::new_raw(sign(m), den)
+}
+
+/// Divides `m` by 5 as often as it goes, at most `max` times, and says how often: by 5^(2^i)
+/// for growing i first, then back down, so a long run of fives costs O(log) divisions.
+fn strip_fives(m: &mut BigInt, max: usize) -> usize {
+    use num::Integer;
+    let mut powers = vec![(BigInt::from(5), 1usize)];
+    let mut done = 0usize;
+    loop {
+        let Some((p, n)) = powers.last().cloned() else { break };
+        if done + n > max {
+            break;
+        }
+        let (q, r) = m.div_rem(&p);
+        if !r.is_zero() {
+            break;
+        }
+        *m = q;
+        done += n;
+        if n <= max / 2 {
+            powers.push((&p * &p, 2 * n));
+        }
+    }
+    while let Some((p, n)) = powers.pop() {
+        while done + n <= max {
+            let (q, r) = m.div_rem(&p);
+            if !r.is_zero() {
+                break;
+            }
+            *m = q;
+            done += n;
+        }
+    }
+    done
 }
 
 /// The value of a string token (`\` escapes the next character, as in Common Lisp).

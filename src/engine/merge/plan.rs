@@ -113,6 +113,19 @@ impl MergePlan {
 /// term over it, or depends only on its sort): an `ite` argument changes nothing for them.
 const SYMBOLIC_BUILTINS: &[&str] = &["truthy", "null", "listp", "numberp", "symbolp", "stringp", "check_number"];
 
+/// Whether built-in `name` treats a symbolic argument at position `i` as a concrete one: the
+/// [`SYMBOLIC_BUILTINS`], and the character built-ins, which compute on the code term
+/// (`engine::chars`: comparisons, `char-code`, `code-char`, case and class tests; the names of
+/// the comparison or test are literals, not variables). `digit-char-p`'s radix (position 2)
+/// must be concrete (review7 2: a character held in a variable stopped every merge).
+fn symbolic_arg(name: &str, i: usize) -> bool {
+    match name {
+        "char_code" | "code_char" | "characterp" | "char_case" | "char_cmp" => true,
+        "char_test" | "digit_weight" => i == 1,
+        _ => SYMBOLIC_BUILTINS.contains(&name),
+    }
+}
+
 fn operand_var(o: &Operand) -> Option<Name> {
     match o {
         Operand::Var(n) => Some(*n),
@@ -214,9 +227,9 @@ impl Flows {
                     // A built-in: its result depends on its arguments, which it may need
                     // concrete unless it is one that works on any scalar term alike.
                     None => {
-                        let symbolic_ok = SYMBOLIC_BUILTINS.contains(&prog.name(c.func));
-                        for s in c.args.iter().filter_map(operand_var) {
-                            if !symbolic_ok {
+                        let name = prog.name(c.func);
+                        for (i, s) in c.args.iter().enumerate().filter_map(|(i, a)| Some((i, operand_var(a)?))) {
+                            if !symbolic_arg(name, i) {
                                 concrete.push(k(s));
                             }
                             if let Some(d) = dst {

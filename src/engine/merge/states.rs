@@ -126,6 +126,7 @@ fn same(a: &Value, b: &Value) -> bool {
     match (a, b) {
         (Value::Scalar(x), Value::Scalar(y)) => x == y,
         (Value::Float(x, f), Value::Float(y, g)) => x == y && f == g,
+        (Value::Char(x), Value::Char(y)) => x == y,
         (Value::Symbol(x), Value::Symbol(y)) => x == y,
         (Value::List(x), Value::List(y)) => x.ptr_eq(y),
         (Value::Desig(x), Value::Desig(y)) => Arc::ptr_eq(x, y),
@@ -133,13 +134,15 @@ fn same(a: &Value, b: &Value) -> bool {
     }
 }
 
-/// `ite(c, a, b)` for two scalars of one sort, or two floats of one format; no other values
-/// have an `ite` form (a float and a rational are not merged: whether a number is a float is
+/// `ite(c, a, b)` for two scalars of one sort, two floats of one format, or two characters
+/// (a character is its Int code term, so an ite of codes is one); no other values have an
+/// `ite` form (a float and a rational are not merged: whether a number is a float is
 /// concrete, never a term).
 fn ite(c: &Term, a: &Value, b: &Value) -> Option<Value> {
     match (a, b) {
         (Value::Scalar(x), Value::Scalar(y)) if x.sort() == y.sort() => Some(Value::Scalar(Term::ite(c, x, y))),
         (Value::Float(x, f), Value::Float(y, g)) if f == g => Some(Value::Float(Term::ite(c, x, y), *f)),
+        (Value::Char(x), Value::Char(y)) => Some(Value::Char(Term::ite(c, x, y))),
         _ => None,
     }
 }
@@ -242,6 +245,7 @@ fn has_ite(a: &Value, b: &Value) -> bool {
     match (a, b) {
         (Value::Scalar(x), Value::Scalar(y)) => x.sort() == y.sort(),
         (Value::Float(_, f), Value::Float(_, g)) => f == g,
+        (Value::Char(_), Value::Char(_)) => true,
         _ => false,
     }
 }

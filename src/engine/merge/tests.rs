@@ -84,6 +84,44 @@ fn differing_scalars_become_ite_and_each_model_sees_its_side() {
     assert_eq!(merge(&a, &b, MergeMode::Always, &p).err(), Some(Declined::Value));
 }
 
+/// review7 2: two states differing only in their path condition while holding one equal
+/// character merge (in every mode but `off`); two different characters become a character of
+/// an `ite` of codes, also when the variable is the argument of a character built-in.
+#[test]
+fn characters_merge_equal_and_differing() {
+    let src = "sym x int;\nc := y < 3;\nif c goto l;\nl:\nk := char_code(z);\nq := char_cmp(\"char=\", z, w);\n";
+    let prog = crate::ipvl::parse("t.ipvl", src).unwrap();
+    let p = MergePlan::new(&prog);
+    let (y, z) = (name(&prog, "y"), name(&prog, "z"));
+    for mode in [MergeMode::Always, MergeMode::Auto] {
+        let (mut a, mut b, _) = halves();
+        for n in [y, z] {
+            a.globals.set(n, Value::Char(Term::int(97)));
+            b.globals.set(n, Value::Char(Term::int(97)));
+        }
+        let m = merge(&a, &b, mode, &p).unwrap();
+        assert_eq!(m.pc.len(), 1, "{mode:?}");
+        assert!(matches!(m.globals.get(y), Some(Value::Char(t)) if t == &Term::int(97)));
+    }
+    let (mut a, mut b, _) = halves();
+    a.globals.set(z, Value::Char(Term::int(97)));
+    b.globals.set(z, Value::Char(Term::int(98)));
+    let m = merge(&a, &b, MergeMode::Auto, &p).unwrap();
+    let Some(Value::Char(t)) = m.globals.get(z) else { panic!("not a character: {:?}", m.globals.get(z)) };
+    for (x, want) in [(-5, 97), (4, 98)] {
+        let mut model = Model::default();
+        model.values.insert("x".into(), crate::term::Const::Int(x.into()));
+        assert_eq!(eval_bool(&Term::eq(t, &Term::int(want)), &model), Some(true));
+    }
+    // A character and a one-character string, or a character and its code: never merged.
+    for other in [Value::Scalar(Term::int(97)), Value::Scalar(Term::string("a"))] {
+        let (mut a, mut b, _) = halves();
+        a.globals.set(z, Value::Char(Term::int(97)));
+        b.globals.set(z, other);
+        assert_eq!(merge(&a, &b, MergeMode::Always, &p).err(), Some(Declined::Value));
+    }
+}
+
 #[test]
 fn values_without_an_ite_form_or_other_shapes_decline() {
     let p = plan();
