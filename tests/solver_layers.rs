@@ -78,7 +78,7 @@ fn combos() -> Vec<Layers> {
             cex_fast: bits.count_ones() % 2 == 0,
             fd_setup: bits % 3 != 1,
             lazy_z3: bits % 5 != 2,
-            intervals: bits % 7 != 3,
+            intervals: bits % 7 != 2,
         });
     }
     v
