@@ -178,6 +178,35 @@ pub fn quotient_exact(x: &BigRational, y: &BigRational, f: FloatFormat, quotient
         && ok(&(y.abs() / BigRational::from_integer(2.into())))
 }
 
+/// Whether `floor` and `mod` of `x` by `y` (binary values of `f`, `y` nonzero) give their
+/// exact values (quotient and remainder) under SBCL's algorithm, followed step by step:
+/// `truncate` the rounded quotient to `t`, the remainder `x - t·y` (the product and the
+/// difference each rounded), and when that is nonzero and `x` of the other sign than `y`,
+/// `t - 1` and the remainder `+ y` (rounded). Precise where [`quotient_exact`] (for every
+/// division function) is only sufficient: `(mod 1e-9 1)` is exact, though `1e-9 + 1` is not
+/// a float.
+pub fn floor_exact(x: &BigRational, y: &BigRational, f: FloatFormat) -> bool {
+    if y.is_zero() {
+        return true; // the division-by-zero check reports it
+    }
+    let r = |v: &BigRational| match floats::round(v, f) {
+        Rounded::Finite { value, .. } => Some(value),
+        Rounded::Overflow => None,
+    };
+    let steps = || -> Option<(BigRational, BigRational)> {
+        let t = BigRational::from_integer(r(&(x / y))?.trunc().to_integer());
+        let rem = r(&(x - r(&(&t * y))?))?;
+        if !rem.is_zero() && if y.is_negative() { x.is_positive() } else { x.is_negative() } {
+            Some((t - BigRational::one(), r(&(rem + y))?))
+        } else {
+            Some((t, rem))
+        }
+    };
+    let Some((q, rem)) = steps() else { return false };
+    let exact_q = (x / y).floor();
+    rem == x - &exact_q * y && q == exact_q
+}
+
 /// `base^power` in format `f` where every partial product is exact (then SBCL's repeated
 /// squaring and seecer's repeated multiplication agree), else `None`.
 pub fn expt_exact(base: &BigRational, power: u32, f: FloatFormat) -> Option<BigRational> {
@@ -385,6 +414,9 @@ impl Executor<'_> {
         );
         let fine = |v: &[BigRational]| -> Result<BigRational, Failure> {
             let exact = match (convert(&v[0], fa, f), convert(&v[1], fb, f)) {
+                (Ok(cx), Ok(cy)) if matches!(name, "mod" | "floor") && !quotient => {
+                    cx == v[0] && cy == v[1] && floor_exact(&v[0], &v[1], f)
+                }
                 (Ok(cx), Ok(cy)) => cx == v[0] && cy == v[1] && quotient_exact(&v[0], &v[1], f, quotient),
                 _ => false,
             };
@@ -594,5 +626,11 @@ mod tests {
         assert!(!quotient_exact(&r(1, 1), &f32r(0.1), Single, false));
         assert!(!quotient_exact(&f32r(1e20), &r(3, 1), Single, false));
         assert!(!quotient_exact(&r(15, 2), &r(7, 1), Single, true));
+        // SBCL: (mod 1e-9 1) is 1e-9, (mod -1e-9 1) is 1.0 (not 1 - 1e-9), (floor -0.75 1) -1, 0.25.
+        let tiny = f32r(1e-9);
+        assert!(floor_exact(&tiny, &r(1, 1), Single) && !quotient_exact(&tiny, &r(1, 1), Single, false));
+        assert!(!floor_exact(&-tiny, &r(1, 1), Single));
+        assert!(floor_exact(&r(-3, 4), &r(1, 1), Single) && floor_exact(&r(15, 2), &r(-2, 1), Single));
+        assert!(!floor_exact(&r(1, 1), &f32r(0.1), Single));
     }
 }

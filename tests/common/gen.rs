@@ -132,13 +132,26 @@ impl G<'_> {
                     // two, integer sums), so seecer computes it also for symbolic integers;
                     // `* -0.5d0` of 0 is -0.0, which seecer reports as unsupported.
                     let op = *self.rng.pick(&["*", "+", "-"]);
+                    // `* 2^-30` (single) and `* 2^-60` (double) make values in (-1/2, 0), whose
+                    // `mod 1` SBCL rounds (review7 1: taken as exact).
                     let lit = if op == "*" {
-                        *self.rng.pick(&["2f0", "0.5f0", "-0.5d0", "-4d0"])
+                        *self.rng.pick(&["2f0", "0.5f0", "-0.5d0", "-4d0", "1f-30", "1d-60"])
                     } else {
                         *self.rng.pick(&["1f0", "-3d0", "0.5f0"])
                     };
-                    let lit = if op == "*" || lit != "0.5f0" { lit } else { "2f0" };
+                    let lit = match lit {
+                        "1f-30" => "0.000000000931322574615478515625f0",
+                        "1d-60" => "0.000000000000000000867361737988403547205962240695953369140625d0",
+                        "0.5f0" if op != "*" => "2f0",
+                        l => l,
+                    };
                     self.line(&format!("{r} := {a} {op} {lit};"));
+                    if self.rng.chance(50) {
+                        // `floor`'s quotient or `mod` of the float, as SBCL rounds them.
+                        let m = *self.rng.pick(&["1", "1", "2f0", "-3", "0.5f0", "-1d0"]);
+                        let op = *self.rng.pick(&["mod", "mod", "div"]);
+                        self.line(&format!("{r} := {r} {op} {m};"));
+                    }
                 } else {
                     self.line(&format!("{r} := {a} / {b};"));
                 }

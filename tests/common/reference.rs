@@ -352,12 +352,76 @@ fn binary(op: BinOp, a: &CVal, b: &CVal) -> Result<CVal, &'static str> {
     if matches!(op, BinOp::Add | BinOp::Sub | BinOp::Mul | BinOp::Div) {
         return hardware(op, a, b, f);
     }
-    let floating = matches!(op, BinOp::Add | BinOp::Sub | BinOp::Mul | BinOp::Div | BinOp::Mod);
-    Ok(match r {
-        CVal::Int(i) if floating => CVal::Float(BigRational::from_integer(i), f),
-        CVal::Real(x) if floating => CVal::Float(x, f),
-        r => r,
-    })
+    if matches!(op, BinOp::Mod | BinOp::IntDiv) {
+        return floor_division(op, a, b, f, &r);
+    }
+    Ok(r)
+}
+
+/// `div` (`floor`'s quotient) and `mod` with a float operand as SBCL computes them, in the
+/// hardware's arithmetic of format `f` (review7 3: this oracle took the exact values, as the
+/// engine did, so it could not see review7 1): `truncate` the rounded quotient `x/y` to `t`,
+/// the remainder `x - t·y` (each operation rounded), then `floor`'s adjustment (`t - 1`,
+/// remainder `+ y`) when the remainder is nonzero and `x` of the other sign than `y` (SBCL's
+/// `floor` and `mod` in `code/numbers.lisp`). seecer models
+/// only the exact values (`exact`, computed by [`exact`]): where SBCL's differ the engine must
+/// say `unsupported`, as for a `-0.0` remainder.
+fn floor_division(op: BinOp, a: &CVal, b: &CVal, f: FloatFormat, exact: &CVal) -> Result<CVal, &'static str> {
+    let (x, y) = (a.real(), b.real());
+    let (q, rem) = match f {
+        FloatFormat::Double => {
+            let (x, y) = (nearest_f64(&x), nearest_f64(&y));
+            let t = (x / y).trunc();
+            let rem = x - t * y;
+            if rem != 0.0 && if y < 0.0 { x > 0.0 } else { x < 0.0 } {
+                (t - 1.0, rem + y)
+            } else {
+                (t, rem)
+            }
+        }
+        FloatFormat::Single => {
+            let (x, y) = (nearest_f32(&x), nearest_f32(&y));
+            let t = (x / y).trunc();
+            let rem = x - t * y;
+            let (q, rem) =
+                if rem != 0.0 && if y < 0.0 { x > 0.0 } else { x < 0.0 } { (t - 1.0, rem + y) } else { (t, rem) };
+            (f64::from(q), f64::from(rem))
+        }
+    };
+    if !q.is_finite() || !rem.is_finite() {
+        return Err("error");
+    }
+    if rem == 0.0 && rem.is_sign_negative() {
+        return Err("unsupported");
+    }
+    // seecer's `floor` computes its second value from the quotient, so it models `div` and
+    // `mod` where both of SBCL's values are exact (`float_ops::floor_exact`).
+    let (x, y) = (nearest(&x, f), nearest(&y, f));
+    let exact_q = (&x / &y).floor();
+    let exact_rem = &x - &exact_q * &y;
+    let (q, rem) = (BigRational::from_float(q).unwrap_or_default(), BigRational::from_float(rem).unwrap_or_default());
+    if q != exact_q || rem != exact_rem {
+        return Err("unsupported");
+    }
+    let want = match exact {
+        CVal::Int(i) => BigRational::from_integer(i.clone()),
+        CVal::Real(r) => r.clone(),
+        _ => return Err("type-error"),
+    };
+    let got = if op == BinOp::Mod { rem } else { q };
+    if got != want {
+        return Err("unsupported");
+    }
+    Ok(if op == BinOp::Mod { CVal::Float(got, f) } else { CVal::Int(got.to_integer()) })
+}
+
+/// `r` rounded to format `f` by the hardware's conversion.
+fn nearest(r: &BigRational, f: FloatFormat) -> BigRational {
+    match f {
+        FloatFormat::Double => BigRational::from_float(nearest_f64(r)),
+        FloatFormat::Single => BigRational::from_float(nearest_f32(r)),
+    }
+    .unwrap_or_default()
 }
 
 fn exact(op: BinOp, a: &CVal, b: &CVal) -> Result<CVal, &'static str> {
