@@ -133,7 +133,10 @@ fn case_conversion_outside_ascii_and_lists_with_newlines_are_unsupported() {
 
 /// `seecer verify --json PATH ARGS…`: the verdict, the violations as (kind, line, column,
 /// message), sorted, and the states explored (`stats.states`).
-fn verify_path(path: &std::path::Path, args: &[&str]) -> (String, Vec<(String, u64, u64, String)>, u64) {
+/// A violation as compared here: kind, line, column, message.
+type Violation = (String, u64, u64, String);
+
+fn verify_path(path: &std::path::Path, args: &[&str]) -> (String, Vec<Violation>, u64) {
     let o = Command::new(env!("CARGO_BIN_EXE_seecer"))
         .arg("verify")
         .arg(path)
@@ -220,7 +223,7 @@ fn characters_merge_and_merging_keeps_every_answer() {
         }
         // A message that shows a merged value shows its `ite` (`got (if (= n 0) -1 1114112)`
         // where the unmerged path says `got -1`): compare such messages up to the value.
-        let shape = |vs: &[(String, u64, u64, String)]| -> Vec<(String, u64, u64, String)> {
+        let shape = |vs: &[Violation]| -> Vec<Violation> {
             vs.iter()
                 .map(|(k, l, c, m)| {
                     let m =

@@ -162,8 +162,9 @@ impl Env {
         Env { layout: Some(layout), local, dense: None }
     }
 
-    /// Gives a returned frame of function `f` back: its slots, unbound, go to `pool` if no
-    /// other state shares them (otherwise they are dropped as before).
+    /// Gives a returned frame of function `f` back: its slots (an owned `Vec`, never shared
+    /// with another state) are unbound and kept in `pool` for the next call of `f`, unless the
+    /// pool holds `FramePool::PER_FUNCTION` of them already (then they are dropped).
     pub fn recycle(self, pool: &mut FramePool, f: usize) {
         let Env { mut local, .. } = self;
         if local.is_empty() {

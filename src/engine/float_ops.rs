@@ -3,11 +3,16 @@
 //! does: `(+ 1/3 0.5)` is `(+ 0.33333334 0.5)`), a single float operand to double where the
 //! other is double, then the exact result is rounded to the nearest binary value. Concrete
 //! operands, and ite trees of constants (merged states, a float chosen by a symbolic `if`),
-//! are computed exactly, each combination of leaves on its own. Other symbolic operands get
-//! the exact result only where rounding provably changes nothing (an integer result within
-//! the format's 2^p, Sterbenz's lemma, a zero or ±1 operand); anywhere else the path gets an
-//! `unsupported` violation, never a silently different value. seecer has no negative zero:
-//! an operation whose SBCL result is `-0.0` is `unsupported` too.
+//! are computed exactly, each combination of leaves on its own (at most [`MAX_LEAVES`]).
+//! Other symbolic operands get the exact result only where rounding provably changes nothing
+//! (an integer result within the format's 2^p, Sterbenz's lemma, a zero operand, a product or
+//! quotient by a concrete power of two whose result stays normal); where that is not proved,
+//! the operands' values on the path are enumerated (`values_of`, up to 64) and each computed
+//! concretely; anywhere else the path gets an `unsupported` violation, never a silently
+//! different value. `floor`/`mod` follow SBCL's steps ([`floor_exact`]), the other division
+//! functions a sufficient test ([`quotient_exact`]); a symbolic float only by 1, where the
+//! remainder is exact ([`remainder_exact_by_one`]). seecer has no negative zero: an operation
+//! whose SBCL result is `-0.0` is `unsupported` too.
 
 use super::floats::{self, Rounded};
 use super::interp::Executor;

@@ -515,8 +515,7 @@ fn strip_fives(m: &mut BigInt, max: usize) -> usize {
     use num::Integer;
     let mut powers = vec![(BigInt::from(5), 1usize)];
     let mut done = 0usize;
-    loop {
-        let Some((p, n)) = powers.last().cloned() else { break };
+    while let Some((p, n)) = powers.last().cloned() {
         if done + n > max {
             break;
         }
