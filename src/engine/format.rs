@@ -298,7 +298,7 @@ impl Formatter {
     fn at_line_start(&self) -> Res<bool> {
         for b in self.bufs.iter().rev() {
             for t in b.iter().rev() {
-                match ends_in_newline(t) {
+                match ends_in_newline(t, &mut WALK.clone()) {
                     Some(Some(e)) => return Ok(e),
                     Some(None) => continue,
                     None => return unsupported("`~&` after a symbolic string that may end in a newline"),
@@ -317,7 +317,7 @@ impl Formatter {
                     let t = print(v, *escape, *base)?;
                     // SBCL's pretty printer also breaks a list after an element whose text has a
                     // newline (`"(a\nb\n 1)"`, hunt6 009), which seecer does not model.
-                    if has_list(v) && may_have_newline(&t) {
+                    if has_list(v) && may_have_newline(&t, &mut WALK.clone()) {
                         return unsupported("printing a list with a newline in an element (SBCL's pretty printer breaks the line there)");
                     }
                     if has_long_list(v) {
@@ -480,15 +480,41 @@ fn has_list(v: &Value) -> bool {
     }
 }
 
+/// How far the walks below go into a string term (a deep merged `ite` of strings, or a DAG
+/// whose tree is exponential): at most `depth` nested and `visits` subterms in all; past
+/// either each gives its conservative answer ("may have a newline", "unknown",
+/// `unsupported`) instead of overflowing the stack (review7 8).
+#[derive(Clone)]
+struct Walk {
+    depth: usize,
+    visits: usize,
+}
+
+const WALK: Walk = Walk { depth: 2_000, visits: 100_000 };
+
+impl Walk {
+    /// One level down, if there is room (counts the visit).
+    fn down(&mut self) -> Option<Walk> {
+        if self.depth == 0 || self.visits == 0 {
+            return None;
+        }
+        self.visits -= 1;
+        Some(Walk { depth: self.depth - 1, visits: self.visits })
+    }
+}
+
 /// Whether the string `t` may contain a newline (false only where it surely does not).
-fn may_have_newline(t: &Term) -> bool {
-    match t.kind() {
+fn may_have_newline(t: &Term, w: &mut Walk) -> bool {
+    let Some(mut d) = w.down() else { return true };
+    let r = match t.kind() {
         Kind::Const(Const::Str(s)) => s.contains('\n'),
         Kind::App(Op::IntToDec, _) => false,
-        Kind::App(Op::Ite, a) => may_have_newline(&a[1]) || may_have_newline(&a[2]),
-        Kind::App(Op::StrConcat, a) => a.iter().any(may_have_newline),
+        Kind::App(Op::Ite, a) => may_have_newline(&a[1], &mut d) || may_have_newline(&a[2], &mut d),
+        Kind::App(Op::StrConcat, a) => a.iter().any(|p| may_have_newline(p, &mut d)),
         _ => true,
-    }
+    };
+    w.visits = d.visits;
+    r
 }
 
 fn has_long_list(v: &Value) -> bool {
@@ -501,17 +527,24 @@ fn has_long_list(v: &Value) -> bool {
 
 /// `Some(Some(b))`: the string is non-empty and ends in a newline iff `b`; `Some(None)`: it
 /// is empty; `None`: unknown.
-fn ends_in_newline(t: &Term) -> Option<Option<bool>> {
+fn ends_in_newline(t: &Term, w: &mut Walk) -> Option<Option<bool>> {
+    let mut d = w.down()?;
+    let r = ends_in_newline_at(t, &mut d);
+    w.visits = d.visits;
+    r
+}
+
+fn ends_in_newline_at(t: &Term, w: &mut Walk) -> Option<Option<bool>> {
     match t.kind() {
         Kind::Const(Const::Str(s)) => Some(s.chars().last().map(|c| c == '\n')),
         Kind::App(Op::IntToDec, _) => Some(Some(false)),
         Kind::App(Op::Ite, a) => {
-            let (x, y) = (ends_in_newline(&a[1])?, ends_in_newline(&a[2])?);
+            let (x, y) = (ends_in_newline(&a[1], w)?, ends_in_newline(&a[2], w)?);
             (x == y).then_some(x)
         }
         Kind::App(Op::StrConcat, a) => {
             for p in a.iter().rev() {
-                match ends_in_newline(p)? {
+                match ends_in_newline(p, w)? {
                     None => continue,
                     e => return Some(e),
                 }
@@ -526,6 +559,19 @@ fn ends_in_newline(t: &Term) -> Option<Option<bool>> {
 /// integers have no letters; Booleans and concatenations are converted part by part where
 /// the conversion does not depend on the neighbours (lower and upper case only).
 pub fn convert_case(t: &Term, case: Case) -> Res<Term> {
+    convert_case_in(t, case, &mut WALK.clone())
+}
+
+fn convert_case_in(t: &Term, case: Case, w: &mut Walk) -> Res<Term> {
+    let Some(mut d) = w.down() else {
+        return unsupported("case conversion of a string term nested too deeply");
+    };
+    let r = convert_case_at(t, case, &mut d);
+    w.visits = d.visits;
+    r
+}
+
+fn convert_case_at(t: &Term, case: Case, w: &mut Walk) -> Res<Term> {
     if let Some(Const::Str(s)) = t.as_const() {
         // SBCL's case pairs and its `alphanumericp` (word boundaries) differ from Unicode's
         // outside ASCII (`µ`, `ı`, `ς`, `ẞ`, `²`, `½`…: hunt6 006, 007) and are not modelled.
@@ -541,9 +587,9 @@ pub fn convert_case(t: &Term, case: Case) -> Res<Term> {
     }
     Ok(match t.kind() {
         Kind::App(Op::IntToDec, _) => t.clone(),
-        Kind::App(Op::Ite, a) => Term::ite(&a[0], &convert_case(&a[1], case)?, &convert_case(&a[2], case)?),
+        Kind::App(Op::Ite, a) => Term::ite(&a[0], &convert_case_in(&a[1], case, w)?, &convert_case_in(&a[2], case, w)?),
         Kind::App(Op::StrConcat, a) => {
-            let parts: Res<Vec<Term>> = a.iter().map(|p| convert_case(p, case)).collect();
+            let parts: Res<Vec<Term>> = a.iter().map(|p| convert_case_in(p, case, w)).collect();
             Term::str_concat(&parts?)
         }
         _ => return unsupported(format!("case conversion of the symbolic string `{t}`")),
@@ -606,6 +652,32 @@ mod tests {
         ] {
             assert_eq!(print_symbol(name, true), want, "{name}");
         }
+    }
+
+    /// A merged `ite` of strings 100 000 deep: the walks answer conservatively at their
+    /// bound, on a small stack, instead of recursing to the end.
+    #[test]
+    fn deep_string_terms_are_walked_within_a_bound() {
+        let x = Term::var("x", Sort::Int);
+        let mut t = Term::string("a");
+        for i in 0..100_000 {
+            t = Term::ite(&Term::eq(&x, &Term::int(i)), &Term::string("b"), &t);
+        }
+        let shallow = Term::ite(&Term::eq(&x, &Term::int(0)), &Term::string("b"), &Term::string("a\n"));
+        let th = std::thread::Builder::new()
+            .stack_size(1 << 20)
+            .spawn(move || {
+                assert!(matches!(convert_case(&t, Case::Up), Err(FormatError::Unsupported(_))));
+                assert!(may_have_newline(&t, &mut WALK.clone()));
+                assert_eq!(ends_in_newline(&t, &mut WALK.clone()), None);
+                assert!(convert_case(&shallow, Case::Up).is_ok());
+                assert_eq!(ends_in_newline(&shallow, &mut WALK.clone()), None);
+                assert!(may_have_newline(&shallow, &mut WALK.clone()));
+                t
+            })
+            .unwrap();
+        // Dropping the deep term is the term module's job (iterative), on this thread.
+        drop(th.join().unwrap());
     }
 
     #[test]
