@@ -3,11 +3,16 @@
 //! does: `(+ 1/3 0.5)` is `(+ 0.33333334 0.5)`), a single float operand to double where the
 //! other is double, then the exact result is rounded to the nearest binary value. Concrete
 //! operands, and ite trees of constants (merged states, a float chosen by a symbolic `if`),
-//! are computed exactly, each combination of leaves on its own. Other symbolic operands get
-//! the exact result only where rounding provably changes nothing (an integer result within
-//! the format's 2^p, Sterbenz's lemma, a zero or ±1 operand); anywhere else the path gets an
-//! `unsupported` violation, never a silently different value. seecer has no negative zero:
-//! an operation whose SBCL result is `-0.0` is `unsupported` too.
+//! are computed exactly, each combination of leaves on its own (at most [`MAX_LEAVES`]).
+//! Other symbolic operands get the exact result only where rounding provably changes nothing
+//! (an integer result within the format's 2^p, Sterbenz's lemma, a zero operand, a product or
+//! quotient by a concrete power of two whose result stays normal); where that is not proved,
+//! the operands' values on the path are enumerated (`values_of`, up to 64) and each computed
+//! concretely; anywhere else the path gets an `unsupported` violation, never a silently
+//! different value. `floor`/`mod` follow SBCL's steps ([`floor_exact`]), the other division
+//! functions a sufficient test ([`quotient_exact`]); a symbolic float only by 1, where the
+//! remainder is exact ([`remainder_exact_by_one`]). seecer has no negative zero: an operation
+//! whose SBCL result is `-0.0` is `unsupported` too.
 
 use super::floats::{self, Rounded};
 use super::interp::Executor;
@@ -176,6 +181,35 @@ pub fn quotient_exact(x: &BigRational, y: &BigRational, f: FloatFormat, quotient
     let one = BigRational::one();
     [&t - &one, t.clone(), &t + &one].iter().all(|q| ok(q) && ok(&(q * y)) && ok(&(x - q * y)))
         && ok(&(y.abs() / BigRational::from_integer(2.into())))
+}
+
+/// Whether `floor` and `mod` of `x` by `y` (binary values of `f`, `y` nonzero) give their
+/// exact values (quotient and remainder) under SBCL's algorithm, followed step by step:
+/// `truncate` the rounded quotient to `t`, the remainder `x - t·y` (the product and the
+/// difference each rounded), and when that is nonzero and `x` of the other sign than `y`,
+/// `t - 1` and the remainder `+ y` (rounded). Precise where [`quotient_exact`] (for every
+/// division function) is only sufficient: `(mod 1e-9 1)` is exact, though `1e-9 + 1` is not
+/// a float.
+pub fn floor_exact(x: &BigRational, y: &BigRational, f: FloatFormat) -> bool {
+    if y.is_zero() {
+        return true; // the division-by-zero check reports it
+    }
+    let r = |v: &BigRational| match floats::round(v, f) {
+        Rounded::Finite { value, .. } => Some(value),
+        Rounded::Overflow => None,
+    };
+    let steps = || -> Option<(BigRational, BigRational)> {
+        let t = BigRational::from_integer(r(&(x / y))?.trunc().to_integer());
+        let rem = r(&(x - r(&(&t * y))?))?;
+        if !rem.is_zero() && if y.is_negative() { x.is_positive() } else { x.is_negative() } {
+            Some((t - BigRational::one(), r(&(rem + y))?))
+        } else {
+            Some((t, rem))
+        }
+    };
+    let Some((q, rem)) = steps() else { return false };
+    let exact_q = (x / y).floor();
+    rem == x - &exact_q * y && q == exact_q
 }
 
 /// `base^power` in format `f` where every partial product is exact (then SBCL's repeated
@@ -385,6 +419,9 @@ impl Executor<'_> {
         );
         let fine = |v: &[BigRational]| -> Result<BigRational, Failure> {
             let exact = match (convert(&v[0], fa, f), convert(&v[1], fb, f)) {
+                (Ok(cx), Ok(cy)) if matches!(name, "mod" | "floor") && !quotient => {
+                    cx == v[0] && cy == v[1] && floor_exact(&v[0], &v[1], f)
+                }
                 (Ok(cx), Ok(cy)) => cx == v[0] && cy == v[1] && quotient_exact(&v[0], &v[1], f, quotient),
                 _ => false,
             };
@@ -594,5 +631,11 @@ mod tests {
         assert!(!quotient_exact(&r(1, 1), &f32r(0.1), Single, false));
         assert!(!quotient_exact(&f32r(1e20), &r(3, 1), Single, false));
         assert!(!quotient_exact(&r(15, 2), &r(7, 1), Single, true));
+        // SBCL: (mod 1e-9 1) is 1e-9, (mod -1e-9 1) is 1.0 (not 1 - 1e-9), (floor -0.75 1) -1, 0.25.
+        let tiny = f32r(1e-9);
+        assert!(floor_exact(&tiny, &r(1, 1), Single) && !quotient_exact(&tiny, &r(1, 1), Single, false));
+        assert!(!floor_exact(&-tiny, &r(1, 1), Single));
+        assert!(floor_exact(&r(-3, 4), &r(1, 1), Single) && floor_exact(&r(15, 2), &r(-2, 1), Single));
+        assert!(!floor_exact(&r(1, 1), &f32r(0.1), Single));
     }
 }

@@ -19,6 +19,11 @@ use super::value::{equal, Value};
 use crate::term::{Const, Kind, Op, Sort, Term};
 use num::{BigInt, BigRational, One};
 
+mod printer;
+#[cfg(test)]
+use printer::print_symbol;
+pub use printer::{print, BAD_FORMAT, CONDITION_KEY};
+
 /// Why a `format` call has no exact result.
 #[derive(Debug, Clone, PartialEq)]
 pub enum FormatError {
@@ -53,205 +58,6 @@ pub fn format_term(control: &str, args: &[Value]) -> Res<Formatted> {
     f.run(&dirs, &mut cur)?;
     let out = f.bufs.pop().unwrap_or_default();
     Ok(Formatted { text: Term::str_concat(&out), fits: f.fits })
-}
-
-/// `princ` (`escape` false) or `prin1` of a value, numbers in `base`.
-pub fn print(v: &Value, escape: bool, base: u32) -> Res<Term> {
-    Ok(match v {
-        Value::Scalar(t) => match t.as_const() {
-            Some(c) => Term::string(&print_const(c, escape, base)),
-            None => match t.sort() {
-                Sort::Bool => Term::ite(t, &Term::string("T"), &Term::string("NIL")),
-                Sort::Int if base == 10 => Term::int_to_dec(t),
-                Sort::Int => return unsupported(format!("printing the symbolic integer `{t}` in base {base}")),
-                Sort::Real => return unsupported(format!("printing the symbolic real `{t}`")),
-                Sort::Str if !escape => t.clone(),
-                Sort::Str if quote_free(t) => Term::str_concat(&[Term::string("\""), t.clone(), Term::string("\"")]),
-                Sort::Str => return unsupported(format!("`~s` of the symbolic string `{t}`")),
-            },
-        },
-        Value::Float(t, f) => match t.as_real().and_then(|r| super::floats::print_float(r, *f)) {
-            Some(text) => Term::string(&text),
-            None => {
-                return unsupported(format!(
-                    "printing the float `{t}` (SBCL prints the nearest binary float, seecer's floats are exact)"
-                ))
-            }
-        },
-        Value::Char(t) => {
-            let style = if escape { CharStyle::Prin1 } else { CharStyle::Princ };
-            match print_char(t, style) {
-                Some(text) => text,
-                None => {
-                    return unsupported(format!(
-                        "printing the character {v} (its code is symbolic, or SBCL prints it by its Unicode name)"
-                    ))
-                }
-            }
-        }
-        Value::Symbol(name) => Term::string(&print_symbol(name, escape)),
-        // SBCL's pretty printer (on by default) abbreviates `(quote x)` and `(function f)`.
-        Value::List(items) if items.len() == 2 && reader_macro(&items[0]).is_some() => {
-            let prefix = reader_macro(&items[0]).unwrap_or_default();
-            Term::str_concat(&[Term::string(prefix), print(&items[1], escape, base)?])
-        }
-        Value::List(items) => {
-            let mut parts = vec![Term::string("(")];
-            for (i, x) in items.iter().enumerate() {
-                if i > 0 {
-                    parts.push(Term::string(" "));
-                }
-                parts.push(print(x, escape, base)?);
-            }
-            parts.push(Term::string(")"));
-            Term::str_concat(&parts)
-        }
-        // A condition object (the compiler's `fail`, `lower/failures.rs`): `princ` prints its
-        // report; `prin1` prints `#<TYPE {address}>` in SBCL, which seecer cannot know.
-        Value::Desig(d) if d.props.first().is_some_and(|(k, _)| &**k == CONDITION_KEY) => {
-            let msg = d.props.iter().find(|(k, _)| &**k == ":%MESSAGE").map(|(_, v)| v);
-            match msg {
-                // Its control string did not fit its arguments: printing it is the error.
-                Some(Value::Symbol(s)) if &**s == BAD_FORMAT => return Err(FormatError::Error(String::new())),
-                Some(m) if !escape => print(m, false, base)?,
-                Some(_) => return unsupported(format!("`~s` of the condition {}", no_colon(&d.kind))),
-                None => {
-                    return unsupported(format!(
-                        "printing the condition {}: it has no `:report`, and SBCL's default names the plan's package",
-                        no_colon(&d.kind)
-                    ))
-                }
-            }
-        }
-        // As CRAM's `print-object` for designators: quantifier and class, then one
-        // `(KEY VALUE)` per line, keywords without their colon.
-        Value::Desig(d) => {
-            let mut parts = vec![Term::string(&format!("#<A {}", no_colon(&d.kind)))];
-            for (k, v) in &d.props {
-                parts.push(Term::string(&format!("\n    ({} ", print_symbol(no_colon(k), escape))));
-                parts.push(match v {
-                    Value::Symbol(s) => Term::string(&print_symbol(no_colon(s), escape)),
-                    _ => print(v, escape, base)?,
-                });
-                parts.push(Term::string(")"));
-            }
-            parts.push(Term::string(">"));
-            Term::str_concat(&parts)
-        }
-    })
-}
-
-/// The first property of a condition object, which tells it from a designator.
-pub const CONDITION_KEY: &str = ":%TYPE";
-/// The message of a condition whose `format` would signal an error (when printed).
-pub const BAD_FORMAT: &str = ":%BAD-FORMAT";
-
-fn no_colon(s: &str) -> &str {
-    s.strip_prefix(':').unwrap_or(s)
-}
-
-fn print_const(c: &Const, escape: bool, base: u32) -> String {
-    match c {
-        Const::Bool(true) => "T".into(),
-        Const::Bool(false) => "NIL".into(),
-        Const::Int(i) => radix(i, base),
-        // seecer's reals are exact rationals: printed as Lisp prints a rational.
-        Const::Real(r) => print_ratio(r, base),
-        Const::Str(s) if escape => quote(s),
-        Const::Str(s) => s.to_string(),
-    }
-}
-
-fn radix(i: &BigInt, base: u32) -> String {
-    i.to_str_radix(base).to_uppercase()
-}
-
-fn print_ratio(r: &BigRational, base: u32) -> String {
-    if r.denom().is_one() {
-        radix(r.numer(), base)
-    } else {
-        format!("{}/{}", radix(r.numer(), base), radix(r.denom(), base))
-    }
-}
-
-/// A string as `prin1` writes it: in double quotes, `"` and `\` escaped.
-fn quote(s: &str) -> String {
-    let mut out = String::with_capacity(s.len() + 2);
-    out.push('"');
-    for c in s.chars() {
-        if c == '"' || c == '\\' {
-            out.push('\\');
-        }
-        out.push(c);
-    }
-    out.push('"');
-    out
-}
-
-/// Whether a symbolic string can contain no `"` or `\` (so `~s` only adds the quotes):
-/// true for printed integers and Booleans and constants without them.
-fn quote_free(t: &Term) -> bool {
-    match t.kind() {
-        Kind::Const(Const::Str(s)) => !s.contains(['"', '\\']),
-        Kind::App(Op::IntToDec, _) => true,
-        Kind::App(Op::StrConcat, a) => a.iter().all(quote_free),
-        Kind::App(Op::Ite, a) => quote_free(&a[1]) && quote_free(&a[2]),
-        _ => false,
-    }
-}
-
-/// A symbol as `princ` (its name; a keyword without the colon) or `prin1` writes it.
-fn print_symbol(name: &str, escape: bool) -> String {
-    let (colon, bare) = match name.strip_prefix(':') {
-        Some(b) => (":", b),
-        None => ("", name),
-    };
-    if !escape {
-        return bare.to_string();
-    }
-    if needs_bars(bare) {
-        let mut out = format!("{colon}|");
-        for c in bare.chars() {
-            if c == '|' || c == '\\' {
-                out.push('\\');
-            }
-            out.push(c);
-        }
-        out.push('|');
-        out
-    } else {
-        format!("{colon}{bare}")
-    }
-}
-
-/// SBCL's test for `|…|` around a symbol name: empty, all dots, a character that does not read
-/// as itself unescaped (lower case, or changed by the reader's NFKC and `char-upcase`: `ß`
-/// stays bare, `Ⅰ` reads as `I` and gets bars; the reader's own table, `syntax::case`), or a
-/// token that could read as a number (CLHS 2.3.1.1).
-fn needs_bars(s: &str) -> bool {
-    if s.is_empty() || s.chars().all(|c| c == '.') {
-        return true;
-    }
-    let plain = |c: char| {
-        c.is_ascii_uppercase()
-            || c.is_ascii_digit()
-            || "!$%&*+-./<=>?@[]^_{}~".contains(c)
-            || (!c.is_ascii() && !c.is_whitespace() && crate::syntax::reads_as_itself(c))
-    };
-    if !s.chars().all(plain) {
-        return true;
-    }
-    potential_number(s)
-}
-
-fn potential_number(s: &str) -> bool {
-    let cs: Vec<char> = s.chars().collect();
-    let allowed = |c: char| c.is_ascii_digit() || "+-/.^_".contains(c) || c.is_ascii_alphabetic();
-    cs.iter().all(|&c| allowed(c))
-        && cs.iter().any(|c| c.is_ascii_digit())
-        && cs.first().is_some_and(|&c| c.is_ascii_digit() || "+-.^_".contains(c))
-        && cs.last().is_some_and(|&c| c != '+' && c != '-')
-        && !cs.windows(2).any(|w| w[0].is_ascii_alphabetic() && w[1].is_ascii_alphabetic())
 }
 
 // ----- control strings -----
@@ -492,7 +298,7 @@ impl Formatter {
     fn at_line_start(&self) -> Res<bool> {
         for b in self.bufs.iter().rev() {
             for t in b.iter().rev() {
-                match ends_in_newline(t) {
+                match ends_in_newline(t, &mut WALK.clone()) {
                     Some(Some(e)) => return Ok(e),
                     Some(None) => continue,
                     None => return unsupported("`~&` after a symbolic string that may end in a newline"),
@@ -511,7 +317,7 @@ impl Formatter {
                     let t = print(v, *escape, *base)?;
                     // SBCL's pretty printer also breaks a list after an element whose text has a
                     // newline (`"(a\nb\n 1)"`, hunt6 009), which seecer does not model.
-                    if has_list(v) && may_have_newline(&t) {
+                    if has_list(v) && may_have_newline(&t, &mut WALK.clone()) {
                         return unsupported("printing a list with a newline in an element (SBCL's pretty printer breaks the line there)");
                     }
                     if has_long_list(v) {
@@ -674,15 +480,41 @@ fn has_list(v: &Value) -> bool {
     }
 }
 
+/// How far the walks below go into a string term (a deep merged `ite` of strings, or a DAG
+/// whose tree is exponential): at most `depth` nested and `visits` subterms in all; past
+/// either each gives its conservative answer ("may have a newline", "unknown",
+/// `unsupported`) instead of overflowing the stack (review7 8).
+#[derive(Clone)]
+struct Walk {
+    depth: usize,
+    visits: usize,
+}
+
+const WALK: Walk = Walk { depth: 2_000, visits: 100_000 };
+
+impl Walk {
+    /// One level down, if there is room (counts the visit).
+    fn down(&mut self) -> Option<Walk> {
+        if self.depth == 0 || self.visits == 0 {
+            return None;
+        }
+        self.visits -= 1;
+        Some(Walk { depth: self.depth - 1, visits: self.visits })
+    }
+}
+
 /// Whether the string `t` may contain a newline (false only where it surely does not).
-fn may_have_newline(t: &Term) -> bool {
-    match t.kind() {
+fn may_have_newline(t: &Term, w: &mut Walk) -> bool {
+    let Some(mut d) = w.down() else { return true };
+    let r = match t.kind() {
         Kind::Const(Const::Str(s)) => s.contains('\n'),
         Kind::App(Op::IntToDec, _) => false,
-        Kind::App(Op::Ite, a) => may_have_newline(&a[1]) || may_have_newline(&a[2]),
-        Kind::App(Op::StrConcat, a) => a.iter().any(may_have_newline),
+        Kind::App(Op::Ite, a) => may_have_newline(&a[1], &mut d) || may_have_newline(&a[2], &mut d),
+        Kind::App(Op::StrConcat, a) => a.iter().any(|p| may_have_newline(p, &mut d)),
         _ => true,
-    }
+    };
+    w.visits = d.visits;
+    r
 }
 
 fn has_long_list(v: &Value) -> bool {
@@ -695,17 +527,24 @@ fn has_long_list(v: &Value) -> bool {
 
 /// `Some(Some(b))`: the string is non-empty and ends in a newline iff `b`; `Some(None)`: it
 /// is empty; `None`: unknown.
-fn ends_in_newline(t: &Term) -> Option<Option<bool>> {
+fn ends_in_newline(t: &Term, w: &mut Walk) -> Option<Option<bool>> {
+    let mut d = w.down()?;
+    let r = ends_in_newline_at(t, &mut d);
+    w.visits = d.visits;
+    r
+}
+
+fn ends_in_newline_at(t: &Term, w: &mut Walk) -> Option<Option<bool>> {
     match t.kind() {
         Kind::Const(Const::Str(s)) => Some(s.chars().last().map(|c| c == '\n')),
         Kind::App(Op::IntToDec, _) => Some(Some(false)),
         Kind::App(Op::Ite, a) => {
-            let (x, y) = (ends_in_newline(&a[1])?, ends_in_newline(&a[2])?);
+            let (x, y) = (ends_in_newline(&a[1], w)?, ends_in_newline(&a[2], w)?);
             (x == y).then_some(x)
         }
         Kind::App(Op::StrConcat, a) => {
             for p in a.iter().rev() {
-                match ends_in_newline(p)? {
+                match ends_in_newline(p, w)? {
                     None => continue,
                     e => return Some(e),
                 }
@@ -720,6 +559,19 @@ fn ends_in_newline(t: &Term) -> Option<Option<bool>> {
 /// integers have no letters; Booleans and concatenations are converted part by part where
 /// the conversion does not depend on the neighbours (lower and upper case only).
 pub fn convert_case(t: &Term, case: Case) -> Res<Term> {
+    convert_case_in(t, case, &mut WALK.clone())
+}
+
+fn convert_case_in(t: &Term, case: Case, w: &mut Walk) -> Res<Term> {
+    let Some(mut d) = w.down() else {
+        return unsupported("case conversion of a string term nested too deeply");
+    };
+    let r = convert_case_at(t, case, &mut d);
+    w.visits = d.visits;
+    r
+}
+
+fn convert_case_at(t: &Term, case: Case, w: &mut Walk) -> Res<Term> {
     if let Some(Const::Str(s)) = t.as_const() {
         // SBCL's case pairs and its `alphanumericp` (word boundaries) differ from Unicode's
         // outside ASCII (`µ`, `ı`, `ς`, `ẞ`, `²`, `½`…: hunt6 006, 007) and are not modelled.
@@ -735,9 +587,9 @@ pub fn convert_case(t: &Term, case: Case) -> Res<Term> {
     }
     Ok(match t.kind() {
         Kind::App(Op::IntToDec, _) => t.clone(),
-        Kind::App(Op::Ite, a) => Term::ite(&a[0], &convert_case(&a[1], case)?, &convert_case(&a[2], case)?),
+        Kind::App(Op::Ite, a) => Term::ite(&a[0], &convert_case_in(&a[1], case, w)?, &convert_case_in(&a[2], case, w)?),
         Kind::App(Op::StrConcat, a) => {
-            let parts: Res<Vec<Term>> = a.iter().map(|p| convert_case(p, case)).collect();
+            let parts: Res<Vec<Term>> = a.iter().map(|p| convert_case_in(p, case, w)).collect();
             Term::str_concat(&parts?)
         }
         _ => return unsupported(format!("case conversion of the symbolic string `{t}`")),
@@ -800,6 +652,32 @@ mod tests {
         ] {
             assert_eq!(print_symbol(name, true), want, "{name}");
         }
+    }
+
+    /// A merged `ite` of strings 100 000 deep: the walks answer conservatively at their
+    /// bound, on a small stack, instead of recursing to the end.
+    #[test]
+    fn deep_string_terms_are_walked_within_a_bound() {
+        let x = Term::var("x", Sort::Int);
+        let mut t = Term::string("a");
+        for i in 0..100_000 {
+            t = Term::ite(&Term::eq(&x, &Term::int(i)), &Term::string("b"), &t);
+        }
+        let shallow = Term::ite(&Term::eq(&x, &Term::int(0)), &Term::string("b"), &Term::string("a\n"));
+        let th = std::thread::Builder::new()
+            .stack_size(1 << 20)
+            .spawn(move || {
+                assert!(matches!(convert_case(&t, Case::Up), Err(FormatError::Unsupported(_))));
+                assert!(may_have_newline(&t, &mut WALK.clone()));
+                assert_eq!(ends_in_newline(&t, &mut WALK.clone()), None);
+                assert!(convert_case(&shallow, Case::Up).is_ok());
+                assert_eq!(ends_in_newline(&shallow, &mut WALK.clone()), None);
+                assert!(may_have_newline(&shallow, &mut WALK.clone()));
+                t
+            })
+            .unwrap();
+        // Dropping the deep term is the term module's job (iterative), on this thread.
+        drop(th.join().unwrap());
     }
 
     #[test]
