@@ -75,9 +75,9 @@ fn ablation_runs_every_configuration_with_the_same_verdict() {
     let s = String::from_utf8_lossy(&out.stdout);
     for plan in ["column-wise 3×3, 1 pits", "slalom-faulty 3×3, 1 pits"] {
         let rows: Vec<&str> = s.lines().filter(|l| l.contains(plan)).collect();
-        // Every layer on, each of the 11 off, none; each of the 10 fast paths off, none; the two
+        // Every layer on, each of the 11 off, none; each of the 11 fast paths off, none; the two
         // merge modes besides the default; --jobs.
-        assert_eq!(rows.len(), 27, "{s}");
+        assert_eq!(rows.len(), 28, "{s}");
         let want = if plan.starts_with("slalom-faulty") { "| violated |" } else { "| verified |" };
         assert!(rows.iter().all(|r| r.contains(want)), "{s}");
         for label in [
@@ -99,6 +99,7 @@ fn ablation_runs_every_configuration_with_the_same_verdict() {
             "without fast path globals",
             "without fast path builtins",
             "without fast path inline",
+            "without fast path numbers",
             "without fast path lazy-jobs",
             "without fast path share-pin",
             "no fast paths",

@@ -34,6 +34,10 @@ pub struct FastPaths {
     /// Wumpus model's `env-agent-x`) is replaced by that copy (`ipvl::opt::inline`); the copy
     /// stands for the callee's spans, so coverage is the same.
     pub inline: bool,
+    /// With `optimize` and `globals`: the type checks (`check_number`, `numberp`) of names
+    /// that only ever hold numbers become copies and constants, which the other passes then
+    /// fold and drop (`ipvl::opt::numbers`).
+    pub numbers: bool,
 
     /// With `--jobs N`: the other workers start once worker 0 has run
     /// `parallel::HELPER_INSTRUCTIONS` and a state waits for them, not at once, so that a
@@ -45,7 +49,7 @@ pub struct FastPaths {
 }
 
 impl FastPaths {
-    pub const NAMES: [&'static str; 10] = [
+    pub const NAMES: [&'static str; 11] = [
         "concrete",
         "resolved",
         "optimize",
@@ -54,6 +58,7 @@ impl FastPaths {
         "globals",
         "builtins",
         "inline",
+        "numbers",
         "lazy-jobs",
         "share-pin",
     ];
@@ -68,6 +73,7 @@ impl FastPaths {
             globals: true,
             builtins: true,
             inline: true,
+            numbers: true,
 
             lazy_jobs: true,
             share_pin: true,
@@ -83,6 +89,7 @@ impl FastPaths {
             globals: false,
             builtins: false,
             inline: false,
+            numbers: false,
 
             lazy_jobs: false,
             share_pin: false,
@@ -99,6 +106,7 @@ impl FastPaths {
             "globals" => &mut self.globals,
             "builtins" => &mut self.builtins,
             "inline" => &mut self.inline,
+            "numbers" => &mut self.numbers,
 
             "lazy-jobs" => &mut self.lazy_jobs,
             "share-pin" => &mut self.share_pin,
@@ -115,7 +123,7 @@ impl FastPaths {
     /// `prog` as the `optimize` fast path runs it, with the passes the others switch on
     /// (`trace`: the traced function, whose calls stay calls).
     pub fn optimized(&self, prog: &crate::ipvl::Program, trace: Option<&str>) -> crate::ipvl::Program {
-        crate::ipvl::opt::optimize_inline(prog, self.spans, self.globals, self.inline, trace)
+        crate::ipvl::opt::optimize_numbers(prog, self.spans, self.globals, self.inline, self.numbers, trace)
     }
 
     /// The names of the paths that are on, comma-separated (`none` if none).

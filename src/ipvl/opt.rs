@@ -63,6 +63,20 @@ pub fn optimize_full(prog: &Program, fold_spans: bool, globals: bool) -> Program
 /// `globals`) calls of getters replaced by the copy they amount to (`inline.rs`), except of
 /// the function named `keep` (the traced one, whose calls the trace records).
 pub fn optimize_inline(prog: &Program, fold_spans: bool, globals: bool, inline: bool, keep: Option<&str>) -> Program {
+    optimize_numbers(prog, fold_spans, globals, inline, false, keep)
+}
+
+/// [`optimize_inline`], and with `numbers` (the `numbers` fast path; it needs `globals`) the
+/// type checks of names that only ever hold numbers rewritten, and the constants that gives
+/// folded (`numbers.rs`).
+pub fn optimize_numbers(
+    prog: &Program,
+    fold_spans: bool,
+    globals: bool,
+    inline: bool,
+    numbers: bool,
+    keep: Option<&str>,
+) -> Program {
     let mut out = prog.clone();
     let spawns =
         std::iter::once(&prog.top).chain(prog.functions.iter().map(|f| &f.body)).any(|b| calls(b, prog, "par_spawn"));
@@ -84,7 +98,7 @@ pub fn optimize_inline(prog: &Program, fold_spans: bool, globals: bool, inline: 
     };
     // Of the bodies as they come (what they may ever bind).
     let keeps = if inline && fold_spans { keeping_builtins(prog) } else { FxHashSet::default() };
-    let privates: Vec<Private> =
+    let mut privates: Vec<Private> =
         out.functions.iter().enumerate().map(|(k, f)| Private { keeps: keeps.clone(), ..private_of(k, f) }).collect();
     let mut extras: Vec<Vec<Vec<Loc>>> = Vec::with_capacity(prog.functions.len());
     for (k, f) in out.functions.iter_mut().enumerate() {
@@ -102,6 +116,19 @@ pub fn optimize_inline(prog: &Program, fold_spans: bool, globals: bool, inline: 
             }
         }
         inline::inline_calls(&mut out.top, &mut top_extra, &getters);
+    }
+    if let (true, Some(b)) = (numbers, &bound) {
+        // On the program as optimised so far: its unreachable reads of unbound names are gone.
+        let num = numbers::numeric(&out, &top);
+        let num = num.as_ref();
+        let empty = FxHashSet::default();
+        for (k, f) in out.functions.iter_mut().enumerate() {
+            let bound_k = b.get(k).unwrap_or(&empty);
+            if num.is_some_and(|num| numbers::rewrite(&out.names, k, &mut f.body, &f.params, num, bound_k)) {
+                privates[k].numbers = true;
+                optimize_body(&mut f.body, &mut extras[k], &privates[k], fold_spans);
+            }
+        }
     }
     let mut covers = vec![Covers::default(); prog.functions.len() + 1];
     for (k, extra) in extras.iter().enumerate() {
@@ -187,6 +214,8 @@ struct Private {
     /// `set_nth` (which rewrites lists wherever the state holds them, globals too) and the
     /// scheduler's; none without the `inline` fast path. No other built-in writes a global.
     keeps: FxHashSet<Name>,
+    /// Constant Booleans and `if`s are folded (`numbers::fold`, the `numbers` fast path).
+    numbers: bool,
 }
 
 /// The IPVL names of the built-ins that never write a global (`Private::keeps`).
@@ -256,6 +285,9 @@ fn optimize_body(body: &mut Vec<Instr>, extra: &mut Vec<Vec<Loc>>, p: &Private, 
     let mut b = Body { instrs: body, extra, fold };
     for _ in 0..MAX_ROUNDS {
         let mut changed = false;
+        if p.numbers {
+            changed |= numbers::fold(b.instrs);
+        }
         if !p.index.is_empty() {
             changed |= propagate_copies(b.instrs, p);
             changed |= remove_dead(&mut b, p);
@@ -729,5 +761,6 @@ fn same_loc_span(a: &Loc, b: &Loc) -> bool {
 mod bound;
 mod flags;
 mod inline;
+mod numbers;
 #[cfg(test)]
 mod tests;
