@@ -195,7 +195,8 @@ fn random_programs_agree_with_reference_bfs() {
 
 /// The interpreter's fast paths (concrete values without terms, built-ins and constants
 /// resolved at the start, the program optimised by `ipvl::opt`, also with spans folded or
-/// bound globals as copy sources, getters inlined, frames reused, hot built-ins) each alone, and none: the same violations as the reference. (The other
+/// bound globals as copy sources, getters inlined, type checks of numeric names dropped, frames
+/// reused, hot built-ins) each alone, and none: the same violations as the reference. (The other
 /// tests run with all of them on.)
 #[test]
 fn random_programs_agree_with_reference_fast_paths_off() {
@@ -210,6 +211,8 @@ fn random_programs_agree_with_reference_fast_paths_off() {
         "optimize,spans,globals",
         "builtins",
         "optimize,spans,globals,inline",
+        "optimize,globals,numbers",
+        "optimize,spans,globals,inline,numbers",
     ]
     .iter()
     .enumerate()

@@ -33,6 +33,7 @@ fn configurations() -> Vec<(&'static str, FastPaths, Layers)> {
         ("-globals", FastPaths::parse("all,-globals").unwrap(), Layers::all()),
         ("-builtins", FastPaths::parse("all,-builtins").unwrap(), Layers::all()),
         ("-inline", FastPaths::parse("all,-inline").unwrap(), Layers::all()),
+        ("-numbers", FastPaths::parse("all,-numbers").unwrap(), Layers::all()),
         ("-lia", FastPaths::all(), no_lia),
         ("none, -lia", FastPaths::none(), no_lia),
     ]

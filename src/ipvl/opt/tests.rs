@@ -437,3 +437,58 @@ fn built_in_calls_keep_global_copies_but_set_nth_and_user_calls_end_them() {
     let user = "defun h() g := 5; return 0; end defun;\ndefun f(p) _t1 := g; _t3 := h(); _t2 := _t1 + p; return _t2; end defun;\ng := 1;\ny := f(2);\n";
     assert!(inline_body(user, true, None).1.contains("_t1 := g;"));
 }
+
+/// Function `f` of `src` (one span) optimised with everything, the `numbers` pass on or off.
+fn numbers_body(src: &str, numbers: bool) -> String {
+    let p = parse("t.ipvl", &one_span(src)).expect("test program parses");
+    let o = super::optimize_numbers(&p, true, true, true, numbers, None);
+    let text = print(&o, false);
+    let again = parse("t.ipvl", &text).expect("optimised program parses");
+    assert_eq!(print(&again, false), text);
+    body_of(&text, "f")
+}
+
+/// A global declared `false` with its flag, then set by a `defvar` (the compiler's form),
+/// `f` called after.
+const DEFVAR: &str = "g := false;\n_G := false;\nif _G goto b;\ng := 1;\n_G := true;\nb:\n";
+
+#[test]
+fn type_checks_of_names_that_only_hold_numbers_go() {
+    let f = "defun h() _t1 := g + 1; g := _t1; return 0; end defun;\ndefun f(p) _t1 := check_number(g, \"=\"); _t2 := _t1 == p; assert _t2; _t3 := numberp(g); _t4 := _t3 and true; return _t4; end defun;\n";
+    let src = format!("{f}{DEFVAR}y := h();\nz := f(2);\n");
+    let on = numbers_body(&src, true);
+    assert!(on.contains("_t2 := g == p;") && on.contains("return true;") && !on.contains("numberp"), "{on}");
+    let off = numbers_body(&src, false);
+    assert!(off.contains("check_number(g, \"=\")") && off.contains("numberp(g)"), "{off}");
+    // A private name assigned a number on every path from the entry; on one path only it may
+    // be unbound, and `numberp` stays (its `undefined variable`).
+    let all =
+        "defun f(p) x := 1; if p goto a; x := x + 1; a: _t3 := numberp(x); return _t3; end defun;\ny := f(true);\n";
+    assert!(numbers_body(all, true).contains("return true;"), "{}", numbers_body(all, true));
+    let some = "defun f(p) if p goto a; x := 1; a: _t3 := numberp(x); return _t3; end defun;\ny := f(true);\n";
+    assert!(numbers_body(some, true).contains("numberp(x)"));
+    // `check_number` of an unbound name keeps its read (a copy reports the same error).
+    let unbound = "defun f(p) _t1 := check_number(x, \"=\"); return _t1; end defun;\ny := f(1);\n";
+    assert!(numbers_body(unbound, true).contains("return x;"), "{}", numbers_body(unbound, true));
+}
+
+#[test]
+fn type_checks_stay_where_a_name_may_hold_another_value() {
+    let f = "defun f(p) _t1 := check_number(g, \"=\"); _t2 := _t1 == p; assert _t2; return 0; end defun;\n";
+    // A function writes a string to it.
+    let h = "defun h() g := \"s\"; return 0; end defun;\n";
+    assert!(numbers_body(&format!("{h}{f}{DEFVAR}y := h();\nz := f(2);\n"), true).contains("check_number(g"));
+    // `f` runs while `g` still holds its declaration's `false`.
+    let early = format!("{f}g := false;\ny := f(2);\ng := 1;\nz := f(3);\n");
+    assert!(numbers_body(&early, true).contains("check_number(g"));
+    // Set by a call's result, or a parameter.
+    let k = "defun k() return 1; end defun;\n";
+    assert!(numbers_body(&format!("{k}{f}g := k();\nz := f(2);\n"), true).contains("check_number(g"));
+    let param = "defun f(p) _t1 := check_number(p, \"=\"); return _t1; end defun;\ny := f(1);\n";
+    assert!(numbers_body(param, true).contains("check_number(p"));
+    // A name drawn as a Boolean.
+    let sym = format!("{f}sym g bool;\nz := f(2);\n");
+    assert!(numbers_body(&sym, true).contains("check_number(g"));
+    let int = format!("{f}sym g int;\nz := f(2);\n");
+    assert!(!numbers_body(&int, true).contains("check_number(g"));
+}
