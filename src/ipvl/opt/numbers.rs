@@ -1,29 +1,43 @@
 //! Names that only ever hold numbers (the `numbers` fast path, session 9, issue 11). The
 //! compiler guards arithmetic with type checks: `(= *bx* x)` reads `check_number(g_bx, "=")`,
-//! `(< nx 0)` in an `or` first tests `numberp(nx)` — a sixth of what the Wumpus plans
-//! execute, on values that are always integers (`*agent-x*`, `*bx*`, `nx`).
+//! `(< nx 0)` in an `or` first tests `numberp(nx)` — a tenth of what the Wumpus plans execute,
+//! on values that are always integers (`*agent-x*`, `*bx*`, `nx`).
 //!
-//! A name is *numeric* if every value it can ever hold is a number (`Value::is_number`).
-//! Values reach a name only through the program's own definitions: an assignment or `let`
-//! (of an operand, an operator, a built-in's or a user function's result) and `sym`; a call
-//! binds its callee's parameters; the engine itself writes only the compiler's throw flags
-//! and the unwinding count (`interp/par.rs`, `sched.rs`); merging makes an `ite` of two
-//! numbers, a number; a destructive list write replaces lists only. So the numeric names are
-//! the greatest set, without parameters and the engine's names, in which every definition of
-//! a member yields a number when its operands' members hold numbers: a numeric constant, a
-//! copy of a member, `-`, `+ - * / div mod` (each a type error, ending the path, unless both
-//! operands are numbers, and then a number), `check_number` (its argument, or a violation),
-//! or `sym` of an `int` or `real`. By induction over the steps of any run, a member holds
-//! a number whenever it is bound. Names are program-wide (a frame's `x` and a global `x` are
-//! one name here), which only makes the set smaller.
+//! A name is *numeric* in function `f` if every value it can hold while `f` runs is a number
+//! (`Value::is_number`). Values reach a name only through the program's own definitions: an
+//! assignment or `let` (of an operand, an operator, a built-in's or a user function's
+//! result) and `sym`; a call binds its callee's parameters; the engine itself writes only the
+//! compiler's throw flags and the unwinding count (`interp/par.rs`, `sched.rs`); merging
+//! makes an `ite` of two numbers, a number; a destructive list write replaces lists only. A
+//! definition *yields a number* if it is a numeric constant, a copy of a numeric name, `-`,
+//! `+ - * / div mod` (each a type error, ending the path, unless its operands are numbers,
+//! and then a number), `check_number` (its argument, or a violation), or `sym` of an `int`
+//! or `real`.
 //!
-//! Then `d := check_number(x, "op")` of a numeric `x` is the copy `d := x` (both read `x`,
-//! reporting the same `undefined variable` if it is unbound), and `d := numberp(x)` of a
-//! numeric `x` that is certainly bound there is `d := true`: a global bound whenever the
-//! function runs (`bound.rs`), or a private name of the function (only its frame holds it)
-//! assigned on every path from the function's entry. Constant `and`, `or`, `not` and `if`
-//! are then folded (`fold`), and the other passes drop what became dead or unreachable.
-//! Programs that spawn concurrent branches are left alone, as by the other global passes.
+//! - A name the top-level code never mentions is never a global (only top-level code creates
+//!   globals): its values in `f`'s frames come from `f`'s definitions alone, so it is
+//!   numeric in `f` unless it is a parameter or one of them may not yield a number.
+//! - A name the top-level code mentions is numeric in `f` if every function's definition of
+//!   it yields a number (`written`) and it holds a number or is unbound at every call that
+//!   can enter `f` (`entry`): a forward analysis of the top-level code — where a call may
+//!   change only what its callee and the callee's callees write, `written` names to numbers,
+//!   and an `if` on a flag known to be `true` or `false` takes only that edge (a `defvar`'s
+//!   `if _G_x goto bound` while `_G_x` is still the `false` it was declared with) — met at
+//!   each call and along the call graph, as in `bound.rs`.
+//!
+//! The two parts assume each other (a copy `g := h` in `f` yields a number if `h` is numeric
+//! in `f`); their greatest fixed point is computed. By induction over the steps of a run,
+//! a name numeric in `f` holds a number whenever `f` reads it: at `f`'s entry by `entry`,
+//! and every write while `f` runs (by `f` or its callees) stores a number.
+//!
+//! Then, in `f`, `d := check_number(x, "op")` of a numeric `x` is the copy `d := x` (both read
+//! `x`, reporting the same `undefined variable` if it is unbound), and `d := numberp(x)` of a
+//! numeric `x` that is certainly bound there is `d := true`: a global bound whenever `f` runs
+//! (`bound.rs`), or a name only `f`'s frame holds (not mentioned by the top level, not a
+//! parameter, never `let`, `unlet` or `sym`) assigned on every path from `f`'s entry.
+//! Constant `and`, `or`, `not` and `if` are then folded (`fold`), and the other passes drop
+//! what became dead or unreachable. Programs that spawn concurrent branches are left alone,
+//! as by the other global passes.
 
 use super::{forward, Bits, Expr, FxHashSet, Instr, InstrKind, Name, Operand, Program};
 use crate::ipvl::{BinOp, SymType, UnOp};

@@ -481,9 +481,9 @@ fn type_checks_stay_where_a_name_may_hold_another_value() {
     // `f` runs while `g` still holds its declaration's `false`.
     let early = format!("{f}g := false;\ny := f(2);\ng := 1;\nz := f(3);\n");
     assert!(numbers_body(&early, true).contains("check_number(g"));
-    // Set by a call's result, or a parameter.
-    let k = "defun k() return 1; end defun;\n";
-    assert!(numbers_body(&format!("{k}{f}g := k();\nz := f(2);\n"), true).contains("check_number(g"));
+    // Set by a call's result (not a getter, which `inline` would make a copy), or a parameter.
+    let k = "defun k(q) return q; end defun;\n";
+    assert!(numbers_body(&format!("{k}{f}g := k(1);\nz := f(2);\n"), true).contains("check_number(g"));
     let param = "defun f(p) _t1 := check_number(p, \"=\"); return _t1; end defun;\ny := f(1);\n";
     assert!(numbers_body(param, true).contains("check_number(p"));
     // A name drawn as a Boolean.
