@@ -217,10 +217,11 @@ fn writes(prog: &Program, num: &Numeric, words: usize, work: &mut usize) -> Opti
                 if *work > MAX_WORK {
                     return None;
                 }
-                for x in 0..words {
-                    let v = w[k][x] | w[g][x];
-                    changed |= v != w[k][x];
-                    w[k][x] = v;
+                let from = w[g].clone();
+                for (x, y) in w[k].iter_mut().zip(&from) {
+                    let v = *x | *y;
+                    changed |= v != *x;
+                    *x = v;
                 }
             }
         }
@@ -442,12 +443,13 @@ pub(super) fn rewrite(
             rebound.insert(*dst);
         }
     }
-    let mut tested: Vec<Name> = Vec::new();
+    let mut tested: FxHashMap<Name, usize> = FxHashMap::default();
     for i in body.iter() {
         if let Some([Operand::Var(x)]) = builtin_call(names, &i.kind, "numberp") {
             let private = !top.contains(x) && !params.contains(x) && !rebound.contains(x);
-            if private && num.is(f, *x) && !tested.contains(x) {
-                tested.push(*x);
+            if private && num.is(f, *x) && !tested.contains_key(x) {
+                let k = tested.len();
+                tested.insert(*x, k);
             }
         }
     }
@@ -457,7 +459,7 @@ pub(super) fn rewrite(
     } else {
         let transfer = |i: usize, s: &mut Bits| {
             if let InstrKind::Assign { dst, .. } = &body[i].kind {
-                if let Some(k) = tested.iter().position(|t| t == dst) {
+                if let Some(&k) = tested.get(dst) {
                     s[k / 64] |= 1 << (k % 64);
                 }
             }
@@ -482,7 +484,7 @@ pub(super) fn rewrite(
             let certain = match x {
                 Operand::Var(n) => {
                     let bound_here = bound.contains(n)
-                        || tested.iter().position(|t| t == n).is_some_and(|k| {
+                        || tested.get(n).is_some_and(|&k| {
                             let s = assigned.as_ref().and_then(|a| a[i].as_ref());
                             s.is_some_and(|s| s[k / 64] >> (k % 64) & 1 == 1)
                         });
