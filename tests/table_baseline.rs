@@ -75,9 +75,9 @@ fn ablation_runs_every_configuration_with_the_same_verdict() {
     let s = String::from_utf8_lossy(&out.stdout);
     for plan in ["column-wise 3×3, 1 pits", "slalom-faulty 3×3, 1 pits"] {
         let rows: Vec<&str> = s.lines().filter(|l| l.contains(plan)).collect();
-        // Every layer on, each of the 11 off, none; each of the 11 fast paths off, none; the two
+        // Every layer on, each of the 12 off, none; each of the 11 fast paths off, none; the two
         // merge modes besides the default; --jobs.
-        assert_eq!(rows.len(), 28, "{s}");
+        assert_eq!(rows.len(), 29, "{s}");
         let want = if plan.starts_with("slalom-faulty") { "| violated |" } else { "| verified |" };
         assert!(rows.iter().all(|r| r.contains(want)), "{s}");
         for label in [
@@ -91,6 +91,7 @@ fn ablation_runs_every_configuration_with_the_same_verdict() {
             "without cex-fast",
             "without fd-setup",
             "without lazy-z3",
+            "without intervals",
             "without fast path concrete",
             "without fast path resolved",
             "without fast path optimize",
