@@ -166,3 +166,25 @@ fn the_cli_drops_a_deeply_nested_list() {
         .unwrap();
     assert_eq!(out.status.code(), Some(0), "{}", String::from_utf8_lossy(&out.stderr));
 }
+
+/// A term squared again and again (`(setq x (* x x))` forty times) has a value of 2^40 bits
+/// under any model with `|x| > 1`: evaluation gives up past its product bound instead of
+/// taking memory without end, quickly, and small products still evaluate.
+#[test]
+fn repeated_squaring_has_no_value_past_the_bound() {
+    let x = Term::var("x", Sort::Int);
+    let mut t = x.clone();
+    for _ in 0..40 {
+        t = Term::mul(&t, &t);
+    }
+    let mut m = Model::default();
+    m.values.insert(Arc::from("x"), Const::Int(2.into()));
+    let start = Instant::now();
+    assert_eq!(eval(&Term::lt(&Term::int(1), &t), &m), None);
+    assert!(start.elapsed() < Duration::from_secs(10), "{:?}", start.elapsed());
+    let mut small = x.clone();
+    for _ in 0..10 {
+        small = Term::mul(&small, &small);
+    }
+    assert_eq!(eval(&Term::lt(&Term::int(1), &small), &m), Some(Const::Bool(true)));
+}

@@ -21,6 +21,8 @@ use std::sync::Arc;
 
 /// At most this many distinct subterms are evaluated per query.
 const MAX_NODES: usize = 4096;
+/// Bounds of more bits than this make a product unbounded.
+const MAX_BOUND_BITS: u64 = 1 << 14;
 /// At most this deep a recursion over a query's subterms.
 const MAX_DEPTH: usize = 256;
 
@@ -64,6 +66,11 @@ impl Iv {
         let (Some(a), Some(b), Some(c), Some(d)) = (self.lo, self.hi, o.lo, o.hi) else {
             return Iv::top(int);
         };
+        // Bounds squared again and again grow without bound (2^k bits after k squarings):
+        // past `MAX_BOUND_BITS` a product is unbounded, which over-approximates it.
+        if [&a, &b, &c, &d].iter().any(|x| x.numer().bits() + x.denom().bits() > MAX_BOUND_BITS) {
+            return Iv::top(int);
+        }
         let ps = [&a * &c, &a * &d, &b * &c, &b * &d];
         let lo = ps.iter().min().cloned();
         let hi = ps.iter().max().cloned();

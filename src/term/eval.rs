@@ -127,6 +127,16 @@ fn real(c: &Const) -> Option<BigRational> {
     }
 }
 
+/// The largest product (in bits of its operands) evaluation forms: a term squared again and
+/// again (`(setq x (* x x))` in a loop) has a value of 2^k bits, which would take memory
+/// without bound; past this, the term has no value here (a cache miss: Z3 decides, bounded by
+/// its query timeout).
+const MAX_PRODUCT_BITS: u64 = 1 << 20;
+
+fn bits(r: &BigRational) -> u64 {
+    r.numer().bits() + r.denom().bits()
+}
+
 fn apply(op: Op, sort: Sort, v: &[Const]) -> Option<Const> {
     use Const::*;
     Some(match (op, v) {
@@ -140,12 +150,12 @@ fn apply(op: Op, sort: Sort, v: &[Const]) -> Option<Const> {
         (Op::Add, [Real(a), Real(b)]) => Real(a + b),
         (Op::Sub, [Int(a), Int(b)]) => Int(a - b),
         (Op::Sub, [Real(a), Real(b)]) => Real(a - b),
-        (Op::Mul, [Int(a), Int(b)]) => Int(a * b),
-        (Op::Mul, [Real(a), Real(b)]) => Real(a * b),
+        (Op::Mul, [Int(a), Int(b)]) if a.bits() + b.bits() <= MAX_PRODUCT_BITS => Int(a * b),
+        (Op::Mul, [Real(a), Real(b)]) if bits(a) + bits(b) <= MAX_PRODUCT_BITS => Real(a * b),
         (Op::Neg, [Int(a)]) => Int(-a),
         (Op::Neg, [Real(a)]) => Real(-a),
         (Op::Div, [Real(a), Real(b)]) => {
-            if b.is_zero() {
+            if b.is_zero() || bits(a) + bits(b) > MAX_PRODUCT_BITS {
                 return None;
             }
             Real(a / b)
