@@ -93,7 +93,7 @@ fn compare_modes(name: &str, prog: &Program, merge_always: bool, failures: &mut 
             continue;
         }
         let r = run_merging(prog, jobs, false, merge);
-        if without_paths(signature(&one)) != without_paths(signature(&r)) {
+        if merged_values_hidden(without_paths(signature(&one))) != merged_values_hidden(without_paths(signature(&r))) {
             failures.push(format!(
                 "{name}: --merge off {:?}\n  --merge {} --jobs {jobs} {:?}",
                 signature(&one),
@@ -178,4 +178,27 @@ fn household_plans_give_the_same_results_on_any_number_of_workers() {
         compare(plan, &prog, &mut failures);
     }
     assert!(failures.is_empty(), "{}", failures.join("\n"));
+}
+
+/// A violation's message may show a value, and a merged state's value is its `ite` (`got (if
+/// (= n 0) -1 1114112)` where the unmerged path says `got -1`): with a message of that kind in
+/// the set, messages are compared up to the value (as `tests/chars.rs` does).
+fn merged_values_hidden<T: std::fmt::Debug>(sig: T) -> String {
+    let text = format!("{sig:?}");
+    if !text.contains("(if ") {
+        return text;
+    }
+    let mut out = String::new();
+    for part in text.split(", got ") {
+        if out.is_empty() {
+            out.push_str(part);
+        } else {
+            // Drop the value: up to the end of the quoted message.
+            out.push_str(", got …");
+            if let Some(i) = part.find("\")") {
+                out.push_str(&part[i..]);
+            }
+        }
+    }
+    out
 }
