@@ -503,6 +503,18 @@ fn propagate_copies(body: &mut [Instr], p: &Private) -> bool {
 /// Bit sets over a body's private names.
 type Bits = Vec<u64>;
 
+/// `a := a ∩ b`, and whether `a` changed: the meet of the must-analyses over bit sets
+/// (`bound.rs`, `numbers.rs`).
+fn intersect(a: &mut Bits, b: &Bits) -> bool {
+    let mut changed = false;
+    for (x, y) in a.iter_mut().zip(b) {
+        let v = *x & *y;
+        changed |= v != *x;
+        *x = v;
+    }
+    changed
+}
+
 fn bit(s: &Bits, k: usize) -> bool {
     s[k / 64] >> (k % 64) & 1 == 1
 }

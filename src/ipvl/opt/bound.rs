@@ -51,15 +51,7 @@ pub(super) fn globals(prog: &Program, top: &FxHashSet<Name>) -> Option<Vec<FxHas
         InstrKind::Unlet(n) => set(s, *n, false),
         _ => {}
     };
-    let meet = |a: &mut Bits, b: &Bits| {
-        let mut changed = false;
-        for (x, y) in a.iter_mut().zip(b) {
-            let v = *x & *y;
-            changed |= v != *x;
-            *x = v;
-        }
-        changed
-    };
+    let meet = super::intersect;
     let inn = forward(body, vec![0u64; words], words, &transfer, &meet)?;
     // Bound in `f`: every candidate at first (a function never called never runs), then
     // intersected with what holds at each call that can enter it.

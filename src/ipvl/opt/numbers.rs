@@ -372,15 +372,7 @@ fn entries(prog: &Program, num: &Numeric, words: usize, work: &mut usize) -> Opt
     let w = writes(prog, num, words, work)?;
     let flow = top_flow(prog, num, &w, words)?;
     let inn: Vec<Option<Bits>> = flow.into_iter().map(|s| s.map(|t| t.num)).collect();
-    let meet = |a: &mut Bits, b: &Bits| {
-        let mut changed = false;
-        for (x, y) in a.iter_mut().zip(b) {
-            let v = *x & *y;
-            changed |= v != *x;
-            *x = v;
-        }
-        changed
-    };
+    let meet = super::intersect;
     let nf = prog.functions.len();
     let mut entry: Vec<Bits> = vec![vec![u64::MAX; words]; nf];
     let mut todo: Vec<usize> = Vec::new();
@@ -464,15 +456,7 @@ pub(super) fn rewrite(
                 }
             }
         };
-        let meet = |a: &mut Bits, b: &Bits| {
-            let mut changed = false;
-            for (x, y) in a.iter_mut().zip(b) {
-                let v = *x & *y;
-                changed |= v != *x;
-                *x = v;
-            }
-            changed
-        };
+        let meet = super::intersect;
         forward(body, vec![0u64; words], words, &transfer, &meet)
     };
     let mut changed = false;
